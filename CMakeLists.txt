@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(mrm_adrc VERSION 0.1.0 LANGUAGES CXX)
+
+# Decentralized robust ADRC for modular robot manipulator joint modules.
+# Layers (the tree shows the architecture): firmware -> hal -> bus <- sim_bus,
+# tools on top. firmware/ knows nothing of Linux.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(MRM_WERROR "Treat warnings as errors (CI)" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(MRM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(Threads REQUIRED)
+
+enable_testing()
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+add_subdirectory(sim_bus)
+add_subdirectory(tools)
+add_subdirectory(tests)

@@ -1,0 +1,60 @@
+// The narrow CAN interface the firmware talks through. Implemented by
+// hal/socketcan_port (Linux SocketCAN) and hal/inproc_bus (unit tests only);
+// one day by a joint MCU's CAN peripheral driver.
+//
+// HARD-REAL-TIME: every method is called from the control loop. Implementations
+// must not allocate, lock, throw or block longer than the timeout given.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/ports/can_frame.h"
+
+namespace mrm {
+
+enum class CanTxResult : uint8_t {
+  kOk = 0,
+  kQueueFull,  // ENOBUFS / EAGAIN: dropped and counted, never waited for
+  kError,      // any other failure (bus-off, interface down)
+};
+
+enum class CanRxResult : uint8_t {
+  kFrame = 0,  // *out holds a frame
+  kTimeout,    // nothing arrived before the deadline
+  kError,      // the port failed (interface gone); see counters()
+};
+
+enum class CanBusState : uint8_t { kErrorActive = 0, kErrorWarning, kErrorPassive, kBusOff };
+
+struct CanCounters {
+  uint64_t tx_frames = 0;
+  uint64_t tx_queue_full = 0;  // ENOBUFS / EAGAIN on send
+  uint64_t tx_errors = 0;
+  uint64_t rx_frames = 0;
+  uint64_t rx_overflow = 0;  // frames the kernel dropped (SO_RXQ_OVFL) or the in-process queue lost
+  uint64_t error_frames = 0;
+  uint64_t bus_off = 0;
+};
+
+// Acceptance filter: a frame passes when (frame.id & mask) == (id & mask).
+struct CanFilter {
+  uint32_t id = 0;
+  uint32_t mask = 0;
+  bool extended = false;
+};
+
+class CanPort {
+ public:
+  virtual ~CanPort() = default;
+  // HARD-REAL-TIME. Never blocks: a full queue returns kQueueFull.
+  virtual CanTxResult send(const CanFrame& frame) noexcept = 0;
+  // HARD-REAL-TIME. Waits at most timeout_ns (0 = poll) for one frame.
+  virtual CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept = 0;
+  // Setup time: replaces the acceptance filters (n == 0: receive nothing).
+  virtual bool set_filters(const CanFilter* filters, size_t n) noexcept = 0;
+  virtual CanBusState bus_state() const noexcept = 0;
+  virtual CanCounters counters() const noexcept = 0;
+};
+
+}  // namespace mrm
