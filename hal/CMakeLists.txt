@@ -1,0 +1,10 @@
+# hal/: the only code that touches the OS. Firmware sees it through firmware/ports/.
+add_library(mrm_hal STATIC
+  can_error.cc
+  inproc_bus.cc
+  monotonic_clock.cc
+  socketcan_port.cc
+  sync_clock.cc
+)
+target_include_directories(mrm_hal PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrm_hal PUBLIC Threads::Threads)

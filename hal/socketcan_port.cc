@@ -1,0 +1,361 @@
+#include "hal/socketcan_port.h"
+
+#include <errno.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <net/if_arp.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <utility>
+
+namespace mrm {
+namespace {
+
+static_assert(SocketCanPort::kMaxFilters == CAN_RAW_FILTER_MAX, "CAN_RAW_FILTER_MAX changed");
+
+std::string errno_text(int err) {
+  return std::string(strerror(err)) + " (errno " + std::to_string(err) + ")";
+}
+
+void set_error(std::string* error, std::string message) {
+  if (error) *error = std::move(message);
+}
+
+int64_t monotonic_ns() noexcept {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+// Setup-time setsockopt with a message naming the option on failure.
+bool set_option(int fd, int level, int name, const char* what, int value, std::string* error) {
+  if (setsockopt(fd, level, name, &value, sizeof(value)) == 0) return true;
+  set_error(error, std::string("setsockopt(") + what + "): " + errno_text(errno));
+  return false;
+}
+
+// SO_*BUFFORCE lifts the rmem_max/wmem_max cap but needs CAP_NET_ADMIN; fall back to the
+// capped variant so an unprivileged joint process still gets the largest buffer allowed.
+bool set_buffer(int fd, int force_name, int name, const char* what, int bytes, std::string* error) {
+  if (bytes <= 0) return true;
+  if (setsockopt(fd, SOL_SOCKET, force_name, &bytes, sizeof(bytes)) == 0) return true;
+  return set_option(fd, SOL_SOCKET, name, what, bytes, error);
+}
+
+}  // namespace
+
+std::unique_ptr<SocketCanPort> SocketCanPort::open(const char* ifname,
+                                                   const SocketCanOptions& options,
+                                                   std::string* error) {
+  if (ifname == nullptr || ifname[0] == '\0' || strlen(ifname) >= IFNAMSIZ) {
+    set_error(error, std::string("invalid CAN interface name '") + (ifname ? ifname : "") +
+                         "' (1 to " + std::to_string(IFNAMSIZ - 1) + " characters)");
+    return nullptr;
+  }
+  const std::string name(ifname);
+  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    const int err = errno;
+    std::string message = "socket(PF_CAN, SOCK_RAW, CAN_RAW): " + errno_text(err);
+    if (err == EAFNOSUPPORT) {
+      message += ": this kernel has no CAN; run under tools/with-vcan";
+    } else if (err == EPROTONOSUPPORT) {
+      message += ": CAN_RAW is not loaded; modprobe can-raw";
+    }
+    set_error(error, message);
+    return nullptr;
+  }
+  // From here on every failure closes the socket; a tiny guard keeps that in one place.
+  struct Closer {
+    int fd;
+    ~Closer() {
+      if (fd >= 0) close(fd);
+    }
+  } guard{fd};
+
+  ifreq ifr{};
+  memcpy(ifr.ifr_name, name.c_str(), name.size() + 1);
+  if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
+    const int err = errno;
+    if (err == ENODEV) {
+      set_error(error, "interface " + name + " not found: create it with `ip link add dev " + name +
+                           " type vcan && ip link set up " + name +
+                           "`, or run under tools/with-vcan");
+    } else {
+      set_error(error, "ioctl(SIOCGIFINDEX, " + name + "): " + errno_text(err));
+    }
+    return nullptr;
+  }
+  const int ifindex = ifr.ifr_ifindex;
+
+  if (ioctl(fd, SIOCGIFHWADDR, &ifr) == 0 && ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) {
+    set_error(error, "interface " + name + " is not a CAN interface");
+    return nullptr;
+  }
+  if (ioctl(fd, SIOCGIFFLAGS, &ifr) == 0 && !(ifr.ifr_flags & IFF_UP)) {
+    set_error(error, "interface " + name + " is down: ip link set up " + name);
+    return nullptr;
+  }
+  int mtu = CAN_MTU;
+  if (ioctl(fd, SIOCGIFMTU, &ifr) == 0) mtu = ifr.ifr_mtu;
+  if (options.fd_frames && mtu < static_cast<int>(CANFD_MTU)) {
+    set_error(error, "interface " + name + " is not CAN FD capable (MTU " + std::to_string(mtu) +
+                         "); configure it for FD (e.g. `ip link set " + name +
+                         " type can ... fd on`) or open with fd_frames = false");
+    return nullptr;
+  }
+
+  if (!set_option(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, "CAN_RAW_FD_FRAMES",
+                  options.fd_frames ? 1 : 0, error) ||
+      !set_option(fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, "CAN_RAW_LOOPBACK", options.loopback ? 1 : 0,
+                  error) ||
+      !set_option(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, "CAN_RAW_RECV_OWN_MSGS",
+                  options.receive_own_messages ? 1 : 0, error)) {
+    return nullptr;
+  }
+  const can_err_mask_t err_mask = options.error_mask & CAN_ERR_MASK;
+  if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0) {
+    set_error(error, "setsockopt(CAN_RAW_ERR_FILTER): " + errno_text(errno));
+    return nullptr;
+  }
+  if ((options.timestamps &&
+       !set_option(fd, SOL_SOCKET, SO_TIMESTAMPNS, "SO_TIMESTAMPNS", 1, error)) ||
+      (options.drop_counter && !set_option(fd, SOL_SOCKET, SO_RXQ_OVFL, "SO_RXQ_OVFL", 1, error)) ||
+      !set_buffer(fd, SO_RCVBUFFORCE, SO_RCVBUF, "SO_RCVBUF", options.rcvbuf_bytes, error) ||
+      !set_buffer(fd, SO_SNDBUFFORCE, SO_SNDBUF, "SO_SNDBUF", options.sndbuf_bytes, error)) {
+    return nullptr;
+  }
+
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifindex;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) {
+    set_error(error, "bind(" + name + "): " + errno_text(errno));
+    return nullptr;
+  }
+  guard.fd = -1;
+  return std::unique_ptr<SocketCanPort>(new SocketCanPort(fd, name, options, mtu));
+}
+
+SocketCanPort::SocketCanPort(int fd, std::string ifname, const SocketCanOptions& options, int mtu)
+    : fd_(fd), ifname_(std::move(ifname)), options_(options), mtu_(mtu) {}
+
+SocketCanPort::~SocketCanPort() { close(fd_); }
+
+// HARD-REAL-TIME: stack buffers only, one syscall, no errno-to-string work.
+CanTxResult SocketCanPort::send(const CanFrame& frame) noexcept {
+  const bool extended = frame.flags & CanFrame::kFlagExtended;
+  const bool is_error = frame.flags & CanFrame::kFlagError;
+  canid_t can_id;
+  bool valid;
+  if (is_error) {
+    valid = options_.allow_error_frame_tx && (frame.id & ~CAN_ERR_MASK) == 0 &&
+            !(frame.flags & CanFrame::kFlagFd);
+    can_id = frame.id | CAN_ERR_FLAG;
+  } else if (extended) {
+    valid = frame.id <= CAN_EFF_MASK;
+    can_id = frame.id | CAN_EFF_FLAG;
+  } else {
+    valid = frame.id <= CAN_SFF_MASK;
+    can_id = frame.id;
+  }
+  union {
+    can_frame classic;
+    canfd_frame fd;
+  } buf;
+  size_t size;
+  if (frame.flags & CanFrame::kFlagFd) {
+    // CAN FD has no remote frames; lengths that are no DLC value are padded by the driver.
+    valid = valid && options_.fd_frames && frame.len <= CANFD_MAX_DLEN &&
+            !(frame.flags & CanFrame::kFlagRemote);
+    memset(&buf.fd, 0, sizeof(buf.fd));
+    buf.fd.can_id = can_id;
+    buf.fd.len = frame.len;
+    buf.fd.flags = (frame.flags & CanFrame::kFlagBrs) ? CANFD_BRS : 0;
+    if (valid) memcpy(buf.fd.data, frame.data, frame.len);
+    size = CANFD_MTU;
+  } else {
+    valid = valid && frame.len <= CAN_MAX_DLEN;
+    memset(&buf.classic, 0, sizeof(buf.classic));
+    buf.classic.can_id = can_id | ((frame.flags & CanFrame::kFlagRemote) ? CAN_RTR_FLAG : 0);
+    buf.classic.len = frame.len;
+    if (valid) memcpy(buf.classic.data, frame.data, frame.len);
+    size = CAN_MTU;
+  }
+  if (!valid) {
+    tx_errors_.fetch_add(1, std::memory_order_relaxed);
+    return CanTxResult::kError;
+  }
+  for (int attempt = 0; attempt < 3; ++attempt) {  // EINTR only; never waits for space
+    const ssize_t n = ::send(fd_, &buf, size, MSG_DONTWAIT);
+    if (n == static_cast<ssize_t>(size)) {
+      tx_frames_.fetch_add(1, std::memory_order_relaxed);
+      return CanTxResult::kOk;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
+      tx_queue_full_.fetch_add(1, std::memory_order_relaxed);
+      return CanTxResult::kQueueFull;
+    }
+    break;
+  }
+  tx_errors_.fetch_add(1, std::memory_order_relaxed);
+  return CanTxResult::kError;
+}
+
+// HARD-REAL-TIME: one recvmsg into stack buffers.
+SocketCanPort::ReadOutcome SocketCanPort::read_one(RxFrame* out) noexcept {
+  union {
+    can_frame classic;
+    canfd_frame fd;
+  } buf;
+  // Room for SCM_TIMESTAMPNS and SO_RXQ_OVFL; aligned for cmsghdr.
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+  iovec iov{&buf, sizeof(buf)};
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+  ssize_t n;
+  do {
+    n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+  } while (n < 0 && errno == EINTR);
+  if (n < 0) {
+    return (errno == EAGAIN || errno == EWOULDBLOCK) ? ReadOutcome::kEmpty : ReadOutcome::kError;
+  }
+  if (msg.msg_flags & MSG_TRUNC) return ReadOutcome::kSkip;
+
+  CanFrame& f = out->frame;
+  canid_t can_id;
+  if (n == static_cast<ssize_t>(CAN_MTU)) {
+    can_id = buf.classic.can_id;
+    f.len = buf.classic.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : buf.classic.len;
+    f.flags = (can_id & CAN_RTR_FLAG) ? CanFrame::kFlagRemote : 0;
+    memcpy(f.data, buf.classic.data, CAN_MAX_DLEN);
+    memset(f.data + CAN_MAX_DLEN, 0, sizeof(f.data) - CAN_MAX_DLEN);
+  } else if (n == static_cast<ssize_t>(CANFD_MTU)) {
+    can_id = buf.fd.can_id;
+    f.len = buf.fd.len > CANFD_MAX_DLEN ? CANFD_MAX_DLEN : buf.fd.len;
+    f.flags = CanFrame::kFlagFd | ((buf.fd.flags & CANFD_BRS) ? CanFrame::kFlagBrs : 0);
+    memcpy(f.data, buf.fd.data, CANFD_MAX_DLEN);
+  } else {
+    return ReadOutcome::kSkip;  // CAN XL or garbage: not ours
+  }
+  if (can_id & CAN_ERR_FLAG) {
+    f.id = can_id & CAN_ERR_MASK;
+    f.flags |= CanFrame::kFlagError;
+  } else if (can_id & CAN_EFF_FLAG) {
+    f.id = can_id & CAN_EFF_MASK;
+    f.flags |= CanFrame::kFlagExtended;
+  } else {
+    f.id = can_id & CAN_SFF_MASK;
+  }
+
+  out->timestamp_ns = 0;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec ts;
+      memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      out->timestamp_ns = static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      // Cumulative per-socket drop count (wrapping uint32); only sent once non-zero.
+      uint32_t drops;
+      memcpy(&drops, CMSG_DATA(c), sizeof(drops));
+      rx_overflow_.fetch_add(static_cast<uint32_t>(drops - last_kernel_drops_),
+                             std::memory_order_relaxed);
+      last_kernel_drops_ = drops;
+    }
+  }
+  if (f.flags & CanFrame::kFlagError) {
+    on_error_frame(f);
+  } else {
+    rx_frames_.fetch_add(1, std::memory_order_relaxed);
+  }
+  return ReadOutcome::kFrame;
+}
+
+// HARD-REAL-TIME: a few atomic operations.
+void SocketCanPort::on_error_frame(const CanFrame& frame) noexcept {
+  error_frames_.fetch_add(1, std::memory_order_relaxed);
+  const auto old_state = static_cast<CanBusState>(bus_state_.load(std::memory_order_relaxed));
+  const CanBusState state = decode_error_frame_state(frame, old_state);
+  if (state == CanBusState::kBusOff && old_state != CanBusState::kBusOff) {
+    bus_off_.fetch_add(1, std::memory_order_relaxed);
+  }
+  bus_state_.store(static_cast<uint8_t>(state), std::memory_order_relaxed);
+}
+
+// HARD-REAL-TIME: recvmsg, then ppoll with the remaining time; no allocation.
+CanRxResult SocketCanPort::receive(RxFrame* out, int64_t timeout_ns) noexcept {
+  if (out == nullptr) return CanRxResult::kError;
+  // Fast path: a frame is usually already queued (the loop runs behind the bus), so try
+  // recvmsg before paying for ppoll. Skips are bounded so a flood cannot pin the loop.
+  int64_t deadline = 0;
+  pollfd pfd{fd_, POLLIN, 0};
+  for (int round = 0; round < 64; ++round) {
+    const ReadOutcome r = read_one(out);
+    if (r == ReadOutcome::kFrame) return CanRxResult::kFrame;
+    if (r == ReadOutcome::kError) return CanRxResult::kError;
+    if (r == ReadOutcome::kSkip) continue;
+    // Queue empty: wait for the rest of the timeout.
+    if (timeout_ns <= 0) return CanRxResult::kTimeout;
+    if (deadline == 0) deadline = monotonic_ns() + timeout_ns;
+    int ready;
+    do {
+      const int64_t remaining = deadline - monotonic_ns();
+      if (remaining <= 0) return CanRxResult::kTimeout;
+      const timespec ts{static_cast<time_t>(remaining / 1000000000),
+                        static_cast<long>(remaining % 1000000000)};
+      ready = ppoll(&pfd, 1, &ts, nullptr);
+    } while (ready < 0 && errno == EINTR);
+    if (ready < 0) return CanRxResult::kError;
+    if (ready == 0) return CanRxResult::kTimeout;
+    // Readable or POLLERR (ENETDOWN ...): the next recvmsg returns the frame or the error.
+  }
+  return CanRxResult::kTimeout;
+}
+
+bool SocketCanPort::set_filters(const CanFilter* filters, size_t n) noexcept {
+  if (n > kMaxFilters || (n > 0 && filters == nullptr)) return false;
+  if (n == 0) return setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) == 0;
+  can_filter raw[kMaxFilters];  // 4 KiB on the stack: no allocation even at setup
+  for (size_t i = 0; i < n; ++i) {
+    // CAN_EFF_FLAG in the mask makes a filter match one id format only, as CanFilter means.
+    // CAN_RTR_FLAG stays out of the mask: data and remote frames both pass.
+    if (filters[i].extended) {
+      raw[i].can_id = (filters[i].id & CAN_EFF_MASK) | CAN_EFF_FLAG;
+      raw[i].can_mask = (filters[i].mask & CAN_EFF_MASK) | CAN_EFF_FLAG;
+    } else {
+      raw[i].can_id = filters[i].id & CAN_SFF_MASK;
+      raw[i].can_mask = (filters[i].mask & CAN_SFF_MASK) | CAN_EFF_FLAG;
+    }
+  }
+  return setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, raw, n * sizeof(can_filter)) == 0;
+}
+
+CanBusState SocketCanPort::bus_state() const noexcept {
+  return static_cast<CanBusState>(bus_state_.load(std::memory_order_relaxed));
+}
+
+CanCounters SocketCanPort::counters() const noexcept {
+  CanCounters c;
+  c.tx_frames = tx_frames_.load(std::memory_order_relaxed);
+  c.tx_queue_full = tx_queue_full_.load(std::memory_order_relaxed);
+  c.tx_errors = tx_errors_.load(std::memory_order_relaxed);
+  c.rx_frames = rx_frames_.load(std::memory_order_relaxed);
+  c.rx_overflow = rx_overflow_.load(std::memory_order_relaxed);
+  c.error_frames = error_frames_.load(std::memory_order_relaxed);
+  c.bus_off = bus_off_.load(std::memory_order_relaxed);
+  return c;
+}
+
+}  // namespace mrm
