@@ -4,6 +4,7 @@ add_library(mrm_hal STATIC
   inproc_bus.cc
   monotonic_clock.cc
   socketcan_port.cc
+  rt_setup.cc
   sync_clock.cc
 )
 target_include_directories(mrm_hal PUBLIC ${PROJECT_SOURCE_DIR})

@@ -342,10 +342,12 @@ bool SocketCanPort::set_filters(const CanFilter* filters, size_t n) noexcept {
   return setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, raw, n * sizeof(can_filter)) == 0;
 }
 
+// HARD-REAL-TIME: one atomic load.
 CanBusState SocketCanPort::bus_state() const noexcept {
   return static_cast<CanBusState>(bus_state_.load(std::memory_order_relaxed));
 }
 
+// HARD-REAL-TIME: atomic loads.
 CanCounters SocketCanPort::counters() const noexcept {
   CanCounters c;
   c.tx_frames = tx_frames_.load(std::memory_order_relaxed);

@@ -4,6 +4,7 @@ add_executable(test_hal
   can_error_test.cc
   inproc_bus_test.cc
   monotonic_clock_test.cc
+  rt_setup_test.cc
   socketcan_open_test.cc
   sync_clock_test.cc
 )
