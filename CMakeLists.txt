@@ -28,8 +28,9 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
-add_subdirectory(firmware)
-add_subdirectory(hal)
-add_subdirectory(sim_bus)
-add_subdirectory(tools)
-add_subdirectory(tests)
+# Layers, bottom up. A folder another engineer has not written yet is skipped.
+foreach(_layer firmware hal sim_bus tools tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_layer}/CMakeLists.txt)
+    add_subdirectory(${_layer})
+  endif()
+endforeach()

@@ -2,7 +2,8 @@
 file(GLOB _subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT _subdirs)
 foreach(_d IN LISTS _subdirs)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/CMakeLists.txt)
+  # MRM_SKIP_COMPONENTS (a ;-list of folder names) leaves components out of a build.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/CMakeLists.txt AND NOT _d IN_LIST MRM_SKIP_COMPONENTS)
     add_subdirectory(${_d})
   endif()
 endforeach()

@@ -1,0 +1,70 @@
+# The 2-joint bench of ../../shared/notes/control-law.md ("A plant to simulate"):
+# two modules with parallel axes in a vertical plane (gravity acts, joint 2
+# sees the rotor coupling of joint 1's motion). Every key is required; units
+# are in the key names. The controller's model estimates (Table 1) are under
+# each joint's `controller`; the gains of Table 1's conditions are in
+# conditions.yaml; the situations of Table 2 in situations.yaml.
+bench:
+  name: two-joint vertical bench
+  conditions_file: conditions.yaml
+  situations_file: situations.yaml
+  period_s: 0.001                 # control period h (1 kHz)
+
+plant:
+  gravity_m_s2: 9.81
+  sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
+  spring_stiffness_nm_per_rad: 1.0e4
+  spring_damping_ratio: 0.07
+  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s); spring needs >= 100
+  disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
+
+sensors:
+  encoder_resolution_rad: 7.7e-6
+  torque_bias_nm: 0.015
+  torque_noise_sigma_nm: 0.01
+
+joints:
+  - link_mass_kg: 2.0
+    link_length_m: 0.25
+    link_com_m: 0.14
+    link_inertia_kgm2: 0.012
+    rotor_inertia_kgm2: 1.2e-5    # Table 1: 120 g*cm^2
+    gear_ratio: 100               # the paper's 0.9 cannot be a reduction (note)
+    disturbance_gain: 1.0
+    trajectory_of_joint: 1
+    trajectory_scale: 1.0
+    true_friction:                # 10-15 % off the controller's estimates
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:                   # Table 1 model estimates (motor side)
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 1.2
+    link_length_m: 0.25
+    link_com_m: 0.12
+    link_inertia_kgm2: 0.007
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 2
+    trajectory_scale: 1.0
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0

@@ -1,0 +1,83 @@
+#include "firmware/control/adrc_controller.h"
+
+#include "firmware/control/math.h"
+#include "firmware/control/torque_limit.h"
+#include "firmware/control/terminal_sliding_mode.h"
+
+namespace mrm::control {
+
+AdrcController::AdrcController(const JointControlParams& p) noexcept
+    : p_(p),
+      inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),
+      b0_(1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio)),
+      r_(p.tsm_q / p.tsm_p),
+      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2} {
+  vel_.configure(p.velocity_filter_hz, p.period_s);
+  adapt_.configure(est_.as_vector(), p.adapt_bound_frac, p.adapt_gain, p.adapt_deadzone_rad_s);
+}
+
+void AdrcController::reset(const JointMeasurement& m, const JointReference& r) noexcept {
+  eso_.reset(m.q_rad, r.qd, 0.0);
+  vel_.reset(m.q_rad, r.qd);
+  adapt_.reset();
+  elapsed_s_ = 0.0;
+}
+
+// HARD-REAL-TIME.
+ControlOutput AdrcController::step(const JointMeasurement& m, const JointReference& r) noexcept {
+  ControlOutput out;
+  const double h = p_.period_s;
+  // 1. Errors. The velocity comes from the filtered difference or the ESO.
+  const double v_filtered = vel_.update(m.q_rad);
+  const double v = (p_.velocity_source >= 0.5) ? eso_.x2() : v_filtered;
+  const double e = m.q_rad - r.q;
+  const double edot = v - r.qd;
+  // 2. Nonsingular TSM: s = e2 + beta g.
+  const TsmTerm tsm = tsm_term(e, r_, p_.tsm_delta_rad);
+  const double s = sliding_surface(e, edot, p_.eta_per_s, p_.beta, tsm.g);
+  // 3. Desired acceleration: s' = -k s - e.
+  const double a_d = r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
+  // 4. Friction feed-forward on the desired velocity.
+  const FrictionFeedforward ff = friction_feedforward(est_, v, r.qd, p_.friction_v_eps_rad_s);
+  // 5. Robust terms on s.
+  const double u_u = saturated_robust_term(s, p_.rho_f_nm, p_.eps_f_rad_s);
+  const Vec4 u_pv = per_parameter_robust_term(ff.Y, s, p_.rho_n_nm, p_.eps_n);
+  // 6. Command: torque feedback + friction + inertia (a_d - x3) + robust + adaptive.
+  const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
+  const double tau_c = tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u +
+                       ff.Y.dot(adapt_.theta() + u_pv);
+  if (!std::isfinite(tau_c)) {
+    // Never put a NaN on the wire: report it, command nothing, keep states.
+    out.finite = false;
+    return out;
+  }
+  const TorqueLimitResult limited = apply_torque_limit(tau_c, p_.tau_max_nm);
+  const double tau_a = limited.tau_nm;
+  const int sat_dir = limited.active_dir;
+  // 7. Adaptation with projection and anti-windup.
+  adapt_.update(ff.Y, s, h, sat_dir);
+  // 8. ESO, driven by the applied torque. Bandwidth ramps up after start so the
+  // initial innovation does not kick x3.
+  const double ramp = (p_.eso_ramp_s > 0.0 && elapsed_s_ < p_.eso_ramp_s)
+                          ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
+                          : 1.0;
+  eso_.update(m.q_rad, b0_ * (tau_a - tau_fb - ff.f_hat), p_.eso_omega0_rad_s * ramp, h);
+  elapsed_s_ += h;
+
+  out.tau_command_nm = tau_c;
+  out.tau_applied_nm = tau_a;
+  out.saturation_dir = sat_dir;
+  out.e = e;
+  out.edot = edot;
+  out.s = s;
+  out.velocity = v;
+  out.x1 = eso_.x1();
+  out.x2 = eso_.x2();
+  out.x3 = eso_.x3();
+  out.f_hat = ff.f_hat;
+  const double state[3] = {eso_.x1(), eso_.x2(), eso_.x3()};
+  out.finite = all_finite(state, 3);
+  return out;
+}
+
+}  // namespace mrm::control

@@ -1,0 +1,38 @@
+// The merged per-joint law of control-law.md (steps 1-8): joint-torque
+// feedback, model and robust friction compensation with uncertainty
+// decomposition, the nonsingular terminal sliding mode and the linear ESO.
+// The paper's (13)+(27)+(35) -> (36) sums three whole controllers (torque
+// feedback x3, friction x2, feed-forward x3, flipped k s sign); this is the
+// single consistent law instead. See firmware/DEVIATIONS.md, term by term.
+#pragma once
+
+#include "firmware/control/friction_compensation.h"
+#include "firmware/control/joint_controller.h"
+#include "firmware/control/joint_params.h"
+#include "firmware/control/linear_eso.h"
+#include "firmware/control/velocity_filter.h"
+
+namespace mrm::control {
+
+class AdrcController final : public JointController {
+ public:
+  explicit AdrcController(const JointControlParams& p) noexcept;
+  void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
+  ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+
+  const LinearEso& eso() const noexcept { return eso_; }
+  const AdaptiveFrictionIntegral& adaptation() const noexcept { return adapt_; }
+
+ private:
+  JointControlParams p_;
+  double inertia_;  // J = Im gamma [kg m^2 / rad... motor-side torque per link acceleration]
+  double b0_;       // 1 / J
+  double r_;        // q / p
+  FrictionEstimate est_;
+  LinearEso eso_;
+  VelocityFilter vel_;
+  AdaptiveFrictionIntegral adapt_;
+  double elapsed_s_ = 0.0;
+};
+
+}  // namespace mrm::control

@@ -1,0 +1,32 @@
+// The "existing method" to compare against (control-law.md, Baseline): the
+// same torque-feedback robust friction controller without ESO and without TSM,
+//   tau = tau_f/gamma + f_hat + J (qdd_d - 2 lambda edot - lambda^2 e)
+//         + u_u + Y (theta + u_pv) - rho_h sgn(r),  r = edot + lambda e,
+// lambda = eta. The sgn variant shows the chattering of the paper's Fig. 16;
+// the sat(r / eps_h) variant is the fairer comparison. Same sensors, same
+// robust parameters, same velocity estimate as the ADRC law.
+#pragma once
+
+#include "firmware/control/friction_compensation.h"
+#include "firmware/control/joint_controller.h"
+#include "firmware/control/joint_params.h"
+#include "firmware/control/velocity_filter.h"
+
+namespace mrm::control {
+
+class BaselineController final : public JointController {
+ public:
+  BaselineController(const JointControlParams& p, bool saturated_switching) noexcept;
+  void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
+  ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+
+ private:
+  JointControlParams p_;
+  bool use_sat_;
+  double inertia_;
+  FrictionEstimate est_;
+  VelocityFilter vel_;
+  AdaptiveFrictionIntegral adapt_;
+};
+
+}  // namespace mrm::control

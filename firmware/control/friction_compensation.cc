@@ -1,0 +1,51 @@
+#include "firmware/control/friction_compensation.h"
+
+#include <cmath>
+
+#include "firmware/control/math.h"
+
+namespace mrm::control {
+
+FrictionFeedforward friction_feedforward(const FrictionEstimate& est, double v, double w,
+                                         double v_eps) noexcept {
+  const double sigma = sat(w / v_eps);
+  const double stribeck = std::exp(-est.ftau * w * w);
+  FrictionFeedforward out;
+  out.f_hat = est.bf * v + (est.fc + est.fs * stribeck) * sigma;
+  out.Y << v, sigma, stribeck * sigma, -est.fs * w * w * stribeck * sigma;
+  return out;
+}
+
+double saturated_robust_term(double s, double rho_f, double eps_f) noexcept {
+  return -rho_f * sat(s / eps_f);
+}
+
+Vec4 per_parameter_robust_term(const Row4& Y, double s, double rho_n, double eps_n) noexcept {
+  Vec4 u;
+  for (int n = 0; n < 4; ++n) u[n] = -rho_n * sat(Y[n] * s / eps_n);
+  return u;
+}
+
+void AdaptiveFrictionIntegral::configure(const Vec4& nominal, double bound_frac, double gain,
+                                         double deadzone) noexcept {
+  bound_ = nominal.cwiseAbs() * bound_frac;
+  gain_ = gain;
+  deadzone_ = deadzone;
+  theta_.setZero();
+}
+
+bool AdaptiveFrictionIntegral::update(const Row4& Y, double s, double h,
+                                      int saturation_dir) noexcept {
+  if (std::fabs(s) < deadzone_) return false;
+  const Vec4 step = -h * gain_ * Y.transpose() * s;
+  // The command contains Y theta: skip a step that would deepen saturation.
+  const double d_command = Y.dot(step);
+  if ((saturation_dir > 0 && d_command > 0.0) || (saturation_dir < 0 && d_command < 0.0)) {
+    return false;
+  }
+  const Vec4 before = theta_;
+  theta_ = (theta_ + step).cwiseMax(-bound_).cwiseMin(bound_);
+  return theta_ != before;
+}
+
+}  // namespace mrm::control

@@ -1,0 +1,49 @@
+// What one joint's controller sees and produces. Decentralized: only its own
+// joint's measurement and desired trajectory, never another joint's state.
+#pragma once
+
+#include <cstdint>
+
+namespace mrm::control {
+
+struct JointMeasurement {
+  double q_rad = 0.0;           // encoder, link angle
+  double tau_sensor_nm = 0.0;   // joint torque sensor, link side
+};
+
+struct JointReference {
+  double q = 0.0;     // desired angle          [rad]
+  double qd = 0.0;    // desired velocity       [rad/s]
+  double qdd = 0.0;   // desired acceleration   [rad/s^2]
+};
+
+// Everything a step computed, for telemetry and tests.
+struct ControlOutput {
+  double tau_command_nm = 0.0;  // before the torque limit (motor side)
+  double tau_applied_nm = 0.0;  // after it: what goes to the amplifier
+  int saturation_dir = 0;       // +1 / -1 clipped at +/- tau_max, 0 inside
+  double e = 0.0, edot = 0.0;   // position and velocity errors
+  double s = 0.0;               // sliding variable (baseline: r = edot + lambda e)
+  double velocity = 0.0;        // the velocity estimate the law used
+  double x1 = 0.0, x2 = 0.0, x3 = 0.0;  // ESO states (0 for the baseline)
+  double f_hat = 0.0;           // friction feed-forward
+  bool finite = true;           // false: a NaN/inf appeared; the output is 0
+};
+
+// The common face of the ADRC law and the baselines, so the runner, the joint
+// module firmware and the tests treat them alike.
+class JointController {
+ public:
+  virtual ~JointController() = default;
+  // Start at the measured angle with the desired velocity (no step at t = 0).
+  virtual void reset(const JointMeasurement& m, const JointReference& r) noexcept = 0;
+  // HARD-REAL-TIME: one control period. Never allocates, locks or throws.
+  virtual ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept = 0;
+};
+
+enum class ControllerKind : uint8_t { kAdrc = 0, kBaselineSgn, kBaselineSat };
+const char* to_string(ControllerKind k) noexcept;
+// Parses "adrc", "baseline-sgn", "baseline-sat"; false when unknown.
+bool parse_controller_kind(const char* text, ControllerKind* out) noexcept;
+
+}  // namespace mrm::control

@@ -1,0 +1,31 @@
+// Scalar helpers of the control law. Header-only, constexpr where possible.
+// HARD-REAL-TIME: everything here runs inside the control step.
+#pragma once
+
+#include <cmath>
+
+namespace mrm::control {
+
+// sgn(x): -1, 0 or +1 (the paper's sgn).
+inline double sgn(double x) noexcept { return (x > 0.0) ? 1.0 : ((x < 0.0) ? -1.0 : 0.0); }
+
+// sat(x) = x clipped to [-1, 1]: the boundary-layer replacement of sgn.
+inline double sat(double x) noexcept { return (x > 1.0) ? 1.0 : ((x < -1.0) ? -1.0 : x); }
+
+// clip(x, limit) = x clipped to [-limit, limit], limit >= 0.
+inline double clip(double x, double limit) noexcept {
+  return (x > limit) ? limit : ((x < -limit) ? -limit : x);
+}
+
+// sig(x)^a = sign(x) |x|^a, finite for every finite x and a > 0 (pow of a
+// negative base with a fractional exponent is NaN in floating point).
+inline double sig_pow(double x, double a) noexcept { return std::copysign(std::pow(std::fabs(x), a), x); }
+
+inline bool all_finite(const double* v, int n) noexcept {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace mrm::control

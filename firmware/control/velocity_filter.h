@@ -1,0 +1,33 @@
+// Backward difference of the encoder angle through a first-order low-pass
+// (control-law.md: "a velocity v: backward difference through a 100-200 Hz
+// low-pass"). Discretised exactly for a held input: alpha = 1 - exp(-2 pi fc h).
+// HARD-REAL-TIME.
+#pragma once
+
+#include <cmath>
+
+namespace mrm::control {
+
+class VelocityFilter {
+ public:
+  void configure(double cutoff_hz, double h) noexcept {
+    alpha_ = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
+    h_ = h;
+  }
+  void reset(double q, double v) noexcept {
+    q_prev_ = q;
+    v_ = v;
+  }
+  double update(double q) noexcept {
+    const double raw = (q - q_prev_) / h_;
+    q_prev_ = q;
+    v_ += alpha_ * (raw - v_);
+    return v_;
+  }
+  double value() const noexcept { return v_; }
+
+ private:
+  double alpha_ = 1.0, h_ = 1e-3, q_prev_ = 0.0, v_ = 0.0;
+};
+
+}  // namespace mrm::control

@@ -1,0 +1,13 @@
+# The simulated bench: plant, sensors, human-contact disturbances, metrics and
+# the in-process lock-step runner. Stands in for the QPIDe board and amplifier.
+add_library(mrm_sim STATIC
+  chain_dynamics.cc
+  csv_writer.cc
+  disturbance.cc
+  lockstep_runner.cc
+  metrics.cc
+  plant.cc
+  simulated_modules.cc
+)
+target_include_directories(mrm_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrm_sim PUBLIC mrm_control Eigen3::Eigen)

@@ -1,0 +1,46 @@
+// A whole bench as loaded from config/: the plant, each joint's controller
+// parameters per control condition (Table 1), and the situations (Table 2).
+// Plain data; tools/common/config_loader fills and validates it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "firmware/control/joint_params.h"
+#include "firmware/control/trajectory.h"
+#include "sim_bus/disturbance.h"
+#include "sim_bus/plant_params.h"
+
+namespace mrm::sim {
+
+struct Situation {
+  std::string name;       // delighting | sadness | fusion | ...
+  std::string condition;  // key into BenchConfig::control (Table 1 row)
+  double duration_s = 120.0;
+  uint64_t seed = 1;
+  // Desired trajectory per joint of the paper's 2-joint bench; a bench joint
+  // picks one with trajectory_of_joint and scales it.
+  std::vector<std::vector<control::SineTerm>> trajectories;
+  std::vector<HandshakeSpec> handshakes;
+  std::vector<PulseTrainSpec> pulses;
+};
+
+struct JointBench {
+  int trajectory_of_joint = 1;  // 1-based index into Situation::trajectories
+  double trajectory_scale = 1.0;
+};
+
+struct BenchConfig {
+  std::string name;
+  std::string source;  // file it came from
+  PlantParams plant;
+  std::vector<JointBench> joints;
+  // condition name -> per-joint controller parameters
+  std::map<std::string, std::vector<control::JointControlParams>> control;
+  std::map<std::string, Situation> situations;
+  double period_s = 1e-3;
+};
+
+}  // namespace mrm::sim

@@ -1,0 +1,81 @@
+#include "sim_bus/disturbance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim_bus/random.h"
+
+namespace mrm::sim {
+
+namespace {
+// C1 ramp 0 -> 1 over [0, 1].
+double smoothstep(double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  return x * x * (3.0 - 2.0 * x);
+}
+}  // namespace
+
+DisturbanceProfile::DisturbanceProfile(const std::vector<HandshakeSpec>& handshakes,
+                                       const std::vector<PulseTrainSpec>& pulses,
+                                       uint64_t seed) {
+  Random rng(seed * 7919 + 17);
+  for (const HandshakeSpec& h : handshakes) {
+    DisturbanceEvent e{};
+    e.kind = DisturbanceEvent::kHandshake;
+    e.start_s = h.start_s;
+    e.end_s = h.end_s;
+    e.amplitude_nm = h.amplitude_nm;
+    e.ramp_s = h.ramp_s;
+    e.f1_hz = rng.uniform(h.freq_min_hz, 0.5 * (h.freq_min_hz + h.freq_max_hz));
+    e.f2_hz = rng.uniform(0.5 * (h.freq_min_hz + h.freq_max_hz), h.freq_max_hz);
+    e.phase2_rad = rng.uniform(0.0, 2.0 * M_PI);
+    events_.push_back(e);
+    windows_.push_back({h.start_s, h.end_s, "handshake"});
+  }
+  for (const PulseTrainSpec& p : pulses) {
+    const int count = (p.end_s > p.start_s && p.interval_s > 0.0)
+                          ? static_cast<int>(std::floor((p.end_s - p.start_s) / p.interval_s)) + 1
+                          : 1;
+    for (int k = 0; k < count; ++k) {
+      DisturbanceEvent e{};
+      e.kind = DisturbanceEvent::kPulse;
+      e.start_s = p.start_s + k * p.interval_s;
+      e.end_s = e.start_s + p.width_s;
+      e.amplitude_nm = p.amplitude_nm * rng.uniform(p.amplitude_min_frac, 1.0);
+      events_.push_back(e);
+    }
+    windows_.push_back({p.start_s, p.start_s + (count - 1) * p.interval_s + p.width_s,
+                        count > 1 ? "beating" : "tap"});
+  }
+  std::sort(events_.begin(), events_.end(),
+            [](const DisturbanceEvent& a, const DisturbanceEvent& b) { return a.start_s < b.start_s; });
+  std::sort(windows_.begin(), windows_.end(),
+            [](const EventWindow& a, const EventWindow& b) { return a.start_s < b.start_s; });
+  for (const DisturbanceEvent& e : events_) max_duration_s_ = std::max(max_duration_s_, e.end_s - e.start_s);
+}
+
+double DisturbanceProfile::operator()(double t) const {
+  // Events starting after t cannot act; those that started more than the
+  // longest duration ago have ended.
+  auto last = std::upper_bound(events_.begin(), events_.end(), t,
+                               [](double tt, const DisturbanceEvent& e) { return tt < e.start_s; });
+  double d = 0.0;
+  for (auto it = last; it != events_.begin();) {
+    --it;
+    if (t - it->start_s > max_duration_s_) break;
+    if (t > it->end_s) continue;
+    const double tau = t - it->start_s;
+    if (it->kind == DisturbanceEvent::kPulse) {
+      d += it->amplitude_nm * std::sin(M_PI * tau / (it->end_s - it->start_s));
+    } else {
+      const double env = smoothstep(tau / it->ramp_s) * smoothstep((it->end_s - t) / it->ramp_s);
+      d += it->amplitude_nm * env *
+           (0.8 * std::sin(2.0 * M_PI * it->f1_hz * tau) +
+            0.2 * std::sin(2.0 * M_PI * it->f2_hz * tau + it->phase2_rad));
+    }
+  }
+  return d;
+}
+
+}  // namespace mrm::sim

@@ -1,0 +1,44 @@
+// Runs one situation with one controller kind on the whole bench inside one
+// process, in lock-step: every joint's controller steps once per cycle on its
+// own joint's sensor reading only (decentralized), then the plant advances.
+// The fast way to run experiments; mrm-sim + mrm-joint do the same over CAN.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "firmware/control/joint_controller.h"
+#include "sim_bus/bench_config.h"
+#include "sim_bus/metrics.h"
+
+namespace mrm::sim {
+
+struct RunSpec {
+  const BenchConfig* bench = nullptr;
+  const Situation* situation = nullptr;
+  control::ControllerKind controller = control::ControllerKind::kAdrc;
+  uint64_t seed = 1;
+  double duration_s = -1.0;   // < 0: the situation's duration
+  std::string csv_path;       // empty: no time series
+  // Called about every progress_every cycles with the simulated time.
+  std::function<void(double t, double duration)> progress;
+  uint64_t progress_every = 5000;
+};
+
+struct RunResult {
+  std::string situation, controller;
+  std::vector<JointMetrics> joints;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  double realtime_factor = 0.0;  // simulated seconds per wall second, output included
+  uint64_t cycles = 0;
+  uint64_t seed = 0;
+  bool ok = true;
+  std::string error;
+};
+
+RunResult run_lockstep(const RunSpec& spec);
+
+}  // namespace mrm::sim

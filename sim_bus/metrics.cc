@@ -1,0 +1,118 @@
+#include "sim_bus/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mrm::sim {
+
+MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<EventWindow> windows,
+                                       MetricsOptions options)
+    : n_(n), h_(period_s), windows_(std::move(windows)), o_(options),
+      e_(n), edot_(n), tau_(n), qdot_des_(n), sat_(n) {}
+
+void MetricsAccumulator::add(const CycleRecord& r) {
+  if (r.t < o_.settle_s - 1e-12) return;
+  t_.push_back(r.t);
+  for (int i = 0; i < n_; ++i) {
+    const JointCycle& j = r.joint[i];
+    e_[i].push_back(j.q - j.q_des);
+    edot_[i].push_back(j.qdot - j.qdot_des);
+    tau_[i].push_back(j.tau_nm);
+    qdot_des_[i].push_back(j.qdot_des);
+    sat_[i].push_back(j.saturated ? 1 : 0);
+  }
+}
+
+namespace {
+
+bool near_event(double t, const std::vector<EventWindow>& w, double margin) {
+  for (const EventWindow& e : w) {
+    if (t >= e.start_s - margin && t <= e.end_s + margin) return true;
+  }
+  return false;
+}
+
+// Share of the torque's AC power above fc: a 2nd-order Butterworth high-pass
+// (bilinear transform) against the signal minus its mean.
+double hf_power_share(const std::vector<double>& x, double h, double fc) {
+  if (x.size() < 4) return 0.0;
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  const double k = std::tan(M_PI * fc * h), q = M_SQRT1_2;
+  const double norm = 1.0 / (1.0 + k / q + k * k);
+  const double b0 = norm, b1 = -2.0 * norm, b2 = norm;
+  const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
+  double x1 = 0, x2 = 0, y1 = 0, y2 = 0, p_all = 0, p_hf = 0;
+  for (double v : x) {
+    const double xin = v - mean;
+    const double y = b0 * xin + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+    x2 = x1;
+    x1 = xin;
+    y2 = y1;
+    y1 = y;
+    p_all += xin * xin;
+    p_hf += y * y;
+  }
+  return p_all > 0.0 ? p_hf / p_all : 0.0;
+}
+
+}  // namespace
+
+std::vector<JointMetrics> MetricsAccumulator::finish() const {
+  std::vector<JointMetrics> out(n_);
+  const size_t m = t_.size();
+  const double span = m > 1 ? (t_.back() - t_.front()) : 0.0;
+  for (int i = 0; i < n_; ++i) {
+    JointMetrics& jm = out[i];
+    jm.joint = i + 1;
+    if (m == 0) continue;
+    double se = 0, sv = 0, tv = 0;
+    size_t sat = 0;
+    std::vector<double> abs_v(m);
+    for (size_t k = 0; k < m; ++k) {
+      const double e = std::fabs(e_[i][k]), v = std::fabs(edot_[i][k]);
+      abs_v[k] = v;
+      jm.max_abs_pos_err_rad = std::max(jm.max_abs_pos_err_rad, e);
+      jm.max_abs_vel_err_rad_s = std::max(jm.max_abs_vel_err_rad_s, v);
+      se += e * e;
+      sv += v * v;
+      if (k > 0) tv += std::fabs(tau_[i][k] - tau_[i][k - 1]);
+      sat += sat_[i][k];
+      if (std::fabs(qdot_des_[i][k]) < o_.reversal_speed_rad_s) {
+        jm.max_abs_vel_err_reversal_rad_s = std::max(jm.max_abs_vel_err_reversal_rad_s, v);
+      } else if (!near_event(t_[k], windows_, o_.event_margin_s)) {
+        jm.max_abs_vel_err_quiet_rad_s = std::max(jm.max_abs_vel_err_quiet_rad_s, v);
+      }
+    }
+    jm.rms_pos_err_rad = std::sqrt(se / m);
+    jm.rms_vel_err_rad_s = std::sqrt(sv / m);
+    jm.torque_tv_nm_s = span > 0 ? tv / span : 0.0;
+    jm.saturation_fraction = static_cast<double>(sat) / m;
+    jm.torque_hf_power_share = hf_power_share(tau_[i], h_, o_.hf_cutoff_hz);
+    std::vector<double> sorted = abs_v;
+    const size_t idx = std::min(m - 1, static_cast<size_t>(std::ceil(0.99 * m)) - 1);
+    std::nth_element(sorted.begin(), sorted.begin() + idx, sorted.end());
+    jm.p99_abs_vel_err_rad_s = sorted[idx];
+    // Per event: peaks inside the window (+ margin after), and recovery.
+    const double settle_band = 2.0 * std::max(jm.max_abs_vel_err_quiet_rad_s, 1e-6);
+    for (const EventWindow& w : windows_) {
+      EventMetrics em;
+      em.kind = w.kind;
+      em.start_s = w.start_s;
+      em.end_s = w.end_s;
+      double last_out = w.end_s;
+      for (size_t k = 0; k < m; ++k) {
+        if (t_[k] < w.start_s || t_[k] > w.end_s + o_.event_margin_s) continue;
+        em.peak_abs_pos_err_rad = std::max(em.peak_abs_pos_err_rad, std::fabs(e_[i][k]));
+        em.peak_abs_vel_err_rad_s = std::max(em.peak_abs_vel_err_rad_s, abs_v[k]);
+        if (t_[k] >= w.end_s && abs_v[k] > settle_band) last_out = t_[k];
+      }
+      em.recovery_s = last_out - w.end_s;
+      jm.events.push_back(em);
+    }
+  }
+  return out;
+}
+
+}  // namespace mrm::sim

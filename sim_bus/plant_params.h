@@ -1,0 +1,53 @@
+// Parameters of the simulated manipulator (control-law.md, "A plant to
+// simulate"): an n-joint chain with parallel axes in a vertical plane, each
+// joint a module with a rotor behind a reduction and a joint torque sensor.
+// These are the TRUE values; the controller only knows its estimates.
+#pragma once
+
+namespace mrm::sim {
+
+constexpr int kMaxJoints = 8;
+
+struct TrueFriction {        // motor side, evaluated at the link-equivalent rotor velocity
+  double bf_nms_per_rad = 13e-3;
+  double fc_nm = 34e-3;
+  double fs_nm = 36e-3;
+  double ftau_s2_per_rad2 = 22.0;
+  double fq_amplitude_nm = 3e-3;  // position-dependent ripple fq = A sin(k q)
+  double fq_wavenumber = 3.0;     // k [1/rad]
+  double stiction_v_rad_s = 5e-3; // sgn(v) smoothed as tanh(v / this)
+};
+
+struct JointPlantParams {
+  double link_mass_kg = 1.0;
+  double link_length_m = 0.25;
+  double link_com_m = 0.12;      // from the joint axis along the link
+  double link_inertia_kgm2 = 0.01;  // about the link's centre of mass
+  double rotor_inertia_kgm2 = 1.2e-5;
+  double gear_ratio = 100.0;
+  TrueFriction friction;
+  double disturbance_gain = 1.0;  // share of the human-contact torque this joint sees
+};
+
+enum class SensorModel { kRigid = 0, kSpring = 1 };
+enum class DisturbanceMode { kA = 0, kB = 1 };  // A: link side, sensed; B: motor eq., unsensed
+
+struct SensorParams {
+  double encoder_resolution_rad = 7.7e-6;
+  double torque_bias_nm = 0.015;
+  double torque_noise_sigma_nm = 0.01;
+};
+
+struct PlantParams {
+  int n = 2;
+  JointPlantParams joints[kMaxJoints];
+  double gravity_m_s2 = 9.81;
+  SensorModel sensor_model = SensorModel::kRigid;
+  double spring_stiffness_nm_per_rad = 1e4;  // stiff-spring sensor variant
+  double spring_damping_ratio = 0.07;
+  int substeps_per_cycle = 10;               // RK4 steps per control period
+  DisturbanceMode disturbance_mode = DisturbanceMode::kA;
+  SensorParams sensors;
+};
+
+}  // namespace mrm::sim

@@ -1,0 +1,24 @@
+// Loads a bench (config/*.yaml) into sim::BenchConfig: the bench file names
+// its conditions file (Table 1) and situations file (Table 2). Every key is
+// required, unknown keys are errors, values are range-checked; the error
+// names the file and the key path. Nothing runs half-configured.
+#pragma once
+
+#include <string>
+
+#include "sim_bus/bench_config.h"
+
+namespace mrm::config {
+
+// On failure returns false and sets *error to "<file>: <key path>: <what>".
+bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error);
+
+// Cross-parameter checks of one joint's controller (TSM exponent, discrete
+// boundary-layer stability, observer bandwidth against the sample rate).
+// Returns an empty string when valid.
+std::string validate_joint_control(const control::JointControlParams& p);
+
+// The parameter table as Markdown (for docs and `mrm-lab params`).
+std::string joint_control_params_markdown();
+
+}  // namespace mrm::config

@@ -1,0 +1,146 @@
+// mrm-lab: runs the emotional-pHRI situations with the joint controllers.
+//   mrm-lab run --situation all --controller all --out results/
+//   mrm-lab params            (the controller parameter table, with units)
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tools/common/config_loader.h"
+#include "tools/mrm_lab/metrics_report.h"
+
+namespace {
+
+std::vector<std::string> expand(const std::string& value, const std::vector<std::string>& all) {
+  if (value == "all") return all;
+  return {value};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrm-lab: decentralized robust ADRC of a modular robot manipulator, run against "
+               "the paper's emotional-pHRI situations on a simulated bench."};
+  app.require_subcommand(1);
+
+  std::string situation = "all", controller = "all", config = MRM_DEFAULT_CONFIG, out_dir = "results";
+  double duration = -1.0;
+  uint64_t seed = 0;
+  bool quiet = false;
+  std::string bus = "inproc";
+  CLI::App* run = app.add_subcommand("run", "Run situations x controllers; write CSV time series, "
+                                            "DIR/metrics.json and print a table.");
+  run->add_option("--situation", situation, "delighting | sadness | fusion | all (or any situation "
+                                            "of the config)")->capture_default_str();
+  run->add_option("--controller", controller, "adrc | baseline-sgn | baseline-sat | all")
+      ->capture_default_str();
+  run->add_option("--config", config, "bench file (YAML); it names its conditions and situations files")
+      ->capture_default_str()->check(CLI::ExistingFile);
+  run->add_option("--duration", duration, "simulated seconds per run (default: the situation's, 120 s)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--seed", seed, "seed of sensor noise and disturbances (default: the situation's)");
+  run->add_option("--out", out_dir, "output folder for <situation>_<controller>.csv and metrics.json")
+      ->capture_default_str();
+  run->add_option("--bus", bus, "inproc (in one process, the default) or a CAN interface such as "
+                                "vcan0 (needs mrm-sim and mrm-joint)")->capture_default_str();
+  run->add_flag("--quiet", quiet, "no progress display");
+  CLI::App* params = app.add_subcommand("params", "Print every controller parameter with its unit, "
+                                                  "range and default (Markdown).");
+  CLI11_PARSE(app, argc, argv);
+
+  if (params->parsed()) {
+    std::fputs(mrm::config::joint_control_params_markdown().c_str(), stdout);
+    return 0;
+  }
+
+  mrm::sim::BenchConfig bench;
+  std::string error;
+  if (!mrm::config::load_bench(config, &bench, &error)) {
+    std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
+    return 2;
+  }
+  std::vector<std::string> all_situations;
+  for (const auto& kv : bench.situations) all_situations.push_back(kv.first);
+  // The paper's order first.
+  std::vector<std::string> ordered;
+  for (const char* s : {"delighting", "sadness", "fusion"}) {
+    if (bench.situations.count(s)) ordered.push_back(s);
+  }
+  for (const auto& s : all_situations) {
+    if (std::find(ordered.begin(), ordered.end(), s) == ordered.end()) ordered.push_back(s);
+  }
+  const std::vector<std::string> sits = expand(situation, ordered);
+  for (const auto& s : sits) {
+    if (!bench.situations.count(s)) {
+      std::fprintf(stderr, "mrm-lab: --situation %s: not a situation of %s\n", s.c_str(),
+                   config.c_str());
+      return 2;
+    }
+  }
+  const std::vector<std::string> ctls = expand(controller, {"adrc", "baseline-sgn", "baseline-sat"});
+  std::vector<mrm::control::ControllerKind> kinds;
+  for (const auto& c : ctls) {
+    mrm::control::ControllerKind k;
+    if (!mrm::control::parse_controller_kind(c.c_str(), &k)) {
+      std::fprintf(stderr, "mrm-lab: --controller %s: expected adrc, baseline-sgn, baseline-sat or all\n",
+                   c.c_str());
+      return 2;
+    }
+    kinds.push_back(k);
+  }
+  if (bus != "inproc") {
+    std::fprintf(stderr, "mrm-lab: --bus %s: running on a CAN bus needs the CAN bench (mrm-sim, "
+                         "mrm-joint), which this build does not have yet\n", bus.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "mrm-lab: --out %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  const bool tty = isatty(fileno(stderr)) && !quiet;
+  std::vector<mrm::sim::RunResult> results;
+  for (const auto& s : sits) {
+    for (mrm::control::ControllerKind k : kinds) {
+      mrm::sim::RunSpec spec;
+      spec.bench = &bench;
+      spec.situation = &bench.situations.at(s);
+      spec.controller = k;
+      spec.seed = seed ? seed : spec.situation->seed;
+      spec.duration_s = duration;
+      spec.csv_path = out_dir + "/" + s + "_" + mrm::control::to_string(k) + ".csv";
+      const std::string label = s + "/" + mrm::control::to_string(k);
+      if (tty) {
+        spec.progress = [&label](double t, double d) {
+          std::fprintf(stderr, "\r  %-26s %6.1f / %.0f s", label.c_str(), t, d);
+        };
+      }
+      mrm::sim::RunResult r = mrm::sim::run_lockstep(spec);
+      if (tty) std::fprintf(stderr, "\r%60s\r", "");
+      if (!r.ok) {
+        std::fprintf(stderr, "mrm-lab: %s: %s\n", label.c_str(), r.error.c_str());
+        return 1;
+      }
+      if (!quiet) {
+        std::fprintf(stderr, "  %-26s done: %.0f s simulated in %.2f s wall (x%.0f)\n", label.c_str(),
+                     r.simulated_s, r.wall_s, r.realtime_factor);
+      }
+      results.push_back(std::move(r));
+    }
+  }
+  mrm::lab::RunContext ctx;
+  ctx.bus = bus;
+  ctx.bench = &bench;
+  if (!mrm::lab::write_metrics_json(out_dir + "/metrics.json", results, ctx, &error)) {
+    std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
+    return 1;
+  }
+  std::fputs(mrm::lab::metrics_table(results).c_str(), stdout);
+  std::printf("wrote %s/metrics.json and %zu time series\n", out_dir.c_str(), results.size());
+  return 0;
+}
