@@ -1,0 +1,164 @@
+// Encode/decode of every frame on the joint bus. Layout: wire_format.h;
+// description: PROTOCOL.md; machine-readable: config/mrm.dbc.
+//
+// HARD-REAL-TIME: every function is noexcept, allocation-free and O(1).
+//
+// Encoding takes physical values. Out-of-range values saturate and the result
+// is kSaturated (the frame is written and valid). NaN/inf (kNotFinite) and any
+// invalid field (kBadNode, kBadField) leave *out untouched: the frame is built
+// in a local and copied only on success, so nothing half-built can be sent.
+//
+// Decoding checks, in this order: frame format (classic, data, 11-bit), id,
+// node, exact DLC, CRC, then field ranges; it reads no byte at or beyond len
+// and writes *out only on kOk.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/ports/can_frame.h"
+#include "firmware/protocol/enums.h"
+
+namespace mrm {
+
+enum class EncodeResult : uint8_t {
+  kOk = 0,
+  kSaturated,  // written; at least one value was clipped to its range
+  kNotFinite,  // not written: NaN or inf
+  kBadNode,    // not written: node outside 1..63
+  kBadField,   // not written: enum/counter/flag out of range
+};
+
+// True when *out holds a frame that may be sent.
+constexpr bool written(EncodeResult r) noexcept {
+  return r == EncodeResult::kOk || r == EncodeResult::kSaturated;
+}
+
+enum class DecodeResult : uint8_t {
+  kOk = 0,
+  kWrongFormat,  // extended id, remote, error or CAN FD frame
+  kWrongId,      // not this message type
+  kWrongNode,    // this message type, another node (or expected node invalid)
+  kWrongLength,  // DLC differs from the protocol's
+  kBadCrc,
+  kBadField,  // enum out of range, reserved bits set, reserved raw value
+};
+
+const char* to_string(EncodeResult r) noexcept;
+const char* to_string(DecodeResult r) noexcept;
+
+// ---- Messages (physical units in the names) --------------------------------
+
+struct NmtMsg {
+  NmtCommand command = NmtCommand::kStart;
+  uint8_t node = 0;  // 0 = all
+};
+
+struct SyncMsg {
+  uint8_t counter = 0;
+};
+
+struct SensorMsg {
+  double position_rad = 0.0;
+  double joint_torque_nm = 0.0;  // link side
+  uint8_t cycle = 0;             // the SYNC counter this sample answers
+  uint8_t alive = 0;             // 0..15
+  bool encoder_fault = false;
+  bool torque_sensor_fault = false;
+  bool amp_watchdog = false;  // amplifier watchdog tripped
+};
+
+struct CommandMsg {
+  double motor_torque_nm = 0.0;
+  uint8_t cycle = 0;  // the SYNC it answers
+  uint8_t alive = 0;  // 0..15
+  bool torque_enable = false;
+};
+
+struct StatusDrive {
+  DriveState state = DriveState::kNotReady;
+  FaultCode fault = FaultCode::kNone;
+  uint8_t active_limits = 0;     // ActiveLimit bits
+  uint32_t missed_cycles = 0;    // saturates at 255 on the wire
+  uint32_t rejected_frames = 0;  // saturates at 255 on the wire
+};
+
+struct StatusTiming {  // microseconds, saturate at 65535 on the wire
+  uint32_t wake_latency_p99_us = 0;
+  uint32_t wake_latency_max_us = 0;
+  uint32_t compute_max_us = 0;
+};
+
+// One STATUS frame carries one page; decode fills the page's struct and zeroes
+// the other.
+struct StatusMsg {
+  StatusPage page = StatusPage::kDrive;
+  uint8_t alive = 0;
+  StatusDrive drive;
+  StatusTiming timing;
+};
+
+struct EmcyMsg {
+  uint16_t error_code = 0;  // CANopen, see EmcyCode / emcy_code_for()
+  uint8_t error_register = 0;
+  FaultCode fault = FaultCode::kNone;
+  uint8_t cycle = 0;
+  uint32_t detail = 0;  // u24, saturates
+};
+
+struct HeartbeatMsg {
+  NmtState state = NmtState::kBootUp;
+};
+
+// ---- Ids --------------------------------------------------------------------
+
+enum class MessageType : uint8_t {
+  kUnknown = 0,
+  kNmt,
+  kSync,
+  kEmcy,
+  kSensor,
+  kCommand,
+  kStatus,
+  kHeartbeat,
+};
+const char* to_string(MessageType t) noexcept;
+
+struct FrameKind {
+  MessageType type = MessageType::kUnknown;
+  uint8_t node = 0;  // 0 for NMT and SYNC
+};
+
+// Which message an 11-bit id is (by id only; no other check).
+FrameKind classify(uint32_t can_id) noexcept;
+
+constexpr bool is_valid_node(uint8_t node) noexcept { return node >= 1 && node <= 63; }
+uint32_t sensor_id(uint8_t node) noexcept;
+uint32_t command_id(uint8_t node) noexcept;
+uint32_t status_id(uint8_t node) noexcept;
+uint32_t emcy_id(uint8_t node) noexcept;
+uint32_t heartbeat_id(uint8_t node) noexcept;
+
+// ---- Encode / decode ---------------------------------------------------------
+
+EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_sync(const SyncMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out) noexcept;
+EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out) noexcept;
+
+DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out) noexcept;
+DecodeResult decode_sync(const CanFrame& f, SyncMsg* out) noexcept;
+DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out) noexcept;
+DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out) noexcept;
+DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out) noexcept;
+DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out) noexcept;
+DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out) noexcept;
+
+// True if an NMT message addresses this node (its own id or 0 = all).
+constexpr bool nmt_addresses(const NmtMsg& m, uint8_t node) noexcept {
+  return m.node == 0 || m.node == node;
+}
+
+}  // namespace mrm

@@ -1,0 +1,23 @@
+# Protocol tests: codec, E2E, quantization, the DBC parser, and the agreement
+# between config/mrm.dbc and firmware/protocol/wire_format.h.
+include(GoogleTest)
+
+add_executable(protocol_tests
+  codec_test.cc
+  e2e_test.cc
+  quantize_test.cc
+  dbc_parser_test.cc
+  dbc_agreement_test.cc
+)
+target_link_libraries(protocol_tests PRIVATE mrm_protocol mrm_dbc GTest::gtest_main)
+target_compile_definitions(protocol_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(protocol_tests TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30)
+
+# Own binary: it replaces the global operator new to count allocations.
+add_executable(protocol_alloc_test alloc_test.cc)
+target_link_libraries(protocol_alloc_test PRIVATE mrm_protocol GTest::gtest_main)
+gtest_discover_tests(protocol_alloc_test TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30)
+
+# Benchmark, not a ctest: ./build/tests/protocol/bench_codec
+add_executable(bench_codec bench_codec.cc)
+target_link_libraries(bench_codec PRIVATE mrm_protocol benchmark::benchmark benchmark::benchmark_main)

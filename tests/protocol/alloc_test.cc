@@ -1,0 +1,89 @@
+// The control-path API is noexcept and never touches the heap. This binary
+// replaces the global operator new to count allocations around the calls.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <type_traits>
+
+#include "firmware/protocol/codec.h"
+#include "firmware/protocol/e2e.h"
+#include "firmware/protocol/quantize.h"
+
+namespace {
+long g_allocations = 0;  // plain counter: the tests are single-threaded
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mrm {
+namespace {
+
+CanFrame f;
+const CanFrame cf{};
+SensorMsg sm;
+CommandMsg cm;
+StatusMsg st;
+EmcyMsg em;
+HeartbeatMsg hb;
+NmtMsg nm;
+SyncMsg sy;
+AliveCounterCheck chk;
+const uint8_t bytes[8] = {};
+
+static_assert(noexcept(encode_nmt(nm, &f)) && noexcept(decode_nmt(cf, &nm)));
+static_assert(noexcept(encode_sync(sy, &f)) && noexcept(decode_sync(cf, &sy)));
+static_assert(noexcept(encode_sensor(1, sm, &f)) && noexcept(decode_sensor(cf, 1, &sm)));
+static_assert(noexcept(encode_command(1, cm, &f)) && noexcept(decode_command(cf, 1, &cm)));
+static_assert(noexcept(encode_status(1, st, &f)) && noexcept(decode_status(cf, 1, &st)));
+static_assert(noexcept(encode_emcy(1, em, &f)) && noexcept(decode_emcy(cf, 1, &em)));
+static_assert(noexcept(encode_heartbeat(1, hb, &f)) && noexcept(decode_heartbeat(cf, 1, &hb)));
+static_assert(noexcept(classify(0u)) && noexcept(to_string(DecodeResult::kOk)));
+static_assert(noexcept(crc8h2f(bytes, 8)) && noexcept(e2e_crc(0u, bytes, 8)));
+static_assert(noexcept(chk.check(0)) && noexcept(chk.reset()));
+static_assert(noexcept(quantize_position(0.0)) && noexcept(position_to_counts(0.0)) && noexcept(
+    counts_to_position(0)));
+static_assert(noexcept(emcy_code_for(FaultCode::kNone)) && noexcept(to_string(FaultCode::kNone)));
+// Plain data, fixed size: can live in static storage on an MCU.
+static_assert(std::is_trivially_copyable_v<SensorMsg> && std::is_trivially_copyable_v<StatusMsg>);
+static_assert(std::is_trivially_copyable_v<AliveCounterCheck>);
+static_assert(std::is_trivially_destructible_v<AliveCounterCheck>);
+
+TEST(AllocationFree, EncodeDecodeOfEveryFrame) {
+  const long before = g_allocations;
+  int ok = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const uint8_t node = static_cast<uint8_t>(1 + i % 63);
+    sm.position_rad = i * 0.01;
+    sm.alive = static_cast<uint8_t>(i % 16);
+    ok += written(encode_sensor(node, sm, &f)) && decode_sensor(f, node, &sm) == DecodeResult::kOk;
+    ok +=
+        written(encode_command(node, cm, &f)) && decode_command(f, node, &cm) == DecodeResult::kOk;
+    st.page = (i & 1) ? StatusPage::kTiming : StatusPage::kDrive;
+    ok += written(encode_status(node, st, &f)) && decode_status(f, node, &st) == DecodeResult::kOk;
+    ok += written(encode_emcy(node, em, &f)) && decode_emcy(f, node, &em) == DecodeResult::kOk;
+    ok += written(encode_heartbeat(node, hb, &f)) &&
+          decode_heartbeat(f, node, &hb) == DecodeResult::kOk;
+    ok += written(encode_nmt(nm, &f)) && decode_nmt(f, &nm) == DecodeResult::kOk;
+    ok += written(encode_sync(sy, &f)) && decode_sync(f, &sy) == DecodeResult::kOk;
+    ok += chk.check(static_cast<uint8_t>(i % 16)) != AliveResult::kInvalid;
+    sm.position_rad = (i & 1 ? 1 : -1) * std::numeric_limits<double>::infinity();  // rejection path
+    ok += encode_sensor(node, sm, &f) == EncodeResult::kNotFinite;
+  }
+  const long after = g_allocations;
+  EXPECT_EQ(ok, 9000);
+  EXPECT_EQ(after, before);
+}
+
+}  // namespace
+}  // namespace mrm
