@@ -9,6 +9,21 @@ bench:
   conditions_file: conditions.yaml
   situations_file: situations.yaml
   period_s: 0.001                 # control period h (1 kHz)
+  amplifier_watchdog_cycles: 5    # simulated amplifier: no valid command for this many cycles -> zero torque
+  lockstep_timeout_s: 0.5         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
+
+safety:                           # every joint module's supervision (firmware/module/safety_params.h)
+  sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
+  fallback_mode: 0                # 0 zero torque | 1 damping with a torque cap
+  fallback_damping_nms_per_rad: 5.0e-3
+  fallback_torque_cap_nm: 0.05
+  position_limit_rad: 3.2
+  position_warn_rad: 3.0
+  velocity_limit_rad_s: 3.0
+  velocity_warn_rad_s: 2.0
+  sync_timeout_s: 0.5
+  sensor_deadline_s: 0.02
+  status_every_cycles: 100
 
 plant:
   gravity_m_s2: 9.81

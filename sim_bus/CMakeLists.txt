@@ -7,7 +7,8 @@ add_library(mrm_sim STATIC
   lockstep_runner.cc
   metrics.cc
   plant.cc
+  sim_endpoint.cc
   simulated_modules.cc
 )
 target_include_directories(mrm_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_sim PUBLIC mrm_control Eigen3::Eigen)
+target_link_libraries(mrm_sim PUBLIC mrm_control mrm_module mrm_protocol Eigen3::Eigen)

@@ -10,6 +10,7 @@
 
 #include "firmware/control/joint_params.h"
 #include "firmware/control/trajectory.h"
+#include "firmware/module/safety_params.h"
 #include "sim_bus/disturbance.h"
 #include "sim_bus/plant_params.h"
 
@@ -41,6 +42,9 @@ struct BenchConfig {
   std::map<std::string, std::vector<control::JointControlParams>> control;
   std::map<std::string, Situation> situations;
   double period_s = 1e-3;
+  module::SafetyParams safety;          // every joint module's supervision
+  uint32_t amplifier_watchdog_cycles = 5;  // simulated amplifier: no command -> zero torque
+  double lockstep_timeout_s = 0.5;      // mrm-sim: wait this long for a cycle's commands
 };
 
 }  // namespace mrm::sim

@@ -4,11 +4,35 @@
 #include <cmath>
 #include <memory>
 
-#include "firmware/control/controller_slot.h"
+#include "firmware/module/joint_module.h"
 #include "sim_bus/csv_writer.h"
+#include "sim_bus/direct_port.h"
+#include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
 
 namespace mrm::sim {
+
+module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit,
+                                              const SimulatedModules& modules, int i,
+                                              control::ControllerKind kind) {
+  module::JointModuleConfig c;
+  c.node = static_cast<uint8_t>(i + 1);
+  c.control = bench.control.at(sit.condition)[i];
+  c.kind = kind;
+  c.trajectory = modules.trajectory(i);
+  c.safety = bench.safety;
+  return c;
+}
+
+namespace {
+// The bench master's NMT start (node 0 = all), after cycle 0 has shown every
+// joint a sensor sample: the same moment as mrm-sim on the bus.
+void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints) {
+  CanFrame f;
+  encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f);
+  for (auto& j : *joints) j->handle_frame(f);
+}
+}  // namespace
 
 RunResult run_lockstep(const RunSpec& spec) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -19,37 +43,46 @@ RunResult run_lockstep(const RunSpec& spec) {
   res.controller = control::to_string(spec.controller);
   res.seed = spec.seed;
   const double duration = spec.duration_s > 0 ? spec.duration_s : sit.duration_s;
-  SimulatedModules modules(bench, sit, spec.seed);
-  const int n = modules.joints();
-  const auto& params = bench.control.at(sit.condition);
-  std::vector<std::unique_ptr<control::ControllerSlot>> slots;
+  SimulatedModules plant(bench, sit, spec.seed);
+  const int n = plant.joints();
+  // The frames travel exactly as on the bus (same codec, same quantization),
+  // delivered by direct calls instead of a CAN socket.
+  SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  DirectPort<SimEndpoint> port(&endpoint);
+  std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
-    slots.push_back(std::make_unique<control::ControllerSlot>(params[i], spec.controller));
-    const SensorReading& s = modules.reading(i);
-    slots[i]->get().reset({s.encoder_rad, s.tau_sensor_nm}, modules.trajectory(i).evaluate(0.0));
+    joints.push_back(std::make_unique<module::JointModule>(
+        joint_module_config(bench, sit, plant, i, spec.controller), &port));
+    joints[i]->boot();
   }
   CsvWriter csv;
   if (!spec.csv_path.empty() && !csv.open(spec.csv_path, n, &res.error)) {
     res.ok = false;
     return res;
   }
-  MetricsAccumulator metrics(n, modules.period_s(), modules.disturbance().windows());
-  const uint64_t cycles = static_cast<uint64_t>(std::llround(duration / modules.period_s()));
+  MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
+  const uint64_t cycles = static_cast<uint64_t>(std::llround(duration / plant.period_s()));
   double tau[kMaxJoints] = {}, x3[kMaxJoints] = {};
   CycleRecord rec;
   for (uint64_t k = 0; k < cycles; ++k) {
-    const double t = modules.time_s();
+    const uint32_t cycle = static_cast<uint32_t>(k);
+    const CanFrame sync = endpoint.sync_frame(cycle);
+    for (auto& j : joints) j->handle_frame(sync);
     for (int i = 0; i < n; ++i) {
-      const SensorReading& s = modules.reading(i);
-      const control::ControlOutput out =
-          slots[i]->get().step({s.encoder_rad, s.tau_sensor_nm}, modules.trajectory(i).evaluate(t));
-      tau[i] = out.finite ? out.tau_applied_nm : 0.0;
-      x3[i] = out.x3;
+      const SensorReading& s = plant.reading(i);
+      CanFrame f;
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f)) joints[i]->handle_frame(f);
+      // In-process the sensor deadline is now: a cycle without a valid
+      // sample runs on held data at once.
+      if (joints[i]->cycle_pending()) joints[i]->run_cycle();
     }
-    modules.apply(tau, x3, &rec);
+    if (k == 0) start_all(&joints);
+    endpoint.close_cycle(tau);
+    for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
+    plant.apply(tau, x3, &rec);
     metrics.add(rec);
     if (!spec.csv_path.empty()) csv.write(rec);
-    if (spec.progress && (k % spec.progress_every) == 0) spec.progress(t, duration);
+    if (spec.progress && (k % spec.progress_every) == 0) spec.progress(rec.t, duration);
   }
   if (!csv.close(&res.error)) {
     res.ok = false;
@@ -57,9 +90,11 @@ RunResult run_lockstep(const RunSpec& spec) {
   }
   res.joints = metrics.finish();
   res.cycles = cycles;
-  res.simulated_s = static_cast<double>(cycles) * modules.period_s();
+  res.simulated_s = static_cast<double>(cycles) * plant.period_s();
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   res.realtime_factor = res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0;
+  res.endpoint = endpoint.counters();
+  for (auto& j : joints) res.modules.push_back(j->counters());
   return res;
 }
 

@@ -10,8 +10,11 @@
 #include <vector>
 
 #include "firmware/control/joint_controller.h"
+#include "firmware/module/joint_module.h"
 #include "sim_bus/bench_config.h"
 #include "sim_bus/metrics.h"
+#include "sim_bus/sim_endpoint.h"
+#include "sim_bus/simulated_modules.h"
 
 namespace mrm::sim {
 
@@ -37,7 +40,15 @@ struct RunResult {
   uint64_t seed = 0;
   bool ok = true;
   std::string error;
+  EndpointCounters endpoint;                 // the simulated amplifier's view
+  std::vector<module::ModuleCounters> modules;  // each joint module's counters
 };
+
+// The firmware configuration of joint i (0-based) for a run: what mrm-joint
+// builds from the same files.
+module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit,
+                                              const SimulatedModules& modules, int i,
+                                              control::ControllerKind kind);
 
 RunResult run_lockstep(const RunSpec& spec);
 

@@ -1,5 +1,7 @@
 #include "tools/common/config_loader.h"
 
+#include "firmware/module/safety_params.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -147,6 +149,15 @@ void read_control_keys(const std::string& file, const std::string& path, const Y
   }
 }
 
+// Every entry of a declared parameter table from one map: all required.
+template <typename T>
+void read_table(MapReader m, const ParamInfo<T>* table, size_t count, T* out) {
+  for (size_t i = 0; i < count; ++i) {
+    out->*(table[i].member) = m.num(table[i].name, table[i].min, table[i].max, table[i].unit);
+  }
+  m.done();
+}
+
 void read_friction(MapReader m, sim::TrueFriction* f) {
   f->bf_nms_per_rad = m.num("bf_nms_per_rad", 0, 10, "Nm*s/rad");
   f->fc_nm = m.num("fc_nm", 0, 10, "Nm");
@@ -292,16 +303,25 @@ std::string validate_joint_control(const control::JointControlParams& p) {
   return "";
 }
 
-std::string joint_control_params_markdown() {
-  size_t n = 0;
-  const ParamInfo<JointControlParams>* t = control::joint_control_param_table(&n);
-  const JointControlParams defaults;
-  std::ostringstream os;
+namespace {
+template <typename T>
+void table_markdown(std::ostringstream& os, const ParamInfo<T>* t, size_t n) {
+  const T defaults;
   os << "| key | unit | range | default | meaning |\n|---|---|---|---|---|\n";
   for (size_t i = 0; i < n; ++i) {
     os << "| `" << t[i].name << "` | " << t[i].unit << " | [" << t[i].min << ", " << t[i].max
        << "] | " << defaults.*(t[i].member) << " | " << t[i].doc << " |\n";
   }
+}
+}  // namespace
+
+std::string joint_control_params_markdown() {
+  std::ostringstream os;
+  size_t n = 0;
+  os << "## Joint controller (conditions.yaml `common` / `conditions.*`, bench `joints[].controller`)\n\n";
+  table_markdown(os, control::joint_control_param_table(&n), n);
+  os << "\n## Joint module supervision (bench `safety`)\n\n";
+  table_markdown(os, module::safety_param_table(&n), n);
   return os.str();
 }
 
@@ -317,7 +337,14 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     const std::string conditions_file = (dir / bench.str("conditions_file")).string();
     const std::string situations_file = (dir / bench.str("situations_file")).string();
     b.period_s = bench.num("period_s", 1e-5, 0.1, "s");
+    b.amplifier_watchdog_cycles =
+        static_cast<uint32_t>(bench.num("amplifier_watchdog_cycles", 1, 1e6, "cycles"));
+    b.lockstep_timeout_s = bench.num("lockstep_timeout_s", 1e-3, 600, "s");
     bench.done();
+
+    size_t safety_count = 0;
+    const auto* safety_table = module::safety_param_table(&safety_count);
+    read_table(MapReader(path, "safety", top.get("safety")), safety_table, safety_count, &b.safety);
 
     MapReader plant(path, "plant", top.get("plant"));
     b.plant.gravity_m_s2 = plant.num("gravity_m_s2", 0, 100, "m/s^2");

@@ -1,0 +1,272 @@
+#include "firmware/module/joint_module.h"
+
+#include <cmath>
+
+#include "firmware/control/math.h"
+
+namespace mrm::module {
+
+JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
+    : cfg_(cfg), port_(port), slot_(cfg.control, cfg.kind) {}
+
+void JointModule::boot() noexcept {
+  nmt_ = NmtState::kBootUp;
+  send_heartbeat();
+  enter_preop();
+}
+
+void JointModule::enter_preop() noexcept {
+  nmt_ = NmtState::kPreOperational;
+  drive_ = DriveState::kReadyToSwitchOn;
+  fault_ = FaultCode::kNone;
+  bad_cycles_ = 0;
+  sensor_alive_.reset();
+  send_heartbeat();
+}
+
+void JointModule::start_operation() noexcept {
+  if (fault_ != FaultCode::kNone || !have_sample_) return;  // a latched fault needs a reset
+  slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
+  nmt_ = NmtState::kOperational;
+  drive_ = DriveState::kOperationEnabled;
+  send_heartbeat();
+}
+
+void JointModule::handle_frame(const CanFrame& f) noexcept {
+  if (f.flags & (CanFrame::kFlagError | CanFrame::kFlagExtended | CanFrame::kFlagFd |
+                 CanFrame::kFlagRemote)) {
+    if (!(f.flags & CanFrame::kFlagError)) {
+      ++counters_.rejected_frames;
+      ++counters_.unknown_id;
+    }
+    return;
+  }
+  const FrameKind kind = classify(f.id);
+  switch (kind.type) {
+    case MessageType::kNmt: {
+      NmtMsg m;
+      if (decode_nmt(f, &m) == DecodeResult::kOk) {
+        if (nmt_addresses(m, cfg_.node)) on_nmt(m);
+      } else {
+        ++counters_.rejected_frames;
+        ++counters_.bad_field;
+      }
+      return;
+    }
+    case MessageType::kSync: {
+      SyncMsg m;
+      if (decode_sync(f, &m) == DecodeResult::kOk) {
+        on_sync(m.counter);
+      } else {
+        ++counters_.rejected_frames;
+        ++counters_.bad_length;
+      }
+      return;
+    }
+    case MessageType::kSensor:
+      if (kind.node == cfg_.node) on_sensor(f);
+      return;  // other joints' sensor frames are not ours (decentralized)
+    case MessageType::kUnknown:
+      ++counters_.rejected_frames;
+      ++counters_.unknown_id;
+      return;
+    default:
+      return;  // commands, status, EMCY, heartbeats of the bench: not for us
+  }
+}
+
+void JointModule::on_nmt(const NmtMsg& m) noexcept {
+  switch (m.command) {
+    case NmtCommand::kStart:
+      if (nmt_ == NmtState::kPreOperational || nmt_ == NmtState::kStopped) start_operation();
+      break;
+    case NmtCommand::kStop:
+      if (fault_ == FaultCode::kNone) {
+        nmt_ = NmtState::kStopped;
+        drive_ = DriveState::kSwitchOnDisabled;
+        send_heartbeat();
+      }
+      break;
+    case NmtCommand::kEnterPreOperational:
+      if (fault_ == FaultCode::kNone) enter_preop();
+      break;
+    case NmtCommand::kResetNode:
+    case NmtCommand::kResetCommunication:
+      if (fault_ != FaultCode::kNone) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
+      nmt_ = NmtState::kBootUp;
+      send_heartbeat();
+      enter_preop();
+      break;
+  }
+}
+
+void JointModule::on_sync(uint32_t cycle) noexcept {
+  // A cycle that never got a valid sample runs now, on held data.
+  if (synced_ && !stepped_) run_cycle();
+  ++counters_.syncs;
+  synced_ = true;
+  sync_cycle_ = cycle;
+  fresh_ = false;
+  stepped_ = false;
+  invalid_seen_ = false;
+}
+
+void JointModule::on_sensor(const CanFrame& f) noexcept {
+  SensorMsg m;
+  const DecodeResult r = decode_sensor(f, cfg_.node, &m);
+  if (r != DecodeResult::kOk) {
+    ++counters_.rejected_frames;
+    if (r == DecodeResult::kBadCrc) ++counters_.bad_crc;
+    else if (r == DecodeResult::kWrongLength) ++counters_.bad_length;
+    else ++counters_.bad_field;
+    invalid_seen_ = true;
+    return;
+  }
+  const AliveResult a = sensor_alive_.check(m.alive);
+  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence || a == AliveResult::kInvalid) {
+    ++counters_.rejected_frames;
+    ++counters_.stale;
+    invalid_seen_ = true;
+    return;
+  }
+  if (!synced_ || m.cycle != static_cast<uint8_t>(sync_cycle_ & 0xFF) || stepped_) {
+    ++counters_.late;  // valid but not for the cycle that is open
+    return;
+  }
+  if (m.encoder_fault || m.torque_sensor_fault) {
+    enter_fault(m.encoder_fault ? FaultCode::kEncoderFault : FaultCode::kTorqueSensorFault, 0);
+    return;
+  }
+  prev_q_ = have_sample_ ? sample_.q_rad : m.position_rad;
+  sample_ = {m.position_rad, m.joint_torque_nm};
+  velocity_ = (m.position_rad - prev_q_) / cfg_.control.period_s;
+  have_sample_ = true;
+  fresh_ = true;
+}
+
+// HARD-REAL-TIME.
+void JointModule::run_cycle() noexcept {
+  ++counters_.cycles;
+  stepped_ = true;
+  const SafetyParams& s = cfg_.safety;
+  if (fresh_) {
+    bad_cycles_ = 0;
+  } else {
+    ++counters_.held_cycles;
+    ++bad_cycles_;
+    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone &&
+        bad_cycles_ >= static_cast<uint32_t>(s.sensor_fault_cycles)) {
+      enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout, bad_cycles_);
+    }
+  }
+  // Limits (on the last valid sample).
+  active_limits_ = 0;
+  if (have_sample_) {
+    const double aq = std::fabs(sample_.q_rad), av = std::fabs(velocity_);
+    if (aq > s.position_warn_rad) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kPosition);
+    if (av > s.velocity_warn_rad_s) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kVelocity);
+    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
+      if (aq > s.position_limit_rad) enter_fault(FaultCode::kPositionLimit, 0);
+      else if (av > s.velocity_limit_rad_s) enter_fault(FaultCode::kVelocityLimit, 0);
+    }
+  }
+  if (fault_ != FaultCode::kNone) {
+    if (s.fallback_mode >= 0.5 && have_sample_) {
+      send_command(control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm), true);
+    } else {
+      send_command(0.0, false);
+    }
+  } else if (nmt_ == NmtState::kOperational) {
+    out_ = slot_.get().step(sample_, cfg_.trajectory.evaluate(time_s()));
+    if (!out_.finite) {
+      enter_fault(FaultCode::kNonFinite, 0);
+      send_command(0.0, false);
+    } else {
+      if (out_.saturation_dir != 0) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kTorque);
+      send_command(out_.tau_applied_nm, true);
+    }
+  } else if (nmt_ == NmtState::kPreOperational) {
+    send_command(0.0, false);  // answers the cycle: the amplifier stays off
+  }
+  if (++status_phase_ >= static_cast<uint32_t>(s.status_every_cycles)) {
+    status_phase_ = 0;
+    send_status();
+    send_heartbeat();
+  }
+}
+
+void JointModule::on_sync_timeout() noexcept {
+  if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
+    enter_fault(FaultCode::kSyncLost, 0);
+  }
+  // The amplifier must hear that the torque is off even without a cycle.
+  send_command(0.0, false);
+}
+
+void JointModule::enter_fault(FaultCode code, uint32_t detail) noexcept {
+  if (fault_ != FaultCode::kNone) return;  // latched: the first cause stays
+  fault_ = code;
+  drive_ = DriveState::kFault;
+  ++counters_.faults;
+  send_emcy(code, detail);
+  send_heartbeat();
+}
+
+void JointModule::set_timing(uint32_t wake_p99_us, uint32_t wake_max_us,
+                             uint32_t compute_max_us) noexcept {
+  timing_ = {wake_p99_us, wake_max_us, compute_max_us};
+}
+
+void JointModule::send(const CanFrame& f) noexcept {
+  if (port_->send(f) != CanTxResult::kOk) ++counters_.tx_failures;
+}
+
+void JointModule::send_command(double tau_nm, bool enable) noexcept {
+  CommandMsg m;
+  m.motor_torque_nm = tau_nm;
+  m.cycle = static_cast<uint8_t>(sync_cycle_ & 0xFF);
+  m.alive = command_alive_.next();
+  m.torque_enable = enable;
+  CanFrame f;
+  if (!written(encode_command(cfg_.node, m, &f))) {
+    // Only NaN/inf get here: never on the wire.
+    enter_fault(FaultCode::kNonFinite, 1);
+    return;
+  }
+  tau_sent_ = enable ? counts_to_motor_torque(motor_torque_to_counts(tau_nm)) : 0.0;
+  ++counters_.commands_sent;
+  send(f);
+}
+
+void JointModule::send_heartbeat() noexcept {
+  CanFrame f;
+  if (written(encode_heartbeat(cfg_.node, {nmt_}, &f))) send(f);
+}
+
+void JointModule::send_status() noexcept {
+  StatusMsg m;
+  m.page = status_page_ == 0 ? StatusPage::kDrive : StatusPage::kTiming;
+  status_page_ = static_cast<uint8_t>((status_page_ + 1) % 2);
+  m.alive = status_alive_.next();
+  m.drive.state = drive_;
+  m.drive.fault = fault_;
+  m.drive.active_limits = active_limits_;
+  m.drive.missed_cycles = static_cast<uint32_t>(counters_.held_cycles);
+  m.drive.rejected_frames = static_cast<uint32_t>(counters_.rejected_frames);
+  m.timing = timing_;
+  CanFrame f;
+  if (written(encode_status(cfg_.node, m, &f))) send(f);
+}
+
+void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
+  EmcyMsg m;
+  m.error_code = static_cast<uint16_t>(emcy_code_for(code));
+  m.error_register = error_register_for(code);
+  m.fault = code;
+  m.cycle = static_cast<uint8_t>(sync_cycle_ & 0xFF);
+  m.detail = detail;
+  CanFrame f;
+  if (written(encode_emcy(cfg_.node, m, &f))) send(f);
+}
+
+}  // namespace mrm::module

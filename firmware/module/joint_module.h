@@ -1,0 +1,121 @@
+// One joint module's firmware: NMT / drive state machine, sensor-frame
+// supervision (E2E, freshness, limits), the control law, and the frames it
+// owes the bus (command every cycle, STATUS and heartbeat periodically, EMCY
+// on a fault). It knows nothing of Linux: frames go out through a CanPort and
+// come in through handle_frame(); mrm-joint (tools/) drives it from SocketCAN,
+// the in-process runner (sim_bus/) drives it directly, one day an MCU's CAN
+// interrupt will. Decentralized: it reads only its own joint's frames.
+//
+// Cycle: SYNC(k) starts cycle k; the first valid SENSOR frame answering k
+// makes cycle_ready(); run_cycle() steps the law and sends COMMAND(k). A cycle
+// without a valid sample holds the last valid data and counts; N such cycles in
+// a row latch a fault (zero torque or damping), send an EMCY, and only an NMT
+// reset-node clears it.
+//
+// HARD-REAL-TIME: handle_frame(), run_cycle(), on_sync_timeout(): no heap, no
+// locks, no exceptions, no I/O but the CanPort.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/control/controller_slot.h"
+#include "firmware/control/trajectory.h"
+#include "firmware/module/safety_params.h"
+#include "firmware/ports/can_port.h"
+#include "firmware/protocol/codec.h"
+#include "firmware/protocol/e2e.h"
+#include "firmware/protocol/quantize.h"
+
+namespace mrm::module {
+
+struct ModuleCounters {
+  uint64_t cycles = 0;           // run_cycle() calls
+  uint64_t held_cycles = 0;      // cycles run on held data (no fresh valid sample)
+  uint64_t rejected_frames = 0;  // invalid frames for this node + unknown ids
+  uint64_t bad_crc = 0, bad_length = 0, stale = 0, bad_field = 0, unknown_id = 0, late = 0;
+  uint64_t commands_sent = 0;
+  uint64_t tx_failures = 0;      // CanPort::send not kOk
+  uint64_t faults = 0;
+  uint64_t syncs = 0;
+};
+
+struct JointModuleConfig {
+  uint8_t node = 1;
+  control::JointControlParams control;
+  control::ControllerKind kind = control::ControllerKind::kAdrc;
+  control::SineTrajectory trajectory;
+  SafetyParams safety;
+  bool auto_start = false;  // go operational without waiting for NMT start
+};
+
+class JointModule {
+ public:
+  JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept;
+
+  // Boot: heartbeat boot-up, then pre-operational (reads sensors, no torque).
+  void boot() noexcept;
+  // HARD-REAL-TIME. Every received frame goes here.
+  void handle_frame(const CanFrame& f) noexcept;
+  // A valid sample for the current SYNC cycle is waiting and the cycle has not run.
+  bool cycle_ready() const noexcept { return synced_ && fresh_ && !stepped_; }
+  // The current cycle has not run yet (the driver may run it on held data).
+  bool cycle_pending() const noexcept { return synced_ && !stepped_; }
+  // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
+  void run_cycle() noexcept;
+  // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
+  void on_sync_timeout() noexcept;
+  // Timing figures the driver measured, for STATUS page 1 (microseconds).
+  void set_timing(uint32_t wake_p99_us, uint32_t wake_max_us, uint32_t compute_max_us) noexcept;
+
+  NmtState nmt_state() const noexcept { return nmt_; }
+  DriveState drive_state() const noexcept { return drive_; }
+  FaultCode fault() const noexcept { return fault_; }
+  uint8_t active_limits() const noexcept { return active_limits_; }
+  const ModuleCounters& counters() const noexcept { return counters_; }
+  const control::ControlOutput& last_output() const noexcept { return out_; }
+  double last_torque_nm() const noexcept { return tau_sent_; }
+  uint32_t sync_cycle() const noexcept { return sync_cycle_; }
+  double time_s() const noexcept { return sync_cycle_ * cfg_.control.period_s; }
+  uint8_t node() const noexcept { return cfg_.node; }
+
+ private:
+  void on_nmt(const NmtMsg& m) noexcept;
+  void on_sync(uint32_t cycle) noexcept;
+  void on_sensor(const CanFrame& f) noexcept;
+  void enter_fault(FaultCode code, uint32_t detail) noexcept;
+  void enter_preop() noexcept;
+  void start_operation() noexcept;
+  void send_command(double tau_nm, bool enable) noexcept;
+  void send_heartbeat() noexcept;
+  void send_status() noexcept;
+  void send_emcy(FaultCode code, uint32_t detail) noexcept;
+  void send(const CanFrame& f) noexcept;
+
+  JointModuleConfig cfg_;
+  CanPort* port_;
+  control::ControllerSlot slot_;
+  AliveCounterCheck sensor_alive_;
+  AliveCounter command_alive_, status_alive_;
+  NmtState nmt_ = NmtState::kBootUp;
+  DriveState drive_ = DriveState::kNotReady;
+  FaultCode fault_ = FaultCode::kNone;
+  uint8_t active_limits_ = 0;
+  // Cycle bookkeeping.
+  bool synced_ = false, fresh_ = false, stepped_ = true;
+  bool invalid_seen_ = false;  // an invalid frame for us arrived this cycle
+  uint32_t sync_cycle_ = 0;
+  uint32_t bad_cycles_ = 0;     // consecutive cycles without a fresh valid sample
+  uint32_t status_phase_ = 0;
+  uint8_t status_page_ = 0;
+  // Last valid measurement (held when a cycle has none).
+  bool have_sample_ = false;
+  control::JointMeasurement sample_{};
+  double prev_q_ = 0.0;
+  double velocity_ = 0.0;  // for limits and the damping fallback
+  control::ControlOutput out_{};
+  double tau_sent_ = 0.0;
+  StatusTiming timing_{};
+  ModuleCounters counters_{};
+};
+
+}  // namespace mrm::module

@@ -1,0 +1,29 @@
+// A CanPort that hands every sent frame straight to a receiver function in
+// the same thread: how the in-process runner connects a joint module's
+// firmware to the simulated amplifier without a bus. No queue, no lock.
+#pragma once
+
+#include "firmware/ports/can_port.h"
+
+namespace mrm::sim {
+
+template <typename Receiver>
+class DirectPort final : public CanPort {
+ public:
+  explicit DirectPort(Receiver* r) : r_(r) {}
+  CanTxResult send(const CanFrame& f) noexcept override {
+    ++c_.tx_frames;
+    r_->on_frame(f);
+    return CanTxResult::kOk;
+  }
+  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
+  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
+  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
+  CanCounters counters() const noexcept override { return c_; }
+
+ private:
+  Receiver* r_;
+  CanCounters c_;
+};
+
+}  // namespace mrm::sim

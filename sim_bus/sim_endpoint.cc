@@ -1,0 +1,101 @@
+#include "sim_bus/sim_endpoint.h"
+
+#include "firmware/protocol/quantize.h"
+
+namespace mrm::sim {
+
+SimEndpoint::SimEndpoint(int joints, uint32_t watchdog_cycles)
+    : n_(joints), watchdog_(watchdog_cycles) {}
+
+CanFrame SimEndpoint::sync_frame(uint32_t cycle) {
+  cycle_ = cycle;
+  for (int i = 0; i < n_; ++i) got_[i] = false;
+  CanFrame f;
+  encode_sync(SyncMsg{cycle}, &f);
+  return f;
+}
+
+bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
+                               CanFrame* out) {
+  SensorMsg m;
+  m.position_rad = position_rad;
+  m.joint_torque_nm = torque_nm;
+  m.cycle = static_cast<uint8_t>(cycle & 0xFF);
+  const bool injecting = inject_.joint == i + 1 && cycle >= inject_.from_cycle &&
+                         cycle < inject_.from_cycle + inject_.cycles;
+  if (injecting && inject_.kind == SensorFaultInjection::kDrop) return false;
+  // A stale counter repeats the last value sent instead of advancing.
+  if (injecting && inject_.kind == SensorFaultInjection::kStaleCounter) {
+    m.alive = last_alive_[i];
+  } else {
+    m.alive = last_alive_[i] = sensor_alive_[i].next();
+  }
+  encode_sensor(static_cast<uint8_t>(i + 1), m, out);
+  if (injecting && inject_.kind == SensorFaultInjection::kBadCrc) out->data[7] ^= 0x5A;
+  return true;
+}
+
+void SimEndpoint::on_frame(const CanFrame& f) {
+  const FrameKind k = classify(f.id);
+  if (f.flags & CanFrame::kFlagError) return;
+  if (k.type == MessageType::kUnknown || (f.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd))) {
+    ++c_.rejected;
+    ++c_.unknown_id;
+    return;
+  }
+  if (k.type != MessageType::kCommand) return;
+  if (k.node < 1 || k.node > n_) {
+    ++c_.rejected;
+    ++c_.unknown_id;
+    return;
+  }
+  const int i = k.node - 1;
+  CommandMsg m;
+  const DecodeResult r = decode_command(f, k.node, &m);
+  if (r != DecodeResult::kOk) {
+    ++c_.rejected;
+    if (r == DecodeResult::kBadCrc) ++c_.bad_crc;
+    else if (r == DecodeResult::kWrongLength) ++c_.bad_length;
+    else ++c_.bad_field;
+    return;
+  }
+  const AliveResult a = command_alive_[i].check(m.alive);
+  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence || a == AliveResult::kInvalid) {
+    ++c_.rejected;
+    ++c_.stale;
+    return;
+  }
+  if (m.cycle != static_cast<uint8_t>(cycle_ & 0xFF) || got_[i]) {
+    ++c_.late;
+    return;
+  }
+  got_[i] = true;
+  ++c_.commands_ok;
+  tau_[i] = m.motor_torque_nm;
+  enabled_[i] = m.torque_enable;
+}
+
+bool SimEndpoint::all_commands() const {
+  for (int i = 0; i < n_; ++i) {
+    if (!got_[i]) return false;
+  }
+  return true;
+}
+
+void SimEndpoint::close_cycle(double* tau_nm) {
+  for (int i = 0; i < n_; ++i) {
+    if (got_[i]) {
+      silent_[i] = 0;
+      tripped_[i] = false;
+    } else {
+      ++c_.missed;
+      if (++silent_[i] >= watchdog_ && !tripped_[i]) {
+        tripped_[i] = true;
+        ++c_.watchdog_trips;
+      }
+    }
+    tau_nm[i] = (tripped_[i] || !enabled_[i]) ? 0.0 : tau_[i];
+  }
+}
+
+}  // namespace mrm::sim

@@ -1,0 +1,68 @@
+// The simulated modules' face on the bus: the SYNC producer, the sensor board
+// (SENSOR frames) and the linear power amplifier (COMMAND frames). It checks
+// every command frame (id, length, CRC, alive counter, cycle echo), counts
+// what it rejects, and like a real amplifier has a command watchdog: no valid
+// command for watchdog_cycles cycles and that joint's torque goes to zero.
+// The same code serves the in-process runner and mrm-sim on a real bus.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/ports/can_frame.h"
+#include "firmware/protocol/codec.h"
+#include "firmware/protocol/e2e.h"
+#include "sim_bus/plant_params.h"
+
+namespace mrm::sim {
+
+struct EndpointCounters {
+  uint64_t commands_ok = 0;
+  uint64_t rejected = 0;  // bad CRC / length / field / stale counter / unknown id
+  uint64_t bad_crc = 0, bad_length = 0, bad_field = 0, stale = 0, unknown_id = 0;
+  uint64_t late = 0;          // valid but answering another cycle
+  uint64_t missed = 0;        // joint-cycles closed without a command
+  uint64_t watchdog_trips = 0;
+};
+
+// Fault injection on the sensor frames the endpoint sends (tests only).
+struct SensorFaultInjection {
+  int joint = 0;  // 1-based; 0 = none
+  uint32_t from_cycle = 0;
+  uint32_t cycles = 0;
+  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop } kind = kBadCrc;
+};
+
+class SimEndpoint {
+ public:
+  SimEndpoint(int joints, uint32_t watchdog_cycles);
+  void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
+  CanFrame sync_frame(uint32_t cycle);
+  // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
+  bool sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm, CanFrame* out);
+  // Any frame from the bus; commands for the open cycle are kept.
+  void on_frame(const CanFrame& f);
+  bool have_command(int i) const { return got_[i]; }
+  bool all_commands() const;
+  // Closes the cycle: the torque for each joint (held over a missing command,
+  // zero once the watchdog trips or when the joint disabled the amplifier).
+  void close_cycle(double* tau_nm);
+  bool watchdog_tripped(int i) const { return tripped_[i]; }
+  const EndpointCounters& counters() const { return c_; }
+
+ private:
+  int n_;
+  uint32_t watchdog_;
+  uint32_t cycle_ = 0;
+  SensorFaultInjection inject_;
+  AliveCounter sensor_alive_[kMaxJoints];
+  uint8_t last_alive_[kMaxJoints] = {};
+  AliveCounterCheck command_alive_[kMaxJoints];
+  bool got_[kMaxJoints] = {};
+  bool tripped_[kMaxJoints] = {};
+  double tau_[kMaxJoints] = {};
+  bool enabled_[kMaxJoints] = {};
+  uint32_t silent_[kMaxJoints] = {};
+  EndpointCounters c_;
+};
+
+}  // namespace mrm::sim
