@@ -21,11 +21,16 @@ void put_u24(uint8_t* p, uint32_t v) {
   put_u16(p, v);
   p[2] = static_cast<uint8_t>((v >> 16) & 0xFF);
 }
+void put_u32(uint8_t* p, uint32_t v) {
+  put_u24(p, v);
+  p[3] = static_cast<uint8_t>((v >> 24) & 0xFF);
+}
 uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 uint32_t get_u24(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
          (static_cast<uint32_t>(p[2]) << 16);
 }
+uint32_t get_u32(const uint8_t* p) { return get_u24(p) | (static_cast<uint32_t>(p[3]) << 24); }
 // Two's complement via unsigned arithmetic: no implementation-defined shifts.
 void put_i16(uint8_t* p, int32_t v) { put_u16(p, static_cast<uint32_t>(v) & 0xFFFF); }
 void put_i24(uint8_t* p, int32_t v) { put_u24(p, static_cast<uint32_t>(v) & 0xFFFFFF); }
@@ -155,14 +160,14 @@ DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out) noexcept {
 
 EncodeResult encode_sync(const SyncMsg& in, CanFrame* out) noexcept {
   CanFrame f = begin(kSyncId, kSyncDlc);
-  f.data[kSyncCounterByte] = in.counter;
+  put_u32(&f.data[kSyncCounterByte], in.counter);
   return finish(f, false, out);
 }
 
 DecodeResult decode_sync(const CanFrame& f, SyncMsg* out) noexcept {
   const DecodeResult r = check_fixed_frame(f, kSyncId, kSyncDlc);
   if (r != DecodeResult::kOk) return r;
-  out->counter = f.data[kSyncCounterByte];
+  out->counter = get_u32(&f.data[kSyncCounterByte]);
   return DecodeResult::kOk;
 }
 

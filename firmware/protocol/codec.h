@@ -53,14 +53,21 @@ struct NmtMsg {
   uint8_t node = 0;  // 0 = all
 };
 
+// SYNC carries the full 32-bit cycle index (wraps 2^32 - 1 -> 0); every value
+// is valid. The u8 `cycle` fields below are its low byte: counter & 0xFF.
 struct SyncMsg {
-  uint8_t counter = 0;
+  uint32_t counter = 0;
 };
+
+// The cycle byte of SENSOR, COMMAND and EMCY for a SYNC counter.
+constexpr uint8_t cycle_byte(uint32_t sync_counter) noexcept {
+  return static_cast<uint8_t>(sync_counter & 0xFF);
+}
 
 struct SensorMsg {
   double position_rad = 0.0;
   double joint_torque_nm = 0.0;  // link side
-  uint8_t cycle = 0;             // the SYNC counter this sample answers
+  uint8_t cycle = 0;             // SYNC counter & 0xFF this sample answers
   uint8_t alive = 0;             // 0..15
   bool encoder_fault = false;
   bool torque_sensor_fault = false;
@@ -69,7 +76,7 @@ struct SensorMsg {
 
 struct CommandMsg {
   double motor_torque_nm = 0.0;
-  uint8_t cycle = 0;  // the SYNC it answers
+  uint8_t cycle = 0;  // SYNC counter & 0xFF it answers
   uint8_t alive = 0;  // 0..15
   bool torque_enable = false;
 };
@@ -101,7 +108,7 @@ struct EmcyMsg {
   uint16_t error_code = 0;  // CANopen, see EmcyCode / emcy_code_for()
   uint8_t error_register = 0;
   FaultCode fault = FaultCode::kNone;
-  uint8_t cycle = 0;
+  uint8_t cycle = 0;    // SYNC counter & 0xFF at the fault
   uint32_t detail = 0;  // u24, saturates
 };
 

@@ -29,7 +29,7 @@ constexpr uint32_t kMaxStandardId = 0x7FF;
 
 // ---- DLCs (exact: a decoder rejects any other length) ----------------------
 constexpr uint8_t kNmtDlc = 2;
-constexpr uint8_t kSyncDlc = 1;
+constexpr uint8_t kSyncDlc = 4;
 constexpr uint8_t kSensorDlc = 8;
 constexpr uint8_t kCommandDlc = 5;
 constexpr uint8_t kStatusDlc = 8;
@@ -48,7 +48,16 @@ constexpr uint8_t kCrcXorOut = 0xFF;
 constexpr uint8_t kAliveMax = 15;  // counter runs 0..15 and wraps to 0
 
 // ---- SYNC -----------------------------------------------------------------
-constexpr uint8_t kSyncCounterByte = 0;  // u8, wraps 255 -> 0 (CANopen: 1..240)
+// The full 32-bit cycle index, so that a controller that restarts mid-run
+// knows the absolute bench time t = counter * kControlCycleMs from the next
+// SYNC. +1 per cycle, wraps 2^32 - 1 -> 0 (49.7 days at 1 kHz). CANopen's SYNC
+// has 0 or 1 byte (counter 1..240): a deliberate deviation, see PROTOCOL.md.
+// The 8-bit cycle fields of SENSOR, COMMAND and EMCY carry counter & 0xFF.
+constexpr uint8_t kSyncCounterByte = 0;   // u32 little endian, bytes 0..3
+constexpr uint8_t kSyncCounterBytes = 4;  // == kSyncDlc
+constexpr uint32_t kSyncCounterMax = 0xFFFFFFFF;
+constexpr uint32_t kCycleByteMask = 0xFF;  // cycle byte = SYNC counter & kCycleByteMask
+static_assert(kSyncCounterByte + kSyncCounterBytes == kSyncDlc, "SYNC is the counter only");
 
 // ---- NMT ------------------------------------------------------------------
 constexpr uint8_t kNmtCommandByte = 0;
@@ -66,7 +75,7 @@ constexpr uint8_t kSensorTorqueByte = 3;  // int16, link-side joint torque
 constexpr double kJointTorqueLsbNm = 1e-3;
 constexpr int32_t kJointTorqueMaxCounts = 32767;  // +-32.767 Nm; -32768 reserved (invalid)
 constexpr int32_t kJointTorqueMinCounts = -kJointTorqueMaxCounts;
-constexpr uint8_t kSensorCycleByte = 5;                 // SYNC counter this sample answers
+constexpr uint8_t kSensorCycleByte = 5;                 // SYNC counter & 0xFF it answers
 constexpr uint8_t kSensorAliveByte = 6;                 // bits 0-3 alive, bits 4-7 flags
 constexpr uint8_t kSensorFlagEncoderFault = 0x10;       // byte 6 bit 4
 constexpr uint8_t kSensorFlagTorqueSensorFault = 0x20;  // byte 6 bit 5
@@ -79,7 +88,7 @@ constexpr uint8_t kCommandTorqueByte = 0;  // int16 motor torque
 constexpr double kMotorTorqueLsbNm = 2e-5;
 constexpr int32_t kMotorTorqueMaxCounts = 32767;  // +-0.65534 Nm; -32768 reserved (invalid)
 constexpr int32_t kMotorTorqueMinCounts = -kMotorTorqueMaxCounts;
-constexpr uint8_t kCommandCycleByte = 2;
+constexpr uint8_t kCommandCycleByte = 2;            // SYNC counter & 0xFF it answers
 constexpr uint8_t kCommandAliveByte = 3;            // bits 0-3 alive, bits 4-7 flags
 constexpr uint8_t kCommandFlagTorqueEnable = 0x10;  // byte 3 bit 4; 0 = amplifier off
 constexpr uint8_t kCommandFlagReserved = 0xE0;      // must be 0
@@ -109,7 +118,7 @@ constexpr uint32_t kStatusTimingMaxUs = 65535;
 constexpr uint8_t kEmcyErrorCodeByte = 0;  // u16 CANopen error code
 constexpr uint8_t kEmcyErrorRegisterByte = 2;
 constexpr uint8_t kEmcyFaultCodeByte = 3;  // u8 FaultCode
-constexpr uint8_t kEmcyCycleByte = 4;      // SYNC counter at the fault
+constexpr uint8_t kEmcyCycleByte = 4;      // SYNC counter & 0xFF at the fault
 constexpr uint8_t kEmcyDetailByte = 5;     // u24 detail (e.g. a count)
 constexpr uint32_t kEmcyDetailMax = 0xFFFFFF;
 

@@ -75,6 +75,7 @@ TEST(AllocationFree, EncodeDecodeOfEveryFrame) {
     ok += written(encode_heartbeat(node, hb, &f)) &&
           decode_heartbeat(f, node, &hb) == DecodeResult::kOk;
     ok += written(encode_nmt(nm, &f)) && decode_nmt(f, &nm) == DecodeResult::kOk;
+    sy.counter = 0xFFFFFF00u + static_cast<uint32_t>(i);  // crosses the 2^32 wrap
     ok += written(encode_sync(sy, &f)) && decode_sync(f, &sy) == DecodeResult::kOk;
     ok += chk.check(static_cast<uint8_t>(i % 16)) != AliveResult::kInvalid;
     sm.position_rad = (i & 1 ? 1 : -1) * std::numeric_limits<double>::infinity();  // rejection path

@@ -446,15 +446,99 @@ TEST(NmtCodec, AllCommandsAndNodes) {
   EXPECT_FALSE(nmt_addresses(NmtMsg{NmtCommand::kStart, 4}, 5));
 }
 
-TEST(SyncCodec, EveryCounter) {
-  for (int c = 0; c < 256; ++c) {
+TEST(SyncCodec, CounterIsU32LittleEndian) {
+  static_assert(kSyncDlc == 4 && kSyncCounterByte == 0 && kSyncCounterBytes == 4);
+  const struct {
+    uint32_t counter;
+    uint8_t bytes[4];
+  } cases[] = {
+      {0u, {0x00, 0x00, 0x00, 0x00}},          {1u, {0x01, 0x00, 0x00, 0x00}},
+      {255u, {0xFF, 0x00, 0x00, 0x00}},        {256u, {0x00, 0x01, 0x00, 0x00}},
+      {65535u, {0xFF, 0xFF, 0x00, 0x00}},      {65536u, {0x00, 0x00, 0x01, 0x00}},
+      {0x01000000u, {0x00, 0x00, 0x00, 0x01}}, {0x12345678u, {0x78, 0x56, 0x34, 0x12}},
+      {0x80000000u, {0x00, 0x00, 0x00, 0x80}}, {0xFFFFFFFFu, {0xFF, 0xFF, 0xFF, 0xFF}},
+  };
+  for (const auto& c : cases) {
     CanFrame f;
-    ASSERT_EQ(encode_sync(SyncMsg{static_cast<uint8_t>(c)}, &f), EncodeResult::kOk);
+    ASSERT_EQ(encode_sync(SyncMsg{c.counter}, &f), EncodeResult::kOk) << c.counter;
     EXPECT_EQ(f.id, kSyncId);
     EXPECT_EQ(f.len, kSyncDlc);
+    EXPECT_EQ(f.flags, 0);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(f.data[kSyncCounterByte + i], c.bytes[i]) << c.counter << " byte " << i;
+    }
     SyncMsg out;
-    ASSERT_EQ(decode_sync(f, &out), DecodeResult::kOk);
-    EXPECT_EQ(out.counter, c);
+    out.counter = 0xA5A5A5A5u;  // overwritten on success
+    ASSERT_EQ(decode_sync(f, &out), DecodeResult::kOk) << c.counter;
+    EXPECT_EQ(out.counter, c.counter);
+  }
+}
+
+TEST(SyncCodec, RoundTripsAcrossEveryByteCarryAndTheWrap) {
+  // Every value of each byte, with the neighbouring bytes set, and the counter
+  // running through each carry (0xFF -> 0x100, 0xFFFF -> 0x10000, ...) and the
+  // 2^32 wrap, as a SYNC producer increments it.
+  for (uint32_t shift = 0; shift < 32; shift += 8) {
+    for (uint32_t b = 0; b < 256; ++b) {
+      const uint32_t c = (b << shift) | (shift ? 0x5Au : 0u);
+      CanFrame f;
+      ASSERT_EQ(encode_sync(SyncMsg{c}, &f), EncodeResult::kOk);
+      SyncMsg out;
+      ASSERT_EQ(decode_sync(f, &out), DecodeResult::kOk);
+      ASSERT_EQ(out.counter, c);
+    }
+  }
+  for (uint32_t start : {0xF0u, 0xFFF0u, 0xFFFFF0u, 0xFFFFFFF0u}) {
+    uint32_t c = start;
+    for (int i = 0; i < 32; ++i, ++c) {  // unsigned: wraps 0xFFFFFFFF -> 0
+      CanFrame f;
+      ASSERT_EQ(encode_sync(SyncMsg{c}, &f), EncodeResult::kOk);
+      SyncMsg out;
+      ASSERT_EQ(decode_sync(f, &out), DecodeResult::kOk);
+      ASSERT_EQ(out.counter, c);
+    }
+  }
+}
+
+TEST(SyncCodec, WrongLengthsAreRejectedAndLeaveOutUntouched) {
+  CanFrame valid;
+  ASSERT_EQ(encode_sync(SyncMsg{0x01020304u}, &valid), EncodeResult::kOk);
+  for (int len = 0; len <= 64; ++len) {
+    if (len == kSyncDlc) continue;
+    CanFrame f = valid;
+    f.len = static_cast<uint8_t>(len);
+    SyncMsg out{0xDEADBEEFu};
+    EXPECT_EQ(decode_sync(f, &out), DecodeResult::kWrongLength) << len;
+    EXPECT_EQ(out.counter, 0xDEADBEEFu) << len;
+  }
+  // The old 1-byte SYNC in particular.
+  CanFrame old = valid;
+  old.len = 1;
+  SyncMsg out;
+  EXPECT_EQ(decode_sync(old, &out), DecodeResult::kWrongLength);
+}
+
+TEST(SyncCodec, CycleByteIsTheCounterLowByte) {
+  static_assert(cycle_byte(0u) == 0 && cycle_byte(255u) == 255 && cycle_byte(256u) == 0);
+  static_assert(cycle_byte(0x12345678u) == 0x78 && cycle_byte(0xFFFFFFFFu) == 0xFF);
+  for (uint32_t c : {0u, 1u, 255u, 256u, 65535u, 0x12345678u, 0xFFFFFFFFu}) {
+    CanFrame sync;
+    ASSERT_EQ(encode_sync(SyncMsg{c}, &sync), EncodeResult::kOk);
+    // The cycle byte a joint answers with is byte 0 of the SYNC it saw.
+    EXPECT_EQ(cycle_byte(c), sync.data[kSyncCounterByte]);
+    SensorMsg s;
+    s.cycle = cycle_byte(c);
+    CanFrame f;
+    ASSERT_EQ(encode_sensor(1, s, &f), EncodeResult::kOk);
+    EXPECT_EQ(f.data[kSensorCycleByte], c & kCycleByteMask);
+    CommandMsg m;
+    m.cycle = cycle_byte(c);
+    ASSERT_EQ(encode_command(1, m, &f), EncodeResult::kOk);
+    EXPECT_EQ(f.data[kCommandCycleByte], c & kCycleByteMask);
+    EmcyMsg e;
+    e.cycle = cycle_byte(c);
+    ASSERT_TRUE(written(encode_emcy(1, e, &f)));
+    EXPECT_EQ(f.data[kEmcyCycleByte], c & kCycleByteMask);
   }
 }
 

@@ -137,7 +137,9 @@ TEST(DbcAgreement, IdsDlcsAndCycleTimes) {
 TEST(DbcAgreement, BitLayoutsFactorsAndRanges) {
   layout(msg("NMT"), "Command", kNmtCommandByte * 8, 8, false);
   layout(msg("NMT"), "Node", kNmtNodeByte * 8, 8, false);
-  layout(msg("SYNC"), "Counter", kSyncCounterByte * 8, 8, false);
+  layout(msg("SYNC"), "Counter", kSyncCounterByte * 8, kSyncCounterBytes * 8, false);
+  EXPECT_EQ(msg("SYNC").signal("Counter")->minimum, 0.0);
+  EXPECT_EQ(msg("SYNC").signal("Counter")->maximum, static_cast<double>(kSyncCounterMax));
   for (int n = 1; n <= kDbcNodes; ++n) {
     const Message& s = msg(jname("SENSOR", n));
     layout(s, "Position", kSensorPositionByte * 8, kSensorPositionBits, true, kPositionLsbRad);
@@ -396,10 +398,22 @@ TEST(DbcAgreement, EmcyHeartbeatNmtSyncFrames) {
       agree(msg("NMT"), f, {{"Command", exact(static_cast<double>(c))}, {"Node", exact(node)}});
     }
   }
-  for (int c : {0, 1, 128, 255}) {
+  // The 32-bit counter must come out of the DBC exactly, raw and physical,
+  // with no sign extension at bit 31.
+  const Signal* counter = msg("SYNC").signal("Counter");
+  ASSERT_NE(counter, nullptr);
+  for (uint32_t c : {0u, 1u, 128u, 255u, 256u, 65535u, 65536u, 0x00FFFFFFu, 0x01000000u,
+                     0x12345678u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFEu, 0xFFFFFFFFu}) {
     CanFrame f;
-    ASSERT_TRUE(written(encode_sync(SyncMsg{static_cast<uint8_t>(c)}, &f)));
+    ASSERT_TRUE(written(encode_sync(SyncMsg{c}, &f)));
     agree(msg("SYNC"), f, {{"Counter", exact(c)}});
+    const auto v = dbc::decode(msg("SYNC"), f.data, f.len);
+    const dbc::SignalValue* sv = dbc::find(v, "Counter");
+    ASSERT_NE(sv, nullptr);
+    EXPECT_EQ(sv->raw, static_cast<int64_t>(c));
+    EXPECT_EQ(sv->physical, static_cast<double>(c));
+    EXPECT_LE(sv->physical, counter->maximum);
+    EXPECT_GE(sv->physical, counter->minimum);
   }
 }
 

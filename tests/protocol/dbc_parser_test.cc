@@ -98,6 +98,47 @@ TEST(DbcDecode, IntelMotorolaSignedUnsigned) {
   EXPECT_EQ(find(v, "Bit")->raw, 1);
 }
 
+// 32-bit fields (the SYNC counter): unsigned raw values up to 2^32 - 1 come out
+// exactly and are not sign-extended; signed ones are.
+TEST(DbcDecode, ThirtyTwoBitSignalsAreExact) {
+  const ParseResult r = parse(R"(BO_ 128 W: 8 A
+ SG_ U32 : 0|32@1+ (1,0) [0|4294967295] "" B
+ SG_ S32 : 32|32@1- (1,0) [-2147483648|2147483647] "" B
+)");
+  ASSERT_TRUE(r.ok()) << r.error->line << ": " << r.error->message;
+  const Message& m = *r.db.message(128);
+  EXPECT_EQ(m.signal("U32")->maximum, 4294967295.0);
+  EXPECT_EQ(m.signal("S32")->minimum, -2147483648.0);
+  const struct {
+    uint32_t bits;
+    int64_t u_raw, s_raw;
+  } cases[] = {
+      {0x00000000u, 0, 0},
+      {0x00000001u, 1, 1},
+      {0x7FFFFFFFu, 0x7FFFFFFF, 0x7FFFFFFF},
+      {0x80000000u, 0x80000000LL, -0x80000000LL},
+      {0x12345678u, 0x12345678, 0x12345678},
+      {0xFFFFFFFEu, 0xFFFFFFFELL, -2},
+      {0xFFFFFFFFu, 0xFFFFFFFFLL, -1},
+  };
+  for (const auto& c : cases) {
+    uint8_t data[8];
+    for (int i = 0; i < 4; ++i) {
+      data[i] = data[4 + i] = static_cast<uint8_t>(c.bits >> (8 * i));
+    }
+    const auto v = decode(m, data, 8);
+    ASSERT_NE(find(v, "U32"), nullptr);
+    ASSERT_NE(find(v, "S32"), nullptr);
+    EXPECT_EQ(find(v, "U32")->raw, c.u_raw) << c.bits;
+    EXPECT_EQ(find(v, "U32")->physical, static_cast<double>(c.u_raw)) << c.bits;
+    EXPECT_EQ(find(v, "S32")->raw, c.s_raw) << c.bits;
+    EXPECT_EQ(find(v, "S32")->physical, static_cast<double>(c.s_raw)) << c.bits;
+  }
+  // A 32-bit signal needs all four bytes.
+  const uint8_t three[3] = {1, 2, 3};
+  EXPECT_EQ(find(decode(m, three, 3), "U32"), nullptr);
+}
+
 TEST(DbcDecode, MultiplexedSignalsFollowTheMultiplexer) {
   const ParseResult r = parse(kDbc);
   ASSERT_TRUE(r.ok());

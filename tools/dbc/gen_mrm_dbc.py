@@ -26,6 +26,8 @@ POS_LSB, POS_MAX = 7.7e-6, 8388607
 JT_LSB, JT_MAX = 1e-3, 32767
 MT_LSB, MT_MAX = 2e-5, 32767
 
+CYCLE_CM = "Low byte of the SYNC Counter this frame answers (SYNC Counter & 0xFF)."
+
 
 def fmt(x):
     s = f"{float(x):.10g}"  # 10 significant digits: exact for every factor and limit here
@@ -54,8 +56,11 @@ def main():
                  "NMT module control (CiA 301). Node 0 addresses all joints.", 0))
     vals.append((0x000, "Command", NMT_CMD))
     sig_cm.append((0x000, "Node", "Target node id 1..63, 0 = all nodes."))
-    msgs.append((0x080, "SYNC", 1, "MASTER", [sig("Counter", 0, 8)],
-                 "Starts each control cycle. Counter wraps 255 -> 0 (CANopen: 1..240).", 1))
+    msgs.append((0x080, "SYNC", 4, "MASTER", [sig("Counter", 0, 32)],
+                 "Starts each control cycle. Counter is the 32-bit cycle index, bench time = "
+                 "Counter * 1 ms; wraps 4294967295 -> 0 (CANopen SYNC: 0 or 1 byte, 1..240).", 1))
+    sig_cm.append((0x080, "Counter", "u32 little endian, +1 per cycle. The Cycle signals of "
+                   "SENSOR, COMMAND and EMCY carry Counter & 0xFF."))
 
     for n in NODES:
         j = f"J{n}"
@@ -75,6 +80,7 @@ def main():
         ], f"Joint {n} sensor sample (TPDO1-style), answers SYNC Cycle. E2E protected.", 1))
         sig_cm.append((sid, "Position", "Joint position, encoder resolution 7.7e-6 rad; raw "
                        "-8388608 is reserved (invalid)."))
+        sig_cm.append((sid, "Cycle", CYCLE_CM))
         sig_cm.append((sid, "JointTorque", "Link-side joint torque; raw -32768 reserved."))
         sig_cm.append((sid, "Crc", "CRC-8H2F (poly 0x2F, init 0xFF, xorout 0xFF) over the CAN "
                        "id (2 bytes LE) and bytes 0..6."))
@@ -89,6 +95,7 @@ def main():
             sig("Crc", 32, 8, rx=mod),
         ], f"Joint {n} motor torque command (RPDO1-style), answers SYNC Cycle. E2E "
            "protected.", 1))
+        sig_cm.append((cid, "Cycle", CYCLE_CM))
         sig_cm.append((cid, "TorqueEnable", "0 = amplifier off."))
         sig_cm.append((cid, "Crc", "CRC-8H2F over the CAN id (2 bytes LE) and bytes 0..3."))
 
@@ -123,6 +130,7 @@ def main():
             sig("Cycle", 32, 8),
             sig("Detail", 40, 24),
         ], f"Joint {n} emergency (CiA 301 EMCY), event driven, not CRC protected.", 0))
+        sig_cm.append((eid, "Cycle", "SYNC Counter & 0xFF at the fault."))
         vals.append((eid, "ErrorCode", EMCY))
         vals.append((eid, "FaultCode", FAULT))
 
