@@ -1,0 +1,6 @@
+# Micro-benchmarks of the control step and the simulated plant. Not a ctest:
+#   ./build/bench_control
+add_executable(bench_control bench_control.cc)
+target_link_libraries(bench_control PRIVATE mrm_control mrm_sim benchmark::benchmark
+                                            benchmark::benchmark_main)
+set_target_properties(bench_control PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

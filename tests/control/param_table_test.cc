@@ -1,0 +1,76 @@
+// joint_params.h: the declaration table of every controller parameter.
+#include "firmware/control/joint_params.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+
+namespace mrm::control {
+namespace {
+
+TEST(ParamTable, EveryDefaultWithinRangeNamesUniqueUnitsNonEmpty) {
+  size_t n = 0;
+  const ParamInfo<JointControlParams>* table = joint_control_param_table(&n);
+  ASSERT_NE(table, nullptr);
+  ASSERT_GT(n, 20u);
+  const JointControlParams defaults;
+  std::set<std::string> names;
+  for (size_t i = 0; i < n; ++i) {
+    const ParamInfo<JointControlParams>& p = table[i];
+    ASSERT_NE(p.name, nullptr);
+    ASSERT_NE(p.unit, nullptr);
+    ASSERT_NE(p.doc, nullptr);
+    EXPECT_GT(std::strlen(p.name), 0u);
+    EXPECT_GT(std::strlen(p.unit), 0u) << p.name;
+    EXPECT_GT(std::strlen(p.doc), 0u) << p.name;
+    EXPECT_TRUE(names.insert(p.name).second) << "duplicate " << p.name;
+    EXPECT_LE(p.min, p.max) << p.name;
+    const double def = defaults.*(p.member);
+    EXPECT_TRUE(std::isfinite(def)) << p.name;
+    EXPECT_GE(def, p.min) << p.name;
+    EXPECT_LE(def, p.max) << p.name;
+  }
+  // Every member is reached by exactly one row (one double per row).
+  EXPECT_EQ(n * sizeof(double), sizeof(JointControlParams));
+}
+
+TEST(ParamTable, MembersPointAtTheirOwnField) {
+  size_t n = 0;
+  const ParamInfo<JointControlParams>* table = joint_control_param_table(&n);
+  JointControlParams p;
+  for (size_t i = 0; i < n; ++i) p.*(table[i].member) = static_cast<double>(i) + 0.5;
+  std::set<double> seen;
+  for (size_t i = 0; i < n; ++i) seen.insert(p.*(table[i].member));
+  EXPECT_EQ(seen.size(), n);
+  // Spot checks of names against fields.
+  for (size_t i = 0; i < n; ++i) {
+    if (std::strcmp(table[i].name, "period_s") == 0) {
+      EXPECT_EQ(table[i].member, &JointControlParams::period_s);
+    }
+    if (std::strcmp(table[i].name, "tau_max_nm") == 0) {
+      EXPECT_EQ(table[i].member, &JointControlParams::tau_max_nm);
+      EXPECT_STREQ(table[i].unit, "Nm");
+    }
+  }
+}
+
+TEST(ParamTable, DefaultsAreTheNotesStartingValues) {
+  const JointControlParams p;
+  EXPECT_EQ(p.period_s, 1e-3);
+  EXPECT_EQ(p.gear_ratio, 100.0);
+  EXPECT_EQ(p.rotor_inertia_kgm2, 1.2e-5);
+  EXPECT_DOUBLE_EQ(p.tsm_q / p.tsm_p, 0.6);
+  EXPECT_EQ(p.eso_omega0_rad_s, 200.0);
+  EXPECT_LE(p.eso_omega0_rad_s * p.period_s, 0.3);  // note: w0 h = 0.1-0.3
+  EXPECT_EQ(p.tau_max_nm, 0.5);
+  // Discrete boundary-layer stability (note, step 5) for the rho_f term and the
+  // sigma regressor entry alone (|Y_1| = 1): b0 h (rho_f/eps_f + rho_n/eps_n) <= 0.5.
+  const double b0 = 1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio);
+  EXPECT_LE(b0 * p.period_s * (p.rho_f_nm / p.eps_f_rad_s + p.rho_n_nm / p.eps_n), 0.5);
+}
+
+}  // namespace
+}  // namespace mrm::control
