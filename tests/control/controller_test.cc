@@ -316,6 +316,36 @@ TEST(Controllers, DISABLED_RecoverAfterOneNanEncoderSample) {
   }
 }
 
+// FIRMWARE INCONSISTENCY (disabled until fixed): ControlOutput documents
+// "finite == false: a NaN/inf appeared; the output is 0", but when the ESO
+// state overflows in AdrcController::step (after tau_a is computed), step()
+// returns finite == false together with the non-zero tau_applied_nm (here
+// +0.5 Nm, clipped from a ~1e301 command). eso_omega0_rad_s = 1e4 is inside
+// the parameter table's range; at h = 1 ms (w0 h = 10) the observer diverges
+// in about 300 steps. Fix: at the end of AdrcController::step,
+//   out.finite = all_finite(state, 3);
+//   if (!out.finite) { out.tau_command_nm = 0.0; out.tau_applied_nm = 0.0;
+//                      out.saturation_dir = 0; }
+TEST(Controllers, DISABLED_NonFiniteEsoStateZeroesTheOutput) {
+  JointControlParams p;
+  p.eso_omega0_rad_s = 1e4;
+  p.eso_ramp_s = 0.0;
+  AdrcController c(p);
+  c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
+  int first_bad = -1;
+  ControlOutput bad;
+  for (int k = 0; k < 2000 && first_bad < 0; ++k) {
+    const ControlOutput o = c.step({1e-5 * std::sin(0.01 * k), 0.0}, {0.0, 0.0, 0.0});
+    if (!o.finite) {
+      first_bad = k;
+      bad = o;
+    }
+  }
+  ASSERT_GE(first_bad, 0);
+  EXPECT_EQ(bad.tau_applied_nm, 0.0) << "step " << first_bad;
+  EXPECT_EQ(bad.tau_command_nm, 0.0);
+}
+
 // ---------------------------------------------------------------------------
 // Closed loop on the simulated 2-joint bench (rigid sensor, no noise, no human
 // contact): every output finite and within the limit, and the ADRC law tracks

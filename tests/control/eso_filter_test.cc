@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "firmware/control/linear_eso.h"
 #include "firmware/control/velocity_filter.h"
@@ -90,6 +91,8 @@ TEST(LinearEso, RampDisturbanceTrackingErrorWithinNoteBound) {
   });
   EXPECT_LT(worst, 1.5 * bound);
   EXPECT_GT(least, 0.5 * bound);
+  std::printf("ramp a = %g: |x3 - h| in [%.4g, %.4g], note bound 3a/w0 = %.4g\n", a, least, worst,
+              bound);
 }
 
 TEST(LinearEso, StatesTrackPositionAndVelocity) {
