@@ -1,6 +1,7 @@
 # The simulated bench: plant, sensors, human-contact disturbances, metrics and
 # the in-process lock-step runner. Stands in for the QPIDe board and amplifier.
 add_library(mrm_sim STATIC
+  bench_config.cc
   chain_dynamics.cc
   csv_writer.cc
   disturbance.cc

@@ -47,4 +47,9 @@ struct BenchConfig {
   double lockstep_timeout_s = 0.5;      // mrm-sim: wait this long for a cycle's commands
 };
 
+// Joint i's (0-based) desired trajectory in a situation: the situation's
+// trajectory_of_joint, scaled. The simulator (for metrics) and the joint's
+// firmware (to track it) both build it here, so they cannot disagree.
+control::SineTrajectory joint_trajectory(const BenchConfig& bench, const Situation& sit, int i);
+
 }  // namespace mrm::sim

@@ -12,14 +12,13 @@
 
 namespace mrm::sim {
 
-module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit,
-                                              const SimulatedModules& modules, int i,
+module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit, int i,
                                               control::ControllerKind kind) {
   module::JointModuleConfig c;
   c.node = static_cast<uint8_t>(i + 1);
   c.control = bench.control.at(sit.condition)[i];
   c.kind = kind;
-  c.trajectory = modules.trajectory(i);
+  c.trajectory = joint_trajectory(bench, sit, i);
   c.safety = bench.safety;
   return c;
 }
@@ -52,7 +51,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
     joints.push_back(std::make_unique<module::JointModule>(
-        joint_module_config(bench, sit, plant, i, spec.controller), &port));
+        joint_module_config(bench, sit, i, spec.controller), &port));
     joints[i]->boot();
   }
   CsvWriter csv;

@@ -46,8 +46,7 @@ struct RunResult {
 
 // The firmware configuration of joint i (0-based) for a run: what mrm-joint
 // builds from the same files.
-module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit,
-                                              const SimulatedModules& modules, int i,
+module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit, int i,
                                               control::ControllerKind kind);
 
 RunResult run_lockstep(const RunSpec& spec);

@@ -13,11 +13,7 @@ SimulatedModules::SimulatedModules(const BenchConfig& bench, const Situation& si
       dist_(situation.handshakes, situation.pulses, seed) {
   for (int i = 0; i < n_; ++i) {
     sensors_.emplace_back(pp_.sensors, seed * 1000003ULL + static_cast<uint64_t>(i) * 7919ULL + 1);
-    const JointBench& jb = bench.joints[i];
-    const auto& terms = situation.trajectories[jb.trajectory_of_joint - 1];
-    control::SineTrajectory t;
-    t.set(terms.data(), static_cast<int>(terms.size()), jb.trajectory_scale);
-    traj_.push_back(t);
+    traj_.push_back(joint_trajectory(bench, situation, i));
   }
   // Start on the trajectory, moving with it: no transient from a step.
   VecN q0(n_), qd0(n_);

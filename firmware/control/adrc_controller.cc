@@ -26,6 +26,13 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
 // HARD-REAL-TIME.
 ControlOutput AdrcController::step(const JointMeasurement& m, const JointReference& r) noexcept {
   ControlOutput out;
+  // A NaN/inf input must not reach any state (one bad sample would poison
+  // the filters for good): report it and command nothing.
+  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
+  if (!all_finite(in, 5)) {
+    out.finite = false;
+    return out;
+  }
   const double h = p_.period_s;
   // 1. Errors. The velocity comes from the filtered difference or the ESO.
   const double v_filtered = vel_.update(m.q_rad);
@@ -77,6 +84,11 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   out.f_hat = ff.f_hat;
   const double state[3] = {eso_.x1(), eso_.x2(), eso_.x3()};
   out.finite = all_finite(state, 3);
+  if (!out.finite) {  // the observer diverged: the output is 0, as documented
+    out.tau_command_nm = 0.0;
+    out.tau_applied_nm = 0.0;
+    out.saturation_dir = 0;
+  }
   return out;
 }
 

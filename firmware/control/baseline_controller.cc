@@ -23,6 +23,13 @@ void BaselineController::reset(const JointMeasurement& m, const JointReference& 
 ControlOutput BaselineController::step(const JointMeasurement& m,
                                        const JointReference& r) noexcept {
   ControlOutput out;
+  // A NaN/inf input must not reach any state (one bad sample would poison
+  // the filters for good): report it and command nothing.
+  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
+  if (!all_finite(in, 5)) {
+    out.finite = false;
+    return out;
+  }
   const double lambda = p_.eta_per_s;
   const double v = vel_.update(m.q_rad);
   const double e = m.q_rad - r.q;

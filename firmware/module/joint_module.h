@@ -64,6 +64,9 @@ class JointModule {
   void run_cycle() noexcept;
   // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
   void on_sync_timeout() noexcept;
+  // Announces the node while no SYNC drives it (the heartbeat producer of
+  // CiA 301): a bench master that starts later still finds every joint.
+  void idle_heartbeat() noexcept { send_heartbeat(); }
   // Timing figures the driver measured, for STATUS page 1 (microseconds).
   void set_timing(uint32_t wake_p99_us, uint32_t wake_max_us, uint32_t compute_max_us) noexcept;
 
@@ -73,6 +76,7 @@ class JointModule {
   uint8_t active_limits() const noexcept { return active_limits_; }
   const ModuleCounters& counters() const noexcept { return counters_; }
   const control::ControlOutput& last_output() const noexcept { return out_; }
+  const control::JointMeasurement& last_sample() const noexcept { return sample_; }
   double last_torque_nm() const noexcept { return tau_sent_; }
   uint32_t sync_cycle() const noexcept { return sync_cycle_; }
   double time_s() const noexcept { return sync_cycle_ * cfg_.control.period_s; }

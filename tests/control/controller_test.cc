@@ -300,7 +300,7 @@ TEST(Controllers, NanMeasurementNeverReachesTheWire) {
 // (both AdrcController::step and BaselineController::step):
 //   const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
 //   if (!all_finite(in, 5)) { out.finite = false; return out; }
-TEST(Controllers, DISABLED_RecoverAfterOneNanEncoderSample) {
+TEST(Controllers, RecoverAfterOneNanEncoderSample) {
   const JointControlParams p;
   for (ControllerKind kind : kKinds) {
     ControllerSlot slot(p, kind);
@@ -326,7 +326,7 @@ TEST(Controllers, DISABLED_RecoverAfterOneNanEncoderSample) {
 //   out.finite = all_finite(state, 3);
 //   if (!out.finite) { out.tau_command_nm = 0.0; out.tau_applied_nm = 0.0;
 //                      out.saturation_dir = 0; }
-TEST(Controllers, DISABLED_NonFiniteEsoStateZeroesTheOutput) {
+TEST(Controllers, NonFiniteEsoStateZeroesTheOutput) {
   JointControlParams p;
   p.eso_omega0_rad_s = 1e4;
   p.eso_ramp_s = 0.0;

@@ -222,8 +222,8 @@ Drive RunSteps(JointController& c, const SineTrajectory& traj, int steps) {
     const JointReference r = traj.evaluate(t);
     JointMeasurement m{r.q + 2e-4 * std::sin(7.0 * t), 0.3 * std::sin(2.0 * t)};
     if (k % 1000 == 500) m.tau_sensor_nm = 100.0 * ((k / 1000) % 2 ? 1.0 : -1.0);
-    // Late: one NaN sample currently disables the joint for good (see
-    // controller_test.cc, DISABLED_RecoverAfterOneNanEncoderSample).
+    // One NaN sample: rejected without touching any state (controller_test.cc,
+    // RecoverAfterOneNanEncoderSample).
     if (k == steps - 100) m.q_rad = std::nan("");
     const ControlOutput o = c.step(m, r);
     d.sum_tau += o.tau_applied_nm;

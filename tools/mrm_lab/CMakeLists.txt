@@ -1,4 +1,4 @@
-add_library(mrm_report STATIC metrics_report.cc)
+add_library(mrm_report STATIC metrics_report.cc bus_run.cc)
 target_include_directories(mrm_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_report PUBLIC mrm_sim mrm_config)
 

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -11,9 +13,19 @@
 #include <vector>
 
 #include "tools/common/config_loader.h"
+#include "tools/mrm_lab/bus_run.h"
 #include "tools/mrm_lab/metrics_report.h"
 
 namespace {
+
+std::atomic<bool> g_interrupted{false};
+void on_signal(int) { g_interrupted.store(true); }
+
+std::string own_dir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
 
 std::vector<std::string> expand(const std::string& value, const std::vector<std::string>& all) {
   if (value == "all") return all;
@@ -92,11 +104,8 @@ int main(int argc, char** argv) {
     }
     kinds.push_back(k);
   }
-  if (bus != "inproc") {
-    std::fprintf(stderr, "mrm-lab: --bus %s: running on a CAN bus needs the CAN bench (mrm-sim, "
-                         "mrm-joint), which this build does not have yet\n", bus.c_str());
-    return 2;
-  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
@@ -120,7 +129,28 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "\r  %-26s %6.1f / %.0f s", label.c_str(), t, d);
         };
       }
-      mrm::sim::RunResult r = mrm::sim::run_lockstep(spec);
+      mrm::sim::RunResult r;
+      if (bus == "inproc") {
+        r = mrm::sim::run_lockstep(spec);
+      } else {
+        mrm::lab::BusRunSpec b;
+        b.iface = bus;
+        b.config_path = config;
+        b.situation = s;
+        b.controller = mrm::control::to_string(k);
+        b.duration_s = duration;
+        b.seed = seed;
+        b.out_dir = out_dir;
+        b.bin_dir = own_dir();
+        b.joints = bench.plant.n;
+        b.interrupted = &g_interrupted;
+        if (tty) std::fprintf(stderr, "\r  %-26s running on %s ...", label.c_str(), bus.c_str());
+        r.ok = mrm::lab::run_on_bus(b, &r, &r.error);
+      }
+      if (g_interrupted.load()) {
+        std::fprintf(stderr, "\nmrm-lab: interrupted; every process it started is stopped\n");
+        return 130;
+      }
       if (tty) std::fprintf(stderr, "\r%60s\r", "");
       if (!r.ok) {
         std::fprintf(stderr, "mrm-lab: %s: %s\n", label.c_str(), r.error.c_str());

@@ -1,0 +1,230 @@
+#include "tools/mrm_lab/bus_run.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+namespace mrm::lab {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // Child: its own process group so a stop reaches it and nothing else.
+  setpgid(0, 0);
+  FILE* log = std::fopen(log_path.c_str(), "w");
+  if (log) {
+    dup2(fileno(log), STDERR_FILENO);
+    dup2(fileno(log), STDOUT_FILENO);
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  execv(args[0], args.data());
+  std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
+  _exit(127);
+}
+
+// Waits up to timeout_s for pid; returns its status or -1 when still running.
+int wait_for(pid_t pid, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (r < 0) return 0;
+    if (std::chrono::steady_clock::now() >= until) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void stop(pid_t pid) {
+  if (pid <= 0) return;
+  kill(pid, SIGTERM);
+  if (wait_for(pid, 3.0) == -1) {
+    kill(-pid, SIGKILL);
+    kill(pid, SIGKILL);
+    wait_for(pid, 3.0);
+  }
+}
+
+std::string tail(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(f, l);) lines.push_back(l);
+  std::string out;
+  for (size_t i = lines.size() > 5 ? lines.size() - 5 : 0; i < lines.size(); ++i) out += "\n    " + lines[i];
+  return out;
+}
+
+// Replaces the x3 columns of the simulator's CSV with each joint's own ESO
+// estimate (the simulator cannot know it), matched by cycle.
+bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_logs,
+              const std::string& out_csv, std::string* error) {
+  std::vector<std::map<uint64_t, std::string>> x3(joint_logs.size());
+  for (size_t j = 0; j < joint_logs.size(); ++j) {
+    std::ifstream f(joint_logs[j]);
+    if (!f) {
+      *error = "missing joint telemetry " + joint_logs[j];
+      return false;
+    }
+    std::string line;
+    std::getline(f, line);  // header: cycle,t,q_meas,tau_f_meas,tau_cmd,x1,x2,x3,...
+    while (std::getline(f, line)) {
+      std::vector<std::string> cols;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+      if (cols.size() < 8) continue;
+      x3[j][std::stoull(cols[0])] = cols[7];
+    }
+  }
+  std::ifstream in(sim_csv);
+  std::ofstream out(out_csv + ".tmp");
+  if (!in || !out) {
+    *error = "cannot merge " + sim_csv;
+    return false;
+  }
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  uint64_t cycle = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    for (size_t j = 0; j < joint_logs.size(); ++j) {
+      const size_t col = 1 + 8 * j + 6;  // t, then q,q_des,qdot,qdot_des,tau,tau_f,x3,dist per joint
+      auto it = x3[j].find(cycle);
+      if (col < cols.size() && it != x3[j].end()) {
+        // The joint logs %.17g (exact); print the shortest round trip like CsvWriter.
+        char buf[64];
+        char* end = std::to_chars(buf, buf + sizeof buf, std::stod(it->second)).ptr;
+        cols[col].assign(buf, end);
+      }
+    }
+    for (size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c];
+    out << "\n";
+    ++cycle;
+  }
+  out.close();
+  if (!out.good() || std::rename((out_csv + ".tmp").c_str(), out_csv.c_str()) != 0) {
+    *error = "cannot write " + out_csv;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* error) {
+  const std::string tag = spec.situation + "_" + spec.controller;
+  const std::string work = spec.out_dir + "/.bus_" + tag;
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  fs::create_directories(work, ec);
+  std::vector<pid_t> joints;
+  std::vector<std::string> logs;
+  auto cleanup = [&] {
+    for (pid_t p : joints) stop(p);
+  };
+  for (int i = 1; i <= spec.joints; ++i) {
+    const std::string log = work + "/joint" + std::to_string(i) + ".csv";
+    logs.push_back(log);
+    joints.push_back(spawn({spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can",
+                            spec.iface, "--config", spec.config_path, "--situation", spec.situation,
+                            "--controller", spec.controller, "--log", log, "--stats",
+                            work + "/joint" + std::to_string(i) + ".json"},
+                           work + "/joint" + std::to_string(i) + ".log"));
+  }
+  std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim", "--can", spec.iface, "--config",
+                                       spec.config_path, "--situation", spec.situation,
+                                       "--controller", spec.controller, "--out", work, "--quiet",
+                                       "--stats", work + "/sim.json"};
+  if (spec.duration_s > 0) {
+    sim_args.push_back("--duration");
+    sim_args.push_back(std::to_string(spec.duration_s));
+  }
+  if (spec.seed) {
+    sim_args.push_back("--seed");
+    sim_args.push_back(std::to_string(spec.seed));
+  }
+  const pid_t sim = spawn(sim_args, work + "/sim.log");
+  int status = -1;
+  while ((status = wait_for(sim, 0.2)) == -1) {
+    bool joint_died = false;
+    for (pid_t p : joints) {
+      int st = 0;
+      if (waitpid(p, &st, WNOHANG) == p) joint_died = true;
+    }
+    if ((spec.interrupted && spec.interrupted->load()) || joint_died) {
+      stop(sim);
+      cleanup();
+      *error = joint_died ? "a joint process exited early:" + tail(work + "/joint1.log") + tail(work + "/joint2.log")
+                          : "interrupted";
+      return false;
+    }
+  }
+  cleanup();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    *error = "mrm-sim failed (status " + std::to_string(WEXITSTATUS(status)) + "):" + tail(work + "/sim.log");
+    return false;
+  }
+  if (!merge_x3(work + "/" + tag + ".csv", logs, spec.out_dir + "/" + tag + ".csv", error)) return false;
+  // The simulator's metrics of this run.
+  std::ifstream mf(work + "/metrics.json");
+  nlohmann::json list = nlohmann::json::parse(mf, nullptr, false);
+  if (list.is_discarded() || !list.is_array() || list.empty()) {
+    *error = "unreadable " + work + "/metrics.json";
+    return false;
+  }
+  result->situation = spec.situation;
+  result->controller = spec.controller;
+  for (const auto& j : list) {
+    sim::JointMetrics m;
+    m.joint = j["joint"];
+    m.max_abs_pos_err_rad = j["max_abs_pos_err_rad"];
+    m.rms_pos_err_rad = j["rms_pos_err_rad"];
+    m.max_abs_vel_err_rad_s = j["max_abs_vel_err_rad_s"];
+    m.max_abs_vel_err_quiet_rad_s = j["max_abs_vel_err_quiet_rad_s"];
+    m.max_abs_vel_err_reversal_rad_s = j["max_abs_vel_err_reversal_rad_s"];
+    m.p99_abs_vel_err_rad_s = j["p99_abs_vel_err_rad_s"];
+    m.rms_vel_err_rad_s = j["rms_vel_err_rad_s"];
+    m.torque_tv_nm_s = j["torque_tv_nm_s"];
+    m.torque_hf_power_share = j["torque_hf_power_share"];
+    m.saturation_fraction = j["saturation_fraction"];
+    for (const auto& e : j["events"]) {
+      sim::EventMetrics em;
+      em.kind = e["kind"];
+      em.start_s = e["start_s"];
+      em.end_s = e["end_s"];
+      em.peak_abs_pos_err_rad = e["peak_abs_pos_err_rad"];
+      em.peak_abs_vel_err_rad_s = e["peak_abs_vel_err_rad_s"];
+      em.recovery_s = e["recovery_s"];
+      m.events.push_back(em);
+    }
+    result->joints.push_back(m);
+    result->realtime_factor = j["realtime_factor"];
+    result->simulated_s = j["simulated_s"];
+    result->wall_s = j["wall_s"];
+    result->seed = j["seed"];
+  }
+  fs::remove_all(work, ec);
+  return true;
+}
+
+}  // namespace mrm::lab

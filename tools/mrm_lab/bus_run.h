@@ -1,0 +1,31 @@
+// mrm-lab's bus path: the whole bench as real processes on a CAN interface.
+// Starts one mrm-joint per joint and mrm-sim on IFACE, waits for the run,
+// stops every process it started (also on failure or Ctrl-C), and leaves the
+// same <situation>_<controller>.csv in the output folder as the in-process
+// path, with the ESO estimate x3 taken from the joints' own telemetry.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "sim_bus/lockstep_runner.h"
+
+namespace mrm::lab {
+
+struct BusRunSpec {
+  std::string iface;
+  std::string config_path;
+  std::string situation;
+  std::string controller;
+  double duration_s = -1;
+  uint64_t seed = 0;
+  std::string out_dir;
+  std::string bin_dir;  // where mrm-sim and mrm-joint are
+  int joints = 2;
+  const std::atomic<bool>* interrupted = nullptr;
+};
+
+// Fills *result from mrm-sim's metrics; false with *error on any failure.
+bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* error);
+
+}  // namespace mrm::lab

@@ -1,0 +1,249 @@
+// mrm-sim: the simulated joint modules (sensor board + amplifier, the QPIDe
+// board and linear power amplifier of the paper's bench) as a process on a
+// CAN bus. Each cycle it sends SYNC and every joint's SENSOR frame, takes the
+// COMMAND frames, and advances the plant: in lock-step only when every joint's
+// valid command for the cycle has arrived (or lockstep_timeout_s passes: a
+// miss), in real time on the wall clock. Writes the same CSV and metrics.json
+// as mrm-lab.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "firmware/protocol/codec.h"
+#include "hal/monotonic_clock.h"
+#include "hal/socketcan_port.h"
+#include "sim_bus/csv_writer.h"
+#include "sim_bus/metrics.h"
+#include "sim_bus/sim_endpoint.h"
+#include "sim_bus/simulated_modules.h"
+#include "tools/common/config_loader.h"
+#include "tools/mrm_lab/metrics_report.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+bool send_all(mrm::CanPort* port, const mrm::CanFrame& f) {
+  // A full queue on vcan is transient: retry briefly, never forever.
+  for (int i = 0; i < 1000; ++i) {
+    const mrm::CanTxResult r = port->send(f);
+    if (r == mrm::CanTxResult::kOk) return true;
+    if (r == mrm::CanTxResult::kError) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  return false;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrm-sim: the simulated joint modules of the bench on a CAN bus."};
+  std::string iface = "vcan0", config = MRM_DEFAULT_CONFIG, situation = "delighting",
+              controller = "adrc", out_dir = "results", csv_name, stats_path;
+  bool lockstep = true, realtime = false, quiet = false;
+  double duration = -1.0, wait_joints_s = 10.0;
+  uint64_t seed = 0;
+  int inject_joint = 0;
+  uint32_t inject_from = 0, inject_cycles = 0;
+  std::string inject_kind = "crc";
+  app.add_option("--can", iface, "CAN interface")->capture_default_str();
+  app.add_option("--config", config, "bench file (YAML)")->capture_default_str()
+      ->check(CLI::ExistingFile);
+  app.add_option("--situation", situation, "situation to run")->capture_default_str();
+  app.add_option("--controller", controller, "label of the joints' controller (for the output)")
+      ->capture_default_str();
+  auto* ls = app.add_flag("--lockstep", lockstep, "advance when every joint answered (default)");
+  app.add_flag("--realtime", realtime, "follow the wall clock at the control period")->excludes(ls);
+  app.add_option("--duration", duration, "simulated seconds (default: the situation's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed (default: the situation's)");
+  app.add_option("--out", out_dir, "output folder")->capture_default_str();
+  app.add_option("--csv-name", csv_name, "time-series file name (default <situation>_<controller>.csv)");
+  app.add_option("--stats", stats_path, "write the amplifier/bus counters as JSON here");
+  app.add_option("--wait-joints", wait_joints_s, "seconds to wait for every joint's heartbeat")
+      ->capture_default_str();
+  app.add_option("--inject-joint", inject_joint, "fault injection: corrupt this joint's sensor frames");
+  app.add_option("--inject-from", inject_from, "fault injection: first cycle");
+  app.add_option("--inject-cycles", inject_cycles, "fault injection: number of cycles");
+  app.add_option("--inject-kind", inject_kind, "fault injection: crc | stale | drop")
+      ->check(CLI::IsMember({"crc", "stale", "drop"}));
+  app.add_flag("--quiet", quiet, "no progress display");
+  CLI11_PARSE(app, argc, argv);
+
+  mrm::sim::BenchConfig bench;
+  std::string error;
+  if (!mrm::config::load_bench(config, &bench, &error)) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 2;
+  }
+  if (!bench.situations.count(situation)) {
+    std::fprintf(stderr, "mrm-sim: --situation %s: not a situation of %s\n", situation.c_str(),
+                 config.c_str());
+    return 2;
+  }
+  const mrm::sim::Situation& sit = bench.situations.at(situation);
+  seed = seed ? seed : sit.seed;
+  const double run_s = duration > 0 ? duration : sit.duration_s;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "mrm-sim: --out %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  mrm::SocketCanOptions opts;
+  auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
+  if (!port) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 3;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto wall0 = std::chrono::steady_clock::now();
+  mrm::sim::SimulatedModules plant(bench, sit, seed);
+  const int n = plant.joints();
+  mrm::sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  if (inject_joint > 0) {
+    mrm::sim::SensorFaultInjection inj;
+    inj.joint = inject_joint;
+    inj.from_cycle = inject_from;
+    inj.cycles = inject_cycles;
+    inj.kind = inject_kind == "crc"     ? mrm::sim::SensorFaultInjection::kBadCrc
+               : inject_kind == "stale" ? mrm::sim::SensorFaultInjection::kStaleCounter
+                                        : mrm::sim::SensorFaultInjection::kDrop;
+    endpoint.set_fault_injection(inj);
+  }
+  mrm::MonotonicClock clock;
+
+  // Wait for every joint module to report (boot-up / pre-operational heartbeat).
+  {
+    bool seen[mrm::sim::kMaxJoints] = {};
+    int count = 0;
+    const int64_t until = clock.now_ns() + static_cast<int64_t>(wait_joints_s * 1e9);
+    while (count < n && !g_stop.load()) {
+      const int64_t left = until - clock.now_ns();
+      if (left <= 0) break;
+      mrm::RxFrame rx;
+      if (port->receive(&rx, left) != mrm::CanRxResult::kFrame) continue;
+      const mrm::FrameKind k = mrm::classify(rx.frame.id);
+      if (k.type == mrm::MessageType::kHeartbeat && k.node >= 1 && k.node <= n && !seen[k.node - 1]) {
+        seen[k.node - 1] = true;
+        ++count;
+      }
+    }
+    if (count < n) {
+      for (int i = 0; i < n; ++i) {
+        if (!seen[i]) std::fprintf(stderr, "mrm-sim: joint %d did not send a heartbeat within %.1f s on %s\n",
+                                   i + 1, wait_joints_s, iface.c_str());
+      }
+      return 4;
+    }
+  }
+
+  mrm::sim::CsvWriter csv;
+  const std::string csv_path = out_dir + "/" + (csv_name.empty() ? situation + "_" + controller + ".csv" : csv_name);
+  if (!csv.open(csv_path, n, &error)) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 2;
+  }
+  mrm::sim::MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
+  const uint64_t cycles = static_cast<uint64_t>(std::llround(run_s / plant.period_s()));
+  const int64_t period_ns = static_cast<int64_t>(plant.period_s() * 1e9);
+  const int64_t lockstep_timeout_ns = static_cast<int64_t>(bench.lockstep_timeout_s * 1e9);
+  double tau[mrm::sim::kMaxJoints] = {};
+  mrm::sim::CycleRecord rec;
+  int64_t next_deadline = clock.now_ns();
+  uint64_t timeouts = 0, tx_fail = 0;
+  uint64_t k = 0;
+  for (; k < cycles && !g_stop.load(); ++k) {
+    const uint32_t cycle = static_cast<uint32_t>(k);
+    if (!send_all(port.get(), endpoint.sync_frame(cycle))) ++tx_fail;
+    for (int i = 0; i < n; ++i) {
+      const mrm::sim::SensorReading& s = plant.reading(i);
+      mrm::CanFrame f;
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) && !send_all(port.get(), f)) ++tx_fail;
+    }
+    next_deadline += period_ns;
+    const int64_t wait_until = realtime ? next_deadline : clock.now_ns() + lockstep_timeout_ns;
+    for (;;) {
+      if (lockstep && !realtime && endpoint.all_commands()) break;
+      const int64_t left = wait_until - clock.now_ns();
+      if (left <= 0) {
+        if (!realtime) ++timeouts;
+        break;
+      }
+      mrm::RxFrame rx;
+      if (port->receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+    }
+    if (k == 0) {
+      mrm::CanFrame f;
+      mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f);
+      if (!send_all(port.get(), f)) ++tx_fail;
+    }
+    endpoint.close_cycle(tau);
+    plant.apply(tau, nullptr, &rec);
+    metrics.add(rec);
+    csv.write(rec);
+    if (!quiet && (k % 5000) == 0) {
+      std::fprintf(stderr, "\r  mrm-sim %-12s %6.1f / %.0f s", situation.c_str(), rec.t, run_s);
+    }
+  }
+  if (!quiet) std::fprintf(stderr, "\r%60s\r", "");
+  // Turn the joints' amplifiers off on the way out: stop every node.
+  {
+    mrm::CanFrame f;
+    mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f);
+    send_all(port.get(), f);
+  }
+  if (!csv.close(&error)) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 1;
+  }
+  mrm::sim::RunResult r;
+  r.situation = situation;
+  r.controller = controller;
+  r.joints = metrics.finish();
+  r.cycles = k;
+  r.seed = seed;
+  r.simulated_s = static_cast<double>(k) * plant.period_s();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.realtime_factor = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
+  r.endpoint = endpoint.counters();
+  mrm::lab::RunContext ctx;
+  ctx.bus = iface;
+  ctx.bench = &bench;
+  if (!mrm::lab::write_metrics_json(out_dir + "/metrics.json", {r}, ctx, &error)) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 1;
+  }
+  const mrm::sim::EndpointCounters& c = endpoint.counters();
+  std::fprintf(stderr,
+               "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
+               "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
+               "lockstep_timeouts=%llu tx_fail=%llu\n",
+               (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
+               (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
+               (unsigned long long)c.bad_length, (unsigned long long)c.stale,
+               (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
+               (unsigned long long)c.late, (unsigned long long)c.missed,
+               (unsigned long long)c.watchdog_trips, (unsigned long long)timeouts,
+               (unsigned long long)tx_fail);
+  if (!stats_path.empty()) {
+    nlohmann::json j = {{"cycles", k}, {"commands_ok", c.commands_ok}, {"rejected", c.rejected},
+                        {"bad_crc", c.bad_crc}, {"bad_length", c.bad_length}, {"stale", c.stale},
+                        {"bad_field", c.bad_field}, {"unknown_id", c.unknown_id}, {"late", c.late},
+                        {"missed", c.missed}, {"watchdog_trips", c.watchdog_trips},
+                        {"lockstep_timeouts", timeouts}, {"tx_fail", tx_fail}, {"wall_s", r.wall_s}};
+    std::ofstream f(stats_path);
+    f << j.dump(2) << "\n";
+  }
+  if (g_stop.load()) {
+    std::fprintf(stderr, "mrm-sim: interrupted after %llu cycles\n", (unsigned long long)k);
+    return 130;
+  }
+  return 0;
+}
