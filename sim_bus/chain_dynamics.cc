@@ -4,7 +4,8 @@
 
 namespace mrm::sim {
 
-void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms* out) noexcept {
+void chain_terms(const PlantParams& p, const double* q, const double* qd,
+                 double (*mass)[kMaxJoints], double* bias) noexcept {
   const int n = p.n;
   double ux[kMaxJoints], uy[kMaxJoints];  // link directions
   double px[kMaxJoints], py[kMaxJoints];  // joint positions
@@ -30,8 +31,10 @@ void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms
     x += j.link_length_m * ux[i];
     y += j.link_length_m * uy[i];
   }
-  out->mass.setZero(n, n);
-  out->bias.setZero(n);
+  for (int i = 0; i < n; ++i) {
+    bias[i] = 0.0;
+    for (int l = 0; l < n; ++l) mass[i][l] = 0.0;
+  }
   // Jv_k column i = z x (c_k - p_i) for i <= k.
   for (int k = 0; k < n; ++k) {
     const JointPlantParams& j = p.joints[k];
@@ -43,11 +46,23 @@ void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms
     for (int i = 0; i <= k; ++i) {
       for (int l = 0; l <= i; ++l) {
         const double m = j.link_mass_kg * (jx[i] * jx[l] + jy[i] * jy[l]) + j.link_inertia_kgm2;
-        out->mass(i, l) += m;
-        if (l != i) out->mass(l, i) += m;
+        mass[i][l] += m;
+        if (l != i) mass[l][i] += m;
       }
-      out->bias[i] += j.link_mass_kg * (jx[i] * ax[k] + jy[i] * (ay[k] + p.gravity_m_s2));
+      bias[i] += j.link_mass_kg * (jx[i] * ax[k] + jy[i] * (ay[k] + p.gravity_m_s2));
     }
+  }
+}
+
+void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms* out) noexcept {
+  const int n = p.n;
+  double mass[kMaxJoints][kMaxJoints], bias[kMaxJoints];
+  chain_terms(p, q.data(), qd.data(), mass, bias);
+  out->mass.resize(n, n);
+  out->bias.resize(n);
+  for (int i = 0; i < n; ++i) {
+    out->bias[i] = bias[i];
+    for (int l = 0; l < n; ++l) out->mass(i, l) = mass[i][l];
   }
 }
 

@@ -17,8 +17,7 @@ double smoothstep(double x) {
 }  // namespace
 
 DisturbanceProfile::DisturbanceProfile(const std::vector<HandshakeSpec>& handshakes,
-                                       const std::vector<PulseTrainSpec>& pulses,
-                                       uint64_t seed) {
+                                       const std::vector<PulseTrainSpec>& pulses, uint64_t seed) {
   Random rng(seed * 7919 + 17);
   for (const HandshakeSpec& h : handshakes) {
     DisturbanceEvent e{};
@@ -48,20 +47,42 @@ DisturbanceProfile::DisturbanceProfile(const std::vector<HandshakeSpec>& handsha
     windows_.push_back({p.start_s, p.start_s + (count - 1) * p.interval_s + p.width_s,
                         count > 1 ? "beating" : "tap"});
   }
-  std::sort(events_.begin(), events_.end(),
-            [](const DisturbanceEvent& a, const DisturbanceEvent& b) { return a.start_s < b.start_s; });
+  std::sort(
+      events_.begin(), events_.end(),
+      [](const DisturbanceEvent& a, const DisturbanceEvent& b) { return a.start_s < b.start_s; });
   std::sort(windows_.begin(), windows_.end(),
             [](const EventWindow& a, const EventWindow& b) { return a.start_s < b.start_s; });
-  for (const DisturbanceEvent& e : events_) max_duration_s_ = std::max(max_duration_s_, e.end_s - e.start_s);
+  for (const DisturbanceEvent& e : events_)
+    max_duration_s_ = std::max(max_duration_s_, e.end_s - e.start_s);
 }
 
 double DisturbanceProfile::operator()(double t) const {
+  // O(1) in the common cases: before the first event, after the last one has
+  // ended, and (from an interpolated guess of the position in the sorted
+  // starts, exact for evenly spaced trains) between events.
+  const size_t count = events_.size();
+  if (count == 0 || t < events_.front().start_s) return 0.0;
+  if (t - events_.back().start_s > max_duration_s_) return 0.0;
+  // last: the first event starting after t (std::upper_bound's answer).
+  const double first = events_.front().start_s, span = events_.back().start_s - first;
+  size_t last = count;
+  if (span > 0.0) {
+    const double guess = (t - first) / span * static_cast<double>(count - 1);
+    last = guess < static_cast<double>(count - 1) ? static_cast<size_t>(guess) + 1 : count;
+  }
+  auto starts_after = [](double tt, const DisturbanceEvent& e) { return tt < e.start_s; };
+  int walk = 0;
+  while (last < count && events_[last].start_s <= t && walk < 4) ++last, ++walk;
+  while (last > 0 && events_[last - 1].start_s > t && walk < 4) --last, ++walk;
+  if (walk >= 4) {  // a poor guess: fall back to the binary search
+    last = static_cast<size_t>(std::upper_bound(events_.begin(), events_.end(), t, starts_after) -
+                               events_.begin());
+  }
   // Events starting after t cannot act; those that started more than the
   // longest duration ago have ended.
-  auto last = std::upper_bound(events_.begin(), events_.end(), t,
-                               [](double tt, const DisturbanceEvent& e) { return tt < e.start_s; });
+  const auto last_it = events_.begin() + static_cast<std::ptrdiff_t>(last);
   double d = 0.0;
-  for (auto it = last; it != events_.begin();) {
+  for (auto it = last_it; it != events_.begin();) {
     --it;
     if (t - it->start_s > max_duration_s_) break;
     if (t > it->end_s) continue;

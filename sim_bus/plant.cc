@@ -1,106 +1,414 @@
 #include "sim_bus/plant.h"
 
-#include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace mrm::sim {
 
-Plant::Plant(const PlantParams& p) : p_(p) {
-  VecN zero = VecN::Zero(p.n);
-  reset(zero, zero);
-  spring_damping_.setZero(p.n);
-  for (int i = 0; i < p.n; ++i) {
-    const JointPlantParams& j = p.joints[i];
-    const double rotor = j.rotor_inertia_kgm2 * j.gear_ratio * j.gear_ratio;
-    spring_damping_[i] =
-        2.0 * p.spring_damping_ratio * std::sqrt(p.spring_stiffness_nm_per_rad * rotor);
+namespace plant_math {
+namespace {
+
+constexpr double kRound = 0x1.8p52;  // (x + kRound) - kRound: x rounded to an integer
+constexpr double kInvLn2 = 1.44269504088896338700e+00;
+constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 bits: k * kLn2Hi is exact
+constexpr double kLn2Lo = 1.90821492927058770002e-10;
+constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+constexpr double kPio2Hi = 1.57079632673412561417e+00;  // 33 bits: k * kPio2Hi is exact
+constexpr double kPio2Lo = 6.07710050650619224932e-11;
+
+double pow2(int64_t k) {  // 2^k for a normal result
+  const uint64_t bits = static_cast<uint64_t>(k + 1023) << 52;
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
+// expm1(r) for |r| <= ln2/2: Taylor series to r^13 (truncation < 2e-17 relative).
+double expm1_kernel(double r) {
+  double q = 1.0 / 6227020800.0;
+  q = q * r + 1.0 / 479001600.0;
+  q = q * r + 1.0 / 39916800.0;
+  q = q * r + 1.0 / 3628800.0;
+  q = q * r + 1.0 / 362880.0;
+  q = q * r + 1.0 / 40320.0;
+  q = q * r + 1.0 / 5040.0;
+  q = q * r + 1.0 / 720.0;
+  q = q * r + 1.0 / 120.0;
+  q = q * r + 1.0 / 24.0;
+  q = q * r + 1.0 / 6.0;
+  q = q * r + 0.5;
+  return r + r * r * q;
+}
+
+// fdlibm's __kernel_sin / __kernel_cos on |r| <= pi/4 (error < 1 ulp).
+double sin_kernel(double r) {
+  const double z = r * r, v = z * r;
+  const double p = 8.33333333332248946124e-03 +
+                   z * (-1.98412698298579493134e-04 +
+                        z * (2.75573137070700676789e-06 +
+                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)));
+  return r + v * (-1.66666666666666324348e-01 + z * p);
+}
+
+double cos_kernel(double r) {
+  const double z = r * r, w2 = z * z;
+  const double p = z * (4.16666666666666019037e-02 +
+                        z * (-1.38888888888741095749e-03 + z * 2.48015872894767294178e-05)) +
+                   w2 * w2 *
+                       (-2.75573143513906633035e-07 +
+                        z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
+  const double hz = 0.5 * z, w = 1.0 - hz;
+  return w + (((1.0 - w) - hz) + z * p);
+}
+
+// x = k pi/2 + r, |r| <= pi/4, for |x| <= 100.
+double reduce_pio2(double x, int* quadrant) {
+  const double k = (x * kTwoOverPi + kRound) - kRound;
+  *quadrant = static_cast<int>(static_cast<int64_t>(k) & 3);
+  return (x - k * kPio2Hi) - k * kPio2Lo;
+}
+
+}  // namespace
+
+double exp(double x) {
+  if (!(std::fabs(x) <= 700.0)) return std::exp(x);
+  const double k = (x * kInvLn2 + kRound) - kRound;
+  const double r = (x - k * kLn2Hi) - k * kLn2Lo;
+  const double scale = pow2(static_cast<int64_t>(k));
+  return scale + scale * expm1_kernel(r);
+}
+
+double expm1(double x) {
+  if (std::fabs(x) <= 0.34657359027997264) return expm1_kernel(x);
+  if (!(std::fabs(x) <= 700.0)) return std::expm1(x);
+  const double k = (x * kInvLn2 + kRound) - kRound;
+  const double r = (x - k * kLn2Hi) - k * kLn2Lo;
+  const double scale = pow2(static_cast<int64_t>(k));
+  return (scale - 1.0) + scale * expm1_kernel(r);
+}
+
+double tanh(double x) {
+  const double a = std::fabs(x);
+  if (!(a < 22.0)) return a == a ? std::copysign(1.0, x) : x;  // tanh(22) == 1 in double
+  const double t = plant_math::expm1(2.0 * a);
+  return std::copysign(t / (t + 2.0), x);
+}
+
+void sincos(double x, double* s, double* c) {
+  if (!(std::fabs(x) <= 100.0)) {
+    *s = std::sin(x);
+    *c = std::cos(x);
+    return;
+  }
+  int quadrant;
+  const double r = reduce_pio2(x, &quadrant);
+  const double sr = sin_kernel(r), cr = cos_kernel(r);
+  switch (quadrant) {
+    case 0:
+      *s = sr;
+      *c = cr;
+      return;
+    case 1:
+      *s = cr;
+      *c = -sr;
+      return;
+    case 2:
+      *s = -sr;
+      *c = -cr;
+      return;
+    default:
+      *s = -cr;
+      *c = sr;
+      return;
   }
 }
 
+double sin(double x) {
+  if (!(std::fabs(x) <= 100.0)) return std::sin(x);
+  int quadrant;
+  const double r = reduce_pio2(x, &quadrant);
+  switch (quadrant) {
+    case 0:
+      return sin_kernel(r);
+    case 1:
+      return cos_kernel(r);
+    case 2:
+      return -sin_kernel(r);
+    default:
+      return -cos_kernel(r);
+  }
+}
+
+}  // namespace plant_math
+
+namespace {
+
+constexpr int kStride = 2 * kMaxJoints;
+
+// Solves A x = b in place for a symmetric positive-definite A (lower triangle
+// used and overwritten by the Cholesky factor L, A = L L^T); b becomes x.
+void cholesky_solve(double (*a)[kStride], double* b, int n) {
+  for (int j = 0; j < n; ++j) {
+    double d = a[j][j];
+    for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
+    const double ljj = std::sqrt(d);
+    a[j][j] = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < n; ++i) {
+      double s = a[i][j];
+      for (int k = 0; k < j; ++k) s -= a[i][k] * a[j][k];
+      a[i][j] = s * inv;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = b
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= a[i][k] * b[k];
+    b[i] = s / a[i][i];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    double s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= a[k][i] * b[k];
+    b[i] = s / a[i][i];
+  }
+}
+
+}  // namespace
+
+Plant::Plant(const PlantParams& p) : p_(p), n_(p.n) {
+  const int n = n_;
+  mode_b_ = p.disturbance_mode == DisturbanceMode::kB;
+  if (p.sensor_model == SensorModel::kSpring) {
+    kind_ = Kind::kSpring;
+  } else {
+    kind_ = (n == 2) ? Kind::kRigid2 : Kind::kRigidN;
+  }
+  dim_ = (kind_ == Kind::kSpring) ? 4 * n : 2 * n;
+  for (auto& row : rotor_) {
+    for (double& v : row) v = 0.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    const JointPlantParams& j = p.joints[i];
+    gear_[i] = j.gear_ratio;
+    rotor_im_[i] = j.rotor_inertia_kgm2;
+    const double rotor = j.rotor_inertia_kgm2 * j.gear_ratio * j.gear_ratio;
+    spring_damping_[i] =
+        2.0 * p.spring_damping_ratio * std::sqrt(p.spring_stiffness_nm_per_rad * rotor);
+    const double im = j.rotor_inertia_kgm2, g = j.gear_ratio;
+    if (kind_ == Kind::kSpring) {
+      // Rotor i spins at gamma_i thetad_i + sum_{j<i} qd_j: [q; theta] coordinates.
+      for (int a = 0; a < i; ++a) {
+        for (int b = 0; b < i; ++b) rotor_[a][b] += im;
+        rotor_[a][n + i] += im * g;
+        rotor_[n + i][a] += im * g;
+      }
+      rotor_[n + i][n + i] += im * g * g;
+    } else {
+      // theta = q: R = sum_i Im a_i a_i^T, a_i = gamma_i e_i + sum_{j<i} e_j.
+      for (int a = 0; a <= i; ++a) {
+        const double ca = (a == i) ? g : 1.0;
+        for (int b = 0; b <= i; ++b) {
+          const double cb = (b == i) ? g : 1.0;
+          rotor_[a][b] += im * ca * cb;
+        }
+      }
+    }
+  }
+  if (kind_ == Kind::kRigid2) {
+    const JointPlantParams& a = p.joints[0];
+    const JointPlantParams& b = p.joints[1];
+    const double m2lc2sq = b.link_mass_kg * b.link_com_m * b.link_com_m;
+    k1_ = b.link_mass_kg * a.link_length_m * b.link_com_m;
+    k0_ = a.link_inertia_kgm2 + a.link_mass_kg * a.link_com_m * a.link_com_m + b.link_inertia_kgm2 +
+          b.link_mass_kg * a.link_length_m * a.link_length_m + m2lc2sq + rotor_[0][0];
+    k2_ = b.link_inertia_kgm2 + m2lc2sq + rotor_[0][1];
+    k3_ = b.link_inertia_kgm2 + m2lc2sq + rotor_[1][1];
+    g1_ = p.gravity_m_s2 * (a.link_mass_kg * a.link_com_m + b.link_mass_kg * a.link_length_m);
+    g2_ = p.gravity_m_s2 * b.link_mass_kg * b.link_com_m;
+  }
+  VecN zero = VecN::Zero(n);
+  reset(zero, zero);
+}
+
 void Plant::reset(const VecN& q0, const VecN& qd0) {
-  s_.q = q0;
-  s_.qd = qd0;
-  s_.theta = q0;
-  s_.thetad = qd0;
-  tau_sensor_.setZero(p_.n);
+  const int n = n_;
+  for (int i = 0; i < n; ++i) {
+    x_[i] = q0[i];
+    x_[n + i] = qd0[i];
+    if (kind_ == Kind::kSpring) {
+      x_[2 * n + i] = q0[i];
+      x_[3 * n + i] = qd0[i];
+    }
+  }
+  s_.q.resize(n);
+  s_.qd.resize(n);
+  s_.theta.resize(n);
+  s_.thetad.resize(n);
+  publish();
+  tau_sensor_.setZero(n);
+}
+
+void Plant::publish() {
+  const int n = n_;
+  const int rotor = (kind_ == Kind::kSpring) ? 2 * n : 0;  // theta = q when rigid
+  for (int i = 0; i < n; ++i) {
+    s_.q[i] = x_[i];
+    s_.qd[i] = x_[n + i];
+    s_.theta[i] = x_[rotor + i];
+    s_.thetad[i] = x_[rotor + n + i];
+  }
 }
 
 double Plant::friction(const TrueFriction& f, double v, double q) {
   return f.bf_nms_per_rad * v +
-         (f.fc_nm + f.fs_nm * std::exp(-f.ftau_s2_per_rad2 * v * v)) *
-             std::tanh(v / f.stiction_v_rad_s) +
-         f.fq_amplitude_nm * std::sin(f.fq_wavenumber * q);
+         (f.fc_nm + f.fs_nm * plant_math::exp(-f.ftau_s2_per_rad2 * v * v)) *
+             plant_math::tanh(v / f.stiction_v_rad_s) +
+         f.fq_amplitude_nm * plant_math::sin(f.fq_wavenumber * q);
 }
 
-void Plant::derivative(const PlantState& x, const VecN& tau, const VecN& dist, Deriv* d,
-                       VecN* tau_sensor) const {
-  const int n = p_.n;
-  const bool mode_b = p_.disturbance_mode == DisturbanceMode::kB;
-  ChainTerms links;
-  chain_terms(p_, x.q, x.qd, &links);
-  // Rotor i spins at gamma_i thetad_i + sum_{j<i} qd_j (its stator rides on link i-1).
-  if (p_.sensor_model == SensorModel::kRigid) {
-    // theta = q: one n x n system, (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias.
-    MatN m = links.mass;
-    VecN rhs(n), drive(n);
-    for (int i = 0; i < n; ++i) {
-      const JointPlantParams& j = p_.joints[i];
-      const double motor = tau[i] - friction(j.friction, x.qd[i], x.q[i]) - (mode_b ? dist[i] : 0.0);
-      drive[i] = j.gear_ratio * motor;
-      rhs[i] = drive[i] - links.bias[i] + (mode_b ? 0.0 : dist[i]);
-      // R = sum_i Im a_i a_i^T, a_i = gamma_i e_i + sum_{j<i} e_j.
-      const double im = j.rotor_inertia_kgm2;
-      for (int a = 0; a <= i; ++a) {
-        const double ca = (a == i) ? j.gear_ratio : 1.0;
-        for (int b = 0; b <= i; ++b) {
-          const double cb = (b == i) ? j.gear_ratio : 1.0;
-          m(a, b) += im * ca * cb;
-        }
-      }
-    }
-    const VecN qdd = m.llt().solve(rhs);
-    d->dq = x.qd;
-    d->dqd = qdd;
-    d->dth = x.qd;
-    d->dthd = qdd;
-    if (tau_sensor) {
-      tau_sensor->resize(n);
-      double prior = 0.0;  // sum_{j<i} qdd_j
-      for (int i = 0; i < n; ++i) {
-        const JointPlantParams& j = p_.joints[i];
-        (*tau_sensor)[i] =
-            drive[i] - j.rotor_inertia_kgm2 * j.gear_ratio * (j.gear_ratio * qdd[i] + prior);
-        prior += qdd[i];
-      }
-    }
-    return;
+void Plant::resample_sensor(const VecN& tau, const VecN& dist) {
+  double u[kMaxJoints], d[kMaxJoints], dx[kMaxDim];
+  for (int i = 0; i < n_; ++i) {
+    u[i] = tau[i];
+    d[i] = dist[i];
   }
-  // Stiff spring: 2n system in [q; theta].
-  MatN m = MatN::Zero(2 * n, 2 * n);
-  m.topLeftCorner(n, n) = links.mass;
-  VecN rhs(2 * n), ts(n);
+  tau_sensor_.resize(n_);
+  derivative(x_, u, d, dx, tau_sensor_.data());
+}
+
+void Plant::finish_advance(const double* tau, const double* dist_end) {
+  double dx[kMaxDim];
+  derivative(x_, tau, dist_end, dx, tau_sensor_.data());
+  publish();
+}
+
+void Plant::rk4_step(const double* tau, const double* d0, const double* dm, const double* d1,
+                     double dt) {
+  const int dim = dim_;
+  double k1[kMaxDim], k2[kMaxDim], k3[kMaxDim], k4[kMaxDim], x[kMaxDim];
+  const double half = 0.5 * dt;
+  derivative(x_, tau, d0, k1, nullptr);
+  for (int i = 0; i < dim; ++i) x[i] = x_[i] + half * k1[i];
+  derivative(x, tau, dm, k2, nullptr);
+  for (int i = 0; i < dim; ++i) x[i] = x_[i] + half * k2[i];
+  derivative(x, tau, dm, k3, nullptr);
+  for (int i = 0; i < dim; ++i) x[i] = x_[i] + dt * k3[i];
+  derivative(x, tau, d1, k4, nullptr);
+  const double w = dt / 6.0;
+  for (int i = 0; i < dim; ++i) x_[i] += w * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+void Plant::derivative(const double* x, const double* tau, const double* dist, double* dx,
+                       double* tau_sensor) const {
+  switch (kind_) {
+    case Kind::kRigid2:
+      derivative_rigid2(x, tau, dist, dx, tau_sensor);
+      return;
+    case Kind::kRigidN:
+      derivative_rigid(x, tau, dist, dx, tau_sensor);
+      return;
+    case Kind::kSpring:
+      derivative_spring(x, tau, dist, dx, tau_sensor);
+      return;
+  }
+}
+
+// x = [q1, q2, qd1, qd2]. (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias in
+// closed form; the same equations as derivative_rigid for n = 2.
+void Plant::derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
+                              double* tau_sensor) const {
+  const double q1 = x[0], q2 = x[1], v1 = x[2], v2 = x[3];
+  double s1, c1, s2, c2;
+  plant_math::sincos(q1, &s1, &c1);
+  plant_math::sincos(q2, &s2, &c2);
+  const double c12 = c1 * c2 - s1 * s2;
+  const double m11 = k0_ + 2.0 * k1_ * c2, m12 = k2_ + k1_ * c2, m22 = k3_;
+  const double hs = k1_ * s2;
+  const double bias1 = -hs * (2.0 * v1 * v2 + v2 * v2) + g1_ * c1 + g2_ * c12;
+  const double bias2 = hs * v1 * v1 + g2_ * c12;
+  const double f1 = friction(p_.joints[0].friction, v1, q1);
+  const double f2 = friction(p_.joints[1].friction, v2, q2);
+  const double drive1 = gear_[0] * (tau[0] - f1 - (mode_b_ ? dist[0] : 0.0));
+  const double drive2 = gear_[1] * (tau[1] - f2 - (mode_b_ ? dist[1] : 0.0));
+  const double r1 = drive1 - bias1 + (mode_b_ ? 0.0 : dist[0]);
+  const double r2 = drive2 - bias2 + (mode_b_ ? 0.0 : dist[1]);
+  const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
+  const double a1 = (m22 * r1 - m12 * r2) * inv_det;
+  const double a2 = (m11 * r2 - m12 * r1) * inv_det;
+  dx[0] = v1;
+  dx[1] = v2;
+  dx[2] = a1;
+  dx[3] = a2;
+  if (tau_sensor) {
+    tau_sensor[0] = drive1 - rotor_im_[0] * gear_[0] * (gear_[0] * a1);
+    tau_sensor[1] = drive2 - rotor_im_[1] * gear_[1] * (gear_[1] * a2 + a1);
+  }
+}
+
+// x = [q, qd] (theta = q): one n x n system, (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias.
+void Plant::derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
+                             double* tau_sensor) const {
+  const int n = n_;
+  const double* q = x;
+  const double* qd = x + n;
+  double mass[kMaxJoints][kMaxJoints], bias[kMaxJoints];
+  chain_terms(p_, q, qd, mass, bias);
+  double m[kStride][kStride], rhs[kStride], drive[kMaxJoints];
   for (int i = 0; i < n; ++i) {
-    const JointPlantParams& j = p_.joints[i];
-    const double im = j.rotor_inertia_kgm2, g = j.gear_ratio;
-    for (int a = 0; a < i; ++a) {
-      for (int b = 0; b < i; ++b) m(a, b) += im;
-      m(a, n + i) += im * g;
-      m(n + i, a) += im * g;
-    }
-    m(n + i, n + i) += im * g * g;
-    ts[i] = p_.spring_stiffness_nm_per_rad * (x.theta[i] - x.q[i]) +
-            spring_damping_[i] * (x.thetad[i] - x.qd[i]);
     const double motor =
-        tau[i] - friction(j.friction, x.thetad[i], x.theta[i]) - (mode_b ? dist[i] : 0.0);
-    rhs[i] = ts[i] - links.bias[i] + (mode_b ? 0.0 : dist[i]);
-    rhs[n + i] = g * motor - ts[i];
+        tau[i] - friction(p_.joints[i].friction, qd[i], q[i]) - (mode_b_ ? dist[i] : 0.0);
+    drive[i] = gear_[i] * motor;
+    rhs[i] = drive[i] - bias[i] + (mode_b_ ? 0.0 : dist[i]);
+    for (int l = 0; l <= i; ++l) m[i][l] = mass[i][l] + rotor_[i][l];
   }
-  const VecN acc = m.llt().solve(rhs);
-  d->dq = x.qd;
-  d->dqd = acc.head(n);
-  d->dth = x.thetad;
-  d->dthd = acc.tail(n);
-  if (tau_sensor) *tau_sensor = ts;
+  cholesky_solve(m, rhs, n);
+  for (int i = 0; i < n; ++i) {
+    dx[i] = qd[i];
+    dx[n + i] = rhs[i];
+  }
+  if (tau_sensor) {
+    double prior = 0.0;  // sum_{j<i} qdd_j
+    for (int i = 0; i < n; ++i) {
+      tau_sensor[i] = drive[i] - rotor_im_[i] * gear_[i] * (gear_[i] * rhs[i] + prior);
+      prior += rhs[i];
+    }
+  }
+}
+
+// x = [q, qd, theta, thetad]. Stiff spring: 2n system in [q; theta].
+void Plant::derivative_spring(const double* x, const double* tau, const double* dist, double* dx,
+                              double* tau_sensor) const {
+  const int n = n_;
+  const double* q = x;
+  const double* qd = x + n;
+  const double* th = x + 2 * n;
+  const double* thd = x + 3 * n;
+  double mass[kMaxJoints][kMaxJoints], bias[kMaxJoints];
+  chain_terms(p_, q, qd, mass, bias);
+  double m[kStride][kStride], rhs[kStride], ts[kMaxJoints];
+  for (int a = 0; a < 2 * n; ++a) {
+    for (int b = 0; b <= a; ++b) m[a][b] = rotor_[a][b];
+  }
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b <= a; ++b) m[a][b] += mass[a][b];
+  }
+  for (int i = 0; i < n; ++i) {
+    ts[i] = p_.spring_stiffness_nm_per_rad * (th[i] - q[i]) + spring_damping_[i] * (thd[i] - qd[i]);
+    const double motor =
+        tau[i] - friction(p_.joints[i].friction, thd[i], th[i]) - (mode_b_ ? dist[i] : 0.0);
+    rhs[i] = ts[i] - bias[i] + (mode_b_ ? 0.0 : dist[i]);
+    rhs[n + i] = gear_[i] * motor - ts[i];
+  }
+  cholesky_solve(m, rhs, 2 * n);
+  for (int i = 0; i < n; ++i) {
+    dx[i] = qd[i];
+    dx[n + i] = rhs[i];
+    dx[2 * n + i] = thd[i];
+    dx[3 * n + i] = rhs[n + i];
+  }
+  if (tau_sensor) {
+    for (int i = 0; i < n; ++i) tau_sensor[i] = ts[i];
+  }
 }
 
 }  // namespace mrm::sim

@@ -5,12 +5,30 @@
 // Kinetic energy  1/2 qd' M_L qd + sum 1/2 Im (gamma thd_i + sum_{j<i} qd_j)^2
 // gives the paper's eq. (1) by Lagrange's equations. RK4 with the motor torque
 // held over the control period (zero-order hold of the amplifier).
+//
+// The inner loop works on plain arrays (no Eigen temporaries, no heap): the
+// rotor inertia matrix R is constant and built once, the 2-joint rigid bench
+// has a closed-form 2x2 path, other n use a hand-rolled Cholesky, and the
+// human-contact torque is evaluated once per distinct time of a substep.
 #pragma once
 
 #include "sim_bus/chain_dynamics.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::sim {
+
+// The plant's elementary functions: plain IEEE arithmetic (Cody-Waite
+// reduction and fdlibm's kernel polynomials), so the same inputs give the same
+// bits on every machine, at about a third of libm's cost. Accurate to about 1
+// ulp (tanh: to 1 ulp of 1 near zero as well, via expm1). Arguments outside the
+// plant's range (|x| > 700 for exp, |x| > 100 for sin/cos) go to libm.
+namespace plant_math {
+double exp(double x);
+double expm1(double x);
+double tanh(double x);
+void sincos(double x, double* s, double* c);
+double sin(double x);
+}  // namespace plant_math
 
 struct PlantState {
   VecN q, qd;          // link angles and velocities
@@ -30,65 +48,74 @@ class Plant {
   // the torque held over the last interval.
   const VecN& sensor_torque() const { return tau_sensor_; }
   // Recomputes the sensor torque at the current state for a held torque.
-  void resample_sensor(const VecN& tau, const VecN& dist) {
-    Deriv unused;
-    derivative(s_, tau, dist, &unused, &tau_sensor_);
-  }
+  void resample_sensor(const VecN& tau, const VecN& dist);
   const PlantState& state() const { return s_; }
   const PlantParams& params() const { return p_; }
   // True friction (motor side) at link-equivalent rotor velocity v, angle q.
   static double friction(const TrueFriction& f, double v, double q);
 
  private:
-  struct Deriv {
-    VecN dq, dqd, dth, dthd;
-  };
-  void derivative(const PlantState& x, const VecN& tau, const VecN& dist, Deriv* d,
-                  VecN* tau_sensor) const;
+  static constexpr int kMaxDim = 4 * kMaxJoints;  // [q, qd, theta, thetad]
+  enum class Kind { kRigid2, kRigidN, kSpring };
+  // One RK4 step of length dt from x_, the disturbance at its start, middle
+  // and end.
+  void rk4_step(const double* tau, const double* d0, const double* dm, const double* d1, double dt);
+  // dx = f(x); when tau_sensor is not null also the sensor torque.
+  void derivative(const double* x, const double* tau, const double* dist, double* dx,
+                  double* tau_sensor) const;
+  void derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
+                         double* tau_sensor) const;
+  void derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
+                        double* tau_sensor) const;
+  void derivative_spring(const double* x, const double* tau, const double* dist, double* dx,
+                         double* tau_sensor) const;
+  void finish_advance(const double* tau, const double* dist_end);
+  void publish();  // x_ -> s_
+
   PlantParams p_;
+  Kind kind_;
+  int n_;
+  int dim_;  // 2n (rigid) or 4n (spring)
+  bool mode_b_;
+  double x_[kMaxDim];
   PlantState s_;
   VecN tau_sensor_;
-  VecN spring_damping_;
+  double gear_[kMaxJoints], rotor_im_[kMaxJoints], spring_damping_[kMaxJoints];
+  // Rotor inertia R = sum_i Im a_i a_i^T, a_i = gamma_i e_i + sum_{j<i} e_j,
+  // in link coordinates (rigid) or the constant part of the [q; theta] mass
+  // matrix (spring; row stride 2 kMaxJoints).
+  double rotor_[2 * kMaxJoints][2 * kMaxJoints];
+  // Closed-form 2-joint terms: M = [k0 + 2 k1 c2, k2 + k1 c2; k2 + k1 c2, k3],
+  // gravity g1 c1 + g2 c12 (joint 1) and g2 c12 (joint 2).
+  double k0_ = 0.0, k1_ = 0.0, k2_ = 0.0, k3_ = 0.0, g1_ = 0.0, g2_ = 0.0;
 };
 
 template <typename Disturbance>
 void Plant::advance(const VecN& tau, double h, double t0, const Disturbance& disturbance) {
-  const int n = p_.n;
+  const int n = n_;
   const int steps = p_.substeps_per_cycle;
   const double dt = h / steps;
-  VecN dist(n), dist_mid(n), dist_end(n);
-  Deriv k1, k2, k3, k4;
-  PlantState x;
+  double u[kMaxJoints], d0[kMaxJoints], dm[kMaxJoints], d1[kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    u[i] = tau[i];
+    d0[i] = disturbance(t0, i);
+  }
   for (int step = 0; step < steps; ++step) {
     const double t = t0 + step * dt;
+    // The end of the last substep is the end of the period exactly.
+    const double t_end = (step + 1 == steps) ? t0 + h : t + dt;
     for (int i = 0; i < n; ++i) {
-      dist[i] = disturbance(t, i);
-      dist_mid[i] = disturbance(t + 0.5 * dt, i);
-      dist_end[i] = disturbance(t + dt, i);
+      dm[i] = disturbance(t + 0.5 * dt, i);
+      d1[i] = disturbance(t_end, i);
     }
-    auto stage = [&](const Deriv& k, double a) {
-      x.q = s_.q + a * k.dq;
-      x.qd = s_.qd + a * k.dqd;
-      x.theta = s_.theta + a * k.dth;
-      x.thetad = s_.thetad + a * k.dthd;
-    };
-    derivative(s_, tau, dist, &k1, nullptr);
-    stage(k1, 0.5 * dt);
-    derivative(x, tau, dist_mid, &k2, nullptr);
-    stage(k2, 0.5 * dt);
-    derivative(x, tau, dist_mid, &k3, nullptr);
-    stage(k3, dt);
-    derivative(x, tau, dist_end, &k4, nullptr);
-    const double w = dt / 6.0;
-    s_.q += w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-    s_.qd += w * (k1.dqd + 2.0 * k2.dqd + 2.0 * k3.dqd + k4.dqd);
-    s_.theta += w * (k1.dth + 2.0 * k2.dth + 2.0 * k3.dth + k4.dth);
-    s_.thetad += w * (k1.dthd + 2.0 * k2.dthd + 2.0 * k3.dthd + k4.dthd);
+    rk4_step(u, d0, dm, d1, dt);
+    for (int i = 0; i < n; ++i) d0[i] = d1[i];  // the next substep starts here
+  }
+  if (steps <= 0) {
+    for (int i = 0; i < n; ++i) d0[i] = disturbance(t0 + h, i);
   }
   // Sample the sensor at the end of the interval under the held torque.
-  VecN dist_now(n);
-  for (int i = 0; i < n; ++i) dist_now[i] = disturbance(t0 + h, i);
-  resample_sensor(tau, dist_now);
+  finish_advance(u, d0);
 }
 
 }  // namespace mrm::sim
