@@ -1,0 +1,175 @@
+# A 6-joint chain: the same modules as the 2-joint bench, six of them with
+# parallel axes in a vertical plane (gravity acts on all; each joint sees the
+# rotor coupling of every joint before it). Shows that nothing is specialised
+# to two joints. Lighter, shorter outer links keep the gravity load of joint 1
+# (about 20 Nm at the link, 0.2 Nm at the motor) inside the 0.5 Nm motor limit. Every key is required; units
+# are in the key names. The controller's model estimates (Table 1) are under
+# each joint's `controller`; the gains of Table 1's conditions are in
+# conditions.yaml; the situations of Table 2 in situations.yaml.
+bench:
+  name: six-joint vertical chain
+  conditions_file: conditions.yaml
+  situations_file: situations.yaml
+  period_s: 0.001                 # control period h (1 kHz)
+  amplifier_watchdog_cycles: 5    # simulated amplifier: no valid command for this many cycles -> zero torque
+  lockstep_timeout_s: 0.5         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
+
+safety:                           # every joint module's supervision (firmware/module/safety_params.h)
+  sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
+  fallback_mode: 0                # 0 zero torque | 1 damping with a torque cap
+  fallback_damping_nms_per_rad: 5.0e-3
+  fallback_torque_cap_nm: 0.05
+  position_limit_rad: 3.2
+  position_warn_rad: 3.0
+  velocity_limit_rad_s: 3.0
+  velocity_warn_rad_s: 2.0
+  sync_timeout_s: 0.5
+  sensor_deadline_s: 0.02
+  status_every_cycles: 100
+
+plant:
+  gravity_m_s2: 9.81
+  sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
+  spring_stiffness_nm_per_rad: 1.0e4
+  spring_damping_ratio: 0.07
+  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s); spring needs >= 100
+  disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
+
+sensors:
+  encoder_resolution_rad: 7.7e-6
+  torque_bias_nm: 0.015
+  torque_noise_sigma_nm: 0.01
+
+joints:
+  - link_mass_kg: 1.5
+    link_length_m: 0.2
+    link_com_m: 0.1
+    link_inertia_kgm2: 0.008
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 1
+    trajectory_scale: 1.0
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 1.2
+    link_length_m: 0.2
+    link_com_m: 0.1
+    link_inertia_kgm2: 0.006
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 2
+    trajectory_scale: 1.0
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 1.0
+    link_length_m: 0.18
+    link_com_m: 0.09
+    link_inertia_kgm2: 0.004
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 1
+    trajectory_scale: 0.6
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 0.8
+    link_length_m: 0.15
+    link_com_m: 0.075
+    link_inertia_kgm2: 0.0025
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 2
+    trajectory_scale: 0.6
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 0.6
+    link_length_m: 0.12
+    link_com_m: 0.06
+    link_inertia_kgm2: 0.0012
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 1
+    trajectory_scale: 0.4
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+  - link_mass_kg: 0.4
+    link_length_m: 0.1
+    link_com_m: 0.05
+    link_inertia_kgm2: 0.0006
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    disturbance_gain: 1.0
+    trajectory_of_joint: 2
+    trajectory_scale: 0.4
+    true_friction:
+      bf_nms_per_rad: 13.0e-3
+      fc_nm: 34.0e-3
+      fs_nm: 36.0e-3
+      ftau_s2_per_rad2: 22.0
+      fq_amplitude_nm: 3.0e-3
+      fq_wavenumber: 3.0
+      stiction_v_rad_s: 5.0e-3
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0

@@ -1,0 +1,39 @@
+// The code is not specialised to two joints: the 6-joint chain of
+// config/chain_6joint.yaml runs through the same runner, every joint tracks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_bus/lockstep_runner.h"
+#include "tools/common/config_loader.h"
+
+namespace mrm {
+namespace {
+
+TEST(SixJointChain, EveryJointTracksEverySituation) {
+  sim::BenchConfig b;
+  std::string error;
+  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/chain_6joint.yaml", &b, &error)) << error;
+  ASSERT_EQ(b.plant.n, 6);
+  for (const char* s : {"delighting", "sadness", "fusion"}) {
+    sim::RunSpec spec;
+    spec.bench = &b;
+    spec.situation = &b.situations.at(s);
+    spec.controller = control::ControllerKind::kAdrc;
+    spec.seed = spec.situation->seed;
+    spec.duration_s = 25.0;  // past the first events at 20 s
+    const sim::RunResult r = sim::run_lockstep(spec);
+    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_EQ(r.joints.size(), 6u);
+    for (const sim::JointMetrics& m : r.joints) {
+      SCOPED_TRACE(std::string(s) + " joint " + std::to_string(m.joint));
+      EXPECT_TRUE(std::isfinite(m.rms_vel_err_rad_s));
+      EXPECT_LT(m.max_abs_pos_err_rad, 0.03);
+      EXPECT_LT(m.saturation_fraction, 0.01);
+    }
+    for (const module::ModuleCounters& c : r.modules) EXPECT_EQ(c.faults, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace mrm

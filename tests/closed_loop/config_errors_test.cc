@@ -1,0 +1,102 @@
+// A config file with a missing, unknown or out-of-range key fails to load with
+// a message that names the file and the key; nothing runs half-configured.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "tools/common/config_loader.h"
+
+namespace mrm {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Copies config/ to a temp dir, applies an edit to one file, loads the bench.
+std::string load_with(const std::string& file, const std::string& from, const std::string& to) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("cfg_" + std::to_string(std::rand()));
+  fs::create_directories(dir);
+  for (const char* f : {"bench_2joint.yaml", "conditions.yaml", "situations.yaml"}) {
+    fs::copy_file(fs::path(MRM_SOURCE_DIR) / "config" / f, dir / f, fs::copy_options::overwrite_existing);
+  }
+  std::string text = slurp(dir / file);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test edit not found: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  std::ofstream(dir / file) << text;
+  sim::BenchConfig b;
+  std::string error;
+  const bool ok = config::load_bench((dir / "bench_2joint.yaml").string(), &b, &error);
+  return ok ? "" : error;
+}
+
+TEST(ConfigErrors, TheShippedFilesLoad) {
+  sim::BenchConfig b;
+  std::string error;
+  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &b, &error)) << error;
+  EXPECT_EQ(b.situations.size(), 3u);
+  EXPECT_EQ(b.control.size(), 3u);
+}
+
+TEST(ConfigErrors, MissingKeyNamesFileAndKey) {
+  const std::string e = load_with("bench_2joint.yaml", "    link_com_m: 0.14\n", "");
+  EXPECT_NE(e.find("bench_2joint.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("link_com_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("joints[0]"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, UnknownKeyNamesFileAndKey) {
+  const std::string e = load_with("conditions.yaml", "  rho_f_nm: 3.0e-3\n", "  rho_f_nm: 3.0e-3\n  rho_typo_nm: 1\n");
+  EXPECT_NE(e.find("conditions.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("rho_typo_nm"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, OutOfRangeNamesKeyRangeAndUnit) {
+  const std::string e = load_with("bench_2joint.yaml", "link_mass_kg: 2.0", "link_mass_kg: -2.0");
+  EXPECT_NE(e.find("joints[0].link_mass_kg"), std::string::npos) << e;
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("kg"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, MissingControllerParameterNamesItsUnit) {
+  const std::string e = load_with("conditions.yaml", "  eso_omega0_rad_s: 200.0", "");
+  EXPECT_NE(e.find("eso_omega0_rad_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("rad/s"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
+  const std::string e = load_with("situations.yaml", "{start_s: 20, end_s: 28, amplitude_nm: 0.3",
+                                  "{start_s: 20, end_s: 28, amplitude_nm: 0.9");
+  EXPECT_NE(e.find("situations.delighting.handshakes[0].amplitude_nm"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
+  const std::string e = load_with("conditions.yaml", "eso_omega0_rad_s: 200.0", "eso_omega0_rad_s: 900.0");
+  EXPECT_NE(e.find("eso_omega0_rad_s * period_s"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, SyntaxErrorGivesLine) {
+  const std::string e = load_with("situations.yaml", "situations:", "situations: [");
+  EXPECT_NE(e.find("situations.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("line"), std::string::npos) << e;
+}
+
+TEST(ConfigErrors, MissingFileIsNamed) {
+  sim::BenchConfig b;
+  std::string error;
+  EXPECT_FALSE(config::load_bench("/nonexistent/bench.yaml", &b, &error));
+  EXPECT_NE(error.find("/nonexistent/bench.yaml"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace mrm

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs, from Debian's packages, whatever this project needs and the
+# machine lacks; does nothing when everything is there. Debian 12 (bookworm).
+#   tools/setup-deps.sh           build + test + bench dependencies
+set -euo pipefail
+
+packages=(
+  # build
+  build-essential cmake pkg-config
+  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  # a real vcan0 on a kernel without CAN: user-mode Linux (tools/with-vcan)
+  user-mode-linux kmod iproute2 can-utils
+  # loop timing yardstick (tools/loop-latency), plots (tools/report), trace interop tests
+  rt-tests gnuplot-nox python3 python3-can
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "setup-deps: installing ${missing[*]}"
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    sudo_cmd=(sudo)
+  else
+    echo "setup-deps: not root and no sudo: install as root: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq || echo "setup-deps: apt-get update failed; trying the cached lists" >&2
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
