@@ -7,3 +7,12 @@ foreach(_d IN LISTS _subdirs)
     add_subdirectory(${_d})
   endif()
 endforeach()
+
+# `cmake --build build --target mrm-tools`: the commands only, without the tests
+# (what the README's main command needs).
+add_custom_target(mrm-tools)
+foreach(_t mrm-lab mrm-sim mrm-joint mrm-trace)
+  if(TARGET ${_t})
+    add_dependencies(mrm-tools ${_t})
+  endif()
+endforeach()

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The main command of the README: installs what is missing, builds, and runs
+# the paper's three emotional-pHRI situations
+#   1. in one process with every controller (full 120 s each, the fast path),
+#   2. on a real CAN bus (vcan0; inside user-mode Linux where the kernel has
+#      no CAN): mrm-sim plus one mrm-joint process per joint, in lock-step,
+#      the three situations side by side, each checked bit for bit against 1.,
+#   3. and writes the report (figures + metrics table).
+#   tools/run-bench.sh [--bus-duration S] [--out DIR] [--no-bus]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bus_duration=40
+out=results
+bus=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --bus-duration) bus_duration="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --no-bus) bus=0; shift ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run-bench: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+tools/setup-deps.sh
+cmake --preset default >/dev/null
+cmake --build --preset default --target mrm-tools
+
+echo "== 1. in-process: 3 situations x 3 controllers, 120 s each"
+build/mrm-lab run --situation all --controller all --out "$out/inproc"
+
+if [ "$bus" = 1 ]; then
+  echo "== 2. on vcan0: mrm-sim + 2 mrm-joint processes per situation, lock-step, ${bus_duration} s each"
+  mkdir -p "$out/bus"
+  pids=()
+  for s in delighting sadness fusion; do
+    tools/with-vcan -- build/mrm-lab run --bus vcan0 --situation "$s" --controller adrc \
+      --duration "$bus_duration" --out "$out/bus/$s" --quiet >"$out/bus-$s.log" 2>&1 &
+    pids+=($!)
+  done
+  fail=0
+  for p in "${pids[@]}"; do wait "$p" || fail=1; done
+  for s in delighting sadness fusion; do
+    tail -n 3 "$out/bus-$s.log" | head -n 2
+    rows=$(awk -v d="$bus_duration" 'BEGIN { printf "%d", d * 1000 + 1 }')
+    if cmp -s <(head -n "$rows" "$out/inproc/${s}_adrc.csv") "$out/bus/$s/${s}_adrc.csv"; then
+      echo "   $s: the bus run equals the in-process run bit for bit ($((rows - 1)) cycles)"
+    else
+      echo "   $s: the bus run DIFFERS from the in-process run" >&2
+      fail=1
+    fi
+  done
+  [ "$fail" = 0 ] || { echo "run-bench: the bus part failed; logs in $out/bus-*.log" >&2; exit 1; }
+fi
+
+if [ -x tools/report/make-report ]; then
+  echo "== 3. report"
+  tools/report/make-report "$out/inproc"
+fi
