@@ -101,9 +101,19 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
 }
 
 void JointModule::on_sync(uint32_t cycle) noexcept {
+  ++counters_.syncs;
+  open_cycle(cycle);
+}
+
+void JointModule::local_tick() noexcept {
+  if (!synced_) return;
+  ++counters_.local_ticks;
+  open_cycle(sync_cycle_ + 1);
+}
+
+void JointModule::open_cycle(uint32_t cycle) noexcept {
   // A cycle that never got a valid sample runs now, on held data.
   if (synced_ && !stepped_) run_cycle();
-  ++counters_.syncs;
   synced_ = true;
   sync_cycle_ = cycle;
   fresh_ = false;

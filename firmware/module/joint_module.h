@@ -37,6 +37,7 @@ struct ModuleCounters {
   uint64_t tx_failures = 0;      // CanPort::send not kOk
   uint64_t faults = 0;
   uint64_t syncs = 0;
+  uint64_t local_ticks = 0;      // real-time mode: cycles opened on the joint's own clock
 };
 
 struct JointModuleConfig {
@@ -64,6 +65,11 @@ class JointModule {
   void run_cycle() noexcept;
   // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
   void on_sync_timeout() noexcept;
+  // HARD-REAL-TIME. Real-time mode: a period of the joint's own clock passed
+  // without a SYNC. Opens the next cycle (index extrapolated from the last
+  // SYNC: +1) so run_cycle() holds the data and supervision counts it; N such
+  // cycles latch kSensorTimeout. No-op before the first SYNC.
+  void local_tick() noexcept;
   // Announces the node while no SYNC drives it (the heartbeat producer of
   // CiA 301): a bench master that starts later still finds every joint.
   void idle_heartbeat() noexcept { send_heartbeat(); }
@@ -85,6 +91,7 @@ class JointModule {
  private:
   void on_nmt(const NmtMsg& m) noexcept;
   void on_sync(uint32_t cycle) noexcept;
+  void open_cycle(uint32_t cycle) noexcept;
   void on_sensor(const CanFrame& f) noexcept;
   void enter_fault(FaultCode code, uint32_t detail) noexcept;
   void enter_preop() noexcept;

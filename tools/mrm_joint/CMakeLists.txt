@@ -1,4 +1,4 @@
-add_library(mrm_joint_runtime STATIC lockstep_driver.cc telemetry.cc)
+add_library(mrm_joint_runtime STATIC lockstep_driver.cc loop_stats.cc realtime_loop.cc telemetry.cc)
 target_include_directories(mrm_joint_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_joint_runtime PUBLIC mrm_module Threads::Threads)
 

@@ -24,7 +24,8 @@ DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
   while (!stop->load(std::memory_order_relaxed)) {
     const int64_t now = clock->now_ns();
     int64_t wait = std::max<int64_t>(0, last_sync + sync_timeout_ns - now);
-    if (m->cycle_pending()) wait = std::min(wait, std::max<int64_t>(0, last_sync + deadline_ns - now));
+    if (m->cycle_pending())
+      wait = std::min(wait, std::max<int64_t>(0, last_sync + deadline_ns - now));
     if (!seen_sync) wait = std::min<int64_t>(wait, 100'000'000);
     wait = std::min<int64_t>(wait, 100'000'000);  // wake at least every 100 ms to see *stop
     RxFrame rx;

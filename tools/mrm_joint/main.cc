@@ -1,44 +1,128 @@
 // mrm-joint: one joint module's controller as a process on a CAN bus.
 //   mrm-joint --joint 1 --can vcan0 --situation delighting [--controller adrc]
+//   mrm-joint --joint 1 --realtime --rt-priority 80 --cpu 1 --mlockall ...
 // It reads only its own joint's frames (decentralized), answers every SYNC
 // with a torque command, reports STATUS/heartbeat/EMCY, and on SIGINT/SIGTERM
-// prints its counters and exits.
+// prints its counters and exits. --lockstep (default): the SYNC frame is the
+// clock. --realtime: a fixed-rate loop on CLOCK_MONOTONIC (realtime_loop.h);
+// SIGUSR1 prints its timing statistics.
+//
+// Threads: the control loop runs on the main thread (the one rt_setup()
+// prepares); a signal thread (sigwait: SIGINT/SIGTERM stop, SIGUSR1 report,
+// rate-limited overrun warnings) and the telemetry writer are started before
+// rt_setup(), so they inherit neither SCHED_FIFO nor the CPU pinning.
+#include <pthread.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
+#include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tools/common/config_loader.h"
 #include "tools/mrm_joint/lockstep_driver.h"
+#include "tools/mrm_joint/realtime_loop.h"
 #include "tools/mrm_joint/telemetry.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+
+// SIGINT/SIGTERM stop the loop, SIGUSR1 prints the loop's statistics (a
+// snapshot through the loop's lock-free ring), SIGUSR2 ends this thread.
+// Overruns are reported at most once a second (ros2_control style).
+void signal_thread(const sigset_t* set, mrm::joint::RealtimeLoop* loop, int joint) {
+  uint64_t reported_overruns = 0;
+  char who[32];
+  std::snprintf(who, sizeof who, "mrm-joint %d", joint);
+  for (;;) {
+    const timespec one_second{1, 0};
+    const int sig = sigtimedwait(set, nullptr, &one_second);
+    if (sig == SIGUSR2) return;
+    if (sig == SIGINT || sig == SIGTERM) g_stop.store(true);
+    if (sig == SIGUSR1) {
+      if (!loop) {
+        std::fprintf(stderr, "%s: SIGUSR1: timing statistics exist in --realtime mode only\n", who);
+      } else {
+        loop->request_snapshot();
+        mrm::joint::LoopStats snap;
+        bool got = false;
+        for (int i = 0; i < 200 && !(got = loop->take_snapshot(&snap)); ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        if (got) {
+          print_loop_stats(snap, loop->options().period_ns, who, stderr);
+        } else {
+          std::fprintf(stderr, "%s: SIGUSR1: the loop posted no snapshot within 200 ms\n", who);
+        }
+      }
+    }
+    if (loop && loop->overruns() > reported_overruns) {
+      reported_overruns = loop->overruns();
+      std::fprintf(
+          stderr,
+          "%s: overrun: %llu cycles ended past their deadline so far, %llu periods skipped\n", who,
+          (unsigned long long)reported_overruns, (unsigned long long)loop->missed_cycles());
+    }
+  }
+}
+
+nlohmann::json stage_json(const mrm::joint::StageStats& s) {
+  return {{"min_us", s.n ? s.min_ns / 1e3 : 0.0},
+          {"mean_us", s.mean_ns() / 1e3},
+          {"max_us", s.max_ns / 1e3}};
+}
+
+nlohmann::json timing_json(const mrm::joint::LoopStats& s, int64_t period_ns) {
+  return {{"period_us", period_ns / 1e3},
+          {"cycles", s.cycles},
+          {"overruns", s.overruns},
+          {"missed_cycles", s.missed_cycles},
+          {"local_ticks", s.local_ticks},
+          {"sync_timeouts", s.sync_timeouts},
+          {"frames", s.frames},
+          {"rx_errors", s.rx_errors},
+          {"tx_failures", s.tx_failures},
+          {"wake_us",
+           {{"min", s.wake.count ? s.wake.min_ns / 1e3 : 0.0},
+            {"p50", s.wake.percentile_us(0.5)},
+            {"p99", s.wake.percentile_us(0.99)},
+            {"max", s.wake.max_ns / 1e3},
+            {"mean", s.wake.mean_us()},
+            {"overflow", s.wake.overflow}}},
+          {"read", stage_json(s.read)},
+          {"compute", stage_json(s.compute)},
+          {"write", stage_json(s.write)},
+          {"busy", stage_json(s.busy)}};
+}
 
 void print_counters(const mrm::module::JointModule& m, FILE* out) {
   const mrm::module::ModuleCounters& c = m.counters();
-  std::fprintf(out,
-               "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
-               "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu\n",
-               m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
-               (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
-               (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
-               (unsigned long long)c.bad_length, (unsigned long long)c.stale,
-               (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
-               (unsigned long long)c.late, (unsigned long long)c.commands_sent,
-               (unsigned long long)c.tx_failures);
+  std::fprintf(
+      out,
+      "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
+      "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu\n",
+      m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
+      (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
+      (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
+      (unsigned long long)c.bad_length, (unsigned long long)c.stale,
+      (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id, (unsigned long long)c.late,
+      (unsigned long long)c.commands_sent, (unsigned long long)c.tx_failures);
 }
 
-bool write_stats(const std::string& path, const mrm::module::JointModule& m) {
+bool write_stats(const std::string& path, const mrm::module::JointModule& m,
+                 const mrm::joint::RealtimeLoop* loop) {
   const mrm::module::ModuleCounters& c = m.counters();
   nlohmann::json j = {{"joint", m.node()},
                       {"drive_state", mrm::to_string(m.drive_state())},
@@ -55,7 +139,10 @@ bool write_stats(const std::string& path, const mrm::module::JointModule& m) {
                       {"commands_sent", c.commands_sent},
                       {"tx_failures", c.tx_failures},
                       {"faults", c.faults},
-                      {"syncs", c.syncs}};
+                      {"syncs", c.syncs},
+                      {"local_ticks", c.local_ticks},
+                      {"mode", loop ? "realtime" : "lockstep"}};
+  if (loop) j["timing"] = timing_json(loop->stats(), loop->options().period_ns);
   std::ofstream f(path + ".tmp");
   f << j.dump(2) << "\n";
   f.close();
@@ -69,10 +156,15 @@ int main(int argc, char** argv) {
   std::string iface = "vcan0", config = MRM_DEFAULT_CONFIG, situation = "delighting",
               controller = "adrc", log_path, stats_path;
   bool lockstep = true, realtime = false, auto_start = false;
-  app.add_option("--joint", joint, "joint number N (1-based); its CAN node id is N")->required()
+  int rt_priority = 0, cpu = -1;
+  size_t prefault_kib = 0;
+  bool mlock = false, require_rt = false;
+  app.add_option("--joint", joint, "joint number N (1-based); its CAN node id is N")
+      ->required()
       ->check(CLI::Range(1, 63));
   app.add_option("--can", iface, "CAN interface (vcan0, can0)")->capture_default_str();
-  app.add_option("--config", config, "bench file (YAML)")->capture_default_str()
+  app.add_option("--config", config, "bench file (YAML)")
+      ->capture_default_str()
       ->check(CLI::ExistingFile);
   app.add_option("--situation", situation,
                  "situation whose control condition and trajectory this joint runs")
@@ -80,11 +172,19 @@ int main(int argc, char** argv) {
   app.add_option("--controller", controller, "adrc | baseline-sgn | baseline-sat")
       ->capture_default_str();
   auto* ls = app.add_flag("--lockstep", lockstep, "clock from the simulator's SYNC (default)");
-  app.add_flag("--realtime", realtime, "fixed-rate loop on CLOCK_MONOTONIC (see tools/loop-latency)")
+  app.add_flag("--realtime", realtime,
+               "fixed-rate loop on CLOCK_MONOTONIC (see tools/loop-latency)")
       ->excludes(ls);
   app.add_flag("--auto-start", auto_start, "go operational without waiting for NMT start");
-  app.add_option("--log", log_path, "write per-cycle telemetry CSV here (through a lock-free ring)");
+  app.add_option("--log", log_path,
+                 "write per-cycle telemetry CSV here (through a lock-free ring)");
   app.add_option("--stats", stats_path, "write the counters as JSON here on exit");
+  app.add_option("--rt-priority", rt_priority, "run the loop SCHED_FIFO at this priority (1..99)")
+      ->check(CLI::Range(1, 99));
+  app.add_option("--cpu", cpu, "pin the loop thread to this CPU")->check(CLI::NonNegativeNumber);
+  app.add_flag("--mlockall", mlock, "lock all memory (mlockall MCL_CURRENT|MCL_FUTURE)");
+  app.add_option("--prefault-kib", prefault_kib, "pre-fault this much of the loop's stack (KiB)");
+  app.add_flag("--require-rt", require_rt, "exit (status 5) if any real-time setup step fails");
   CLI11_PARSE(app, argc, argv);
 
   mrm::sim::BenchConfig bench;
@@ -105,12 +205,9 @@ int main(int argc, char** argv) {
   }
   mrm::control::ControllerKind kind;
   if (!mrm::control::parse_controller_kind(controller.c_str(), &kind)) {
-    std::fprintf(stderr, "mrm-joint: --controller %s: expected adrc, baseline-sgn or baseline-sat\n",
+    std::fprintf(stderr,
+                 "mrm-joint: --controller %s: expected adrc, baseline-sgn or baseline-sat\n",
                  controller.c_str());
-    return 2;
-  }
-  if (realtime) {
-    std::fprintf(stderr, "mrm-joint: --realtime is not in this build yet; use --lockstep\n");
     return 2;
   }
   const mrm::sim::Situation& sit = bench.situations.at(situation);
@@ -132,30 +229,84 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-joint: cannot set CAN filters on %s\n", iface.c_str());
     return 3;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // Every thread started from here on inherits this mask; the signal thread
+  // takes the signals with sigtimedwait, the loop is never interrupted.
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaddset(&sigs, sig);
+  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+
   mrm::joint::TelemetryLogger telemetry;
   if (!log_path.empty() && !telemetry.start(log_path, &error)) {
     std::fprintf(stderr, "mrm-joint: --log: %s\n", error.c_str());
     return 2;
   }
+  mrm::joint::TelemetryLogger* telemetry_ptr = log_path.empty() ? nullptr : &telemetry;
   mrm::MonotonicClock clock;
-  mrm::module::JointModule module(cfg, port.get());
+  std::unique_ptr<mrm::joint::RealtimeLoop> loop;
+  if (realtime) {
+    mrm::joint::RealtimeLoopOptions ro;
+    ro.period_ns = static_cast<int64_t>(std::llround(cfg.control.period_s * 1e9));
+    ro.sync_timeout_ns = static_cast<int64_t>(std::llround(bench.safety.sync_timeout_s * 1e9));
+    loop = std::make_unique<mrm::joint::RealtimeLoop>(port.get(), &clock, ro, telemetry_ptr);
+  }
+  std::thread signals(signal_thread, &sigs, loop.get(), joint);
+  auto finish_threads = [&] {
+    pthread_kill(signals.native_handle(), SIGUSR2);
+    signals.join();
+  };
+
+  if (rt_priority > 0 || cpu >= 0 || mlock || prefault_kib > 0) {
+    mrm::RtOptions rt;
+    rt.lock_memory = mlock;
+    rt.fifo_priority = rt_priority;
+    rt.cpu = cpu;
+    rt.prefault_stack_kib = prefault_kib;
+    const mrm::RtResult r = mrm::rt_setup(rt);
+    if (!r.ok) {
+      // Said once, here; the loop then runs with what it got.
+      std::fprintf(stderr, "mrm-joint %d: real-time setup incomplete%s:\n%s", joint,
+                   require_rt ? " (--require-rt: exiting)" : ", running on without it",
+                   r.message.c_str());
+      if (!r.message.empty() && r.message.back() != '\n') std::fputc('\n', stderr);
+      if (require_rt) {
+        finish_threads();
+        if (telemetry_ptr) telemetry.stop(&error);
+        return 5;
+      }
+    }
+  } else if (require_rt) {
+    std::fprintf(stderr,
+                 "mrm-joint: --require-rt without --rt-priority/--cpu/--mlockall/--prefault-kib\n");
+    finish_threads();
+    if (telemetry_ptr) telemetry.stop(&error);
+    return 2;
+  }
+
+  mrm::module::JointModule module(cfg, loop ? loop->module_port() : port.get());
   module.boot();
-  const mrm::joint::DriverStats st = mrm::joint::run_lockstep(
-      &module, port.get(), &clock, bench.safety, log_path.empty() ? nullptr : &telemetry, &g_stop);
+  if (loop) {
+    loop->run(&module, &g_stop);
+  } else {
+    mrm::joint::run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr, &g_stop);
+  }
+  finish_threads();
   int rc = 0;
-  if (!log_path.empty() && !telemetry.stop(&error)) {
+  if (telemetry_ptr && !telemetry.stop(&error)) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
     rc = 1;
   }
   print_counters(module, stderr);
+  if (loop) {
+    char who[32];
+    std::snprintf(who, sizeof who, "mrm-joint %d", joint);
+    print_loop_stats(loop->stats(), loop->options().period_ns, who, stderr);
+  }
   if (telemetry.dropped()) {
     std::fprintf(stderr, "mrm-joint %d: telemetry dropped %llu samples (ring full)\n", joint,
                  (unsigned long long)telemetry.dropped());
   }
-  (void)st;
-  if (!stats_path.empty() && !write_stats(stats_path, module)) {
+  if (!stats_path.empty() && !write_stats(stats_path, module, loop.get())) {
     std::fprintf(stderr, "mrm-joint: cannot write %s\n", stats_path.c_str());
     rc = 1;
   }

@@ -6,7 +6,7 @@
 
 namespace mrm::joint {
 
-TelemetrySample make_sample(const module::JointModule& m) noexcept {
+TelemetrySample make_sample(const module::JointModule& m, uint64_t loop_cycle) noexcept {
   const control::ControlOutput& o = m.last_output();
   TelemetrySample s;
   s.cycle = m.sync_cycle();
@@ -20,6 +20,8 @@ TelemetrySample make_sample(const module::JointModule& m) noexcept {
   s.s = o.s;
   s.state = static_cast<uint8_t>(m.drive_state());
   s.fault = static_cast<uint8_t>(m.fault());
+  s.held_cycles = m.counters().held_cycles;
+  s.loop_cycle = loop_cycle;
   return s;
 }
 
@@ -30,15 +32,18 @@ bool TelemetryLogger::start(const std::string& path, std::string* error) {
     *error = "cannot create " + path + ".tmp: " + std::strerror(errno);
     return false;
   }
-  std::fputs("cycle,t,q_meas,tau_f_meas,tau_cmd,x1,x2,x3,s,drive_state,fault\n", f_);
+  std::fputs(
+      "cycle,t,q_meas,tau_f_meas,tau_cmd,x1,x2,x3,s,drive_state,fault,held_cycles,loop_cycle\n",
+      f_);
   thread_ = std::thread([this] { run(); });
   return true;
 }
 
 namespace {
 void write_row(std::FILE* f, const TelemetrySample& s) {
-  std::fprintf(f, "%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%u\n", s.cycle, s.t, s.q,
-               s.tau_f, s.tau_cmd, s.x1, s.x2, s.x3, s.s, s.state, s.fault);
+  std::fprintf(f, "%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%u,%u,%llu,%llu\n", s.cycle,
+               s.t, s.q, s.tau_f, s.tau_cmd, s.x1, s.x2, s.x3, s.s, s.state, s.fault,
+               (unsigned long long)s.held_cycles, (unsigned long long)s.loop_cycle);
 }
 }  // namespace
 

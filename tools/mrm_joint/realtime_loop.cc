@@ -1,0 +1,119 @@
+#include "tools/mrm_joint/realtime_loop.h"
+
+#include "firmware/protocol/codec.h"
+
+namespace mrm::joint {
+
+namespace {
+uint32_t to_us_sat(int64_t ns) noexcept {
+  if (ns <= 0) return 0;
+  const int64_t us = (ns + 999) / 1000;
+  return us > 0xFFFFFFFF ? 0xFFFFFFFFu : static_cast<uint32_t>(us);
+}
+}  // namespace
+
+RealtimeLoop::RealtimeLoop(CanPort* bus, Clock* clock, const RealtimeLoopOptions& options,
+                           TelemetryLogger* telemetry) noexcept
+    : bus_(bus), clock_(clock), opt_(options), telemetry_(telemetry) {}
+
+// HARD-REAL-TIME.
+void RealtimeLoop::push_telemetry(const module::JointModule& m) noexcept {
+  const uint64_t c = m.counters().cycles;
+  if (telemetry_ && c != logged_cycles_) telemetry_->push(make_sample(m, stats_.cycles));
+  logged_cycles_ = c;
+}
+
+// HARD-REAL-TIME. Non-blocking drain; a module cycle closed by a later SYNC
+// (held data) is logged as it happens.
+void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
+  got_sync_ = false;
+  for (uint32_t i = 0; i < opt_.max_drain; ++i) {
+    RxFrame rx;
+    const CanRxResult r = bus_->receive(&rx, 0);
+    if (r != CanRxResult::kFrame) {
+      if (r == CanRxResult::kError) ++stats_.rx_errors;
+      break;
+    }
+    ++stats_.frames;
+    if (!(rx.frame.flags & CanFrame::kFlagError) &&
+        classify(rx.frame.id).type == MessageType::kSync) {
+      got_sync_ = true;
+      seen_sync_ = true;
+      sync_lost_ = false;
+      last_sync_ns_ = now;
+    }
+    m->handle_frame(rx.frame);
+    push_telemetry(*m);
+  }
+}
+
+// HARD-REAL-TIME.
+void RealtimeLoop::compute_stage(module::JointModule* m, int64_t now) noexcept {
+  if (seen_sync_ && !got_sync_) {
+    const int64_t since = now - last_sync_ns_;
+    if (static_cast<double>(since) >= opt_.local_tick_after_periods * opt_.period_ns) {
+      m->local_tick();  // runs a still-open cycle first (held data)
+      ++stats_.local_ticks;
+      push_telemetry(*m);
+    }
+    if (!sync_lost_ && since >= opt_.sync_timeout_ns) {
+      m->on_sync_timeout();
+      sync_lost_ = true;
+      ++stats_.sync_timeouts;
+    }
+  }
+  if (m->cycle_pending()) {
+    m->run_cycle();
+    push_telemetry(*m);
+  }
+  if (!seen_sync_ && now - last_idle_heartbeat_ns_ >= opt_.idle_heartbeat_ns) {
+    m->idle_heartbeat();
+    last_idle_heartbeat_ns_ = now;
+  }
+  if (++timing_phase_ >= opt_.timing_every_cycles) {
+    timing_phase_ = 0;
+    m->set_timing(stats_.wake.percentile_us(0.99), to_us_sat(stats_.wake.max_ns),
+                  to_us_sat(stats_.compute.max_ns));
+  }
+}
+
+// HARD-REAL-TIME.
+void RealtimeLoop::run(module::JointModule* m, const std::atomic<bool>* stop) noexcept {
+  const int64_t period = opt_.period_ns;
+  int64_t next = clock_->now_ns() + period;
+  last_idle_heartbeat_ns_ = next - opt_.idle_heartbeat_ns;  // first period: at once
+  tx_.flush(bus_);                                          // boot frames queued before the loop
+  while (!stop->load(std::memory_order_relaxed)) {
+    if (opt_.max_cycles && stats_.cycles >= opt_.max_cycles) break;
+    clock_->sleep_until(next);
+    const int64_t t_wake = clock_->now_ns();
+    stats_.wake.add(t_wake - next);
+    read_stage(m, t_wake);
+    const int64_t t_read = clock_->now_ns();
+    compute_stage(m, t_wake);
+    const int64_t t_compute = clock_->now_ns();
+    stats_.tx_failures += tx_.flush(bus_);
+    const int64_t t_write = clock_->now_ns();
+    stats_.read.add(t_read - t_wake);
+    stats_.compute.add(t_compute - t_read);
+    stats_.write.add(t_write - t_compute);
+    stats_.busy.add(t_write - t_wake);
+    ++stats_.cycles;
+    next += period;
+    if (t_write >= next) {
+      // Behind: count the periods that cannot be run on time and skip them.
+      const int64_t missed = (t_write - next) / period + 1;
+      next += missed * period;
+      ++stats_.overruns;
+      stats_.missed_cycles += static_cast<uint64_t>(missed);
+      overruns_.store(stats_.overruns, std::memory_order_relaxed);
+      missed_.store(stats_.missed_cycles, std::memory_order_relaxed);
+    }
+    if (snapshot_requested_.load(std::memory_order_acquire)) {
+      snapshot_requested_.store(false, std::memory_order_relaxed);
+      snapshots_.push(stats_);
+    }
+  }
+}
+
+}  // namespace mrm::joint
