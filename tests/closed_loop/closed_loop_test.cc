@@ -62,6 +62,24 @@ TEST_P(ClosedLoop, AdrcIsAtLeast3xBetterThanBaselineSgn) {
   }
 }
 
+// The paper claims |velocity error| < 1e-3 rad/s outside disturbances for the
+// proposed method in situation one. With the default sensors this law does not
+// reach it: the measured floor is about 2e-3 rad/s in the bulk (each 7.7e-6 rad
+// encoder count kicks the velocity through the robust terms' damping, which the
+// plant's negative Stribeck slope needs) and 4-6e-3 rad/s just outside velocity
+// reversals (friction sign change through the torque-feedback loop); see the
+// issue note for the measurements. This guards the floor we have against
+// regressions, 15 % above the figures measured on 2026-12-12 (4.35e-3, 5.61e-3).
+TEST(ClosedLoopFloor, DelightingQuietVelocityErrorStaysAtTheMeasuredFloor) {
+  const sim::RunResult& adrc = run("delighting", control::ControllerKind::kAdrc);
+  ASSERT_TRUE(adrc.ok) << adrc.error;
+  EXPECT_LT(adrc.joints[0].max_abs_vel_err_quiet_rad_s, 1.15 * 4.35e-3);
+  EXPECT_LT(adrc.joints[1].max_abs_vel_err_quiet_rad_s, 1.15 * 5.61e-3);
+  // The bulk of the quiet samples: the 99th percentile over the whole run.
+  EXPECT_LT(adrc.joints[0].p99_abs_vel_err_rad_s, 1.15 * 2.16e-3);
+  EXPECT_LT(adrc.joints[1].p99_abs_vel_err_rad_s, 1.15 * 2.21e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(Situations, ClosedLoop, ::testing::Values("delighting", "sadness", "fusion"));
 
 }  // namespace
