@@ -44,6 +44,8 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
     }
     m->handle_frame(rx.frame);
     push_telemetry(*m);
+    // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
+    if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
   }
 }
 
@@ -62,7 +64,10 @@ void RealtimeLoop::compute_stage(module::JointModule* m, int64_t now) noexcept {
       ++stats_.sync_timeouts;
     }
   }
-  if (m->cycle_pending()) {
+  // A cycle whose SYNC came this period but whose sample has not (yet) is
+  // left open for one period: the next SYNC, or the next period, closes it on
+  // held data. A cycle opened earlier, or by local_tick(), runs now.
+  if (m->cycle_ready() || (m->cycle_pending() && !got_sync_)) {
     m->run_cycle();
     push_telemetry(*m);
   }

@@ -6,7 +6,8 @@
 //            (the cycle index comes from the most recent SYNC: the simulator
 //            is the time master);
 //   compute: no SYNC for 1.5 periods -> JointModule::local_tick() (held data,
-//            supervision counts it); then run_cycle() if the cycle is open;
+//            supervision counts it); then run_cycle() if the cycle has its
+//            sample, or was opened before this period (held data);
 //   write:   flush the frames the module queued (TxBuffer) to the port.
 // A cycle that ends past the next deadline counts an overrun and skips ahead
 // over the missed periods. Wake-up latency (now - deadline) goes into a 1 µs

@@ -2,7 +2,8 @@
 // computes, and the loop's write stage flushes the queue to the bus. So every
 // frame of a cycle leaves in one place, and the stages can be timed apart.
 // Fixed capacity, no allocation; a frame beyond it is dropped and counted
-// (a cycle sends at most COMMAND, STATUS, heartbeat and EMCY: 4).
+// (a cycle sends at most COMMAND, STATUS, heartbeat and EMCY: 4; the read
+// stage flushes early when a backlog of SYNCs closes several cycles).
 #pragma once
 
 #include <cstddef>
@@ -14,7 +15,7 @@ namespace mrm::joint {
 
 class TxBuffer final : public CanPort {
  public:
-  static constexpr size_t kCapacity = 16;
+  static constexpr size_t kCapacity = 32;
 
   // HARD-REAL-TIME. Queues the frame; kQueueFull when the buffer is full.
   CanTxResult send(const CanFrame& frame) noexcept override {

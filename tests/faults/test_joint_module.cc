@@ -1,0 +1,356 @@
+// The joint module's state machine and supervision, in process, against a
+// capture port: boot, NMT, sensor supervision (missing / invalid for N
+// cycles), EMCY content, latching and reset, NaN handling, limits reported
+// apart from faults, and the damping fallback with its torque cap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "firmware/module/joint_module.h"
+#include "firmware/protocol/codec.h"
+#include "sim_bus/lockstep_runner.h"
+#include "tests/faults/capture_port.h"
+#include "tools/common/config_loader.h"
+
+namespace mrm::module {
+namespace {
+
+using test::CapturePort;
+
+JointModuleConfig BenchJoint1() {
+  sim::BenchConfig bench;
+  std::string error;
+  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
+      << error;
+  return sim::joint_module_config(bench, bench.situations.at("delighting"), 0,
+                                  control::ControllerKind::kAdrc);
+}
+
+class JointModuleTest : public ::testing::Test {
+ protected:
+  void Make(const JointModuleConfig& cfg) {
+    cfg_ = cfg;
+    m_ = std::make_unique<JointModule>(cfg_, &port_);
+  }
+  void SetUp() override { Make(BenchJoint1()); }
+
+  void Sync(uint32_t k) {
+    CanFrame f;
+    ASSERT_TRUE(written(encode_sync(SyncMsg{k}, &f)));
+    m_->handle_frame(f);
+    k_ = k;
+  }
+  CanFrame SensorFrame(uint32_t k, double q, bool corrupt = false) {
+    SensorMsg s;
+    s.position_rad = q;
+    s.cycle = cycle_byte(k);
+    s.alive = alive_.next();
+    CanFrame f;
+    EXPECT_TRUE(written(encode_sensor(cfg_.node, s, &f)));
+    if (corrupt) f.data[7] ^= 0x5A;
+    return f;
+  }
+  // One lock-step cycle: SYNC, the sample (unless missing), run.
+  void Cycle(double q, bool sample = true, bool corrupt = false) {
+    Sync(k_ + 1);
+    if (sample) m_->handle_frame(SensorFrame(k_, q, corrupt));
+    ASSERT_TRUE(m_->cycle_pending());
+    m_->run_cycle();
+  }
+  void Nmt(NmtCommand c) {
+    CanFrame f;
+    ASSERT_TRUE(written(encode_nmt(NmtMsg{c, cfg_.node}, &f)));
+    m_->handle_frame(f);
+  }
+  void Operational(double q = 0.0) {
+    m_->boot();
+    Cycle(q);
+    Nmt(NmtCommand::kStart);
+    ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
+    port_.clear();
+  }
+  CommandMsg LastCommand() {
+    const auto cmds = port_.of(MessageType::kCommand);
+    EXPECT_FALSE(cmds.empty());
+    CommandMsg c;
+    if (!cmds.empty()) {
+      EXPECT_EQ(decode_command(cmds.back(), cfg_.node, &c), DecodeResult::kOk);
+    }
+    return c;
+  }
+  std::vector<NmtState> Heartbeats() {
+    std::vector<NmtState> out;
+    for (const CanFrame& f : port_.of(MessageType::kHeartbeat)) {
+      HeartbeatMsg h;
+      EXPECT_EQ(decode_heartbeat(f, cfg_.node, &h), DecodeResult::kOk);
+      out.push_back(h.state);
+    }
+    return out;
+  }
+
+  JointModuleConfig cfg_;
+  CapturePort port_;
+  std::unique_ptr<JointModule> m_;
+  AliveCounter alive_;
+  uint32_t k_ = 99;
+};
+
+TEST_F(JointModuleTest, BootSendsBootUpThenPreOperationalHeartbeat) {
+  m_->boot();
+  EXPECT_EQ(Heartbeats(), (std::vector<NmtState>{NmtState::kBootUp, NmtState::kPreOperational}));
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  EXPECT_EQ(m_->drive_state(), DriveState::kReadyToSwitchOn);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+TEST_F(JointModuleTest, PreOperationalAnswersWithAmplifierOffThenStartEnables) {
+  m_->boot();
+  Cycle(0.01);
+  CommandMsg c = LastCommand();
+  EXPECT_FALSE(c.torque_enable);
+  EXPECT_EQ(c.motor_torque_nm, 0.0);
+  EXPECT_EQ(c.cycle, cycle_byte(k_));
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  EXPECT_EQ(m_->drive_state(), DriveState::kOperationEnabled);
+  EXPECT_EQ(Heartbeats().back(), NmtState::kOperational);
+  Cycle(0.01);
+  EXPECT_TRUE(LastCommand().torque_enable);
+}
+
+TEST_F(JointModuleTest, StartWithoutAnySampleStaysPreOperational) {
+  m_->boot();
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+}
+
+TEST_F(JointModuleTest, MissingSensorForNCyclesFaultsWithinNPlusOne) {
+  const int n = static_cast<int>(cfg_.safety.sensor_fault_cycles);
+  ASSERT_EQ(n, 3);
+  Operational();
+  int cycles_to_fault = 0;
+  for (int i = 1; i <= n + 1 && m_->fault() == FaultCode::kNone; ++i) {
+    Cycle(0.0, /*sample=*/false);
+    cycles_to_fault = i;
+  }
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  EXPECT_LE(cycles_to_fault, n + 1);
+  EXPECT_EQ(cycles_to_fault, n);  // the Nth held cycle latches it
+  EXPECT_EQ(m_->drive_state(), DriveState::kFault);
+  EXPECT_EQ(m_->counters().held_cycles, static_cast<uint64_t>(n));
+  // Zero torque, amplifier off, in the faulting cycle itself.
+  const CommandMsg c = LastCommand();
+  EXPECT_FALSE(c.torque_enable);
+  EXPECT_EQ(c.motor_torque_nm, 0.0);
+  EXPECT_EQ(m_->last_torque_nm(), 0.0);
+  // EMCY content (CiA 301 layout).
+  const auto emcy = port_.of(MessageType::kEmcy);
+  ASSERT_EQ(emcy.size(), 1u);
+  EXPECT_EQ(emcy[0].id, 0x081u);
+  EXPECT_EQ(emcy[0].len, 8);
+  EmcyMsg e;
+  ASSERT_EQ(decode_emcy(emcy[0], cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.error_code, 0x8130);  // lifeguard
+  EXPECT_EQ(emcy[0].data[0], 0x30);
+  EXPECT_EQ(emcy[0].data[1], 0x81);
+  EXPECT_EQ(e.error_register, 0x11);  // generic + communication
+  EXPECT_EQ(e.fault, FaultCode::kSensorTimeout);
+  EXPECT_EQ(e.cycle, cycle_byte(k_));
+  EXPECT_EQ(e.detail, static_cast<uint32_t>(n));
+}
+
+TEST_F(JointModuleTest, FewerThanNBadCyclesAreHeldAndCountedNotFaulted) {
+  Operational();
+  Cycle(0.0, true, /*corrupt=*/true);
+  Cycle(0.0, true, /*corrupt=*/true);
+  Cycle(0.0);
+  Cycle(0.0, /*sample=*/false);
+  Cycle(0.0, /*sample=*/false);
+  Cycle(0.0);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_EQ(m_->counters().held_cycles, 4u);
+  EXPECT_EQ(m_->counters().bad_crc, 2u);
+  EXPECT_TRUE(port_.of(MessageType::kEmcy).empty());
+  EXPECT_TRUE(LastCommand().torque_enable);
+}
+
+TEST_F(JointModuleTest, NInvalidCyclesFaultAsSensorInvalid) {
+  Operational();
+  for (int i = 0; i < 3; ++i) Cycle(0.0, true, /*corrupt=*/true);
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorInvalid);
+  EXPECT_EQ(m_->counters().bad_crc, 3u);
+  EmcyMsg e;
+  ASSERT_EQ(port_.of(MessageType::kEmcy).size(), 1u);
+  ASSERT_EQ(decode_emcy(port_.of(MessageType::kEmcy)[0], cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.error_code, 0x8200);
+  EXPECT_EQ(e.fault, FaultCode::kSensorInvalid);
+}
+
+TEST_F(JointModuleTest, FaultIsLatchedUntilResetNodeThenPreOperational) {
+  Operational();
+  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
+  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  // Fresh samples, start, stop, pre-op: none of them clears it.
+  for (int i = 0; i < 5; ++i) Cycle(0.0);
+  Nmt(NmtCommand::kStart);
+  Nmt(NmtCommand::kStop);
+  Nmt(NmtCommand::kEnterPreOperational);
+  Cycle(0.0);
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  EXPECT_EQ(m_->drive_state(), DriveState::kFault);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  EXPECT_EQ(port_.of(MessageType::kEmcy).size(), 1u);  // one EMCY per fault
+  port_.clear();
+  Nmt(NmtCommand::kResetNode);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  EXPECT_EQ(m_->drive_state(), DriveState::kReadyToSwitchOn);
+  // CANopen "error reset" EMCY, then boot-up and pre-operational heartbeats.
+  const auto emcy = port_.of(MessageType::kEmcy);
+  ASSERT_EQ(emcy.size(), 1u);
+  EmcyMsg e;
+  ASSERT_EQ(decode_emcy(emcy[0], cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.error_code, 0x0000);
+  EXPECT_EQ(e.fault, FaultCode::kNone);
+  EXPECT_EQ(Heartbeats(), (std::vector<NmtState>{NmtState::kBootUp, NmtState::kPreOperational}));
+  alive_ = AliveCounter();  // not needed by the module (reset), kept in step anyway
+  Cycle(0.0);
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  Cycle(0.0);
+  EXPECT_TRUE(LastCommand().torque_enable);
+}
+
+TEST_F(JointModuleTest, NonFiniteControlOutputFaultsAndNeverReachesTheWire) {
+  JointModuleConfig cfg = BenchJoint1();
+  const control::SineTerm nan_term{std::numeric_limits<double>::quiet_NaN(), 1.0, 0.0};
+  ASSERT_TRUE(cfg.trajectory.set(&nan_term, 1, 1.0));
+  Make(cfg);
+  Operational();
+  Cycle(0.0);
+  EXPECT_EQ(m_->fault(), FaultCode::kNonFinite);
+  for (int i = 0; i < 5; ++i) Cycle(0.0);
+  for (const CanFrame& f : port_.of(MessageType::kCommand)) {
+    CommandMsg c;
+    ASSERT_EQ(decode_command(f, cfg_.node, &c), DecodeResult::kOk);
+    EXPECT_FALSE(c.torque_enable);
+    EXPECT_EQ(c.motor_torque_nm, 0.0);
+  }
+  EXPECT_TRUE(std::isfinite(m_->last_torque_nm()));
+}
+
+TEST_F(JointModuleTest, NonFiniteFallbackTorqueIsNotSent) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_damping_nms_per_rad = std::numeric_limits<double>::quiet_NaN();
+  Make(cfg);
+  Operational();
+  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
+  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  const size_t before = port_.of(MessageType::kCommand).size();
+  Cycle(0.0);
+  Cycle(0.0);
+  EXPECT_EQ(port_.of(MessageType::kCommand).size(), before);  // NaN torque: no frame at all
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);          // first cause stays latched
+}
+
+TEST_F(JointModuleTest, LimitsAreReportedActiveApartFromFaults) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.status_every_cycles = 2;  // pages 0 and 1 alternate
+  Make(cfg);
+  Operational(3.05);
+  const double v_warn_step = 2.5 * cfg_.control.period_s;  // 2.5 rad/s: above warn, below limit
+  Cycle(3.05);
+  Cycle(3.05 + v_warn_step);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_TRUE(m_->active_limits() & static_cast<uint8_t>(ActiveLimit::kPosition));
+  EXPECT_TRUE(m_->active_limits() & static_cast<uint8_t>(ActiveLimit::kVelocity));
+  bool saw_page0 = false;
+  for (const CanFrame& f : port_.of(MessageType::kStatus)) {
+    StatusMsg s;
+    ASSERT_EQ(decode_status(f, cfg_.node, &s), DecodeResult::kOk);
+    if (s.page != StatusPage::kDrive) continue;
+    saw_page0 = true;
+    EXPECT_EQ(s.drive.fault, FaultCode::kNone);
+    EXPECT_EQ(s.drive.state, DriveState::kOperationEnabled);
+    EXPECT_TRUE(s.drive.active_limits & static_cast<uint8_t>(ActiveLimit::kPosition));
+  }
+  EXPECT_TRUE(saw_page0);
+  // Past the limit: a fault, with its own code.
+  Cycle(3.25 + v_warn_step);
+  EXPECT_EQ(m_->fault(), FaultCode::kPositionLimit);  // checked before the velocity
+}
+
+TEST_F(JointModuleTest, PositionBeyondLimitFaults) {
+  Operational(3.1);
+  Cycle(3.1);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  Cycle(3.1 + 1e-3);  // 1 rad/s
+  Cycle(3.1 + 2e-3);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  for (int i = 3; i < 200 && m_->fault() == FaultCode::kNone; ++i) Cycle(3.1 + i * 1e-3);
+  EXPECT_EQ(m_->fault(), FaultCode::kPositionLimit);
+}
+
+TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_damping_nms_per_rad = 5e-3;
+  cfg.safety.fallback_torque_cap_nm = 0.05;
+  Make(cfg);
+  Operational();
+  const double h = cfg_.control.period_s;
+  Cycle(0.0);
+  Cycle(1.0 * h);  // 1 rad/s
+  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
+  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  CommandMsg c = LastCommand();
+  EXPECT_TRUE(c.torque_enable);
+  EXPECT_NEAR(c.motor_torque_nm, -5e-3, 2e-5);  // -d * v, one LSB
+  // A larger gain hits the cap.
+  cfg.safety.fallback_damping_nms_per_rad = 0.5;
+  Make(cfg);
+  alive_ = AliveCounter();
+  Operational();
+  Cycle(0.0);
+  Cycle(1.0 * h);
+  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
+  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  c = LastCommand();
+  EXPECT_TRUE(c.torque_enable);
+  EXPECT_NEAR(c.motor_torque_nm, -0.05, 2e-5);
+}
+
+TEST_F(JointModuleTest, LocalTicksWithoutSyncFaultAsSensorTimeout) {
+  m_->local_tick();  // before any SYNC: nothing
+  EXPECT_FALSE(m_->cycle_pending());
+  Operational();
+  const uint32_t k0 = m_->sync_cycle();
+  int ticks = 0;
+  while (m_->fault() == FaultCode::kNone && ticks < 10) {
+    m_->local_tick();
+    ASSERT_TRUE(m_->cycle_pending());
+    m_->run_cycle();
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, 3);
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  EXPECT_EQ(m_->sync_cycle(), k0 + 3);  // cycle index extrapolated
+  EXPECT_EQ(m_->counters().local_ticks, 3u);
+  EXPECT_FALSE(LastCommand().torque_enable);
+}
+
+TEST_F(JointModuleTest, SyncTimeoutFaultsAndTurnsTheAmplifierOff) {
+  Operational();
+  Cycle(0.0);
+  m_->on_sync_timeout();
+  EXPECT_EQ(m_->fault(), FaultCode::kSyncLost);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  EmcyMsg e;
+  ASSERT_EQ(decode_emcy(port_.of(MessageType::kEmcy).back(), cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.error_code, 0x8100);
+}
+
+}  // namespace
+}  // namespace mrm::module

@@ -1,0 +1,360 @@
+// Proves that mrm-joint's real-time loop (tools/mrm_joint/realtime_loop.h),
+// RUNNING — thousands of 1 ms cycles with CAN traffic both ways, NMT, held
+// and invalid samples, a sensor-timeout fault with its EMCY, a reset and a
+// restart, telemetry on, statistics snapshots taken from another thread —
+// allocates nothing, takes no mutex and writes nothing from its thread.
+//
+// How: this binary interposes the C allocator (malloc, free, calloc, realloc,
+// aligned_alloc, posix_memalign, memalign), every replaceable operator
+// new/delete, and pthread_mutex_lock/trylock. Calls are counted per thread: a
+// thread_local flag is armed in the loop thread only, around the whole of
+// RealtimeLoop::run(). Writes are checked with the kernel's own per-thread
+// count of write system calls (/proc/thread-self/io, syscw), before and after.
+// The CAN link is tests/rt/spsc_can_link.h (lock-free rings), not
+// hal/inproc_bus (which locks a mutex by design); the clock is the real
+// MonotonicClock (clock_gettime / clock_nanosleep).
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <pthread.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <string>
+#include <thread>
+
+#include "firmware/module/joint_module.h"
+#include "hal/monotonic_clock.h"
+#include "sim_bus/lockstep_runner.h"
+#include "sim_bus/sim_endpoint.h"
+#include "tests/rt/spsc_can_link.h"
+#include "tools/common/config_loader.h"
+#include "tools/mrm_joint/realtime_loop.h"
+
+// ---------------------------------------------------------------------------
+// The interposer: counts only on threads that armed themselves.
+
+namespace {
+thread_local bool t_armed = false;
+std::atomic<long> g_c_calls{0};      // malloc family, free included
+std::atomic<long> g_new_calls{0};    // operator new/delete, every variant
+std::atomic<long> g_mutex_calls{0};  // pthread_mutex_lock / trylock
+void* volatile g_sink = nullptr;
+
+inline void CountC() {
+  if (t_armed) g_c_calls.fetch_add(1, std::memory_order_relaxed);
+}
+inline void CountNew() {
+  if (t_armed) g_new_calls.fetch_add(1, std::memory_order_relaxed);
+}
+
+using MutexFn = int (*)(pthread_mutex_t*);
+MutexFn RealMutex(const char* name) { return reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, name)); }
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(size_t n);
+void __libc_free(void* p);
+void* __libc_calloc(size_t n, size_t size);
+void* __libc_realloc(void* p, size_t n);
+void* __libc_memalign(size_t alignment, size_t n);
+
+void* malloc(size_t n) noexcept {
+  CountC();
+  return __libc_malloc(n);
+}
+void free(void* p) noexcept {
+  CountC();
+  __libc_free(p);
+}
+void* calloc(size_t n, size_t size) noexcept {
+  CountC();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, size_t n) noexcept {
+  CountC();
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(size_t alignment, size_t n) noexcept {
+  CountC();
+  return __libc_memalign(alignment, n);
+}
+void* memalign(size_t alignment, size_t n) noexcept {
+  CountC();
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, size_t alignment, size_t n) noexcept {
+  CountC();
+  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return 22;  // EINVAL
+  void* p = __libc_memalign(alignment, n);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+int pthread_mutex_lock(pthread_mutex_t* m) noexcept {
+  static const MutexFn real = RealMutex("pthread_mutex_lock");
+  if (t_armed) g_mutex_calls.fetch_add(1, std::memory_order_relaxed);
+  return real(m);
+}
+int pthread_mutex_trylock(pthread_mutex_t* m) noexcept {
+  static const MutexFn real = RealMutex("pthread_mutex_trylock");
+  if (t_armed) g_mutex_calls.fetch_add(1, std::memory_order_relaxed);
+  return real(m);
+}
+}  // extern "C"
+
+namespace {
+void* NewImpl(size_t n) {
+  CountNew();
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* NewAlignedImpl(size_t n, std::align_val_t a) {
+  CountNew();
+  void* p = __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* NewNothrowImpl(size_t n) noexcept {
+  CountNew();
+  return __libc_malloc(n == 0 ? 1 : n);
+}
+void* NewAlignedNothrowImpl(size_t n, std::align_val_t a) noexcept {
+  CountNew();
+  return __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
+}
+void DeleteImpl(void* p) noexcept {
+  CountNew();
+  __libc_free(p);
+}
+}  // namespace
+
+void* operator new(size_t n) { return NewImpl(n); }
+void* operator new[](size_t n) { return NewImpl(n); }
+void* operator new(size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
+void* operator new[](size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
+void* operator new(size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
+void* operator new[](size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
+void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return NewAlignedNothrowImpl(n, a);
+}
+void* operator new[](size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return NewAlignedNothrowImpl(n, a);
+}
+void operator delete(void* p) noexcept { DeleteImpl(p); }
+void operator delete[](void* p) noexcept { DeleteImpl(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
+void operator delete(void* p, size_t) noexcept { DeleteImpl(p); }
+void operator delete[](void* p, size_t) noexcept { DeleteImpl(p); }
+void operator delete(void* p, std::align_val_t) noexcept { DeleteImpl(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { DeleteImpl(p); }
+void operator delete(void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
+void operator delete[](void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
+
+// ---------------------------------------------------------------------------
+
+namespace mrm::joint {
+namespace {
+
+struct Counts {
+  long c = 0, news = 0, mutexes = 0;
+  long long syscw = -1;  // write system calls of the thread during the region
+};
+
+// The calling thread's write system calls so far (kernel task I/O accounting).
+long long ThreadSyscw() {
+  std::FILE* f = std::fopen("/proc/thread-self/io", "r");
+  if (!f) return -1;
+  char key[64];
+  long long v = 0, out = -1;
+  while (std::fscanf(f, "%63s %lld", key, &v) == 2) {
+    if (std::string(key) == "syscw:") out = v;
+  }
+  std::fclose(f);
+  return out;
+}
+
+// Runs fn on a new thread with the counters armed on that thread only.
+template <typename Fn>
+Counts RunArmed(Fn fn) {
+  Counts out;
+  std::thread t([&] {
+    const long long w0 = ThreadSyscw();
+    g_c_calls = 0;
+    g_new_calls = 0;
+    g_mutex_calls = 0;
+    t_armed = true;
+    fn();
+    t_armed = false;
+    out.c = g_c_calls.load();
+    out.news = g_new_calls.load();
+    out.mutexes = g_mutex_calls.load();
+    const long long w1 = ThreadSyscw();
+    out.syscw = (w0 < 0 || w1 < 0) ? -1 : w1 - w0;
+  });
+  t.join();
+  return out;
+}
+
+TEST(LoopNoAllocInterposer, CountsOnTheArmedThreadOnly) {
+  std::atomic<bool> go{false};
+  std::thread other([&] {
+    while (!go.load()) std::this_thread::yield();
+    for (int i = 0; i < 100; ++i) delete new int(i);  // not armed: not counted
+  });
+  std::mutex mu;
+  const Counts c = RunArmed([&] {
+    go = true;
+    g_sink = new int(1);
+    delete static_cast<int*>(g_sink);
+    g_sink = std::malloc(8);
+    std::free(g_sink);
+    mu.lock();
+    mu.unlock();
+    std::FILE* f = std::fopen("/dev/null", "w");
+    std::fputs("x", f);
+    std::fflush(f);
+    std::fclose(f);
+  });
+  other.join();
+  EXPECT_EQ(c.news, 2);  // new + delete
+  EXPECT_GE(c.c, 2);     // malloc + free (+ the FILE)
+  EXPECT_EQ(c.mutexes, 1);
+  EXPECT_GE(c.syscw, 1);  // the fflush wrote
+}
+
+// The simulator's side of the link: SYNC + SENSOR every millisecond, takes
+// the commands; scripted faults. Runs on its own (unarmed) thread.
+struct SimScript {
+  uint32_t start_at = 5;         // NMT start
+  uint32_t crc_from = 1000;      // 2 corrupted samples: held, no fault
+  uint32_t silent_from = 1500;   // the master goes silent (no SYNC, no SENSOR)...
+  uint32_t silent_until = 1800;  // ...for 300 ms: sensor timeout, then SYNC lost
+  uint32_t reset_at = 1810;      // NMT reset node (clears the latched fault)
+  uint32_t restart_at = 1820;    // NMT start again
+};
+
+void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const SimScript& s,
+            sim::EndpointCounters* out, int* emcy_frames) {
+  sim::SimEndpoint ep(1, 5);
+  sim::SensorFaultInjection inj;
+  inj.joint = 1;
+  inj.from_cycle = s.crc_from;
+  inj.cycles = 2;
+  inj.kind = sim::SensorFaultInjection::kBadCrc;
+  ep.set_fault_injection(inj);
+  const int64_t period = 1'000'000;
+  int64_t next = clock->now_ns();
+  double tau[1] = {};
+  auto send_nmt = [&](NmtCommand c) {
+    CanFrame f;
+    encode_nmt(NmtMsg{c, 1}, &f);
+    port->send(f);
+  };
+  for (uint32_t k = 0; !stop->load(); ++k) {
+    const bool silent = k >= s.silent_from && k < s.silent_until;
+    if (!silent) {
+      port->send(ep.sync_frame(k));
+      CanFrame f;
+      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 0.0, &f)) port->send(f);
+    }
+    if (k == s.start_at || k == s.restart_at) send_nmt(NmtCommand::kStart);
+    if (k == s.reset_at) send_nmt(NmtCommand::kResetNode);
+    next += period;
+    clock->sleep_until(next);
+    RxFrame rx;
+    while (port->receive(&rx, 0) == CanRxResult::kFrame) {
+      if (classify(rx.frame.id).type == MessageType::kEmcy) ++*emcy_frames;
+      ep.on_frame(rx.frame);
+    }
+    if (!silent) ep.close_cycle(tau);
+  }
+  *out = ep.counters();
+}
+
+TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
+  sim::BenchConfig bench;
+  std::string error;
+  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
+      << error;
+  module::JointModuleConfig cfg = sim::joint_module_config(bench, bench.situations.at("delighting"),
+                                                           0, control::ControllerKind::kAdrc);
+  // 50 ms of held data before the fault: a loaded CI host may stall a thread
+  // for several ms, which must not add a fault; the 300 ms silence still does.
+  cfg.safety.sensor_fault_cycles = 50;
+
+  MonotonicClock clock;
+  auto link = std::make_unique<test::SpscCanLink>(&clock);
+  const std::string log = ::testing::TempDir() + "mrm_loop_no_alloc.csv";
+  TelemetryLogger telemetry;
+  ASSERT_TRUE(telemetry.start(log, &error)) << error;
+
+  RealtimeLoopOptions opt;
+  opt.period_ns = 1'000'000;
+  opt.sync_timeout_ns = 200'000'000;  // inside the 300 ms silence
+  opt.max_cycles = 3000;
+  auto loop = std::make_unique<RealtimeLoop>(link->a(), &clock, opt, &telemetry);
+  module::JointModule m(cfg, loop->module_port());
+  m.boot();
+
+  std::atomic<bool> stop_loop{false}, stop_sim{false};
+  sim::EndpointCounters sim_counters;
+  int emcy_frames = 0;
+  std::thread sim(RunSim, link->b(), &clock, &stop_sim, SimScript{}, &sim_counters, &emcy_frames);
+  // Statistics snapshots from another thread while the loop runs (SIGUSR1's path).
+  std::atomic<bool> armed_loop_done{false};
+  int snapshots = 0;
+  std::thread reporter([&] {
+    while (!armed_loop_done.load()) {
+      loop->request_snapshot();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      LoopStats s;
+      while (loop->take_snapshot(&s)) ++snapshots;
+    }
+  });
+
+  const Counts c = RunArmed([&] { loop->run(&m, &stop_loop); });
+  armed_loop_done = true;
+  reporter.join();
+  stop_sim = true;
+  sim.join();
+  ASSERT_TRUE(telemetry.stop(&error)) << error;
+
+  // The proof.
+  EXPECT_EQ(c.c, 0) << "malloc-family calls from the loop thread";
+  EXPECT_EQ(c.news, 0) << "operator new/delete calls from the loop thread";
+  EXPECT_EQ(c.mutexes, 0) << "mutex locks from the loop thread";
+  EXPECT_EQ(c.syscw, 0) << "write system calls from the loop thread";
+
+  // And that the loop really ran everything the test claims.
+  const LoopStats& st = loop->stats();
+  print_loop_stats(st, opt.period_ns, "test loop", stdout);
+  EXPECT_EQ(st.cycles, 3000u);
+  EXPECT_GT(st.frames, 2000u);
+  EXPECT_GT(st.local_ticks, 0u);
+  EXPECT_EQ(st.sync_timeouts, 1u);
+  EXPECT_EQ(st.wake.count, st.cycles);
+  EXPECT_GE(snapshots, 5);
+  const module::ModuleCounters& mc = m.counters();
+  EXPECT_EQ(mc.faults, 1u);   // the silence: sensor timeout (first cause latched)
+  EXPECT_GE(mc.bad_crc, 2u);  // the injected CRCs
+  EXPECT_GT(mc.held_cycles, 3u);
+  EXPECT_EQ(m.fault(), FaultCode::kNone);            // reset node cleared it
+  EXPECT_EQ(m.nmt_state(), NmtState::kOperational);  // and started again
+  EXPECT_GE(emcy_frames, 2);                         // the fault and the error reset
+  EXPECT_GT(sim_counters.commands_ok, 2000u);
+  EXPECT_GT(telemetry.written(), 2000u);
+  EXPECT_EQ(telemetry.dropped(), 0u);
+  std::remove(log.c_str());
+}
+
+}  // namespace
+}  // namespace mrm::joint
