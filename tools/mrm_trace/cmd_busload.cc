@@ -1,0 +1,117 @@
+// mrm-trace busload: load of a trace, and the joints a bus carries.
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "firmware/protocol/codec.h"
+#include "tools/mrm_trace/busload.h"
+#include "tools/mrm_trace/commands.h"
+#include "tools/mrm_trace/trace_input.h"
+
+namespace mrm::trace {
+
+namespace {
+
+void print_config(const BusloadArgs& a, const BusRates& r) {
+  for (bool fd : {false, true}) {
+    BusConfig c;
+    c.rate_hz = a.rate_hz;
+    c.status_hz = a.status_hz;
+    c.fd = fd;
+    std::printf(
+        "%s at %.0f Hz (SYNC 4 B + per joint SENSOR 8 B + COMMAND 5 B, STATUS 8 B + "
+        "HEARTBEAT 1 B at %.0f Hz):\n",
+        fd ? "CAN FD with BRS" : "classic CAN", a.rate_hz, a.status_hz);
+    if (fd) {
+      std::printf("  bit rates %.0f / %.0f bit/s (arbitration / data)\n", r.nominal_bps,
+                  r.fd_data_bps);
+    } else {
+      std::printf("  bit rate %.0f bit/s\n", r.nominal_bps);
+    }
+    std::printf("  %6s %14s %10s\n", "joints", "us per cycle", "load");
+    const int shown = a.joints > 0 ? a.joints : 0;
+    const int best = max_joints(c, r, a.limit);
+    const int top = std::max({shown, best + 1, 1});
+    for (int n = 1; n <= top; ++n) {
+      if (a.joints > 0 && n != a.joints && n != best && n != best + 1) continue;
+      c.joints = n;
+      const ConfigLoad l = config_load(c, r);
+      std::printf("  %6d %14.1f %9.1f%%%s\n", n, l.seconds_per_cycle * 1e6, 100.0 * l.load,
+                  l.load > 1.0 ? "  does not fit" : (l.load > a.limit ? "  above the limit" : ""));
+    }
+    std::printf("  => at most %d joint(s) at %.0f Hz within %.0f%% load\n\n", best, a.rate_hz,
+                100.0 * a.limit);
+  }
+}
+
+}  // namespace
+
+int run_busload(const BusloadArgs& a) {
+  const BusRates r{a.bitrate, a.fd_data_bitrate};
+  if (a.file.empty()) {
+    print_config(a, r);
+    return 0;
+  }
+  std::string text, error;
+  if (!read_input(a.file, &text, &error)) {
+    std::fprintf(stderr, "mrm-trace busload: %s\n", error.c_str());
+    return 2;
+  }
+  struct PerType {
+    uint64_t frames = 0;
+    double seconds = 0.0;
+  } per[8];
+  double total = 0.0, window_busy = 0.0, peak = 0.0;
+  int64_t t0 = 0, t_last = 0, window_start = 0;
+  bool first = true;
+  const int64_t window_ns = static_cast<int64_t>(a.window_s * 1e9);
+  uint64_t frames = 0;
+  const WalkResult w = walk(text, [&](const candump::Entry& e, std::string_view) {
+    const int64_t t = e.timestamp_ns();
+    if (first) {
+      t0 = window_start = t;
+      first = false;
+    }
+    while (t - window_start >= window_ns) {  // close full windows (empty ones count as 0)
+      peak = std::max(peak, window_busy / a.window_s);
+      window_busy = 0.0;
+      window_start += window_ns;
+    }
+    t_last = t;
+    const double s = worst_case_bits(e.frame).seconds(r);
+    const bool plain = !(e.frame.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd |
+                                          CanFrame::kFlagError | CanFrame::kFlagRemote));
+    PerType& p = per[static_cast<int>(plain ? classify(e.frame.id).type : MessageType::kUnknown)];
+    ++p.frames;
+    p.seconds += s;
+    total += s;
+    window_busy += s;
+    ++frames;
+  });
+  if (!w.ok) {
+    std::fprintf(stderr, "mrm-trace busload: %s:%d: %s\n", a.file.c_str(), w.error.line,
+                 w.error.message.c_str());
+    return 2;
+  }
+  const double span = (t_last - t0) / 1e9;
+  std::printf("%llu frames over %.3f s, %.0f / %.0f bit/s, worst-case stuffing\n",
+              static_cast<unsigned long long>(frames), span, r.nominal_bps, r.fd_data_bps);
+  std::printf("  %-10s %9s %12s %8s\n", "frame", "count", "bus time s", "load");
+  for (int k = 0; k < 8; ++k) {
+    if (!per[k].frames) continue;
+    std::printf("  %-10s %9llu %12.6f %7.2f%%\n", to_string(static_cast<MessageType>(k)),
+                static_cast<unsigned long long>(per[k].frames), per[k].seconds,
+                span > 0 ? 100.0 * per[k].seconds / span : 0.0);
+  }
+  if (span > 0) {
+    std::printf("  average load %.2f%%, peak %.2f%% over %.0f ms windows (limit %.0f%%)\n",
+                100.0 * total / span, 100.0 * std::max(peak, 0.0), a.window_s * 1e3,
+                100.0 * a.limit);
+  }
+  // A trace's time base is the recorder's clock: on vcan (no bit timing) the
+  // frames arrive as fast as the processes send them, so this is the load the
+  // same traffic would put on a real bus at these bit rates.
+  return span > 0 && total / span > a.limit ? 1 : 0;
+}
+
+}  // namespace mrm::trace
