@@ -1,4 +1,5 @@
 // mrm-trace analyze / resim: a trace against the bench it was recorded on.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -140,7 +141,9 @@ int run_analyze(const AnalyzeArgs& a) {
   spec.seed = a.bench.seed;
   spec.settle_s = a.settle_s;
   spec.csv_path = a.csv;
+  const auto t0 = std::chrono::steady_clock::now();
   const AnalyzeResult r = analyze(text, spec);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.ok) {
     std::fprintf(stderr, "mrm-trace analyze: %s:%s\n", a.file.c_str(),
                  r.error.c_str() + (r.error.rfind("line ", 0) == 0 ? 5 : 0));
@@ -166,6 +169,13 @@ int run_analyze(const AnalyzeArgs& a) {
                 static_cast<unsigned long long>(c.command),
                 static_cast<unsigned long long>(c.missing_sensor),
                 static_cast<unsigned long long>(c.missing_command));
+  }
+  if (a.stats) {
+    uint64_t frames = 0;
+    for (const JointCounts& c : r.counts) frames += c.sensor + c.command;
+    frames += r.cycles;
+    std::fprintf(stderr, "analyze: %llu SYNC/SENSOR/COMMAND frames in %.3f s: %.2f M frames/s\n",
+                 static_cast<unsigned long long>(frames), wall, frames / wall / 1e6);
   }
   const nlohmann::json j = metrics_json(r, a);
   if (!a.json.empty()) {

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--expect", an.expect,
                       "check the metrics against thresholds in this JSON "
                       "(fails when worse, or more than better_factor better)");
+  analyze->add_flag("--stats", an.stats, "print the analysis rate (frames/s) on stderr");
   analyze->add_option("--expect-key", an.expect_key, "entry of runs{} in the --expect file");
 
   ResimArgs rs;

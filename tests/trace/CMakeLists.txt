@@ -1,0 +1,30 @@
+# Tests of mrm-trace on the golden traces in tests/data (regenerate with
+# tests/data/regenerate.sh) and on vcan (label hil, through tools/with-vcan).
+set(_trace $<TARGET_FILE:mrm-trace>)
+set(_data ${PROJECT_SOURCE_DIR}/tests/data)
+foreach(_sit delighting sadness fusion)
+  add_test(NAME trace.golden.${_sit}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.sh ${_trace} ${_data} ${_sit})
+  set_tests_properties(trace.golden.${_sit} PROPERTIES TIMEOUT 60)
+endforeach()
+add_test(NAME trace.malformed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/malformed_test.sh ${_trace} ${_data})
+add_test(NAME trace.busload
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/busload_test.sh ${_trace} ${_data})
+add_test(NAME trace.record_readers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_test.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+                 ${_trace} ${_data})
+add_test(NAME trace.joint_replay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/joint_replay_test.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+                 ${_trace} $<TARGET_FILE:mrm-joint> ${_data})
+set_tests_properties(trace.record_readers trace.joint_replay PROPERTIES
+  LABELS hil TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# Parse + decode and analyze rates (>= 1 M frames/s wanted). Not a ctest:
+#   ./build/bench_trace
+add_executable(bench_trace bench_trace.cc)
+target_link_libraries(bench_trace PRIVATE mrm_trace mrm_config benchmark::benchmark)
+target_compile_definitions(bench_trace PRIVATE
+  MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml"
+  MRM_DEFAULT_DBC="${PROJECT_SOURCE_DIR}/config/mrm.dbc")
+set_target_properties(bench_trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
