@@ -1,0 +1,59 @@
+# Shared by the HIL scripts (sourced). Paths: BUILD (binaries), SRC (repo root).
+set -u -o pipefail
+
+die() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
+note() { printf '%s\n' "$*"; }
+
+# A private scratch directory, removed on exit (with every process we started).
+HIL_TMP=$(mktemp -d "${TMPDIR:-/tmp}/hil.XXXXXX") || die "mktemp"
+HIL_PIDS=()
+hil_cleanup() {
+  local p
+  for p in "${HIL_PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${HIL_PIDS[@]}"; do wait "$p" 2>/dev/null; done
+  [[ -n ${HIL_KEEP:-} ]] && { note "kept $HIL_TMP"; return; }
+  rm -rf "$HIL_TMP"
+}
+trap hil_cleanup EXIT
+trap 'exit 130' INT TERM
+
+# A bench config for bit-exact bus runs, derived from the shipped one:
+# - the first disturbance event of each situation moves to just after the
+#   metrics' 5 s settle time, so a run of a few seconds exercises a handshake /
+#   tap / beating pulse train over the bus (seeds, gains, trajectories and
+#   amplitudes stay the shipped ones);
+# - the wall-clock guards of lock-step mode are relaxed (sensor_deadline_s
+#   0.02 -> 0.25 s, sync_timeout_s and lockstep_timeout_s -> 5 s). In UML on a
+#   loaded host a process can be descheduled for more than 20 ms between the
+#   simulator's SYNC and SENSOR frames; mrm-joint then runs the cycle on held
+#   data (counted as held + late) and the run is no longer bit-exact. The
+#   in-process runner does not use these guards, so the comparison is fair.
+make_shifted_config() {
+  local out=$1
+  mkdir -p "$out"
+  sed -e "s#conditions_file: .*#conditions_file: $SRC/config/conditions.yaml#" \
+      -e "s#situations_file: .*#situations_file: $out/situations.yaml#" \
+      -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 0.25#" \
+      -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 5.0#" \
+      -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 5.0#" \
+      "$SRC/config/bench_2joint.yaml" >"$out/bench.yaml"
+  grep -q 'sensor_deadline_s: 0.25' "$out/bench.yaml" &&
+    grep -q 'sync_timeout_s: 5.0' "$out/bench.yaml" &&
+    grep -q 'lockstep_timeout_s: 5.0' "$out/bench.yaml" ||
+    die "config/bench_2joint.yaml no longer has the keys make_shifted_config edits"
+  sed -e 's/{start_s: 20, end_s: 28, amplitude_nm: 0.3/{start_s: 5.2, end_s: 13.2, amplitude_nm: 0.3/' \
+      -e 's/{start_s: 30, end_s: 30,/{start_s: 5.5, end_s: 5.5,/' \
+      -e 's/{start_s: 20, end_s: 59.6,/{start_s: 5.2, end_s: 59.6,/' \
+      "$SRC/config/situations.yaml" >"$out/situations.yaml"
+  # Each edit must have hit, or config/situations.yaml changed under us.
+  grep -q 'start_s: 5.2, end_s: 13.2' "$out/situations.yaml" &&
+    grep -q 'start_s: 5.5, end_s: 5.5' "$out/situations.yaml" &&
+    grep -q 'start_s: 5.2, end_s: 59.6' "$out/situations.yaml" ||
+    die "config/situations.yaml no longer has the events this test shifts; update make_shifted_config"
+}
+
+# Metrics without the fields that legitimately differ between an in-process
+# and a bus run (wall-clock figures and the bus name).
+metrics_values() {
+  jq -S 'map(del(.realtime_factor, .wall_s, .bus))' "$1"
+}

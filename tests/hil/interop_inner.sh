@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs INSIDE tools/with-vcan (called by bus_candump.sh): candump -l records
+# vcan0 while `mrm-lab run --bus vcan0` runs the bench.
+# Usage: interop_inner.sh BUILD CFG DURATION_S OUT
+set -u -o pipefail
+BUILD=$1 CFG=$2 DUR=$3 OUT=$4
+cd "$OUT" || exit 2
+# -l writes candump-<date>.log in the working directory: the log format
+# canplayer reads, with absolute timestamps. In UML on a busy host candump can
+# be descheduled long enough to overflow the default socket buffer (~50 of
+# 15000 frames lost in a first try): -r gives it 4 MiB, -d logs any drop as a
+# DROPCOUNT line so a loss is never silent.
+candump -d -r 4194304 -l vcan0 >/dev/null 2>&1 &
+dump=$!
+trap 'kill -TERM $dump 2>/dev/null; wait $dump 2>/dev/null' EXIT
+sleep 0.3  # candump has bound its socket before the first frame
+"$BUILD/mrm-lab" run --config "$CFG" --situation delighting --controller adrc \
+  --duration "$DUR" --bus vcan0 --quiet --out "$OUT/run" >"$OUT/run.txt" 2>&1
+rc=$?
+sleep 0.3  # the last frames reach candump
+exit $rc
