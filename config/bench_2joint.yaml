@@ -10,7 +10,8 @@ bench:
   situations_file: situations.yaml
   period_s: 0.001                 # control period h (1 kHz)
   amplifier_watchdog_cycles: 5    # simulated amplifier: no valid command for this many cycles -> zero torque
-  lockstep_timeout_s: 0.5         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
+  lockstep_timeout_s: 2.0         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
+                                  # (generous: a loaded CI machine running user-mode Linux stalls for 100s of ms)
 
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
@@ -21,8 +22,8 @@ safety:                           # every joint module's supervision (firmware/m
   position_warn_rad: 3.0
   velocity_limit_rad_s: 3.0
   velocity_warn_rad_s: 2.0
-  sync_timeout_s: 0.5
-  sensor_deadline_s: 0.02
+  sync_timeout_s: 2.0             # lock-step: no SYNC this long -> fault (the bench master is gone)
+  sensor_deadline_s: 1.0          # lock-step: no valid sensor frame this long after SYNC -> hold (< lockstep_timeout_s)
   status_every_cycles: 100
 
 plant:
@@ -30,7 +31,9 @@ plant:
   sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
   spring_stiffness_nm_per_rad: 1.0e4
   spring_damping_ratio: 0.07
-  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s); spring needs >= 100
+  substeps_per_cycle: 5           # RK4 steps per control period (2e-4 s): >= 5 for RK4 stability in the
+                                  # friction's stiction zone (|lambda| dt = 2.2 < 2.78); halving changes no
+                                  # metric beyond its floor (tests/plant). The spring sensor needs >= 100.
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
 
 sensors:

@@ -12,7 +12,7 @@ bench:
   situations_file: situations.yaml
   period_s: 0.001                 # control period h (1 kHz)
   amplifier_watchdog_cycles: 5    # simulated amplifier: no valid command for this many cycles -> zero torque
-  lockstep_timeout_s: 0.5         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
+  lockstep_timeout_s: 2.0         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
 
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
@@ -23,8 +23,8 @@ safety:                           # every joint module's supervision (firmware/m
   position_warn_rad: 3.0
   velocity_limit_rad_s: 3.0
   velocity_warn_rad_s: 2.0
-  sync_timeout_s: 0.5
-  sensor_deadline_s: 0.02
+  sync_timeout_s: 2.0
+  sensor_deadline_s: 1.0
   status_every_cycles: 100
 
 plant:
@@ -32,7 +32,7 @@ plant:
   sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
   spring_stiffness_nm_per_rad: 1.0e4
   spring_damping_ratio: 0.07
-  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s); spring needs >= 100
+  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s)
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
 
 sensors:

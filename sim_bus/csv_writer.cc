@@ -2,11 +2,14 @@
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cstring>
+#include <vector>
 
 namespace mrm::sim {
 
 CsvWriter::~CsvWriter() {
+  stop_thread();
   if (f_) {
     std::fclose(f_);
     std::remove(tmp_.c_str());
@@ -30,24 +33,18 @@ bool CsvWriter::open(const std::string& path, int joints, std::string* error) {
     *error = "cannot create " + tmp_ + ": " + std::strerror(errno);
     return false;
   }
-  const std::string h = header(joints);
-  std::memcpy(buf_, h.data(), h.size());
-  used_ = h.size();
+  std::fputs(header(joints).c_str(), f_);
+  ring_ = std::make_unique<Ring>();
+  stop_.store(false);
+  thread_ = std::thread([this] { run(); });
   return true;
 }
 
-void CsvWriter::flush_buffer() {
-  if (used_ > 0) std::fwrite(buf_, 1, used_, f_);
-  used_ = 0;
-}
-
-void CsvWriter::write(const CycleRecord& r) {
-  if (used_ + 64 * (1 + 8 * r.n) > sizeof(buf_)) flush_buffer();
+char* CsvWriter::format_row(const CycleRecord& r, char* out) {
   // Shortest round-trip representation: exact, and the fastest formatter.
-  auto put = [this](double v, char sep) {
-    char* end = std::to_chars(buf_ + used_, buf_ + sizeof(buf_), v).ptr;
-    *end++ = sep;
-    used_ = static_cast<size_t>(end - buf_);
+  auto put = [&out](double v, char sep) {
+    out = std::to_chars(out, out + 32, v).ptr;
+    *out++ = sep;
   };
   put(r.t, ',');
   for (int i = 0; i < r.n; ++i) {
@@ -62,11 +59,52 @@ void CsvWriter::write(const CycleRecord& r) {
     put(j.x3, ',');
     put(j.disturbance_nm, last ? '\n' : ',');
   }
+  return out;
+}
+
+void CsvWriter::write(const CycleRecord& r) {
+  while (ring_->full()) std::this_thread::yield();  // never drop a sample
+  ring_->push(r);
+}
+
+void CsvWriter::run() {
+  std::vector<char> buf(1 << 17);
+  size_t used = 0;
+  CycleRecord r;
+  for (;;) {
+    bool any = false;
+    while (ring_->pop(&r)) {
+      any = true;
+      if (used + row_capacity(r.n) > buf.size()) {
+        std::fwrite(buf.data(), 1, used, f_);
+        used = 0;
+      }
+      used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
+    }
+    if (!any) {
+      if (stop_.load(std::memory_order_acquire)) {
+        if (ring_->pop(&r)) {  // raced with the last write: format it and drain again
+          used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
+          continue;
+        }
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  if (used) std::fwrite(buf.data(), 1, used, f_);
+}
+
+void CsvWriter::stop_thread() {
+  if (thread_.joinable()) {
+    stop_.store(true, std::memory_order_release);
+    thread_.join();
+  }
 }
 
 bool CsvWriter::close(std::string* error) {
   if (!f_) return true;
-  flush_buffer();
+  stop_thread();
   const bool ok = std::ferror(f_) == 0;
   const bool closed = std::fclose(f_) == 0;
   f_ = nullptr;

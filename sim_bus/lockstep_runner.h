@@ -40,6 +40,9 @@ struct RunResult {
   uint64_t seed = 0;
   bool ok = true;
   std::string error;
+  // Anything that makes the run less than faithful (a fault, a held cycle, a
+  // lock-step timeout); printed and written with the metrics.
+  std::vector<std::string> warnings;
   EndpointCounters endpoint;                 // the simulated amplifier's view
   std::vector<module::ModuleCounters> modules;  // each joint module's counters
 };

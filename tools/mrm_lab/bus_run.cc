@@ -223,7 +223,37 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
     result->wall_s = j["wall_s"];
     result->seed = j["seed"];
   }
-  fs::remove_all(work, ec);
+  // What each process counted: a fault, a held cycle or a lock-step timeout
+  // means the run was not the clean lock-step it claims to be.
+  for (int i = 1; i <= spec.joints; ++i) {
+    std::ifstream jf(work + "/joint" + std::to_string(i) + ".json");
+    const nlohmann::json j = nlohmann::json::parse(jf, nullptr, false);
+    if (j.is_discarded()) {
+      result->warnings.push_back("joint " + std::to_string(i) + ": no stats written");
+      continue;
+    }
+    if (j.value("fault", "none") != "none") {
+      result->warnings.push_back("joint " + std::to_string(i) + " ended in fault " +
+                                 j.value("fault", std::string("?")));
+    }
+    if (j.value("held_cycles", 0) > 0 || j.value("rejected_frames", 0) > 0) {
+      result->warnings.push_back("joint " + std::to_string(i) + ": " +
+                                 std::to_string(j.value("held_cycles", 0)) + " held cycles, " +
+                                 std::to_string(j.value("rejected_frames", 0)) + " rejected frames");
+    }
+  }
+  {
+    std::ifstream sf(work + "/sim.json");
+    const nlohmann::json j = nlohmann::json::parse(sf, nullptr, false);
+    if (!j.is_discarded() && (j.value("lockstep_timeouts", 0) > 0 || j.value("missed", 0) > 0 ||
+                              j.value("watchdog_trips", 0) > 0)) {
+      result->warnings.push_back("mrm-sim: " + std::to_string(j.value("lockstep_timeouts", 0)) +
+                                 " lock-step timeouts, " + std::to_string(j.value("missed", 0)) +
+                                 " missed commands, " + std::to_string(j.value("watchdog_trips", 0)) +
+                                 " amplifier watchdog trips");
+    }
+  }
+  if (result->warnings.empty()) fs::remove_all(work, ec);  // keep the evidence otherwise
   return true;
 }
 

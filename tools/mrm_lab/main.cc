@@ -156,6 +156,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mrm-lab: %s: %s\n", label.c_str(), r.error.c_str());
         return 1;
       }
+      for (const std::string& w : r.warnings) {
+        std::fprintf(stderr, "mrm-lab: %s: WARNING: %s\n", label.c_str(), w.c_str());
+      }
       if (!quiet) {
         std::fprintf(stderr, "  %-26s done: %.0f s simulated in %.2f s wall (x%.0f)\n", label.c_str(),
                      r.simulated_s, r.wall_s, r.realtime_factor);

@@ -51,6 +51,7 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
            ctx.bench->plant.sensor_model == sim::SensorModel::kRigid ? "rigid" : "spring"},
           {"substeps_per_cycle", ctx.bench->plant.substeps_per_cycle},
           {"bus", ctx.bus},
+          {"warnings", r.warnings},
           {"bench", ctx.bench->source},
       });
     }
