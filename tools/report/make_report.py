@@ -156,8 +156,8 @@ def plot_situation(sit, runs, events, quantity, work, out_png, buckets, terminal
             if fig_no != "-":
                 panel += f"  [paper fig. {fig_no}{chr(ord('a') + j - 1)}]"
             unit = ylabel.split("[")[-1].rstrip("]")
-            what = "max |q - q_d|" if key == "tracking" else "max |value|"
-            panel += f"\n{what} = {peaks[(c, j)]:.3g} {unit}"
+            what = "peak |q - q_d|" if key == "tracking" else "peak"
+            panel += f"\n{what} = {peaks[(c, j)]:.3g} {unit} (whole run; metrics from 5 s)"
             lines.append(f"set title {gp_quote(panel)}")
             lo, hi = ranges[(c, j)]
             lines.append(f"set yrange [{lo:.6g}:{hi:.6g}]")
