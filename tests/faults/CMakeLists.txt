@@ -10,3 +10,24 @@ target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim mrm_config 
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_TIMEOUT 30)
+
+# The processes on vcan0. Each case boots UML once where the kernel has no CAN.
+set(_faults_cases
+  sim_stop_lockstep
+  sim_stop_realtime
+  joint_kill_restart
+  inject_crc_2
+  inject_crc_3
+  inject_stale_2
+  inject_stale_3
+)
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  foreach(_case IN LISTS _faults_cases)
+    add_test(NAME faults.vcan.${_case}
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/with-vcan --timeout 280 --
+                     ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hil_faults.py
+                     --build ${PROJECT_BINARY_DIR} --case ${_case})
+    set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
+  endforeach()
+endif()

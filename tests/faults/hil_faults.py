@@ -1,0 +1,379 @@
+#!/usr/bin/env python3
+"""Safety fault tests of the real processes on vcan0 (run under tools/with-vcan).
+
+  hil_faults.py --build DIR --case CASE [--keep DIR]
+
+Each case starts candump, the joints (mrm-joint) and the simulator (mrm-sim),
+makes a fault happen, and asserts states (the joints' --stats JSON), frames
+(candump: EMCY, COMMAND, heartbeats) and times. Exit 0 = pass, 1 = fail.
+Cases: sim_stop_lockstep, sim_stop_realtime, joint_kill_restart,
+inject_crc_2, inject_crc_3, inject_stale_2, inject_stale_3.
+"""
+import argparse, csv, json, os, re, shutil, signal, subprocess, sys, tempfile, time
+
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CONFIG = os.path.join(SRC, "config", "bench_2joint.yaml")
+PERIOD_S = 0.001
+FAILS = []
+
+
+def check(cond, what):
+    print(("  ok   " if cond else "  FAIL ") + what, flush=True)
+    if not cond:
+        FAILS.append(what)
+
+
+class Bench:
+    def __init__(self, build, work, config=CONFIG):
+        self.build, self.work, self.config = build, work, config
+        self.procs = {}
+        self.candump = subprocess.Popen(["candump", "-L", "vcan0"],
+                                        stdout=open(self.path("candump.log"), "w"),
+                                        stderr=subprocess.DEVNULL)
+        time.sleep(0.3)
+
+    def path(self, name):
+        return os.path.join(self.work, name)
+
+    def joint(self, n, mode="--lockstep", tag=""):
+        name = f"j{n}{tag}"
+        cmd = [os.path.join(self.build, "mrm-joint"), "--joint", str(n), "--config", self.config,
+               mode, "--stats", self.path(name + ".json"), "--log", self.path(name + ".csv")]
+        self.procs[name] = subprocess.Popen(cmd, stderr=open(self.path(name + ".err"), "w"))
+        return name
+
+    def sim(self, *args, duration=60):
+        cmd = [os.path.join(self.build, "mrm-sim"), "--config", self.config, "--quiet",
+               "--duration", str(duration), "--out", self.work, "--csv-name", "sim.csv",
+               "--stats", self.path("sim.json")] + list(args)
+        self.procs["sim"] = subprocess.Popen(cmd, stderr=open(self.path("sim.err"), "w"))
+
+    def signal(self, name, sig):
+        self.procs[name].send_signal(sig)
+
+    def wait(self, name, timeout=20):
+        try:
+            return self.procs[name].wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.procs[name].kill()
+            return self.procs[name].wait()
+
+    def stop_all(self):
+        for name, p in self.procs.items():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for name in self.procs:
+            self.wait(name)
+        time.sleep(0.2)
+        self.candump.send_signal(signal.SIGINT)
+        self.candump.wait(5)
+
+    def frames(self):
+        """[(t, id, bytes)] from candump -L."""
+        out = []
+        for line in open(self.path("candump.log")):
+            m = re.match(r"\((\d+\.\d+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
+            if m:
+                out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
+        return out
+
+    def stats(self, name):
+        with open(self.path(name + ".json")) as f:
+            return json.load(f)
+
+    def count(self, fid):
+        """Frames with this id so far (candump is line-buffered through a file: approximate)."""
+        n = 0
+        try:
+            with open(self.path("candump.log")) as f:
+                for line in f:
+                    if f" {fid:03X}#" in line:
+                        n += 1
+        except FileNotFoundError:
+            pass
+        return n
+
+    def wait_frames(self, fid, n, timeout):
+        t0 = time.time()
+        while time.time() - t0 < timeout:
+            if self.count(fid) >= n:
+                return True
+            time.sleep(0.2)
+        return False
+
+
+def command(data):
+    """(torque counts, enable) of a COMMAND payload."""
+    return int.from_bytes(data[0:2], "little", signed=True), bool(data[3] & 0x10)
+
+
+def emcy(data):
+    return {"code": int.from_bytes(data[0:2], "little"), "register": data[2], "fault": data[3],
+            "cycle": data[4], "detail": int.from_bytes(data[5:8], "little")}
+
+
+def commands_after(frames, node, t):
+    return [command(d) for (ft, i, d) in frames if i == 0x200 + node and ft > t]
+
+
+def write_config(work, overrides):
+    """A copy of the bench files with some keys replaced ({key: value})."""
+    for name in ("bench_2joint.yaml", "conditions.yaml", "situations.yaml"):
+        shutil.copy(os.path.join(SRC, "config", name), work)
+    path = os.path.join(work, "bench_2joint.yaml")
+    text = open(path).read()
+    for key, value in overrides.items():
+        text, n = re.subn(rf"^(\s*){key}: *[^\s#]+", rf"\g<1>{key}: {value}", text, flags=re.M)
+        assert n == 1, f"{key} not in {path}"
+    open(path, "w").write(text)
+    return path
+
+
+def config_value(path, key):
+    m = re.search(rf"^\s*{key}: *([^\s#]+)", open(path).read(), flags=re.M)
+    return float(m.group(1))
+
+
+# ---- cases --------------------------------------------------------------------
+
+def sim_stop_lockstep(b):
+    """Lock-step: the simulator dies (SIGKILL) -> SYNC lost on every joint after
+    the bench's sync_timeout_s: EMCY 0x8100, zero torque, fault in the stats."""
+    timeout_s = config_value(b.config, "sync_timeout_s")
+    for n in (1, 2):
+        b.joint(n)
+    time.sleep(1.0)
+    b.sim()
+    check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
+    b.signal("sim", signal.SIGKILL)
+    b.wait("sim")
+    time.sleep(timeout_s + 1.5)
+    b.stop_all()
+    fr = b.frames()
+    t_last_sync = max(t for (t, i, d) in fr if i == 0x080)
+    for n in (1, 2):
+        s = b.stats(f"j{n}")
+        check(s["fault"] == "sync_lost" and s["drive_state"] == "fault",
+              f"joint {n}: stats fault={s['fault']} state={s['drive_state']} (sync_lost, fault)")
+        check(any(command(d)[1] for (t, i, d) in fr if i == 0x200 + n),
+              f"joint {n} was operational (enabled commands) before")
+        em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]
+        check(len(em) >= 1, f"EMCY 0x{0x80 + n:03X} on the bus")
+        if not em:
+            continue
+        t, e = em[0]
+        check(e["code"] == 0x8100 and e["fault"] == 6 and e["register"] == 0x11,
+              f"joint {n}: EMCY code 0x{e['code']:04X} fault {e['fault']} reg 0x{e['register']:02X} "
+              "(0x8100, 6 sync_lost, 0x11)")
+        dt = t - t_last_sync
+        check(timeout_s - 0.01 <= dt <= timeout_s + 1.0,
+              f"joint {n}: EMCY {dt * 1e3:.0f} ms after the last SYNC (sync_timeout "
+              f"{timeout_s * 1e3:.0f} ms, UML slack 1000 ms)")
+        after = commands_after(fr, n, t - 1e-6)
+        check(len(after) >= 1 and all(c == (0, False) for c in after),
+              f"joint {n}: {len(after)} COMMAND frames after the EMCY, all zero torque, amplifier off")
+
+
+def sim_stop_realtime(b, n_fault=20):
+    """Real-time joints (own 1 kHz clock): the simulator dies -> no SYNC, the
+    joints tick on their own clock on held data -> sensor timeout after N held
+    cycles (N+1 at most from the last sample), EMCY 0x8130, zero torque.
+    The simulator runs --lockstep (paced by the joints' answers): under UML it
+    cannot hold 1 kHz wall time. N = 20 here: UML stalls of a few ms must not
+    fault the joints before the kill."""
+    for n in (1, 2):
+        b.joint(n, "--realtime")
+    time.sleep(1.0)
+    b.sim()
+    check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
+    b.signal("sim", signal.SIGKILL)
+    b.wait("sim")
+    time.sleep(1.5)
+    b.stop_all()
+    fr = b.frames()
+    for n in (1, 2):
+        s = b.stats(f"j{n}")
+        check(s["fault"] == "sensor_timeout" and s["drive_state"] == "fault",
+              f"joint {n}: stats fault={s['fault']} state={s['drive_state']} (sensor_timeout, fault)")
+        check(s.get("mode") == "realtime" and s["timing"]["cycles"] > 500,
+              f"joint {n}: real-time loop ran {s['timing']['cycles']} cycles, wake-up p99 "
+              f"{s['timing']['wake_us']['p99']} us max {s['timing']['wake_us']['max']:.0f} us "
+              f"(UML), overruns {s['timing']['overruns']}")
+        # Loop cycles from the last fresh sample to the fault, from the joint's telemetry.
+        rows = list(csv.DictReader(open(b.path(f"j{n}.csv"))))
+        fault_i = next((i for i, r in enumerate(rows) if int(r["fault"]) != 0), None)
+        check(fault_i is not None, f"joint {n}: telemetry shows the fault")
+        if fault_i is None:
+            continue
+        last_fresh = max(i for i in range(1, fault_i + 1)
+                         if rows[i]["held_cycles"] == rows[i - 1]["held_cycles"])
+        loops = int(rows[fault_i]["loop_cycle"]) - int(rows[last_fresh]["loop_cycle"])
+        held = int(rows[fault_i]["held_cycles"]) - int(rows[last_fresh]["held_cycles"])
+        check(held == n_fault and loops <= n_fault + 1,
+              f"joint {n}: fault {loops} loop cycles after the last fresh sample, "
+              f"{held} held cycles (N = {n_fault}: within N+1)")
+        em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]
+        check(len(em) >= 1, f"EMCY 0x{0x80 + n:03X} on the bus")
+        if not em:
+            continue
+        t, e = em[0]
+        check(e["code"] == 0x8130 and e["fault"] == 1 and e["detail"] == n_fault,
+              f"joint {n}: EMCY code 0x{e['code']:04X} fault {e['fault']} detail {e['detail']} "
+              f"(0x8130 lifeguard, 1 sensor_timeout, {n_fault})")
+        t_sensor = max(ft for (ft, i, d) in fr if i == 0x180 + n and ft < t)
+        dt_ms = (t - t_sensor) * 1e3
+        # Wall time is UML's: the loop overruns and skips periods there, so the
+        # bound is loose; the loop-cycle count above is the exact criterion.
+        check(dt_ms <= (n_fault + 1) * PERIOD_S * 1e3 + 1000,
+              f"joint {n}: EMCY {dt_ms:.1f} ms = {dt_ms / (PERIOD_S * 1e3):.1f} periods after the "
+              f"last SENSOR frame on the bus (candump; bound N+1 periods + 1 s UML slack)")
+        after = commands_after(fr, n, t - 1e-6)
+        check(len(after) >= 1 and all(c == (0, False) for c in after),
+              f"joint {n}: {len(after)} COMMAND frames after the EMCY, all zero torque, amplifier off")
+
+
+def joint_kill_restart(b):
+    """Lock-step: SIGKILL joint 2 -> the simulated amplifier's watchdog zeroes
+    its torque (watchdog_trips >= 1, tau2 == 0 in the CSV) while joint 1 keeps
+    tracking; restart joint 2 -> pre-operational; NMT reset node 2 then start 2
+    -> it rejoins (enabled commands, tau2 != 0 again). The bench copy has
+    lockstep_timeout_s 0.1 (sensor_deadline_s 0.05): the simulator waits that
+    long per cycle for the dead joint, so the watchdog (5 cycles) trips fast."""
+    for n in (1, 2):
+        b.joint(n)
+    time.sleep(1.0)
+    b.sim("--lockstep", duration=120)
+    check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
+    b.signal("j2", signal.SIGKILL)
+    b.wait("j2")
+    t_kill = time.time()
+    time.sleep(3.0)  # lock-step waits 0.1 s per cycle for the dead joint: >> 5 cycles
+    b.joint(2, tag="_restart")
+    check(b.wait_frames(0x702, 1, 10) , "restarted joint 2 sent a heartbeat")
+    time.sleep(1.0)
+    subprocess.run(["cansend", "vcan0", "000#8102"], check=True)  # reset node 2
+    time.sleep(0.3)
+    subprocess.run(["cansend", "vcan0", "000#0102"], check=True)  # start node 2
+    t_start = time.time()
+    time.sleep(2.0)
+    b.signal("sim", signal.SIGTERM)
+    b.wait("sim")
+    b.stop_all()
+    sim = json.load(open(b.path("sim.json")))
+    check(sim["watchdog_trips"] >= 1, f"sim: watchdog_trips = {sim['watchdog_trips']} (>= 1)")
+    rows = list(csv.DictReader(open(b.path("sim.csv"))))
+    tau2 = [float(r["tau2"]) for r in rows]
+    # The outage: the longest run of tau2 == 0 after the joint was operational.
+    first_on = next(i for i, v in enumerate(tau2) if v != 0.0)
+    runs, i = [], first_on
+    while i < len(tau2):
+        if tau2[i] == 0.0:
+            j = i
+            while j < len(tau2) and tau2[j] == 0.0:
+                j += 1
+            runs.append((i, j))
+            i = j
+        else:
+            i += 1
+    check(len(runs) >= 1, "tau2 drops to 0 after the kill")
+    if runs:
+        a, z = max(runs, key=lambda r: r[1] - r[0])
+        check(z - a >= 3, f"tau2 == 0 for {z - a} cycles (t {rows[a]['t']} .. {rows[z - 1]['t']} s)")
+        e1 = max(abs(float(r["q1"]) - float(r["q_des1"])) for r in rows[a:z])
+        tau1_on = all(float(r["tau1"]) != 0.0 for r in rows[a:z])
+        check(tau1_on and e1 < 0.02,
+              f"joint 1 keeps tracking meanwhile: tau1 != 0, max |e1| = {e1:.2e} rad (< 0.02)")
+        check(z < len(tau2) and any(v != 0.0 for v in tau2[z:]),
+              f"joint 2 rejoined: tau2 != 0 from t = {rows[z]['t'] if z < len(rows) else '-'} s on")
+    s2 = b.stats("j2_restart")
+    check(s2["fault"] == "none", f"restarted joint 2: fault={s2['fault']}")
+    fr = b.frames()
+    hb = [(t, d[0]) for (t, i, d) in fr if i == 0x702]
+    check(any(v == 0 for (t, v) in hb) and any(v == 5 for (t, v) in hb if t > t_kill),
+          "joint 2 heartbeats: boot-up (0) after the restart, operational (5) after NMT start")
+    check(any(command(d)[1] for (t, i, d) in fr if i == 0x202 and t > t_start - 0.5),
+          "joint 2 sends enabled commands after the NMT start")
+
+
+def inject(b, kind, cycles, n_fault=3):
+    """Lock-step: joint 1's sensor frames from cycle 2000 have a bad CRC or a
+    stale alive counter for `cycles` cycles: fewer than N -> held and counted,
+    no fault; N -> sensor_invalid fault, EMCY 0x8200."""
+    for n in (1, 2):
+        b.joint(n)
+    time.sleep(1.0)
+    b.sim("--inject-joint", "1", "--inject-from", "2000", "--inject-cycles", str(cycles),
+          "--inject-kind", kind, duration=2.4)
+    rc = b.wait("sim", timeout=120)
+    check(rc == 0, f"the simulator finished 2400 cycles (rc {rc})")
+    time.sleep(0.3)
+    b.stop_all()
+    s1, s2 = b.stats("j1"), b.stats("j2")
+    field = "bad_crc" if kind == "crc" else "stale"
+    fr = b.frames()
+    em1 = [emcy(d) for (t, i, d) in fr if i == 0x081]
+    if cycles < n_fault:
+        check(s1["fault"] == "none", f"joint 1: fault={s1['fault']} (none)")
+        check(s1["held_cycles"] >= cycles and s1[field] == cycles,
+              f"joint 1: held_cycles={s1['held_cycles']} (>= {cycles}), {field}={s1[field]} (== {cycles})")
+        check(not any(e["fault"] != 0 for e in em1), f"no fault EMCY from joint 1 ({len(em1)} EMCY)")
+    else:
+        check(s1["fault"] == "sensor_invalid" and s1["drive_state"] == "fault",
+              f"joint 1: fault={s1['fault']} state={s1['drive_state']} (sensor_invalid, fault)")
+        check(s1[field] >= cycles, f"joint 1: {field}={s1[field]} (>= {cycles})")
+        check(len(em1) >= 1, "EMCY 0x081 on the bus")
+        if em1:
+            e = em1[0]
+            want_cycle = (2000 + n_fault - 1) & 0xFF
+            check(e["code"] == 0x8200 and e["fault"] == 2 and e["detail"] == n_fault
+                  and e["cycle"] == want_cycle,
+                  f"joint 1: EMCY code 0x{e['code']:04X} fault {e['fault']} detail {e['detail']} "
+                  f"cycle 0x{e['cycle']:02X} (0x8200, 2, {n_fault}, 0x{want_cycle:02X}: the Nth bad cycle)")
+    check(s2["fault"] == "none" and s2[field] == 0, f"joint 2 untouched: fault={s2['fault']} {field}={s2[field]}")
+
+
+CASES = {
+    "sim_stop_lockstep": sim_stop_lockstep,
+    "sim_stop_realtime": sim_stop_realtime,
+    "joint_kill_restart": joint_kill_restart,
+    "inject_crc_2": lambda b: inject(b, "crc", 2),
+    "inject_crc_3": lambda b: inject(b, "crc", 3),
+    "inject_stale_2": lambda b: inject(b, "stale", 2),
+    "inject_stale_3": lambda b: inject(b, "stale", 3),
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--case", required=True, choices=sorted(CASES))
+    ap.add_argument("--keep", help="keep the work folder here")
+    a = ap.parse_args()
+    work = a.keep or tempfile.mkdtemp(prefix=f"mrm_faults_{a.case}_")
+    os.makedirs(work, exist_ok=True)
+    config = CONFIG
+    if a.case == "sim_stop_realtime":
+        config = write_config(work, {"sensor_fault_cycles": 20})
+    elif a.case == "joint_kill_restart":
+        config = write_config(work, {"lockstep_timeout_s": 0.1, "sensor_deadline_s": 0.05})
+    print(f"case {a.case} (work {work})", flush=True)
+    t0 = time.time()
+    b = Bench(os.path.abspath(a.build), work, config)
+    try:
+        CASES[a.case](b)
+    except Exception as e:  # a missing file or frame is a failure, with the reason
+        check(False, f"{type(e).__name__}: {e}")
+    finally:
+        b.stop_all()
+    print(f"case {a.case}: {'PASS' if not FAILS else 'FAIL'} in {time.time() - t0:.1f} s", flush=True)
+    if FAILS:
+        for name in sorted(os.listdir(work)):
+            if name.endswith(".err"):
+                print(f"--- {name}:\n" + open(os.path.join(work, name)).read()[-1500:])
+    if not a.keep and not FAILS:
+        shutil.rmtree(work, ignore_errors=True)
+    return 1 if FAILS else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
