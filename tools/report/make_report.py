@@ -22,6 +22,7 @@ import subprocess
 import sys
 
 PAPER_ORDER = ["delighting", "sadness", "fusion"]
+SETTLE_S = 5.0  # sim_bus/metrics.h MetricsOptions::settle_s
 SITUATION_TITLE = {"delighting": "situation one (delighting)",
                    "sadness": "situation two (sadness)",
                    "fusion": "situation three (fusion)"}
@@ -117,7 +118,7 @@ def plot_situation(sit, runs, events, quantity, work, out_png, buckets, terminal
     controllers = [c for c in ("baseline-sgn", "adrc") if c in runs]
     njoints = min(runs[c][1] for c in controllers)
     # Data files: one per controller and joint, blocks 0 = value, 1 = q_des.
-    ranges, peaks, files = {}, {}, {}
+    ranges, peaks, clipped, files = {}, {}, {}, {}
     for c in controllers:
         data, _ = runs[c]
         for j in range(1, njoints + 1):
@@ -133,8 +134,15 @@ def plot_situation(sit, runs, events, quantity, work, out_png, buckets, terminal
             # Each panel on its own scale (the proposed method's error is often
             # 10x smaller and would be a flat line on a shared one); the peak
             # in the title keeps the comparison honest.
-            ranges[(c, j)] = padded_range(vals, symmetric=(key != "tracking"))
-            peaks[(c, j)] = max(abs(v) for v in (s[key] if key != "tracking" else s["pos_err"]))
+            # The y scale and the peak come from t >= SETTLE_S (where the
+            # metrics start): the start-up transient would flatten the rest of
+            # the proposed method's curve; it is clipped and said so.
+            err = s[key] if key != "tracking" else s["pos_err"]
+            late = [i for i, t in enumerate(s["t"]) if t >= SETTLE_S] or list(range(len(err)))
+            scale_vals = vals if key == "tracking" else [err[i] for i in late]
+            ranges[(c, j)] = padded_range(scale_vals, symmetric=(key != "tracking"))
+            peaks[(c, j)] = max(abs(err[i]) for i in late)
+            clipped[(c, j)] = key != "tracking" and max(abs(v) for v in err) > ranges[(c, j)][1]
     width = 760 * len(controllers)
     height = 360 * njoints + 90
     lines = [
@@ -157,7 +165,9 @@ def plot_situation(sit, runs, events, quantity, work, out_png, buckets, terminal
                 panel += f"  [paper fig. {fig_no}{chr(ord('a') + j - 1)}]"
             unit = ylabel.split("[")[-1].rstrip("]")
             what = "peak |q - q_d|" if key == "tracking" else "peak"
-            panel += f"\n{what} = {peaks[(c, j)]:.3g} {unit} (whole run; metrics from 5 s)"
+            panel += f"\n{what} = {peaks[(c, j)]:.3g} {unit} for t >= {SETTLE_S:g} s"
+            if clipped[(c, j)]:
+                panel += " (start transient clipped)"
             lines.append(f"set title {gp_quote(panel)}")
             lo, hi = ranges[(c, j)]
             lines.append(f"set yrange [{lo:.6g}:{hi:.6g}]")
