@@ -10,7 +10,7 @@
 // thread_local flag is armed in the loop thread only, around the whole of
 // RealtimeLoop::run(). Writes are checked with the kernel's own per-thread
 // count of write system calls (/proc/thread-self/io, syscw), before and after.
-// The CAN link is tests/rt/spsc_can_link.h (lock-free rings), not
+// The CAN link is tools/mrm_joint/spsc_can_link.h (lock-free rings), not
 // hal/inproc_bus (which locks a mutex by design); the clock is the real
 // MonotonicClock (clock_gettime / clock_nanosleep).
 #include <dlfcn.h>
@@ -31,9 +31,9 @@
 #include "hal/monotonic_clock.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
-#include "tests/rt/spsc_can_link.h"
 #include "tools/common/config_loader.h"
 #include "tools/mrm_joint/realtime_loop.h"
+#include "tools/mrm_joint/spsc_can_link.h"
 
 // ---------------------------------------------------------------------------
 // The interposer: counts only on threads that armed themselves.
@@ -292,7 +292,7 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   cfg.safety.sensor_fault_cycles = 50;
 
   MonotonicClock clock;
-  auto link = std::make_unique<test::SpscCanLink>(&clock);
+  auto link = std::make_unique<SpscCanLink>(&clock);
   const std::string log = ::testing::TempDir() + "mrm_loop_no_alloc.csv";
   TelemetryLogger telemetry;
   ASSERT_TRUE(telemetry.start(log, &error)) << error;

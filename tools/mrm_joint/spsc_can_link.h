@@ -1,4 +1,5 @@
-// A lock-free in-process CAN link for tests of the real-time loop: two ports
+// A lock-free in-process CAN link for tests and benchmarks of the real-time
+// loop (tests/rt, tools/loop_latency; never in mrm-joint itself): two ports
 // joined by two single-producer/single-consumer rings (one per direction).
 // Unlike hal/inproc_bus.h (mutex + condvar), nothing here locks, allocates or
 // makes a system call, so a test can prove that the loop itself does none.
@@ -11,7 +12,7 @@
 #include "firmware/ports/clock.h"
 #include "firmware/util/spsc_ring.h"
 
-namespace mrm::test {
+namespace mrm::joint {
 
 class SpscCanLink {
  public:
@@ -63,4 +64,4 @@ class SpscCanLink {
   Port a_, b_;
 };
 
-}  // namespace mrm::test
+}  // namespace mrm::joint
