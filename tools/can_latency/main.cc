@@ -6,8 +6,9 @@
 //        SENSOR frame with valid E2E from the firmware codec) and waits for
 //        the COMMAND answering it.
 // Both are timed the same two ways: CLOCK_MONOTONIC around write + read
-// (what a caller sees) and the kernel's receive timestamps of our own frame's
-// loopback echo and of the answer (SO_TIMESTAMPNS; what the bus sees).
+// (what a caller sees: the timed path is one write and one blocking read) and
+// the kernel's receive timestamps of the outgoing and the answering frame on a
+// second, passive socket (SO_TIMESTAMPNS; what the bus sees).
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/utsname.h>
@@ -33,7 +34,6 @@ using mrm::latency::now_ns;
 using mrm::latency::RawCan;
 
 constexpr uint32_t kPingId = 0x7A1, kPongId = 0x7A2;  // unused by the protocol
-constexpr int kReadTimeoutMs = 3000;
 
 struct Options {
   int exchanges = 5000;
@@ -82,7 +82,7 @@ void usage(FILE* out) {
       "       valid E2E and waits for the COMMAND): p50 / p99 / max;\n"
       "and the ratio (ii)/(i) at p50 (target <= 1.5). Each is timed with\n"
       "CLOCK_MONOTONIC around write+read and with the kernel receive timestamps\n"
-      "(SO_TIMESTAMPNS) of our own frame's echo and of the answer.\n"
+      "(SO_TIMESTAMPNS) of both frames on a second, passive socket.\n"
       "\n"
       "  --exchanges N   measured exchanges per part (default 5000)\n"
       "  --warmup N      exchanges before measuring, discarded (default 200)\n"
@@ -125,6 +125,27 @@ bool parse_args(int argc, char** argv, Options* o) {
   return o->exchanges > 0 && o->warmup >= 0 && o->gap_us >= 0;
 }
 
+// The kernel side of an exchange, read after it is timed: a second socket of
+// this process (loopback delivers every frame to every other socket) got the
+// outgoing and the answering frame with their SO_TIMESTAMPNS receive times.
+// Reading it outside the timed window keeps the timed path one write and one
+// read, exactly the bare ping-pong.
+void tap_stamps(RawCan* tap, uint32_t out_id, uint32_t in_id, int64_t* k_out, int64_t* k_in) {
+  CanFrame f;
+  int64_t ts;
+  while (!*k_in && tap->read(&f, &ts)) {
+    if (f.id == out_id) *k_out = ts;
+    if (f.id == in_id && *k_out) *k_in = ts;
+  }
+}
+
+void drain(RawCan* tap) {
+  CanFrame f;
+  int64_t ts;
+  while (tap->read(&f, &ts, false)) {
+  }
+}
+
 // The echo side of the ping-pong: answers every ping with a pong of the same data.
 [[noreturn]] void echo_child(const std::string& iface) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);
@@ -136,7 +157,7 @@ bool parse_args(int argc, char** argv, Options* o) {
   }
   CanFrame f;
   int64_t ts;
-  while (can.read(&f, &ts, 30000)) {
+  while (can.read(&f, &ts)) {
     f.id = kPongId;
     if (!can.write(f)) _exit(4);
   }
@@ -146,8 +167,9 @@ bool parse_args(int argc, char** argv, Options* o) {
 bool ping_pong(const Options& o, Samples* s, std::string* error) {
   const pid_t child = fork();
   if (child == 0) echo_child(o.iface);
-  RawCan can;
-  bool ok = can.open(o.iface, {kPingId, kPongId}, true, error);
+  RawCan can, tap;
+  bool ok = can.open(o.iface, {kPongId}, false, error) &&
+            tap.open(o.iface, {kPingId, kPongId}, false, error);
   CanFrame ping;
   ping.id = kPingId;
   ping.len = 8;
@@ -158,10 +180,12 @@ bool ping_pong(const Options& o, Samples* s, std::string* error) {
     can.write(ping);
     CanFrame f;
     int64_t ts;
-    while (can.read(&f, &ts, 50)) {
+    usleep(20000);
+    while (can.read(&f, &ts, false)) {
       if (f.id == kPongId) ready = true;
     }
   }
+  drain(&tap);
   if (ok && !ready) {
     *error = "the ping-pong echo process never answered";
     ok = false;
@@ -175,22 +199,19 @@ bool ping_pong(const Options& o, Samples* s, std::string* error) {
       ok = false;
       break;
     }
-    int64_t k0 = 0, k1 = 0;
     CanFrame f;
     for (;;) {
       int64_t ts;
-      if (!can.read(&f, &ts, kReadTimeoutMs)) {
+      if (!can.read(&f, &ts)) {
         *error = "no pong within 3 s (exchange " + std::to_string(i) + ")";
         ok = false;
         break;
       }
-      if (f.id == kPingId && std::memcmp(f.data, ping.data, 8) == 0) k0 = ts;
-      if (f.id == kPongId && std::memcmp(f.data, ping.data, 8) == 0) {
-        k1 = ts;
-        break;
-      }
+      if (std::memcmp(f.data, ping.data, 8) == 0) break;
     }
     const int64_t t1 = now_ns();
+    int64_t k0 = 0, k1 = 0;
+    tap_stamps(&tap, kPingId, kPongId, &k0, &k1);
     if (ok && i >= o.warmup) {
       s->user_us.push_back((t1 - t0) / 1e3);
       if (k0 && k1) s->kernel_us.push_back((k1 - k0) / 1e3);
@@ -228,16 +249,19 @@ pid_t start_joint(const Options& o) {
 }
 
 bool joint_exchange(const Options& o, Samples* s, std::string* error) {
-  RawCan can;
+  RawCan can, tap;
   const uint32_t sensor = mrm::sensor_id(1), command = mrm::command_id(1);
-  if (!can.open(o.iface, {sensor, command, mrm::heartbeat_id(1)}, true, error)) return false;
+  if (!can.open(o.iface, {command, mrm::heartbeat_id(1)}, false, error) ||
+      !tap.open(o.iface, {sensor, command}, false, error)) {
+    return false;
+  }
   const pid_t joint = start_joint(o);
   bool ok = false;
   CanFrame f;
   int64_t ts;
   // The joint announces itself with heartbeats until the first SYNC.
   for (int64_t until = now_ns() + 10'000'000'000; now_ns() < until;) {
-    if (can.read(&f, &ts, 200) && f.id == mrm::heartbeat_id(1)) {
+    if (can.read(&f, &ts) && f.id == mrm::heartbeat_id(1)) {
       ok = true;
       break;
     }
@@ -258,20 +282,17 @@ bool joint_exchange(const Options& o, Samples* s, std::string* error) {
     if (o.gap_us) usleep(static_cast<useconds_t>(o.gap_us));
     const int64_t t0 = now_ns();
     can.write(sens);
-    int64_t k0 = 0, k1 = 0;
     for (;;) {
-      if (!can.read(&f, &ts, kReadTimeoutMs)) {
+      if (!can.read(&f, &ts)) {
         *error = "mrm-joint sent no COMMAND for cycle " + std::to_string(k) + " within 3 s";
         ok = false;
         break;
       }
-      if (f.id == sensor) k0 = ts;
-      if (f.id == command && f.len >= 3 && f.data[2] == mrm::cycle_byte(cycle)) {
-        k1 = ts;
-        break;
-      }
+      if (f.id == command && f.len >= 3 && f.data[2] == mrm::cycle_byte(cycle)) break;
     }
     const int64_t t1 = now_ns();
+    int64_t k0 = 0, k1 = 0;
+    if (ok) tap_stamps(&tap, sensor, command, &k0, &k1);
     if (ok && k >= o.warmup) {
       s->user_us.push_back((t1 - t0) / 1e3);
       if (k0 && k1) s->kernel_us.push_back((k1 - k0) / 1e3);

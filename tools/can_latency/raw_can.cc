@@ -3,7 +3,6 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
-#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -15,6 +14,9 @@
 namespace mrm::latency {
 
 namespace {
+// Blocking reads give up after this (SO_RCVTIMEO): no poll() on the timed path.
+constexpr timeval kReadTimeout{3, 0};
+
 std::string errno_text(const char* what) {
   return std::string(what) + ": " + std::strerror(errno) + " (errno " + std::to_string(errno) + ")";
 }
@@ -45,7 +47,8 @@ bool RawCan::open(const std::string& iface, const std::vector<uint32_t>& ids, bo
   if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
                  static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0 ||
       setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own) != 0 ||
-      setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+      setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0 ||
+      setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &kReadTimeout, sizeof kReadTimeout) != 0) {
     *error = errno_text("setsockopt");
     return false;
   }
@@ -82,14 +85,7 @@ bool RawCan::write(const CanFrame& f) {
   }
 }
 
-bool RawCan::read(CanFrame* f, int64_t* kernel_ns, int timeout_ms) {
-  pollfd p{fd_, POLLIN, 0};
-  for (;;) {
-    const int r = poll(&p, 1, timeout_ms);
-    if (r > 0) break;
-    if (r < 0 && errno == EINTR) continue;
-    return false;
-  }
+bool RawCan::read(CanFrame* f, int64_t* kernel_ns, bool wait) {
   can_frame cf{};
   char ctrl[CMSG_SPACE(sizeof(timespec))];
   iovec iov{&cf, sizeof cf};
@@ -98,7 +94,10 @@ bool RawCan::read(CanFrame* f, int64_t* kernel_ns, int timeout_ms) {
   msg.msg_iovlen = 1;
   msg.msg_control = ctrl;
   msg.msg_controllen = sizeof ctrl;
-  const ssize_t n = recvmsg(fd_, &msg, 0);
+  ssize_t n;
+  do {
+    n = recvmsg(fd_, &msg, wait ? 0 : MSG_DONTWAIT);
+  } while (n < 0 && errno == EINTR);
   if (n != static_cast<ssize_t>(sizeof cf)) return false;
   *kernel_ns = 0;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {

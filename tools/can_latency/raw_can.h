@@ -25,9 +25,11 @@ class RawCan {
   bool open(const std::string& iface, const std::vector<uint32_t>& ids, bool recv_own,
             std::string* error);
   bool write(const CanFrame& f);
-  // Blocks up to timeout_ms; false on timeout or error. *kernel_ns is the
-  // SO_TIMESTAMPNS receive time (CLOCK_REALTIME), 0 if the kernel gave none.
-  bool read(CanFrame* f, int64_t* kernel_ns, int timeout_ms);
+  // One recvmsg(): blocking (up to 3 s, SO_RCVTIMEO, so no poll() call on
+  // the timed path, as in a bare ping-pong) or, with wait false, only what is
+  // queued. False on timeout or error. *kernel_ns is the SO_TIMESTAMPNS
+  // receive time (CLOCK_REALTIME), 0 if the kernel gave none.
+  bool read(CanFrame* f, int64_t* kernel_ns, bool wait = true);
 
  private:
   int fd_ = -1;
