@@ -75,7 +75,8 @@ std::string tail(const std::string& path) {
 // Replaces the x3 columns of the simulator's CSV with each joint's own ESO
 // estimate (the simulator cannot know it), matched by cycle.
 bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_logs,
-              const std::string& out_csv, std::string* error) {
+              const std::string& out_csv, std::vector<std::string>* warnings, std::string* error) {
+  std::vector<uint64_t> missing(joint_logs.size(), 0);
   std::vector<std::map<uint64_t, std::string>> x3(joint_logs.size());
   for (size_t j = 0; j < joint_logs.size(); ++j) {
     std::ifstream f(joint_logs[j]);
@@ -110,6 +111,7 @@ bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_
     for (size_t j = 0; j < joint_logs.size(); ++j) {
       const size_t col = 1 + 8 * j + 6;  // t, then q,q_des,qdot,qdot_des,tau,tau_f,x3,dist per joint
       auto it = x3[j].find(cycle);
+      if (it == x3[j].end()) ++missing[j];
       if (col < cols.size() && it != x3[j].end()) {
         // The joint logs %.17g (exact); print the shortest round trip like CsvWriter.
         char buf[64];
@@ -122,6 +124,12 @@ bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_
     ++cycle;
   }
   out.close();
+  for (size_t j = 0; j < missing.size(); ++j) {
+    if (missing[j]) {
+      warnings->push_back("joint " + std::to_string(j + 1) + ": telemetry has no x3 for " +
+                          std::to_string(missing[j]) + " cycles (samples dropped?)");
+    }
+  }
   if (!out.good() || std::rename((out_csv + ".tmp").c_str(), out_csv.c_str()) != 0) {
     *error = "cannot write " + out_csv;
     return false;
@@ -184,7 +192,10 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
     *error = "mrm-sim failed (status " + std::to_string(WEXITSTATUS(status)) + "):" + tail(work + "/sim.log");
     return false;
   }
-  if (!merge_x3(work + "/" + tag + ".csv", logs, spec.out_dir + "/" + tag + ".csv", error)) return false;
+  if (!merge_x3(work + "/" + tag + ".csv", logs, spec.out_dir + "/" + tag + ".csv",
+                &result->warnings, error)) {
+    return false;
+  }
   // The simulator's metrics of this run.
   std::ifstream mf(work + "/metrics.json");
   nlohmann::json list = nlohmann::json::parse(mf, nullptr, false);
