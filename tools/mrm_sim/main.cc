@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
   double tau[mrm::sim::kMaxJoints] = {};
   mrm::sim::CycleRecord rec;
   int64_t next_deadline = clock.now_ns();
-  uint64_t timeouts = 0, tx_fail = 0;
+  uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
   uint64_t k = 0;
   for (; k < cycles && !g_stop.load(); ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
@@ -170,14 +170,22 @@ int main(int argc, char** argv) {
     next_deadline += period_ns;
     const int64_t wait_until = realtime ? next_deadline : clock.now_ns() + lockstep_timeout_ns;
     for (;;) {
-      if (lockstep && !realtime && endpoint.all_commands()) break;
+      if (!realtime && endpoint.all_commands()) break;
       const int64_t left = wait_until - clock.now_ns();
+      mrm::RxFrame rx;
       if (left <= 0) {
-        if (!realtime) ++timeouts;
+        // Late: take what is already queued, without waiting, then close the cycle.
+        while (port->receive(&rx, 0) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+        if (!realtime && !endpoint.all_commands()) ++timeouts;
         break;
       }
-      mrm::RxFrame rx;
       if (port->receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+    }
+    // Real time: a cycle that overran its period skips ahead instead of bursting.
+    if (realtime && clock.now_ns() > next_deadline + period_ns) {
+      const int64_t behind = (clock.now_ns() - next_deadline) / period_ns;
+      next_deadline += behind * period_ns;
+      overruns += static_cast<uint64_t>(behind);
     }
     if (k == 0) {
       mrm::CanFrame f;
@@ -224,20 +232,21 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
                "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
-               "lockstep_timeouts=%llu tx_fail=%llu\n",
+               "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu\n",
                (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
                (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
                (unsigned long long)c.bad_length, (unsigned long long)c.stale,
                (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
                (unsigned long long)c.late, (unsigned long long)c.missed,
                (unsigned long long)c.watchdog_trips, (unsigned long long)timeouts,
-               (unsigned long long)tx_fail);
+               (unsigned long long)overruns, (unsigned long long)tx_fail);
   if (!stats_path.empty()) {
     nlohmann::json j = {{"cycles", k}, {"commands_ok", c.commands_ok}, {"rejected", c.rejected},
                         {"bad_crc", c.bad_crc}, {"bad_length", c.bad_length}, {"stale", c.stale},
                         {"bad_field", c.bad_field}, {"unknown_id", c.unknown_id}, {"late", c.late},
                         {"missed", c.missed}, {"watchdog_trips", c.watchdog_trips},
-                        {"lockstep_timeouts", timeouts}, {"tx_fail", tx_fail}, {"wall_s", r.wall_s}};
+                        {"lockstep_timeouts", timeouts}, {"realtime_overruns", overruns},
+                        {"tx_fail", tx_fail}, {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
   }
