@@ -9,16 +9,16 @@ target_link_libraries(check_log_against_dbc PRIVATE mrm_candump mrm_dbc mrm_prot
 set(_hil ${CMAKE_CURRENT_SOURCE_DIR})
 set(_bin ${PROJECT_BINARY_DIR})
 # Durations: a bus cycle takes ~6 ms wall in UML (5 frames, 4 process
-# wake-ups), so 1 s simulated is ~6-7 s wall. 7 s runs reach past the
+# wake-ups), so 1 s simulated is ~6-14 s wall. 6 s runs reach past the
 # metrics' 5 s settle time and the shifted disturbance events.
 foreach(_sit delighting sadness fusion)
   add_test(NAME hil.bitexact.${_sit}
-           COMMAND bash ${_hil}/bus_bitexact.sh ${_bin} ${PROJECT_SOURCE_DIR} ${_sit} 7)
+           COMMAND bash ${_hil}/bus_bitexact.sh ${_bin} ${PROJECT_SOURCE_DIR} ${_sit} 6)
   set_tests_properties(hil.bitexact.${_sit} PROPERTIES LABELS hil TIMEOUT 240)
 endforeach()
 add_test(NAME hil.candump_dbc
          COMMAND bash ${_hil}/bus_candump.sh ${_bin} ${PROJECT_SOURCE_DIR}
-                 $<TARGET_FILE:check_log_against_dbc> 3)
+                 $<TARGET_FILE:check_log_against_dbc> 2)
 set_tests_properties(hil.candump_dbc PROPERTIES LABELS hil TIMEOUT 180)
 add_test(NAME hil.inject
          COMMAND bash ${_hil}/bus_inject.sh ${_bin} ${PROJECT_SOURCE_DIR} 6)

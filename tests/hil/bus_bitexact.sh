@@ -22,7 +22,11 @@ note "bus run: ${DUR} s simulated in $((SECONDS - start)) s wall (UML boot inclu
 csv=${SIT}_adrc.csv
 rows=$(($(wc -l <"$HIL_TMP/inproc/$csv") - 1))
 [[ $rows -eq $((DUR * 1000)) ]] || die "in-process CSV has $rows rows, expected $((DUR * 1000))"
-cmp "$HIL_TMP/inproc/$csv" "$HIL_TMP/bus/$csv" || die "$csv differs between in-process and bus runs"
+if ! cmp "$HIL_TMP/inproc/$csv" "$HIL_TMP/bus/$csv"; then
+  cat "$HIL_TMP/bus.txt"  # mrm-lab's report of held cycles / timeouts, if any
+  diff "$HIL_TMP/inproc/$csv" "$HIL_TMP/bus/$csv" | head -n 4
+  die "$csv differs between in-process and bus runs"
+fi
 note "CSV identical: $rows cycles from t = 0"
 
 metrics_values "$HIL_TMP/inproc/metrics.json" >"$HIL_TMP/m_inproc.json"

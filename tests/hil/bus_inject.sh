@@ -14,7 +14,8 @@ source "$(dirname "$0")/hil_common.sh"
 # (0.5 s) for that joint's next, now rejected, real command, and every joint
 # sees no SYNC for sync_timeout_s (also 0.5 s): a sync_lost fault by a race.
 make_shifted_config "$HIL_TMP/cfg"
-sed -i "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 0.5#" "$HIL_TMP/cfg/bench.yaml"
+sed -i -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 0.5#" \
+  -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 0.25#" "$HIL_TMP/cfg/bench.yaml"
 cfg=$HIL_TMP/cfg/bench.yaml
 out=$HIL_TMP/bus
 mkdir -p "$out"

@@ -23,23 +23,24 @@ trap 'exit 130' INT TERM
 #   tap / beating pulse train over the bus (seeds, gains, trajectories and
 #   amplitudes stay the shipped ones);
 # - the wall-clock guards of lock-step mode are relaxed (sensor_deadline_s
-#   0.02 -> 0.25 s, sync_timeout_s and lockstep_timeout_s -> 5 s). In UML on a
-#   loaded host a process can be descheduled for more than 20 ms between the
-#   simulator's SYNC and SENSOR frames; mrm-joint then runs the cycle on held
-#   data (counted as held + late) and the run is no longer bit-exact. The
-#   in-process runner does not use these guards, so the comparison is fair.
+#   -> 4 s, lockstep_timeout_s -> 8 s, sync_timeout_s -> 10 s; the shipped
+#   ones were 0.02 / 0.5 / 0.5 s). In UML on a loaded host the whole UML can
+#   stall between the simulator's SYNC and SENSOR frames (seen: > 20 ms often,
+#   > 250 ms at load 10); mrm-joint then runs the cycle on held data (counted
+#   as held + late) and the run is no longer bit-exact. The in-process runner
+#   does not use these guards, so the comparison is fair.
 make_shifted_config() {
   local out=$1
   mkdir -p "$out"
   sed -e "s#conditions_file: .*#conditions_file: $SRC/config/conditions.yaml#" \
       -e "s#situations_file: .*#situations_file: $out/situations.yaml#" \
-      -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 0.25#" \
-      -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 5.0#" \
-      -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 5.0#" \
+      -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 4.0#" \
+      -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 10.0#" \
+      -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 8.0#" \
       "$SRC/config/bench_2joint.yaml" >"$out/bench.yaml"
-  grep -q 'sensor_deadline_s: 0.25' "$out/bench.yaml" &&
-    grep -q 'sync_timeout_s: 5.0' "$out/bench.yaml" &&
-    grep -q 'lockstep_timeout_s: 5.0' "$out/bench.yaml" ||
+  grep -q 'sensor_deadline_s: 4.0' "$out/bench.yaml" &&
+    grep -q 'sync_timeout_s: 10.0' "$out/bench.yaml" &&
+    grep -q 'lockstep_timeout_s: 8.0' "$out/bench.yaml" ||
     die "config/bench_2joint.yaml no longer has the keys make_shifted_config edits"
   sed -e 's/{start_s: 20, end_s: 28, amplitude_nm: 0.3/{start_s: 5.2, end_s: 13.2, amplitude_nm: 0.3/' \
       -e 's/{start_s: 30, end_s: 30,/{start_s: 5.5, end_s: 5.5,/' \
