@@ -54,12 +54,22 @@ AliveResult AliveCounterCheck::check(uint8_t counter) noexcept {
   }
   const uint8_t delta = static_cast<uint8_t>((counter - last_) & 0x0F);
   if (delta == 0) return AliveResult::kRepeated;  // keep the reference
-  last_ = counter;
-  if (delta == 1) return AliveResult::kOk;
   if (delta <= max_delta_) {
+    last_ = counter;
+    have_candidate_ = false;
     lost_ = static_cast<uint8_t>(delta - 1);
-    return AliveResult::kOkLost;
+    return delta == 1 ? AliveResult::kOk : AliveResult::kOkLost;
   }
+  // Out of sequence. A restarted sender continues from here, a replayed or
+  // injected old frame does not: move the reference only when the next frame
+  // follows this one, so a single stray frame never costs a genuine one.
+  if (have_candidate_ && static_cast<uint8_t>((counter - candidate_) & 0x0F) == 1) {
+    last_ = counter;
+    have_candidate_ = false;
+    return AliveResult::kOk;
+  }
+  candidate_ = counter;
+  have_candidate_ = true;
   return AliveResult::kWrongSequence;
 }
 

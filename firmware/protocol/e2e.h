@@ -35,8 +35,10 @@ const char* to_string(AliveResult r) noexcept;
 // delta = (counter - last) mod 16. 1 is in sequence; 2..max_delta means frames
 // were lost but this one is fresh, so it is accepted (kOkLost); 0 means the
 // sender repeated itself (stuck or replayed) and is rejected. A larger delta is
-// rejected but becomes the new reference, so after a sender reset the very next
-// consecutive frame is accepted again (resynchronisation within one frame).
+// rejected and remembered as a candidate: if the next frame follows the
+// candidate, the sequence restarts there (a sender reset costs one frame); if it
+// follows the old reference, the stray frame is forgotten (a replayed or
+// injected frame costs no genuine one).
 // max_delta is clamped to 1..7: with 16 counter values, a delta of 8 or more is
 // indistinguishable from a frame that went backwards (reordering).
 class AliveCounterCheck {
@@ -51,7 +53,10 @@ class AliveCounterCheck {
 
   // Forget the reference: the next counter gives kFirst. Call when the sender
   // is known to restart (NMT reset, timeout).
-  void reset() noexcept { synced_ = false; }
+  void reset() noexcept {
+    synced_ = false;
+    have_candidate_ = false;
+  }
 
   bool synced() const noexcept { return synced_; }
   uint8_t last() const noexcept { return last_; }
@@ -63,6 +68,8 @@ class AliveCounterCheck {
   uint8_t max_delta_;
   uint8_t last_ = 0;
   uint8_t lost_ = 0;
+  uint8_t candidate_ = 0;  // out-of-sequence counter that may start a new sequence
+  bool have_candidate_ = false;
   bool synced_ = false;
 };
 

@@ -88,9 +88,21 @@ TEST(AliveCounterCheck, LossWithinMaxDeltaIsAccepted) {
   EXPECT_EQ(chk.lost(), 2);
   EXPECT_EQ(chk.check(6), AliveResult::kOk);
   EXPECT_EQ(chk.lost(), 0);
-  chk.check(14);                                  // re-anchor (wrong sequence)
-  EXPECT_EQ(chk.check(1), AliveResult::kOkLost);  // 14 -> 1 across the wrap: delta 3
+  EXPECT_EQ(chk.check(14), AliveResult::kWrongSequence);  // candidate for a new sequence
+  EXPECT_EQ(chk.check(15), AliveResult::kOk);             // follows it: re-anchored on 15
+  EXPECT_EQ(chk.check(2), AliveResult::kOkLost);          // 15 -> 2 across the wrap: delta 3
   EXPECT_EQ(chk.lost(), 2);
+}
+
+TEST(AliveCounterCheck, AStrayFrameCostsNoGenuineOne) {
+  AliveCounterCheck chk;
+  chk.check(5);
+  EXPECT_EQ(chk.check(6), AliveResult::kOk);
+  // A replayed old frame (or an injected one) is rejected ...
+  EXPECT_EQ(chk.check(1), AliveResult::kWrongSequence);
+  // ... and the sender's next genuine frame is still accepted.
+  EXPECT_EQ(chk.check(7), AliveResult::kOk);
+  EXPECT_EQ(chk.check(8), AliveResult::kOk);
 }
 
 TEST(AliveCounterCheck, TooLargeJumpOrBackwardsIsWrongSequenceThenResyncs) {
