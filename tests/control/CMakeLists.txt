@@ -15,11 +15,10 @@ target_link_libraries(control_tests PRIVATE mrm_control mrm_sim GTest::gtest_mai
 set_target_properties(control_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(control_tests TEST_PREFIX "control." DISCOVERY_TIMEOUT 30)
 
-# Own binary: it interposes malloc/free/calloc/realloc and every operator
-# new/delete, counting only inside explicitly armed regions.
+# Own binary: it links the allocation interposer (tests/support), counting
+# only inside explicitly armed regions.
 add_executable(control_no_alloc_test test_no_alloc.cc)
-target_link_libraries(control_no_alloc_test PRIVATE mrm_control GTest::gtest_main)
+target_link_libraries(control_no_alloc_test PRIVATE mrm_control mrm_test_alloc_interposer
+                      GTest::gtest_main)
 set_target_properties(control_no_alloc_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# The interposer must not be optimised away, nor new/delete pairs elided.
-target_compile_options(control_no_alloc_test PRIVATE -fno-builtin)
 gtest_discover_tests(control_no_alloc_test TEST_PREFIX "control." DISCOVERY_TIMEOUT 30)

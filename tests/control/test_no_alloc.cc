@@ -1,12 +1,12 @@
-// Proves that a control step allocates nothing. The binary interposes the C
-// allocator (malloc, free, calloc, realloc, aligned_alloc, posix_memalign,
-// memalign) and every replaceable operator new/delete (plain, array, nothrow,
-// aligned, sized). Calls are counted only while g_armed is set, i.e. inside
-// the measured regions below; gtest's own allocations outside them do not
-// count. Results are checked after disarming (a failing EXPECT allocates).
+// Proves that a control step allocates nothing. The binary links the
+// allocation interposer (tests/support/alloc_interposer.h): the C allocator
+// (malloc, free, calloc, realloc, aligned_alloc, posix_memalign, memalign) and
+// every replaceable operator new/delete (plain, array, nothrow, aligned,
+// sized). Calls are counted only while an AllocScope is armed, i.e. inside the
+// measured regions below; gtest's own allocations outside them do not count.
+// Results are checked after disarming (a failing EXPECT allocates).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -16,193 +16,73 @@
 #include "firmware/control/baseline_controller.h"
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
-
-// ---------------------------------------------------------------------------
-// The interposer.
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_c_calls{0};    // malloc family, free included
-std::atomic<long> g_new_calls{0};  // operator new/delete, every variant
-void* volatile g_sink = nullptr;   // defeats new/delete pair elision
-
-inline void CountC() {
-  if (g_armed.load(std::memory_order_relaxed)) g_c_calls.fetch_add(1, std::memory_order_relaxed);
-}
-inline void CountNew() {
-  if (g_armed.load(std::memory_order_relaxed)) {
-    g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-}  // namespace
-
-extern "C" {
-// glibc's real allocator, exported under these names.
-void* __libc_malloc(size_t n);
-void __libc_free(void* p);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t n);
-void* __libc_memalign(size_t alignment, size_t n);
-
-void* malloc(size_t n) noexcept {
-  CountC();
-  return __libc_malloc(n);
-}
-void free(void* p) noexcept {
-  CountC();
-  __libc_free(p);
-}
-void* calloc(size_t n, size_t size) noexcept {
-  CountC();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t n) noexcept {
-  CountC();
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(size_t alignment, size_t n) noexcept {
-  CountC();
-  return __libc_memalign(alignment, n);
-}
-void* memalign(size_t alignment, size_t n) noexcept {
-  CountC();
-  return __libc_memalign(alignment, n);
-}
-int posix_memalign(void** out, size_t alignment, size_t n) noexcept {
-  CountC();
-  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return 22;  // EINVAL
-  void* p = __libc_memalign(alignment, n);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-}  // extern "C"
-
-namespace {
-void* NewImpl(size_t n) {
-  CountNew();
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* NewAlignedImpl(size_t n, std::align_val_t a) {
-  CountNew();
-  void* p = __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* NewNothrowImpl(size_t n) noexcept {
-  CountNew();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* NewAlignedNothrowImpl(size_t n, std::align_val_t a) noexcept {
-  CountNew();
-  return __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
-}
-void DeleteImpl(void* p) noexcept {
-  CountNew();
-  __libc_free(p);
-}
-}  // namespace
-
-void* operator new(size_t n) { return NewImpl(n); }
-void* operator new[](size_t n) { return NewImpl(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
-void* operator new(size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
-void* operator new[](size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
-void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return NewAlignedNothrowImpl(n, a);
-}
-void* operator new[](size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return NewAlignedNothrowImpl(n, a);
-}
-void operator delete(void* p) noexcept { DeleteImpl(p); }
-void operator delete[](void* p) noexcept { DeleteImpl(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete(void* p, size_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, size_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-
-// ---------------------------------------------------------------------------
+#include "tests/support/alloc_interposer.h"
 
 namespace mrm::control {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Arms the counters for its lifetime and reports what was counted.
-class ArmedRegion {
- public:
-  ArmedRegion() {
-    g_c_calls.store(0);
-    g_new_calls.store(0);
-    g_armed.store(true, std::memory_order_seq_cst);
-  }
-  ~ArmedRegion() { Disarm(); }
-  void Disarm() { g_armed.store(false, std::memory_order_seq_cst); }
-  static long c_calls() { return g_c_calls.load(); }
-  static long new_calls() { return g_new_calls.load(); }
-};
+using test::AllocCounts;
+using test::AllocScope;
+using test::g_alloc_sink;
 
 TEST(NoAllocInterposer, CountsNewInsideArmedRegion) {
+  long news = 0;
   {
-    ArmedRegion armed;
-    g_sink = new int(3);
+    AllocScope armed;
+    g_alloc_sink = new int(3);
     armed.Disarm();
+    news = armed.counts().new_delete;
   }
-  EXPECT_GE(ArmedRegion::new_calls(), 1);
-  delete static_cast<int*>(g_sink);
-  g_sink = nullptr;
+  EXPECT_GE(news, 1);
+  delete static_cast<int*>(g_alloc_sink);
+  g_alloc_sink = nullptr;
 }
 
 TEST(NoAllocInterposer, CountsEveryVariant) {
   long news = 0, cs = 0;
   {
-    ArmedRegion armed;
-    g_sink = new double[4];
-    delete[] static_cast<double*>(g_sink);
-    g_sink = new (std::nothrow) int(1);
-    delete static_cast<int*>(g_sink);
+    AllocScope armed;
+    g_alloc_sink = new double[4];
+    delete[] static_cast<double*>(g_alloc_sink);
+    g_alloc_sink = new (std::nothrow) int(1);
+    delete static_cast<int*>(g_alloc_sink);
     struct alignas(64) Wide {
       double d[8];
     };
-    g_sink = new Wide;
-    delete static_cast<Wide*>(g_sink);
-    g_sink = std::malloc(16);
-    g_sink = std::realloc(g_sink, 32);
-    std::free(g_sink);
-    g_sink = std::calloc(2, 8);
-    std::free(g_sink);
-    g_sink = std::aligned_alloc(64, 128);
-    std::free(g_sink);
+    g_alloc_sink = new Wide;
+    delete static_cast<Wide*>(g_alloc_sink);
+    g_alloc_sink = std::malloc(16);
+    g_alloc_sink = std::realloc(g_alloc_sink, 32);
+    std::free(g_alloc_sink);
+    g_alloc_sink = std::calloc(2, 8);
+    std::free(g_alloc_sink);
+    g_alloc_sink = std::aligned_alloc(64, 128);
+    std::free(g_alloc_sink);
     void* p = nullptr;
-    if (posix_memalign(&p, 64, 64) == 0) g_sink = p;
+    if (posix_memalign(&p, 64, 64) == 0) g_alloc_sink = p;
     std::free(p);
     armed.Disarm();
-    news = ArmedRegion::new_calls();
-    cs = ArmedRegion::c_calls();
+    const AllocCounts n = armed.counts();
+    news = n.new_delete;
+    cs = n.c_alloc;
   }
   EXPECT_EQ(news, 6);  // 3 news, 3 deletes
   EXPECT_EQ(cs, 9);    // malloc realloc free calloc free aligned_alloc free posix_memalign free
-  g_sink = nullptr;
+  g_alloc_sink = nullptr;
 }
 
 TEST(NoAllocInterposer, DisarmedCallsAreNotCounted) {
-  ArmedRegion armed;
+  AllocScope armed;
   armed.Disarm();
-  g_sink = new int(4);
-  delete static_cast<int*>(g_sink);
-  g_sink = std::malloc(8);
-  std::free(g_sink);
-  EXPECT_EQ(ArmedRegion::new_calls(), 0);
-  EXPECT_EQ(ArmedRegion::c_calls(), 0);
+  g_alloc_sink = new int(4);
+  delete static_cast<int*>(g_alloc_sink);
+  g_alloc_sink = std::malloc(8);
+  std::free(g_alloc_sink);
+  const AllocCounts n = armed.counts();
+  EXPECT_EQ(n.new_delete, 0);
+  EXPECT_EQ(n.c_alloc, 0);
 }
 
 // A joint following the paper's trajectory with a rough sinusoidal tracking
@@ -249,11 +129,12 @@ TEST(NoAlloc, ControlStepOfEveryKind) {
   Drive drive[3];
   long news = -1, cs = -1;
   {
-    ArmedRegion armed;
+    AllocScope armed;
     for (int i = 0; i < 3; ++i) drive[i] = RunSteps(*kinds[i], traj, 12000);
     armed.Disarm();
-    news = ArmedRegion::new_calls();
-    cs = ArmedRegion::c_calls();
+    const AllocCounts n = armed.counts();
+    news = n.new_delete;
+    cs = n.c_alloc;
   }
   EXPECT_EQ(news, 0);
   EXPECT_EQ(cs, 0);
@@ -270,12 +151,13 @@ TEST(NoAlloc, ControllerSlotConstructionAndSteps) {
   Drive d;
   long news = -1, cs = -1;
   {
-    ArmedRegion armed;
+    AllocScope armed;
     ControllerSlot slot(p, ControllerKind::kAdrc);
     d = RunSteps(slot.get(), traj, 10000);
     armed.Disarm();
-    news = ArmedRegion::new_calls();
-    cs = ArmedRegion::c_calls();
+    const AllocCounts n = armed.counts();
+    news = n.new_delete;
+    cs = n.c_alloc;
   }
   EXPECT_EQ(news, 0);
   EXPECT_EQ(cs, 0);
@@ -287,14 +169,15 @@ TEST(NoAlloc, TrajectoryEvaluate) {
   double sum = 0.0;
   long news = -1, cs = -1;
   {
-    ArmedRegion armed;
+    AllocScope armed;
     for (int k = 0; k < 20000; ++k) {
       const JointReference r = traj.evaluate(k * 1e-3);
       sum += r.q + r.qd + r.qdd;
     }
     armed.Disarm();
-    news = ArmedRegion::new_calls();
-    cs = ArmedRegion::c_calls();
+    const AllocCounts n = armed.counts();
+    news = n.new_delete;
+    cs = n.c_alloc;
   }
   EXPECT_EQ(news, 0);
   EXPECT_EQ(cs, 0);

@@ -13,9 +13,11 @@ target_link_libraries(protocol_tests PRIVATE mrm_protocol mrm_dbc GTest::gtest_m
 target_compile_definitions(protocol_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(protocol_tests TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30)
 
-# Own binary: it replaces the global operator new to count allocations.
+# Own binary: it links the allocation interposer (tests/support) to count
+# allocations around the calls.
 add_executable(protocol_alloc_test alloc_test.cc)
-target_link_libraries(protocol_alloc_test PRIVATE mrm_protocol GTest::gtest_main)
+target_link_libraries(protocol_alloc_test PRIVATE mrm_protocol mrm_test_alloc_interposer
+                      GTest::gtest_main)
 gtest_discover_tests(protocol_alloc_test TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30)
 
 # Benchmark, not a ctest: ./build/tests/protocol/bench_codec

@@ -1,8 +1,8 @@
 // The control-path API is noexcept and never touches the heap. This binary
-// replaces the global operator new to count allocations around the calls.
+// links the allocation interposer (tests/support/alloc_interposer.h) and
+// counts every allocator and operator new/delete call around the calls.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <limits>
 #include <new>
 #include <type_traits>
@@ -10,21 +10,7 @@
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/e2e.h"
 #include "firmware/protocol/quantize.h"
-
-namespace {
-long g_allocations = 0;  // plain counter: the tests are single-threaded
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/alloc_interposer.h"
 
 namespace mrm {
 namespace {
@@ -59,31 +45,53 @@ static_assert(std::is_trivially_copyable_v<SensorMsg> && std::is_trivially_copya
 static_assert(std::is_trivially_copyable_v<AliveCounterCheck>);
 static_assert(std::is_trivially_destructible_v<AliveCounterCheck>);
 
-TEST(AllocationFree, EncodeDecodeOfEveryFrame) {
-  const long before = g_allocations;
-  int ok = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const uint8_t node = static_cast<uint8_t>(1 + i % 63);
-    sm.position_rad = i * 0.01;
-    sm.alive = static_cast<uint8_t>(i % 16);
-    ok += written(encode_sensor(node, sm, &f)) && decode_sensor(f, node, &sm) == DecodeResult::kOk;
-    ok +=
-        written(encode_command(node, cm, &f)) && decode_command(f, node, &cm) == DecodeResult::kOk;
-    st.page = (i & 1) ? StatusPage::kTiming : StatusPage::kDrive;
-    ok += written(encode_status(node, st, &f)) && decode_status(f, node, &st) == DecodeResult::kOk;
-    ok += written(encode_emcy(node, em, &f)) && decode_emcy(f, node, &em) == DecodeResult::kOk;
-    ok += written(encode_heartbeat(node, hb, &f)) &&
-          decode_heartbeat(f, node, &hb) == DecodeResult::kOk;
-    ok += written(encode_nmt(nm, &f)) && decode_nmt(f, &nm) == DecodeResult::kOk;
-    sy.counter = 0xFFFFFF00u + static_cast<uint32_t>(i);  // crosses the 2^32 wrap
-    ok += written(encode_sync(sy, &f)) && decode_sync(f, &sy) == DecodeResult::kOk;
-    ok += chk.check(static_cast<uint8_t>(i % 16)) != AliveResult::kInvalid;
-    sm.position_rad = (i & 1 ? 1 : -1) * std::numeric_limits<double>::infinity();  // rejection path
-    ok += encode_sensor(node, sm, &f) == EncodeResult::kNotFinite;
+// The interposer is linked and counts: a deliberate allocation is seen.
+TEST(AllocationFree, InterposerCountsADeliberateNew) {
+  test::AllocCounts n;
+  {
+    test::AllocScope armed;
+    test::g_alloc_sink = new int(1);
+    delete static_cast<int*>(test::g_alloc_sink);
+    armed.Disarm();
+    n = armed.counts();
   }
-  const long after = g_allocations;
+  test::g_alloc_sink = nullptr;
+  EXPECT_EQ(n.new_delete, 2);  // new + delete
+}
+
+TEST(AllocationFree, EncodeDecodeOfEveryFrame) {
+  int ok = 0;
+  test::AllocCounts n;
+  {
+    test::AllocScope armed;
+    for (int i = 0; i < 1000; ++i) {
+      const uint8_t node = static_cast<uint8_t>(1 + i % 63);
+      sm.position_rad = i * 0.01;
+      sm.alive = static_cast<uint8_t>(i % 16);
+      ok +=
+          written(encode_sensor(node, sm, &f)) && decode_sensor(f, node, &sm) == DecodeResult::kOk;
+      ok += written(encode_command(node, cm, &f)) &&
+            decode_command(f, node, &cm) == DecodeResult::kOk;
+      st.page = (i & 1) ? StatusPage::kTiming : StatusPage::kDrive;
+      ok +=
+          written(encode_status(node, st, &f)) && decode_status(f, node, &st) == DecodeResult::kOk;
+      ok += written(encode_emcy(node, em, &f)) && decode_emcy(f, node, &em) == DecodeResult::kOk;
+      ok += written(encode_heartbeat(node, hb, &f)) &&
+            decode_heartbeat(f, node, &hb) == DecodeResult::kOk;
+      ok += written(encode_nmt(nm, &f)) && decode_nmt(f, &nm) == DecodeResult::kOk;
+      sy.counter = 0xFFFFFF00u + static_cast<uint32_t>(i);  // crosses the 2^32 wrap
+      ok += written(encode_sync(sy, &f)) && decode_sync(f, &sy) == DecodeResult::kOk;
+      ok += chk.check(static_cast<uint8_t>(i % 16)) != AliveResult::kInvalid;
+      sm.position_rad =
+          (i & 1 ? 1 : -1) * std::numeric_limits<double>::infinity();  // rejection path
+      ok += encode_sensor(node, sm, &f) == EncodeResult::kNotFinite;
+    }
+    armed.Disarm();
+    n = armed.counts();
+  }
   EXPECT_EQ(ok, 9000);
-  EXPECT_EQ(after, before);
+  EXPECT_EQ(n.new_delete, 0);
+  EXPECT_EQ(n.c_alloc, 0);
 }
 
 }  // namespace

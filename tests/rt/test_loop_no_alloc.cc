@@ -4,18 +4,17 @@
 // restart, telemetry on, statistics snapshots taken from another thread —
 // allocates nothing, takes no mutex and writes nothing from its thread.
 //
-// How: this binary interposes the C allocator (malloc, free, calloc, realloc,
-// aligned_alloc, posix_memalign, memalign), every replaceable operator
-// new/delete, and pthread_mutex_lock/trylock. Calls are counted per thread: a
-// thread_local flag is armed in the loop thread only, around the whole of
+// How: this binary links the allocation interposer
+// (tests/support/alloc_interposer.h): the C allocator (malloc, free, calloc,
+// realloc, aligned_alloc, posix_memalign, memalign), every replaceable
+// operator new/delete, and pthread_mutex_lock/trylock. Calls are counted per
+// thread: an AllocScope arms the loop thread only, around the whole of
 // RealtimeLoop::run(). Writes are checked with the kernel's own per-thread
 // count of write system calls (/proc/thread-self/io, syscw), before and after.
 // The CAN link is tools/mrm_joint/spsc_can_link.h (lock-free rings), not
 // hal/inproc_bus (which locks a mutex by design); the clock is the real
 // MonotonicClock (clock_gettime / clock_nanosleep).
-#include <dlfcn.h>
 #include <gtest/gtest.h>
-#include <pthread.h>
 
 #include <atomic>
 #include <cmath>
@@ -31,135 +30,10 @@
 #include "hal/monotonic_clock.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
+#include "tests/support/alloc_interposer.h"
 #include "tools/common/config_loader.h"
 #include "tools/mrm_joint/realtime_loop.h"
 #include "tools/mrm_joint/spsc_can_link.h"
-
-// ---------------------------------------------------------------------------
-// The interposer: counts only on threads that armed themselves.
-
-namespace {
-thread_local bool t_armed = false;
-std::atomic<long> g_c_calls{0};      // malloc family, free included
-std::atomic<long> g_new_calls{0};    // operator new/delete, every variant
-std::atomic<long> g_mutex_calls{0};  // pthread_mutex_lock / trylock
-void* volatile g_sink = nullptr;
-
-inline void CountC() {
-  if (t_armed) g_c_calls.fetch_add(1, std::memory_order_relaxed);
-}
-inline void CountNew() {
-  if (t_armed) g_new_calls.fetch_add(1, std::memory_order_relaxed);
-}
-
-using MutexFn = int (*)(pthread_mutex_t*);
-MutexFn RealMutex(const char* name) { return reinterpret_cast<MutexFn>(dlsym(RTLD_NEXT, name)); }
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t n);
-void __libc_free(void* p);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t n);
-void* __libc_memalign(size_t alignment, size_t n);
-
-void* malloc(size_t n) noexcept {
-  CountC();
-  return __libc_malloc(n);
-}
-void free(void* p) noexcept {
-  CountC();
-  __libc_free(p);
-}
-void* calloc(size_t n, size_t size) noexcept {
-  CountC();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t n) noexcept {
-  CountC();
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(size_t alignment, size_t n) noexcept {
-  CountC();
-  return __libc_memalign(alignment, n);
-}
-void* memalign(size_t alignment, size_t n) noexcept {
-  CountC();
-  return __libc_memalign(alignment, n);
-}
-int posix_memalign(void** out, size_t alignment, size_t n) noexcept {
-  CountC();
-  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return 22;  // EINVAL
-  void* p = __libc_memalign(alignment, n);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-int pthread_mutex_lock(pthread_mutex_t* m) noexcept {
-  static const MutexFn real = RealMutex("pthread_mutex_lock");
-  if (t_armed) g_mutex_calls.fetch_add(1, std::memory_order_relaxed);
-  return real(m);
-}
-int pthread_mutex_trylock(pthread_mutex_t* m) noexcept {
-  static const MutexFn real = RealMutex("pthread_mutex_trylock");
-  if (t_armed) g_mutex_calls.fetch_add(1, std::memory_order_relaxed);
-  return real(m);
-}
-}  // extern "C"
-
-namespace {
-void* NewImpl(size_t n) {
-  CountNew();
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* NewAlignedImpl(size_t n, std::align_val_t a) {
-  CountNew();
-  void* p = __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* NewNothrowImpl(size_t n) noexcept {
-  CountNew();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* NewAlignedNothrowImpl(size_t n, std::align_val_t a) noexcept {
-  CountNew();
-  return __libc_memalign(static_cast<size_t>(a), n == 0 ? 1 : n);
-}
-void DeleteImpl(void* p) noexcept {
-  CountNew();
-  __libc_free(p);
-}
-}  // namespace
-
-void* operator new(size_t n) { return NewImpl(n); }
-void* operator new[](size_t n) { return NewImpl(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { return NewNothrowImpl(n); }
-void* operator new(size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
-void* operator new[](size_t n, std::align_val_t a) { return NewAlignedImpl(n, a); }
-void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return NewAlignedNothrowImpl(n, a);
-}
-void* operator new[](size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return NewAlignedNothrowImpl(n, a);
-}
-void operator delete(void* p) noexcept { DeleteImpl(p); }
-void operator delete[](void* p) noexcept { DeleteImpl(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete(void* p, size_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, size_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { DeleteImpl(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { DeleteImpl(p); }
-
-// ---------------------------------------------------------------------------
 
 namespace mrm::joint {
 namespace {
@@ -188,15 +62,15 @@ Counts RunArmed(Fn fn) {
   Counts out;
   std::thread t([&] {
     const long long w0 = ThreadSyscw();
-    g_c_calls = 0;
-    g_new_calls = 0;
-    g_mutex_calls = 0;
-    t_armed = true;
-    fn();
-    t_armed = false;
-    out.c = g_c_calls.load();
-    out.news = g_new_calls.load();
-    out.mutexes = g_mutex_calls.load();
+    {
+      test::AllocScope armed;
+      fn();
+      armed.Disarm();
+      const test::AllocCounts n = armed.counts();
+      out.c = n.c_alloc;
+      out.news = n.new_delete;
+      out.mutexes = n.mutex;
+    }
     const long long w1 = ThreadSyscw();
     out.syscw = (w0 < 0 || w1 < 0) ? -1 : w1 - w0;
   });
@@ -213,10 +87,10 @@ TEST(LoopNoAllocInterposer, CountsOnTheArmedThreadOnly) {
   std::mutex mu;
   const Counts c = RunArmed([&] {
     go = true;
-    g_sink = new int(1);
-    delete static_cast<int*>(g_sink);
-    g_sink = std::malloc(8);
-    std::free(g_sink);
+    test::g_alloc_sink = new int(1);
+    delete static_cast<int*>(test::g_alloc_sink);
+    test::g_alloc_sink = std::malloc(8);
+    std::free(test::g_alloc_sink);
     mu.lock();
     mu.unlock();
     std::FILE* f = std::fopen("/dev/null", "w");

@@ -1,0 +1,11 @@
+# Shared test support. Defined before the other test folders (see
+# tests/CMakeLists.txt), which link it.
+#
+# The allocation interposer (alloc_interposer.h): an OBJECT library, so its
+# malloc/operator new definitions always land in the executable (a static
+# archive member would never be pulled in). -fno-builtin is PUBLIC: the tests
+# that count must not have malloc or new/delete pairs optimised away.
+add_library(mrm_test_alloc_interposer OBJECT alloc_interposer.cc)
+target_include_directories(mrm_test_alloc_interposer PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(mrm_test_alloc_interposer PUBLIC -fno-builtin)
+target_link_libraries(mrm_test_alloc_interposer PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
