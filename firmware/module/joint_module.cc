@@ -147,9 +147,14 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
     enter_fault(m.encoder_fault ? FaultCode::kEncoderFault : FaultCode::kTorqueSensorFault, 0);
     return;
   }
+  // Velocity over the cycles since the last valid sample (held or lost cycles
+  // in between must not read as a jump).
+  const uint32_t cycles_since = have_sample_ ? sync_cycle_ - sample_cycle_ : 1;
   prev_q_ = have_sample_ ? sample_.q_rad : m.position_rad;
   sample_ = {m.position_rad, m.joint_torque_nm};
-  velocity_ = (m.position_rad - prev_q_) / cfg_.control.period_s;
+  sample_cycle_ = sync_cycle_;
+  velocity_ = (m.position_rad - prev_q_) /
+              (cfg_.control.period_s * static_cast<double>(cycles_since == 0 ? 1 : cycles_since));
   have_sample_ = true;
   fresh_ = true;
 }

@@ -122,6 +122,7 @@ class JointModule {
   bool have_sample_ = false;
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
+  uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
   double velocity_ = 0.0;  // for limits and the damping fallback
   control::ControlOutput out_{};
   double tau_sent_ = 0.0;

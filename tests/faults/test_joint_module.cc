@@ -175,6 +175,20 @@ TEST_F(JointModuleTest, FewerThanNBadCyclesAreHeldAndCountedNotFaulted) {
   EXPECT_TRUE(LastCommand().torque_enable);
 }
 
+// The velocity behind the limits spans the cycles since the last valid sample:
+// a joint moving at 2.5 rad/s (under the 3 rad/s limit) that loses two samples
+// must not read as 7.5 rad/s and fault.
+TEST_F(JointModuleTest, VelocityAfterMissingSamplesSpansTheGap) {
+  Operational();
+  const double v = 2.5, h = cfg_.control.period_s;
+  Cycle(1 * v * h);
+  Cycle(0.0, /*sample=*/false);
+  Cycle(0.0, /*sample=*/false);
+  Cycle(4 * v * h);
+  EXPECT_NE(m_->fault(), FaultCode::kVelocityLimit);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
 TEST_F(JointModuleTest, NInvalidCyclesFaultAsSensorInvalid) {
   Operational();
   for (int i = 0; i < 3; ++i) Cycle(0.0, true, /*corrupt=*/true);

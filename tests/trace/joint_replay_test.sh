@@ -22,13 +22,14 @@ cd "$tmp"
 # frames for it (-d writes DROPCOUNT lines, which the parser skips).
 candump -d -r 8388608 -L vcan0 > live.log & dump=\$!
 "$joint" --joint 1 --can vcan0 --situation $sit --controller adrc > joint1.out 2>&1 & j1=\$!
-sleep 3   # the joints boot (slow under UML) before the first SYNC
+# The joint announces itself (heartbeat 0x701) once it is up: only then replay.
+timeout 30 candump -n 1 vcan0,701:7FF > /dev/null || exit 13
 # -t -g 3: one frame every 3 ms instead of the log's timing. Under UML the
 # processes cannot keep 3 frames per ms (sockets overflow, frames are lost);
 # the joint's firmware is clocked by SYNC, so the pace does not change its
 # commands as long as each SENSOR comes within the 20 ms sensor deadline.
-canplayer -t -g 3 -I inputs.log || exit 12
-sleep 0.2
+canplayer -t -g 10 -I inputs.log || exit 12
+sleep 3   # the joint (slow under UML) works through what is still queued
 kill -TERM \$j1; wait \$j1
 sleep 0.2
 kill -INT \$dump; wait \$dump

@@ -215,6 +215,9 @@ int main(int argc, char** argv) {
   cfg.auto_start = auto_start;
 
   mrm::SocketCanOptions opts;
+  // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
+  // kernel drops; drops that still happen are counted (SO_RXQ_OVFL).
+  opts.rcvbuf_bytes = 4 << 20;
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
   if (!port) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
