@@ -42,9 +42,9 @@ struct BenchConfig {
   std::map<std::string, std::vector<control::JointControlParams>> control;
   std::map<std::string, Situation> situations;
   double period_s = 1e-3;
-  module::SafetyParams safety;          // every joint module's supervision
+  module::SafetyParams safety;             // every joint module's supervision
   uint32_t amplifier_watchdog_cycles = 5;  // simulated amplifier: no command -> zero torque
-  double lockstep_timeout_s = 0.5;      // mrm-sim: wait this long for a cycle's commands
+  double lockstep_timeout_s = 0.5;         // mrm-sim: wait this long for a cycle's commands
 };
 
 // Joint i's (0-based) desired trajectory in a situation: the situation's

@@ -18,7 +18,8 @@ CsvWriter::~CsvWriter() {
 
 std::string CsvWriter::header(int joints) {
   std::string h = "t";
-  static const char* const kCols[] = {"q", "q_des", "qdot", "qdot_des", "tau", "tau_f", "x3", "dist"};
+  static const char* const kCols[] = {"q",   "q_des", "qdot", "qdot_des",
+                                      "tau", "tau_f", "x3",   "dist"};
   for (int j = 1; j <= joints; ++j) {
     for (const char* c : kCols) h += "," + std::string(c) + std::to_string(j);
   }

@@ -29,8 +29,8 @@ struct DisturbanceEvent {
   enum Kind : uint8_t { kHandshake, kPulse } kind;
   double start_s, end_s;
   double amplitude_nm;
-  double ramp_s;          // handshake
-  double f1_hz, f2_hz;    // handshake components (0.8 and 0.2 of the amplitude)
+  double ramp_s;        // handshake
+  double f1_hz, f2_hz;  // handshake components (0.8 and 0.2 of the amplitude)
   double phase2_rad;
 };
 

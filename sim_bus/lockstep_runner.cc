@@ -70,7 +70,8 @@ RunResult run_lockstep(const RunSpec& spec) {
     for (int i = 0; i < n; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f)) joints[i]->handle_frame(f);
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f))
+        joints[i]->handle_frame(f);
       // In-process the sensor deadline is now: a cycle without a valid
       // sample runs on held data at once.
       if (joints[i]->cycle_pending()) joints[i]->run_cycle();

@@ -23,8 +23,8 @@ struct RunSpec {
   const Situation* situation = nullptr;
   control::ControllerKind controller = control::ControllerKind::kAdrc;
   uint64_t seed = 1;
-  double duration_s = -1.0;   // < 0: the situation's duration
-  std::string csv_path;       // empty: no time series
+  double duration_s = -1.0;  // < 0: the situation's duration
+  std::string csv_path;      // empty: no time series
   // Called about every progress_every cycles with the simulated time.
   std::function<void(double t, double duration)> progress;
   uint64_t progress_every = 5000;
@@ -43,7 +43,7 @@ struct RunResult {
   // Anything that makes the run less than faithful (a fault, a held cycle, a
   // lock-step timeout); printed and written with the metrics.
   std::vector<std::string> warnings;
-  EndpointCounters endpoint;                 // the simulated amplifier's view
+  EndpointCounters endpoint;                    // the simulated amplifier's view
   std::vector<module::ModuleCounters> modules;  // each joint module's counters
 };
 

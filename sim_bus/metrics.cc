@@ -7,8 +7,15 @@ namespace mrm::sim {
 
 MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<EventWindow> windows,
                                        MetricsOptions options)
-    : n_(n), h_(period_s), windows_(std::move(windows)), o_(options),
-      e_(n), edot_(n), tau_(n), qdot_des_(n), sat_(n) {}
+    : n_(n),
+      h_(period_s),
+      windows_(std::move(windows)),
+      o_(options),
+      e_(n),
+      edot_(n),
+      tau_(n),
+      qdot_des_(n),
+      sat_(n) {}
 
 void MetricsAccumulator::add(const CycleRecord& r) {
   if (r.t < o_.settle_s - 1e-12) return;

@@ -15,7 +15,8 @@ struct EventMetrics {
   double start_s = 0.0, end_s = 0.0;
   double peak_abs_pos_err_rad = 0.0;
   double peak_abs_vel_err_rad_s = 0.0;
-  double recovery_s = 0.0;  // from the window's end until |vel err| stays below the quiet bound x2 for 1 s
+  double recovery_s =
+      0.0;  // from the window's end until |vel err| stays below the quiet bound x2 for 1 s
 };
 
 struct JointMetrics {
@@ -27,8 +28,8 @@ struct JointMetrics {
   double max_abs_vel_err_reversal_rad_s = 0.0;  // where |qdot_des| < 5e-3 (reported apart)
   double p99_abs_vel_err_rad_s = 0.0;
   double rms_vel_err_rad_s = 0.0;
-  double torque_tv_nm_s = 0.0;          // sum |dtau| / T
-  double torque_hf_power_share = 0.0;   // power of tau above 20 Hz / total AC power
+  double torque_tv_nm_s = 0.0;         // sum |dtau| / T
+  double torque_hf_power_share = 0.0;  // power of tau above 20 Hz / total AC power
   double saturation_fraction = 0.0;
   std::vector<EventMetrics> events;
 };

@@ -8,20 +8,20 @@ namespace mrm::sim {
 
 constexpr int kMaxJoints = 8;
 
-struct TrueFriction {        // motor side, evaluated at the link-equivalent rotor velocity
+struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
   double bf_nms_per_rad = 13e-3;
   double fc_nm = 34e-3;
   double fs_nm = 36e-3;
   double ftau_s2_per_rad2 = 22.0;
-  double fq_amplitude_nm = 3e-3;  // position-dependent ripple fq = A sin(k q)
-  double fq_wavenumber = 3.0;     // k [1/rad]
-  double stiction_v_rad_s = 5e-3; // sgn(v) smoothed as tanh(v / this)
+  double fq_amplitude_nm = 3e-3;   // position-dependent ripple fq = A sin(k q)
+  double fq_wavenumber = 3.0;      // k [1/rad]
+  double stiction_v_rad_s = 5e-3;  // sgn(v) smoothed as tanh(v / this)
 };
 
 struct JointPlantParams {
   double link_mass_kg = 1.0;
   double link_length_m = 0.25;
-  double link_com_m = 0.12;      // from the joint axis along the link
+  double link_com_m = 0.12;         // from the joint axis along the link
   double link_inertia_kgm2 = 0.01;  // about the link's centre of mass
   double rotor_inertia_kgm2 = 1.2e-5;
   double gear_ratio = 100.0;
@@ -45,7 +45,7 @@ struct PlantParams {
   SensorModel sensor_model = SensorModel::kRigid;
   double spring_stiffness_nm_per_rad = 1e4;  // stiff-spring sensor variant
   double spring_damping_ratio = 0.07;
-  int substeps_per_cycle = 10;               // RK4 steps per control period
+  int substeps_per_cycle = 10;  // RK4 steps per control period
   DisturbanceMode disturbance_mode = DisturbanceMode::kA;
   SensorParams sensors;
 };

@@ -18,7 +18,9 @@ class JointSensors {
     return std::round(q_rad / p_.encoder_resolution_rad) * p_.encoder_resolution_rad;
   }
   // Torque sensor: true torque + bias + N(0, sigma^2).
-  double torque(double tau_nm) { return tau_nm + p_.torque_bias_nm + p_.torque_noise_sigma_nm * rng_.normal(); }
+  double torque(double tau_nm) {
+    return tau_nm + p_.torque_bias_nm + p_.torque_noise_sigma_nm * rng_.normal();
+  }
 
  private:
   SensorParams p_;

@@ -38,7 +38,8 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
 void SimEndpoint::on_frame(const CanFrame& f) {
   const FrameKind k = classify(f.id);
   if (f.flags & CanFrame::kFlagError) return;
-  if (k.type == MessageType::kUnknown || (f.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd))) {
+  if (k.type == MessageType::kUnknown ||
+      (f.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd))) {
     ++c_.rejected;
     ++c_.unknown_id;
     return;
@@ -54,13 +55,17 @@ void SimEndpoint::on_frame(const CanFrame& f) {
   const DecodeResult r = decode_command(f, k.node, &m);
   if (r != DecodeResult::kOk) {
     ++c_.rejected;
-    if (r == DecodeResult::kBadCrc) ++c_.bad_crc;
-    else if (r == DecodeResult::kWrongLength) ++c_.bad_length;
-    else ++c_.bad_field;
+    if (r == DecodeResult::kBadCrc)
+      ++c_.bad_crc;
+    else if (r == DecodeResult::kWrongLength)
+      ++c_.bad_length;
+    else
+      ++c_.bad_field;
     return;
   }
   const AliveResult a = command_alive_[i].check(m.alive);
-  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence || a == AliveResult::kInvalid) {
+  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence ||
+      a == AliveResult::kInvalid) {
     ++c_.rejected;
     ++c_.stale;
     return;

@@ -19,8 +19,8 @@ struct EndpointCounters {
   uint64_t commands_ok = 0;
   uint64_t rejected = 0;  // bad CRC / length / field / stale counter / unknown id
   uint64_t bad_crc = 0, bad_length = 0, bad_field = 0, stale = 0, unknown_id = 0;
-  uint64_t late = 0;          // valid but answering another cycle
-  uint64_t missed = 0;        // joint-cycles closed without a command
+  uint64_t late = 0;    // valid but answering another cycle
+  uint64_t missed = 0;  // joint-cycles closed without a command
   uint64_t watchdog_trips = 0;
 };
 

@@ -19,8 +19,8 @@
 namespace mrm::sim {
 
 struct SensorReading {
-  double encoder_rad = 0.0;     // quantized by the encoder
-  double tau_sensor_nm = 0.0;   // with bias and noise
+  double encoder_rad = 0.0;    // quantized by the encoder
+  double tau_sensor_nm = 0.0;  // with bias and noise
 };
 
 class SimulatedModules {

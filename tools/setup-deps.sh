@@ -12,7 +12,7 @@ packages=(
   # a real vcan0 on a kernel without CAN: user-mode Linux (tools/with-vcan)
   user-mode-linux kmod iproute2 can-utils
   # loop timing yardstick (tools/loop-latency), plots (tools/report), trace interop tests
-  rt-tests gnuplot-nox python3 python3-can jq
+  rt-tests gnuplot-nox python3 python3-can jq clang-format
 )
 
 missing=()

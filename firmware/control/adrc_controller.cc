@@ -1,8 +1,8 @@
 #include "firmware/control/adrc_controller.h"
 
 #include "firmware/control/math.h"
-#include "firmware/control/torque_limit.h"
 #include "firmware/control/terminal_sliding_mode.h"
+#include "firmware/control/torque_limit.h"
 
 namespace mrm::control {
 
@@ -43,7 +43,8 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const TsmTerm tsm = tsm_term(e, r_, p_.tsm_delta_rad);
   const double s = sliding_surface(e, edot, p_.eta_per_s, p_.beta, tsm.g);
   // 3. Desired acceleration: s' = -k s - e.
-  const double a_d = r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
+  const double a_d =
+      r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
   // 4. Friction feed-forward on the desired velocity.
   const FrictionFeedforward ff = friction_feedforward(est_, v, r.qd, p_.friction_v_eps_rad_s);
   // 5. Robust terms on s.
@@ -51,8 +52,8 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const Vec4 u_pv = per_parameter_robust_term(ff.Y, s, p_.rho_n_nm, p_.eps_n);
   // 6. Command: torque feedback + friction + inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
-  const double tau_c = tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u +
-                       ff.Y.dot(adapt_.theta() + u_pv);
+  const double tau_c =
+      tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + ff.Y.dot(adapt_.theta() + u_pv);
   if (!std::isfinite(tau_c)) {
     // Never put a NaN on the wire: report it, command nothing, keep states.
     out.finite = false;

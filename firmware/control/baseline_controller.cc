@@ -5,7 +5,8 @@
 
 namespace mrm::control {
 
-BaselineController::BaselineController(const JointControlParams& p, bool saturated_switching) noexcept
+BaselineController::BaselineController(const JointControlParams& p,
+                                       bool saturated_switching) noexcept
     : p_(p),
       use_sat_(saturated_switching),
       inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),

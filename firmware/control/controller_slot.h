@@ -14,9 +14,12 @@ class ControllerSlot {
       : adrc_(p), sgn_(p, false), sat_(p, true), kind_(kind) {}
   JointController& get() noexcept {
     switch (kind_) {
-      case ControllerKind::kBaselineSgn: return sgn_;
-      case ControllerKind::kBaselineSat: return sat_;
-      case ControllerKind::kAdrc: break;
+      case ControllerKind::kBaselineSgn:
+        return sgn_;
+      case ControllerKind::kBaselineSat:
+        return sat_;
+      case ControllerKind::kAdrc:
+        break;
     }
     return adrc_;
   }

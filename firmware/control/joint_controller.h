@@ -7,27 +7,27 @@
 namespace mrm::control {
 
 struct JointMeasurement {
-  double q_rad = 0.0;           // encoder, link angle
-  double tau_sensor_nm = 0.0;   // joint torque sensor, link side
+  double q_rad = 0.0;          // encoder, link angle
+  double tau_sensor_nm = 0.0;  // joint torque sensor, link side
 };
 
 struct JointReference {
-  double q = 0.0;     // desired angle          [rad]
-  double qd = 0.0;    // desired velocity       [rad/s]
-  double qdd = 0.0;   // desired acceleration   [rad/s^2]
+  double q = 0.0;    // desired angle          [rad]
+  double qd = 0.0;   // desired velocity       [rad/s]
+  double qdd = 0.0;  // desired acceleration   [rad/s^2]
 };
 
 // Everything a step computed, for telemetry and tests.
 struct ControlOutput {
-  double tau_command_nm = 0.0;  // before the torque limit (motor side)
-  double tau_applied_nm = 0.0;  // after it: what goes to the amplifier
-  int saturation_dir = 0;       // +1 / -1 clipped at +/- tau_max, 0 inside
-  double e = 0.0, edot = 0.0;   // position and velocity errors
-  double s = 0.0;               // sliding variable (baseline: r = edot + lambda e)
-  double velocity = 0.0;        // the velocity estimate the law used
+  double tau_command_nm = 0.0;          // before the torque limit (motor side)
+  double tau_applied_nm = 0.0;          // after it: what goes to the amplifier
+  int saturation_dir = 0;               // +1 / -1 clipped at +/- tau_max, 0 inside
+  double e = 0.0, edot = 0.0;           // position and velocity errors
+  double s = 0.0;                       // sliding variable (baseline: r = edot + lambda e)
+  double velocity = 0.0;                // the velocity estimate the law used
   double x1 = 0.0, x2 = 0.0, x3 = 0.0;  // ESO states (0 for the baseline)
-  double f_hat = 0.0;           // friction feed-forward
-  bool finite = true;           // false: a NaN/inf appeared; the output is 0
+  double f_hat = 0.0;                   // friction feed-forward
+  bool finite = true;                   // false: a NaN/inf appeared; the output is 0
 };
 
 // The common face of the ADRC law and the baselines, so the runner, the joint

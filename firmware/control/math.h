@@ -19,7 +19,9 @@ inline double clip(double x, double limit) noexcept {
 
 // sig(x)^a = sign(x) |x|^a, finite for every finite x and a > 0 (pow of a
 // negative base with a fractional exponent is NaN in floating point).
-inline double sig_pow(double x, double a) noexcept { return std::copysign(std::pow(std::fabs(x), a), x); }
+inline double sig_pow(double x, double a) noexcept {
+  return std::copysign(std::pow(std::fabs(x), a), x);
+}
 
 inline bool all_finite(const double* v, int n) noexcept {
   for (int i = 0; i < n; ++i) {

@@ -126,14 +126,18 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   const DecodeResult r = decode_sensor(f, cfg_.node, &m);
   if (r != DecodeResult::kOk) {
     ++counters_.rejected_frames;
-    if (r == DecodeResult::kBadCrc) ++counters_.bad_crc;
-    else if (r == DecodeResult::kWrongLength) ++counters_.bad_length;
-    else ++counters_.bad_field;
+    if (r == DecodeResult::kBadCrc)
+      ++counters_.bad_crc;
+    else if (r == DecodeResult::kWrongLength)
+      ++counters_.bad_length;
+    else
+      ++counters_.bad_field;
     invalid_seen_ = true;
     return;
   }
   const AliveResult a = sensor_alive_.check(m.alive);
-  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence || a == AliveResult::kInvalid) {
+  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence ||
+      a == AliveResult::kInvalid) {
     ++counters_.rejected_frames;
     ++counters_.stale;
     invalid_seen_ = true;
@@ -171,7 +175,8 @@ void JointModule::run_cycle() noexcept {
     ++bad_cycles_;
     if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone &&
         bad_cycles_ >= static_cast<uint32_t>(s.sensor_fault_cycles)) {
-      enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout, bad_cycles_);
+      enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout,
+                  bad_cycles_);
     }
   }
   // Limits (on the last valid sample).
@@ -181,13 +186,17 @@ void JointModule::run_cycle() noexcept {
     if (aq > s.position_warn_rad) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kPosition);
     if (av > s.velocity_warn_rad_s) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kVelocity);
     if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
-      if (aq > s.position_limit_rad) enter_fault(FaultCode::kPositionLimit, 0);
-      else if (av > s.velocity_limit_rad_s) enter_fault(FaultCode::kVelocityLimit, 0);
+      if (aq > s.position_limit_rad)
+        enter_fault(FaultCode::kPositionLimit, 0);
+      else if (av > s.velocity_limit_rad_s)
+        enter_fault(FaultCode::kVelocityLimit, 0);
     }
   }
   if (fault_ != FaultCode::kNone) {
     if (s.fallback_mode >= 0.5 && have_sample_) {
-      send_command(control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm), true);
+      send_command(
+          control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm),
+          true);
     } else {
       send_command(0.0, false);
     }

@@ -34,10 +34,10 @@ struct ModuleCounters {
   uint64_t rejected_frames = 0;  // invalid frames for this node + unknown ids
   uint64_t bad_crc = 0, bad_length = 0, stale = 0, bad_field = 0, unknown_id = 0, late = 0;
   uint64_t commands_sent = 0;
-  uint64_t tx_failures = 0;      // CanPort::send not kOk
+  uint64_t tx_failures = 0;  // CanPort::send not kOk
   uint64_t faults = 0;
   uint64_t syncs = 0;
-  uint64_t local_ticks = 0;      // real-time mode: cycles opened on the joint's own clock
+  uint64_t local_ticks = 0;  // real-time mode: cycles opened on the joint's own clock
 };
 
 struct JointModuleConfig {
@@ -115,7 +115,7 @@ class JointModule {
   bool synced_ = false, fresh_ = false, stepped_ = true;
   bool invalid_seen_ = false;  // an invalid frame for us arrived this cycle
   uint32_t sync_cycle_ = 0;
-  uint32_t bad_cycles_ = 0;     // consecutive cycles without a fresh valid sample
+  uint32_t bad_cycles_ = 0;  // consecutive cycles without a fresh valid sample
   uint32_t status_phase_ = 0;
   uint8_t status_page_ = 0;
   // Last valid measurement (held when a cycle has none).
@@ -123,7 +123,7 @@ class JointModule {
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
-  double velocity_ = 0.0;  // for limits and the damping fallback
+  double velocity_ = 0.0;      // for limits and the damping fallback
   control::ControlOutput out_{};
   double tau_sent_ = 0.0;
   StatusTiming timing_{};

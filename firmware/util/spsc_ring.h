@@ -40,7 +40,8 @@ class SpscRing {
   }
   // Producer side: true when a push would fail now.
   bool full() const noexcept {
-    return head_.load(std::memory_order_relaxed) - tail_.load(std::memory_order_acquire) >= Capacity;
+    return head_.load(std::memory_order_relaxed) - tail_.load(std::memory_order_acquire) >=
+           Capacity;
   }
   uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
 

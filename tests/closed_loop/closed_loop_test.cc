@@ -52,7 +52,8 @@ TEST_P(ClosedLoop, AdrcIsAtLeast3xBetterThanBaselineSgn) {
     const sim::JointMetrics& b = sgn.joints[j];
     SCOPED_TRACE("joint " + std::to_string(j + 1));
     EXPECT_GE(b.max_abs_vel_err_quiet_rad_s, 3.0 * a.max_abs_vel_err_quiet_rad_s)
-        << "adrc " << a.max_abs_vel_err_quiet_rad_s << " baseline-sgn " << b.max_abs_vel_err_quiet_rad_s;
+        << "adrc " << a.max_abs_vel_err_quiet_rad_s << " baseline-sgn "
+        << b.max_abs_vel_err_quiet_rad_s;
     EXPECT_GE(b.torque_tv_nm_s, 3.0 * a.torque_tv_nm_s)
         << "adrc " << a.torque_tv_nm_s << " baseline-sgn " << b.torque_tv_nm_s;
     // Nothing ran away: no fault, tracking to a fraction of a milliradian.
@@ -80,7 +81,8 @@ TEST(ClosedLoopFloor, DelightingQuietVelocityErrorStaysAtTheMeasuredFloor) {
   EXPECT_LT(adrc.joints[1].p99_abs_vel_err_rad_s, 1.15 * 2.21e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Situations, ClosedLoop, ::testing::Values("delighting", "sadness", "fusion"));
+INSTANTIATE_TEST_SUITE_P(Situations, ClosedLoop,
+                         ::testing::Values("delighting", "sadness", "fusion"));
 
 }  // namespace
 }  // namespace mrm

@@ -2,6 +2,8 @@
 // a message that names the file and the key; nothing runs half-configured.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -24,10 +26,15 @@ std::string slurp(const fs::path& p) {
 
 // Copies config/ to a temp dir, applies an edit to one file, loads the bench.
 std::string load_with(const std::string& file, const std::string& from, const std::string& to) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("cfg_" + std::to_string(std::rand()));
+  // One folder per test and process: ctest runs the cases in parallel.
+  const fs::path dir =
+      fs::path(::testing::TempDir()) /
+      ("cfg_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+       std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const char* f : {"bench_2joint.yaml", "conditions.yaml", "situations.yaml"}) {
-    fs::copy_file(fs::path(MRM_SOURCE_DIR) / "config" / f, dir / f, fs::copy_options::overwrite_existing);
+    fs::copy_file(fs::path(MRM_SOURCE_DIR) / "config" / f, dir / f,
+                  fs::copy_options::overwrite_existing);
   }
   std::string text = slurp(dir / file);
   const size_t at = text.find(from);
@@ -56,7 +63,8 @@ TEST(ConfigErrors, MissingKeyNamesFileAndKey) {
 }
 
 TEST(ConfigErrors, UnknownKeyNamesFileAndKey) {
-  const std::string e = load_with("conditions.yaml", "  rho_f_nm: 3.0e-3\n", "  rho_f_nm: 3.0e-3\n  rho_typo_nm: 1\n");
+  const std::string e = load_with("conditions.yaml", "  rho_f_nm: 3.0e-3\n",
+                                  "  rho_f_nm: 3.0e-3\n  rho_typo_nm: 1\n");
   EXPECT_NE(e.find("conditions.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("rho_typo_nm"), std::string::npos) << e;
 }
@@ -81,7 +89,8 @@ TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
 }
 
 TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
-  const std::string e = load_with("conditions.yaml", "eso_omega0_rad_s: 200.0", "eso_omega0_rad_s: 900.0");
+  const std::string e =
+      load_with("conditions.yaml", "eso_omega0_rad_s: 200.0", "eso_omega0_rad_s: 900.0");
   EXPECT_NE(e.find("eso_omega0_rad_s * period_s"), std::string::npos) << e;
 }
 

@@ -9,4 +9,6 @@ target_link_libraries(rt_loop_no_alloc_test PRIVATE mrm_joint_runtime mrm_hal mr
 target_compile_definitions(rt_loop_no_alloc_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(rt_loop_no_alloc_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(rt_loop_no_alloc_test TEST_PREFIX "rt." DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 60)
+                     # A real 1 kHz loop: run alone, not beside other tests competing for
+                     # the two cores (its fault-sequence checks assume the loop keeps time).
+                     PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)

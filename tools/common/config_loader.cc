@@ -98,7 +98,9 @@ class MapReader {
       if (!seen_.count(k)) fail(file_, key_path(k), "unknown key" + where(kv.first));
     }
   }
-  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string key_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
   const std::string& file() const { return file_; }
 
  private:
@@ -206,9 +208,11 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
     m.num("trajectory_amplitude_rad", 0, 10, "rad");  // Table 2, informational
     m.num("trajectory_period_s", 0, 1e4, "s");        // Table 2, informational
     const YAML::Node trajs = m.get("trajectories");
-    if (!trajs.IsSequence() || trajs.size() == 0) fail(file, p + ".trajectories", "expected a list");
+    if (!trajs.IsSequence() || trajs.size() == 0)
+      fail(file, p + ".trajectories", "expected a list");
     for (size_t j = 0; j < trajs.size(); ++j) {
-      s.trajectories.push_back(read_trajectory(file, p + ".trajectories[" + std::to_string(j) + "]", trajs[j]));
+      s.trajectories.push_back(
+          read_trajectory(file, p + ".trajectories[" + std::to_string(j) + "]", trajs[j]));
     }
     const YAML::Node hs = m.get("handshakes");
     for (size_t j = 0; j < hs.size(); ++j) {
@@ -263,12 +267,13 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
       for (size_t i = 0; i < count; ++i) {
         if (!origin.count(table[i].name)) {
           fail(file, "conditions." + name,
-               std::string("missing controller parameter '") + table[i].name + "' (" + table[i].unit +
-                   ", " + table[i].doc + ") for joint " + std::to_string(j + 1));
+               std::string("missing controller parameter '") + table[i].name + "' (" +
+                   table[i].unit + ", " + table[i].doc + ") for joint " + std::to_string(j + 1));
         }
       }
       const std::string bad = validate_joint_control(p);
-      if (!bad.empty()) fail(file, "conditions." + name + " (joint " + std::to_string(j + 1) + ")", bad);
+      if (!bad.empty())
+        fail(file, "conditions." + name + " (joint " + std::to_string(j + 1) + ")", bad);
       joints.push_back(p);
     }
     b->control[name] = joints;
@@ -281,7 +286,8 @@ std::string validate_joint_control(const control::JointControlParams& p) {
   std::ostringstream os;
   const double r = p.tsm_q / p.tsm_p;
   if (!(r > 0.5 && r < 1.0)) {
-    os << "tsm_q / tsm_p = " << r << " must lie in (0.5, 1) for a nonsingular terminal sliding mode";
+    os << "tsm_q / tsm_p = " << r
+       << " must lie in (0.5, 1) for a nonsingular terminal sliding mode";
     return os.str();
   }
   const double w0h = p.eso_omega0_rad_s * p.period_s;
@@ -318,7 +324,8 @@ void table_markdown(std::ostringstream& os, const ParamInfo<T>* t, size_t n) {
 std::string joint_control_params_markdown() {
   std::ostringstream os;
   size_t n = 0;
-  os << "## Joint controller (conditions.yaml `common` / `conditions.*`, bench `joints[].controller`)\n\n";
+  os << "## Joint controller (conditions.yaml `common` / `conditions.*`, bench "
+        "`joints[].controller`)\n\n";
   table_markdown(os, control::joint_control_param_table(&n), n);
   os << "\n## Joint module supervision (bench `safety`)\n\n";
   table_markdown(os, module::safety_param_table(&n), n);
@@ -349,20 +356,28 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     MapReader plant(path, "plant", top.get("plant"));
     b.plant.gravity_m_s2 = plant.num("gravity_m_s2", 0, 100, "m/s^2");
     const std::string model = plant.str("sensor_model");
-    if (model == "rigid") b.plant.sensor_model = sim::SensorModel::kRigid;
-    else if (model == "spring") b.plant.sensor_model = sim::SensorModel::kSpring;
-    else fail(path, "plant.sensor_model", "'" + model + "' is not one of rigid, spring");
-    b.plant.spring_stiffness_nm_per_rad = plant.num("spring_stiffness_nm_per_rad", 1, 1e8, "Nm/rad");
+    if (model == "rigid")
+      b.plant.sensor_model = sim::SensorModel::kRigid;
+    else if (model == "spring")
+      b.plant.sensor_model = sim::SensorModel::kSpring;
+    else
+      fail(path, "plant.sensor_model", "'" + model + "' is not one of rigid, spring");
+    b.plant.spring_stiffness_nm_per_rad =
+        plant.num("spring_stiffness_nm_per_rad", 1, 1e8, "Nm/rad");
     b.plant.spring_damping_ratio = plant.num("spring_damping_ratio", 0, 10, "1");
     b.plant.substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
     const std::string mode = plant.str("disturbance_mode");
-    if (mode == "A") b.plant.disturbance_mode = sim::DisturbanceMode::kA;
-    else if (mode == "B") b.plant.disturbance_mode = sim::DisturbanceMode::kB;
-    else fail(path, "plant.disturbance_mode", "'" + mode + "' is not one of A, B");
+    if (mode == "A")
+      b.plant.disturbance_mode = sim::DisturbanceMode::kA;
+    else if (mode == "B")
+      b.plant.disturbance_mode = sim::DisturbanceMode::kB;
+    else
+      fail(path, "plant.disturbance_mode", "'" + mode + "' is not one of A, B");
     plant.done();
 
     MapReader sensors(path, "sensors", top.get("sensors"));
-    b.plant.sensors.encoder_resolution_rad = sensors.num("encoder_resolution_rad", 1e-9, 0.1, "rad");
+    b.plant.sensors.encoder_resolution_rad =
+        sensors.num("encoder_resolution_rad", 1e-9, 0.1, "rad");
     b.plant.sensors.torque_bias_nm = sensors.num("torque_bias_nm", -10, 10, "Nm");
     b.plant.sensors.torque_noise_sigma_nm = sensors.num("torque_noise_sigma_nm", 0, 10, "Nm");
     sensors.done();
@@ -370,7 +385,8 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     const YAML::Node joints = top.get("joints");
     top.done();
     if (!joints.IsSequence() || joints.size() == 0 || joints.size() > sim::kMaxJoints) {
-      fail(path, "joints", "expected a list of 1 to " + std::to_string(sim::kMaxJoints) + " joints");
+      fail(path, "joints",
+           "expected a list of 1 to " + std::to_string(sim::kMaxJoints) + " joints");
     }
     b.plant.n = static_cast<int>(joints.size());
     std::vector<JointControlParams> base;

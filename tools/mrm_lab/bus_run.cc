@@ -68,7 +68,8 @@ std::string tail(const std::string& path) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(f, l);) lines.push_back(l);
   std::string out;
-  for (size_t i = lines.size() > 5 ? lines.size() - 5 : 0; i < lines.size(); ++i) out += "\n    " + lines[i];
+  for (size_t i = lines.size() > 5 ? lines.size() - 5 : 0; i < lines.size(); ++i)
+    out += "\n    " + lines[i];
   return out;
 }
 
@@ -109,7 +110,8 @@ bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
     for (size_t j = 0; j < joint_logs.size(); ++j) {
-      const size_t col = 1 + 8 * j + 6;  // t, then q,q_des,qdot,qdot_des,tau,tau_f,x3,dist per joint
+      const size_t col =
+          1 + 8 * j + 6;  // t, then q,q_des,qdot,qdot_des,tau,tau_f,x3,dist per joint
       auto it = x3[j].find(cycle);
       if (it == x3[j].end()) ++missing[j];
       if (col < cols.size() && it != x3[j].end()) {
@@ -153,16 +155,26 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
   for (int i = 1; i <= spec.joints; ++i) {
     const std::string log = work + "/joint" + std::to_string(i) + ".csv";
     logs.push_back(log);
-    joints.push_back(spawn({spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can",
-                            spec.iface, "--config", spec.config_path, "--situation", spec.situation,
-                            "--controller", spec.controller, "--log", log, "--stats",
-                            work + "/joint" + std::to_string(i) + ".json"},
-                           work + "/joint" + std::to_string(i) + ".log"));
+    joints.push_back(spawn(
+        {spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can", spec.iface, "--config",
+         spec.config_path, "--situation", spec.situation, "--controller", spec.controller, "--log",
+         log, "--stats", work + "/joint" + std::to_string(i) + ".json"},
+        work + "/joint" + std::to_string(i) + ".log"));
   }
-  std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim", "--can", spec.iface, "--config",
-                                       spec.config_path, "--situation", spec.situation,
-                                       "--controller", spec.controller, "--out", work, "--quiet",
-                                       "--stats", work + "/sim.json"};
+  std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim",
+                                       "--can",
+                                       spec.iface,
+                                       "--config",
+                                       spec.config_path,
+                                       "--situation",
+                                       spec.situation,
+                                       "--controller",
+                                       spec.controller,
+                                       "--out",
+                                       work,
+                                       "--quiet",
+                                       "--stats",
+                                       work + "/sim.json"};
   if (spec.duration_s > 0) {
     sim_args.push_back("--duration");
     sim_args.push_back(std::to_string(spec.duration_s));
@@ -182,14 +194,16 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
     if ((spec.interrupted && spec.interrupted->load()) || joint_died) {
       stop(sim);
       cleanup();
-      *error = joint_died ? "a joint process exited early:" + tail(work + "/joint1.log") + tail(work + "/joint2.log")
+      *error = joint_died ? "a joint process exited early:" + tail(work + "/joint1.log") +
+                                tail(work + "/joint2.log")
                           : "interrupted";
       return false;
     }
   }
   cleanup();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    *error = "mrm-sim failed (status " + std::to_string(WEXITSTATUS(status)) + "):" + tail(work + "/sim.log");
+    *error = "mrm-sim failed (status " + std::to_string(WEXITSTATUS(status)) +
+             "):" + tail(work + "/sim.log");
     return false;
   }
   if (!merge_x3(work + "/" + tag + ".csv", logs, spec.out_dir + "/" + tag + ".csv",
@@ -248,9 +262,9 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
                                  j.value("fault", std::string("?")));
     }
     if (j.value("held_cycles", 0) > 0 || j.value("rejected_frames", 0) > 0) {
-      result->warnings.push_back("joint " + std::to_string(i) + ": " +
-                                 std::to_string(j.value("held_cycles", 0)) + " held cycles, " +
-                                 std::to_string(j.value("rejected_frames", 0)) + " rejected frames");
+      result->warnings.push_back(
+          "joint " + std::to_string(i) + ": " + std::to_string(j.value("held_cycles", 0)) +
+          " held cycles, " + std::to_string(j.value("rejected_frames", 0)) + " rejected frames");
     }
   }
   {
@@ -258,10 +272,10 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
     const nlohmann::json j = nlohmann::json::parse(sf, nullptr, false);
     if (!j.is_discarded() && (j.value("lockstep_timeouts", 0) > 0 || j.value("missed", 0) > 0 ||
                               j.value("watchdog_trips", 0) > 0)) {
-      result->warnings.push_back("mrm-sim: " + std::to_string(j.value("lockstep_timeouts", 0)) +
-                                 " lock-step timeouts, " + std::to_string(j.value("missed", 0)) +
-                                 " missed commands, " + std::to_string(j.value("watchdog_trips", 0)) +
-                                 " amplifier watchdog trips");
+      result->warnings.push_back(
+          "mrm-sim: " + std::to_string(j.value("lockstep_timeouts", 0)) + " lock-step timeouts, " +
+          std::to_string(j.value("missed", 0)) + " missed commands, " +
+          std::to_string(j.value("watchdog_trips", 0)) + " amplifier watchdog trips");
     }
   }
   if (result->warnings.empty()) fs::remove_all(work, ec);  // keep the evidence otherwise

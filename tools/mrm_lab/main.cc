@@ -35,33 +35,46 @@ std::vector<std::string> expand(const std::string& value, const std::vector<std:
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mrm-lab: decentralized robust ADRC of a modular robot manipulator, run against "
-               "the paper's emotional-pHRI situations on a simulated bench."};
+  CLI::App app{
+      "mrm-lab: decentralized robust ADRC of a modular robot manipulator, run against "
+      "the paper's emotional-pHRI situations on a simulated bench."};
   app.require_subcommand(1);
 
-  std::string situation = "all", controller = "all", config = MRM_DEFAULT_CONFIG, out_dir = "results";
+  std::string situation = "all", controller = "all", config = MRM_DEFAULT_CONFIG,
+              out_dir = "results";
   double duration = -1.0;
   uint64_t seed = 0;
   bool quiet = false;
   std::string bus = "inproc";
-  CLI::App* run = app.add_subcommand("run", "Run situations x controllers; write CSV time series, "
-                                            "DIR/metrics.json and print a table.");
-  run->add_option("--situation", situation, "delighting | sadness | fusion | all (or any situation "
-                                            "of the config)")->capture_default_str();
+  CLI::App* run = app.add_subcommand("run",
+                                     "Run situations x controllers; write CSV time series, "
+                                     "DIR/metrics.json and print a table.");
+  run->add_option("--situation", situation,
+                  "delighting | sadness | fusion | all (or any situation "
+                  "of the config)")
+      ->capture_default_str();
   run->add_option("--controller", controller, "adrc | baseline-sgn | baseline-sat | all")
       ->capture_default_str();
-  run->add_option("--config", config, "bench file (YAML); it names its conditions and situations files")
-      ->capture_default_str()->check(CLI::ExistingFile);
-  run->add_option("--duration", duration, "simulated seconds per run (default: the situation's, 120 s)")
+  run->add_option("--config", config,
+                  "bench file (YAML); it names its conditions and situations files")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  run->add_option("--duration", duration,
+                  "simulated seconds per run (default: the situation's, 120 s)")
       ->check(CLI::PositiveNumber);
-  run->add_option("--seed", seed, "seed of sensor noise and disturbances (default: the situation's)");
-  run->add_option("--out", out_dir, "output folder for <situation>_<controller>.csv and metrics.json")
+  run->add_option("--seed", seed,
+                  "seed of sensor noise and disturbances (default: the situation's)");
+  run->add_option("--out", out_dir,
+                  "output folder for <situation>_<controller>.csv and metrics.json")
       ->capture_default_str();
-  run->add_option("--bus", bus, "inproc (in one process, the default) or a CAN interface such as "
-                                "vcan0 (needs mrm-sim and mrm-joint)")->capture_default_str();
+  run->add_option("--bus", bus,
+                  "inproc (in one process, the default) or a CAN interface such as "
+                  "vcan0 (needs mrm-sim and mrm-joint)")
+      ->capture_default_str();
   run->add_flag("--quiet", quiet, "no progress display");
-  CLI::App* params = app.add_subcommand("params", "Print every controller parameter with its unit, "
-                                                  "range and default (Markdown).");
+  CLI::App* params = app.add_subcommand("params",
+                                        "Print every controller parameter with its unit, "
+                                        "range and default (Markdown).");
   CLI11_PARSE(app, argc, argv);
 
   if (params->parsed()) {
@@ -93,12 +106,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::vector<std::string> ctls = expand(controller, {"adrc", "baseline-sgn", "baseline-sat"});
+  const std::vector<std::string> ctls =
+      expand(controller, {"adrc", "baseline-sgn", "baseline-sat"});
   std::vector<mrm::control::ControllerKind> kinds;
   for (const auto& c : ctls) {
     mrm::control::ControllerKind k;
     if (!mrm::control::parse_controller_kind(c.c_str(), &k)) {
-      std::fprintf(stderr, "mrm-lab: --controller %s: expected adrc, baseline-sgn, baseline-sat or all\n",
+      std::fprintf(stderr,
+                   "mrm-lab: --controller %s: expected adrc, baseline-sgn, baseline-sat or all\n",
                    c.c_str());
       return 2;
     }
@@ -160,8 +175,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mrm-lab: %s: WARNING: %s\n", label.c_str(), w.c_str());
       }
       if (!quiet) {
-        std::fprintf(stderr, "  %-26s done: %.0f s simulated in %.2f s wall (x%.0f)\n", label.c_str(),
-                     r.simulated_s, r.wall_s, r.realtime_factor);
+        std::fprintf(stderr, "  %-26s done: %.0f s simulated in %.2f s wall (x%.0f)\n",
+                     label.c_str(), r.simulated_s, r.wall_s, r.realtime_factor);
       }
       results.push_back(std::move(r));
     }

@@ -17,7 +17,9 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
     for (const sim::JointMetrics& m : r.joints) {
       nlohmann::json events = nlohmann::json::array();
       for (const sim::EventMetrics& e : m.events) {
-        events.push_back({{"kind", e.kind}, {"start_s", e.start_s}, {"end_s", e.end_s},
+        events.push_back({{"kind", e.kind},
+                          {"start_s", e.start_s},
+                          {"end_s", e.end_s},
                           {"peak_abs_pos_err_rad", e.peak_abs_pos_err_rad},
                           {"peak_abs_vel_err_rad_s", e.peak_abs_vel_err_rad_s},
                           {"recovery_s", e.recovery_s}});
@@ -80,11 +82,11 @@ std::string metrics_table(const std::vector<sim::RunResult>& runs) {
   std::string out;
   char line[512];
   std::snprintf(line, sizeof line, "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %8s\n",
-                "situation", "controller", "j", "max|e|", "rms e", "quiet|ev|", "p99|ev|",
-                "rms ev", "TV", "sat", "RTF");
+                "situation", "controller", "j", "max|e|", "rms e", "quiet|ev|", "p99|ev|", "rms ev",
+                "TV", "sat", "RTF");
   out += line;
-  std::snprintf(line, sizeof line, "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %8s\n", "",
-                "", "", "rad", "rad", "rad/s", "rad/s", "rad/s", "Nm/s", "frac", "x");
+  std::snprintf(line, sizeof line, "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %8s\n", "", "",
+                "", "rad", "rad", "rad/s", "rad/s", "rad/s", "Nm/s", "frac", "x");
   out += line;
   for (const sim::RunResult& r : runs) {
     for (const sim::JointMetrics& m : r.joints) {

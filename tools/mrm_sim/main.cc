@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   uint32_t inject_from = 0, inject_cycles = 0;
   std::string inject_kind = "crc";
   app.add_option("--can", iface, "CAN interface")->capture_default_str();
-  app.add_option("--config", config, "bench file (YAML)")->capture_default_str()
+  app.add_option("--config", config, "bench file (YAML)")
+      ->capture_default_str()
       ->check(CLI::ExistingFile);
   app.add_option("--situation", situation, "situation to run")->capture_default_str();
   app.add_option("--controller", controller, "label of the joints' controller (for the output)")
@@ -63,11 +64,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (default: the situation's)");
   app.add_option("--out", out_dir, "output folder")->capture_default_str();
-  app.add_option("--csv-name", csv_name, "time-series file name (default <situation>_<controller>.csv)");
+  app.add_option("--csv-name", csv_name,
+                 "time-series file name (default <situation>_<controller>.csv)");
   app.add_option("--stats", stats_path, "write the amplifier/bus counters as JSON here");
   app.add_option("--wait-joints", wait_joints_s, "seconds to wait for every joint's heartbeat")
       ->capture_default_str();
-  app.add_option("--inject-joint", inject_joint, "fault injection: corrupt this joint's sensor frames");
+  app.add_option("--inject-joint", inject_joint,
+                 "fault injection: corrupt this joint's sensor frames");
   app.add_option("--inject-from", inject_from, "fault injection: first cycle");
   app.add_option("--inject-cycles", inject_cycles, "fault injection: number of cycles");
   app.add_option("--inject-kind", inject_kind, "fault injection: crc | stale | drop")
@@ -133,22 +136,25 @@ int main(int argc, char** argv) {
       mrm::RxFrame rx;
       if (port->receive(&rx, left) != mrm::CanRxResult::kFrame) continue;
       const mrm::FrameKind k = mrm::classify(rx.frame.id);
-      if (k.type == mrm::MessageType::kHeartbeat && k.node >= 1 && k.node <= n && !seen[k.node - 1]) {
+      if (k.type == mrm::MessageType::kHeartbeat && k.node >= 1 && k.node <= n &&
+          !seen[k.node - 1]) {
         seen[k.node - 1] = true;
         ++count;
       }
     }
     if (count < n) {
       for (int i = 0; i < n; ++i) {
-        if (!seen[i]) std::fprintf(stderr, "mrm-sim: joint %d did not send a heartbeat within %.1f s on %s\n",
-                                   i + 1, wait_joints_s, iface.c_str());
+        if (!seen[i])
+          std::fprintf(stderr, "mrm-sim: joint %d did not send a heartbeat within %.1f s on %s\n",
+                       i + 1, wait_joints_s, iface.c_str());
       }
       return 4;
     }
   }
 
   mrm::sim::CsvWriter csv;
-  const std::string csv_path = out_dir + "/" + (csv_name.empty() ? situation + "_" + controller + ".csv" : csv_name);
+  const std::string csv_path =
+      out_dir + "/" + (csv_name.empty() ? situation + "_" + controller + ".csv" : csv_name);
   if (!csv.open(csv_path, n, &error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 2;
@@ -168,7 +174,9 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) {
       const mrm::sim::SensorReading& s = plant.reading(i);
       mrm::CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) && !send_all(port.get(), f)) ++tx_fail;
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
+          !send_all(port.get(), f))
+        ++tx_fail;
     }
     next_deadline += period_ns;
     const int64_t wait_until = realtime ? next_deadline : clock.now_ns() + lockstep_timeout_ns;
@@ -232,24 +240,33 @@ int main(int argc, char** argv) {
     return 1;
   }
   const mrm::sim::EndpointCounters& c = endpoint.counters();
-  std::fprintf(stderr,
-               "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
-               "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
-               "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu\n",
-               (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
-               (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
-               (unsigned long long)c.bad_length, (unsigned long long)c.stale,
-               (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
-               (unsigned long long)c.late, (unsigned long long)c.missed,
-               (unsigned long long)c.watchdog_trips, (unsigned long long)timeouts,
-               (unsigned long long)overruns, (unsigned long long)tx_fail);
+  std::fprintf(
+      stderr,
+      "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
+      "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
+      "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu\n",
+      (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
+      (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
+      (unsigned long long)c.bad_length, (unsigned long long)c.stale,
+      (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id, (unsigned long long)c.late,
+      (unsigned long long)c.missed, (unsigned long long)c.watchdog_trips,
+      (unsigned long long)timeouts, (unsigned long long)overruns, (unsigned long long)tx_fail);
   if (!stats_path.empty()) {
-    nlohmann::json j = {{"cycles", k}, {"commands_ok", c.commands_ok}, {"rejected", c.rejected},
-                        {"bad_crc", c.bad_crc}, {"bad_length", c.bad_length}, {"stale", c.stale},
-                        {"bad_field", c.bad_field}, {"unknown_id", c.unknown_id}, {"late", c.late},
-                        {"missed", c.missed}, {"watchdog_trips", c.watchdog_trips},
-                        {"lockstep_timeouts", timeouts}, {"realtime_overruns", overruns},
-                        {"tx_fail", tx_fail}, {"wall_s", r.wall_s}};
+    nlohmann::json j = {{"cycles", k},
+                        {"commands_ok", c.commands_ok},
+                        {"rejected", c.rejected},
+                        {"bad_crc", c.bad_crc},
+                        {"bad_length", c.bad_length},
+                        {"stale", c.stale},
+                        {"bad_field", c.bad_field},
+                        {"unknown_id", c.unknown_id},
+                        {"late", c.late},
+                        {"missed", c.missed},
+                        {"watchdog_trips", c.watchdog_trips},
+                        {"lockstep_timeouts", timeouts},
+                        {"realtime_overruns", overruns},
+                        {"tx_fail", tx_fail},
+                        {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
   }
