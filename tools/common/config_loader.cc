@@ -332,6 +332,17 @@ std::string joint_control_params_markdown() {
   return os.str();
 }
 
+const sim::Situation* load_bench_situation(const std::string& path, const std::string& situation,
+                                           sim::BenchConfig* out, std::string* error) {
+  if (!load_bench(path, out, error)) return nullptr;
+  const auto it = out->situations.find(situation);
+  if (it == out->situations.end()) {
+    *error = "--situation " + situation + ": not a situation of " + path;
+    return nullptr;
+  }
+  return &it->second;
+}
+
 bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error) {
   try {
     sim::BenchConfig b;

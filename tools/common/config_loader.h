@@ -13,6 +13,11 @@ namespace mrm::config {
 // On failure returns false and sets *error to "<file>: <key path>: <what>".
 bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error);
 
+// load_bench, then looks up `situation`. On failure returns nullptr with
+// *error naming the file and key, or "--situation X: not a situation of FILE".
+const sim::Situation* load_bench_situation(const std::string& path, const std::string& situation,
+                                           sim::BenchConfig* out, std::string* error);
+
 // Cross-parameter checks of one joint's controller (TSM exponent, discrete
 // boundary-layer stability, observer bandwidth against the sample rate).
 // Returns an empty string when valid.

@@ -189,13 +189,10 @@ int main(int argc, char** argv) {
 
   mrm::sim::BenchConfig bench;
   std::string error;
-  if (!mrm::config::load_bench(config, &bench, &error)) {
+  const mrm::sim::Situation* situation_cfg =
+      mrm::config::load_bench_situation(config, situation, &bench, &error);
+  if (!situation_cfg) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
-    return 2;
-  }
-  if (!bench.situations.count(situation)) {
-    std::fprintf(stderr, "mrm-joint: --situation %s: not a situation of %s\n", situation.c_str(),
-                 config.c_str());
     return 2;
   }
   if (joint > bench.plant.n) {
@@ -210,7 +207,7 @@ int main(int argc, char** argv) {
                  controller.c_str());
     return 2;
   }
-  const mrm::sim::Situation& sit = bench.situations.at(situation);
+  const mrm::sim::Situation& sit = *situation_cfg;
   mrm::module::JointModuleConfig cfg = mrm::sim::joint_module_config(bench, sit, joint - 1, kind);
   cfg.auto_start = auto_start;
 

@@ -80,16 +80,13 @@ int main(int argc, char** argv) {
 
   mrm::sim::BenchConfig bench;
   std::string error;
-  if (!mrm::config::load_bench(config, &bench, &error)) {
+  const mrm::sim::Situation* situation_cfg =
+      mrm::config::load_bench_situation(config, situation, &bench, &error);
+  if (!situation_cfg) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 2;
   }
-  if (!bench.situations.count(situation)) {
-    std::fprintf(stderr, "mrm-sim: --situation %s: not a situation of %s\n", situation.c_str(),
-                 config.c_str());
-    return 2;
-  }
-  const mrm::sim::Situation& sit = bench.situations.at(situation);
+  const mrm::sim::Situation& sit = *situation_cfg;
   seed = seed ? seed : sit.seed;
   const double run_s = duration > 0 ? duration : sit.duration_s;
   std::error_code ec;

@@ -19,16 +19,11 @@ namespace {
 bool load(const char* cmd, const BenchArgs& b, sim::BenchConfig* bench, const sim::Situation** sit,
           control::ControllerKind* kind) {
   std::string error;
-  if (!config::load_bench(b.config, bench, &error)) {
+  *sit = config::load_bench_situation(b.config, b.situation, bench, &error);
+  if (!*sit) {
     std::fprintf(stderr, "mrm-trace %s: %s\n", cmd, error.c_str());
     return false;
   }
-  if (!bench->situations.count(b.situation)) {
-    std::fprintf(stderr, "mrm-trace %s: --situation %s: not a situation of %s\n", cmd,
-                 b.situation.c_str(), b.config.c_str());
-    return false;
-  }
-  *sit = &bench->situations.at(b.situation);
   if (!control::parse_controller_kind(b.controller.c_str(), kind)) {
     std::fprintf(stderr,
                  "mrm-trace %s: --controller %s: expected adrc, baseline-sgn or baseline-sat\n",
