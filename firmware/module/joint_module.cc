@@ -161,6 +161,10 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
               (cfg_.control.period_s * static_cast<double>(cycles_since == 0 ? 1 : cycles_since));
   have_sample_ = true;
   fresh_ = true;
+  if (cfg_.auto_start && !auto_started_ && nmt_ == NmtState::kPreOperational) {
+    auto_started_ = true;  // once: after a reset the joint waits for NMT start
+    start_operation();
+  }
 }
 
 // HARD-REAL-TIME.
@@ -193,13 +197,19 @@ void JointModule::run_cycle() noexcept {
     }
   }
   if (fault_ != FaultCode::kNone) {
-    if (s.fallback_mode >= 0.5 && have_sample_) {
-      send_command(
-          control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm),
-          true);
-    } else {
-      send_command(0.0, false);
-    }
+    // Damping needs a velocity from THIS cycle's valid sample: a held velocity
+    // would be a constant push. It only ever replaces an enabled operation;
+    // a joint that faulted before operation keeps its amplifier off.
+    const bool damp = s.fallback_mode >= 0.5 && fresh_ && nmt_ == NmtState::kOperational &&
+                      fault_ != FaultCode::kEncoderFault;
+    send_command(
+        damp ? control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm)
+             : 0.0,
+        damp);
+  } else if (nmt_ == NmtState::kOperational && !fresh_) {
+    // Below N: hold the last valid command. Stepping the law on a repeated
+    // angle would read as a velocity dip, then a jump on the next sample.
+    send_command(out_.tau_applied_nm, true);
   } else if (nmt_ == NmtState::kOperational) {
     out_ = slot_.get().step(sample_, cfg_.trajectory.evaluate(time_s()));
     if (!out_.finite) {
@@ -218,6 +228,8 @@ void JointModule::run_cycle() noexcept {
     send_heartbeat();
   }
 }
+
+void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 
 void JointModule::on_sync_timeout() noexcept {
   if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {

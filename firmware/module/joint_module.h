@@ -63,6 +63,9 @@ class JointModule {
   bool cycle_pending() const noexcept { return synced_ && !stepped_; }
   // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
   void run_cycle() noexcept;
+  // The process is going away: tell the amplifier the torque is off now
+  // rather than leaving it to its watchdog.
+  void disable_amplifier() noexcept;
   // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
   void on_sync_timeout() noexcept;
   // HARD-REAL-TIME. Real-time mode: a period of the joint's own clock passed
@@ -114,6 +117,7 @@ class JointModule {
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
   bool invalid_seen_ = false;  // an invalid frame for us arrived this cycle
+  bool auto_started_ = false;  // --auto-start fires once per process
   uint32_t sync_cycle_ = 0;
   uint32_t bad_cycles_ = 0;  // consecutive cycles without a fresh valid sample
   uint32_t status_phase_ = 0;

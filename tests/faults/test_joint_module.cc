@@ -315,10 +315,12 @@ TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
   Make(cfg);
   Operational();
   const double h = cfg_.control.period_s;
+  // A velocity-limit fault (4 rad/s > 3), then samples keep coming at 1 rad/s:
+  // the fallback damps with this cycle's velocity.
   Cycle(0.0);
-  Cycle(1.0 * h);  // 1 rad/s
-  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
-  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  Cycle(4.0 * h);
+  ASSERT_EQ(m_->fault(), FaultCode::kVelocityLimit);
+  Cycle(5.0 * h);
   CommandMsg c = LastCommand();
   EXPECT_TRUE(c.torque_enable);
   EXPECT_NEAR(c.motor_torque_nm, -5e-3, 2e-5);  // -d * v, one LSB
@@ -328,12 +330,65 @@ TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
   alive_ = AliveCounter();
   Operational();
   Cycle(0.0);
-  Cycle(1.0 * h);
-  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
-  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  Cycle(4.0 * h);
+  ASSERT_EQ(m_->fault(), FaultCode::kVelocityLimit);
+  Cycle(5.0 * h);
   c = LastCommand();
   EXPECT_TRUE(c.torque_enable);
   EXPECT_NEAR(c.motor_torque_nm, -0.05, 2e-5);
+}
+
+// Without a fresh sample there is no velocity to damp: a held one would be a
+// constant push. After a sensor timeout the fallback turns the amplifier off.
+TEST_F(JointModuleTest, DampingFallbackWithoutSamplesTurnsTheAmplifierOff) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_damping_nms_per_rad = 5e-3;
+  Make(cfg);
+  Operational();
+  const double h = cfg_.control.period_s;
+  Cycle(0.0);
+  Cycle(1.0 * h);  // 1 rad/s
+  for (int i = 0; i < 3; ++i) Cycle(0.0, false);
+  ASSERT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  for (int i = 0; i < 5; ++i) {
+    Cycle(0.0, false);
+    const CommandMsg c = LastCommand();
+    EXPECT_FALSE(c.torque_enable);
+    EXPECT_EQ(c.motor_torque_nm, 0.0);
+  }
+}
+
+// A joint that faults before it was ever operational keeps its amplifier off,
+// whatever the fallback.
+TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.fallback_mode = 1.0;
+  Make(cfg);
+  m_->boot();
+  Cycle(0.0);
+  SensorMsg bad;
+  bad.cycle = cycle_byte(k_ + 1);
+  bad.alive = alive_.next();
+  bad.encoder_fault = true;
+  CanFrame f;
+  ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
+  Sync(k_ + 1);
+  m_->handle_frame(f);
+  m_->run_cycle();
+  ASSERT_EQ(m_->fault(), FaultCode::kEncoderFault);
+  EXPECT_FALSE(LastCommand().torque_enable);
+}
+
+// --auto-start: operational on the first valid sample, once.
+TEST_F(JointModuleTest, AutoStartGoesOperationalOnTheFirstSample) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.auto_start = true;
+  Make(cfg);
+  m_->boot();
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  Cycle(0.0);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
 }
 
 TEST_F(JointModuleTest, LocalTicksWithoutSyncFaultAsSensorTimeout) {

@@ -215,6 +215,7 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
           read_trajectory(file, p + ".trajectories[" + std::to_string(j) + "]", trajs[j]));
     }
     const YAML::Node hs = m.get("handshakes");
+    if (!hs.IsSequence()) fail(file, p + ".handshakes", "expected a list (may be [])" + where(hs));
     for (size_t j = 0; j < hs.size(); ++j) {
       MapReader h(file, p + ".handshakes[" + std::to_string(j) + "]", hs[j]);
       sim::HandshakeSpec x;
@@ -228,6 +229,7 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
       s.handshakes.push_back(x);
     }
     const YAML::Node ps = m.get("pulses");
+    if (!ps.IsSequence()) fail(file, p + ".pulses", "expected a list (may be [])" + where(ps));
     for (size_t j = 0; j < ps.size(); ++j) {
       MapReader h(file, p + ".pulses[" + std::to_string(j) + "]", ps[j]);
       sim::PulseTrainSpec x;
@@ -363,6 +365,19 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     size_t safety_count = 0;
     const auto* safety_table = module::safety_param_table(&safety_count);
     read_table(MapReader(path, "safety", top.get("safety")), safety_table, safety_count, &b.safety);
+    const module::SafetyParams& sp = b.safety;
+    if (std::floor(sp.sensor_fault_cycles) != sp.sensor_fault_cycles ||
+        std::floor(sp.status_every_cycles) != sp.status_every_cycles ||
+        std::floor(sp.fallback_mode) != sp.fallback_mode) {
+      fail(path, "safety",
+           "sensor_fault_cycles, status_every_cycles and fallback_mode are whole numbers");
+    }
+    if (sp.position_warn_rad > sp.position_limit_rad) {
+      fail(path, "safety.position_warn_rad", "must not exceed position_limit_rad");
+    }
+    if (sp.velocity_warn_rad_s > sp.velocity_limit_rad_s) {
+      fail(path, "safety.velocity_warn_rad_s", "must not exceed velocity_limit_rad_s");
+    }
 
     MapReader plant(path, "plant", top.get("plant"));
     b.plant.gravity_m_s2 = plant.num("gravity_m_s2", 0, 100, "m/s^2");

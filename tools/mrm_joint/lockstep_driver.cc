@@ -46,9 +46,11 @@ DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
         m->handle_frame(rx.frame);
       }
       if (m->cycle_ready()) run();
-      continue;
+      // No `continue`: the deadline and SYNC-timeout checks below must run
+      // even while other frames keep arriving (a babbling sender).
+    } else if (r == CanRxResult::kError) {
+      ++st.rx_errors;
     }
-    if (r == CanRxResult::kError) ++st.rx_errors;
     const int64_t t = clock->now_ns();
     if (!seen_sync && t - last_heartbeat >= 100'000'000) {
       m->idle_heartbeat();

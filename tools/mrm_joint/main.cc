@@ -290,6 +290,9 @@ int main(int argc, char** argv) {
   } else {
     mrm::joint::run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr, &g_stop);
   }
+  // Leaving: the amplifier hears "torque off" now, not after its watchdog.
+  module.disable_amplifier();
+  if (loop) loop->flush_queued(port.get());
   finish_threads();
   int rc = 0;
   if (telemetry_ptr && !telemetry.stop(&error)) {

@@ -55,6 +55,9 @@ class RealtimeLoop {
   // The port to construct the JointModule with: its frames are queued and
   // leave in the write stage.
   CanPort* module_port() noexcept { return &tx_; }
+  // Sends what the module queued since the loop stopped (e.g. the final
+  // amplifier-off command) to the bus.
+  void flush_queued(CanPort* bus) noexcept { tx_.flush(bus); }
 
   // HARD-REAL-TIME. The loop; returns when *stop is true (checked once a
   // period) or after options.max_cycles. `m` must have been built on

@@ -1,6 +1,7 @@
 #include "tools/mrm_lab/bus_run.h"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,10 +24,18 @@ namespace {
 namespace fs = std::filesystem;
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
-  if (pid != 0) return pid;
-  // Child: its own process group so a stop reaches it and nothing else.
+  if (pid < 0) return -1;
+  if (pid > 0) {
+    setpgid(pid, pid);  // also here: no race with a stop right after the fork
+    return pid;
+  }
+  // Child: its own process group so a stop reaches it and nothing else; and it
+  // dies with mrm-lab, even when mrm-lab is killed outright.
   setpgid(0, 0);
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(1);
   FILE* log = std::fopen(log_path.c_str(), "w");
   if (log) {
     dup2(fileno(log), STDERR_FILENO);
@@ -47,7 +56,7 @@ int wait_for(pid_t pid, double timeout_s) {
     int status = 0;
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) return status;
-    if (r < 0) return 0;
+    if (r < 0) return 255 << 8;  // not our child any more: report a failure, not success
     if (std::chrono::steady_clock::now() >= until) return -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -141,7 +150,19 @@ bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_
 
 }  // namespace
 
+bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::string* error);
+
 bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* error) {
+  // Malformed telemetry or metrics from a child must end in a message, not a crash.
+  try {
+    return run_on_bus_unguarded(spec, result, error);
+  } catch (const std::exception& e) {
+    *error = std::string("unreadable output of the bus run: ") + e.what();
+    return false;
+  }
+}
+
+bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::string* error) {
   const std::string tag = spec.situation + "_" + spec.controller;
   const std::string work = spec.out_dir + "/.bus_" + tag;
   std::error_code ec;
@@ -183,7 +204,19 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
     sim_args.push_back("--seed");
     sim_args.push_back(std::to_string(spec.seed));
   }
+  for (pid_t p : joints) {
+    if (p < 0) {
+      cleanup();
+      *error = std::string("cannot start mrm-joint: fork: ") + std::strerror(errno);
+      return false;
+    }
+  }
   const pid_t sim = spawn(sim_args, work + "/sim.log");
+  if (sim < 0) {
+    cleanup();
+    *error = std::string("cannot start mrm-sim: fork: ") + std::strerror(errno);
+    return false;
+  }
   int status = -1;
   while ((status = wait_for(sim, 0.2)) == -1) {
     bool joint_died = false;
