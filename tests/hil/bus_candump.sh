@@ -23,10 +23,11 @@ if grep -q DROPCOUNT "${logs[0]}"; then
   die "candump itself dropped frames (its socket buffer overflowed); the counts cannot be checked"
 fi
 cycles=$((DUR * 1000))
+# COMMAND: one per cycle, plus the amplifier-off each joint sends as it exits.
 # Heartbeats: at least the boot-up ones; STATUS: one per 100 cycles.
 "$CHECKER" --dbc "$SRC/config/mrm.dbc" --log "${logs[0]}" \
   --expect SYNC=$cycles --expect SENSOR_J1=$cycles --expect SENSOR_J2=$cycles \
-  --expect COMMAND_J1=$cycles --expect COMMAND_J2=$cycles \
+  --expect COMMAND_J1=$((cycles + 1)) --expect COMMAND_J2=$((cycles + 1)) \
   --at-least NMT=2 --at-least HEARTBEAT_J1=2 --at-least HEARTBEAT_J2=2 \
   --at-least STATUS_J1=$((cycles / 100 - 1)) --at-least STATUS_J2=$((cycles / 100 - 1)) ||
   die "the candump log does not match config/mrm.dbc"

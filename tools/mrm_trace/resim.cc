@@ -112,6 +112,15 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
     res.error = "line " + std::to_string(w.error.line) + ": " + w.error.message;
     return res;
   }
+  // A recording that ends with the joint process stopping holds one more
+  // COMMAND: the amplifier-off it sends on its way out. Model that exit.
+  if (recorded.size() == produced.size() + 1) {
+    CommandMsg last;
+    if (decode_command(recorded.back().frame, node, &last) == DecodeResult::kOk &&
+        !last.torque_enable && last.motor_torque_nm == 0.0) {
+      m.disable_amplifier();
+    }
+  }
   res.recorded = recorded.size();
   res.produced = produced.size();
   const size_t n = std::max(recorded.size(), produced.size());
