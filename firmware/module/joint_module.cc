@@ -20,12 +20,20 @@ void JointModule::enter_preop() noexcept {
   drive_ = DriveState::kReadyToSwitchOn;
   fault_ = FaultCode::kNone;
   bad_cycles_ = 0;
+  start_pending_ = false;
   sensor_alive_.reset();
   send_heartbeat();
 }
 
 void JointModule::start_operation() noexcept {
-  if (fault_ != FaultCode::kNone || !have_sample_) return;  // a latched fault needs a reset
+  if (fault_ != FaultCode::kNone) return;  // a latched fault needs a reset
+  if (!have_sample_) {
+    // The law starts from a measured angle: operation begins with the first
+    // valid sample (an NMT start may overtake it on a loaded bus).
+    start_pending_ = true;
+    return;
+  }
+  start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
   nmt_ = NmtState::kOperational;
   drive_ = DriveState::kOperationEnabled;
@@ -163,8 +171,9 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   fresh_ = true;
   if (cfg_.auto_start && !auto_started_ && nmt_ == NmtState::kPreOperational) {
     auto_started_ = true;  // once: after a reset the joint waits for NMT start
-    start_operation();
+    start_pending_ = true;
   }
+  if (start_pending_ && nmt_ == NmtState::kPreOperational) start_operation();
 }
 
 // HARD-REAL-TIME.

@@ -116,8 +116,9 @@ class JointModule {
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
-  bool invalid_seen_ = false;  // an invalid frame for us arrived this cycle
-  bool auto_started_ = false;  // --auto-start fires once per process
+  bool invalid_seen_ = false;   // an invalid frame for us arrived this cycle
+  bool auto_started_ = false;   // --auto-start fires once per process
+  bool start_pending_ = false;  // NMT start came before the first valid sample
   uint32_t sync_cycle_ = 0;
   uint32_t bad_cycles_ = 0;  // consecutive cycles without a fresh valid sample
   uint32_t status_phase_ = 0;

@@ -119,10 +119,17 @@ TEST_F(JointModuleTest, PreOperationalAnswersWithAmplifierOffThenStartEnables) {
   EXPECT_TRUE(LastCommand().torque_enable);
 }
 
-TEST_F(JointModuleTest, StartWithoutAnySampleStaysPreOperational) {
+// An NMT start that overtakes the first sample: pre-operational until a valid
+// sample exists (the law starts from a measured angle), then operational.
+TEST_F(JointModuleTest, StartBeforeAnySampleWaitsForTheFirstSample) {
   m_->boot();
   Nmt(NmtCommand::kStart);
   EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  Cycle(0.0, /*sample=*/false);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  Cycle(0.0);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
 }
 
 TEST_F(JointModuleTest, MissingSensorForNCyclesFaultsWithinNPlusOne) {
