@@ -240,6 +240,14 @@ void JointModule::run_cycle() noexcept {
 
 void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 
+// HARD-REAL-TIME.
+void JointModule::note_idle_period() noexcept {
+  if (nmt_ != NmtState::kOperational || fault_ != FaultCode::kNone) return;
+  if (++bad_cycles_ >= static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles)) {
+    enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout, bad_cycles_);
+  }
+}
+
 void JointModule::on_sync_timeout() noexcept {
   if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
     enter_fault(FaultCode::kSyncLost, 0);

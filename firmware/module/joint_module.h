@@ -63,6 +63,10 @@ class JointModule {
   bool cycle_pending() const noexcept { return synced_ && !stepped_; }
   // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
   void run_cycle() noexcept;
+  // HARD-REAL-TIME. Real-time mode: a loop period passed with no SYNC and no
+  // cycle run. It counts toward the sensor supervision like a held cycle, so
+  // the fault comes within N+1 periods of the joint's own clock.
+  void note_idle_period() noexcept;
   // The process is going away: tell the amplifier the torque is off now
   // rather than leaving it to its watchdog.
   void disable_amplifier() noexcept;

@@ -209,7 +209,8 @@ def sim_stop_realtime(b, n_fault=20):
                          if rows[i]["held_cycles"] == rows[i - 1]["held_cycles"])
         loops = int(rows[fault_i]["loop_cycle"]) - int(rows[last_fresh]["loop_cycle"])
         held = int(rows[fault_i]["held_cycles"]) - int(rows[last_fresh]["held_cycles"])
-        check(held == n_fault and loops <= n_fault + 1,
+        # Periods without a SYNC count too (note_idle_period), so held <= N.
+        check(held <= n_fault and loops <= n_fault + 1,
               f"joint {n}: fault {loops} loop cycles after the last fresh sample, "
               f"{held} held cycles (N = {n_fault}: within N+1)")
         em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]

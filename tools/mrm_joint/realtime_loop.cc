@@ -51,12 +51,14 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
 
 // HARD-REAL-TIME.
 void RealtimeLoop::compute_stage(module::JointModule* m, int64_t now) noexcept {
+  bool ran = false;
   if (seen_sync_ && !got_sync_) {
     const int64_t since = now - last_sync_ns_;
     if (static_cast<double>(since) >= opt_.local_tick_after_periods * opt_.period_ns) {
       m->local_tick();  // runs a still-open cycle first (held data)
       ++stats_.local_ticks;
       push_telemetry(*m);
+      ran = true;
     }
     if (!sync_lost_ && since >= opt_.sync_timeout_ns) {
       m->on_sync_timeout();
@@ -70,7 +72,10 @@ void RealtimeLoop::compute_stage(module::JointModule* m, int64_t now) noexcept {
   if (m->cycle_ready() || (m->cycle_pending() && !got_sync_)) {
     m->run_cycle();
     push_telemetry(*m);
+    ran = true;
   }
+  // A period with no SYNC and no cycle still counts for the supervision.
+  if (seen_sync_ && !got_sync_ && !ran) m->note_idle_period();
   if (!seen_sync_ && now - last_idle_heartbeat_ns_ >= opt_.idle_heartbeat_ns) {
     m->idle_heartbeat();
     last_idle_heartbeat_ns_ = now;
