@@ -11,7 +11,8 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
       inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),
       b0_(1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio)),
       r_(p.tsm_q / p.tsm_p),
-      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2} {
+      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2},
+      gains_{p.friction_v_eps_rad_s, p.rho_f_nm, p.eps_f_rad_s, p.rho_n_nm, p.eps_n} {
   vel_.configure(p.velocity_filter_hz, p.period_s);
   adapt_.configure(est_.as_vector(), p.adapt_bound_frac, p.adapt_gain, p.adapt_deadzone_rad_s);
 }
@@ -26,10 +27,7 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
 // HARD-REAL-TIME.
 ControlOutput AdrcController::step(const JointMeasurement& m, const JointReference& r) noexcept {
   ControlOutput out;
-  // A NaN/inf input must not reach any state (one bad sample would poison
-  // the filters for good): report it and command nothing.
-  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
-  if (!all_finite(in, 5)) {
+  if (!inputs_finite(m, r)) {  // report it and command nothing
     out.finite = false;
     return out;
   }
@@ -45,11 +43,11 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   // 3. Desired acceleration: s' = -k s - e.
   const double a_d =
       r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
-  // 4. Friction feed-forward on the desired velocity.
-  const FrictionFeedforward ff = friction_feedforward(est_, v, r.qd, p_.friction_v_eps_rad_s);
-  // 5. Robust terms on s.
-  const double u_u = saturated_robust_term(s, p_.rho_f_nm, p_.eps_f_rad_s);
-  const Vec4 u_pv = per_parameter_robust_term(ff.Y, s, p_.rho_n_nm, p_.eps_n);
+  // 4-5. Friction feed-forward on the desired velocity, robust terms on s.
+  const RobustFriction rf = robust_friction(est_, gains_, v, r.qd, s);
+  const FrictionFeedforward& ff = rf.ff;
+  const double u_u = rf.u_u;
+  const Vec4& u_pv = rf.u_pv;
   // 6. Command: torque feedback + friction + inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
   const double tau_c =

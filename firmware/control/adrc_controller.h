@@ -29,6 +29,7 @@ class AdrcController final : public JointController {
   double b0_;       // 1 / J
   double r_;        // q / p
   FrictionEstimate est_;
+  RobustFrictionGains gains_;
   LinearEso eso_;
   VelocityFilter vel_;
   AdaptiveFrictionIntegral adapt_;

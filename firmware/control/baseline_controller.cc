@@ -10,7 +10,8 @@ BaselineController::BaselineController(const JointControlParams& p,
     : p_(p),
       use_sat_(saturated_switching),
       inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),
-      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2} {
+      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2},
+      gains_{p.friction_v_eps_rad_s, p.rho_f_nm, p.eps_f_rad_s, p.rho_n_nm, p.eps_n} {
   vel_.configure(p.velocity_filter_hz, p.period_s);
   adapt_.configure(est_.as_vector(), p.adapt_bound_frac, p.adapt_gain, p.adapt_deadzone_rad_s);
 }
@@ -24,10 +25,7 @@ void BaselineController::reset(const JointMeasurement& m, const JointReference& 
 ControlOutput BaselineController::step(const JointMeasurement& m,
                                        const JointReference& r) noexcept {
   ControlOutput out;
-  // A NaN/inf input must not reach any state (one bad sample would poison
-  // the filters for good): report it and command nothing.
-  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
-  if (!all_finite(in, 5)) {
+  if (!inputs_finite(m, r)) {  // report it and command nothing
     out.finite = false;
     return out;
   }
@@ -36,9 +34,11 @@ ControlOutput BaselineController::step(const JointMeasurement& m,
   const double e = m.q_rad - r.q;
   const double edot = v - r.qd;
   const double rr = edot + lambda * e;
-  const FrictionFeedforward ff = friction_feedforward(est_, v, r.qd, p_.friction_v_eps_rad_s);
-  const double u_u = saturated_robust_term(rr, p_.rho_f_nm, p_.eps_f_rad_s);
-  const Vec4 u_pv = per_parameter_robust_term(ff.Y, rr, p_.rho_n_nm, p_.eps_n);
+  // 4-5. Friction feed-forward on the desired velocity, robust terms on rr.
+  const RobustFriction rf = robust_friction(est_, gains_, v, r.qd, rr);
+  const FrictionFeedforward& ff = rf.ff;
+  const double u_u = rf.u_u;
+  const Vec4& u_pv = rf.u_pv;
   const double switching = use_sat_ ? sat(rr / p_.baseline_eps_h_rad_s) : sgn(rr);
   const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
   const double tau_c = tau_fb + ff.f_hat +

@@ -25,6 +25,7 @@ class BaselineController final : public JointController {
   bool use_sat_;
   double inertia_;
   FrictionEstimate est_;
+  RobustFrictionGains gains_;
   VelocityFilter vel_;
   AdaptiveFrictionIntegral adapt_;
 };

@@ -26,6 +26,15 @@ Vec4 per_parameter_robust_term(const Row4& Y, double s, double rho_n, double eps
   return u;
 }
 
+RobustFriction robust_friction(const FrictionEstimate& est, const RobustFrictionGains& g, double v,
+                               double w, double s) noexcept {
+  RobustFriction out;
+  out.ff = friction_feedforward(est, v, w, g.v_eps);
+  out.u_u = saturated_robust_term(s, g.rho_f, g.eps_f);
+  out.u_pv = per_parameter_robust_term(out.ff.Y, s, g.rho_n, g.eps_n);
+  return out;
+}
+
 void AdaptiveFrictionIntegral::configure(const Vec4& nominal, double bound_frac, double gain,
                                          double deadzone) noexcept {
   bound_ = nominal.cwiseAbs() * bound_frac;

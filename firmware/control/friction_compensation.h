@@ -40,6 +40,21 @@ double saturated_robust_term(double s, double rho_f, double eps_f) noexcept;
 // u_pv_n = -rho_n sat(zeta_n / eps_n), zeta = Y^T s. The law adds Y u_pv.
 Vec4 per_parameter_robust_term(const Row4& Y, double s, double rho_n, double eps_n) noexcept;
 
+// The friction feed-forward and both robust terms on one sliding variable s:
+// what the ADRC law (on s) and the baseline (on r) share, note steps 4-5.
+struct RobustFrictionGains {
+  double v_eps;         // rad/s
+  double rho_f, eps_f;  // Nm, rad/s
+  double rho_n, eps_n;  // Nm, Y_n*rad/s
+};
+struct RobustFriction {
+  FrictionFeedforward ff;
+  double u_u;  // -rho_f sat(s/eps_f)
+  Vec4 u_pv;   // per-parameter terms; the law adds Y u_pv
+};
+RobustFriction robust_friction(const FrictionEstimate& est, const RobustFrictionGains& g, double v,
+                               double w, double s) noexcept;
+
 // The adaptive integral u_pc = theta_hat of the paper's (17), with projection
 // and anti-windup: theta <- Proj[theta - h K Y^T s].
 class AdaptiveFrictionIntegral {

@@ -2,6 +2,7 @@
 // joint's measurement and desired trajectory, never another joint's state.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace mrm::control {
@@ -29,6 +30,16 @@ struct ControlOutput {
   double f_hat = 0.0;                   // friction feed-forward
   bool finite = true;                   // false: a NaN/inf appeared; the output is 0
 };
+
+// A NaN/inf input must not reach any controller state (one bad sample would
+// poison the filters for good): every law checks this first.
+inline bool inputs_finite(const JointMeasurement& m, const JointReference& r) noexcept {
+  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
+  for (double x : in) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
 
 // The common face of the ADRC law and the baselines, so the runner, the joint
 // module firmware and the tests treat them alike.
