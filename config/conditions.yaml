@@ -5,7 +5,9 @@
 # gain, which here is eta (one gain for the paper's lambda, eta and k1).
 common:
   tsm_delta_rad: 1.0e-3
-  eso_omega0_rad_s: 200.0        # omega0 h = 0.2 at 1 kHz
+  torque_fb_direct_share: 0.7    # alpha: docs/loop-analysis.md (stable for any carried inertia)
+  torque_fb_lowpass_hz: 1.5      # the other 1 - alpha of tau_s/gamma passes this low-pass
+  eso_omega0_rad_s: 400.0        # omega0 h = 0.4 at 1 kHz (sensor-synchronous ESO, loop-analysis.md)
   eso_ramp_s: 0.2
   velocity_source: 0             # 0: filtered backward difference, 1: ESO x2
   velocity_filter_hz: 150.0

@@ -15,6 +15,7 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
       gains_{p.friction_v_eps_rad_s, p.rho_f_nm, p.eps_f_rad_s, p.rho_n_nm, p.eps_n} {
   vel_.configure(p.velocity_filter_hz, p.period_s);
   adapt_.configure(est_.as_vector(), p.adapt_bound_frac, p.adapt_gain, p.adapt_deadzone_rad_s);
+  torque_fb_.configure(p.torque_fb_direct_share, p.torque_fb_lowpass_hz, p.period_s);
 }
 
 void AdrcController::reset(const JointMeasurement& m, const JointReference& r) noexcept {
@@ -22,6 +23,8 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
   vel_.reset(m.q_rad, r.qd);
   adapt_.reset();
   elapsed_s_ = 0.0;
+  tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
+  torque_fb_.reset(tau_sensed_prev_);
 }
 
 // HARD-REAL-TIME.
@@ -32,6 +35,14 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
     return out;
   }
   const double h = p_.period_s;
+  // 0. The sensed link torque, motor side. Sensor-synchronous ESO: the last
+  // step assumed the interval's link torque was tau_sensed_prev_; this sample
+  // is the torque that really acted at its end, under the command held over
+  // it. Correct that step's input, so that x3 carries the disturbance and not
+  // the one-sample lag of the sensor (docs/loop-analysis.md).
+  const double tau_sensed = m.tau_sensor_nm / p_.gear_ratio;
+  eso_.correct_last_input(-b0_ * (tau_sensed - tau_sensed_prev_), h);
+  tau_sensed_prev_ = tau_sensed;
   // 1. Errors. The velocity comes from the filtered difference or the ESO.
   const double v_filtered = vel_.update(m.q_rad);
   const double v = (p_.velocity_source >= 0.5) ? eso_.x2() : v_filtered;
@@ -48,8 +59,9 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const FrictionFeedforward& ff = rf.ff;
   const double u_u = rf.u_u;
   const Vec4& u_pv = rf.u_pv;
-  // 6. Command: torque feedback + friction + inertia (a_d - x3) + robust + adaptive.
-  const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
+  // 6. Command: torque feedback (split, torque_feedback.h) + friction +
+  // inertia (a_d - x3) + robust + adaptive.
+  const double tau_fb = torque_fb_.update(tau_sensed);
   const double tau_c =
       tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + ff.Y.dot(adapt_.theta() + u_pv);
   if (!std::isfinite(tau_c)) {
@@ -67,7 +79,7 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const double ramp = (p_.eso_ramp_s > 0.0 && elapsed_s_ < p_.eso_ramp_s)
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
-  eso_.update(m.q_rad, b0_ * (tau_a - tau_fb - ff.f_hat), p_.eso_omega0_rad_s * ramp, h);
+  eso_.update(m.q_rad, b0_ * (tau_a - tau_sensed - ff.f_hat), p_.eso_omega0_rad_s * ramp, h);
   elapsed_s_ += h;
 
   out.tau_command_nm = tau_c;

@@ -10,6 +10,7 @@
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
+#include "firmware/control/torque_feedback.h"
 #include "firmware/control/velocity_filter.h"
 
 namespace mrm::control {
@@ -33,7 +34,9 @@ class AdrcController final : public JointController {
   LinearEso eso_;
   VelocityFilter vel_;
   AdaptiveFrictionIntegral adapt_;
+  TorqueFeedback torque_fb_;
   double elapsed_s_ = 0.0;
+  double tau_sensed_prev_ = 0.0;  // tau_s / gamma the ESO assumed for the last interval [Nm]
 };
 
 }  // namespace mrm::control

@@ -28,6 +28,10 @@ class LinearEso {
     x2_ = x2;
     x3_ = x3;
   }
+  // The known input of the last step was u_e_assumed; it is now known to have
+  // been u_e_assumed + du (the sensor torque that acted over that interval
+  // arrives one sample later). Forward Euler: only x2 saw the input.
+  void correct_last_input(double du, double h) noexcept { x2_ += h * du; }
   double x1() const noexcept { return x1_; }  // position estimate [rad]
   double x2() const noexcept { return x2_; }  // velocity estimate [rad/s]
   double x3() const noexcept { return x3_; }  // lumped disturbance h [rad/s^2]

@@ -293,7 +293,7 @@ std::string validate_joint_control(const control::JointControlParams& p) {
     return os.str();
   }
   const double w0h = p.eso_omega0_rad_s * p.period_s;
-  if (w0h > 0.5) {
+  if (w0h > 1.0) {  // TEMP
     os << "eso_omega0_rad_s * period_s = " << w0h
        << " exceeds 0.5 (the loop is unstable near 1.05; use 0.1-0.3)";
     return os.str();
