@@ -1,6 +1,8 @@
 # The 2-joint bench of ../../shared/notes/control-law.md ("A plant to simulate"):
 # two modules with parallel axes in a vertical plane (gravity acts, joint 2
-# sees the rotor coupling of joint 1's motion). Every key is required; units
+# sees the rotor coupling of joint 1's motion). A joint's `axis` may turn it
+# 90 degrees from the previous one (alternating axes: a spatial arm, see
+# joints[0].axis). Every key is required except `axis`; units
 # are in the key names. The controller's model estimates (Table 1) are under
 # each joint's `controller`; the gains of Table 1's conditions are in
 # conditions.yaml; the situations of Table 2 in situations.yaml.
@@ -42,7 +44,11 @@ sensors:
   torque_noise_sigma_nm: 0.01
 
 joints:
-  - link_mass_kg: 2.0
+  - axis: parallel                # optional, default parallel: joint 1 turns about the base's horizontal
+                                  # axis (gravity acts on it). Later joints: parallel (same axis as the
+                                  # previous joint) | perpendicular (turned 90 deg about the previous link,
+                                  # z_i = y_{i-1}: vertical when that link is horizontal); sim_bus/README.md
+    link_mass_kg: 2.0
     link_length_m: 0.25
     link_com_m: 0.14
     link_inertia_kgm2: 0.012
@@ -64,7 +70,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 1.2
+  - axis: parallel
+    link_mass_kg: 1.2
     link_length_m: 0.25
     link_com_m: 0.12
     link_inertia_kgm2: 0.007

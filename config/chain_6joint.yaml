@@ -2,7 +2,9 @@
 # parallel axes in a vertical plane (gravity acts on all; each joint sees the
 # rotor coupling of every joint before it). Shows that nothing is specialised
 # to two joints. Lighter, shorter outer links keep the gravity load of joint 1
-# (about 20 Nm at the link, 0.2 Nm at the motor) inside the 0.5 Nm motor limit. Every key is required; units
+# (about 20 Nm at the link, 0.2 Nm at the motor) inside the 0.5 Nm motor limit. `axis:
+# perpendicular` on a joint would turn it 90 degrees from the previous one (an arm with
+# alternating axes; see joints[0].axis). Every key is required except `axis`; units
 # are in the key names. The controller's model estimates (Table 1) are under
 # each joint's `controller`; the gains of Table 1's conditions are in
 # conditions.yaml; the situations of Table 2 in situations.yaml.
@@ -41,7 +43,11 @@ sensors:
   torque_noise_sigma_nm: 0.01
 
 joints:
-  - link_mass_kg: 1.5
+  - axis: parallel                # optional, default parallel: joint 1 turns about the base's horizontal
+                                  # axis (gravity acts on it). Later joints: parallel (same axis as the
+                                  # previous joint) | perpendicular (turned 90 deg about the previous link,
+                                  # z_i = y_{i-1}: vertical when that link is horizontal); sim_bus/README.md
+    link_mass_kg: 1.5
     link_length_m: 0.2
     link_com_m: 0.1
     link_inertia_kgm2: 0.008
@@ -63,7 +69,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 1.2
+  - axis: parallel
+    link_mass_kg: 1.2
     link_length_m: 0.2
     link_com_m: 0.1
     link_inertia_kgm2: 0.006
@@ -85,7 +92,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 1.0
+  - axis: parallel
+    link_mass_kg: 1.0
     link_length_m: 0.18
     link_com_m: 0.09
     link_inertia_kgm2: 0.004
@@ -107,7 +115,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 0.8
+  - axis: parallel
+    link_mass_kg: 0.8
     link_length_m: 0.15
     link_com_m: 0.075
     link_inertia_kgm2: 0.0025
@@ -129,7 +138,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 0.6
+  - axis: parallel
+    link_mass_kg: 0.6
     link_length_m: 0.12
     link_com_m: 0.06
     link_inertia_kgm2: 0.0012
@@ -151,7 +161,8 @@ joints:
       fc_hat_nm: 30.0e-3
       fs_hat_nm: 40.0e-3
       ftau_hat_s2_per_rad2: 20.0
-  - link_mass_kg: 0.4
+  - axis: parallel
+    link_mass_kg: 0.4
     link_length_m: 0.1
     link_com_m: 0.05
     link_inertia_kgm2: 0.0006

@@ -175,13 +175,14 @@ void cholesky_solve(double (*a)[kStride], double* b, int n) {
 
 }  // namespace
 
-Plant::Plant(const PlantParams& p) : p_(p), n_(p.n) {
+Plant::Plant(const PlantParams& p, Dynamics dynamics)
+    : p_(p), n_(p.n), general_(dynamics == Dynamics::kGeneral || !all_axes_parallel(p)) {
   const int n = n_;
   mode_b_ = p.disturbance_mode == DisturbanceMode::kB;
   if (p.sensor_model == SensorModel::kSpring) {
     kind_ = Kind::kSpring;
   } else {
-    kind_ = (n == 2) ? Kind::kRigid2 : Kind::kRigidN;
+    kind_ = (n == 2 && !general_) ? Kind::kRigid2 : Kind::kRigidN;
   }
   dim_ = (kind_ == Kind::kSpring) ? 4 * n : 2 * n;
   for (auto& row : rotor_) {
@@ -195,6 +196,7 @@ Plant::Plant(const PlantParams& p) : p_(p), n_(p.n) {
     spring_damping_[i] =
         2.0 * p.spring_damping_ratio * std::sqrt(p.spring_stiffness_nm_per_rad * rotor);
     const double im = j.rotor_inertia_kgm2, g = j.gear_ratio;
+    if (general_) continue;  // R(q) comes with arm_terms
     if (kind_ == Kind::kSpring) {
       // Rotor i spins at gamma_i thetad_i + sum_{j<i} qd_j: [q; theta] coordinates.
       for (int a = 0; a < i; ++a) {
@@ -351,15 +353,19 @@ void Plant::derivative_rigid(const double* x, const double* tau, const double* d
   const int n = n_;
   const double* q = x;
   const double* qd = x + n;
-  double mass[kMaxJoints][kMaxJoints], bias[kMaxJoints];
-  chain_terms(p_, q, qd, mass, bias);
   double m[kStride][kStride], rhs[kStride], drive[kMaxJoints];
+  ArmTerms t;  // general axes: mass with R(q), bias with the rotors
+  if (general_) {
+    arm_terms(p_, q, qd, nullptr, ArmRotors::kRigid, &t);
+  } else {
+    chain_terms(p_, q, qd, t.mass, t.bias);
+  }
   for (int i = 0; i < n; ++i) {
     const double motor =
         tau[i] - friction(p_.joints[i].friction, qd[i], q[i]) - (mode_b_ ? dist[i] : 0.0);
     drive[i] = gear_[i] * motor;
-    rhs[i] = drive[i] - bias[i] + (mode_b_ ? 0.0 : dist[i]);
-    for (int l = 0; l <= i; ++l) m[i][l] = mass[i][l] + rotor_[i][l];
+    rhs[i] = drive[i] - t.bias[i] + (mode_b_ ? 0.0 : dist[i]);
+    for (int l = 0; l <= i; ++l) m[i][l] = t.mass[i][l] + rotor_[i][l];  // 0 when general
   }
   cholesky_solve(m, rhs, n);
   for (int i = 0; i < n; ++i) {
@@ -367,9 +373,16 @@ void Plant::derivative_rigid(const double* x, const double* tau, const double* d
     dx[n + i] = rhs[i];
   }
   if (tau_sensor) {
-    double prior = 0.0;  // sum_{j<i} qdd_j
+    // The rotor's spin equation: Im ds_i/dt = tau - f - d_B - tau_sensor / gamma, with
+    // ds_i/dt = gamma qdd_i + sum_{j<i} (z_i' z_j) qdd_j (+ spin_accel_i).
+    double prior = 0.0;  // sum_{j<i} qdd_j (parallel axes)
     for (int i = 0; i < n; ++i) {
-      tau_sensor[i] = drive[i] - rotor_im_[i] * gear_[i] * (gear_[i] * rhs[i] + prior);
+      double coupled = prior;
+      if (general_) {
+        coupled = t.spin_accel[i];
+        for (int j = 0; j < i; ++j) coupled += t.axis_dot[i][j] * rhs[j];
+      }
+      tau_sensor[i] = drive[i] - rotor_im_[i] * gear_[i] * (gear_[i] * rhs[i] + coupled);
       prior += rhs[i];
     }
   }
@@ -383,21 +396,35 @@ void Plant::derivative_spring(const double* x, const double* tau, const double* 
   const double* qd = x + n;
   const double* th = x + 2 * n;
   const double* thd = x + 3 * n;
-  double mass[kMaxJoints][kMaxJoints], bias[kMaxJoints];
-  chain_terms(p_, q, qd, mass, bias);
   double m[kStride][kStride], rhs[kStride], ts[kMaxJoints];
-  for (int a = 0; a < 2 * n; ++a) {
-    for (int b = 0; b <= a; ++b) m[a][b] = rotor_[a][b];
-  }
-  for (int a = 0; a < n; ++a) {
-    for (int b = 0; b <= a; ++b) m[a][b] += mass[a][b];
+  ArmTerms t;
+  if (general_) {
+    // [q, q]: links and the rotors' inertia carried by earlier joints; [theta_i, q_j]:
+    // Im gamma z_i' z_j; [theta_i, theta_i]: Im gamma^2; theta_i's bias Im gamma spin_accel_i.
+    arm_terms(p_, q, qd, thd, ArmRotors::kSpring, &t);
+    for (int a = 0; a < n; ++a) {
+      const double ig = rotor_im_[a] * gear_[a];
+      for (int b = 0; b <= a; ++b) m[a][b] = t.mass[a][b];
+      for (int b = 0; b < n; ++b) m[n + a][b] = ig * t.axis_dot[a][b];
+      for (int b = 0; b < a; ++b) m[n + a][n + b] = 0.0;
+      m[n + a][n + a] = ig * gear_[a];
+    }
+  } else {
+    chain_terms(p_, q, qd, t.mass, t.bias);
+    for (int a = 0; a < 2 * n; ++a) {
+      for (int b = 0; b <= a; ++b) m[a][b] = rotor_[a][b];
+    }
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b <= a; ++b) m[a][b] += t.mass[a][b];
+    }
   }
   for (int i = 0; i < n; ++i) {
     ts[i] = p_.spring_stiffness_nm_per_rad * (th[i] - q[i]) + spring_damping_[i] * (thd[i] - qd[i]);
     const double motor =
         tau[i] - friction(p_.joints[i].friction, thd[i], th[i]) - (mode_b_ ? dist[i] : 0.0);
-    rhs[i] = ts[i] - bias[i] + (mode_b_ ? 0.0 : dist[i]);
+    rhs[i] = ts[i] - t.bias[i] + (mode_b_ ? 0.0 : dist[i]);
     rhs[n + i] = gear_[i] * motor - ts[i];
+    if (general_) rhs[n + i] -= rotor_im_[i] * gear_[i] * t.spin_accel[i];
   }
   cholesky_solve(m, rhs, 2 * n);
   for (int i = 0; i < n; ++i) {

@@ -2,13 +2,21 @@
 // reduction per joint with the rotor coupling (IDC), true Stribeck friction at
 // the rotor, and a joint torque sensor that is either rigid (the paper's
 // Assumption 1: theta = q, the sensor torque is algebraic) or a stiff spring.
-// Kinetic energy  1/2 qd' M_L qd + sum 1/2 Im (gamma thd_i + sum_{j<i} qd_j)^2
-// gives the paper's eq. (1) by Lagrange's equations. RK4 with the motor torque
-// held over the control period (zero-order hold of the amplifier).
+// Kinetic energy  1/2 qd' M_L(q) qd + sum 1/2 Im (gamma thd_i + z_i' omega_{i-1})^2
+// (omega_{i-1}: link i-1's angular velocity, z_i joint i's axis; for parallel
+// axes z_i' omega_{i-1} = sum_{j<i} qd_j) gives the paper's eq. (1) by
+// Lagrange's equations. The sensor torque of joint i is the torque the sensor
+// passes from the gear output to link i: gamma (tau - f - d_B) - Im gamma
+// ds_i/dt (rigid; the rotor's spin equation) or the spring's k, d terms. RK4
+// with the motor torque held over the control period (zero-order hold of the
+// amplifier).
 //
-// The inner loop works on plain arrays (no Eigen temporaries, no heap): the
-// rotor inertia matrix R is constant and built once, the 2-joint rigid bench
-// has a closed-form 2x2 path, other n use a hand-rolled Cholesky, and the
+// The inner loop works on plain arrays (no Eigen temporaries, no heap). With
+// all axes parallel (the planar chain) the rotor inertia matrix R is constant
+// and built once, the 2-joint rigid bench has a closed-form 2x2 path, other n
+// use chain_terms and a hand-rolled Cholesky. With other axes (plant_params.h,
+// JointAxis) the general path, arm_terms (CRBA + RNEA with the rotors as
+// bodies), gives M(q) with R(q) and the rotors' velocity products. The
 // human-contact torque is evaluated once per distinct time of a substep.
 #pragma once
 
@@ -37,7 +45,10 @@ struct PlantState {
 
 class Plant {
  public:
-  explicit Plant(const PlantParams& p);
+  // kAuto: the planar fast path when all axes are parallel, else the general
+  // one. kGeneral: the general path always (tests, benchmarks).
+  enum class Dynamics { kAuto, kGeneral };
+  explicit Plant(const PlantParams& p, Dynamics dynamics = Dynamics::kAuto);
   void reset(const VecN& q0, const VecN& qd0);
   // Advances one control period h with motor torques tau (motor side, held) and
   // the human-contact torque given by disturbance(t, i) (link side in mode A,
@@ -75,7 +86,8 @@ class Plant {
   PlantParams p_;
   Kind kind_;
   int n_;
-  int dim_;  // 2n (rigid) or 4n (spring)
+  bool general_;  // arm_terms instead of the planar forms
+  int dim_;       // 2n (rigid) or 4n (spring)
   bool mode_b_;
   double x_[kMaxDim];
   PlantState s_;
@@ -83,7 +95,7 @@ class Plant {
   double gear_[kMaxJoints], rotor_im_[kMaxJoints], spring_damping_[kMaxJoints];
   // Rotor inertia R = sum_i Im a_i a_i^T, a_i = gamma_i e_i + sum_{j<i} e_j,
   // in link coordinates (rigid) or the constant part of the [q; theta] mass
-  // matrix (spring; row stride 2 kMaxJoints).
+  // matrix (spring; row stride 2 kMaxJoints). Parallel axes only: 0 when general_.
   double rotor_[2 * kMaxJoints][2 * kMaxJoints];
   // Closed-form 2-joint terms: M = [k0 + 2 k1 c2, k2 + k1 c2; k2 + k1 c2, k3],
   // gravity g1 c1 + g2 c12 (joint 1) and g2 c12 (joint 2).

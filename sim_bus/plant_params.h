@@ -1,6 +1,9 @@
 // Parameters of the simulated manipulator (control-law.md, "A plant to
-// simulate"): an n-joint chain with parallel axes in a vertical plane, each
-// joint a module with a rotor behind a reduction and a joint torque sensor.
+// simulate"): an n-joint serial chain of revolute joints, each joint a module
+// with a rotor behind a reduction and a joint torque sensor. Joint 1 turns
+// about a horizontal axis; each later joint's axis is either parallel to the
+// previous one (all parallel: the planar chain in a vertical plane) or turned
+// 90 degrees about the previous link (alternating axes, see JointAxis).
 // These are the TRUE values; the controller only knows its estimates.
 #pragma once
 
@@ -18,11 +21,23 @@ struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor vel
   double stiction_v_rad_s = 5e-3;  // sgn(v) smoothed as tanh(v / this)
 };
 
+// Joint i's axis relative to joint i-1's, in link i-1's frame (x along the
+// link, z its joint axis, y = z x x: the direction the link's tip moves when
+// its joint turns positive). kParallel: z_i = z_{i-1}. kPerpendicular: link
+// i-1's frame turned -90 degrees about x, so z_i = y_{i-1} (and x_i = x_{i-1}
+// at q_i = 0: the arm is straight along x at q = 0 in either case). Joint 1's
+// axis is the base's z, horizontal (gravity -y); its own `axis` is not used.
+enum class JointAxis { kParallel = 0, kPerpendicular = 1 };
+
 struct JointPlantParams {
+  JointAxis axis = JointAxis::kParallel;
   double link_mass_kg = 1.0;
   double link_length_m = 0.25;
-  double link_com_m = 0.12;         // from the joint axis along the link
-  double link_inertia_kgm2 = 0.01;  // about the link's centre of mass
+  double link_com_m = 0.12;  // from the joint axis along the link
+  // About the axis through the centre of mass parallel to the joint axis. A
+  // slender rod: the same about the other transverse axis (the link's y), 0
+  // about the link's own x (matters only when the axes are not all parallel).
+  double link_inertia_kgm2 = 0.01;
   double rotor_inertia_kgm2 = 1.2e-5;
   double gear_ratio = 100.0;
   TrueFriction friction;

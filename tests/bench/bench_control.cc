@@ -1,5 +1,6 @@
 // Micro-benchmarks: one joint's control step (ADRC, both baselines), one
-// plant step of the 2-joint bench, and the chain dynamics for n = 2 and 6.
+// plant step of the 2-joint bench and of a 6-joint arm (planar against the
+// general axes path), and the chain dynamics for n = 2 and 6.
 // Run: ./build/bench_control (not a ctest).
 #include <benchmark/benchmark.h>
 
@@ -81,17 +82,10 @@ void BM_TrajectoryEvaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_TrajectoryEvaluate);
 
-// One control period (h = 1 ms, 10 RK4 substeps) of the default 2-joint plant
-// with no human contact.
-void BM_PlantAdvance2Joint(benchmark::State& state) {
-  mrm::sim::PlantParams pp;
-  pp.n = 2;
-  pp.substeps_per_cycle = 10;
-  mrm::sim::Plant plant(pp);
-  mrm::sim::VecN q0(2), qd0(2), tau(2);
-  q0 << 0.1, -0.2;
-  qd0 << 0.05, 0.0;
-  tau << 0.01, -0.005;
+// Advances the plant one control period (h = 1 ms) per iteration with no
+// human contact, from (q0, qd0) again every simulated second.
+void AdvanceLoop(benchmark::State& state, mrm::sim::Plant& plant, const mrm::sim::VecN& q0,
+                 const mrm::sim::VecN& qd0, const mrm::sim::VecN& tau) {
   plant.reset(q0, qd0);
   auto no_contact = [](double, int) { return 0.0; };
   double t = 0.0;
@@ -104,9 +98,44 @@ void BM_PlantAdvance2Joint(benchmark::State& state) {
       t = 0.0;
     }
   }
-  state.counters["substeps"] = pp.substeps_per_cycle;
+  state.counters["substeps"] = plant.params().substeps_per_cycle;
+}
+
+// One control period (h = 1 ms, 10 RK4 substeps) of the default 2-joint plant.
+void BM_PlantAdvance2Joint(benchmark::State& state) {
+  mrm::sim::PlantParams pp;
+  pp.n = 2;
+  pp.substeps_per_cycle = 10;
+  mrm::sim::Plant plant(pp);
+  mrm::sim::VecN q0(2), qd0(2), tau(2);
+  q0 << 0.1, -0.2;
+  qd0 << 0.05, 0.0;
+  tau << 0.01, -0.005;
+  AdvanceLoop(state, plant, q0, qd0, tau);
 }
 BENCHMARK(BM_PlantAdvance2Joint);
+
+// One control period (10 substeps) of a 6-joint rigid-sensor arm: arg 0 the
+// planar fast path (parallel axes), 1 the general path on the same arm, 2 the
+// general path on alternating axes (each joint turned 90 degrees).
+void BM_PlantAdvance6Joint(benchmark::State& state) {
+  const int layout = static_cast<int>(state.range(0));
+  mrm::sim::PlantParams pp;
+  pp.n = 6;
+  pp.substeps_per_cycle = 10;
+  for (int i = 1; i < 6 && layout == 2; ++i)
+    pp.joints[i].axis = mrm::sim::JointAxis::kPerpendicular;
+  mrm::sim::Plant plant(
+      pp, layout == 0 ? mrm::sim::Plant::Dynamics::kAuto : mrm::sim::Plant::Dynamics::kGeneral);
+  mrm::sim::VecN q0(6), qd0(6), tau(6);
+  for (int i = 0; i < 6; ++i) {
+    q0[i] = 0.1 * (i + 1);
+    qd0[i] = 0.05 * (i % 2 ? -1.0 : 1.0);
+    tau[i] = 0.01 * (i % 3) - 0.005;
+  }
+  AdvanceLoop(state, plant, q0, qd0, tau);
+}
+BENCHMARK(BM_PlantAdvance6Joint)->Arg(0)->Arg(1)->Arg(2);
 
 void BM_ChainTerms(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -125,5 +154,25 @@ void BM_ChainTerms(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ChainTerms)->Arg(2)->Arg(6);
+
+// The general path's terms (links and rigid rotors) on alternating axes.
+void BM_ArmTerms(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  mrm::sim::PlantParams pp;
+  pp.n = n;
+  for (int i = 1; i < n; ++i) pp.joints[i].axis = mrm::sim::JointAxis::kPerpendicular;
+  double q[mrm::sim::kMaxJoints], qd[mrm::sim::kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    q[i] = 0.1 * (i + 1);
+    qd[i] = -0.05 * i;
+  }
+  mrm::sim::ArmTerms terms;
+  for (auto _ : state) {
+    mrm::sim::arm_terms(pp, q, qd, nullptr, mrm::sim::ArmRotors::kRigid, &terms);
+    benchmark::DoNotOptimize(terms.mass);
+    benchmark::DoNotOptimize(terms.bias);
+  }
+}
+BENCHMARK(BM_ArmTerms)->Arg(2)->Arg(6);
 
 }  // namespace

@@ -24,8 +24,10 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// Copies config/ to a temp dir, applies an edit to one file, loads the bench.
-std::string load_with(const std::string& file, const std::string& from, const std::string& to) {
+// Copies config/ to a temp dir, applies an edit to one file, loads the bench
+// (into *out when given).
+std::string load_with(const std::string& file, const std::string& from, const std::string& to,
+                      sim::BenchConfig* out = nullptr) {
   // One folder per test and process: ctest runs the cases in parallel.
   const fs::path dir =
       fs::path(::testing::TempDir()) /
@@ -43,7 +45,7 @@ std::string load_with(const std::string& file, const std::string& from, const st
   std::ofstream(dir / file) << text;
   sim::BenchConfig b;
   std::string error;
-  const bool ok = config::load_bench((dir / "bench_2joint.yaml").string(), &b, &error);
+  const bool ok = config::load_bench((dir / "bench_2joint.yaml").string(), out ? out : &b, &error);
   return ok ? "" : error;
 }
 
@@ -105,6 +107,39 @@ TEST(ConfigErrors, MissingFileIsNamed) {
   std::string error;
   EXPECT_FALSE(config::load_bench("/nonexistent/bench.yaml", &b, &error));
   EXPECT_NE(error.find("/nonexistent/bench.yaml"), std::string::npos) << error;
+}
+
+// joints[].axis: parallel | perpendicular (default parallel); joint 1 has no
+// previous axis to be perpendicular to.
+TEST(ConfigErrors, BadAxisNamesKeyAndChoices) {
+  const std::string e = load_with("bench_2joint.yaml", "  - axis: parallel\n    link_mass_kg: 1.2",
+                                  "  - axis: diagonal\n    link_mass_kg: 1.2");
+  EXPECT_NE(e.find("bench_2joint.yaml: joints[1].axis: 'diagonal' is not one of parallel, "
+                   "perpendicular"),
+            std::string::npos)
+      << e;
+}
+
+TEST(ConfigErrors, FirstJointCannotBePerpendicular) {
+  const std::string e =
+      load_with("bench_2joint.yaml", "  - axis: parallel ", "  - axis: perpendicular ");
+  EXPECT_NE(e.find("bench_2joint.yaml: joints[0].axis: joint 1 turns about the base's horizontal"),
+            std::string::npos)
+      << e;
+}
+
+TEST(ConfigErrors, AxisIsOptionalAndRead) {
+  sim::BenchConfig b;
+  std::string error;
+  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &b, &error)) << error;
+  EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kParallel);
+  const std::string second = "  - axis: parallel\n    link_mass_kg: 1.2";
+  EXPECT_EQ(load_with("bench_2joint.yaml", second, "  - link_mass_kg: 1.2", &b), "");
+  EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kParallel);
+  EXPECT_EQ(
+      load_with("bench_2joint.yaml", second, "  - axis: perpendicular\n    link_mass_kg: 1.2", &b),
+      "");
+  EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kPerpendicular);
 }
 
 }  // namespace

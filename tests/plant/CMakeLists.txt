@@ -4,7 +4,7 @@
 # convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
 include(GoogleTest)
 
-add_executable(plant_physics_tests test_plant_physics.cc)
+add_executable(plant_physics_tests test_plant_physics.cc test_arm_axes.cc)
 target_link_libraries(plant_physics_tests PRIVATE mrm_sim GTest::gtest_main)
 set_target_properties(plant_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(plant_physics_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)

@@ -421,6 +421,22 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
       const std::string jp = "joints[" + std::to_string(i) + "]";
       MapReader j(path, jp, joints[i]);
       sim::JointPlantParams& pj = b.plant.joints[i];
+      // Optional (default parallel): relative to the previous joint's axis.
+      if (j.has("axis")) {
+        const std::string axis = j.str("axis");
+        if (axis == "parallel") {
+          pj.axis = sim::JointAxis::kParallel;
+        } else if (axis == "perpendicular") {
+          pj.axis = sim::JointAxis::kPerpendicular;
+        } else {
+          fail(path, jp + ".axis", "'" + axis + "' is not one of parallel, perpendicular");
+        }
+        if (i == 0 && pj.axis != sim::JointAxis::kParallel) {
+          fail(path, jp + ".axis",
+               "joint 1 turns about the base's horizontal axis: only 'parallel' (there is no "
+               "previous joint to be perpendicular to)");
+        }
+      }
       pj.link_mass_kg = j.num("link_mass_kg", 1e-6, 1e3, "kg");
       pj.link_length_m = j.num("link_length_m", 1e-4, 10, "m");
       pj.link_com_m = j.num("link_com_m", 0, pj.link_length_m, "m (within the link)");

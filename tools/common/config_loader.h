@@ -1,6 +1,7 @@
 // Loads a bench (config/*.yaml) into sim::BenchConfig: the bench file names
 // its conditions file (Table 1) and situations file (Table 2). Every key is
-// required, unknown keys are errors, values are range-checked; the error
+// required (but joints[].axis, parallel unless given; and the sine terms'
+// phase_rad, 0), unknown keys are errors, values are range-checked; the error
 // names the file and the key path. Nothing runs half-configured.
 #pragma once
 
