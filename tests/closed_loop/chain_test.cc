@@ -1,5 +1,6 @@
 // The code is not specialised to two joints: the 6-joint chain of
-// config/chain_6joint.yaml runs through the same runner, every joint tracks.
+// config/chain_6joint.yaml runs through the same runner, every joint tracks,
+// with parallel axes as configured and with alternating axes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,11 +11,8 @@
 namespace mrm {
 namespace {
 
-TEST(SixJointChain, EveryJointTracksEverySituation) {
-  sim::BenchConfig b;
-  std::string error;
-  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/chain_6joint.yaml", &b, &error)) << error;
-  ASSERT_EQ(b.plant.n, 6);
+// ADRC on every joint of b tracks every situation for 25 s without a fault.
+void every_joint_tracks(const sim::BenchConfig& b) {
   for (const char* s : {"delighting", "sadness", "fusion"}) {
     sim::RunSpec spec;
     spec.bench = &b;
@@ -33,6 +31,30 @@ TEST(SixJointChain, EveryJointTracksEverySituation) {
     }
     for (const module::ModuleCounters& c : r.modules) EXPECT_EQ(c.faults, 0u);
   }
+}
+
+sim::BenchConfig chain_6joint() {
+  sim::BenchConfig b;
+  std::string error;
+  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/chain_6joint.yaml", &b, &error)) << error;
+  EXPECT_EQ(b.plant.n, 6);
+  return b;
+}
+
+TEST(SixJointChain, EveryJointTracksEverySituation) {
+  const sim::BenchConfig b = chain_6joint();
+  ASSERT_EQ(b.plant.n, 6);
+  every_joint_tracks(b);
+}
+
+// The same modules with alternating axes (joints 2-6 each turned 90 degrees
+// from the one before: the plant's general path, with the rotors' velocity
+// products and a gravity load that moves between the joints).
+TEST(SixJointChain, AlternatingAxesEveryJointTracksEverySituation) {
+  sim::BenchConfig b = chain_6joint();
+  ASSERT_EQ(b.plant.n, 6);
+  for (int i = 1; i < 6; ++i) b.plant.joints[i].axis = sim::JointAxis::kPerpendicular;
+  every_joint_tracks(b);
 }
 
 }  // namespace

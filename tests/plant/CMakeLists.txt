@@ -1,5 +1,6 @@
 # The simulated plant: physics against independent closed forms (energy,
-# sensor torque, gravity, spring -> rigid, n = 6 mass matrix), the elementary
+# sensor torque, gravity, spring -> rigid, n = 6 mass matrix), arms with
+# alternating axes against Lagrange's equations of their energy, the elementary
 # functions and disturbance lookup against references, and the substep
 # convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
 include(GoogleTest)
