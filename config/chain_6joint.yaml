@@ -45,8 +45,9 @@ sensors:
 joints:
   - axis: parallel                # optional, default parallel: joint 1 turns about the base's horizontal
                                   # axis (gravity acts on it). Later joints: parallel (same axis as the
-                                  # previous joint) | perpendicular (turned 90 deg about the previous link,
-                                  # z_i = y_{i-1}: vertical when that link is horizontal); sim_bus/README.md
+                                  # previous joint) | perpendicular (turned 90 deg about the previous link:
+                                  # z_i = y_{i-1} = z_{i-1} x x_{i-1}, so joint 2's axis is vertical while link 1
+                                  # is horizontal). Conventions, inertias, rotors: sim_bus/README.md
     link_mass_kg: 1.5
     link_length_m: 0.2
     link_com_m: 0.1
