@@ -14,8 +14,11 @@ class VelocityFilter {
     alpha_ = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
     h_ = h;
   }
+  // Starts at angle q moving at v: the last angle is taken as q - v h, so that
+  // the first difference agrees with v (else the first sample reads 0 rad/s
+  // and kicks the law at start).
   void reset(double q, double v) noexcept {
-    q_prev_ = q;
+    q_prev_ = q - v * h_;
     v_ = v;
   }
   double update(double q) noexcept {

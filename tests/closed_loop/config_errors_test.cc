@@ -79,7 +79,7 @@ TEST(ConfigErrors, OutOfRangeNamesKeyRangeAndUnit) {
 }
 
 TEST(ConfigErrors, MissingControllerParameterNamesItsUnit) {
-  const std::string e = load_with("conditions.yaml", "  eso_omega0_rad_s: 200.0", "");
+  const std::string e = load_with("conditions.yaml", "  eso_omega0_rad_s: 400.0", "");
   EXPECT_NE(e.find("eso_omega0_rad_s"), std::string::npos) << e;
   EXPECT_NE(e.find("rad/s"), std::string::npos) << e;
 }
@@ -92,8 +92,18 @@ TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
 
 TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
   const std::string e =
-      load_with("conditions.yaml", "eso_omega0_rad_s: 200.0", "eso_omega0_rad_s: 900.0");
+      load_with("conditions.yaml", "eso_omega0_rad_s: 400.0", "eso_omega0_rad_s: 1200.0");
   EXPECT_NE(e.find("eso_omega0_rad_s * period_s"), std::string::npos) << e;
+}
+
+// Design for the family: a gain set that the loop analysis shows unstable for
+// some arm the module can be built into is refused, with where it fails.
+TEST(ConfigErrors, GainsUnstableOnSomeArmOfTheFamilyAreRejected) {
+  const std::string e =
+      load_with("conditions.yaml", "torque_fb_direct_share: 0.7", "torque_fb_direct_share: 1.0");
+  EXPECT_NE(e.find("conditions.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("on an arm this module can be part of"), std::string::npos) << e;
+  EXPECT_NE(e.find("x Im gamma^2"), std::string::npos) << e;
 }
 
 TEST(ConfigErrors, SyntaxErrorGivesLine) {

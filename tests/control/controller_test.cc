@@ -39,7 +39,7 @@ void ExpectFiniteOutput(const ControlOutput& o, double tau_max) {
 // ---------------------------------------------------------------------------
 // The merged law by hand.
 
-// Step 1 from reset(m0 = {0.01, 0.2}, r0 = {0, 0.05, 0}) to
+// Step 1 from reset(m0 = {0.01005, 0.2}, r0 = {0, 0.05, 0}) to
 // m1 = {0.0101, 0.3}, r1 = {5e-5, 0.05, 0.1}, default Table 1 estimates.
 struct HandStep1 {
   double v, e, edot, g, gp, s, a_d, strib, f_hat, tau_fb;
@@ -50,8 +50,9 @@ HandStep1 Step1ByHand(const JointControlParams& p) {
   HandStep1 k;
   const double h = 1e-3, eta = 5.0, beta = 1.2, kk = 1.2, r = 0.6;
   const double alpha = Alpha(150.0, h);
-  k.v = 0.05 + alpha * ((0.0101 - 0.01) / h - 0.05);  // filter reset to qd0 = 0.05
-  k.e = 0.0101 - 5e-5;                                // > delta: power law
+  // The filter is reset at q0 moving at qd0: its last angle is q0 - qd0 h.
+  k.v = 0.05 + alpha * ((0.0101 - (0.01005 - 0.05 * h)) / h - 0.05);
+  k.e = 0.0101 - 5e-5;  // > delta: power law
   k.edot = k.v - 0.05;
   k.g = std::pow(k.e, r);
   k.gp = r * std::pow(k.e, r - 1.0);
@@ -59,7 +60,10 @@ HandStep1 Step1ByHand(const JointControlParams& p) {
   k.a_d = 0.1 - eta * k.edot - beta * k.gp * k.edot - kk * k.s - k.e;
   k.strib = std::exp(-20.0 * 0.05 * 0.05);  // sigma = sat(0.05 / 3e-3) = 1
   k.f_hat = 12e-3 * k.v + 30e-3 + 40e-3 * k.strib;
-  k.tau_fb = 0.3 / 100.0;
+  // Split torque feedback: 0.7 of the sample directly, 0.3 through the 1.5 Hz
+  // low-pass that starts at the reset sample 0.2 / 100.
+  const double lp = 0.2 / 100.0 + Alpha(1.5, h) * (0.3 / 100.0 - 0.2 / 100.0);
+  k.tau_fb = 0.7 * 0.3 / 100.0 + 0.3 * lp;
   k.Y[0] = k.v;
   k.Y[1] = 1.0;
   k.Y[2] = k.strib;
@@ -75,7 +79,7 @@ TEST(AdrcByHand, FirstStepWithRobustAdaptiveAndEsoZeroed) {
   p.rho_n_nm = 0.0;
   p.eso_omega0_rad_s = 1.0;
   AdrcController c(p);
-  c.reset({0.01, 0.2}, {0.0, 0.05, 0.0});
+  c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
   const ControlOutput o = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
   const HandStep1 k = Step1ByHand(p);
   // tau_c = tau_f/gamma + f_hat + J (a_d - x3), x3 = 0 after reset, J = 1.2e-3.
@@ -99,10 +103,10 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
   p.adapt_gain = 1.0;    // large, so theta after one step is visible
   p.eso_ramp_s = 0.0;    // full bandwidth from the first step
   AdrcController c(p);
-  c.reset({0.01, 0.2}, {0.0, 0.05, 0.0});
+  c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
   const ControlOutput o1 = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
 
-  const double h = 1e-3, J = 1.2e-3, b0 = 1.0 / J, w0 = 200.0;
+  const double h = 1e-3, J = 1.2e-3, b0 = 1.0 / J, w0 = 400.0;
   const double rho_f = 3e-3, eps_f = 0.02, rho_n = 2.5e-3, eps_n = 0.02;
   // Step 1: theta = 0, x3 = 0.
   const HandStep1 k = Step1ByHand(p);
@@ -119,16 +123,19 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
   double theta[4];
   for (int n = 0; n < 4; ++n) theta[n] = -h * 1.0 * k.Y[n] * k.s;
   for (int n = 0; n < 4; ++n) EXPECT_NEAR(c.adaptation().theta()[n], theta[n], 1e-16) << n;
-  // ESO from [q0, qd0, 0] with u_e = b0 (tau_a - tau_f/gamma - f_hat).
-  const double inn = 0.0101 - 0.01;
-  const double u_e = b0 * (tau1 - k.tau_fb - k.f_hat);
-  const double x1 = 0.01 + h * (0.05 + 3.0 * w0 * inn);
-  const double x2 = 0.05 + h * (0.0 + u_e + 3.0 * w0 * w0 * inn);
+  // ESO from [q0, qd0, 0]: first the sensor-synchronous correction of the
+  // reset step's assumed sensor torque (0.2 -> 0.3 Nm link side), then the
+  // step with u_e = b0 (tau_a - tau_f/gamma - f_hat), the WHOLE sensed torque.
+  const double inn = 0.0101 - 0.01005;
+  const double u_e = b0 * (tau1 - 0.3 / 100.0 - k.f_hat);
+  const double x2c = 0.05 - h * b0 * (0.3 / 100.0 - 0.2 / 100.0);
+  const double x1 = 0.01005 + h * (x2c + 3.0 * w0 * inn);
+  const double x2 = x2c + h * (0.0 + u_e + 3.0 * w0 * w0 * inn);
   const double x3 = h * w0 * w0 * w0 * inn;
   EXPECT_NEAR(o1.x1, x1, 1e-15);
   EXPECT_NEAR(o1.x2, x2, 1e-12);
   EXPECT_NEAR(o1.x3, x3, 1e-9);
-  EXPECT_NEAR(x3, 0.8, 1e-9);
+  EXPECT_NEAR(x3, 3.2, 1e-9);
 
   // Step 2.
   const ControlOutput o2 = c.step({0.0102, 0.35}, {1e-4, 0.05, 0.1});
@@ -145,7 +152,10 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
   for (int n = 0; n < 4; ++n) {
     y_theta_upv += Y[n] * (theta[n] - rho_n * Sat(Y[n] * s / eps_n));
   }
-  const double tau2 = 0.35 / 100.0 + f_hat + J * (a_d - x3) - rho_f * Sat(s / eps_f) + y_theta_upv;
+  const double lp1 = 0.2 / 100.0 + Alpha(1.5, h) * (0.3 / 100.0 - 0.2 / 100.0);
+  const double lp2 = lp1 + Alpha(1.5, h) * (0.35 / 100.0 - lp1);
+  const double tau_fb2 = 0.7 * 0.35 / 100.0 + 0.3 * lp2;
+  const double tau2 = tau_fb2 + f_hat + J * (a_d - x3) - rho_f * Sat(s / eps_f) + y_theta_upv;
   EXPECT_NEAR(o2.velocity, v, 1e-12);
   EXPECT_NEAR(o2.s, s, 1e-12);
   EXPECT_NEAR(o2.tau_command_nm, tau2, 1e-12);
@@ -153,12 +163,12 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
 }
 
 TEST(AdrcByHand, EsoBandwidthRampStartsAtOneFifth) {
-  JointControlParams p;  // eso_ramp_s = 0.2: w0 starts at 0.2 * 200 = 40
+  JointControlParams p;  // eso_ramp_s = 0.2: w0 starts at 0.2 * 400 = 80
   AdrcController c(p);
   c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
   c.step({1e-4, 0.0}, {0.0, 0.0, 0.0});
-  EXPECT_NEAR(c.eso().x3(), 1e-3 * 40.0 * 40.0 * 40.0 * 1e-4, 1e-15);
-  EXPECT_NEAR(c.eso().x1(), 1e-3 * 3.0 * 40.0 * 1e-4, 1e-18);
+  EXPECT_NEAR(c.eso().x3(), 1e-3 * 80.0 * 80.0 * 80.0 * 1e-4, 1e-14);
+  EXPECT_NEAR(c.eso().x1(), 1e-3 * 3.0 * 80.0 * 1e-4, 1e-18);
 }
 
 TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {
@@ -177,7 +187,7 @@ TEST(BaselineByHand, FirstStepSgnAndSat) {
   //       + Y (theta + u_pv) - rho_h sw(r), r = edot + lambda e, theta = 0.
   JointControlParams p;
   const double h = 1e-3, J = 1.2e-3, lambda = 5.0;
-  const double v = 0.05 + Alpha(150.0, h) * ((0.0101 - 0.01) / h - 0.05);
+  const double v = 0.05 + Alpha(150.0, h) * ((0.0101 - (0.01005 - 0.05 * h)) / h - 0.05);
   const double e = 0.0101 - 0.0151, edot = v - 0.05, r = edot + lambda * e;
   ASSERT_LT(std::fabs(r), 0.01);  // inside the sat variant's boundary layer
   ASSERT_GT(r, 0.0);
@@ -191,7 +201,7 @@ TEST(BaselineByHand, FirstStepSgnAndSat) {
                         3e-3 * Sat(r / 0.02) + y_upv;
   for (bool use_sat : {false, true}) {
     BaselineController c(p, use_sat);
-    c.reset({0.01, 0.2}, {0.0, 0.05, 0.0});
+    c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
     const ControlOutput o = c.step({0.0101, 0.3}, {0.0151, 0.05, 0.1});
     const double sw = use_sat ? r / 0.01 : 1.0;
     EXPECT_NEAR(o.s, r, 1e-12);
@@ -259,8 +269,11 @@ TEST(Controllers, SaturateAndReportDirection) {
 
 TEST(Controllers, AdaptationFrozenWhileSaturated) {
   // Held at +tau_max by a large sensed torque with the joint lagging behind
-  // (s < 0 pushes the command up): theta must not move.
-  const JointControlParams p;
+  // (s < 0 pushes the command up): theta must not move. The observer is slowed
+  // down: it would otherwise learn the (unphysical) constant torque as a
+  // disturbance and pull the command back to the limit.
+  JointControlParams p;
+  p.eso_omega0_rad_s = 1.0;
   AdrcController c(p);
   c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
   for (int i = 0; i < 10000; ++i) {

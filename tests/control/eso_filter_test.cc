@@ -155,9 +155,10 @@ TEST(VelocityFilter, RampConvergesToTrueVelocity) {
   double out = 0.0;
   for (int k = 1; k <= 200; ++k) out = f.update(0.2 + v * k * h);
   EXPECT_NEAR(out, v, 1e-12);
-  // Starting at the true velocity there is no transient at all.
+  // Reset at a sample that moves at the true velocity, and fed that same
+  // sample first (as the joint module does): no transient at all.
   f.reset(0.0, v);
-  for (int k = 1; k <= 5; ++k) EXPECT_NEAR(f.update(v * k * h), v, 1e-12);
+  for (int k = 0; k <= 5; ++k) EXPECT_NEAR(f.update(v * k * h), v, 1e-12);
 }
 
 }  // namespace

@@ -57,16 +57,20 @@ TEST(ParamTable, MembersPointAtTheirOwnField) {
   }
 }
 
-TEST(ParamTable, DefaultsAreTheNotesStartingValues) {
+// The starting values of the law (docs/control-law.md), with the observer
+// bandwidth this project chose by the loop analysis (docs/loop-analysis.md).
+TEST(ParamTable, DefaultsAreTheLawsStartingValues) {
   const JointControlParams p;
   EXPECT_EQ(p.period_s, 1e-3);
   EXPECT_EQ(p.gear_ratio, 100.0);
   EXPECT_EQ(p.rotor_inertia_kgm2, 1.2e-5);
   EXPECT_DOUBLE_EQ(p.tsm_q / p.tsm_p, 0.6);
-  EXPECT_EQ(p.eso_omega0_rad_s, 200.0);
-  EXPECT_LE(p.eso_omega0_rad_s * p.period_s, 0.3);  // note: w0 h = 0.1-0.3
+  EXPECT_EQ(p.eso_omega0_rad_s, 400.0);
+  EXPECT_LT(p.eso_omega0_rad_s * p.period_s, 1.0);  // forward-Euler observer poles at 1 - w0 h
+  EXPECT_EQ(p.torque_fb_direct_share, 0.7);
+  EXPECT_EQ(p.torque_fb_lowpass_hz, 1.5);
   EXPECT_EQ(p.tau_max_nm, 0.5);
-  // Discrete boundary-layer stability (note, step 5) for the rho_f term and the
+  // Discrete boundary-layer stability (docs/control-law.md, step 5) for the rho_f term and the
   // sigma regressor entry alone (|Y_1| = 1): b0 h (rho_f/eps_f + rho_n/eps_n) <= 0.5.
   const double b0 = 1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio);
   EXPECT_LE(b0 * p.period_s * (p.rho_f_nm / p.eps_f_rad_s + p.rho_n_nm / p.eps_n), 0.5);

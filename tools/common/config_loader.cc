@@ -1,5 +1,11 @@
 #include "tools/common/config_loader.h"
 
+#include <cstring>
+#include <utility>
+#include <vector>
+
+#include "tools/loop_analysis/closed_loop_model.h"
+
 #include "firmware/module/safety_params.h"
 
 #include <yaml-cpp/yaml.h>
@@ -284,6 +290,22 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
 
 }  // namespace
 
+namespace {
+
+// The analysis costs ~10 ms per gain set; a bench repeats the same set for
+// every joint of a module type, so each distinct set is analysed once.
+analysis::WorstCase cached_worst_case(const control::JointControlParams& p) {
+  static std::vector<std::pair<control::JointControlParams, analysis::WorstCase>> cache;
+  for (const auto& [key, wc] : cache) {
+    if (std::memcmp(&key, &p, sizeof p) == 0) return wc;
+  }
+  cache.emplace_back(
+      p, analysis::worst_case(p, analysis::FamilyRange{}, analysis::LawVariant::kFirmware));
+  return cache.back().second;
+}
+
+}  // namespace
+
 std::string validate_joint_control(const control::JointControlParams& p) {
   std::ostringstream os;
   const double r = p.tsm_q / p.tsm_p;
@@ -293,9 +315,9 @@ std::string validate_joint_control(const control::JointControlParams& p) {
     return os.str();
   }
   const double w0h = p.eso_omega0_rad_s * p.period_s;
-  if (w0h > 1.0) {  // TEMP
+  if (w0h >= 1.0) {  // forward Euler: the observer's own poles sit at 1 - w0 h
     os << "eso_omega0_rad_s * period_s = " << w0h
-       << " exceeds 0.5 (the loop is unstable near 1.05; use 0.1-0.3)";
+       << " must be below 1 (the forward-Euler observer's poles are at 1 - omega0 h)";
     return os.str();
   }
   // Discrete boundary layers (control-law.md step 5): b0 h (rho_f/eps_f +
@@ -306,6 +328,24 @@ std::string validate_joint_control(const control::JointControlParams& p) {
   if (layer > 0.5) {
     os << "boundary layers too thin for the sample rate: b0 h (rho_f/eps_f + 3 rho_n/eps_n) = "
        << layer << " > 0.5";
+    return os.str();
+  }
+  // Design for the family (docs/loop-analysis.md): the linearised loop must
+  // keep its margins for every arm this module can be built into, carried
+  // inertia 0..60 Im gamma^2 and friction estimates off by 30 %.
+  const analysis::WorstCase wc = cached_worst_case(p);
+  if (wc.spectral_radius > analysis::kMaxSpectralRadius) {
+    os << "gains unstable on an arm this module can be part of: spectral radius "
+       << wc.spectral_radius << " > " << analysis::kMaxSpectralRadius << " at a carried inertia of "
+       << wc.at_radius.carried_inertia_ratio << " x Im gamma^2, friction slope "
+       << wc.at_radius.friction_slope_nms << " Nm s/rad (mrm-loop-analysis shows the range)";
+    return os.str();
+  }
+  if (wc.min_damping < analysis::kMinDamping) {
+    os << "gains too lightly damped on an arm this module can be part of: damping ratio "
+       << wc.min_damping << " < " << analysis::kMinDamping << " (" << wc.min_damping_hz
+       << " Hz) at a carried inertia of " << wc.at_damping.carried_inertia_ratio
+       << " x Im gamma^2 (mrm-loop-analysis shows the range)";
     return os.str();
   }
   return "";

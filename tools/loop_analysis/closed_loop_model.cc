@@ -120,14 +120,15 @@ std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const F
   // (steep, |w| < v_eps) included. An arm's true friction is unknown to the
   // module; this is the range its estimates vouch for.
   const double v_eps = p.friction_v_eps_rad_s;
-  const double velocities[] = {0.0, 0.5 * v_eps, 2.0 * v_eps, 0.05, 0.1,
-                               0.13, 0.16, 0.2, 0.3, 0.5, 1.0};
+  const double velocities[] = {0.0,  0.5 * v_eps, 2.0 * v_eps, 0.05, 0.1, 0.13,
+                               0.16, 0.2,         0.3,         0.5,  1.0};
   std::vector<double> slope_at[std::size(velocities)];
   for (int corner = 0; corner < 16; ++corner) {
-    const auto k = [&](int bit) { return (corner >> bit & 1) ? 1.0 + r.friction_error
-                                                             : 1.0 - r.friction_error; };
-    const double b = k(0) * p.bf_hat_nms_per_rad, fc = k(1) * p.fc_hat_nm,
-                 fs = k(2) * p.fs_hat_nm, ftau = k(3) * p.ftau_hat_s2_per_rad2;
+    const auto k = [&](int bit) {
+      return (corner >> bit & 1) ? 1.0 + r.friction_error : 1.0 - r.friction_error;
+    };
+    const double b = k(0) * p.bf_hat_nms_per_rad, fc = k(1) * p.fc_hat_nm, fs = k(2) * p.fs_hat_nm,
+                 ftau = k(3) * p.ftau_hat_s2_per_rad2;
     for (size_t i = 0; i < std::size(velocities); ++i) {
       const double w = velocities[i];
       const double e = std::exp(-ftau * w * w);

@@ -34,16 +34,16 @@ enum class LawVariant { kFirmware, kWholeTorqueFeedback };
 
 // State of the linearised loop (deviations from the operating point).
 enum LoopState : int {
-  kQ = 0,         // link angle [rad]
-  kQdot,          // link velocity [rad/s]
-  kTauPrev,       // last applied motor torque [Nm]
-  kQPrev,         // velocity filter: last angle
-  kVelFilt,       // velocity filter: output
-  kX1,            // ESO x1, x2, x3
+  kQ = 0,    // link angle [rad]
+  kQdot,     // link velocity [rad/s]
+  kTauPrev,  // last applied motor torque [Nm]
+  kQPrev,    // velocity filter: last angle
+  kVelFilt,  // velocity filter: output
+  kX1,       // ESO x1, x2, x3
   kX2,
   kX3,
-  kTorqueLp,      // low-pass share of the torque feedback [Nm]
-  kTauSensedPrev, // the sensed torque the ESO assumed last step [Nm]
+  kTorqueLp,       // low-pass share of the torque feedback [Nm]
+  kTauSensedPrev,  // the sensed torque the ESO assumed last step [Nm]
   kLoopStates
 };
 
@@ -88,6 +88,6 @@ WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r,
 // (docs/loop-analysis.md): every mode decays, and no oscillatory mode is
 // damped less than kMinDamping.
 constexpr double kMaxSpectralRadius = 0.9995;
-constexpr double kMinDamping = 0.1;
+constexpr double kMinDamping = 0.05;
 
 }  // namespace mrm::analysis

@@ -6,9 +6,14 @@
 //   mrm-loop-analysis --check                                       margins, exit 1 if not kept
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "tools/common/config_loader.h"
 #include "tools/loop_analysis/closed_loop_model.h"
@@ -51,12 +56,14 @@ int main(int argc, char** argv) {
       "sensor delay) as the carried link inertia grows from 0 to --max-ratio x Im gamma^2, "
       "over the friction slopes and velocities of the module's own model. "
       "See docs/loop-analysis.md."};
-  std::string config = MRM_DEFAULT_CONFIG, condition = "all", out;
+  std::string config = MRM_DEFAULT_CONFIG, condition = "all", out, eigen_out;
   int joint = 0;
   double max_ratio = 60.0, friction_error = 0.3, before_omega0 = 200.0;
   bool table = false, check = false;
-  app.add_option("--config", config, "bench file (YAML)")->capture_default_str()->check(
-      CLI::ExistingFile);
+  std::vector<std::string> overrides;
+  app.add_option("--config", config, "bench file (YAML)")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
   app.add_option("--condition", condition, "a condition of the conditions file, or all")
       ->capture_default_str();
   app.add_option("--joint", joint, "1-based joint (0: every joint)")->capture_default_str();
@@ -73,9 +80,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--table", table, "print spectral radius and least damping per inertia ratio");
   app.add_option("--out", out, "with --table: also write the table to this file (gnuplot data)");
+  app.add_option("--eigen-out", eigen_out,
+                 "with --table: write every eigenvalue modulus per inertia ratio at the "
+                 "Stribeck dip (the least damped friction point) to this file, both laws");
   app.add_flag("--check", check,
                "exit 1 unless the firmware law keeps the margins (spectral radius <= 0.9995, "
-               "damping >= 0.1) over the whole range");
+               "damping >= 0.05) over the whole range");
+  app.add_option("--set", overrides,
+                 "KEY=VALUE: override a controller parameter of every joint and condition "
+                 "(what-if; see mrm-lab params)");
   CLI11_PARSE(app, argc, argv);
 
   mrm::sim::BenchConfig bench;
@@ -83,6 +96,27 @@ int main(int argc, char** argv) {
   if (!mrm::config::load_bench(config, &bench, &error)) {
     std::fprintf(stderr, "mrm-loop-analysis: %s\n", error.c_str());
     return 2;
+  }
+  for (const std::string& kv : overrides) {
+    const size_t eq = kv.find('=');
+    size_t n = 0;
+    const auto* table_rows = mrm::control::joint_control_param_table(&n);
+    const auto* row = std::find_if(table_rows, table_rows + n, [&](const auto& r) {
+      return eq != std::string::npos && kv.compare(0, eq, r.name) == 0 && std::strlen(r.name) == eq;
+    });
+    char* end = nullptr;
+    const double value = (eq == std::string::npos) ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
+    if (row == table_rows + n || end == nullptr || *end != '\0' || !(value >= row->min) ||
+        !(value <= row->max)) {
+      std::fprintf(stderr,
+                   "mrm-loop-analysis: --set %s: expected KEY=VALUE with a controller parameter "
+                   "in its range (mrm-lab params)\n",
+                   kv.c_str());
+      return 2;
+    }
+    for (auto& [name, joints] : bench.control) {
+      for (auto& p : joints) p.*(row->member) = value;
+    }
   }
   if (condition != "all" && !bench.control.count(condition)) {
     std::fprintf(stderr, "mrm-loop-analysis: --condition %s: not a condition of %s\n",
@@ -104,9 +138,18 @@ int main(int argc, char** argv) {
     }
     data << "# condition joint ratio rho_firmware zeta_firmware rho_before zeta_before\n";
   }
+  std::ofstream eigen;
+  if (!eigen_out.empty()) {
+    eigen.open(eigen_out);
+    if (!eigen) {
+      std::fprintf(stderr, "mrm-loop-analysis: --eigen-out %s: cannot write\n", eigen_out.c_str());
+      return 2;
+    }
+    eigen << "# condition joint ratio law(1 firmware, 0 before) modulus frequency_hz\n";
+  }
   bool ok = true;
-  std::printf("%-9s %5s  %-38s  %-38s\n", "condition", "joint", "firmware law: max rho (at M/Jm, c)",
-              "whole torque feedback: max rho");
+  std::printf("%-9s %5s  %-38s  %-38s\n", "condition", "joint",
+              "firmware law: max rho (at M/Jm, c)", "whole torque feedback: max rho");
   for (const auto& [name, joints] : bench.control) {
     if (condition != "all" && name != condition) continue;
     for (size_t i = 0; i < joints.size(); ++i) {
@@ -119,12 +162,16 @@ int main(int argc, char** argv) {
                          fw.min_damping >= mrm::analysis::kMinDamping;
       ok = ok && keeps;
       std::printf(
-          "%-9s %5zu  rho %.4f (%.1f, %+.3f) zeta %.3f @%4.1f Hz  rho %.4f (%.1f) zeta %+.3f @%4.1f "
+          "%-9s %5zu  rho %.4f (%.1f, %+.3f) zeta %.3f @%4.1f Hz  rho %.4f (%.1f) zeta %+.3f "
+          "@%4.1f "
           "Hz  %s\n",
           name.c_str(), i + 1, fw.spectral_radius, fw.at_radius.carried_inertia_ratio,
           fw.at_radius.friction_slope_nms, fw.min_damping, fw.min_damping_hz, old.spectral_radius,
           old.at_radius.carried_inertia_ratio, old.min_damping, old.min_damping_hz,
           keeps ? "keeps the margins" : "VIOLATES the margins");
+      std::printf("          least damped at M/Jm %.2f, c %+.3f Nm s/rad, w %.3f rad/s\n",
+                  fw.at_damping.carried_inertia_ratio, fw.at_damping.friction_slope_nms,
+                  fw.at_damping.velocity_rad_s);
       if (!table) continue;
       std::printf("  %8s  %10s %10s  %10s %10s\n", "M/Jm", "rho", "zeta", "rho_before",
                   "zeta_before");
@@ -132,11 +179,33 @@ int main(int argc, char** argv) {
            ratio = (ratio < 0.05) ? 0.05 : ratio * 1.25) {
         double r1, z1, r0, z0;
         at_ratio(p, range, ratio, LawVariant::kFirmware, &r1, &z1);
-        at_ratio(before(p, before_omega0), range, ratio, LawVariant::kWholeTorqueFeedback, &r0, &z0);
+        at_ratio(before(p, before_omega0), range, ratio, LawVariant::kWholeTorqueFeedback, &r0,
+                 &z0);
         std::printf("  %8.2f  %10.5f %10.3f  %10.5f %10.3f\n", ratio, r1, z1, r0, z0);
+        if (eigen) {
+          // The Stribeck dip: the most negative friction slope of the grid.
+          LoopPoint dip;
+          dip.friction_slope_nms = 1e9;
+          for (const LoopPoint& at : mrm::analysis::family_grid(p, range)) {
+            if (at.carried_inertia_ratio == 0.0 && at.friction_slope_nms < dip.friction_slope_nms) {
+              dip = at;
+            }
+          }
+          dip.carried_inertia_ratio = ratio;
+          for (int law = 0; law < 2; ++law) {
+            const auto s = law ? mrm::analysis::spectrum(p, dip, LawVariant::kFirmware)
+                               : mrm::analysis::spectrum(before(p, before_omega0), dip,
+                                                         LawVariant::kWholeTorqueFeedback);
+            for (const auto& z : s.eigenvalues) {
+              eigen << name << ' ' << i + 1 << ' ' << ratio << ' ' << law << ' ' << std::abs(z)
+                    << ' ' << std::abs(std::arg(z)) / (2.0 * 3.14159265358979323846 * p.period_s)
+                    << '\n';
+            }
+          }
+        }
         if (data) {
-          data << name << ' ' << i + 1 << ' ' << ratio << ' ' << r1 << ' ' << z1 << ' ' << r0
-               << ' ' << z0 << '\n';
+          data << name << ' ' << i + 1 << ' ' << ratio << ' ' << r1 << ' ' << z1 << ' ' << r0 << ' '
+               << z0 << '\n';
         }
       }
     }
