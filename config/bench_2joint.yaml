@@ -1,4 +1,4 @@
-# The 2-joint bench of ../../shared/notes/control-law.md ("A plant to simulate"):
+# The 2-joint bench of docs/control-law.md ("The simulated bench"):
 # two modules with parallel axes in a vertical plane (gravity acts, joint 2
 # sees the rotor coupling of joint 1's motion). A joint's `axis` may turn it
 # 90 degrees from the previous one (alternating axes: a spatial arm, see
@@ -54,7 +54,7 @@ joints:
     link_com_m: 0.14
     link_inertia_kgm2: 0.012
     rotor_inertia_kgm2: 1.2e-5    # Table 1: 120 g*cm^2
-    gear_ratio: 100               # the paper's 0.9 cannot be a reduction (note)
+    gear_ratio: 100               # the paper's 0.9 cannot be a reduction (docs/control-law.md)
     disturbance_gain: 1.0
     trajectory_of_joint: 1
     trajectory_scale: 1.0

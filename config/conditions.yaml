@@ -1,5 +1,5 @@
 # Table 1's three control conditions, plus the parameters the paper does not
-# give (control-law.md, "Starting values for the missing parameters"), motor
+# give (docs/control-law.md; firmware/DEVIATIONS.md row 13), motor
 # side. Each key is listed by `mrm-lab params` with its unit and range.
 # Table 1's row "alpha" is not used: it is most plausibly the filtered-error
 # gain, which here is eta (one gain for the paper's lambda, eta and k1).

@@ -1,5 +1,5 @@
 // Human-contact ("emotional pHRI") disturbance profiles of the paper's Table 2
-// (control-law.md): handshakes (smooth 1-2 Hz oscillation with ramps), taps
+// (docs/control-law.md): handshakes (smooth 1-2 Hz oscillation with ramps), taps
 // (30 ms half-sine pulses) and beating (a pulse train with seeded amplitudes).
 // One profile is a sorted list of events; evaluation is a binary search.
 #pragma once

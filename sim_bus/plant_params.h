@@ -1,4 +1,4 @@
-// Parameters of the simulated manipulator (control-law.md, "A plant to
+// Parameters of the simulated manipulator (docs/control-law.md, "A plant to
 // simulate"): an n-joint serial chain of revolute joints, each joint a module
 // with a rotor behind a reduction and a joint torque sensor. Joint 1 turns
 // about a horizontal axis; each later joint's axis is either parallel to the

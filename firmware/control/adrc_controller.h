@@ -1,4 +1,4 @@
-// The merged per-joint law of control-law.md (steps 1-8): joint-torque
+// The merged per-joint law of docs/control-law.md (steps 1-8): joint-torque
 // feedback, model and robust friction compensation with uncertainty
 // decomposition, the nonsingular terminal sliding mode and the linear ESO.
 // The paper's (13)+(27)+(35) -> (36) sums three whole controllers (torque

@@ -1,4 +1,4 @@
-// The "existing method" to compare against (control-law.md, Baseline): the
+// The "existing method" to compare against (docs/control-law.md, Baseline): the
 // same torque-feedback robust friction controller without ESO and without TSM,
 //   tau = tau_f/gamma + f_hat + J (qdd_d - 2 lambda edot - lambda^2 e)
 //         + u_u + Y (theta + u_pv) - rho_h sgn(r),  r = edot + lambda e,

@@ -1,5 +1,5 @@
 // Robust friction compensation with uncertainty decomposition (the paper's
-// (3)-(6) and (13)-(19), with the errata of control-law.md). Each term is a
+// (3)-(6) and (13)-(19), with the errata of docs/control-law.md). Each term is a
 // free function or a small fixed-size class so that tests can call it alone.
 // HARD-REAL-TIME: nothing here allocates or throws.
 #pragma once
@@ -24,7 +24,7 @@ struct FrictionFeedforward {
   Row4 Y;        // regressor [v, sigma, e sigma, -fs w^2 e sigma]
 };
 
-// Deviation (note, step 4): the switching part uses the DESIRED velocity w
+// Deviation (docs/control-law.md, step 4): the switching part uses the DESIRED velocity w
 // through sat(w/v_eps) instead of sgn(measured velocity), which causes limit
 // cycles at reversals; the viscous part uses the measured velocity v. The
 // regressor is the corrected 1x4 row of (6): squared velocity, minus sign, and

@@ -1,7 +1,7 @@
 // Every parameter of one joint's controller, declared once (see param_table.h).
 // Values are MOTOR SIDE (torques in Nm at the rotor, before the gear) unless the
-// name says link; angles are link angles in rad. Defaults are the note's
-// starting values (control-law.md) for condition one; config/conditions.yaml
+// name says link; angles are link angles in rad. Defaults are the law's
+// starting values (docs/control-law.md) for condition one; config/conditions.yaml
 // and the bench files set them for real runs, and every key must be there.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Third-order linear extended state observer (the paper's (30)-(33), Gao's
 // bandwidth parametrisation L = [3 w0, 3 w0^2, w0^3]), forward-Euler in time.
-// Deviations (control-law.md): all three corrections are +L_j (x1 - x1_hat)
+// Deviations (docs/control-law.md): all three corrections are +L_j (x1 - x1_hat)
 // (the paper's (31) flips the second); x2's derivative includes x3; the
 // observer is driven by the whole APPLIED torque after saturation (u_e), not by
 // u_in3 alone, so x3 estimates only what the model does not explain.

@@ -1,4 +1,4 @@
-// Nonsingular terminal sliding mode term of the merged law (control-law.md,
+// Nonsingular terminal sliding mode term of the merged law (docs/control-law.md,
 // step 2). Deviation from the paper's (25)-(28): the paper's
 // s = e2 + beta e1^(q/p - 1) is a typo for s = e2 + beta sig(e1)^(q/p), and its
 // derivative beta (q/p)|e1|^(q/p-1) is singular at e1 = 0; inside |e| <= delta

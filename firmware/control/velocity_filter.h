@@ -1,5 +1,5 @@
 // Backward difference of the encoder angle through a first-order low-pass
-// (control-law.md: "a velocity v: backward difference through a 100-200 Hz
+// (docs/control-law.md: "a velocity v: backward difference through a 100-200 Hz
 // low-pass"). Discretised exactly for a held input: alpha = 1 - exp(-2 pi fc h).
 // HARD-REAL-TIME.
 #pragma once

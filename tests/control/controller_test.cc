@@ -1,5 +1,5 @@
 // AdrcController, BaselineController and ControllerSlot: limits, saturation
-// report, NaN handling, and the merged law's torque (control-law.md step 6)
+// report, NaN handling, and the merged law's torque (docs/control-law.md step 6)
 // computed by hand, term by term, with explicit formulas in the test.
 #include <gtest/gtest.h>
 

@@ -75,7 +75,7 @@ TEST(LinearEso, RampDisturbanceTrackingErrorWithinNoteBound) {
   // h(t) = a t, a = 20 rad/s^3. The continuous error dynamics with poles at
   // -w0 (triple) settle at x3_err = 3 a / w0 (= 0.3 rad/s^2 here). Forward
   // Euler at w0 h = 0.2 and sampling shift this by O(w0 h); allow 1.5x the
-  // note's bound for that discretisation, and require at least 0.5x so the
+  // continuous bound for that discretisation, and require at least 0.5x so the
   // test shows the bound is the right order, not just loose.
   const double w0 = 200.0, h = 1e-3, a = 20.0;
   const double bound = 3.0 * a / w0;

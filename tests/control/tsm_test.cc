@@ -1,4 +1,4 @@
-// terminal_sliding_mode.h: the nonsingular TSM term (control-law.md step 2)
+// terminal_sliding_mode.h: the nonsingular TSM term (docs/control-law.md step 2)
 // and the sliding surface, against hand-computed values.
 #include "firmware/control/terminal_sliding_mode.h"
 

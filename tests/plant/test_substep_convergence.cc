@@ -1,4 +1,4 @@
-// control-law.md's accuracy criterion for the plant: "RK4 or better, with
+// docs/control-law.md's accuracy criterion for the plant: "RK4 or better, with
 // substeps small enough that halving them changes no metric of the ADRC runs
 // by more than 1 %". Runs config/bench_2joint.yaml's ADRC controller in the
 // three situations for their whole 120 s (with every disturbance event:

@@ -320,7 +320,7 @@ std::string validate_joint_control(const control::JointControlParams& p) {
        << " must be below 1 (the forward-Euler observer's poles are at 1 - omega0 h)";
     return os.str();
   }
-  // Discrete boundary layers (control-law.md step 5): b0 h (rho_f/eps_f +
+  // Discrete boundary layers (docs/control-law.md step 5): b0 h (rho_f/eps_f +
   // sum rho_n Y_n^2 / eps_n) <= 0.5, with |Y_n| <= 1 for the sat entries and
   // the velocity entry bounded by 1 rad/s.
   const double b0h = p.period_s / (p.rotor_inertia_kgm2 * p.gear_ratio);
