@@ -39,37 +39,84 @@ bool near_event(double t, const std::vector<EventWindow>& w, double margin) {
   return false;
 }
 
-// Share of the torque's AC power above fc: a 2nd-order Butterworth high-pass
-// (bilinear transform) against the signal minus its mean.
+// A 2nd-order Butterworth high-pass at fc, discretised with the bilinear
+// transform (prewarped at fc, so the -3 dB point stays at fc). It passes
+// 10 Hz at 0.970 and 0.05 Hz at 1e-4. The state starts as if x_before had
+// been applied forever (x1 = x2 = x_before, y1 = y2 = 0).
+std::vector<double> highpass(const std::vector<double>& x, double h, double fc, double x_before) {
+  std::vector<double> y(x.size(), 0.0);
+  if (x.empty()) return y;
+  const double k = std::tan(M_PI * fc * h), q = M_SQRT1_2;
+  const double norm = 1.0 / (1.0 + k / q + k * k);
+  const double b0 = norm, b1 = -2.0 * norm, b2 = norm;
+  const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
+  double x1 = x_before, x2 = x_before, y1 = 0, y2 = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double v = b0 * x[i] + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+    x2 = x1;
+    x1 = x[i];
+    y2 = y1;
+    y1 = v;
+    y[i] = v;
+  }
+  return y;
+}
+
+// Share of the torque's AC power above fc: the high-pass above against the
+// signal minus its mean.
 double hf_power_share(const std::vector<double>& x, double h, double fc) {
   if (x.size() < 4) return 0.0;
   double mean = 0.0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(x.size());
-  const double k = std::tan(M_PI * fc * h), q = M_SQRT1_2;
-  const double norm = 1.0 / (1.0 + k / q + k * k);
-  const double b0 = norm, b1 = -2.0 * norm, b2 = norm;
-  const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
-  double x1 = 0, x2 = 0, y1 = 0, y2 = 0, p_all = 0, p_hf = 0;
-  for (double v : x) {
-    const double xin = v - mean;
-    const double y = b0 * xin + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-    x2 = x1;
-    x1 = xin;
-    y2 = y1;
-    y1 = y;
-    p_all += xin * xin;
-    p_hf += y * y;
+  std::vector<double> ac(x.size());
+  for (size_t i = 0; i < x.size(); ++i) ac[i] = x[i] - mean;
+  const std::vector<double> y = highpass(ac, h, fc, 0.0);  // from rest
+  double p_all = 0, p_hf = 0;
+  for (size_t i = 0; i < ac.size(); ++i) {
+    p_all += ac[i] * ac[i];
+    p_hf += y[i] * y[i];
   }
   return p_all > 0.0 ? p_hf / p_all : 0.0;
 }
 
 }  // namespace
 
+double max_window_hf_rms(const std::vector<double>& x, double h, double t0, double cutoff_hz,
+                         double window_s, double hop_s, double* start_s,
+                         const std::vector<char>* excluded) {
+  *start_s = t0;
+  const size_t w = static_cast<size_t>(std::llround(window_s / h));
+  if (w == 0 || x.size() < w) return 0.0;
+  // Started on x[0]: the error at settle_s is not a step the filter should ring on.
+  const std::vector<double> y = highpass(x, h, cutoff_hz, x[0]);
+  // Prefix sums of y^2: every window's power in O(1).
+  // and of the excluded samples: whether a window is clear, in O(1).
+  std::vector<double> c(y.size() + 1, 0.0);
+  std::vector<size_t> bad(y.size() + 1, 0);
+  for (size_t i = 0; i < y.size(); ++i) {
+    c[i + 1] = c[i] + y[i] * y[i];
+    bad[i + 1] = bad[i] + (excluded && (*excluded)[i] ? 1 : 0);
+  }
+  const size_t hop = std::max<size_t>(1, static_cast<size_t>(std::llround(hop_s / h)));
+  double best = 0.0;
+  for (size_t s = 0; s + w <= y.size(); s += hop) {
+    if (bad[s + w] != bad[s]) continue;
+    const double p = (c[s + w] - c[s]) / static_cast<double>(w);
+    if (p > best) {
+      best = p;
+      *start_s = t0 + static_cast<double>(s) * h;
+    }
+  }
+  return std::sqrt(best);
+}
+
 std::vector<JointMetrics> MetricsAccumulator::finish() const {
   std::vector<JointMetrics> out(n_);
   const size_t m = t_.size();
   const double span = m > 1 ? (t_.back() - t_.front()) : 0.0;
+  std::vector<char> near_events(m);  // within event_margin_s of a human-contact event
+  for (size_t k = 0; k < m; ++k) near_events[k] = near_event(t_[k], windows_, o_.event_margin_s);
   for (int i = 0; i < n_; ++i) {
     JointMetrics& jm = out[i];
     jm.joint = i + 1;
@@ -88,7 +135,7 @@ std::vector<JointMetrics> MetricsAccumulator::finish() const {
       sat += sat_[i][k];
       if (std::fabs(qdot_des_[i][k]) < o_.reversal_speed_rad_s) {
         jm.max_abs_vel_err_reversal_rad_s = std::max(jm.max_abs_vel_err_reversal_rad_s, v);
-      } else if (!near_event(t_[k], windows_, o_.event_margin_s)) {
+      } else if (!near_events[k]) {
         jm.max_abs_vel_err_quiet_rad_s = std::max(jm.max_abs_vel_err_quiet_rad_s, v);
       }
     }
@@ -97,6 +144,12 @@ std::vector<JointMetrics> MetricsAccumulator::finish() const {
     jm.torque_tv_nm_s = span > 0 ? tv / span : 0.0;
     jm.saturation_fraction = static_cast<double>(sat) / m;
     jm.torque_hf_power_share = hf_power_share(tau_[i], h_, o_.hf_cutoff_hz);
+    jm.osc_rms_rad_s = max_window_hf_rms(edot_[i], h_, t_.front(), o_.osc_cutoff_hz,
+                                         o_.osc_window_len_s, o_.osc_hop_s, &jm.osc_window_s);
+    double quiet_start = 0.0;
+    jm.osc_quiet_rms_rad_s =
+        max_window_hf_rms(edot_[i], h_, t_.front(), o_.osc_cutoff_hz, o_.osc_window_len_s,
+                          o_.osc_hop_s, &quiet_start, &near_events);
     std::vector<double> sorted = abs_v;
     const size_t idx = std::min(m - 1, static_cast<size_t>(std::ceil(0.99 * m)) - 1);
     std::nth_element(sorted.begin(), sorted.begin() + idx, sorted.end());

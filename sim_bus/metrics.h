@@ -31,6 +31,15 @@ struct JointMetrics {
   double torque_tv_nm_s = 0.0;         // sum |dtau| / T
   double torque_hf_power_share = 0.0;  // power of tau above 20 Hz / total AC power
   double saturation_fraction = 0.0;
+  // Sustained oscillation: the largest RMS over any osc_window_s-long window
+  // (t >= settle_s) of the velocity error high-passed at osc_cutoff_hz, and
+  // where that window starts. Events are not excluded: a ringing that a tap
+  // starts and that does not die out is what this is meant to catch.
+  double osc_rms_rad_s = 0.0;
+  double osc_window_s = 0.0;  // start time of the worst window
+  // The same over windows clear of every event (+- event_margin_s): what the
+  // loop does on its own, without a human forcing it (e.g. fusion's beating).
+  double osc_quiet_rms_rad_s = 0.0;
   std::vector<EventMetrics> events;
 };
 
@@ -39,7 +48,18 @@ struct MetricsOptions {
   double event_margin_s = 3.0;
   double reversal_speed_rad_s = 5e-3;
   double hf_cutoff_hz = 20.0;
+  double osc_cutoff_hz = 5.0;  // oscillation band: above this
+  double osc_window_len_s = 1.0;
+  double osc_hop_s = 0.01;  // finer than the 0.5 s asked for: costs nothing with prefix sums
 };
+
+// The oscillation figure of one signal x sampled every h s from time t0: the
+// largest RMS over windows of window_s (start every hop_s) of x high-passed at
+// cutoff_hz; *start_s is the worst window's start. Windows holding a sample
+// with (*excluded)[k] set are skipped (nullptr: none). 0 when no window fits.
+double max_window_hf_rms(const std::vector<double>& x, double h, double t0, double cutoff_hz,
+                         double window_s, double hop_s, double* start_s,
+                         const std::vector<char>* excluded = nullptr);
 
 class MetricsAccumulator {
  public:

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
               out_dir = "results";
   double duration = -1.0;
   uint64_t seed = 0;
-  bool quiet = false;
+  bool quiet = false, no_series = false;
   std::string bus = "inproc";
   CLI::App* run = app.add_subcommand("run",
                                      "Run situations x controllers; write CSV time series, "
@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
                   "vcan0 (needs mrm-sim and mrm-joint)")
       ->capture_default_str();
   run->add_flag("--quiet", quiet, "no progress display");
+  run->add_flag("--no-series", no_series,
+                "metrics only: no <situation>_<controller>.csv (faster; in-process only)");
   CLI::App* params = app.add_subcommand("params",
                                         "Print every controller parameter with its unit, "
                                         "range and default (Markdown).");
@@ -106,6 +108,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (no_series && bus != "inproc") {
+    std::fprintf(stderr, "mrm-lab: --no-series: only with --bus inproc (a bus run writes CSV)\n");
+    return 2;
+  }
   const std::vector<std::string> ctls =
       expand(controller, {"adrc", "baseline-sgn", "baseline-sat"});
   std::vector<mrm::control::ControllerKind> kinds;
@@ -137,7 +143,7 @@ int main(int argc, char** argv) {
       spec.controller = k;
       spec.seed = seed ? seed : spec.situation->seed;
       spec.duration_s = duration;
-      spec.csv_path = out_dir + "/" + s + "_" + mrm::control::to_string(k) + ".csv";
+      if (!no_series) spec.csv_path = out_dir + "/" + s + "_" + mrm::control::to_string(k) + ".csv";
       const std::string label = s + "/" + mrm::control::to_string(k);
       if (tty) {
         spec.progress = [&label](double t, double d) {
@@ -189,6 +195,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::fputs(mrm::lab::metrics_table(results).c_str(), stdout);
-  std::printf("wrote %s/metrics.json and %zu time series\n", out_dir.c_str(), results.size());
+  std::printf("wrote %s/metrics.json and %zu time series\n", out_dir.c_str(),
+              no_series ? size_t{0} : results.size());
   return 0;
 }

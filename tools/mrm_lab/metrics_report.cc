@@ -40,6 +40,9 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
           {"torque_tv_nm_s", m.torque_tv_nm_s},
           {"torque_hf_power_share", m.torque_hf_power_share},
           {"saturation_fraction", m.saturation_fraction},
+          {"osc_rms_rad_s", m.osc_rms_rad_s},
+          {"osc_window_s", m.osc_window_s},
+          {"osc_quiet_rms_rad_s", m.osc_quiet_rms_rad_s},
           {"events", events},
           {"realtime_factor", r.realtime_factor},
           {"simulated_s", r.simulated_s},
@@ -81,20 +84,20 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
 std::string metrics_table(const std::vector<sim::RunResult>& runs) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %8s\n",
-                "situation", "controller", "j", "max|e|", "rms e", "quiet|ev|", "p99|ev|", "rms ev",
-                "TV", "sat", "RTF");
+  const char* head = "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %10s %8s\n";
+  std::snprintf(line, sizeof line, head, "situation", "controller", "j", "max|e|", "rms e",
+                "quiet|ev|", "p99|ev|", "rms ev", "TV", "sat", "osc", "RTF");
   out += line;
-  std::snprintf(line, sizeof line, "%-11s %-13s %2s %10s %10s %11s %10s %10s %9s %7s %8s\n", "", "",
-                "", "rad", "rad", "rad/s", "rad/s", "rad/s", "Nm/s", "frac", "x");
+  std::snprintf(line, sizeof line, head, "", "", "", "rad", "rad", "rad/s", "rad/s", "rad/s",
+                "Nm/s", "frac", "rad/s", "x");
   out += line;
   for (const sim::RunResult& r : runs) {
     for (const sim::JointMetrics& m : r.joints) {
       std::snprintf(line, sizeof line,
-                    "%-11s %-13s %2d %10.3e %10.3e %11.3e %10.3e %10.3e %9.3f %7.4f %8.0f\n",
+                    "%-11s %-13s %2d %10.3e %10.3e %11.3e %10.3e %10.3e %9.3f %7.4f %10.3e %8.0f\n",
                     r.situation.c_str(), r.controller.c_str(), m.joint, m.max_abs_pos_err_rad,
                     m.rms_pos_err_rad, m.max_abs_vel_err_quiet_rad_s, m.p99_abs_vel_err_rad_s,
-                    m.rms_vel_err_rad_s, m.torque_tv_nm_s, m.saturation_fraction,
+                    m.rms_vel_err_rad_s, m.torque_tv_nm_s, m.saturation_fraction, m.osc_rms_rad_s,
                     r.realtime_factor);
       out += line;
     }
