@@ -1,6 +1,7 @@
 // mrm-lab: runs the emotional-pHRI situations with the joint controllers.
 //   mrm-lab run --situation all --controller all --out results/
 //   mrm-lab params            (the controller parameter table, with units)
+//   mrm-lab sweep --family config/family --check   (many benches; tools/mrm_lab/sweep.h)
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 #include "tools/common/config_loader.h"
 #include "tools/mrm_lab/bus_run.h"
 #include "tools/mrm_lab/metrics_report.h"
+#include "tools/mrm_lab/selection.h"
+#include "tools/mrm_lab/sweep.h"
 
 namespace {
 
@@ -25,11 +28,6 @@ std::string own_dir() {
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(".") : p.parent_path().string();
-}
-
-std::vector<std::string> expand(const std::string& value, const std::vector<std::string>& all) {
-  if (value == "all") return all;
-  return {value};
 }
 
 }  // namespace
@@ -77,7 +75,12 @@ int main(int argc, char** argv) {
   CLI::App* params = app.add_subcommand("params",
                                         "Print every controller parameter with its unit, "
                                         "range and default (Markdown).");
+  mrm::lab::SweepOptions sweep;
+  sweep.reference = MRM_DEFAULT_CONFIG;
+  const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   CLI11_PARSE(app, argc, argv);
+  if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
+  if (sweep_cmds.check->parsed()) return mrm::lab::run_check(sweep);
 
   if (params->parsed()) {
     std::fputs(mrm::config::joint_control_params_markdown().c_str(), stdout);
@@ -90,17 +93,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
     return 2;
   }
-  std::vector<std::string> all_situations;
-  for (const auto& kv : bench.situations) all_situations.push_back(kv.first);
-  // The paper's order first.
-  std::vector<std::string> ordered;
-  for (const char* s : {"delighting", "sadness", "fusion"}) {
-    if (bench.situations.count(s)) ordered.push_back(s);
-  }
-  for (const auto& s : all_situations) {
-    if (std::find(ordered.begin(), ordered.end(), s) == ordered.end()) ordered.push_back(s);
-  }
-  const std::vector<std::string> sits = expand(situation, ordered);
+  const std::vector<std::string> sits =
+      mrm::lab::expand_all(situation, mrm::lab::situation_order(bench));
   for (const auto& s : sits) {
     if (!bench.situations.count(s)) {
       std::fprintf(stderr, "mrm-lab: --situation %s: not a situation of %s\n", s.c_str(),
@@ -112,18 +106,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-lab: --no-series: only with --bus inproc (a bus run writes CSV)\n");
     return 2;
   }
-  const std::vector<std::string> ctls =
-      expand(controller, {"adrc", "baseline-sgn", "baseline-sat"});
+  std::vector<std::string> ctls;
   std::vector<mrm::control::ControllerKind> kinds;
-  for (const auto& c : ctls) {
-    mrm::control::ControllerKind k;
-    if (!mrm::control::parse_controller_kind(c.c_str(), &k)) {
-      std::fprintf(stderr,
-                   "mrm-lab: --controller %s: expected adrc, baseline-sgn, baseline-sat or all\n",
-                   c.c_str());
-      return 2;
-    }
-    kinds.push_back(k);
+  if (!mrm::lab::parse_controllers(controller, &ctls, &kinds, &error)) {
+    std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
+    return 2;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

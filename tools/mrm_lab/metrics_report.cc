@@ -8,6 +8,56 @@
 
 namespace mrm::lab {
 
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) {
+      *error = "cannot create " + tmp + ": " + std::strerror(errno);
+      return false;
+    }
+    f << text;
+    if (!f.good()) {
+      *error = "write error on " + tmp;
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    *error = "cannot rename " + tmp + ": " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json joint_metrics_json(const sim::JointMetrics& m) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const sim::EventMetrics& e : m.events) {
+    events.push_back({{"kind", e.kind},
+                      {"start_s", e.start_s},
+                      {"end_s", e.end_s},
+                      {"peak_abs_pos_err_rad", e.peak_abs_pos_err_rad},
+                      {"peak_abs_vel_err_rad_s", e.peak_abs_vel_err_rad_s},
+                      {"recovery_s", e.recovery_s}});
+  }
+  return {
+      {"joint", m.joint},
+      {"max_abs_pos_err_rad", m.max_abs_pos_err_rad},
+      {"rms_pos_err_rad", m.rms_pos_err_rad},
+      {"max_abs_vel_err_rad_s", m.max_abs_vel_err_rad_s},
+      {"max_abs_vel_err_quiet_rad_s", m.max_abs_vel_err_quiet_rad_s},
+      {"max_abs_vel_err_reversal_rad_s", m.max_abs_vel_err_reversal_rad_s},
+      {"p99_abs_vel_err_rad_s", m.p99_abs_vel_err_rad_s},
+      {"rms_vel_err_rad_s", m.rms_vel_err_rad_s},
+      {"torque_tv_nm_s", m.torque_tv_nm_s},
+      {"torque_hf_power_share", m.torque_hf_power_share},
+      {"saturation_fraction", m.saturation_fraction},
+      {"osc_rms_rad_s", m.osc_rms_rad_s},
+      {"osc_window_s", m.osc_window_s},
+      {"osc_quiet_rms_rad_s", m.osc_quiet_rms_rad_s},
+      {"events", events},
+  };
+}
+
 bool write_metrics_json(const std::string& path, const std::vector<sim::RunResult>& runs,
                         const RunContext& ctx, std::string* error) {
   nlohmann::json list = nlohmann::json::array();
@@ -15,35 +65,12 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
     const sim::Situation& s = ctx.bench->situations.at(r.situation);
     const auto& params = ctx.bench->control.at(s.condition);
     for (const sim::JointMetrics& m : r.joints) {
-      nlohmann::json events = nlohmann::json::array();
-      for (const sim::EventMetrics& e : m.events) {
-        events.push_back({{"kind", e.kind},
-                          {"start_s", e.start_s},
-                          {"end_s", e.end_s},
-                          {"peak_abs_pos_err_rad", e.peak_abs_pos_err_rad},
-                          {"peak_abs_vel_err_rad_s", e.peak_abs_vel_err_rad_s},
-                          {"recovery_s", e.recovery_s}});
-      }
       const control::JointControlParams& p = params[m.joint - 1];
-      list.push_back({
+      nlohmann::json row = joint_metrics_json(m);
+      row.update({
           {"situation", r.situation},
           {"controller", r.controller},
-          {"joint", m.joint},
           {"condition", s.condition},
-          {"max_abs_pos_err_rad", m.max_abs_pos_err_rad},
-          {"rms_pos_err_rad", m.rms_pos_err_rad},
-          {"max_abs_vel_err_rad_s", m.max_abs_vel_err_rad_s},
-          {"max_abs_vel_err_quiet_rad_s", m.max_abs_vel_err_quiet_rad_s},
-          {"max_abs_vel_err_reversal_rad_s", m.max_abs_vel_err_reversal_rad_s},
-          {"p99_abs_vel_err_rad_s", m.p99_abs_vel_err_rad_s},
-          {"rms_vel_err_rad_s", m.rms_vel_err_rad_s},
-          {"torque_tv_nm_s", m.torque_tv_nm_s},
-          {"torque_hf_power_share", m.torque_hf_power_share},
-          {"saturation_fraction", m.saturation_fraction},
-          {"osc_rms_rad_s", m.osc_rms_rad_s},
-          {"osc_window_s", m.osc_window_s},
-          {"osc_quiet_rms_rad_s", m.osc_quiet_rms_rad_s},
-          {"events", events},
           {"realtime_factor", r.realtime_factor},
           {"simulated_s", r.simulated_s},
           {"wall_s", r.wall_s},
@@ -59,26 +86,10 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
           {"warnings", r.warnings},
           {"bench", ctx.bench->source},
       });
+      list.push_back(row);
     }
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) {
-      *error = "cannot create " + tmp + ": " + std::strerror(errno);
-      return false;
-    }
-    f << list.dump(2) << "\n";
-    if (!f.good()) {
-      *error = "write error on " + tmp;
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    *error = "cannot rename " + tmp + ": " + std::strerror(errno);
-    return false;
-  }
-  return true;
+  return write_file_atomic(path, list.dump(2) + "\n", error);
 }
 
 std::string metrics_table(const std::vector<sim::RunResult>& runs) {

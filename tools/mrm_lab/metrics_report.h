@@ -2,6 +2,7 @@
 // (in-process and over a bus) and mrm-sim write the same thing.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,14 @@ struct RunContext {  // logged with every run (control-law.md: h, w0, seeds, mod
   std::string bus = "inproc";
   const sim::BenchConfig* bench = nullptr;
 };
+
+// Writes a whole file through PATH.tmp and a rename: a reader never sees half
+// of it. False with *error naming the file.
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
+
+// Every figure of one joint's metrics (its events included), keyed as in
+// metrics.json: shared by metrics.json and the sweep's summary.json.
+nlohmann::json joint_metrics_json(const sim::JointMetrics& m);
 
 // Writes DIR/metrics.json atomically (tmp + rename). False with *error set.
 bool write_metrics_json(const std::string& path, const std::vector<sim::RunResult>& runs,

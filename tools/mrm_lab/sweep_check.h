@@ -1,0 +1,38 @@
+// The acceptance criteria of issue 8 ("modular robustness": the same
+// controller and the same conditions.yaml gains on every arm a user can
+// assemble), evaluated on a sweep's summary.json, per (bench, situation,
+// joint):
+//   (a) no sustained oscillation: ADRC osc_rms_rad_s <= osc_bound_rad_s;
+//   (b) baseline-sgn / ADRC quiet max|ev| >= ratio_min, and the same for torque TV;
+//   (c) ADRC max|e| <= baseline-sgn max|e|;
+//   (d) ADRC quiet max|ev| <= reference_factor x the reference bench's largest
+//       ADRC quiet max|ev| (over its joints) in the same situation.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace mrm::lab {
+
+struct CheckOptions {
+  double osc_bound_rad_s = 2e-3;
+  double ratio_min = 3.0;         // the issue's (b); also the closed-loop test's bound
+  double reference_factor = 2.0;  // the issue's (d)
+  std::string reference;          // a bench path; empty: the summary's reference bench
+};
+
+struct CheckOutcome {
+  int pass = 0, fail = 0;
+  std::string report;  // one line per criterion and (bench, situation, joint), then totals
+};
+
+// False with *error (naming the file, key or flag) when the summary cannot be
+// checked: no ADRC or baseline-sgn runs, the reference not among its benches.
+bool check_summary(const nlohmann::json& summary, const CheckOptions& options, CheckOutcome* out,
+                   std::string* error);
+
+// Loads a summary.json and checks it: prints the report to stdout and
+// returns 0 (all PASS), 1 (a FAIL) or 2 (cannot check: message on stderr).
+int check_summary_file(const std::string& path, const CheckOptions& options);
+
+}  // namespace mrm::lab
