@@ -37,6 +37,10 @@ plant:
                                   # friction's stiction zone (|lambda| dt = 2.2 < 2.78); halving changes no
                                   # metric beyond its floor (tests/plant). The spring sensor needs >= 100.
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
+                                  # B at disturbance_gain 1.0 puts Table 2's torque undivided in the motor
+                                  # equation (sadness: 2.2 Nm against the motor's 0.5 Nm limit: beyond the
+                                  # motor). The comparable stress is gain 1/gamma = 0.01 (the link torque
+                                  # through the gear), as config/family/*_mode_b.yaml use.
 
 sensors:
   encoder_resolution_rad: 7.7e-6

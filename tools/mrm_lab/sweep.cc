@@ -335,7 +335,7 @@ int run_sweep(const SweepOptions& o) {
     return 2;
   }
   std::fputs(outcome.report.c_str(), stdout);
-  return outcome.fail ? 1 : 0;
+  return outcome.accepted() ? 0 : 1;
 }
 
 }  // namespace mrm::lab

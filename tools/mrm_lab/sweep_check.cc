@@ -13,8 +13,15 @@ namespace {
 
 using nlohmann::json;
 
+// VOID: compared against a baseline-sgn run that faulted (its figures are
+// those of a stopped joint): neither PASS nor FAIL, and not acceptance.
+enum class Verdict { kPass, kFail, kVoid };
+const char* name(Verdict v) {
+  return v == Verdict::kPass ? "PASS" : v == Verdict::kFail ? "FAIL" : "VOID";
+}
+
 struct Line {
-  bool pass;
+  Verdict verdict;
   std::string bench, situation;
   int joint;
   std::string criterion, figure;
@@ -43,7 +50,7 @@ std::string render(const std::vector<Line>& lines) {
   out += buf;
   for (const Line& l : lines) {
     std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
-                  l.pass ? "PASS" : "FAIL", l.bench.c_str(), l.situation.c_str(), l.joint,
+                  name(l.verdict), l.bench.c_str(), l.situation.c_str(), l.joint,
                   l.criterion.c_str(), l.figure.c_str(), l.value, l.at_most ? "<=" : ">=", l.bound,
                   excess(l), l.note.empty() ? "" : "  ", l.note.c_str());
     out += buf;
@@ -72,7 +79,8 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
     std::map<std::pair<std::string, std::string>, std::map<std::string, const json*>> runs;
     std::vector<std::pair<std::string, std::string>> order;  // the summary's order
     for (const json& r : s.at("runs")) {
-      const std::pair<std::string, std::string> key{r.at("bench"), r.at("situation")};
+      const std::pair<std::string, std::string> key{r.at("bench").get<std::string>(),
+                                                    r.at("situation").get<std::string>()};
       if (!runs.count(key)) order.push_back(key);
       runs[key][r.at("controller")] = &r;
     }
@@ -98,7 +106,7 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
       bool ran = true;
       for (const json* r : {a->second, b->second}) {
         if (r->at("ok").get<bool>() && !r->at("joints").empty()) continue;
-        lines.push_back({false, key.first, key.second, 0, "run",
+        lines.push_back({Verdict::kFail, key.first, key.second, 0, "run",
                          r->at("controller").get<std::string>() + " did not run", 0, 0, true,
                          r->at("error").get<std::string>()});
         ran = false;
@@ -106,15 +114,25 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
       if (!ran) continue;
       const json& ja = a->second->at("joints");
       const json& jb = b->second->at("joints");
+      const uint64_t faults_a = a->second->at("faults"), faults_b = b->second->at("faults");
+      if (faults_a) {
+        lines.push_back({Verdict::kFail, key.first, key.second, 0, "run", "adrc joint faults",
+                         static_cast<double>(faults_a), 0, true, "the ADRC run faulted"});
+      }
       const std::string warn = a->second->at("warnings").empty() ? "" : "adrc run has warnings";
+      const std::string voidednote = faults_b ? "baseline-sgn faulted: not comparable" : "";
       for (size_t i = 0; i < ja.size() && i < jb.size(); ++i) {
         const json &x = ja[i], &y = jb[i];
         const int joint = x.at("joint");
         auto add = [&](const char* crit, const char* figure, double value, double bound,
-                       bool at_most, std::string note) {
-          const bool pass = at_most ? value <= bound : value >= bound;
-          lines.push_back({pass, key.first, key.second, joint, crit, figure, value, bound, at_most,
-                           std::move(note)});
+                       bool at_most, std::string note, bool against_baseline) {
+          Verdict v = (at_most ? value <= bound : value >= bound) ? Verdict::kPass : Verdict::kFail;
+          if (against_baseline && faults_b) {
+            v = Verdict::kVoid;
+            note = voidednote;
+          }
+          lines.push_back(
+              {v, key.first, key.second, joint, crit, figure, value, bound, at_most, note});
         };
         const double quiet_a = x.at("max_abs_vel_err_quiet_rad_s"),
                      quiet_b = y.at("max_abs_vel_err_quiet_rad_s");
@@ -124,29 +142,35 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
                       x.at("osc_window_s").get<double>(),
                       x.at("osc_quiet_rms_rad_s").get<double>());
         add("(a)", "adrc osc_rms rad/s", x.at("osc_rms_rad_s"), o.osc_bound_rad_s, true,
-            std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn));
+            std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn), false);
         add("(b)", "sgn/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
-            false, "");
-        add("(b)", "sgn/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "");
+            false, "", true);
+        add("(b)", "sgn/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
+            true);
         add("(c)", "adrc max|e| rad (<= sgn)", x.at("max_abs_pos_err_rad"),
-            y.at("max_abs_pos_err_rad"), true, "");
+            y.at("max_abs_pos_err_rad"), true, "", true);
         char ref_note[128];
         std::snprintf(ref_note, sizeof ref_note, "%gx %s's %.3e", o.reference_factor, ref.c_str(),
                       ref_quiet);
         add("(d)", "adrc quiet max|ev| rad/s", quiet_a, o.reference_factor * ref_quiet, true,
-            ref_note);
+            ref_note, false);
       }
     }
-    out->pass = out->fail = 0;
+    out->pass = out->fail = out->voided = 0;
     std::map<std::string, int> fails_by;  // criterion -> count
     for (const Line& l : lines) {
-      (l.pass ? out->pass : out->fail)++;
-      if (!l.pass) fails_by[l.criterion]++;
+      if (l.verdict == Verdict::kPass) ++out->pass;
+      if (l.verdict == Verdict::kVoid) ++out->voided;
+      if (l.verdict == Verdict::kFail) {
+        ++out->fail;
+        fails_by[l.criterion]++;
+      }
     }
     char buf[256];
     out->report = render(lines);
-    std::snprintf(buf, sizeof buf, "check: %d PASS, %d FAIL (reference %s, osc bound %.3g rad/s)\n",
-                  out->pass, out->fail, ref.c_str(), o.osc_bound_rad_s);
+    std::snprintf(buf, sizeof buf,
+                  "check: %d PASS, %d FAIL, %d VOID (reference %s, osc bound %.3g rad/s)\n",
+                  out->pass, out->fail, out->voided, ref.c_str(), o.osc_bound_rad_s);
     out->report += buf;
     for (const auto& [crit, n] : fails_by) {
       std::snprintf(buf, sizeof buf, "  %s: %d FAIL\n", crit.c_str(), n);
@@ -179,7 +203,7 @@ int check_summary_file(const std::string& path, const CheckOptions& options) {
     return 2;
   }
   std::fputs(out.report.c_str(), stdout);
-  return out.fail ? 1 : 0;
+  return out.accepted() ? 0 : 1;
 }
 
 }  // namespace mrm::lab

@@ -7,6 +7,9 @@
 //   (c) ADRC max|e| <= baseline-sgn max|e|;
 //   (d) ADRC quiet max|ev| <= reference_factor x the reference bench's largest
 //       ADRC quiet max|ev| (over its joints) in the same situation.
+// An ADRC run with a joint-module fault FAILs; a comparison (b, c) with a
+// baseline-sgn run that faulted is VOID: it shows nothing either way, so it
+// is not acceptance either.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -23,7 +26,9 @@ struct CheckOptions {
 
 struct CheckOutcome {
   int pass = 0, fail = 0;
+  int voided = 0;      // compared against a faulted baseline-sgn run: not shown either way
   std::string report;  // one line per criterion and (bench, situation, joint), then totals
+  bool accepted() const { return fail == 0 && voided == 0; }
 };
 
 // False with *error (naming the file, key or flag) when the summary cannot be
@@ -32,7 +37,7 @@ bool check_summary(const nlohmann::json& summary, const CheckOptions& options, C
                    std::string* error);
 
 // Loads a summary.json and checks it: prints the report to stdout and
-// returns 0 (all PASS), 1 (a FAIL) or 2 (cannot check: message on stderr).
+// returns 0 (all PASS), 1 (a FAIL or VOID) or 2 (cannot check: message on stderr).
 int check_summary_file(const std::string& path, const CheckOptions& options);
 
 }  // namespace mrm::lab

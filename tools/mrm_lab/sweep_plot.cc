@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -34,6 +35,12 @@ std::string num(double v) {
   return b;
 }
 
+using Case = std::pair<std::string, std::string>;  // (bench, situation)
+// Spelled out: a braced {json, json} would convert through json's own pair support.
+Case case_of(const json& r) {
+  return {r.at("bench").get<std::string>(), r.at("situation").get<std::string>()};
+}
+
 struct Cell {
   double quiet = -1;  // ADRC quiet max|ev|; < 0: none
   double ratio = -1;  // baseline-sgn / ADRC
@@ -51,17 +58,25 @@ bool write_sweep_plot(const json& s, const std::string& dir, std::string* error)
     max_joints = std::max(max_joints, b.at("joints").get<int>());
   }
   // (bench, situation) -> per joint
-  std::map<std::pair<std::string, std::string>, std::vector<Cell>> cells;
+  std::map<Case, std::vector<Cell>> cells;
   for (const json& r : s.at("runs")) {
     if (r.at("controller") != "adrc") continue;
-    auto& v = cells[{r.at("bench"), r.at("situation")}];
+    auto& v = cells[case_of(r)];
     for (const json& j : r.at("joints")) {
       v.resize(std::max<size_t>(v.size(), j.at("joint").get<size_t>()));
       v[j.at("joint").get<int>() - 1].quiet = j.at("max_abs_vel_err_quiet_rad_s");
     }
   }
+  // A ratio against a faulted baseline-sgn run says nothing: left blank, marked void.
+  std::set<Case> void_cases;
+  for (const json& r : s.at("runs")) {
+    if (r.at("controller") == "baseline-sgn" && r.value("faults", 0) > 0) {
+      void_cases.insert(case_of(r));
+    }
+  }
   for (const json& r : s.at("ratios")) {
-    auto& v = cells[{r.at("bench"), r.at("situation")}];
+    if (void_cases.count(case_of(r))) continue;
+    auto& v = cells[case_of(r)];
     const int j = r.at("joint");
     v.resize(std::max<size_t>(v.size(), j));
     if (r.at("quiet_vel_sgn_over_adrc").is_number()) {
@@ -111,7 +126,7 @@ bool write_sweep_plot(const json& s, const std::string& dir, std::string* error)
   }
   // The heat map: rows bench/situation, columns joints.
   gp << "$heat << EOD\n";
-  std::ostringstream ytics;
+  std::ostringstream ytics, labels;  // labels only where there is a figure (or a void one)
   int row = 0;
   for (const std::string& b : benches) {
     for (const std::string& sit : situations) {
@@ -119,24 +134,29 @@ bool write_sweep_plot(const json& s, const std::string& dir, std::string* error)
       for (int j = 0; j < max_joints; ++j) {
         const double r = j < static_cast<int>(v.size()) ? v[j].ratio : -1;
         gp << j + 1 << " " << row << " " << (r > 0 ? num(r) : "NaN") << "\n";
+        char text[32];
+        std::snprintf(text, sizeof text, "%.1f", r);
+        if (r > 0 || (void_cases.count({b, sit}) && j < static_cast<int>(v.size()))) {
+          labels << j + 1 << " " << row << " " << q(r > 0 ? text : "void") << "\n";
+        }
       }
       ytics << (row ? ", " : "") << q(b + " / " + sit) << " " << row;
       ++row;
     }
   }
   // log10(3) sits at 0.4908 of the colour range [0.1, 100]: red below criterion (b).
-  gp << "EOD\n"
+  gp << "EOD\n$labels << EOD\n"
+     << labels.str() << "EOD\n"
      << "set size 1," << num(static_cast<double>(heat_h) / height) << "\nset origin 0,0\n"
      << "set title 'baseline-sgn / ADRC quiet max|ev| (log colour; red: below 3, criterion "
-        "(b))'\n"
+        "(b); void: the baseline faulted)'\n"
      << "set style data points\nset xrange [0.5:" << max_joints + 0.5 << "]\nset yrange ["
      << rows - 0.5 << ":-0.5]\nset xtics 1 norotate\nset xlabel 'joint'\n"
      << "set ytics (" << ytics.str() << ") font ',8'\nset logscale cb\nset cbrange [0.1:100]\n"
      << "set palette defined (0 'dark-red', 0.49 'light-red', 0.4909 'light-green', 1 "
         "'dark-green')\n"
      << "set lmargin 34\nunset key\n"
-     << "plot $heat using 1:2:3 with image, $heat using 1:2:($3 > 0 ? sprintf('%.1f', $3) : "
-        "'') with labels font ',8'\n"
+     << "plot $heat using 1:2:3 with image, $labels using 1:2:3 with labels font ',8'\n"
      << "unset multiplot\n";
   const std::string script = (std::filesystem::path(dir) / "sweep.gp").string();
   if (!write_file_atomic(script, gp.str(), error)) return false;

@@ -79,12 +79,16 @@ const Column kColumns[] = {
     {"adrc/sgn max|e|", "", 15},
 };
 
+using JointKey = std::tuple<std::string, std::string, int>;  // bench, situation, joint
+JointKey joint_key(const json& run, const json& joint) {
+  return {run.at("bench").get<std::string>(), run.at("situation").get<std::string>(),
+          joint.at("joint").get<int>()};
+}
+
 // The table's cells, one vector per row, from the summary.
 std::vector<std::vector<std::string>> table_rows(const json& s) {
-  std::map<std::tuple<std::string, std::string, int>, json> ratios;
-  for (const json& r : s.at("ratios")) {
-    ratios[{r.at("bench"), r.at("situation"), r.at("joint")}] = r;
-  }
+  std::map<JointKey, json> ratios;
+  for (const json& r : s.at("ratios")) ratios[joint_key(r, r)] = r;
   std::vector<std::vector<std::string>> rows;
   for (const json& run : s.at("runs")) {
     for (const json& j : run.at("joints")) {
@@ -100,7 +104,7 @@ std::vector<std::vector<std::string>> table_rows(const json& s) {
           fmt("%.4f", j.at("saturation_fraction").get<double>()),
           fmt("%.3e", j.at("osc_rms_rad_s").get<double>()),
       };
-      const auto it = ratios.find({run.at("bench"), run.at("situation"), j.at("joint")});
+      const auto it = ratios.find(joint_key(run, j));
       if (run.at("controller") == "adrc" && it != ratios.end()) {
         row.push_back(fmt_ratio(it->second.at("quiet_vel_sgn_over_adrc")));
         row.push_back(fmt_ratio(it->second.at("tv_sgn_over_adrc")));
@@ -139,6 +143,8 @@ json sweep_summary(const std::vector<SweepBench>& benches, const std::vector<Swe
     const sim::Situation& sit = b.config.situations.at(r.situation);
     json joints = json::array();
     for (const sim::JointMetrics& m : r.result.joints) joints.push_back(joint_metrics_json(m));
+    uint64_t faults = 0;
+    for (const module::ModuleCounters& c : r.result.modules) faults += c.faults;
     rl.push_back({
         {"bench", b.name},
         {"situation", r.situation},
@@ -150,6 +156,7 @@ json sweep_summary(const std::vector<SweepBench>& benches, const std::vector<Swe
         {"realtime_factor", r.result.realtime_factor},
         {"ok", r.result.ok},
         {"error", r.result.error},
+        {"faults", faults},  // joint-module faults: a faulted run's figures are not the law's
         {"warnings", run_warnings(r.result)},
         {"joints", joints},
     });

@@ -1,0 +1,135 @@
+# The module family of issue 8 ("modular robustness"): the joint modules a
+# user can assemble into an arm, and the arms (members) that mrm-lab sweep
+# runs. The same controller and the same conditions.yaml gains must work on
+# every member. This is the one description; tools/family/gen_family.py
+# writes one complete bench file per member next to it (<name>.yaml,
+# committed, checked up to date by the ctest family.generated):
+#   python3 tools/family/gen_family.py            # rewrite config/family/*.yaml
+#   build/mrm-lab sweep --family config/family --check
+# Units are in the key names. The generator refuses a member whose static
+# gravity torque at any motor (arm stretched horizontally: the worst case of
+# any trajectory) exceeds gravity_limit_frac of tau_max (conditions.yaml).
+
+template: ../bench_2joint.yaml      # bench, safety, plant and sensors sections are copied from it
+conditions_file: ../conditions.yaml # every member uses the same Table 1 gains ...
+situations_file: ../situations.yaml # ... and the same Table 2 situations
+gravity_limit_frac: 0.6
+substeps_per_cycle:                 # RK4 steps per 1 ms control period
+  rigid: 10                         # as config/chain_6joint.yaml: the stiction zone at +30 % friction
+                                    # stays stable even on the rotor alone (the generator checks it)
+  spring: 100                       # the spring sensor needs >= 100 (bench_2joint.yaml): slow. One
+                                    # spring member, 2 joints: a 3-joint one alone cost a third of
+                                    # the whole sweep (380 of 1150 run-seconds, measured)
+# Which of a situation's two trajectories each joint follows, and its scale,
+# by position in the chain (as config/chain_6joint.yaml: outer joints move less).
+trajectory_of_joint: [1, 2, 1, 2, 1, 2, 1]
+trajectory_scale: [1.0, 1.0, 0.6, 0.6, 0.4, 0.4, 0.4]
+
+# Module types. Every module has the same motor, gear and torque sensor, so
+# the same controller estimates (Table 1, motor side). A member names a type,
+# or a scaled variant of it: {type: T, mass_kg: M, length_m: L} keeps the
+# shape (the centre of mass scales with L, the inertia with M L^2).
+# Reserved: a per-module `axis:` key. The plant supports only parallel axes
+# today (a planar chain); `axis: parallel` is accepted and not written, any
+# other value is refused until the plant and config_loader have the key.
+modules:
+  base:                             # the bench's first module (bench_2joint.yaml joints[0])
+    from_template_joint: 1
+  outer:                            # the bench's second module (joints[1])
+    from_template_joint: 2
+  light_end:                        # a light end module
+    link_mass_kg: 0.6
+    link_length_m: 0.12
+    link_com_m: 0.06
+    link_inertia_kgm2: 0.0012
+    rotor_inertia_kgm2: 1.2e-5
+    gear_ratio: 100
+    controller:
+      bf_hat_nms_per_rad: 12.0e-3
+      fc_hat_nm: 30.0e-3
+      fs_hat_nm: 40.0e-3
+      ftau_hat_s2_per_rad2: 20.0
+
+# True friction, against each module's controller estimates. The ripple
+# (fq_*) and the stiction smoothing are the template's joint 1 values.
+friction:
+  bench:                            # the bench's: bf +8 %, fc +13 %, fs -10 %, ftau +10 %
+    from_template_joint: 1
+  high:                             # bf, fc, fs, ftau 30 % above the estimates
+    scale: 1.3
+  low:                              # 30 % below
+    scale: 0.7
+
+# Members. Defaults: mass_scale 1 (every link's mass and inertia), friction
+# bench (or one profile per joint), disturbance A (a link torque the sensor
+# sees, gain 1) or B (unmeasured, in the motor equation, at the
+# link-equivalent scale: gain 1/gear_ratio = 0.01), sensor rigid or spring.
+members:
+  - name: j2_heavy_fric_high
+    about: the bench's two modules, links 1.6x heavier, true friction 30 % above the estimates
+    modules: [base, outer]
+    mass_scale: 1.6
+    friction: high
+  - name: j2_light_fric_low
+    about: the bench's two modules, links 0.6x as heavy, true friction 30 % below the estimates
+    modules: [base, outer]
+    mass_scale: 0.6
+    friction: low
+  - name: j2_mode_b
+    about: the 2-joint bench under disturbance mode B at the link-equivalent scale
+    modules: [base, outer]
+    disturbance: B
+  - name: j2_spring
+    about: the 2-joint bench with the stiff-spring torque sensor
+    modules: [base, outer]
+    sensor: spring
+  - name: j3_light_end
+    about: "the 3-joint arm: the 2-joint bench plus a light 0.6 kg end module"
+    modules: [base, outer, light_end]
+  - name: j3_light_end_mode_b
+    about: the 3-joint arm under disturbance mode B at the link-equivalent scale
+    modules: [base, outer, light_end]
+    disturbance: B
+  - name: j3_heavy_fric_low
+    about: base and two outer modules, links 1.6x heavier, true friction 30 % below the estimates
+    modules: [base, outer, outer]
+    mass_scale: 1.6
+    friction: low
+  - name: j4_mixed_fric
+    about: four modules, true friction alternately 30 % above and below the estimates
+    modules: [base, outer, {type: outer, mass_kg: 1.0, length_m: 0.2}, light_end]
+    friction: [high, low, high, low]
+  - name: j5_heavy_fric_high
+    about: five modules, links 1.2x heavier, true friction 30 % above the estimates
+    modules:
+      - base
+      - outer
+      - {type: outer, mass_kg: 1.0, length_m: 0.2}
+      - {type: outer, mass_kg: 0.8, length_m: 0.15}
+      - light_end
+    mass_scale: 1.2
+    friction: high
+  - name: j6_chain
+    about: a 6-joint chain like config/chain_6joint.yaml (shorter, lighter outer links)
+    modules: &chain6
+      - {type: base, mass_kg: 1.5, length_m: 0.2}
+      - {type: outer, mass_kg: 1.2, length_m: 0.2}
+      - {type: outer, mass_kg: 1.0, length_m: 0.18}
+      - {type: outer, mass_kg: 0.8, length_m: 0.15}
+      - light_end
+      - {type: light_end, mass_kg: 0.4, length_m: 0.1}
+  - name: j6_chain_mode_b
+    about: the 6-joint chain under disturbance mode B at the link-equivalent scale
+    modules: *chain6
+    disturbance: B
+  - name: j7_chain_fric_low
+    about: a 7-joint chain, true friction 30 % below the estimates
+    modules:
+      - {type: base, mass_kg: 1.5, length_m: 0.2}
+      - {type: outer, mass_kg: 1.2, length_m: 0.2}
+      - {type: outer, mass_kg: 1.0, length_m: 0.18}
+      - {type: outer, mass_kg: 0.8, length_m: 0.15}
+      - light_end
+      - {type: light_end, mass_kg: 0.4, length_m: 0.1}
+      - {type: light_end, mass_kg: 0.3, length_m: 0.08}
+    friction: low

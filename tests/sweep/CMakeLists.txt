@@ -1,0 +1,30 @@
+# The module family (config/family) and mrm-lab sweep / check.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+set(_lab $<TARGET_FILE:mrm-lab>)
+if(Python3_Interpreter_FOUND)
+  # The committed bench files are what family.yaml generates (and no stale ones).
+  add_test(NAME family.generated
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/family/gen_family.py
+                   --family ${PROJECT_SOURCE_DIR}/config/family/family.yaml --check)
+  # The generator refuses an infeasible member and a bad key, naming them.
+  add_test(NAME family.generator_refuses
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generator_refuses.sh ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(family.generated family.generator_refuses PROPERTIES TIMEOUT 60)
+endif()
+# The criteria on hand-made summaries: PASS, each kind of FAIL, VOID, bad input.
+add_test(NAME sweep.check_criteria
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_criteria.sh ${_lab}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/make_summary.py)
+# Threads share nothing: --jobs 1 and --jobs 2 give the same figures, bit for bit;
+# every family bench loads and runs.
+add_test(NAME sweep.jobs_agree
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs_agree.sh ${_lab} ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.check_criteria sweep.jobs_agree PROPERTIES TIMEOUT 300)
+# Issue 8's acceptance: the whole family, 3 situations x 3 controllers x 120 s,
+# then --check. Long (minutes): run alone with `ctest -L family`. Expected to
+# FAIL while the control law is being redesigned (README, "The module family").
+add_test(NAME family.sweep_check
+         COMMAND ${_lab} sweep --family ${PROJECT_SOURCE_DIR}/config/family --check --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/family_sweep)
+set_tests_properties(family.sweep_check PROPERTIES LABELS family TIMEOUT 1800 RUN_SERIAL TRUE)

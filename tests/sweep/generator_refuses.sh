@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# generator_refuses.sh PYTHON SOURCE_DIR
+# gen_family.py must refuse (exit 2, naming member and joint or key) a member
+# whose gravity load is beyond the motor, an unsupported axis and an unknown key.
+set -uo pipefail
+py=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$tmp/config/family"
+cp "$src/config/bench_2joint.yaml" "$src/config/conditions.yaml" "$src/config/situations.yaml" "$tmp/config/"
+desc="$src/config/family/family.yaml"
+fail=0
+expect() {  # expect NAME PATTERN: run on $tmp/config/family/family.yaml, want exit 2 and PATTERN
+  out=$("$py" "$src/tools/family/gen_family.py" --family "$tmp/config/family/family.yaml" \
+        --out "$tmp/out" 2>&1)
+  rc=$?
+  if [[ $rc -ne 2 ]] || ! grep -q -- "$2" <<<"$out"; then
+    echo "FAIL $1: exit $rc, output: $out"; fail=1
+  else
+    echo "ok   $1: $out"
+  fi
+}
+# Seven full-size bench modules stretched out: far beyond 60 % of tau_max at joint 1.
+sed -n '/^members:/q;p' "$desc" > "$tmp/config/family/family.yaml"
+cat >> "$tmp/config/family/family.yaml" <<'YAML'
+members:
+  - name: too_heavy
+    modules: [base, outer, outer, outer, outer, outer, outer]
+YAML
+expect gravity "members\[0\] (too_heavy): joint 1: static gravity torque .* exceeds 0.6 x tau_max"
+sed -n '/^members:/q;p' "$desc" > "$tmp/config/family/family.yaml"
+cat >> "$tmp/config/family/family.yaml" <<'YAML'
+members:
+  - name: twisted
+    modules: [base, {type: outer, axis: alternating}]
+YAML
+expect axis "modules\[1\].axis: 'alternating': the plant has only parallel axes"
+sed -n '/^members:/q;p' "$desc" > "$tmp/config/family/family.yaml"
+cat >> "$tmp/config/family/family.yaml" <<'YAML'
+members:
+  - name: typo
+    modules: [base, outer]
+    frictoin: high
+YAML
+expect unknown_key "members\[0\].frictoin: unknown key"
+exit $fail

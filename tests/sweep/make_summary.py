@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""make_summary.py OUT CASE: a minimal summary.json as mrm-lab sweep writes it
+(two benches, one situation, adrc and baseline-sgn) with one criterion of
+issue 8 broken by CASE: ok | osc | ratio | max_e | reference | void | no_sgn."""
+import json
+import sys
+
+
+def joint(j, quiet, tv, max_e, osc):
+    return {"joint": j, "max_abs_vel_err_quiet_rad_s": quiet, "torque_tv_nm_s": tv,
+            "max_abs_pos_err_rad": max_e, "osc_rms_rad_s": osc, "osc_window_s": 10.0,
+            "osc_quiet_rms_rad_s": osc, "p99_abs_vel_err_rad_s": quiet / 2,
+            "saturation_fraction": 0.0}
+
+
+def run(bench, ctl, joints, faults=0):
+    return {"bench": bench, "situation": "sadness", "controller": ctl, "ok": True, "error": "",
+            "faults": faults, "warnings": ["joint 1: 1 fault(s)"] if faults else [],
+            "joints": joints}
+
+
+def main():
+    out, case = sys.argv[1], sys.argv[2]
+    # ADRC: 4e-3 quiet, 0.8 Nm/s TV, 3e-4 rad, 1e-3 rad/s osc; baseline-sgn 10x worse.
+    a = {"quiet": 4e-3, "tv": 0.8, "max_e": 3e-4, "osc": 1e-3}
+    if case == "osc":
+        a["osc"] = 5e-3
+    if case == "ratio":
+        a["quiet"] = 2e-2  # sgn/adrc = 1.5 (and (d): 2e-2 > 2 x 4e-3)
+    if case == "max_e":
+        a["max_e"] = 5e-3
+    if case == "reference":
+        a["quiet"] = 9e-3  # > 2 x the reference's 4e-3, ratio still 3.3
+    s = {"benches": [{"name": "ref", "path": "ref.yaml", "joints": 1, "reference": True},
+                     {"name": "arm", "path": "arm.yaml", "joints": 1, "reference": False}],
+         "situations": ["sadness"], "controllers": ["adrc", "baseline-sgn"], "ratios": [],
+         "settle_s": 5.0, "runs": [
+             run("ref", "adrc", [joint(1, 4e-3, 0.8, 3e-4, 1e-3)]),
+             run("ref", "baseline-sgn", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)]),
+             run("arm", "adrc", [joint(1, a["quiet"], a["tv"], a["max_e"], a["osc"])]),
+         ]}
+    if case != "no_sgn":
+        s["runs"].append(run("arm", "baseline-sgn", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)],
+                             faults=1 if case == "void" else 0))
+    with open(out, "w", encoding="utf-8") as f:
+        json.dump(s, f)
+
+
+if __name__ == "__main__":
+    main()
