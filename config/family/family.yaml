@@ -29,9 +29,10 @@ trajectory_scale: [1.0, 1.0, 0.6, 0.6, 0.4, 0.4, 0.4]
 # the same controller estimates (Table 1, motor side). A member names a type,
 # or a scaled variant of it: {type: T, mass_kg: M, length_m: L} keeps the
 # shape (the centre of mass scales with L, the inertia with M L^2).
-# Reserved: a per-module `axis:` key. The plant supports only parallel axes
-# today (a planar chain); `axis: parallel` is accepted and not written, any
-# other value is refused until the plant and config_loader have the key.
+# Reserved: a per-module `axis:` key (the bench files' joints[].axis, relative
+# to the previous joint). The family has only parallel axes so far (planar
+# chains): `axis: parallel` is accepted and not written, `perpendicular` is
+# refused until the generator writes the key and the family sweep has run on it.
 modules:
   base:                             # the bench's first module (bench_2joint.yaml joints[0])
     from_template_joint: 1

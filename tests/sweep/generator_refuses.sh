@@ -34,7 +34,7 @@ members:
   - name: twisted
     modules: [base, {type: outer, axis: alternating}]
 YAML
-expect axis "modules\[1\].axis: 'alternating': the plant has only parallel axes"
+expect axis "modules\[1\].axis: 'alternating': the family has only parallel axes"
 sed -n '/^members:/q;p' "$desc" > "$tmp/config/family/family.yaml"
 cat >> "$tmp/config/family/family.yaml" <<'YAML'
 members:

@@ -167,8 +167,9 @@ def instance(spec, types, where):
     if name not in types:
         raise FamilyError(f"{where}.type: '{name}' is not a module type ({', '.join(types)})")
     if spec.get("axis", "parallel") != "parallel":
-        raise FamilyError(f"{where}.axis: '{spec['axis']}': the plant has only parallel axes "
-                          "today (no joints[].axis key in config_loader yet)")
+        raise FamilyError(f"{where}.axis: '{spec['axis']}': the family has only parallel axes "
+                          "so far (the bench files' joints[].axis: perpendicular exists; the "
+                          "generator does not write it yet)")
     t = dict(types[name])
     t["controller"] = dict(t["controller"])
     mass_scale = num(spec["mass_kg"], f"{where}.mass_kg") / t["link_mass_kg"] \

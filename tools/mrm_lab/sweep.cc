@@ -235,9 +235,10 @@ int run_sweep(const SweepOptions& o) {
 
   // Threads, not processes: run_lockstep keeps all its state in the run
   // (plant, modules, endpoint, metrics); the firmware and sim_bus have no
-  // mutable globals (constant tables only) and the benches are loaded above
-  // and only read from here on. tests/sweep checks --jobs 1 and 2 agree bit
-  // for bit.
+  // mutable globals (constant tables only), and the one in the config loader
+  // (its loop-analysis cache) is used only while loading, above, before any
+  // thread starts; the benches are only read from here on. tests/sweep checks
+  // that --jobs 1 and 2 agree bit for bit.
   SweepProgress progress(runs.size(), total_weight, jobs, isatty(fileno(stderr)) != 0, o.quiet);
   std::atomic<size_t> next{0};
   std::mutex done_mu;
