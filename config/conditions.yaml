@@ -7,6 +7,7 @@ common:
   tsm_delta_rad: 1.0e-3
   torque_fb_direct_share: 0.7    # alpha: docs/loop-analysis.md (stable for any carried inertia)
   torque_fb_lowpass_hz: 1.5      # the other 1 - alpha of tau_s/gamma passes this low-pass
+  torque_fb_start_s: 0.3         # whole feedback for this long after start: the static load at once
   eso_omega0_rad_s: 400.0        # omega0 h = 0.4 at 1 kHz (sensor-synchronous ESO, loop-analysis.md)
   eso_ramp_s: 0.2
   velocity_source: 0             # 0: filtered backward difference, 1: ESO x2

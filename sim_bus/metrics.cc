@@ -15,6 +15,8 @@ MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<Event
       edot_(n),
       tau_(n),
       qdot_des_(n),
+      x3_(n),
+      dist_(n),
       sat_(n) {}
 
 void MetricsAccumulator::add(const CycleRecord& r) {
@@ -26,6 +28,8 @@ void MetricsAccumulator::add(const CycleRecord& r) {
     edot_[i].push_back(j.qdot - j.qdot_des);
     tau_[i].push_back(j.tau_nm);
     qdot_des_[i].push_back(j.qdot_des);
+    x3_[i].push_back(j.x3);
+    dist_[i].push_back(j.disturbance_nm);
     sat_[i].push_back(j.saturated ? 1 : 0);
   }
 }
@@ -150,6 +154,26 @@ std::vector<JointMetrics> MetricsAccumulator::finish() const {
     jm.osc_quiet_rms_rad_s =
         max_window_hf_rms(edot_[i], h_, t_.front(), o_.osc_cutoff_hz, o_.osc_window_len_s,
                           o_.osc_hop_s, &quiet_start, &near_events);
+    {  // correlation of -x3 with the injected torque inside the events
+      double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      for (size_t k = 0; k < m; ++k) {
+        bool in = false;
+        for (const EventWindow& w : windows_)
+          in = in || (t_[k] >= w.start_s && t_[k] <= w.end_s + 0.05);
+        if (!in) continue;
+        const double a = -x3_[i][k], b = dist_[i][k];
+        n += 1;
+        sa += a;
+        sb += b;
+        saa += a * a;
+        sbb += b * b;
+        sab += a * b;
+      }
+      const double va = saa - sa * sa / std::max(n, 1.0), vb = sbb - sb * sb / std::max(n, 1.0);
+      if (n > 2 && va > 0 && vb > 0) {
+        jm.eso_disturbance_corr = (sab - sa * sb / n) / std::sqrt(va * vb);
+      }
+    }
     std::vector<double> sorted = abs_v;
     const size_t idx = std::min(m - 1, static_cast<size_t>(std::ceil(0.99 * m)) - 1);
     std::nth_element(sorted.begin(), sorted.begin() + idx, sorted.end());

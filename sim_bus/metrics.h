@@ -40,6 +40,11 @@ struct JointMetrics {
   // The same over windows clear of every event (+- event_margin_s): what the
   // loop does on its own, without a human forcing it (e.g. fusion's beating).
   double osc_quiet_rms_rad_s = 0.0;
+  // Does the ESO see the human-contact torque? Pearson correlation of -x3 with
+  // the injected torque over the contact events (each window + 50 ms): near 1
+  // in mode B, where the torque is unmeasured and acts on the rotor (x3 ~ -d/J);
+  // near 0 in mode A, where the torque sensor carries it. 0 without events.
+  double eso_disturbance_corr = 0.0;
   std::vector<EventMetrics> events;
 };
 
@@ -74,7 +79,7 @@ class MetricsAccumulator {
   std::vector<EventWindow> windows_;
   MetricsOptions o_;
   std::vector<double> t_;
-  std::vector<std::vector<double>> e_, edot_, tau_, qdot_des_;
+  std::vector<std::vector<double>> e_, edot_, tau_, qdot_des_, x3_, dist_;
   std::vector<std::vector<char>> sat_;
 };
 

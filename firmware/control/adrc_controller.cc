@@ -61,7 +61,7 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const Vec4& u_pv = rf.u_pv;
   // 6. Command: torque feedback (split, torque_feedback.h) + friction +
   // inertia (a_d - x3) + robust + adaptive.
-  const double tau_fb = torque_fb_.update(tau_sensed);
+  const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
   const double tau_c =
       tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + ff.Y.dot(adapt_.theta() + u_pv);
   if (!std::isfinite(tau_c)) {

@@ -26,6 +26,7 @@
   X(tsm_delta_rad,          1e-3,   1e-9,  1.0,  "rad",        "TSM C1 blending threshold delta") \
   X(torque_fb_direct_share, 0.7,    0.0,   1.0,  "1",          "share alpha of tau_s/gamma fed back directly (docs/loop-analysis.md)") \
   X(torque_fb_lowpass_hz,   1.5,    1e-3,  1e3,  "Hz",         "low-pass carrying the other 1 - alpha of the torque feedback") \
+  X(torque_fb_start_s,      0.3,    0.0,   10.0, "s",          "after start, tau_s/gamma is fed back whole for this long (takes up gravity)") \
   X(eso_omega0_rad_s,       400.0,  1.0,   1e4,  "rad/s",      "ESO bandwidth omega0 (gains 3w0, 3w0^2, w0^3)") \
   X(eso_ramp_s,             0.2,    0.0,   10.0, "s",          "ESO bandwidth ramp-up time after start") \
   X(velocity_source,        0.0,    0.0,   1.0,  "1",          "0: filtered backward difference, 1: ESO x2") \

@@ -25,8 +25,11 @@ class TorqueFeedback {
   // Starts the low-pass at the first sample (motor side, Nm).
   void reset(double tau_sensed) noexcept { lp_ = tau_sensed; }
   // One sample of tau_s / gamma [Nm, motor side] -> the torque to feed back.
-  double update(double tau_sensed) noexcept {
-    lp_ += lp_a_ * (tau_sensed - lp_);
+  // While `starting` the low-pass follows the sample at once: the static load
+  // (gravity) is taken up within tens of samples, as by whole feedback, instead
+  // of over seconds; the joint starts at rest, where whole feedback is stable.
+  double update(double tau_sensed, bool starting = false) noexcept {
+    lp_ += (starting ? 1.0 : lp_a_) * (tau_sensed - lp_);
     return alpha_ * tau_sensed + (1.0 - alpha_) * lp_;
   }
 

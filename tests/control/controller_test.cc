@@ -78,6 +78,7 @@ TEST(AdrcByHand, FirstStepWithRobustAdaptiveAndEsoZeroed) {
   p.rho_f_nm = 0.0;
   p.rho_n_nm = 0.0;
   p.eso_omega0_rad_s = 1.0;
+  p.torque_fb_start_s = 0.0;  // the split torque feedback from the first step
   AdrcController c(p);
   c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
   const ControlOutput o = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
@@ -99,9 +100,10 @@ TEST(AdrcByHand, FirstStepWithRobustAdaptiveAndEsoZeroed) {
 }
 
 TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
-  JointControlParams p;  // Table 1 / note defaults
-  p.adapt_gain = 1.0;    // large, so theta after one step is visible
-  p.eso_ramp_s = 0.0;    // full bandwidth from the first step
+  JointControlParams p;       // Table 1 / note defaults
+  p.adapt_gain = 1.0;         // large, so theta after one step is visible
+  p.eso_ramp_s = 0.0;         // full bandwidth from the first step
+  p.torque_fb_start_s = 0.0;  // the split torque feedback from the first step
   AdrcController c(p);
   c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
   const ControlOutput o1 = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
@@ -169,6 +171,23 @@ TEST(AdrcByHand, EsoBandwidthRampStartsAtOneFifth) {
   c.step({1e-4, 0.0}, {0.0, 0.0, 0.0});
   EXPECT_NEAR(c.eso().x3(), 1e-3 * 80.0 * 80.0 * 80.0 * 1e-4, 1e-14);
   EXPECT_NEAR(c.eso().x1(), 1e-3 * 3.0 * 80.0 * 1e-4, 1e-18);
+}
+
+// For torque_fb_start_s after start the sensed torque is fed back whole.
+TEST(AdrcByHand, TorqueFeedbackIsWholeDuringTheStart) {
+  JointControlParams p;  // torque_fb_start_s = 0.3
+  p.rho_f_nm = p.rho_n_nm = p.adapt_gain = 0.0;
+  p.eso_omega0_rad_s = 1.0;
+  AdrcController whole(p);
+  p.torque_fb_start_s = 0.0;
+  AdrcController split(p);
+  for (AdrcController* c : {&whole, &split}) c->reset({0.0, 0.2}, {0.0, 0.0, 0.0});
+  const ControlOutput a = whole.step({0.0, 0.3}, {0.0, 0.0, 0.0});
+  const ControlOutput b = split.step({0.0, 0.3}, {0.0, 0.0, 0.0});
+  // Same law but for the torque feedback: 0.3/100 whole against the split.
+  const double lp = 0.2 / 100.0 + Alpha(1.5, 1e-3) * (0.3 / 100.0 - 0.2 / 100.0);
+  EXPECT_NEAR(a.tau_command_nm - b.tau_command_nm, 0.3 / 100.0 - (0.7 * 0.3 / 100.0 + 0.3 * lp),
+              1e-15);
 }
 
 TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {

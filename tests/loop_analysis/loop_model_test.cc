@@ -41,6 +41,7 @@ control::JointControlParams TestParams() {
   control::JointControlParams p;  // the declared defaults (condition one)
   p.eso_ramp_s = 0.0;             // the model describes the loop after its start
   p.adapt_gain = 0.0;             // adaptation (K h = 1e-7 per step) is not modelled
+  p.torque_fb_start_s = 0.0;      // nor the start rule
   return p;
 }
 

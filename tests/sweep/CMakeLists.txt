@@ -22,9 +22,11 @@ add_test(NAME sweep.jobs_agree
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs_agree.sh ${_lab} ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.check_criteria sweep.jobs_agree PROPERTIES TIMEOUT 300)
 # Issue 8's acceptance: the whole family, 3 situations x 3 controllers x 120 s,
-# then --check. Long (minutes): run alone with `ctest -L family`. Expected to
-# FAIL while the control law is being redesigned (README, "The module family").
+# then --check against config/family/known_failures.txt (each with its reason;
+# a listed one that passes fails too). Long (minutes): run alone with
+# `ctest -L family`; tools/run-tests.sh runs it as its own step.
 add_test(NAME family.sweep_check
          COMMAND ${_lab} sweep --family ${PROJECT_SOURCE_DIR}/config/family --check --quiet
+                 --known-failures ${PROJECT_SOURCE_DIR}/config/family/known_failures.txt
                  --out ${CMAKE_CURRENT_BINARY_DIR}/family_sweep)
 set_tests_properties(family.sweep_check PROPERTIES LABELS family TIMEOUT 1800 RUN_SERIAL TRUE)

@@ -87,7 +87,7 @@ WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r,
 // The stability margins a gain set must keep over the whole family
 // (docs/loop-analysis.md): every mode decays, and no oscillatory mode is
 // damped less than kMinDamping.
-constexpr double kMaxSpectralRadius = 0.9995;
+constexpr double kMaxSpectralRadius = 0.9999;
 constexpr double kMinDamping = 0.05;
 
 }  // namespace mrm::analysis

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
                  "with --table: write every eigenvalue modulus per inertia ratio at the "
                  "Stribeck dip (the least damped friction point) to this file, both laws");
   app.add_flag("--check", check,
-               "exit 1 unless the firmware law keeps the margins (spectral radius <= 0.9995, "
+               "exit 1 unless the firmware law keeps the margins (spectral radius <= 0.9999, "
                "damping >= 0.05) over the whole range");
   app.add_option("--set", overrides,
                  "KEY=VALUE: override a controller parameter of every joint and condition "

@@ -54,6 +54,7 @@ nlohmann::json joint_metrics_json(const sim::JointMetrics& m) {
       {"osc_rms_rad_s", m.osc_rms_rad_s},
       {"osc_window_s", m.osc_window_s},
       {"osc_quiet_rms_rad_s", m.osc_quiet_rms_rad_s},
+      {"eso_disturbance_corr", m.eso_disturbance_corr},
       {"events", events},
   };
 }

@@ -60,9 +60,13 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
               "evaluate the acceptance criteria on the summary: PASS/FAIL per bench, situation, "
               "joint; exit 1 on any FAIL");
   s->add_option("--osc-bound", o->check_options.osc_bound_rad_s,
-                "--check (a): largest ADRC osc_rms_rad_s allowed, rad/s")
+                "--check (a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  s->add_option("--known-failures", o->check_options.known_failures,
+                "--check: file of known failures ('bench situation joint criterion  # reason'), "
+                "reported KNOWN; a listed one that passes fails the check")
+      ->check(CLI::ExistingFile);
   c.sweep = s;
 
   CLI::App* k = app->add_subcommand(
@@ -73,9 +77,13 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
       ->required()
       ->check(CLI::ExistingFile);
   k->add_option("--osc-bound", o->check_options.osc_bound_rad_s,
-                "(a): largest ADRC osc_rms_rad_s allowed, rad/s")
+                "(a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  k->add_option("--known-failures", o->check_options.known_failures,
+                "file of known failures ('bench situation joint criterion  # reason'), reported "
+                "KNOWN; a listed one that passes fails the check")
+      ->check(CLI::ExistingFile);
   k->add_option("--reference", o->check_options.reference,
                 "the reference bench's path (default: the one the sweep marked)");
   c.check = k;

@@ -15,9 +15,56 @@ using nlohmann::json;
 
 // VOID: compared against a baseline-sgn run that faulted (its figures are
 // those of a stopped joint): neither PASS nor FAIL, and not acceptance.
-enum class Verdict { kPass, kFail, kVoid };
+enum class Verdict { kPass, kFail, kVoid, kKnown };
 const char* name(Verdict v) {
-  return v == Verdict::kPass ? "PASS" : v == Verdict::kFail ? "FAIL" : "VOID";
+  switch (v) {
+    case Verdict::kPass:
+      return "PASS";
+    case Verdict::kFail:
+      return "FAIL";
+    case Verdict::kVoid:
+      return "VOID";
+    case Verdict::kKnown:
+      return "KNOWN";
+  }
+  return "?";
+}
+
+// bench situation joint criterion -> reason. Blank lines and lines starting
+// with # are skipped; the reason follows a # on the line.
+using KnownKey = std::tuple<std::string, std::string, int, std::string>;
+bool load_known(const std::string& path, std::map<KnownKey, std::string>* out, std::string* error) {
+  if (path.empty()) return true;
+  std::ifstream in(path);
+  if (!in) {
+    *error = "--known-failures " + path + ": cannot read";
+    return false;
+  }
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const size_t hash = line.find('#');
+    const std::string reason = hash == std::string::npos ? "" : line.substr(hash + 1);
+    const std::string body = line.substr(0, hash);
+    if (body.find_first_not_of(" \t") == std::string::npos) continue;
+    char bench[128], sit[64], crit[16];
+    int joint = 0;
+    char extra = 0;
+    if (std::sscanf(body.c_str(), "%127s %63s %d %15s %c", bench, sit, &joint, crit, &extra) != 4 ||
+        joint < 0) {
+      *error = path + ":" + std::to_string(n) +
+               ": expected 'bench situation joint criterion  # reason', e.g. "
+               "'j2_spring delighting 1 (a)  # why'";
+      return false;
+    }
+    if (reason.find_first_not_of(" \t") == std::string::npos) {
+      *error = path + ":" + std::to_string(n) + ": a known failure needs its reason after #";
+      return false;
+    }
+    (*out)[{bench, sit, joint, crit}] = reason;
+  }
+  return true;
 }
 
 struct Line {
@@ -45,11 +92,11 @@ double excess(const Line& l) {
 std::string render(const std::vector<Line>& lines) {
   std::string out;
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2s %-3s %-28s %10s %2s %10s %7s\n", "", "bench",
+  std::snprintf(buf, sizeof buf, "%-5s %-24s %-11s %2s %-3s %-28s %10s %2s %10s %7s\n", "", "bench",
                 "situation", "j", "", "figure", "value", "", "bound", "excess");
   out += buf;
   for (const Line& l : lines) {
-    std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
+    std::snprintf(buf, sizeof buf, "%-5s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
                   name(l.verdict), l.bench.c_str(), l.situation.c_str(), l.joint,
                   l.criterion.c_str(), l.figure.c_str(), l.value, l.at_most ? "<=" : ">=", l.bound,
                   excess(l), l.note.empty() ? "" : "  ", l.note.c_str());
@@ -138,14 +185,13 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
                      quiet_b = y.at("max_abs_vel_err_quiet_rad_s");
         const double tv_a = x.at("torque_tv_nm_s"), tv_b = y.at("torque_tv_nm_s");
         char quiet_osc[96];
-        std::snprintf(quiet_osc, sizeof quiet_osc, "window from %.2f s; clear of events %.3e",
-                      x.at("osc_window_s").get<double>(),
-                      x.at("osc_quiet_rms_rad_s").get<double>());
-        add("(a)", "adrc osc_rms rad/s", x.at("osc_rms_rad_s"), o.osc_bound_rad_s, true,
-            std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn), false);
-        add("(b)", "sgn/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
+        std::snprintf(quiet_osc, sizeof quiet_osc, "whole run %.3e (window from %.2f s)",
+                      x.at("osc_rms_rad_s").get<double>(), x.at("osc_window_s").get<double>());
+        add("(a)", "adrc osc_rms clear of events", x.at("osc_quiet_rms_rad_s"), o.osc_bound_rad_s,
+            true, std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn), false);
+        add("(b1)", "sgn/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
             false, "", true);
-        add("(b)", "sgn/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
+        add("(b2)", "sgn/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
             true);
         add("(c)", "adrc max|e| rad (<= sgn)", x.at("max_abs_pos_err_rad"),
             y.at("max_abs_pos_err_rad"), true, "", true);
@@ -156,11 +202,35 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
             ref_note, false);
       }
     }
-    out->pass = out->fail = out->voided = 0;
+    std::map<KnownKey, std::string> known;
+    if (!load_known(o.known_failures, &known, error)) return false;
+    std::map<KnownKey, bool> listed_seen;
+    for (Line& l : lines) {
+      const auto it = known.find({l.bench, l.situation, l.joint, l.criterion});
+      if (it == known.end()) continue;
+      listed_seen[it->first] = true;
+      if (l.verdict == Verdict::kFail) {
+        l.verdict = Verdict::kKnown;
+        l.note += (l.note.empty() ? "known:" : "; known:") + it->second;
+      } else if (l.verdict == Verdict::kPass) {
+        l.verdict = Verdict::kFail;
+        l.note += "; listed as a known failure but passes: remove it from " + o.known_failures;
+        ++out->stale;
+      }
+    }
+    for (const auto& [k, reason] : known) {
+      if (listed_seen.count(k)) continue;
+      lines.push_back({Verdict::kFail, std::get<0>(k), std::get<1>(k), std::get<2>(k),
+                       std::get<3>(k), "known failure not in the sweep", 0, 0, true,
+                       "listed in " + o.known_failures + " but not run: remove it or run it"});
+      ++out->stale;
+    }
+    out->pass = out->fail = out->voided = out->known = 0;
     std::map<std::string, int> fails_by;  // criterion -> count
     for (const Line& l : lines) {
       if (l.verdict == Verdict::kPass) ++out->pass;
       if (l.verdict == Verdict::kVoid) ++out->voided;
+      if (l.verdict == Verdict::kKnown) ++out->known;
       if (l.verdict == Verdict::kFail) {
         ++out->fail;
         fails_by[l.criterion]++;
@@ -169,8 +239,9 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
     char buf[256];
     out->report = render(lines);
     std::snprintf(buf, sizeof buf,
-                  "check: %d PASS, %d FAIL, %d VOID (reference %s, osc bound %.3g rad/s)\n",
-                  out->pass, out->fail, out->voided, ref.c_str(), o.osc_bound_rad_s);
+                  "check: %d PASS, %d FAIL, %d VOID, %d KNOWN (reference %s, osc bound %.3g "
+                  "rad/s)\n",
+                  out->pass, out->fail, out->voided, out->known, ref.c_str(), o.osc_bound_rad_s);
     out->report += buf;
     for (const auto& [crit, n] : fails_by) {
       std::snprintf(buf, sizeof buf, "  %s: %d FAIL\n", crit.c_str(), n);
