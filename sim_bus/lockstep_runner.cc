@@ -95,7 +95,30 @@ RunResult run_lockstep(const RunSpec& spec) {
   res.realtime_factor = res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0;
   res.endpoint = endpoint.counters();
   for (auto& j : joints) res.modules.push_back(j->counters());
+  res.anomalies = bus_anomalies(res.modules, res.endpoint);
   return res;
+}
+
+std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
+    const std::vector<module::ModuleCounters>& modules, const EndpointCounters& e) {
+  std::map<std::string, std::map<std::string, uint64_t>> a;
+  for (size_t i = 0; i < modules.size(); ++i) {
+    const module::ModuleCounters& c = modules[i];
+    a["joint" + std::to_string(i + 1)] = {{"held_cycles", c.held_cycles},
+                                          {"late", c.late},
+                                          {"rejected_frames", c.rejected_frames},
+                                          {"tx_failures", c.tx_failures},
+                                          {"faults", c.faults},
+                                          {"rx_overflow", 0},
+                                          {"tx_queue_full", 0},
+                                          {"tx_errors", 0},
+                                          {"bus_off", 0}};
+  }
+  a["sim"] = {{"late", e.late},         {"rejected", e.rejected},
+              {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},
+              {"lockstep_timeouts", 0}, {"tx_fail", 0},
+              {"rx_overflow", 0}};
+  return a;
 }
 
 }  // namespace mrm::sim

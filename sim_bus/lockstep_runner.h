@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,17 @@ struct RunResult {
   std::vector<std::string> warnings;
   EndpointCounters endpoint;                    // the simulated amplifier's view
   std::vector<module::ModuleCounters> modules;  // each joint module's counters
+  // Every count of something that should not happen on a clean lock-step run,
+  // by process ("joint1", ..., "sim"): all zero in-process and on a faithful
+  // bus run (bus_anomalies() fills the in-process ones; mrm-lab --bus reads the
+  // processes' stats). Written to metrics.json.
+  std::map<std::string, std::map<std::string, uint64_t>> anomalies;
 };
+
+// The anomaly counters of a run from its modules' and endpoint's counters;
+// the counters only a bus has (socket overflows, lock-step timeouts, ...) are 0.
+std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
+    const std::vector<module::ModuleCounters>& modules, const EndpointCounters& endpoint);
 
 // The firmware configuration of joint i (0-based) for a run: what mrm-joint
 // builds from the same files.

@@ -9,6 +9,9 @@ foreach(_sit delighting sadness fusion)
 endforeach()
 add_test(NAME trace.malformed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/malformed_test.sh ${_trace} ${_data})
+add_test(NAME trace.resim_driver
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resim_driver_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
+set_tests_properties(trace.resim_driver PROPERTIES TIMEOUT 60)
 add_test(NAME trace.busload
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/busload_test.sh ${_trace} ${_data})
 add_test(NAME trace.record_readers

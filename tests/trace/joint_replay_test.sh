@@ -21,7 +21,7 @@ cd "$tmp"
 # A big receive buffer: under UML candump falls behind and the kernel drops
 # frames for it (-d writes DROPCOUNT lines, which the parser skips).
 candump -d -r 8388608 -L vcan0 > live.log & dump=\$!
-"$joint" --joint 1 --can vcan0 --situation $sit --controller adrc > joint1.out 2>&1 & j1=\$!
+"$joint" --joint 1 --can vcan0 --situation $sit --controller adrc --stats joint1.json > joint1.out 2>&1 & j1=\$!
 # The joint announces itself (heartbeat 0x701) once it is up: only then replay.
 timeout 30 candump -n 1 vcan0,701:7FF > /dev/null || exit 13
 # -t -g 3: one frame every 3 ms instead of the log's timing. Under UML the
@@ -40,16 +40,19 @@ rc=$?
 [[ $rc -eq 77 || $rc -eq 2 ]] && { echo "SKIP: no vcan (with-vcan exit $rc)"; exit 77; }
 [[ $rc -eq 0 ]] || { echo "FAIL: inner script exit $rc"; cat "$tmp"/joint*.out; exit 1; }
 cat "$tmp"/joint*.out
-# Frames lost to an overloaded machine (the joint's or candump's socket
-# overflowed: the joint counts them as held cycles / stale counters) make the
-# comparison meaningless; that is the host's fault, not the firmware's: skip.
+# Frames lost on the way (candump's or the joint's socket overflowed) would
+# make the comparison meaningless: that must not happen with these buffers,
+# so it fails, with the counts, rather than hiding as a skip. A lagging joint,
+# held cycles and late samples are not losses: resim models them from the
+# recording and compares its counters with the joint's own (--joint-stats).
 want=$(grep -c ' 080#' "$tmp/inputs.log"); got=$(grep -c ' 080#' "$tmp/live.log")
-if [[ $want -ne $got ]] || grep -qE 'held=[1-9]|stale=[1-9]' "$tmp/joint1.out"; then
-  echo "SKIP: frames were lost under load (candump has $got of $want SYNC frames;"
-  echo "      $(grep -oE 'held=[0-9]+|stale=[0-9]+' "$tmp/joint1.out" | tr '\n' ' ')); load: $(cut -d' ' -f1-3 /proc/loadavg)"
-  exit 77
+if [[ $want -ne $got ]] || grep -q DROPCOUNT "$tmp/live.log" || grep -qE 'rx_overflow=[1-9]' "$tmp/joint1.out"; then
+  echo "FAIL: frames were lost: candump has $got of $want SYNC frames, $(grep -c DROPCOUNT "$tmp/live.log") DROPCOUNT lines;"
+  echo "      joint: $(grep -oE 'rx_overflow=[0-9]+|stale=[0-9]+' "$tmp/joint1.out" | tr '\n' ' '); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  cp "$tmp/live.log" /tmp/trace_joint_replay_failed.log; echo "kept /tmp/trace_joint_replay_failed.log"
+  exit 1
 fi
-"$trace" resim "$tmp/live.log" --situation "$sit" --controller adrc --joint 1
+"$trace" resim "$tmp/live.log" --situation "$sit" --controller adrc --joint 1 --joint-stats "$tmp/joint1.json"
 rc=$?
-[[ $rc -eq 0 ]] || { echo "FAIL: the live joints' commands differ from resim"; cp "$tmp/live.log" /tmp/trace_joint_replay_failed.log; echo "kept /tmp/trace_joint_replay_failed.log"; }
+[[ $rc -eq 0 ]] || { echo "FAIL: the live joint's frames or counters differ from resim"; cp "$tmp/live.log" /tmp/trace_joint_replay_failed.log; cp "$tmp/joint1.json" /tmp/trace_joint_replay_failed.json; echo "kept /tmp/trace_joint_replay_failed.log and .json"; }
 exit $rc

@@ -7,16 +7,7 @@ trace=$1 data=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-expect() {  # expect NAME RC PATTERN -- CMD...
-  local name=$1 rc=$2 pat=$3; shift 4
-  "$@" > "$tmp/out" 2>&1
-  local got=$?
-  if [[ $got -ne $rc ]] || ! grep -qE -- "$pat" "$tmp/out"; then
-    echo "FAIL $name: exit $got (want $rc), output:"; cat "$tmp/out"; fail=1
-  else
-    echo "ok   $name: $(grep -E -- "$pat" "$tmp/out" | head -1)"
-  fi
-}
+source "$(dirname "$0")/expect.sh"
 head -n 20 "$data/delighting_adrc.log" > "$tmp/good.log"
 { head -n 6 "$tmp/good.log"; echo "(1700000000.000900) vcan0 080#0100000G"; tail -n +7 "$tmp/good.log"; } > "$tmp/badhex.log"
 expect bad_hex 2 'badhex.log:7:' -- "$trace" decode "$tmp/badhex.log"

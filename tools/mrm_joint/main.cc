@@ -107,22 +107,27 @@ nlohmann::json timing_json(const mrm::joint::LoopStats& s, int64_t period_ns) {
           {"busy", stage_json(s.busy)}};
 }
 
-void print_counters(const mrm::module::JointModule& m, FILE* out) {
+// The socket's own counts: frames the kernel dropped for us (SO_RXQ_OVFL),
+// sends it refused, bus-off events.
+void print_counters(const mrm::module::JointModule& m, const mrm::CanCounters& p, FILE* out) {
   const mrm::module::ModuleCounters& c = m.counters();
-  std::fprintf(
-      out,
-      "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
-      "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu\n",
-      m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
-      (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
-      (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
-      (unsigned long long)c.bad_length, (unsigned long long)c.stale,
-      (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id, (unsigned long long)c.late,
-      (unsigned long long)c.commands_sent, (unsigned long long)c.tx_failures);
+  std::fprintf(out,
+               "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
+               "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu "
+               "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu\n",
+               m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
+               (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
+               (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
+               (unsigned long long)c.bad_length, (unsigned long long)c.stale,
+               (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
+               (unsigned long long)c.late, (unsigned long long)c.commands_sent,
+               (unsigned long long)c.tx_failures, (unsigned long long)p.rx_overflow,
+               (unsigned long long)p.tx_queue_full, (unsigned long long)p.tx_errors,
+               (unsigned long long)p.bus_off);
 }
 
 bool write_stats(const std::string& path, const mrm::module::JointModule& m,
-                 const mrm::joint::RealtimeLoop* loop) {
+                 const mrm::CanCounters& p, const mrm::joint::RealtimeLoop* loop) {
   const mrm::module::ModuleCounters& c = m.counters();
   nlohmann::json j = {{"joint", m.node()},
                       {"drive_state", mrm::to_string(m.drive_state())},
@@ -141,6 +146,10 @@ bool write_stats(const std::string& path, const mrm::module::JointModule& m,
                       {"faults", c.faults},
                       {"syncs", c.syncs},
                       {"local_ticks", c.local_ticks},
+                      {"rx_overflow", p.rx_overflow},
+                      {"tx_queue_full", p.tx_queue_full},
+                      {"tx_errors", p.tx_errors},
+                      {"bus_off", p.bus_off},
                       {"mode", loop ? "realtime" : "lockstep"}};
   if (loop) j["timing"] = timing_json(loop->stats(), loop->options().period_ns);
   std::ofstream f(path + ".tmp");
@@ -299,7 +308,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
     rc = 1;
   }
-  print_counters(module, stderr);
+  const mrm::CanCounters port_counters = port->counters();
+  print_counters(module, port_counters, stderr);
   if (loop) {
     char who[32];
     std::snprintf(who, sizeof who, "mrm-joint %d", joint);
@@ -309,7 +319,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-joint %d: telemetry dropped %llu samples (ring full)\n", joint,
                  (unsigned long long)telemetry.dropped());
   }
-  if (!stats_path.empty() && !write_stats(stats_path, module, loop.get())) {
+  if (!stats_path.empty() && !write_stats(stats_path, module, port_counters, loop.get())) {
     std::fprintf(stderr, "mrm-joint: cannot write %s\n", stats_path.c_str());
     rc = 1;
   }

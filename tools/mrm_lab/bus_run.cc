@@ -8,6 +8,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,8 @@
 #include <sstream>
 #include <thread>
 #include <vector>
+
+#include "tools/common/config_loader.h"
 
 namespace mrm::lab {
 
@@ -148,6 +151,41 @@ bool merge_x3(const std::string& sim_csv, const std::vector<std::string>& joint_
   return true;
 }
 
+// The first line where two files differ (1-based; 0: identical; -1: unreadable).
+long first_difference(const std::string& a, const std::string& b) {
+  std::ifstream fa(a), fb(b);
+  if (!fa || !fb) return -1;
+  std::string la, lb;
+  for (long n = 1;; ++n) {
+    const bool ga = static_cast<bool>(std::getline(fa, la));
+    const bool gb = static_cast<bool>(std::getline(fb, lb));
+    if (!ga && !gb) return 0;
+    if (ga != gb || la != lb) return n;
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Every nonzero count of a process's stats that a clean lock-step run never
+// has, into *anomalies and one warning each.
+void take_anomalies(const std::string& who, const nlohmann::json& stats,
+                    const std::vector<std::string>& keys,
+                    std::map<std::string, uint64_t>* anomalies,
+                    std::vector<std::string>* warnings) {
+  for (const std::string& k : keys) {
+    const uint64_t v =
+        stats.contains(k) && stats[k].is_number_unsigned() ? stats[k].get<uint64_t>() : 0;
+    (*anomalies)[k] = v;
+    if (!stats.contains(k)) warnings->push_back(who + ": its stats have no " + k);
+    if (v) warnings->push_back(who + ": " + k + " = " + std::to_string(v));
+  }
+}
+
 }  // namespace
 
 bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::string* error);
@@ -170,9 +208,35 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   fs::create_directories(work, ec);
   std::vector<pid_t> joints;
   std::vector<std::string> logs;
+  // The whole bus, recorded (candump format) so that `mrm-trace resim` can
+  // replay each joint when a run differs; MRM_LAB_CANDUMP=0 turns it off.
+  const char* want_dump = std::getenv("MRM_LAB_CANDUMP");
+  const bool record = !(want_dump && std::string(want_dump) == "0");
+  const std::string bus_log = work + "/bus.log";
+  pid_t recorder = -1;
   auto cleanup = [&] {
     for (pid_t p : joints) stop(p);
+    stop(recorder);
   };
+  if (record) {
+    recorder = spawn({spec.bin_dir + "/mrm-trace", "record", "--can", spec.iface, "--out", bus_log},
+                     work + "/record.log");
+    if (recorder < 0) {
+      *error = std::string("cannot start mrm-trace record: fork: ") + std::strerror(errno);
+      return false;
+    }
+    // It opens its socket before it creates the file: wait for that, so the
+    // recording starts before the first frame of the run.
+    for (int i = 0; i < 500 && !fs::exists(bus_log + ".tmp"); ++i) {
+      int st = 0;
+      if (waitpid(recorder, &st, WNOHANG) == recorder) {
+        recorder = -1;
+        *error = "mrm-trace record exited at once:" + tail(work + "/record.log");
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   for (int i = 1; i <= spec.joints; ++i) {
     const std::string log = work + "/joint" + std::to_string(i) + ".csv";
     logs.push_back(log);
@@ -281,12 +345,16 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     result->wall_s = j["wall_s"];
     result->seed = j["seed"];
   }
-  // What each process counted: a fault, a held cycle or a lock-step timeout
-  // means the run was not the clean lock-step it claims to be.
+  // What each process counted. Anything a clean lock-step run never has is
+  // an anomaly: warned, written to metrics.json, and the work folder stays.
+  const std::vector<std::string> joint_keys = {"held_cycles",   "late",      "rejected_frames",
+                                               "tx_failures",   "faults",    "rx_overflow",
+                                               "tx_queue_full", "tx_errors", "bus_off"};
   for (int i = 1; i <= spec.joints; ++i) {
+    const std::string who = "joint" + std::to_string(i);
     std::ifstream jf(work + "/joint" + std::to_string(i) + ".json");
     const nlohmann::json j = nlohmann::json::parse(jf, nullptr, false);
-    if (j.is_discarded()) {
+    if (j.is_discarded() || !j.is_object()) {
       result->warnings.push_back("joint " + std::to_string(i) + ": no stats written");
       continue;
     }
@@ -294,24 +362,73 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
       result->warnings.push_back("joint " + std::to_string(i) + " ended in fault " +
                                  j.value("fault", std::string("?")));
     }
-    if (j.value("held_cycles", 0) > 0 || j.value("rejected_frames", 0) > 0) {
-      result->warnings.push_back(
-          "joint " + std::to_string(i) + ": " + std::to_string(j.value("held_cycles", 0)) +
-          " held cycles, " + std::to_string(j.value("rejected_frames", 0)) + " rejected frames");
-    }
+    take_anomalies(who, j, joint_keys, &result->anomalies[who], &result->warnings);
   }
   {
     std::ifstream sf(work + "/sim.json");
     const nlohmann::json j = nlohmann::json::parse(sf, nullptr, false);
-    if (!j.is_discarded() && (j.value("lockstep_timeouts", 0) > 0 || j.value("missed", 0) > 0 ||
-                              j.value("watchdog_trips", 0) > 0)) {
-      result->warnings.push_back(
-          "mrm-sim: " + std::to_string(j.value("lockstep_timeouts", 0)) + " lock-step timeouts, " +
-          std::to_string(j.value("missed", 0)) + " missed commands, " +
-          std::to_string(j.value("watchdog_trips", 0)) + " amplifier watchdog trips");
+    if (j.is_discarded() || !j.is_object()) {
+      result->warnings.push_back("mrm-sim: no stats written");
+    } else {
+      take_anomalies("sim", j,
+                     {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts",
+                      "tx_fail", "rx_overflow"},
+                     &result->anomalies["sim"], &result->warnings);
     }
   }
-  if (result->warnings.empty()) fs::remove_all(work, ec);  // keep the evidence otherwise
+  if (record) {
+    // "mrm-trace record: N frames to F (D dropped by the kernel)"
+    const std::string rl = read_text(work + "/record.log");
+    unsigned long long frames = 0, dropped = 0;
+    const size_t at = rl.find("mrm-trace record: ");
+    if (at == std::string::npos || !fs::exists(bus_log) ||
+        std::sscanf(rl.c_str() + at, "mrm-trace record: %llu frames to %*s (%llu dropped", &frames,
+                    &dropped) != 2) {
+      result->warnings.push_back("the bus recording failed:" + tail(work + "/record.log"));
+    } else if (dropped) {
+      result->warnings.push_back("the bus recording lost " + std::to_string(dropped) +
+                                 " frames (kernel drops)");
+    }
+  }
+  // The in-process run of the same bench (a fraction of a second): the bus
+  // run must equal it, cycle for cycle.
+  {
+    sim::BenchConfig bench;
+    std::string cfg_error;
+    const sim::Situation* sit =
+        config::load_bench_situation(spec.config_path, spec.situation, &bench, &cfg_error);
+    control::ControllerKind kind;
+    if (!sit || !control::parse_controller_kind(spec.controller.c_str(), &kind)) {
+      result->warnings.push_back("no in-process reference: " + cfg_error);
+    } else {
+      sim::RunSpec ref;
+      ref.bench = &bench;
+      ref.situation = sit;
+      ref.controller = kind;
+      ref.seed = spec.seed ? spec.seed : sit->seed;
+      ref.duration_s = spec.duration_s;
+      ref.csv_path = work + "/inproc.csv";
+      const sim::RunResult r = sim::run_lockstep(ref);
+      const long line =
+          r.ok ? first_difference(ref.csv_path, spec.out_dir + "/" + tag + ".csv") : -1;
+      if (line != 0) {
+        std::string w = line < 0 ? "cannot compare with the in-process run"
+                                 : "DIFFERS from the in-process run from cycle " +
+                                       std::to_string(line - 2) + " on (CSV line " +
+                                       std::to_string(line) + ")";
+        if (record) {
+          w += "; replay each joint: mrm-trace resim " + bus_log + " --config " + spec.config_path +
+               " --situation " + spec.situation + " --controller " + spec.controller + " --joint N";
+        }
+        result->warnings.push_back(w);
+      }
+    }
+  }
+  if (result->warnings.empty()) {
+    fs::remove_all(work, ec);
+  } else {
+    result->warnings.push_back("kept " + work);  // the evidence
+  }
   return true;
 }
 

@@ -84,6 +84,7 @@ bool write_metrics_json(const std::string& path, const std::vector<sim::RunResul
           {"substeps_per_cycle", ctx.bench->plant.substeps_per_cycle},
           {"bus", ctx.bus},
           {"warnings", r.warnings},
+          {"anomalies", r.anomalies},
           {"bench", ctx.bench->source},
       });
       list.push_back(row);

@@ -237,17 +237,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   const mrm::sim::EndpointCounters& c = endpoint.counters();
+  const mrm::CanCounters pc = port->counters();
   std::fprintf(
       stderr,
       "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
       "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
-      "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu\n",
+      "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu rx_overflow=%llu "
+      "bus_off=%llu\n",
       (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
       (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
       (unsigned long long)c.bad_length, (unsigned long long)c.stale,
       (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id, (unsigned long long)c.late,
       (unsigned long long)c.missed, (unsigned long long)c.watchdog_trips,
-      (unsigned long long)timeouts, (unsigned long long)overruns, (unsigned long long)tx_fail);
+      (unsigned long long)timeouts, (unsigned long long)overruns, (unsigned long long)tx_fail,
+      (unsigned long long)pc.rx_overflow, (unsigned long long)pc.bus_off);
   if (!stats_path.empty()) {
     nlohmann::json j = {{"cycles", k},
                         {"commands_ok", c.commands_ok},
@@ -263,6 +266,8 @@ int main(int argc, char** argv) {
                         {"lockstep_timeouts", timeouts},
                         {"realtime_overruns", overruns},
                         {"tx_fail", tx_fail},
+                        {"rx_overflow", pc.rx_overflow},
+                        {"bus_off", pc.bus_off},
                         {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";

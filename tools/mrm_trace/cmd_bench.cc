@@ -1,4 +1,5 @@
 // mrm-trace analyze / resim: a trace against the bench it was recorded on.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -196,6 +197,25 @@ int run_resim(const ResimArgs& a) {
                  bench.plant.n);
     return 2;
   }
+  // The live joint's own count of what happened to it (mrm-joint --stats).
+  nlohmann::json live;
+  if (!a.joint_stats.empty()) {
+    if (!a.joint) {
+      std::fprintf(stderr, "mrm-trace resim: --joint-stats needs --joint (whose stats they are)\n");
+      return 2;
+    }
+    std::ifstream f(a.joint_stats);
+    live = nlohmann::json::parse(f, nullptr, false);
+    for (const char* k : {"held_cycles", "late", "rejected_frames", "faults"}) {
+      if (live.is_discarded() || !live.is_object() || !live.contains(k) ||
+          !live[k].is_number_unsigned()) {
+        std::fprintf(
+            stderr, "mrm-trace resim: --joint-stats %s: %s\n", a.joint_stats.c_str(),
+            live.is_discarded() ? "not JSON" : (std::string("no unsigned \"") + k + "\"").c_str());
+        return 2;
+      }
+    }
+  }
   std::string text, error;
   if (!read_input(a.file, &text, &error)) {
     std::fprintf(stderr, "mrm-trace resim: %s\n", error.c_str());
@@ -221,24 +241,68 @@ int run_resim(const ResimArgs& a) {
       all_same = false;
       continue;
     }
-    if (r.identical()) {
+    const module::ModuleCounters& c = r.counters;
+    // The counters, against what the recording shows (STATUS page 0 carries
+    // held and rejected, saturated at 255; EMCY the faults) and, when given,
+    // against the live joint's own final counts.
+    std::string counters_line;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "  resim counters: held=%llu late=%llu rejected=%llu faults=%llu (driver model: "
+                  "%llu held at the sensor deadline, %llu SYNC timeouts)\n"
+                  "  recording: %llu STATUS (last: held=%u rejected=%u), %llu fault EMCY; resim "
+                  "sent %llu STATUS, %llu EMCY\n",
+                  (unsigned long long)c.held_cycles, (unsigned long long)c.late,
+                  (unsigned long long)c.rejected_frames, (unsigned long long)c.faults,
+                  (unsigned long long)r.driver_held, (unsigned long long)r.driver_sync_timeouts,
+                  (unsigned long long)r.recorded_status, r.recorded_last_held,
+                  r.recorded_last_rejected, (unsigned long long)r.recorded_fault_emcy,
+                  (unsigned long long)r.produced_status, (unsigned long long)r.produced_emcy);
+    counters_line = buf;
+    bool counters_ok = r.status_differing == 0 && r.emcy_differing == 0;
+    if (r.recorded_fault_emcy != c.faults) {
+      std::snprintf(buf, sizeof buf,
+                    "  faults differ: the recording has %llu fault EMCY, resim %llu faults\n",
+                    (unsigned long long)r.recorded_fault_emcy, (unsigned long long)c.faults);
+      counters_line += buf;
+      counters_ok = false;
+    }
+    if (!live.is_null()) {
+      const uint64_t lh = live["held_cycles"], ll = live["late"], lr = live["rejected_frames"],
+                     lf = live["faults"];
+      const bool same_live =
+          lh == c.held_cycles && ll == c.late && lr == c.rejected_frames && lf == c.faults;
+      std::snprintf(buf, sizeof buf,
+                    "  live joint (%s): held=%llu late=%llu rejected=%llu faults=%llu: %s\n",
+                    a.joint_stats.c_str(), (unsigned long long)lh, (unsigned long long)ll,
+                    (unsigned long long)lr, (unsigned long long)lf,
+                    same_live ? "the same" : "DIFFERENT from resim's");
+      counters_line += buf;
+      counters_ok = counters_ok && same_live;
+    }
+    if (r.identical() && counters_ok) {
       std::printf(
           "joint %d (%s, %s): identical: %llu COMMAND frames recorded, %llu re-simulated, "
-          "0 differences\n",
+          "0 differences\n%s",
           j, a.bench.situation.c_str(), a.bench.controller.c_str(),
-          static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(r.produced));
+          static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(r.produced),
+          counters_line.c_str());
       continue;
     }
     all_same = false;
     std::printf(
         "joint %d (%s, %s): DIFFERENT: %llu of %llu COMMAND frames differ (recorded %llu, "
-        "re-simulated %llu); first at cycle %lld (line %d); max |dtau| %.5f Nm\n%s",
+        "re-simulated %llu); first at cycle %lld (line %d); max |dtau| %.5f Nm; %llu STATUS and "
+        "%llu EMCY differ; %llu driver actions no lock-step driver could take\n%s%s",
         j, a.bench.situation.c_str(), a.bench.controller.c_str(),
         static_cast<unsigned long long>(r.differing),
         static_cast<unsigned long long>(std::max(r.recorded, r.produced)),
         static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(r.produced),
         static_cast<long long>(r.first_diff_cycle), r.first_diff_line, r.max_abs_dtau_nm,
-        r.listing.c_str());
+        static_cast<unsigned long long>(r.status_differing),
+        static_cast<unsigned long long>(r.emcy_differing),
+        static_cast<unsigned long long>(r.driver_anomalies), r.listing.c_str(),
+        counters_line.c_str());
   }
   return all_same ? 0 : 1;
 }
@@ -254,6 +318,10 @@ int run_synth(const SynthArgs& a) {
   spec.controller = kind;
   spec.seed = a.bench.seed;
   spec.duration_s = a.duration_s;
+  spec.late_sensor_cycles = a.late_sensor_cycles;
+  spec.end = a.end == "exit"           ? SynthEnd::kExit
+             : a.end == "sync-timeout" ? SynthEnd::kSyncTimeout
+                                       : SynthEnd::kNone;
   std::string error;
   if (!synth_trace(spec, a.out, &error)) {
     std::fprintf(stderr, "mrm-trace synth: %s\n", error.c_str());

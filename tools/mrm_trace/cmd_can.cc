@@ -36,6 +36,9 @@ int run_record(const RecordArgs& a) {
   SocketCanOptions o;
   o.fd_frames = a.fd;
   o.timestamps = true;
+  // Room for a scheduler stall (user-mode Linux under load) instead of kernel
+  // drops; drops that still happen are counted and printed.
+  o.rcvbuf_bytes = 8 << 20;
   std::string error;
   auto port = SocketCanPort::open(a.iface.c_str(), o, &error);
   if (!port) {

@@ -48,6 +48,7 @@ struct ResimArgs {
   BenchArgs bench;
   int joint = 0;  // 0: every joint of the bench
   bool no_timestamps = false;
+  std::string joint_stats;  // mrm-joint --stats JSON of the recorded joint (needs --joint)
 };
 int run_resim(const ResimArgs& a);
 
@@ -55,6 +56,8 @@ struct SynthArgs {
   std::string out;
   BenchArgs bench;
   double duration_s = 1.0;
+  std::vector<uint32_t> late_sensor_cycles;
+  std::string end = "none";
 };
 int run_synth(const SynthArgs& a);
 

@@ -91,13 +91,19 @@ int main(int argc, char** argv) {
   CLI::App* resimc = app.add_subcommand(
       "resim",
       "Re-run a joint's firmware over the recorded SYNC/NMT/SENSOR frames and compare its "
-      "COMMAND frames with the recorded ones. Exit 0 identical, 1 different.");
+      "COMMAND, EMCY and STATUS frames with the recorded ones; prints the module's counters. "
+      "Exit 0 identical, 1 different.");
   resimc->add_option("file", rs.file, "candump log, or - for stdin")->required();
   add_bench(resimc, &rs.bench, true);
   resimc->add_option("--joint", rs.joint, "joint N (default: every joint of the bench)")
       ->check(CLI::Range(1, 63));
   resimc->add_flag("--no-driver-model", rs.no_timestamps,
                    "do not take the driver's sensor-deadline / SYNC-timeout actions from the log");
+  resimc
+      ->add_option("--joint-stats", rs.joint_stats,
+                   "the recorded joint's mrm-joint --stats JSON: its held, late, rejected and "
+                   "fault counts must equal resim's (needs --joint)")
+      ->check(CLI::ExistingFile);
 
   SynthArgs sy;
   CLI::App* synth = app.add_subcommand(
@@ -109,6 +115,18 @@ int main(int argc, char** argv) {
   synth->add_option("--duration", sy.duration_s, "simulated seconds")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  synth
+      ->add_option("--late-sensor", sy.late_sensor_cycles,
+                   "cycle K's SENSOR frames come after the joints' sensor deadline: they run K "
+                   "on held data first, as mrm-joint's lock-step driver does (repeatable)")
+      ->check(CLI::NonNegativeNumber);
+  synth
+      ->add_option("--end", sy.end,
+                   "what follows the last cycle: none | exit (each joint's amplifier-off as its "
+                   "process stops, 0.5 s later) | sync-timeout (each joint's SYNC-timeout "
+                   "reaction after sync_timeout_s, then the exit)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "exit", "sync-timeout"}));
 
   BusloadArgs bl;
   CLI::App* busload = app.add_subcommand(

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <vector>
 
-#include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
 #include "sim_bus/lockstep_runner.h"
@@ -16,20 +15,38 @@ namespace mrm::trace {
 
 namespace {
 
-struct Cmd {
+struct Out {
   CanFrame frame;
-  uint32_t cycle = 0;  // SYNC counter it answers (the module's, or the log's last SYNC)
-  int line = 0;
+  uint32_t cycle = 0;  // SYNC counter it belongs to (the module's, or the log's last SYNC)
+  int line = 0;        // recorded frames: line in the log
+  int64_t ts_ns = 0;   // recorded frames: stamp in the log
 };
 
-// Catches what the module sends; only its COMMAND frames matter here.
+// One joint's frames that resim compares: COMMAND, STATUS page 0, EMCY.
+struct Streams {
+  std::vector<Out> cmd, status, emcy;
+};
+
+bool is_drive_status(const CanFrame& f, uint8_t node) {
+  StatusMsg s;
+  return decode_status(f, node, &s) == DecodeResult::kOk && s.page == StatusPage::kDrive;
+}
+
+// Catches what the module sends.
 class CapturePort final : public CanPort {
  public:
-  CapturePort(uint32_t command_id, std::vector<Cmd>* out) : id_(command_id), out_(out) {}
+  CapturePort(uint8_t node, Streams* out) : node_(node), out_(out) {}
   void set_module(const module::JointModule* m) { m_ = m; }
   CanTxResult send(const CanFrame& f) noexcept override {
-    if (f.id == id_ && !(f.flags & CanFrame::kFlagExtended))
-      out_->push_back({f, m_->sync_cycle(), 0});
+    if (f.flags & CanFrame::kFlagExtended) return CanTxResult::kOk;
+    const Out o{f, m_->sync_cycle(), 0, 0};
+    if (f.id == command_id(node_)) {
+      out_->cmd.push_back(o);
+    } else if (f.id == emcy_id(node_)) {
+      out_->emcy.push_back(o);
+    } else if (f.id == status_id(node_) && is_drive_status(f, node_)) {
+      out_->status.push_back(o);
+    }
     return CanTxResult::kOk;
   }
   CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
@@ -38,8 +55,8 @@ class CapturePort final : public CanPort {
   CanCounters counters() const noexcept override { return {}; }
 
  private:
-  uint32_t id_;
-  std::vector<Cmd>* out_;
+  uint8_t node_;
+  Streams* out_;
   const module::JointModule* m_ = nullptr;
 };
 
@@ -53,14 +70,37 @@ bool same(const CanFrame& a, const CanFrame& b) {
   return a.len == b.len && a.flags == b.flags && std::memcmp(a.data, b.data, a.len) == 0;
 }
 
+std::string status_text(const Out* o, uint8_t node) {
+  if (!o) return "(none)";
+  StatusMsg s;
+  if (decode_status(o->frame, node, &s) != DecodeResult::kOk) return "(undecodable)";
+  char b[160];
+  std::snprintf(b, sizeof b, "state=%s fault=%s held=%u rejected=%u limits=0x%02X",
+                to_string(s.drive.state), to_string(s.drive.fault), s.drive.missed_cycles,
+                s.drive.rejected_frames, s.drive.active_limits);
+  return b;
+}
+
+bool same_status(const Out& a, const Out& b, uint8_t node) {
+  StatusMsg x, y;
+  if (decode_status(a.frame, node, &x) != DecodeResult::kOk ||
+      decode_status(b.frame, node, &y) != DecodeResult::kOk)
+    return false;
+  return x.drive.state == y.drive.state && x.drive.fault == y.drive.fault &&
+         x.drive.active_limits == y.drive.active_limits &&
+         x.drive.missed_cycles == y.drive.missed_cycles &&
+         x.drive.rejected_frames == y.drive.rejected_frames;
+}
+
 }  // namespace
 
 ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   ResimResult res;
   const uint8_t node = static_cast<uint8_t>(spec.joint);
-  const uint32_t cmd_id = command_id(node), sensor = sensor_id(node);
-  std::vector<Cmd> produced, recorded;
-  CapturePort port(cmd_id, &produced);
+  const uint32_t cmd_id = command_id(node), sensor = sensor_id(node), st_id = status_id(node),
+                 em_id = emcy_id(node);
+  Streams produced, recorded;
+  CapturePort port(node, &produced);
   const module::JointModuleConfig cfg =
       sim::joint_module_config(*spec.bench, *spec.situation, spec.joint - 1, spec.controller);
   module::JointModule m(cfg, &port);
@@ -68,28 +108,93 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   m.boot();
   const module::SafetyParams& safety = spec.bench->safety;
   const int64_t sync_timeout_ns = static_cast<int64_t>(safety.sync_timeout_s * 1e9);
-  int64_t last_sync_ns = 0;
+  const int64_t deadline_ns = static_cast<int64_t>(safety.sensor_deadline_s * 1e9);
+  // Stamps are candump's receive times: the live joint's clock may read a
+  // little differently over a deadline; 1 ms is far below every deadline.
+  const int64_t slack_ns = 1'000'000;
+  char line[320];
+
+  // The latest SYNC the module handled, and the live joint's answer to it.
   bool seen_sync = false, timeout_reported = false;
+  int64_t sync_log_ns = 0;
+  size_t cmds_at_open = 0;  // COMMAND frames the module had sent when that SYNC opened its cycle
+  bool answer_known = false, answered_silently = false, answer_held = false;
+  size_t answer_index = 0;  // index of the answer among the COMMAND frames
   uint32_t log_cycle = 0;
+
+  // After any module action: has the latest cycle run, and did it answer?
+  auto settle_answer = [&] {
+    if (!seen_sync || answer_known || answered_silently || m.cycle_pending()) return;
+    if (produced.cmd.size() > cmds_at_open) {
+      answer_known = true;
+      answer_index = cmds_at_open;
+    } else {
+      answered_silently = true;  // e.g. NMT stopped: no COMMAND, so the SYNC's stamp
+    }
+  };
+  // The latest time the live joint can have handled the latest SYNC.
+  auto joint_sync_ns = [&](int64_t* t) {
+    if (answered_silently) {
+      *t = sync_log_ns;
+      return true;
+    }
+    if (!answer_known || answer_index >= recorded.cmd.size()) return false;  // not answered yet
+    *t = std::max(sync_log_ns, recorded.cmd[answer_index].ts_ns - (answer_held ? deadline_ns : 0));
+    return true;
+  };
 
   const WalkResult w = walk(log_text, [&](const candump::Entry& e, std::string_view) {
     const CanFrame& f = e.frame;
+    const int64_t ts = e.timestamp_ns();
     const bool std_data = !(f.flags & (CanFrame::kFlagError | CanFrame::kFlagExtended |
                                        CanFrame::kFlagRemote | CanFrame::kFlagFd));
-    // What the driver's clock did before this frame arrived.
-    if (spec.model_driver && seen_sync && !timeout_reported &&
-        e.timestamp_ns() - last_sync_ns >= sync_timeout_ns) {
-      m.on_sync_timeout();
-      timeout_reported = true;
+    const bool mine_cmd = std_data && f.id == cmd_id, mine_emcy = std_data && f.id == em_id,
+               mine_status = std_data && f.id == st_id;
+    // What the live driver's clock did before this frame was on the bus.
+    if (spec.model_driver && seen_sync && !timeout_reported && !m.cycle_pending()) {
+      int64_t t_joint = 0;
+      bool fire = joint_sync_ns(&t_joint) && ts - t_joint >= sync_timeout_ns;
+      EmcyMsg em;
+      if (!fire && mine_emcy && decode_emcy(f, node, &em) == DecodeResult::kOk &&
+          em.fault == FaultCode::kSyncLost && recorded.cmd.size() == produced.cmd.size() &&
+          ts - sync_log_ns >= sync_timeout_ns - slack_ns) {
+        fire = true;  // the live joint's own sync_lost, as late as its clock allows
+      }
+      if (fire) {
+        m.on_sync_timeout();
+        timeout_reported = true;
+        ++res.driver_sync_timeouts;
+      }
     }
-    if (std_data && f.id == cmd_id) {
+    if (mine_cmd) {
       CommandMsg c;
-      if (spec.model_driver && m.cycle_pending() &&
+      if (spec.model_driver && m.cycle_pending() && recorded.cmd.size() == produced.cmd.size() &&
           decode_command(f, node, &c) == DecodeResult::kOk &&
           c.cycle == cycle_byte(m.sync_cycle())) {
-        m.run_cycle();  // the live deadline fired before the sample came
+        // The live joint answered this cycle before its sample, having
+        // answered every earlier one: its sensor deadline fired.
+        if (ts - sync_log_ns < deadline_ns - slack_ns) {
+          ++res.driver_anomalies;
+          std::snprintf(line, sizeof line,
+                        "  cycle %u line %d: answered before its sample %.3f ms after the SYNC, "
+                        "before the sensor deadline (%.3f ms)\n",
+                        m.sync_cycle(), e.line, (ts - sync_log_ns) / 1e6, deadline_ns / 1e6);
+          res.listing += line;
+        }
+        m.run_cycle();
+        ++res.driver_held;
+        answer_held = true;
+        settle_answer();
       }
-      recorded.push_back({f, log_cycle, e.line});
+      recorded.cmd.push_back({f, log_cycle, e.line, ts});
+      return;
+    }
+    if (mine_emcy) {
+      recorded.emcy.push_back({f, log_cycle, e.line, ts});
+      return;
+    }
+    if (mine_status) {
+      if (is_drive_status(f, node)) recorded.status.push_back({f, log_cycle, e.line, ts});
       return;
     }
     const bool is_sync = std_data && f.id == wire::kSyncId;
@@ -99,13 +204,17 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
       SyncMsg s;
       if (decode_sync(f, &s) == DecodeResult::kOk) log_cycle = s.counter;
     }
+    const uint64_t syncs_before = m.counters().syncs;
     m.handle_frame(f);
-    if (is_sync) {
-      last_sync_ns = e.timestamp_ns();
+    if (m.counters().syncs != syncs_before) {
       seen_sync = true;
       timeout_reported = false;
+      sync_log_ns = ts;
+      cmds_at_open = produced.cmd.size();  // a held close of the previous cycle is in already
+      answer_known = answered_silently = answer_held = false;
     }
     if (m.cycle_ready()) m.run_cycle();
+    settle_answer();
   });
   if (!w.ok) {
     res.ok = false;
@@ -114,20 +223,37 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   }
   // A recording that ends with the joint process stopping holds one more
   // COMMAND: the amplifier-off it sends on its way out. Model that exit.
-  if (recorded.size() == produced.size() + 1) {
+  if (recorded.cmd.size() == produced.cmd.size() + 1) {
     CommandMsg last;
-    if (decode_command(recorded.back().frame, node, &last) == DecodeResult::kOk &&
+    if (decode_command(recorded.cmd.back().frame, node, &last) == DecodeResult::kOk &&
         !last.torque_enable && last.motor_torque_nm == 0.0) {
       m.disable_amplifier();
     }
   }
-  res.recorded = recorded.size();
-  res.produced = produced.size();
-  const size_t n = std::max(recorded.size(), produced.size());
-  char line[256];
+  res.counters = m.counters();
+  res.recorded = recorded.cmd.size();
+  res.produced = produced.cmd.size();
+  res.recorded_status = recorded.status.size();
+  res.produced_status = produced.status.size();
+  res.recorded_emcy = recorded.emcy.size();
+  res.produced_emcy = produced.emcy.size();
+  for (const Out& o : recorded.emcy) {
+    EmcyMsg em;
+    if (decode_emcy(o.frame, node, &em) == DecodeResult::kOk && em.fault != FaultCode::kNone)
+      ++res.recorded_fault_emcy;
+  }
+  if (!recorded.status.empty()) {
+    StatusMsg s;
+    if (decode_status(recorded.status.back().frame, node, &s) == DecodeResult::kOk) {
+      res.recorded_last_held = s.drive.missed_cycles;
+      res.recorded_last_rejected = s.drive.rejected_frames;
+    }
+  }
+
+  const size_t n = std::max(recorded.cmd.size(), produced.cmd.size());
   for (size_t k = 0; k < n; ++k) {
-    const Cmd* r = k < recorded.size() ? &recorded[k] : nullptr;
-    const Cmd* p = k < produced.size() ? &produced[k] : nullptr;
+    const Out* r = k < recorded.cmd.size() ? &recorded.cmd[k] : nullptr;
+    const Out* p = k < produced.cmd.size() ? &produced.cmd[k] : nullptr;
     if (r && p && same(r->frame, p->frame)) continue;
     ++res.differing;
     double dtau = std::nan("");
@@ -146,6 +272,31 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
       std::snprintf(line, sizeof line,
                     "  #%zu cycle %u line %d: recorded %s, resim %s, dtau %+.5f Nm\n", k + 1, cycle,
                     r ? r->line : 0, rec.c_str(), pro.c_str(), dtau);
+      res.listing += line;
+    }
+  }
+  const size_t ne = std::max(recorded.emcy.size(), produced.emcy.size());
+  for (size_t k = 0; k < ne; ++k) {
+    const Out* r = k < recorded.emcy.size() ? &recorded.emcy[k] : nullptr;
+    const Out* p = k < produced.emcy.size() ? &produced.emcy[k] : nullptr;
+    if (r && p && same(r->frame, p->frame)) continue;
+    if (static_cast<int>(++res.emcy_differing) <= spec.max_listed) {
+      const std::string rec = r ? candump::format_frame(r->frame) : "(none)";
+      const std::string pro = p ? candump::format_frame(p->frame) : "(none)";
+      std::snprintf(line, sizeof line, "  EMCY #%zu cycle %u line %d: recorded %s, resim %s\n",
+                    k + 1, p ? p->cycle : r->cycle, r ? r->line : 0, rec.c_str(), pro.c_str());
+      res.listing += line;
+    }
+  }
+  const size_t ns = std::max(recorded.status.size(), produced.status.size());
+  for (size_t k = 0; k < ns; ++k) {
+    const Out* r = k < recorded.status.size() ? &recorded.status[k] : nullptr;
+    const Out* p = k < produced.status.size() ? &produced.status[k] : nullptr;
+    if (r && p && same_status(*r, *p, node)) continue;
+    if (static_cast<int>(++res.status_differing) <= spec.max_listed) {
+      std::snprintf(line, sizeof line, "  STATUS #%zu cycle %u line %d: recorded %s, resim %s\n",
+                    k + 1, p ? p->cycle : r->cycle, r ? r->line : 0, status_text(r, node).c_str(),
+                    status_text(p, node).c_str());
       res.listing += line;
     }
   }

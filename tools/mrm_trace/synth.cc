@@ -25,7 +25,12 @@ class LoggingPort final : public CanPort {
     e_.iface = s.iface;
     epoch_us_ = s.epoch_s * 1'000'000;
   }
-  void cycle_start(int64_t t_us) { now_us_ = std::max(now_us_ + 10, t_us); }
+  // Moves the clock to t_us (never back); returns the new time.
+  int64_t cycle_start(int64_t t_us) {
+    now_us_ = std::max(now_us_ + 10, t_us);
+    return now_us_;
+  }
+  int64_t now() const { return now_us_; }
   void log(const CanFrame& fr) {
     const int64_t t = epoch_us_ + now_us_;
     e_.sec = t / 1'000'000;
@@ -77,12 +82,22 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
   const int64_t period_us = std::llround(plant.period_s() * 1e6);
   double tau[sim::kMaxJoints] = {}, x3[sim::kMaxJoints] = {};
   sim::CycleRecord rec;
+  const int64_t deadline_us = std::llround(bench.safety.sensor_deadline_s * 1e6);
+  int64_t now_us = 0;
   for (uint64_t k = 0; k < cycles; ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
-    port.cycle_start(static_cast<int64_t>(k) * period_us);
+    now_us = port.cycle_start(static_cast<int64_t>(k) * period_us);
     const CanFrame sync = endpoint.sync_frame(cycle);
     port.log(sync);
     for (auto& j : joints) j->handle_frame(sync);
+    if (std::find(spec.late_sensor_cycles.begin(), spec.late_sensor_cycles.end(), cycle) !=
+        spec.late_sensor_cycles.end()) {
+      // The sensor deadline passes before the samples come: held data.
+      now_us = port.cycle_start(now_us + deadline_us);
+      for (auto& j : joints) {
+        if (j->cycle_pending()) j->run_cycle();
+      }
+    }
     for (int i = 0; i < n; ++i) {
       const sim::SensorReading& s = plant.reading(i);
       CanFrame fr;
@@ -102,6 +117,14 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
     endpoint.close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.apply(tau, x3, &rec);
+  }
+  if (spec.end == SynthEnd::kSyncTimeout) {
+    port.cycle_start(port.now() + std::llround(bench.safety.sync_timeout_s * 1e6));
+    for (auto& j : joints) j->on_sync_timeout();
+  }
+  if (spec.end != SynthEnd::kNone) {
+    port.cycle_start(port.now() + 500'000);
+    for (auto& j : joints) j->disable_amplifier();
   }
   const bool ok = std::fclose(f) == 0;
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
