@@ -101,6 +101,7 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
     case NmtCommand::kResetNode:
     case NmtCommand::kResetCommunication:
       if (fault_ != FaultCode::kNone) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
+      have_sync_counter_ = false;  // a reset forgets the master's count
       nmt_ = NmtState::kBootUp;
       send_heartbeat();
       enter_preop();
@@ -109,6 +110,26 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
 }
 
 void JointModule::on_sync(uint32_t cycle) noexcept {
+  if (have_sync_counter_ && cycle == last_sync_counter_) {
+    ++counters_.stale_syncs;  // a repeated SYNC: its cycle exists already
+    return;
+  }
+  if (have_sync_counter_ && cycle < last_sync_counter_) {
+    // The master restarted its count: the trajectory's time went back. A
+    // joint in operation stops (first cause latched); then the new count
+    // is followed, and the sensor board's alive sequence starts afresh.
+    ++counters_.sync_restarts;
+    if (nmt_ == NmtState::kOperational) enter_fault(FaultCode::kSyncLost, 1);
+    sensor_alive_.reset();
+    have_sample_ = false;  // no velocity across the restart
+  } else if (synced_ && cycle <= sync_cycle_) {
+    // Real-time mode: this cycle was opened on the joint's own clock already.
+    last_sync_counter_ = cycle;
+    ++counters_.late_syncs;
+    return;
+  }
+  have_sync_counter_ = true;
+  last_sync_counter_ = cycle;
   ++counters_.syncs;
   open_cycle(cycle);
 }
@@ -183,9 +204,11 @@ void JointModule::run_cycle() noexcept {
   const SafetyParams& s = cfg_.safety;
   if (fresh_) {
     bad_cycles_ = 0;
+    bad_streak_looked_ = false;
   } else {
     ++counters_.held_cycles;
     ++bad_cycles_;
+    bad_streak_looked_ = true;
     if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone &&
         bad_cycles_ >= static_cast<uint32_t>(s.sensor_fault_cycles)) {
       enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout,
@@ -211,6 +234,7 @@ void JointModule::run_cycle() noexcept {
     // a joint that faulted before operation keeps its amplifier off.
     const bool damp = s.fallback_mode >= 0.5 && fresh_ && nmt_ == NmtState::kOperational &&
                       fault_ != FaultCode::kEncoderFault;
+    drive_ = damp ? DriveState::kFaultReaction : DriveState::kFault;
     send_command(
         damp ? control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm)
              : 0.0,
@@ -243,8 +267,37 @@ void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 // HARD-REAL-TIME.
 void JointModule::note_idle_period() noexcept {
   if (nmt_ != NmtState::kOperational || fault_ != FaultCode::kNone) return;
+  bad_streak_looked_ = true;
   if (++bad_cycles_ >= static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles)) {
     enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout, bad_cycles_);
+  }
+}
+
+// HARD-REAL-TIME.
+void JointModule::on_missed_periods(uint32_t n) noexcept {
+  counters_.missed_periods += n;
+  if (n == 0 || nmt_ != NmtState::kOperational || fault_ != FaultCode::kNone) return;
+  bad_cycles_ += n;
+  if (bad_cycles_ >= static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles)) {
+    enter_fault(!bad_streak_looked_ ? FaultCode::kTimingOverrun
+                : invalid_seen_     ? FaultCode::kSensorInvalid
+                                    : FaultCode::kSensorTimeout,
+                bad_cycles_);
+  }
+}
+
+// HARD-REAL-TIME.
+void JointModule::on_bus_state(CanBusState state) noexcept {
+  const bool off = state == CanBusState::kBusOff;
+  if (off == bus_off_) return;
+  bus_off_ = off;
+  if (off) {
+    ++counters_.bus_off;
+    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
+      enter_fault(FaultCode::kBusOff, 0);
+    }
+  } else if (fault_ == FaultCode::kBusOff) {
+    send_emcy(FaultCode::kBusOff, 1);
   }
 }
 

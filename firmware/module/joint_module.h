@@ -10,7 +10,14 @@
 // makes cycle_ready(); run_cycle() steps the law and sends COMMAND(k). A cycle
 // without a valid sample holds the last valid data and counts; N such cycles in
 // a row latch a fault (zero torque or damping), send an EMCY, and only an NMT
-// reset-node clears it.
+// reset-node clears it. A cycle runs once: a SYNC whose counter is not after
+// the last one opens nothing (a repeat is ignored; a counter that went back
+// means the master restarted: fault when operational, then the new count is
+// followed), and in real-time mode a SYNC of a cycle the joint already opened
+// on its own clock (local_tick) is counted late and opens nothing.
+//
+// Drive state (CiA 402): a latched fault is kFaultReaction while the damping
+// fallback acts (amplifier on, damping torque), kFault while the torque is off.
 //
 // HARD-REAL-TIME: handle_frame(), run_cycle(), on_sync_timeout(): no heap, no
 // locks, no exceptions, no I/O but the CanPort.
@@ -36,8 +43,14 @@ struct ModuleCounters {
   uint64_t commands_sent = 0;
   uint64_t tx_failures = 0;  // CanPort::send not kOk
   uint64_t faults = 0;
-  uint64_t syncs = 0;
+  uint64_t syncs = 0;        // SYNC frames that opened a cycle
   uint64_t local_ticks = 0;  // real-time mode: cycles opened on the joint's own clock
+  uint64_t stale_syncs = 0;  // SYNC counter equal to the last one: ignored (no cycle twice)
+  uint64_t sync_restarts =
+      0;                    // SYNC counter went back: the master restarted (fault if operational)
+  uint64_t late_syncs = 0;  // real-time: SYNC of a cycle already opened on the joint's clock
+  uint64_t missed_periods = 0;  // real-time: loop periods the driver could not run (overruns)
+  uint64_t bus_off = 0;         // the CAN controller went bus-off
 };
 
 struct JointModuleConfig {
@@ -72,6 +85,18 @@ class JointModule {
   void disable_amplifier() noexcept;
   // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
   void on_sync_timeout() noexcept;
+  // HARD-REAL-TIME. Real-time mode: the loop overran and skipped n periods of
+  // the joint's own clock. They count toward the sensor supervision like held
+  // periods (the joint did not look); N in a row made of skipped periods only
+  // latch kTimingOverrun, a streak that also holds a looked-at period without
+  // a sample the sensor fault.
+  void on_missed_periods(uint32_t n) noexcept;
+  // HARD-REAL-TIME. The driver passes the CAN port's state after each frame.
+  // Entering bus-off latches kBusOff when operational (the amplifier no
+  // longer hears us; its watchdog zeroes the torque); leaving it announces a
+  // latched kBusOff again (EMCY 0x8140 "bus off recovered": the first EMCY
+  // could not be sent).
+  void on_bus_state(CanBusState state) noexcept;
   // HARD-REAL-TIME. Real-time mode: a period of the joint's own clock passed
   // without a SYNC. Opens the next cycle (index extrapolated from the last
   // SYNC: +1) so run_cycle() holds the data and supervision counts it; N such
@@ -124,7 +149,11 @@ class JointModule {
   bool auto_started_ = false;   // --auto-start fires once per process
   bool start_pending_ = false;  // NMT start came before the first valid sample
   uint32_t sync_cycle_ = 0;
-  uint32_t bad_cycles_ = 0;  // consecutive cycles without a fresh valid sample
+  bool have_sync_counter_ = false;
+  uint32_t last_sync_counter_ = 0;  // the master's, from SYNC frames only (not local ticks)
+  uint32_t bad_cycles_ = 0;         // consecutive cycles without a fresh valid sample
+  bool bad_streak_looked_ = false;  // one of them was a period the joint looked (not skipped)
+  bool bus_off_ = false;
   uint32_t status_phase_ = 0;
   uint8_t status_page_ = 0;
   // Last valid measurement (held when a cycle has none).

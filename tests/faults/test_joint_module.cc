@@ -79,6 +79,16 @@ class JointModuleTest : public ::testing::Test {
     }
     return c;
   }
+  std::vector<EmcyMsg> Emcys() {
+    std::vector<EmcyMsg> out;
+    for (const CanFrame& f : port_.of(MessageType::kEmcy)) {
+      EmcyMsg e;
+      EXPECT_EQ(decode_emcy(f, cfg_.node, &e), DecodeResult::kOk);
+      out.push_back(e);
+    }
+    return out;
+  }
+  size_t Commands() const { return port_.of(MessageType::kCommand).size(); }
   std::vector<NmtState> Heartbeats() {
     std::vector<NmtState> out;
     for (const CanFrame& f : port_.of(MessageType::kHeartbeat)) {
@@ -330,7 +340,8 @@ TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
   Cycle(5.0 * h);
   CommandMsg c = LastCommand();
   EXPECT_TRUE(c.torque_enable);
-  EXPECT_NEAR(c.motor_torque_nm, -5e-3, 2e-5);  // -d * v, one LSB
+  EXPECT_NEAR(c.motor_torque_nm, -5e-3, 2e-5);               // -d * v, one LSB
+  EXPECT_EQ(m_->drive_state(), DriveState::kFaultReaction);  // the damping is the reaction
   // A larger gain hits the cap.
   cfg.safety.fallback_damping_nms_per_rad = 0.5;
   Make(cfg);
@@ -363,6 +374,7 @@ TEST_F(JointModuleTest, DampingFallbackWithoutSamplesTurnsTheAmplifierOff) {
     const CommandMsg c = LastCommand();
     EXPECT_FALSE(c.torque_enable);
     EXPECT_EQ(c.motor_torque_nm, 0.0);
+    EXPECT_EQ(m_->drive_state(), DriveState::kFault);  // torque off: no reaction acts
   }
 }
 
@@ -426,6 +438,160 @@ TEST_F(JointModuleTest, SyncTimeoutFaultsAndTurnsTheAmplifierOff) {
   EmcyMsg e;
   ASSERT_EQ(decode_emcy(port_.of(MessageType::kEmcy).back(), cfg_.node, &e), DecodeResult::kOk);
   EXPECT_EQ(e.error_code, 0x8100);
+}
+
+// ---- A cycle runs once: repeated, backward and late SYNC frames -------------
+
+TEST_F(JointModuleTest, RepeatedSyncOpensNothing) {
+  Operational();
+  Cycle(0.0);
+  const uint64_t cycles = m_->counters().cycles;
+  const size_t cmds = Commands();
+  Sync(k_);  // the same counter again (a repeated frame)
+  EXPECT_FALSE(m_->cycle_pending());
+  EXPECT_EQ(m_->counters().stale_syncs, 1u);
+  EXPECT_EQ(m_->counters().cycles, cycles);
+  EXPECT_EQ(Commands(), cmds);
+  Cycle(0.0);  // the next counter runs as usual
+  EXPECT_EQ(m_->counters().cycles, cycles + 1);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+// The master restarted (counter back to 0): an operational joint stops, with
+// sync_lost detail 1, then answers the new count with the amplifier off.
+TEST_F(JointModuleTest, SyncCounterGoingBackFaultsAnOperationalJoint) {
+  Operational();
+  Cycle(0.0);
+  Cycle(0.0);
+  alive_ = AliveCounter();  // the restarted board's sequence starts again
+  Sync(0);
+  k_ = 0;
+  EXPECT_EQ(m_->counters().sync_restarts, 1u);
+  EXPECT_EQ(m_->fault(), FaultCode::kSyncLost);
+  const std::vector<EmcyMsg> e = Emcys();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].detail, 1u);
+  m_->handle_frame(SensorFrame(0, 0.0));
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->run_cycle();
+  EXPECT_FALSE(LastCommand().torque_enable);
+  EXPECT_EQ(LastCommand().cycle, 0);
+  EXPECT_EQ(m_->counters().rejected_frames, 0u);  // the new alive sequence is accepted
+  // An NMT reset forgets the old count: the next restart is no fault.
+  Nmt(NmtCommand::kResetNode);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+TEST_F(JointModuleTest, SyncCounterGoingBackBeforeOperationIsFollowed) {
+  m_->boot();
+  Cycle(0.0);
+  Cycle(0.0);
+  alive_ = AliveCounter();
+  Sync(0);
+  k_ = 0;
+  EXPECT_EQ(m_->counters().sync_restarts, 1u);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_TRUE(m_->cycle_pending());
+  Nmt(NmtCommand::kStart);
+  Cycle(0.0);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  EXPECT_TRUE(LastCommand().torque_enable);
+}
+
+// Real-time mode: the joint opened cycle k+1 on its own clock; the master's
+// SYNC k+1 arrives more than half a period late. Before it ran, and after.
+TEST_F(JointModuleTest, LateSyncOfALocallyOpenedCycleRunsItOnce) {
+  Operational();
+  Cycle(0.0);
+  // Run before the late SYNC.
+  m_->local_tick();
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->run_cycle();
+  const uint64_t cycles = m_->counters().cycles;
+  const size_t cmds = Commands();
+  Sync(k_ + 1);
+  EXPECT_FALSE(m_->cycle_pending());
+  EXPECT_EQ(m_->counters().late_syncs, 1u);
+  m_->handle_frame(SensorFrame(k_, 0.0));
+  EXPECT_EQ(m_->counters().late, 1u);
+  EXPECT_EQ(m_->counters().cycles, cycles);
+  EXPECT_EQ(Commands(), cmds);
+  // Still open when the late SYNC comes: its sample then makes it fresh.
+  m_->local_tick();
+  ++k_;
+  ASSERT_TRUE(m_->cycle_pending());
+  Sync(k_);
+  EXPECT_EQ(m_->counters().late_syncs, 2u);
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->handle_frame(SensorFrame(k_, 0.0));
+  EXPECT_TRUE(m_->cycle_ready());
+  m_->run_cycle();
+  EXPECT_EQ(m_->counters().cycles, cycles + 1);
+  EXPECT_EQ(Commands(), cmds + 1);
+  EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
+  Cycle(0.0);  // and the next SYNC on time
+  EXPECT_EQ(m_->counters().cycles, cycles + 2);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+// ---- Timing overrun, bus-off, fault reaction --------------------------------
+
+TEST_F(JointModuleTest, NSkippedPeriodsLatchTimingOverrun) {
+  const uint32_t n = static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles);
+  Operational();
+  Cycle(0.0);
+  m_->on_missed_periods(n - 1);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  Cycle(0.0);  // a fresh sample ends the streak
+  m_->on_missed_periods(n - 1);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  m_->on_missed_periods(1);
+  EXPECT_EQ(m_->fault(), FaultCode::kTimingOverrun);
+  const std::vector<EmcyMsg> e = Emcys();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].fault, FaultCode::kTimingOverrun);
+  EXPECT_EQ(e[0].detail, n);
+  EXPECT_EQ(m_->counters().missed_periods, 2u * (n - 1) + 1);
+}
+
+// A streak that also holds a period the joint looked at without a sample
+// is the sensor's fault, skipped periods included.
+TEST_F(JointModuleTest, SkippedPeriodsAfterAHeldCycleCountForTheSensor) {
+  const uint32_t n = static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles);
+  Operational();
+  Cycle(0.0);
+  Cycle(0.0, /*sample=*/false);
+  m_->on_missed_periods(n - 1);
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
+  EXPECT_EQ(Emcys().at(0).detail, n);
+}
+
+TEST_F(JointModuleTest, BusOffLatchesAndIsAnnouncedOnRecovery) {
+  Operational();
+  Cycle(0.0);
+  m_->on_bus_state(CanBusState::kBusOff);
+  EXPECT_EQ(m_->fault(), FaultCode::kBusOff);
+  EXPECT_EQ(m_->drive_state(), DriveState::kFault);
+  EXPECT_EQ(m_->counters().bus_off, 1u);
+  m_->on_bus_state(CanBusState::kErrorActive);
+  const std::vector<EmcyMsg> e = Emcys();
+  ASSERT_EQ(e.size(), 2u);  // the first one is lost on a real bus-off bus
+  for (const EmcyMsg& x : e) {
+    EXPECT_EQ(x.error_code, static_cast<uint16_t>(EmcyCode::kBusOffRecovered));
+    EXPECT_EQ(x.fault, FaultCode::kBusOff);
+  }
+  EXPECT_EQ(e[1].detail, 1u);
+  Cycle(0.0);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  Nmt(NmtCommand::kResetNode);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+TEST_F(JointModuleTest, BusOffBeforeOperationIsCountedNotLatched) {
+  m_->boot();
+  m_->on_bus_state(CanBusState::kBusOff);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_EQ(m_->counters().bus_off, 1u);
 }
 
 }  // namespace

@@ -51,6 +51,7 @@ DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
     } else if (r == CanRxResult::kError) {
       ++st.rx_errors;
     }
+    m->on_bus_state(port->bus_state());  // decoded from the controller's error frames
     const int64_t t = clock->now_ns();
     if (!seen_sync && t - last_heartbeat >= 100'000'000) {
       m->idle_heartbeat();

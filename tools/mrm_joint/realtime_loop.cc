@@ -44,6 +44,7 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
     }
     m->handle_frame(rx.frame);
     push_telemetry(*m);
+    m->on_bus_state(bus_->bus_state());  // decoded from the controller's error frames
     // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
     if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
   }
@@ -116,6 +117,9 @@ void RealtimeLoop::run(module::JointModule* m, const std::atomic<bool>* stop) no
       next += missed * period;
       ++stats_.overruns;
       stats_.missed_cycles += static_cast<uint64_t>(missed);
+      // Periods of the joint's clock that nobody looked at: supervision counts them.
+      m->on_missed_periods(static_cast<uint32_t>(missed > 0xFFFFFFFF ? 0xFFFFFFFF : missed));
+      push_telemetry(*m);
       overruns_.store(stats_.overruns, std::memory_order_relaxed);
       missed_.store(stats_.missed_cycles, std::memory_order_relaxed);
     }

@@ -10,9 +10,11 @@
 //            sample, or was opened before this period (held data);
 //   write:   flush the frames the module queued (TxBuffer) to the port.
 // A cycle that ends past the next deadline counts an overrun and skips ahead
-// over the missed periods. Wake-up latency (now - deadline) goes into a 1 µs
-// histogram; each stage is timed; p99 / max wake-up and max compute reach
-// STATUS page 1 through JointModule::set_timing().
+// over the missed periods, which the module's supervision counts
+// (JointModule::on_missed_periods: N skipped in a row -> kTimingOverrun). A
+// bus-off reported by the port reaches the module (on_bus_state). Wake-up latency (now - deadline)
+// goes into a 1 µs histogram; each stage is timed; p99 / max wake-up and max compute reach STATUS
+// page 1 through JointModule::set_timing().
 //
 // HARD-REAL-TIME: run() and everything it calls allocate nothing, take no
 // lock and touch no file (tests/rt/test_loop_no_alloc.cc proves it). Other
