@@ -10,9 +10,7 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci
 # Everything that needs no CAN bus: deterministic, run once.
 ctest --preset ci -j2 -LE hil "$@"
-# The HIL tests on vcan. Under user-mode Linux on a loaded host a lock-step bus
-# run has been seen to differ from the in-process run in one cycle, about one
-# run in three (never natively, never in-process; see tests/hil/README.md), so
-# a failing HIL test is run again, up to 3 times in all; every failed attempt
-# is still printed.
-ctest --preset ci -j2 -L hil --repeat until-pass:3 "$@"
+# The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
+# not something to retry (issue 9; the loaded-host campaign behind this is in
+# tests/hil/README.md).
+ctest --preset ci -j2 -L hil "$@"

@@ -123,10 +123,15 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     sensor_alive_.reset();
     have_sample_ = false;  // no velocity across the restart
   } else if (synced_ && cycle <= sync_cycle_) {
-    // Real-time mode: this cycle was opened on the joint's own clock already.
-    last_sync_counter_ = cycle;
+    // Real-time mode: the joint's clock opened this cycle already
+    // (local_tick): the master's SYNC is late. Still open: this SYNC is its
+    // SYNC and its sample may come (one run). Run already, on held data at
+    // the joint's own deadline: the master's count wins and the cycle opens
+    // again for its sample; the law steps once per cycle all the same (a
+    // held run never steps it), and the master gets the answer it waits for.
     ++counters_.late_syncs;
-    return;
+    last_sync_counter_ = cycle;
+    if (cycle == sync_cycle_ && !stepped_) return;
   }
   have_sync_counter_ = true;
   last_sync_counter_ = cycle;

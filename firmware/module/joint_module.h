@@ -13,8 +13,11 @@
 // reset-node clears it. A cycle runs once: a SYNC whose counter is not after
 // the last one opens nothing (a repeat is ignored; a counter that went back
 // means the master restarted: fault when operational, then the new count is
-// followed), and in real-time mode a SYNC of a cycle the joint already opened
-// on its own clock (local_tick) is counted late and opens nothing.
+// followed). In real-time mode a late SYNC of a cycle the joint opened on its
+// own clock (local_tick) is counted (late_syncs): still open, it is that
+// cycle's SYNC; already run on held data, the master's count wins and the
+// cycle opens again for its sample. The law steps at most once per cycle
+// index either way: a held run never steps it.
 //
 // Drive state (CiA 402): a latched fault is kFaultReaction while the damping
 // fallback acts (amplifier on, damping torque), kFault while the torque is off.

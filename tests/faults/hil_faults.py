@@ -27,7 +27,9 @@ class Bench:
     def __init__(self, build, work, config=CONFIG):
         self.build, self.work, self.config = build, work, config
         self.procs = {}
-        self.candump = subprocess.Popen(["candump", "-L", "vcan0"],
+        # Line-buffered, so that waiting for a frame sees it when it is on the bus.
+        stdbuf = ["stdbuf", "-oL"] if shutil.which("stdbuf") else []
+        self.candump = subprocess.Popen(stdbuf + ["candump", "-L", "vcan0"],
                                         stdout=open(self.path("candump.log"), "w"),
                                         stderr=subprocess.DEVNULL)
         time.sleep(0.3)
@@ -147,7 +149,10 @@ def sim_stop_lockstep(b):
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("sim", signal.SIGKILL)
     b.wait("sim")
-    time.sleep(timeout_s + 1.5)
+    # Wait for the event, not a fixed time a loaded host may overrun.
+    for n in (1, 2):
+        b.wait_frames(0x080 + n, 1, timeout_s + 60)
+    time.sleep(0.2)
     b.stop_all()
     fr = b.frames()
     t_last_sync = max(t for (t, i, d) in fr if i == 0x080)
@@ -174,13 +179,15 @@ def sim_stop_lockstep(b):
               f"joint {n}: {len(after)} COMMAND frames after the EMCY, all zero torque, amplifier off")
 
 
-def sim_stop_realtime(b, n_fault=20):
+def sim_stop_realtime(b, n_fault=1000):
     """Real-time joints (own 1 kHz clock): the simulator dies -> no SYNC, the
-    joints tick on their own clock on held data -> sensor timeout after N held
-    cycles (N+1 at most from the last sample), EMCY 0x8130, zero torque.
-    The simulator runs --lockstep (paced by the joints' answers): under UML it
-    cannot hold 1 kHz wall time. N = 20 here: UML stalls of a few ms must not
-    fault the joints before the kill."""
+    joints tick on their own clock on held data -> sensor timeout once N
+    periods of the joint's clock passed without a sample (periods its loop
+    skipped count too), EMCY 0x8130, zero torque. The simulator runs
+    --lockstep (paced by the joints' answers): under UML it cannot hold 1 kHz
+    wall time. N = 1000 here: UML's timer ticks at 100 Hz, so the loop skips
+    ~9 of every 10 periods and stalls of 100-300 ms happen under load; N
+    skipped periods in a row before the kill would be a timing_overrun."""
     for n in (1, 2):
         b.joint(n, "--realtime")
     time.sleep(1.0)
@@ -188,7 +195,9 @@ def sim_stop_realtime(b, n_fault=20):
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("sim", signal.SIGKILL)
     b.wait("sim")
-    time.sleep(1.5)
+    for n in (1, 2):
+        b.wait_frames(0x080 + n, 1, 60)
+    time.sleep(0.2)
     b.stop_all()
     fr = b.frames()
     for n in (1, 2):
@@ -198,36 +207,42 @@ def sim_stop_realtime(b, n_fault=20):
         check(s.get("mode") == "realtime" and s["timing"]["cycles"] > 500,
               f"joint {n}: real-time loop ran {s['timing']['cycles']} cycles, wake-up p99 "
               f"{s['timing']['wake_us']['p99']} us max {s['timing']['wake_us']['max']:.0f} us "
-              f"(UML), overruns {s['timing']['overruns']}")
-        # Loop cycles from the last fresh sample to the fault, from the joint's telemetry.
+              f"(UML), overruns {s['timing']['overruns']}, periods skipped "
+              f"{s['timing']['missed_cycles']}")
+        # Periods of the joint's clock (run or skipped) from the last fresh
+        # sample to the fault, from the joint's telemetry.
         rows = list(csv.DictReader(open(b.path(f"j{n}.csv"))))
         fault_i = next((i for i, r in enumerate(rows) if int(r["fault"]) != 0), None)
-        check(fault_i is not None, f"joint {n}: telemetry shows the fault")
-        if fault_i is None:
+        check(fault_i is not None and fault_i >= 2, f"joint {n}: telemetry shows the fault")
+        if fault_i is None or fault_i < 2:
             continue
         last_fresh = max(i for i in range(1, fault_i + 1)
                          if rows[i]["held_cycles"] == rows[i - 1]["held_cycles"])
-        loops = int(rows[fault_i]["loop_cycle"]) - int(rows[last_fresh]["loop_cycle"])
+        loop = lambda i: int(rows[i]["loop_cycle"]) - int(rows[last_fresh]["loop_cycle"])
         held = int(rows[fault_i]["held_cycles"]) - int(rows[last_fresh]["held_cycles"])
-        # Periods without a SYNC count too (note_idle_period), so held <= N.
-        check(held <= n_fault and loops <= n_fault + 1,
-              f"joint {n}: fault {loops} loop cycles after the last fresh sample, "
-              f"{held} held cycles (N = {n_fault}: within N+1)")
+        check(held <= n_fault and loop(fault_i - 1) < n_fault <= loop(fault_i),
+              f"joint {n}: no fault {loop(fault_i - 1)} periods after the last fresh sample, "
+              f"fault at {loop(fault_i)} ({held} of them held cycles; N = {n_fault}: the first "
+              f"period the joint ran after N)")
         em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]
         check(len(em) >= 1, f"EMCY 0x{0x80 + n:03X} on the bus")
         if not em:
             continue
         t, e = em[0]
-        check(e["code"] == 0x8130 and e["fault"] == 1 and e["detail"] == n_fault,
+        check(e["code"] == 0x8130 and e["fault"] == 1 and n_fault <= e["detail"] <= loop(fault_i),
               f"joint {n}: EMCY code 0x{e['code']:04X} fault {e['fault']} detail {e['detail']} "
-              f"(0x8130 lifeguard, 1 sensor_timeout, {n_fault})")
+              f"(0x8130 lifeguard, 1 sensor_timeout, periods counted: {n_fault}..{loop(fault_i)})")
         t_sensor = max(ft for (ft, i, d) in fr if i == 0x180 + n and ft < t)
-        dt_ms = (t - t_sensor) * 1e3
-        # Wall time is UML's: the loop overruns and skips periods there, so the
-        # bound is loose; the loop-cycle count above is the exact criterion.
-        check(dt_ms <= (n_fault + 1) * PERIOD_S * 1e3 + 1000,
-              f"joint {n}: EMCY {dt_ms:.1f} ms = {dt_ms / (PERIOD_S * 1e3):.1f} periods after the "
-              f"last SENSOR frame on the bus (candump; bound N+1 periods + 1 s UML slack)")
+        # The claim is about cycles: count them on the bus. Every period the
+        # joint runs after the last sample is one held cycle with its COMMAND;
+        # periods its loop skipped count for the supervision too (so fewer
+        # COMMAND frames). Wall time is UML's and only printed.
+        cmds = sum(1 for (ft, i, d) in fr if i == 0x200 + n and t_sensor < ft < t)
+        check(cmds <= n_fault,
+              f"joint {n}: EMCY after {cmds} COMMAND frames (cycles) of the joint following the "
+              f"last SENSOR frame on the bus (N = {n_fault}; "
+              f"{(t - t_sensor) * 1e3:.1f} ms of UML wall time, "
+              f"{s['timing']['missed_cycles']} periods skipped in the run)")
         after = commands_after(fr, n, t - 1e-6)
         check(len(after) >= 1 and all(c == (0, False) for c in after),
               f"joint {n}: {len(after)} COMMAND frames after the EMCY, all zero torque, amplifier off")
@@ -248,15 +263,19 @@ def joint_kill_restart(b):
     b.signal("j2", signal.SIGKILL)
     b.wait("j2")
     t_kill = time.time()
-    time.sleep(3.0)  # lock-step waits 0.1 s per cycle for the dead joint: >> 5 cycles
+    # Cycles, not seconds: lock-step waits 0.1 s per cycle for the dead joint;
+    # 20 more SYNC frames are 20 cycles without joint 2, >> the 5 of the watchdog.
+    syncs = b.count(0x080)
+    check(b.wait_frames(0x080, syncs + 20, 120), "the simulator ran 20 cycles without joint 2")
+    hb2 = b.count(0x702)
     b.joint(2, tag="_restart")
-    check(b.wait_frames(0x702, 1, 10) , "restarted joint 2 sent a heartbeat")
-    time.sleep(1.0)
+    check(b.wait_frames(0x702, hb2 + 1, 30), "restarted joint 2 sent a heartbeat")
+    # The joint takes its frames in bus order: the start follows the reset.
     subprocess.run(["cansend", "vcan0", "000#8102"], check=True)  # reset node 2
-    time.sleep(0.3)
     subprocess.run(["cansend", "vcan0", "000#0102"], check=True)  # start node 2
     t_start = time.time()
-    time.sleep(2.0)
+    cmds2 = b.count(0x202)
+    check(b.wait_frames(0x202, cmds2 + 200, 120), "joint 2 answered 200 cycles after the NMT start")
     b.signal("sim", signal.SIGTERM)
     b.wait("sim")
     b.stop_all()
@@ -354,7 +373,7 @@ def main():
     os.makedirs(work, exist_ok=True)
     config = CONFIG
     if a.case == "sim_stop_realtime":
-        config = write_config(work, {"sensor_fault_cycles": 20})
+        config = write_config(work, {"sensor_fault_cycles": 1000})
     elif a.case == "joint_kill_restart":
         config = write_config(work, {"lockstep_timeout_s": 0.1, "sensor_deadline_s": 0.05})
     print(f"case {a.case} (work {work})", flush=True)

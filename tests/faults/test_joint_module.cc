@@ -499,38 +499,43 @@ TEST_F(JointModuleTest, SyncCounterGoingBackBeforeOperationIsFollowed) {
 }
 
 // Real-time mode: the joint opened cycle k+1 on its own clock; the master's
-// SYNC k+1 arrives more than half a period late. Before it ran, and after.
-TEST_F(JointModuleTest, LateSyncOfALocallyOpenedCycleRunsItOnce) {
+// SYNC k+1 arrives more than half a period late. Still open: one run, on its
+// sample. Already run on held data: the master's count wins, the cycle runs
+// on its sample, and the law steps once for it (a held run never steps it).
+TEST_F(JointModuleTest, LateSyncOfALocallyOpenedCycle) {
   Operational();
   Cycle(0.0);
-  // Run before the late SYNC.
-  m_->local_tick();
-  ASSERT_TRUE(m_->cycle_pending());
-  m_->run_cycle();
-  const uint64_t cycles = m_->counters().cycles;
-  const size_t cmds = Commands();
-  Sync(k_ + 1);
-  EXPECT_FALSE(m_->cycle_pending());
-  EXPECT_EQ(m_->counters().late_syncs, 1u);
-  m_->handle_frame(SensorFrame(k_, 0.0));
-  EXPECT_EQ(m_->counters().late, 1u);
-  EXPECT_EQ(m_->counters().cycles, cycles);
-  EXPECT_EQ(Commands(), cmds);
-  // Still open when the late SYNC comes: its sample then makes it fresh.
+  Cycle(1e-3);
+  // Still open when the late SYNC comes.
   m_->local_tick();
   ++k_;
   ASSERT_TRUE(m_->cycle_pending());
+  const uint64_t cycles = m_->counters().cycles, held = m_->counters().held_cycles;
+  Sync(k_);
+  EXPECT_EQ(m_->counters().late_syncs, 1u);
+  EXPECT_EQ(m_->counters().cycles, cycles);  // nothing ran on held data
+  m_->handle_frame(SensorFrame(k_, 2e-3));
+  ASSERT_TRUE(m_->cycle_ready());
+  m_->run_cycle();
+  EXPECT_EQ(m_->counters().cycles, cycles + 1);
+  EXPECT_EQ(m_->counters().held_cycles, held);
+  EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
+  // Run on held data before the late SYNC comes: the law's output stays.
+  m_->local_tick();
+  ++k_;
+  m_->run_cycle();
+  const double x3_held = m_->last_output().x3;
+  EXPECT_EQ(m_->counters().held_cycles, held + 1);
   Sync(k_);
   EXPECT_EQ(m_->counters().late_syncs, 2u);
   ASSERT_TRUE(m_->cycle_pending());
-  m_->handle_frame(SensorFrame(k_, 0.0));
-  EXPECT_TRUE(m_->cycle_ready());
-  m_->run_cycle();
-  EXPECT_EQ(m_->counters().cycles, cycles + 1);
-  EXPECT_EQ(Commands(), cmds + 1);
+  m_->handle_frame(SensorFrame(k_, 3e-3));
+  ASSERT_TRUE(m_->cycle_ready());
+  m_->run_cycle();  // the cycle's run on its sample: the law's one step for it
+  EXPECT_NE(m_->last_output().x3, x3_held);
   EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
-  Cycle(0.0);  // and the next SYNC on time
-  EXPECT_EQ(m_->counters().cycles, cycles + 2);
+  EXPECT_EQ(m_->counters().late, 0u);
+  Cycle(4e-3);  // and the next SYNC on time
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 

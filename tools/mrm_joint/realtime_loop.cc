@@ -19,7 +19,9 @@ RealtimeLoop::RealtimeLoop(CanPort* bus, Clock* clock, const RealtimeLoopOptions
 // HARD-REAL-TIME.
 void RealtimeLoop::push_telemetry(const module::JointModule& m) noexcept {
   const uint64_t c = m.counters().cycles;
-  if (telemetry_ && c != logged_cycles_) telemetry_->push(make_sample(m, stats_.cycles));
+  // The period index of the joint's clock: periods run plus periods skipped.
+  if (telemetry_ && c != logged_cycles_)
+    telemetry_->push(make_sample(m, stats_.cycles + stats_.missed_cycles));
   logged_cycles_ = c;
 }
 
