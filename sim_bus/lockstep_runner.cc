@@ -112,7 +112,11 @@ std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
                                           {"rx_overflow", 0},
                                           {"tx_queue_full", 0},
                                           {"tx_errors", 0},
-                                          {"bus_off", 0}};
+                                          {"bus_off", c.bus_off},
+                                          {"stale_syncs", c.stale_syncs},
+                                          {"sync_restarts", c.sync_restarts},
+                                          {"late_syncs", c.late_syncs},
+                                          {"missed_periods", c.missed_periods}};
   }
   a["sim"] = {{"late", e.late},         {"rejected", e.rejected},
               {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},

@@ -48,6 +48,23 @@ if [ "$bus" = 1 ]; then
       echo "   $s: the bus run DIFFERS from the in-process run" >&2
       fail=1
     fi
+    # Every anomaly counter of every process (held, late, rejected, socket
+    # overflows, tx failures, lock-step timeouts, ...): printed, and all zero.
+    m="$out/bus/$s/metrics.json"
+    if [ -f "$m" ]; then
+      echo "   $s: counters: $(jq -r '.[0].anomalies | to_entries[] | .key as $p |
+        .value | to_entries[] | "\($p).\(.key)=\(.value)"' "$m" | tr '\n' ' ')"
+      nonzero=$(jq '[.[0].anomalies[][] | select(. != 0)] | length' "$m")
+      warnings=$(jq '.[0].warnings | length' "$m")
+      if [ "$nonzero" != 0 ] || [ "$warnings" != 0 ]; then
+        echo "   $s: $nonzero nonzero counters, $warnings warnings:" >&2
+        jq -r '.[0].warnings[]' "$m" | sed 's/^/     /' >&2
+        fail=1
+      fi
+    else
+      echo "   $s: no metrics.json" >&2
+      fail=1
+    fi
   done
   [ "$fail" = 0 ] || { echo "run-bench: the bus part failed; logs in $out/bus-*.log" >&2; exit 1; }
 fi

@@ -114,7 +114,8 @@ void print_counters(const mrm::module::JointModule& m, const mrm::CanCounters& p
   std::fprintf(out,
                "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
                "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu "
-               "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu\n",
+               "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu stale_syncs=%llu "
+               "sync_restarts=%llu late_syncs=%llu missed_periods=%llu\n",
                m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
                (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
                (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
@@ -123,7 +124,9 @@ void print_counters(const mrm::module::JointModule& m, const mrm::CanCounters& p
                (unsigned long long)c.late, (unsigned long long)c.commands_sent,
                (unsigned long long)c.tx_failures, (unsigned long long)p.rx_overflow,
                (unsigned long long)p.tx_queue_full, (unsigned long long)p.tx_errors,
-               (unsigned long long)p.bus_off);
+               (unsigned long long)p.bus_off, (unsigned long long)c.stale_syncs,
+               (unsigned long long)c.sync_restarts, (unsigned long long)c.late_syncs,
+               (unsigned long long)c.missed_periods);
 }
 
 bool write_stats(const std::string& path, const mrm::module::JointModule& m,

@@ -347,9 +347,10 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   }
   // What each process counted. Anything a clean lock-step run never has is
   // an anomaly: warned, written to metrics.json, and the work folder stays.
-  const std::vector<std::string> joint_keys = {"held_cycles",   "late",      "rejected_frames",
-                                               "tx_failures",   "faults",    "rx_overflow",
-                                               "tx_queue_full", "tx_errors", "bus_off"};
+  const std::vector<std::string> joint_keys = {
+      "held_cycles",   "late",          "rejected_frames", "tx_failures", "faults",
+      "rx_overflow",   "tx_queue_full", "tx_errors",       "bus_off",     "stale_syncs",
+      "sync_restarts", "late_syncs",    "missed_periods"};
   for (int i = 1; i <= spec.joints; ++i) {
     const std::string who = "joint" + std::to_string(i);
     std::ifstream jf(work + "/joint" + std::to_string(i) + ".json");
