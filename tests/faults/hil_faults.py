@@ -179,15 +179,18 @@ def sim_stop_lockstep(b):
               f"joint {n}: {len(after)} COMMAND frames after the EMCY, all zero torque, amplifier off")
 
 
-def sim_stop_realtime(b, n_fault=1000):
+def sim_stop_realtime(b, n_fault=5000):
     """Real-time joints (own 1 kHz clock): the simulator dies -> no SYNC, the
     joints tick on their own clock on held data -> sensor timeout once N
     periods of the joint's clock passed without a sample (periods its loop
     skipped count too), EMCY 0x8130, zero torque. The simulator runs
     --lockstep (paced by the joints' answers): under UML it cannot hold 1 kHz
-    wall time. N = 1000 here: UML's timer ticks at 100 Hz, so the loop skips
-    ~9 of every 10 periods and stalls of 100-300 ms happen under load; N
-    skipped periods in a row before the kill would be a timing_overrun."""
+    wall time. N = 5000 here: UML's timer ticks at 100 Hz, so the loop skips
+    ~9 of every 10 periods, and under load (2 busy processes beside the
+    suite) the lock-step simulator, flooded by the joints' local-tick
+    COMMAND frames, was seen silent for up to 3.7 s between two SYNC frames
+    before the kill (a joint faults on that silence, rightly: it must be
+    shorter than N periods). The fault must come after the kill."""
     for n in (1, 2):
         b.joint(n, "--realtime")
     time.sleep(1.0)
@@ -229,6 +232,11 @@ def sim_stop_realtime(b, n_fault=1000):
         if not em:
             continue
         t, e = em[0]
+        syncs = [ft for (ft, i, d) in fr if i == 0x080]
+        gap = max((y - x for (x, y) in zip(syncs, syncs[1:])), default=0.0)
+        check(t > syncs[-1],
+              f"joint {n}: the fault came after the simulator's last SYNC (longest SYNC silence "
+              f"before it {gap:.3f} s; N periods = {n_fault * PERIOD_S:.1f} s)")
         check(e["code"] == 0x8130 and e["fault"] == 1 and n_fault <= e["detail"] <= loop(fault_i),
               f"joint {n}: EMCY code 0x{e['code']:04X} fault {e['fault']} detail {e['detail']} "
               f"(0x8130 lifeguard, 1 sensor_timeout, periods counted: {n_fault}..{loop(fault_i)})")
@@ -373,7 +381,7 @@ def main():
     os.makedirs(work, exist_ok=True)
     config = CONFIG
     if a.case == "sim_stop_realtime":
-        config = write_config(work, {"sensor_fault_cycles": 1000})
+        config = write_config(work, {"sensor_fault_cycles": 5000})
     elif a.case == "joint_kill_restart":
         config = write_config(work, {"lockstep_timeout_s": 0.1, "sensor_deadline_s": 0.05})
     print(f"case {a.case} (work {work})", flush=True)

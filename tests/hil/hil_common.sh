@@ -8,10 +8,11 @@ note() { printf '%s\n' "$*"; }
 HIL_TMP=$(mktemp -d "${TMPDIR:-/tmp}/hil.XXXXXX") || die "mktemp"
 HIL_PIDS=()
 hil_cleanup() {
-  local p
+  local rc=$? p
   for p in "${HIL_PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for p in "${HIL_PIDS[@]}"; do wait "$p" 2>/dev/null; done
-  [[ -n ${HIL_KEEP:-} ]] && { note "kept $HIL_TMP"; return; }
+  # A failure keeps its evidence (the bus run's work folder with bus.log).
+  [[ -n ${HIL_KEEP:-} || $rc -ne 0 ]] && { note "kept $HIL_TMP"; return; }
   rm -rf "$HIL_TMP"
 }
 trap hil_cleanup EXIT

@@ -17,5 +17,15 @@ sleep 0.3  # candump has bound its socket before the first frame
 "$BUILD/mrm-lab" run --config "$CFG" --situation delighting --controller adrc \
   --duration "$DUR" --bus vcan0 --quiet --out "$OUT/run" >"$OUT/run.txt" 2>&1
 rc=$?
-sleep 0.3  # the last frames reach candump
+# Under load candump lags behind the bus: stop it (the EXIT trap) only once
+# its log has stopped growing for 1 s, i.e. it has drained its socket
+# (a fixed 0.3 s lost the last frames of a run on a loaded host).
+log=$(ls candump-*.log 2>/dev/null | head -n 1)
+last=-1
+for i in $(seq 60); do
+  size=$(stat -c %s "$log" 2>/dev/null || echo 0)
+  [ "$size" = "$last" ] && break
+  last=$size
+  sleep 1
+done
 exit $rc

@@ -20,7 +20,8 @@ set -u
 cd "$tmp"
 # A big receive buffer: under UML candump falls behind and the kernel drops
 # frames for it (-d writes DROPCOUNT lines, which the parser skips).
-candump -d -r 8388608 -L vcan0 > live.log & dump=\$!
+# Line-buffered: the wait below counts its lines while it runs.
+stdbuf -oL candump -d -r 8388608 -L vcan0 > live.log & dump=\$!
 "$joint" --joint 1 --can vcan0 --situation $sit --controller adrc --stats joint1.json > joint1.out 2>&1 & j1=\$!
 # The joint announces itself (heartbeat 0x701) once it is up: only then replay.
 timeout 30 candump -n 1 vcan0,701:7FF > /dev/null || exit 13
@@ -31,7 +32,13 @@ timeout 30 candump -n 1 vcan0,701:7FF > /dev/null || exit 13
 canplayer -t -g 10 -I inputs.log || exit 12
 sleep 3   # the joint (slow under UML) works through what is still queued
 kill -TERM \$j1; wait \$j1
-sleep 0.2
+# Under load candump lags behind the bus: stop it only once it has logged
+# every COMMAND the joint sent (its stats count them), or after 30 s.
+want=\$(sed -n 's/.*"commands_sent": *\([0-9]*\).*/\1/p' joint1.json)
+for i in \$(seq 300); do
+  [ "\$(grep -c ' 201#' live.log)" -ge "\${want:-0}" ] && break
+  sleep 0.1
+done
 kill -INT \$dump; wait \$dump
 exit 0
 INNER
