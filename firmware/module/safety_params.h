@@ -8,7 +8,7 @@
 
 // clang-format off
 #define MRM_JOINT_SAFETY_PARAMS(X)                                                              \
-  X(sensor_fault_cycles,      3.0,   1.0,  1000., "cycles", "missing/invalid sensor cycles before the fault (N)") \
+  X(sensor_fault_cycles,      3.0,   1.0, 10000., "cycles", "missing/invalid sensor cycles before the fault (N)") \
   X(fallback_mode,            0.0,   0.0,  1.0,   "1",      "fault reaction: 0 zero torque, 1 damping with a torque cap") \
   X(fallback_damping_nms_per_rad, 5e-3, 0.0, 1.0, "Nm*s/rad", "damping fallback gain (motor torque per link rad/s)") \
   X(fallback_torque_cap_nm,   0.05,  0.0,  10.0,  "Nm",     "damping fallback torque cap") \

@@ -19,7 +19,8 @@ struct TelemetrySample {
   double t, q, tau_f, tau_cmd, x1, x2, x3, s;
   uint8_t state, fault;
   uint64_t held_cycles;  // the module's running count of cycles on held data
-  uint64_t loop_cycle;   // real-time mode: the loop's period index, skipped periods included (0 in lock-step)
+  uint64_t loop_cycle;   // real-time mode: the loop's period index, skipped periods included (0 in
+                         // lock-step)
 };
 
 // HARD-REAL-TIME: fills a sample from the module, no allocation.
