@@ -190,7 +190,8 @@ def sim_stop_realtime(b, n_fault=5000):
     suite) the lock-step simulator, flooded by the joints' local-tick
     COMMAND frames, was seen silent for up to 3.7 s between two SYNC frames
     before the kill (a joint faults on that silence, rightly: it must be
-    shorter than N periods). The fault must come after the kill."""
+    shorter than N periods). The fault must come after the kill, and before
+    the SYNC timeout (20 s in this bench copy)."""
     for n in (1, 2):
         b.joint(n, "--realtime")
     time.sleep(1.0)
@@ -381,7 +382,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     config = CONFIG
     if a.case == "sim_stop_realtime":
-        config = write_config(work, {"sensor_fault_cycles": 5000})
+        # N periods (5 s) must end before the SYNC timeout, or sync_lost comes first.
+        config = write_config(work, {"sensor_fault_cycles": 5000, "sync_timeout_s": 20})
     elif a.case == "joint_kill_restart":
         config = write_config(work, {"lockstep_timeout_s": 0.1, "sensor_deadline_s": 0.05})
     print(f"case {a.case} (work {work})", flush=True)
