@@ -19,7 +19,9 @@ RealtimeLoop::RealtimeLoop(CanPort* bus, Clock* clock, const RealtimeLoopOptions
 // HARD-REAL-TIME.
 void RealtimeLoop::push_telemetry(const module::JointModule& m) noexcept {
   const uint64_t c = m.counters().cycles;
-  if (telemetry_ && c != logged_cycles_) telemetry_->push(make_sample(m, stats_.cycles));
+  // The period index of the joint's clock: periods run plus periods skipped.
+  if (telemetry_ && c != logged_cycles_)
+    telemetry_->push(make_sample(m, stats_.cycles + stats_.missed_cycles));
   logged_cycles_ = c;
 }
 
@@ -44,6 +46,7 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
     }
     m->handle_frame(rx.frame);
     push_telemetry(*m);
+    m->on_bus_state(bus_->bus_state());  // decoded from the controller's error frames
     // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
     if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
   }
@@ -116,6 +119,9 @@ void RealtimeLoop::run(module::JointModule* m, const std::atomic<bool>* stop) no
       next += missed * period;
       ++stats_.overruns;
       stats_.missed_cycles += static_cast<uint64_t>(missed);
+      // Periods of the joint's clock that nobody looked at: supervision counts them.
+      m->on_missed_periods(static_cast<uint32_t>(missed > 0xFFFFFFFF ? 0xFFFFFFFF : missed));
+      push_telemetry(*m);
       overruns_.store(stats_.overruns, std::memory_order_relaxed);
       missed_.store(stats_.missed_cycles, std::memory_order_relaxed);
     }
