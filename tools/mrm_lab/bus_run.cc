@@ -329,6 +329,9 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     m.torque_tv_nm_s = j["torque_tv_nm_s"];
     m.torque_hf_power_share = j["torque_hf_power_share"];
     m.saturation_fraction = j["saturation_fraction"];
+    m.osc_rms_rad_s = j["osc_rms_rad_s"];
+    m.osc_window_s = j["osc_window_s"];
+    m.osc_quiet_rms_rad_s = j["osc_quiet_rms_rad_s"];
     for (const auto& e : j["events"]) {
       sim::EventMetrics em;
       em.kind = e["kind"];
