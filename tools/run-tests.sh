@@ -9,7 +9,11 @@ tools/setup-deps.sh
 cmake --preset ci >/dev/null
 cmake --build --preset ci
 # Everything that needs no CAN bus: deterministic, run once.
-ctest --preset ci -j2 -LE hil "$@"
+ctest --preset ci -j2 -LE 'hil|family' "$@"
+# The module family (issue 8): every arm of config/family, 3 situations x 3
+# controllers x 120 s, checked against the acceptance criteria and the listed
+# known failures (a few minutes on 2 cores).
+ctest --preset ci -L family "$@"
 # The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
 # not something to retry (issue 9; the loaded-host campaign behind this is in
 # tests/hil/README.md).

@@ -56,6 +56,8 @@ make_shifted_config() {
 
 # Metrics without the fields that legitimately differ between an in-process
 # and a bus run (wall-clock figures and the bus name).
+# eso_disturbance_corr needs the ESO's x3, which only the joint processes
+# have: a bus run reports it as null (not measured), so it is not compared.
 metrics_values() {
-  jq -S 'map(del(.realtime_factor, .wall_s, .bus))' "$1"
+  jq -S 'map(del(.realtime_factor, .wall_s, .bus, .eso_disturbance_corr))' "$1"
 }

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -332,6 +333,9 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     m.osc_rms_rad_s = j["osc_rms_rad_s"];
     m.osc_window_s = j["osc_window_s"];
     m.osc_quiet_rms_rad_s = j["osc_quiet_rms_rad_s"];
+    // x3 lives in the joint processes; mrm-sim, whose metrics these are, does
+    // not see it: not measured on the bus (null in metrics.json).
+    m.eso_disturbance_corr = std::numeric_limits<double>::quiet_NaN();
     for (const auto& e : j["events"]) {
       sim::EventMetrics em;
       em.kind = e["kind"];

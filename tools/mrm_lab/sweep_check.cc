@@ -92,11 +92,11 @@ double excess(const Line& l) {
 std::string render(const std::vector<Line>& lines) {
   std::string out;
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%-5s %-24s %-11s %2s %-3s %-28s %10s %2s %10s %7s\n", "", "bench",
+  std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2s %-3s %-28s %10s %2s %10s %7s\n", "", "bench",
                 "situation", "j", "", "figure", "value", "", "bound", "excess");
   out += buf;
   for (const Line& l : lines) {
-    std::snprintf(buf, sizeof buf, "%-5s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
+    std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
                   name(l.verdict), l.bench.c_str(), l.situation.c_str(), l.joint,
                   l.criterion.c_str(), l.figure.c_str(), l.value, l.at_most ? "<=" : ">=", l.bound,
                   excess(l), l.note.empty() ? "" : "  ", l.note.c_str());
