@@ -8,11 +8,11 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
-#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
