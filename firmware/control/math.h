@@ -23,6 +23,12 @@ inline double sig_pow(double x, double a) noexcept {
   return std::copysign(std::pow(std::fabs(x), a), x);
 }
 
+// The smoothing factor of a first-order low-pass at cutoff_hz, discretised
+// exactly for a held input at period h: y += a (x - y), a = 1 - exp(-2 pi fc h).
+inline double first_order_lowpass_gain(double cutoff_hz, double h) noexcept {
+  return 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
+}
+
 inline bool all_finite(const double* v, int n) noexcept {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(v[i])) return false;

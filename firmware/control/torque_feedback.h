@@ -12,7 +12,7 @@
 // HARD-REAL-TIME.
 #pragma once
 
-#include <cmath>
+#include "firmware/control/math.h"
 
 namespace mrm::control {
 
@@ -20,14 +20,15 @@ class TorqueFeedback {
  public:
   void configure(double direct_share, double lowpass_hz, double h) noexcept {
     alpha_ = direct_share;
-    lp_a_ = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * lowpass_hz * h);
+    lp_a_ = first_order_lowpass_gain(lowpass_hz, h);
   }
   // Starts the low-pass at the first sample (motor side, Nm).
   void reset(double tau_sensed) noexcept { lp_ = tau_sensed; }
   // One sample of tau_s / gamma [Nm, motor side] -> the torque to feed back.
-  // While `starting` the low-pass follows the sample at once: the static load
-  // (gravity) is taken up within tens of samples, as by whole feedback, instead
-  // of over seconds; the joint starts at rest, where whole feedback is stable.
+  // While `starting` the low-pass follows the sample at once (whole feedback):
+  // a joint that starts at rest takes up its static load (gravity) within tens
+  // of samples instead of over seconds. Outside the linear analysis; the
+  // family sweep measures the start (docs/loop-analysis.md, the start rule).
   double update(double tau_sensed, bool starting = false) noexcept {
     lp_ += (starting ? 1.0 : lp_a_) * (tau_sensed - lp_);
     return alpha_ * tau_sensed + (1.0 - alpha_) * lp_;

@@ -4,14 +4,14 @@
 // HARD-REAL-TIME.
 #pragma once
 
-#include <cmath>
+#include "firmware/control/math.h"
 
 namespace mrm::control {
 
 class VelocityFilter {
  public:
   void configure(double cutoff_hz, double h) noexcept {
-    alpha_ = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
+    alpha_ = first_order_lowpass_gain(cutoff_hz, h);
     h_ = h;
   }
   // Starts at angle q moving at v: the last angle is taken as q - v h, so that

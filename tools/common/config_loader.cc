@@ -1,6 +1,7 @@
 #include "tools/common/config_loader.h"
 
 #include <cstring>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -255,7 +256,7 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
 
 void read_conditions(const std::string& file, const std::vector<JointControlParams>& per_joint_base,
                      const std::vector<std::map<std::string, std::string>>& base_origin,
-                     sim::BenchConfig* b) {
+                     bool family_margins, sim::BenchConfig* b) {
   const YAML::Node root = load_file(file);
   MapReader top(file, "", root);
   const YAML::Node common = top.get("common");
@@ -279,7 +280,7 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
                    table[i].unit + ", " + table[i].doc + ") for joint " + std::to_string(j + 1));
         }
       }
-      const std::string bad = validate_joint_control(p);
+      const std::string bad = validate_joint_control(p, family_margins);
       if (!bad.empty())
         fail(file, "conditions." + name + " (joint " + std::to_string(j + 1) + ")", bad);
       joints.push_back(p);
@@ -293,9 +294,12 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
 namespace {
 
 // The analysis costs ~10 ms per gain set; a bench repeats the same set for
-// every joint of a module type, so each distinct set is analysed once.
+// every joint of a module type, so each distinct set is analysed once. Benches
+// may be loaded from several threads (mrm-lab sweep): the cache is locked.
 analysis::WorstCase cached_worst_case(const control::JointControlParams& p) {
+  static std::mutex mutex;
   static std::vector<std::pair<control::JointControlParams, analysis::WorstCase>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
   for (const auto& [key, wc] : cache) {
     if (std::memcmp(&key, &p, sizeof p) == 0) return wc;
   }
@@ -306,7 +310,7 @@ analysis::WorstCase cached_worst_case(const control::JointControlParams& p) {
 
 }  // namespace
 
-std::string validate_joint_control(const control::JointControlParams& p) {
+std::string validate_joint_control(const control::JointControlParams& p, bool family_margins) {
   std::ostringstream os;
   const double r = p.tsm_q / p.tsm_p;
   if (!(r > 0.5 && r < 1.0)) {
@@ -333,6 +337,7 @@ std::string validate_joint_control(const control::JointControlParams& p) {
   // Design for the family (docs/loop-analysis.md): the linearised loop must
   // keep its margins for every arm this module can be built into, carried
   // inertia 0..60 Im gamma^2 and friction estimates off by 30 %.
+  if (!family_margins) return "";
   const analysis::WorstCase wc = cached_worst_case(p);
   if (wc.spectral_radius > analysis::kMaxSpectralRadius) {
     os << "gains unstable on an arm this module can be part of: spectral radius "
@@ -385,7 +390,8 @@ const sim::Situation* load_bench_situation(const std::string& path, const std::s
   return &it->second;
 }
 
-bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error) {
+bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error,
+                const LoadOptions& options) {
   try {
     sim::BenchConfig b;
     b.source = path;
@@ -503,7 +509,7 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
       base.push_back(cp);
       origin.push_back(o);
     }
-    read_conditions(conditions_file, base, origin, &b);
+    read_conditions(conditions_file, base, origin, options.family_margins, &b);
     read_situations(situations_file, &b);
     for (const auto& [name, s] : b.situations) {
       if (!b.control.count(s.condition)) {

@@ -11,8 +11,16 @@
 
 namespace mrm::config {
 
+struct LoadOptions {
+  // Refuse gains that lose the loop's margins on some arm the module can be
+  // built into (docs/loop-analysis.md). Off only for mrm-loop-analysis, which
+  // must load such gains to show where they fail.
+  bool family_margins = true;
+};
+
 // On failure returns false and sets *error to "<file>: <key path>: <what>".
-bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error);
+bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error,
+                const LoadOptions& options = {});
 
 // load_bench, then looks up `situation`. On failure returns nullptr with
 // *error naming the file and key, or "--situation X: not a situation of FILE".
@@ -20,9 +28,11 @@ const sim::Situation* load_bench_situation(const std::string& path, const std::s
                                            sim::BenchConfig* out, std::string* error);
 
 // Cross-parameter checks of one joint's controller (TSM exponent, discrete
-// boundary-layer stability, observer bandwidth against the sample rate).
+// boundary-layer stability, observer bandwidth against the sample rate, and,
+// with family_margins, the loop's margins over the module family).
 // Returns an empty string when valid.
-std::string validate_joint_control(const control::JointControlParams& p);
+std::string validate_joint_control(const control::JointControlParams& p,
+                                   bool family_margins = true);
 
 // The parameter table as Markdown (for docs and `mrm-lab params`).
 std::string joint_control_params_markdown();

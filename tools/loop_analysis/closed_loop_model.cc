@@ -5,7 +5,9 @@
 #include <cmath>
 #include <iterator>
 
+#include "firmware/control/friction_compensation.h"
 #include "firmware/control/math.h"
+#include "firmware/control/terminal_sliding_mode.h"
 
 namespace mrm::analysis {
 
@@ -14,14 +16,14 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Effective gain of the robust terms inside their boundary layers:
-// u_u + Y u_pv = -K s with K = rho_f/eps_f + sum_n rho_n Y_n^2 / eps_n at the
-// operating point (friction_compensation.cc).
+// u_u + Y u_pv = -K s with K = rho_f/eps_f + sum_n rho_n Y_n^2 / eps_n, the
+// firmware's own regressor Y at the operating point (v = w).
 double robust_gain(const control::JointControlParams& p, double w) {
-  const double sigma = control::sat(w / p.friction_v_eps_rad_s);
-  const double stribeck = std::exp(-p.ftau_hat_s2_per_rad2 * w * w);
-  const double y[4] = {w, sigma, stribeck * sigma, -p.fs_hat_nm * w * w * stribeck * sigma};
+  const control::FrictionEstimate est{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm,
+                                      p.ftau_hat_s2_per_rad2};
+  const control::Row4 y = control::friction_feedforward(est, w, w, p.friction_v_eps_rad_s).Y;
   double k = p.rho_f_nm / p.eps_f_rad_s;
-  for (double yn : y) k += p.rho_n_nm * yn * yn / p.eps_n;
+  for (int n = 0; n < 4; ++n) k += p.rho_n_nm * y[n] * y[n] / p.eps_n;
   return k;
 }
 
@@ -47,16 +49,16 @@ LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, 
   double x1 = x[kX1], x2 = x[kX2];
   const double x3 = x[kX3];
   if (!whole) x2 += -h * b0 * (tau_sensed - x[kTauSensedPrev]);  // sensor-synchronous ESO
-  const double alpha_f = 1.0 - std::exp(-2.0 * kPi * p.velocity_filter_hz * h);
+  const double alpha_f = control::first_order_lowpass_gain(p.velocity_filter_hz, h);
   const double v_f = x[kVelFilt] + alpha_f * ((q - x[kQPrev]) / h - x[kVelFilt]);
   const double v = (p.velocity_source >= 0.5) ? x2 : v_f;
-  const double r = p.tsm_q / p.tsm_p;
-  const double l1 = (2.0 - r) * std::pow(p.tsm_delta_rad, r - 1.0);  // TSM slope at e = 0
+  // The TSM's slope at e = 0 (its linear zone), from the firmware's own term.
+  const double l1 = control::tsm_term(0.0, p.tsm_q / p.tsm_p, p.tsm_delta_rad).g_prime;
   const double e = q, edot = v;
   const double s = edot + p.eta_per_s * e + p.beta * l1 * e;
   const double a_d = -p.eta_per_s * edot - p.beta * l1 * edot - p.k_per_s * s - e;
   const double f_hat = p.bf_hat_nms_per_rad * v;
-  const double lp_a = 1.0 - std::exp(-2.0 * kPi * p.torque_fb_lowpass_hz * h);
+  const double lp_a = control::first_order_lowpass_gain(p.torque_fb_lowpass_hz, h);
   const double lp = x[kTorqueLp] + lp_a * (tau_sensed - x[kTorqueLp]);
   const double alpha = whole ? 1.0 : p.torque_fb_direct_share;
   const double tau_fb = alpha * tau_sensed + (1.0 - alpha) * lp;

@@ -24,6 +24,8 @@ using mrm::analysis::FamilyRange;
 using mrm::analysis::LawVariant;
 using mrm::analysis::LoopPoint;
 
+constexpr double kPi = 3.14159265358979323846;
+
 // The law before the redesign: whole torque feedback, stale-sample ESO, and
 // its bandwidth then (200 rad/s).
 mrm::control::JointControlParams before(mrm::control::JointControlParams p, double omega0) {
@@ -35,16 +37,41 @@ mrm::control::JointControlParams before(mrm::control::JointControlParams p, doub
 // spectral radius and the least damping.
 void at_ratio(const mrm::control::JointControlParams& p, const FamilyRange& range, double ratio,
               LawVariant law, double* rho, double* zeta) {
-  FamilyRange one = range;
   *rho = 0.0;
   *zeta = 1.0;
-  for (LoopPoint at : mrm::analysis::family_grid(p, one)) {
+  for (LoopPoint at : mrm::analysis::family_grid(p, range)) {
     if (at.carried_inertia_ratio != 0.0) continue;  // take the slopes/velocities of one ratio
     at.carried_inertia_ratio = ratio;
     const auto s = mrm::analysis::spectrum(p, at, law);
     *rho = std::max(*rho, s.spectral_radius);
     *zeta = std::min(*zeta, s.min_damping);
   }
+}
+
+// Opens PATH.tmp for an optional output file and writes its header; false
+// (with a message naming the flag) when it cannot.
+bool open_output(const char* flag, const std::string& path, const char* header,
+                 std::ofstream* out) {
+  if (path.empty()) return true;
+  out->open(path + ".tmp");
+  if (!*out) {
+    std::fprintf(stderr, "mrm-loop-analysis: %s %s: cannot write\n", flag, path.c_str());
+    return false;
+  }
+  *out << header << '\n';
+  return true;
+}
+
+// Closes an output opened by open_output and moves it into place.
+bool finish_output(const char* flag, const std::string& path, std::ofstream* out) {
+  if (path.empty()) return true;
+  out->close();
+  if (!*out || std::rename((path + ".tmp").c_str(), path.c_str()) != 0) {
+    std::fprintf(stderr, "mrm-loop-analysis: %s %s: cannot write\n", flag, path.c_str());
+    std::remove((path + ".tmp").c_str());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -93,7 +120,10 @@ int main(int argc, char** argv) {
 
   mrm::sim::BenchConfig bench;
   std::string error;
-  if (!mrm::config::load_bench(config, &bench, &error)) {
+  // Gains that lose the margins must load: showing where they fail is the point.
+  mrm::config::LoadOptions load;
+  load.family_margins = false;
+  if (!mrm::config::load_bench(config, &bench, &error, load)) {
     std::fprintf(stderr, "mrm-loop-analysis: %s\n", error.c_str());
     return 2;
   }
@@ -129,23 +159,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   const FamilyRange range{max_ratio, friction_error};
-  std::ofstream data;
-  if (!out.empty()) {
-    data.open(out);
-    if (!data) {
-      std::fprintf(stderr, "mrm-loop-analysis: --out %s: cannot write\n", out.c_str());
-      return 2;
-    }
-    data << "# condition joint ratio rho_firmware zeta_firmware rho_before zeta_before\n";
-  }
-  std::ofstream eigen;
-  if (!eigen_out.empty()) {
-    eigen.open(eigen_out);
-    if (!eigen) {
-      std::fprintf(stderr, "mrm-loop-analysis: --eigen-out %s: cannot write\n", eigen_out.c_str());
-      return 2;
-    }
-    eigen << "# condition joint ratio law(1 firmware, 0 before) modulus frequency_hz\n";
+  // Each output goes to PATH.tmp and is renamed at the end: never half-written.
+  std::ofstream data, eigen;
+  if (!open_output("--out", out,
+                   "# condition joint ratio rho_firmware zeta_firmware rho_before zeta_before",
+                   &data) ||
+      !open_output("--eigen-out", eigen_out,
+                   "# condition joint ratio law(1 firmware, 0 before) modulus frequency_hz",
+                   &eigen)) {
+    return 2;
   }
   bool ok = true;
   std::printf("%-9s %5s  %-38s  %-38s\n", "condition", "joint",
@@ -198,8 +220,7 @@ int main(int argc, char** argv) {
                                                          LawVariant::kWholeTorqueFeedback);
             for (const auto& z : s.eigenvalues) {
               eigen << name << ' ' << i + 1 << ' ' << ratio << ' ' << law << ' ' << std::abs(z)
-                    << ' ' << std::abs(std::arg(z)) / (2.0 * 3.14159265358979323846 * p.period_s)
-                    << '\n';
+                    << ' ' << std::abs(std::arg(z)) / (2.0 * kPi * p.period_s) << '\n';
             }
           }
         }
@@ -209,6 +230,9 @@ int main(int argc, char** argv) {
         }
       }
     }
+  }
+  if (!finish_output("--out", out, &data) || !finish_output("--eigen-out", eigen_out, &eigen)) {
+    return 2;
   }
   if (check && !ok) {
     std::fprintf(stderr, "mrm-loop-analysis: the margins are not kept (see above)\n");

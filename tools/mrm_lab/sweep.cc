@@ -24,6 +24,22 @@ namespace mrm::lab {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The criteria's options, the same on `sweep --check` and `check`.
+void add_check_options(CLI::App* app, CheckOptions* c) {
+  app->add_option("--osc-bound", c->osc_bound_rad_s,
+                  "(a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--known-failures", c->known_failures,
+                  "file of known failures ('bench situation joint criterion  # reason'), "
+                  "reported KNOWN; a listed one that passes fails the check")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace
+
 SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
   SweepCommands c;
   CLI::App* s = app->add_subcommand(
@@ -59,14 +75,7 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
   s->add_flag("--check", o->check,
               "evaluate the acceptance criteria on the summary: PASS/FAIL per bench, situation, "
               "joint; exit 1 on any FAIL");
-  s->add_option("--osc-bound", o->check_options.osc_bound_rad_s,
-                "--check (a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  s->add_option("--known-failures", o->check_options.known_failures,
-                "--check: file of known failures ('bench situation joint criterion  # reason'), "
-                "reported KNOWN; a listed one that passes fails the check")
-      ->check(CLI::ExistingFile);
+  add_check_options(s, &o->check_options);
   c.sweep = s;
 
   CLI::App* k = app->add_subcommand(
@@ -76,14 +85,7 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
   k->add_option("summary", o->summary, "DIR/summary.json written by mrm-lab sweep")
       ->required()
       ->check(CLI::ExistingFile);
-  k->add_option("--osc-bound", o->check_options.osc_bound_rad_s,
-                "(a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  k->add_option("--known-failures", o->check_options.known_failures,
-                "file of known failures ('bench situation joint criterion  # reason'), reported "
-                "KNOWN; a listed one that passes fails the check")
-      ->check(CLI::ExistingFile);
+  add_check_options(k, &o->check_options);
   k->add_option("--reference", o->check_options.reference,
                 "the reference bench's path (default: the one the sweep marked)");
   c.check = k;
