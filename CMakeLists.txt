@@ -3,7 +3,8 @@ project(mrm_adrc VERSION 0.1.0 LANGUAGES CXX)
 
 # Decentralized robust ADRC for modular robot manipulator joint modules.
 # Layers (the tree shows the architecture): firmware -> hal -> bus <- sim_bus,
-# tools on top. firmware/ knows nothing of Linux.
+# tools on top; runtime/ runs the firmware on a host. firmware/ knows nothing
+# of Linux.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,7 +30,7 @@ find_package(Threads REQUIRED)
 enable_testing()
 
 # Layers, bottom up. A folder another engineer has not written yet is skipped.
-foreach(_layer firmware hal sim_bus tools tests)
+foreach(_layer firmware hal runtime sim_bus tools tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_layer}/CMakeLists.txt)
     add_subdirectory(${_layer})
   endif()

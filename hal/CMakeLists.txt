@@ -1,7 +1,6 @@
 # hal/: the only code that touches the OS. Firmware sees it through firmware/ports/.
 add_library(mrm_hal STATIC
   can_error.cc
-  inproc_bus.cc
   monotonic_clock.cc
   socketcan_port.cc
   rt_setup.cc

@@ -1,5 +1,5 @@
 // The narrow CAN interface the firmware talks through. Implemented by
-// hal/socketcan_port (Linux SocketCAN) and hal/inproc_bus (unit tests only);
+// hal/socketcan_port (Linux SocketCAN) and tests/support/inproc_bus (unit tests only);
 // one day by a joint MCU's CAN peripheral driver.
 //
 // HARD-REAL-TIME: every method is called from the control loop. Implementations

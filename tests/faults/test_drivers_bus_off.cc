@@ -1,5 +1,5 @@
 // The bus-off a CAN port reports reaches the joint module through both of
-// mrm-joint's drivers (lock-step and real-time), on hal/inproc_bus (vcan has
+// mrm-joint's drivers (lock-step and real-time), on tests/support/inproc_bus (vcan has
 // no bus-off): fault bus_off while bus-off, EMCY 0x8140 "bus off recovered"
 // once the controller is error-active again.
 #include <gtest/gtest.h>
@@ -10,12 +10,12 @@
 
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
-#include "hal/inproc_bus.h"
 #include "hal/monotonic_clock.h"
+#include "runtime/lockstep_driver.h"
+#include "runtime/realtime_loop.h"
 #include "sim_bus/lockstep_runner.h"
+#include "tests/support/inproc_bus.h"
 #include "tools/common/config_loader.h"
-#include "tools/mrm_joint/lockstep_driver.h"
-#include "tools/mrm_joint/realtime_loop.h"
 
 namespace mrm::joint {
 namespace {

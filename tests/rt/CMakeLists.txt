@@ -4,7 +4,7 @@
 include(GoogleTest)
 
 add_executable(rt_loop_no_alloc_test test_loop_no_alloc.cc)
-target_link_libraries(rt_loop_no_alloc_test PRIVATE mrm_joint_runtime mrm_hal mrm_sim mrm_config
+target_link_libraries(rt_loop_no_alloc_test PRIVATE mrm_runtime mrm_hal mrm_sim mrm_config
                       mrm_test_alloc_interposer GTest::gtest_main)
 target_compile_definitions(rt_loop_no_alloc_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(rt_loop_no_alloc_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,4 +1,4 @@
-// Proves that mrm-joint's real-time loop (tools/mrm_joint/realtime_loop.h),
+// Proves that mrm-joint's real-time loop (runtime/realtime_loop.h),
 // RUNNING — thousands of 1 ms cycles with CAN traffic both ways, NMT, held
 // and invalid samples, a sensor-timeout fault with its EMCY, a reset and a
 // restart, telemetry on, statistics snapshots taken from another thread —
@@ -11,8 +11,8 @@
 // thread: an AllocScope arms the loop thread only, around the whole of
 // RealtimeLoop::run(). Writes are checked with the kernel's own per-thread
 // count of write system calls (/proc/thread-self/io, syscw), before and after.
-// The CAN link is tools/mrm_joint/spsc_can_link.h (lock-free rings), not
-// hal/inproc_bus (which locks a mutex by design); the clock is the real
+// The CAN link is runtime/spsc_can_link.h (lock-free rings), not
+// tests/support/inproc_bus (which locks a mutex by design); the clock is the real
 // MonotonicClock (clock_gettime / clock_nanosleep).
 #include <gtest/gtest.h>
 
@@ -28,12 +28,12 @@
 
 #include "firmware/module/joint_module.h"
 #include "hal/monotonic_clock.h"
+#include "runtime/realtime_loop.h"
+#include "runtime/spsc_can_link.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tests/support/alloc_interposer.h"
 #include "tools/common/config_loader.h"
-#include "tools/mrm_joint/realtime_loop.h"
-#include "tools/mrm_joint/spsc_can_link.h"
 
 namespace mrm::joint {
 namespace {

@@ -9,3 +9,9 @@ add_library(mrm_test_alloc_interposer OBJECT alloc_interposer.cc)
 target_include_directories(mrm_test_alloc_interposer PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(mrm_test_alloc_interposer PUBLIC -fno-builtin)
 target_link_libraries(mrm_test_alloc_interposer PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
+
+# The in-process CAN bus (inproc_bus.h): for unit tests and fast experiments
+# only; the real proof runs on SocketCAN (hal/socketcan_port.h) on a vcan.
+add_library(mrm_test_inproc_bus STATIC inproc_bus.cc)
+target_include_directories(mrm_test_inproc_bus PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrm_test_inproc_bus PUBLIC mrm_hal Threads::Threads)

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "tools/mrm_joint/loop_stats.h"
+#include "runtime/loop_stats.h"
 
 namespace mrm::latency {
 

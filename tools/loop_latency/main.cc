@@ -9,7 +9,7 @@
 //    (rt-tests; --default-system: it leaves /dev/cpu_dma_latency alone, as the
 //    loop does, so both see the same power management):
 //    the floor the kernel sets; percentiles from its histogram.
-// 2. The loop: tools/mrm_joint/realtime_loop.h with a JointModule (joint 1 of
+// 2. The loop: runtime/realtime_loop.h with a JointModule (joint 1 of
 //    the 2-joint bench, ADRC) on a lock-free in-process link; a thread on
 //    another CPU (when there is one) plays the simulator: SYNC + SENSOR every
 //    period, NMT start, takes the commands. Same rt setup as mrm-joint
@@ -30,12 +30,12 @@
 
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
+#include "runtime/realtime_loop.h"
+#include "runtime/spsc_can_link.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tools/common/config_loader.h"
 #include "tools/loop_latency/cyclictest_histogram.h"
-#include "tools/mrm_joint/realtime_loop.h"
-#include "tools/mrm_joint/spsc_can_link.h"
 
 namespace {
 

@@ -1,8 +1,4 @@
-add_library(mrm_joint_runtime STATIC lockstep_driver.cc loop_stats.cc realtime_loop.cc telemetry.cc)
-target_include_directories(mrm_joint_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_joint_runtime PUBLIC mrm_module Threads::Threads)
-
 add_executable(mrm-joint main.cc)
-target_link_libraries(mrm-joint PRIVATE mrm_joint_runtime mrm_hal mrm_config CLI11::CLI11)
+target_link_libraries(mrm-joint PRIVATE mrm_runtime mrm_hal mrm_config CLI11::CLI11)
 target_compile_definitions(mrm-joint PRIVATE MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml")
 set_target_properties(mrm-joint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -30,11 +30,11 @@
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
+#include "runtime/lockstep_driver.h"
+#include "runtime/realtime_loop.h"
+#include "runtime/telemetry.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tools/common/config_loader.h"
-#include "tools/mrm_joint/lockstep_driver.h"
-#include "tools/mrm_joint/realtime_loop.h"
-#include "tools/mrm_joint/telemetry.h"
 
 namespace {
 std::atomic<bool> g_stop{false};

@@ -2,7 +2,7 @@
 // check of a firmware change against a recorded run. module::JointModule with
 // sim::joint_module_config is fed the recorded frames mrm-joint would have
 // received (its kernel filters pass NMT, SYNC and its own SENSOR) in order,
-// and driven like tools/mrm_joint/lockstep_driver.cc drives it. Its COMMAND
+// and driven like runtime/lockstep_driver.cc drives it. Its COMMAND
 // and EMCY frames are compared, byte for byte and in order, with that joint's
 // frames in the log, and its STATUS page 0 (drive state, fault, held and
 // rejected counts) with the recorded STATUS frames.

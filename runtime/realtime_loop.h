@@ -28,9 +28,9 @@
 #include "firmware/ports/can_port.h"
 #include "firmware/ports/clock.h"
 #include "firmware/util/spsc_ring.h"
-#include "tools/mrm_joint/loop_stats.h"
-#include "tools/mrm_joint/telemetry.h"
-#include "tools/mrm_joint/tx_buffer.h"
+#include "runtime/loop_stats.h"
+#include "runtime/telemetry.h"
+#include "runtime/tx_buffer.h"
 
 namespace mrm::joint {
 

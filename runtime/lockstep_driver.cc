@@ -1,4 +1,4 @@
-#include "tools/mrm_joint/lockstep_driver.h"
+#include "runtime/lockstep_driver.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "tools/mrm_joint/loop_stats.h"
+#include "runtime/loop_stats.h"
 
 #include <cmath>
 

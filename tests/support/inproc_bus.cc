@@ -1,4 +1,4 @@
-#include "hal/inproc_bus.h"
+#include "tests/support/inproc_bus.h"
 
 #include <algorithm>
 #include <chrono>

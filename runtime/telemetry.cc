@@ -1,4 +1,4 @@
-#include "tools/mrm_joint/telemetry.h"
+#include "runtime/telemetry.h"
 
 #include <cerrno>
 #include <chrono>

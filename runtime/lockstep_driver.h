@@ -9,7 +9,7 @@
 #include "firmware/module/joint_module.h"
 #include "firmware/ports/can_port.h"
 #include "firmware/ports/clock.h"
-#include "tools/mrm_joint/telemetry.h"
+#include "runtime/telemetry.h"
 
 namespace mrm::joint {
 

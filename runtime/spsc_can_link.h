@@ -1,7 +1,7 @@
 // A lock-free in-process CAN link for tests and benchmarks of the real-time
 // loop (tests/rt, tools/loop_latency; never in mrm-joint itself): two ports
 // joined by two single-producer/single-consumer rings (one per direction).
-// Unlike hal/inproc_bus.h (mutex + condvar), nothing here locks, allocates or
+// Unlike tests/support/inproc_bus.h (mutex + condvar), nothing here locks, allocates or
 // makes a system call, so a test can prove that the loop itself does none.
 // Exactly one thread per port; a frame sent on A is received on B and back.
 #pragma once

@@ -1,4 +1,4 @@
-#include "tools/mrm_joint/realtime_loop.h"
+#include "runtime/realtime_loop.h"
 
 #include "firmware/protocol/codec.h"
 
