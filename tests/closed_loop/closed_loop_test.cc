@@ -64,21 +64,27 @@ TEST_P(ClosedLoop, AdrcIsAtLeast3xBetterThanBaselineSgn) {
 }
 
 // The paper claims |velocity error| < 1e-3 rad/s outside disturbances for the
-// proposed method in situation one. With the default sensors this law does not
-// reach it: the measured floor is about 2e-3 rad/s in the bulk (each 7.7e-6 rad
-// encoder count kicks the velocity through the robust terms' damping, which the
-// plant's negative Stribeck slope needs) and 4-6e-3 rad/s just outside velocity
-// reversals (friction sign change through the torque-feedback loop); see the
-// issue note for the measurements. This guards the floor we have against
-// regressions, 15 % above the figures measured on 2026-12-12 (4.35e-3, 5.61e-3).
+// proposed method in situation one. This law does not reach it with the default
+// sensors (docs/control-law.md, firmware/DEVIATIONS.md "does not reach"): the
+// maximum sits at the exits of velocity reversals. This guards the floor we
+// have against regressions.
+//
+// The margin is larger than the metric's noise. Noise here is what an
+// irrelevant change does to the figure: the same run under 12 other noise
+// seeds (`mrm-lab run --situation delighting --controller adrc --no-series
+// --seed S`, S = 1..12, 2026-12-15) spreads max/min by 3.7 % (joint 1 quiet),
+// 16.5 % (joint 2 quiet), 11.6 % / 4.1 % (p99 joint 1 / 2). The guard is the
+// figure of this run (seed 11: 1.975e-3, 2.872e-3 quiet; 1.293e-3, 1.943e-3
+// p99) plus 25 %, above the largest of those spreads.
 TEST(ClosedLoopFloor, DelightingQuietVelocityErrorStaysAtTheMeasuredFloor) {
+  constexpr double kMargin = 1.25;
   const sim::RunResult& adrc = run("delighting", control::ControllerKind::kAdrc);
   ASSERT_TRUE(adrc.ok) << adrc.error;
-  EXPECT_LT(adrc.joints[0].max_abs_vel_err_quiet_rad_s, 1.15 * 4.35e-3);
-  EXPECT_LT(adrc.joints[1].max_abs_vel_err_quiet_rad_s, 1.15 * 5.61e-3);
-  // The bulk of the quiet samples: the 99th percentile over the whole run.
-  EXPECT_LT(adrc.joints[0].p99_abs_vel_err_rad_s, 1.15 * 2.16e-3);
-  EXPECT_LT(adrc.joints[1].p99_abs_vel_err_rad_s, 1.15 * 2.21e-3);
+  EXPECT_LT(adrc.joints[0].max_abs_vel_err_quiet_rad_s, kMargin * 1.975e-3);
+  EXPECT_LT(adrc.joints[1].max_abs_vel_err_quiet_rad_s, kMargin * 2.872e-3);
+  // The bulk of the samples: the 99th percentile over the whole run.
+  EXPECT_LT(adrc.joints[0].p99_abs_vel_err_rad_s, kMargin * 1.293e-3);
+  EXPECT_LT(adrc.joints[1].p99_abs_vel_err_rad_s, kMargin * 1.943e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Situations, ClosedLoop,

@@ -224,7 +224,13 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   EXPECT_EQ(m.fault(), FaultCode::kNone);            // reset node cleared it
   EXPECT_EQ(m.nmt_state(), NmtState::kOperational);  // and started again
   EXPECT_GE(emcy_frames, 2);                         // the fault and the error reset
-  EXPECT_GT(sim_counters.commands_ok, 2000u);
+  // Every COMMAND the loop sent reached the simulator intact. Whether it landed
+  // in its own cycle (commands_ok) or a later one (late) depends on how the
+  // host schedules the two threads, which is tools/loop-latency's business,
+  // not this test's: under load most can be late.
+  EXPECT_EQ(sim_counters.rejected, 0u);
+  EXPECT_GT(sim_counters.commands_ok + sim_counters.late, 2000u)
+      << "ok " << sim_counters.commands_ok << " late " << sim_counters.late;
   EXPECT_GT(telemetry.written(), 2000u);
   EXPECT_EQ(telemetry.dropped(), 0u);
   std::remove(log.c_str());
