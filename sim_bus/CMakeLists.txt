@@ -8,6 +8,7 @@ add_library(mrm_sim STATIC
   lockstep_runner.cc
   metrics.cc
   plant.cc
+  plant_params.cc
   sim_endpoint.cc
   simulated_modules.cc
 )

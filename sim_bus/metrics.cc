@@ -5,6 +5,13 @@
 
 namespace mrm::sim {
 
+const std::vector<MetricInfo>& joint_metric_table() {
+#define MRM_METRIC_INFO(name, unit, doc) {#name, &JointMetrics::name, unit, doc},
+  static const std::vector<MetricInfo> kTable = {MRM_JOINT_METRICS(MRM_METRIC_INFO)};
+#undef MRM_METRIC_INFO
+  return kTable;
+}
+
 MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<EventWindow> windows,
                                        MetricsOptions options)
     : n_(n),

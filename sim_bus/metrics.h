@@ -19,34 +19,50 @@ struct EventMetrics {
       0.0;  // from the window's end until |vel err| stays below the quiet bound x2 for 1 s
 };
 
+// The scalar metrics of one joint, declared once: JointMetrics' members,
+// metrics.json's keys (tools/mrm_lab/metrics_report.cc writes them, bus_run.cc
+// reads mrm-sim's back), the report's tables. X(name, unit, meaning)
+// clang-format off
+#define MRM_JOINT_METRICS(X)                                                                      \
+  X(max_abs_pos_err_rad,            "rad",   "max |e|, t >= settle")                              \
+  X(rms_pos_err_rad,                "rad",   "rms e")                                             \
+  X(max_abs_vel_err_rad_s,          "rad/s", "max |e_v|")                                         \
+  X(max_abs_vel_err_quiet_rad_s,    "rad/s", "max |e_v| outside +-3 s of the contact events")     \
+  X(max_abs_vel_err_reversal_rad_s, "rad/s", "max |e_v| where |qdot_des| < 5e-3 (reported apart)") \
+  X(p99_abs_vel_err_rad_s,          "rad/s", "99th percentile of |e_v|")                          \
+  X(rms_vel_err_rad_s,              "rad/s", "rms e_v")                                           \
+  X(torque_tv_nm_s,                 "Nm/s",  "torque total variation: sum |dtau| / T")            \
+  X(torque_hf_power_share,          "1",     "power of tau above 20 Hz / total AC power")         \
+  X(saturation_fraction,            "1",     "share of cycles at the torque limit")               \
+  X(osc_rms_rad_s,                  "rad/s", "largest 1 s RMS of e_v high-passed at 5 Hz (events included)") \
+  X(osc_window_s,                   "s",     "start of that worst window")                        \
+  X(osc_quiet_rms_rad_s,            "rad/s", "the same over windows clear of every event")        \
+  X(eso_disturbance_corr,           "1",     "Pearson correlation of -x3 with the injected torque over the events")
+// clang-format on
+#define MRM_METRIC_MEMBER(name, unit, doc) double name = 0.0;
+
+// Sustained oscillation (osc_*): the largest RMS over any osc_window_s-long
+// window (t >= settle_s) of the velocity error high-passed at osc_cutoff_hz.
+// Events are not excluded from osc_rms_rad_s: a ringing that a tap starts and
+// that does not die out is what it is meant to catch; osc_quiet_rms_rad_s is
+// what the loop does on its own, without a human forcing it. The ESO
+// correlation is near 1 in mode B, where the torque is unmeasured and acts on
+// the rotor (x3 ~ -d/J); near 0 in mode A, where the torque sensor carries it;
+// 0 without events.
 struct JointMetrics {
   int joint = 0;  // 1-based
-  double max_abs_pos_err_rad = 0.0;
-  double rms_pos_err_rad = 0.0;
-  double max_abs_vel_err_rad_s = 0.0;
-  double max_abs_vel_err_quiet_rad_s = 0.0;     // outside +-3 s of events
-  double max_abs_vel_err_reversal_rad_s = 0.0;  // where |qdot_des| < 5e-3 (reported apart)
-  double p99_abs_vel_err_rad_s = 0.0;
-  double rms_vel_err_rad_s = 0.0;
-  double torque_tv_nm_s = 0.0;         // sum |dtau| / T
-  double torque_hf_power_share = 0.0;  // power of tau above 20 Hz / total AC power
-  double saturation_fraction = 0.0;
-  // Sustained oscillation: the largest RMS over any osc_window_s-long window
-  // (t >= settle_s) of the velocity error high-passed at osc_cutoff_hz, and
-  // where that window starts. Events are not excluded: a ringing that a tap
-  // starts and that does not die out is what this is meant to catch.
-  double osc_rms_rad_s = 0.0;
-  double osc_window_s = 0.0;  // start time of the worst window
-  // The same over windows clear of every event (+- event_margin_s): what the
-  // loop does on its own, without a human forcing it (e.g. fusion's beating).
-  double osc_quiet_rms_rad_s = 0.0;
-  // Does the ESO see the human-contact torque? Pearson correlation of -x3 with
-  // the injected torque over the contact events (each window + 50 ms): near 1
-  // in mode B, where the torque is unmeasured and acts on the rotor (x3 ~ -d/J);
-  // near 0 in mode A, where the torque sensor carries it. 0 without events.
-  double eso_disturbance_corr = 0.0;
+  MRM_JOINT_METRICS(MRM_METRIC_MEMBER)
   std::vector<EventMetrics> events;
 };
+
+struct MetricInfo {
+  const char* name;
+  double JointMetrics::*member;
+  const char* unit;
+  const char* doc;
+};
+// Every scalar metric, in declaration order.
+const std::vector<MetricInfo>& joint_metric_table();
 
 struct MetricsOptions {
   double settle_s = 5.0;

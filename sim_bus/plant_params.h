@@ -5,20 +5,54 @@
 // previous one (all parallel: the planar chain in a vertical plane) or turned
 // 90 degrees about the previous link (alternating axes, see JointAxis).
 // These are the TRUE values; the controller only knows its estimates.
+//
+// Every number a bench file sets is declared once here, in an X-macro list
+// with its default, range, unit and meaning (firmware/control/param_table.h):
+// the struct, the loader's checks (tools/common/config_loader) and
+// `mrm-lab params` expand the same list.
 #pragma once
+
+#include <cstddef>
+
+#include "firmware/control/param_table.h"
+
+// clang-format off
+// X(name, default, min, max, unit, doc)
+#define MRM_TRUE_FRICTION_PARAMS(X)                                                              \
+  X(bf_nms_per_rad,   13e-3, 0.0,  10.0, "Nm*s/rad",  "true viscous friction (motor side)")       \
+  X(fc_nm,            34e-3, 0.0,  10.0, "Nm",        "true Coulomb friction")                    \
+  X(fs_nm,            36e-3, 0.0,  10.0, "Nm",        "true static friction")                     \
+  X(ftau_s2_per_rad2, 22.0,  0.0,  1e4,  "s^2/rad^2", "true Stribeck coefficient")                \
+  X(fq_amplitude_nm,  3e-3,  0.0,  10.0, "Nm",        "position-dependent ripple fq = A sin(k q)") \
+  X(fq_wavenumber,    3.0,   0.0,  1e3,  "1/rad",     "ripple wavenumber k")                      \
+  X(stiction_v_rad_s, 5e-3,  1e-7, 1.0,  "rad/s",     "sgn(v) smoothed as tanh(v / this)")
+
+#define MRM_JOINT_PLANT_PARAMS(X)                                                                \
+  X(link_mass_kg,       1.0,    1e-6, 1e3,  "kg",     "link mass")                                \
+  X(link_length_m,      0.25,   1e-4, 10.0, "m",      "joint axis to the next joint's axis")      \
+  X(link_com_m,         0.12,   0.0,  10.0, "m",      "centre of mass from the joint axis, along the link (at most link_length_m)") \
+  X(link_inertia_kgm2,  0.01,   1e-9, 1e3,  "kg*m^2", "about the centre of mass, parallel to the joint axis") \
+  X(rotor_inertia_kgm2, 1.2e-5, 1e-9, 1.0,  "kg*m^2", "rotor inertia (the controller knows it exactly)") \
+  X(gear_ratio,         100.0,  1.0,  1e4,  "1",      "reduction ratio (the controller knows it exactly)") \
+  X(disturbance_gain,   1.0,    0.0,  10.0, "1",      "share of the human-contact torque this joint sees")
+
+#define MRM_PLANT_PARAMS(X)                                                                      \
+  X(gravity_m_s2,                9.81, 0.0, 100.0, "m/s^2",  "gravity, along -y of the base")     \
+  X(spring_stiffness_nm_per_rad, 1e4,  1.0, 1e8,   "Nm/rad", "torque sensor stiffness (sensor_model spring)") \
+  X(spring_damping_ratio,        0.07, 0.0, 10.0,  "1",      "torque sensor damping ratio (sensor_model spring)")
+
+#define MRM_SENSOR_PARAMS(X)                                                                     \
+  X(encoder_resolution_rad, 7.7e-6, 1e-9,  0.1,  "rad", "encoder quantization step")             \
+  X(torque_bias_nm,         0.015,  -10.0, 10.0, "Nm",  "joint torque sensor bias")              \
+  X(torque_noise_sigma_nm,  0.01,   0.0,   10.0, "Nm",  "joint torque sensor noise, standard deviation")
+// clang-format on
 
 namespace mrm::sim {
 
 constexpr int kMaxJoints = 8;
 
 struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
-  double bf_nms_per_rad = 13e-3;
-  double fc_nm = 34e-3;
-  double fs_nm = 36e-3;
-  double ftau_s2_per_rad2 = 22.0;
-  double fq_amplitude_nm = 3e-3;   // position-dependent ripple fq = A sin(k q)
-  double fq_wavenumber = 3.0;      // k [1/rad]
-  double stiction_v_rad_s = 5e-3;  // sgn(v) smoothed as tanh(v / this)
+  MRM_TRUE_FRICTION_PARAMS(MRM_PARAM_MEMBER)
 };
 
 // Joint i's axis relative to joint i-1's, in link i-1's frame (x along the
@@ -31,38 +65,35 @@ enum class JointAxis { kParallel = 0, kPerpendicular = 1 };
 
 struct JointPlantParams {
   JointAxis axis = JointAxis::kParallel;
-  double link_mass_kg = 1.0;
-  double link_length_m = 0.25;
-  double link_com_m = 0.12;  // from the joint axis along the link
-  // About the axis through the centre of mass parallel to the joint axis. A
-  // slender rod: the same about the other transverse axis (the link's y), 0
-  // about the link's own x (matters only when the axes are not all parallel).
-  double link_inertia_kgm2 = 0.01;
-  double rotor_inertia_kgm2 = 1.2e-5;
-  double gear_ratio = 100.0;
+  // link_inertia_kgm2 is about the axis through the centre of mass parallel
+  // to the joint axis. A slender rod: the same about the other transverse
+  // axis (the link's y), 0 about the link's own x (matters only when the axes
+  // are not all parallel).
+  MRM_JOINT_PLANT_PARAMS(MRM_PARAM_MEMBER)
   TrueFriction friction;
-  double disturbance_gain = 1.0;  // share of the human-contact torque this joint sees
 };
 
 enum class SensorModel { kRigid = 0, kSpring = 1 };
 enum class DisturbanceMode { kA = 0, kB = 1 };  // A: link side, sensed; B: motor eq., unsensed
 
 struct SensorParams {
-  double encoder_resolution_rad = 7.7e-6;
-  double torque_bias_nm = 0.015;
-  double torque_noise_sigma_nm = 0.01;
+  MRM_SENSOR_PARAMS(MRM_PARAM_MEMBER)
 };
 
 struct PlantParams {
   int n = 2;
   JointPlantParams joints[kMaxJoints];
-  double gravity_m_s2 = 9.81;
+  MRM_PLANT_PARAMS(MRM_PARAM_MEMBER)
   SensorModel sensor_model = SensorModel::kRigid;
-  double spring_stiffness_nm_per_rad = 1e4;  // stiff-spring sensor variant
-  double spring_damping_ratio = 0.07;
   int substeps_per_cycle = 10;  // RK4 steps per control period
   DisturbanceMode disturbance_mode = DisturbanceMode::kA;
   SensorParams sensors;
 };
+
+// The declaration tables (name, unit, range, member, doc) of the lists above.
+const control::ParamInfo<TrueFriction>* true_friction_param_table(size_t* count) noexcept;
+const control::ParamInfo<JointPlantParams>* joint_plant_param_table(size_t* count) noexcept;
+const control::ParamInfo<PlantParams>* plant_param_table(size_t* count) noexcept;
+const control::ParamInfo<SensorParams>* sensor_param_table(size_t* count) noexcept;
 
 }  // namespace mrm::sim

@@ -20,7 +20,7 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
   SensorMsg m;
   m.position_rad = position_rad;
   m.joint_torque_nm = torque_nm;
-  m.cycle = static_cast<uint8_t>(cycle & 0xFF);
+  m.cycle = cycle_byte(cycle);
   const bool injecting = inject_.joint == i + 1 && cycle >= inject_.from_cycle &&
                          cycle < inject_.from_cycle + inject_.cycles;
   if (injecting && inject_.kind == SensorFaultInjection::kDrop) return false;
@@ -70,7 +70,7 @@ void SimEndpoint::on_frame(const CanFrame& f) {
     ++c_.stale;
     return;
   }
-  if (m.cycle != static_cast<uint8_t>(cycle_ & 0xFF) || got_[i]) {
+  if (m.cycle != cycle_byte(cycle_) || got_[i]) {
     ++c_.late;
     return;
   }

@@ -31,7 +31,7 @@
   X(eso_ramp_s,             0.2,    0.0,   10.0, "s",          "ESO bandwidth ramp-up time after start") \
   X(velocity_source,        0.0,    0.0,   1.0,  "1",          "0: filtered backward difference, 1: ESO x2") \
   X(velocity_filter_hz,     150.0,  1.0,   1e4,  "Hz",         "low-pass cut-off of the backward difference") \
-  X(friction_v_eps_rad_s,   3e-3,   1e-6,  1.0,  "rad/s",      "boundary of sat(w/v_eps) replacing sgn in friction") \
+  X(friction_v_eps_rad_s,   5e-3,   1e-6,  1.0,  "rad/s",      "boundary of sat(w/v_eps) replacing sgn in friction") \
   X(rho_f_nm,               3e-3,   0.0,   1.0,  "Nm",         "robust gain rho_f against f_q (unmodelled friction)") \
   X(eps_f_rad_s,            0.02,   1e-6,  10.0, "rad/s",      "boundary layer of the rho_f term, on s") \
   X(rho_n_nm,               2.5e-3, 0.0,   1.0,  "Nm",         "per-parameter robust gain rho_n (each of 4)") \

@@ -7,26 +7,27 @@
 namespace mrm::module {
 
 JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
-    : cfg_(cfg), port_(port), slot_(cfg.control, cfg.kind) {}
+    : cfg_(cfg),
+      port_(port),
+      slot_(cfg.control, cfg.kind),
+      supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)) {}
 
 void JointModule::boot() noexcept {
-  nmt_ = NmtState::kBootUp;
+  state_.boot();
   send_heartbeat();
   enter_preop();
 }
 
 void JointModule::enter_preop() noexcept {
-  nmt_ = NmtState::kPreOperational;
-  drive_ = DriveState::kReadyToSwitchOn;
-  fault_ = FaultCode::kNone;
-  bad_cycles_ = 0;
+  state_.enter_pre_operational();
+  supervision_.on_pre_operational();
   start_pending_ = false;
   sensor_alive_.reset();
   send_heartbeat();
 }
 
 void JointModule::start_operation() noexcept {
-  if (fault_ != FaultCode::kNone) return;  // a latched fault needs a reset
+  if (state_.faulted()) return;  // a latched fault needs a reset
   if (!have_sample_) {
     // The law starts from a measured angle: operation begins with the first
     // valid sample (an NMT start may overtake it on a loaded bus).
@@ -35,8 +36,7 @@ void JointModule::start_operation() noexcept {
   }
   start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
-  nmt_ = NmtState::kOperational;
-  drive_ = DriveState::kOperationEnabled;
+  state_.start();
   send_heartbeat();
 }
 
@@ -86,23 +86,19 @@ void JointModule::handle_frame(const CanFrame& f) noexcept {
 void JointModule::on_nmt(const NmtMsg& m) noexcept {
   switch (m.command) {
     case NmtCommand::kStart:
-      if (nmt_ == NmtState::kPreOperational || nmt_ == NmtState::kStopped) start_operation();
+      if (state_.may_start()) start_operation();
       break;
     case NmtCommand::kStop:
-      if (fault_ == FaultCode::kNone) {
-        nmt_ = NmtState::kStopped;
-        drive_ = DriveState::kSwitchOnDisabled;
-        send_heartbeat();
-      }
+      if (state_.stop()) send_heartbeat();
       break;
     case NmtCommand::kEnterPreOperational:
-      if (fault_ == FaultCode::kNone) enter_preop();
+      if (!state_.faulted()) enter_preop();
       break;
     case NmtCommand::kResetNode:
     case NmtCommand::kResetCommunication:
-      if (fault_ != FaultCode::kNone) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
-      have_sync_counter_ = false;  // a reset forgets the master's count
-      nmt_ = NmtState::kBootUp;
+      if (state_.faulted()) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
+      have_sync_counter_ = false;                            // a reset forgets the master's count
+      state_.reset();
       send_heartbeat();
       enter_preop();
       break;
@@ -119,7 +115,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     // joint in operation stops (first cause latched); then the new count
     // is followed, and the sensor board's alive sequence starts afresh.
     ++counters_.sync_restarts;
-    if (nmt_ == NmtState::kOperational) enter_fault(FaultCode::kSyncLost, 1);
+    if (state_.operational()) enter_fault(FaultCode::kSyncLost, 1);
     sensor_alive_.reset();
     have_sample_ = false;  // no velocity across the restart
   } else if (synced_ && cycle <= sync_cycle_) {
@@ -152,7 +148,7 @@ void JointModule::open_cycle(uint32_t cycle) noexcept {
   sync_cycle_ = cycle;
   fresh_ = false;
   stepped_ = false;
-  invalid_seen_ = false;
+  supervision_.on_cycle_opened();
 }
 
 void JointModule::on_sensor(const CanFrame& f) noexcept {
@@ -166,7 +162,7 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
       ++counters_.bad_length;
     else
       ++counters_.bad_field;
-    invalid_seen_ = true;
+    supervision_.on_invalid_frame();
     return;
   }
   const AliveResult a = sensor_alive_.check(m.alive);
@@ -174,10 +170,10 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
       a == AliveResult::kInvalid) {
     ++counters_.rejected_frames;
     ++counters_.stale;
-    invalid_seen_ = true;
+    supervision_.on_invalid_frame();
     return;
   }
-  if (!synced_ || m.cycle != static_cast<uint8_t>(sync_cycle_ & 0xFF) || stepped_) {
+  if (!synced_ || m.cycle != cycle_byte(sync_cycle_) || stepped_) {
     ++counters_.late;  // valid but not for the cycle that is open
     return;
   }
@@ -195,11 +191,11 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
               (cfg_.control.period_s * static_cast<double>(cycles_since == 0 ? 1 : cycles_since));
   have_sample_ = true;
   fresh_ = true;
-  if (cfg_.auto_start && !auto_started_ && nmt_ == NmtState::kPreOperational) {
+  if (cfg_.auto_start && !auto_started_ && state_.nmt() == NmtState::kPreOperational) {
     auto_started_ = true;  // once: after a reset the joint waits for NMT start
     start_pending_ = true;
   }
-  if (start_pending_ && nmt_ == NmtState::kPreOperational) start_operation();
+  if (start_pending_ && state_.nmt() == NmtState::kPreOperational) start_operation();
 }
 
 // HARD-REAL-TIME.
@@ -208,17 +204,11 @@ void JointModule::run_cycle() noexcept {
   stepped_ = true;
   const SafetyParams& s = cfg_.safety;
   if (fresh_) {
-    bad_cycles_ = 0;
-    bad_streak_looked_ = false;
+    supervision_.on_fresh_cycle();
   } else {
     ++counters_.held_cycles;
-    ++bad_cycles_;
-    bad_streak_looked_ = true;
-    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone &&
-        bad_cycles_ >= static_cast<uint32_t>(s.sensor_fault_cycles)) {
-      enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout,
-                  bad_cycles_);
-    }
+    const FaultCode f = supervision_.on_held_period();
+    if (f != FaultCode::kNone && state_.may_latch()) enter_fault(f, supervision_.streak());
   }
   // Limits (on the last valid sample).
   active_limits_ = 0;
@@ -226,29 +216,29 @@ void JointModule::run_cycle() noexcept {
     const double aq = std::fabs(sample_.q_rad), av = std::fabs(velocity_);
     if (aq > s.position_warn_rad) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kPosition);
     if (av > s.velocity_warn_rad_s) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kVelocity);
-    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
+    if (state_.may_latch()) {
       if (aq > s.position_limit_rad)
         enter_fault(FaultCode::kPositionLimit, 0);
       else if (av > s.velocity_limit_rad_s)
         enter_fault(FaultCode::kVelocityLimit, 0);
     }
   }
-  if (fault_ != FaultCode::kNone) {
+  if (state_.faulted()) {
     // Damping needs a velocity from THIS cycle's valid sample: a held velocity
     // would be a constant push. It only ever replaces an enabled operation;
     // a joint that faulted before operation keeps its amplifier off.
-    const bool damp = s.fallback_mode >= 0.5 && fresh_ && nmt_ == NmtState::kOperational &&
-                      fault_ != FaultCode::kEncoderFault;
-    drive_ = damp ? DriveState::kFaultReaction : DriveState::kFault;
+    const bool damp = s.fallback_mode >= 0.5 && fresh_ && state_.operational() &&
+                      state_.fault() != FaultCode::kEncoderFault;
+    state_.fault_output(damp);
     send_command(
         damp ? control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm)
              : 0.0,
         damp);
-  } else if (nmt_ == NmtState::kOperational && !fresh_) {
+  } else if (state_.operational() && !fresh_) {
     // Below N: hold the last valid command. Stepping the law on a repeated
     // angle would read as a velocity dip, then a jump on the next sample.
     send_command(out_.tau_applied_nm, true);
-  } else if (nmt_ == NmtState::kOperational) {
+  } else if (state_.operational()) {
     out_ = slot_.get().step(sample_, cfg_.trajectory.evaluate(time_s()));
     if (!out_.finite) {
       enter_fault(FaultCode::kNonFinite, 0);
@@ -257,7 +247,7 @@ void JointModule::run_cycle() noexcept {
       if (out_.saturation_dir != 0) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kTorque);
       send_command(out_.tau_applied_nm, true);
     }
-  } else if (nmt_ == NmtState::kPreOperational) {
+  } else if (state_.nmt() == NmtState::kPreOperational) {
     send_command(0.0, false);  // answers the cycle: the amplifier stays off
   }
   if (++status_phase_ >= static_cast<uint32_t>(s.status_every_cycles)) {
@@ -271,24 +261,17 @@ void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 
 // HARD-REAL-TIME.
 void JointModule::note_idle_period() noexcept {
-  if (nmt_ != NmtState::kOperational || fault_ != FaultCode::kNone) return;
-  bad_streak_looked_ = true;
-  if (++bad_cycles_ >= static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles)) {
-    enter_fault(invalid_seen_ ? FaultCode::kSensorInvalid : FaultCode::kSensorTimeout, bad_cycles_);
-  }
+  if (!state_.may_latch()) return;
+  const FaultCode f = supervision_.on_held_period();
+  if (f != FaultCode::kNone) enter_fault(f, supervision_.streak());
 }
 
 // HARD-REAL-TIME.
 void JointModule::on_missed_periods(uint32_t n) noexcept {
   counters_.missed_periods += n;
-  if (n == 0 || nmt_ != NmtState::kOperational || fault_ != FaultCode::kNone) return;
-  bad_cycles_ += n;
-  if (bad_cycles_ >= static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles)) {
-    enter_fault(!bad_streak_looked_ ? FaultCode::kTimingOverrun
-                : invalid_seen_     ? FaultCode::kSensorInvalid
-                                    : FaultCode::kSensorTimeout,
-                bad_cycles_);
-  }
+  if (n == 0 || !state_.may_latch()) return;
+  const FaultCode f = supervision_.on_skipped_periods(n);
+  if (f != FaultCode::kNone) enter_fault(f, supervision_.streak());
 }
 
 // HARD-REAL-TIME.
@@ -298,26 +281,20 @@ void JointModule::on_bus_state(CanBusState state) noexcept {
   bus_off_ = off;
   if (off) {
     ++counters_.bus_off;
-    if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
-      enter_fault(FaultCode::kBusOff, 0);
-    }
-  } else if (fault_ == FaultCode::kBusOff) {
+    if (state_.may_latch()) enter_fault(FaultCode::kBusOff, 0);
+  } else if (state_.fault() == FaultCode::kBusOff) {
     send_emcy(FaultCode::kBusOff, 1);
   }
 }
 
 void JointModule::on_sync_timeout() noexcept {
-  if (nmt_ == NmtState::kOperational && fault_ == FaultCode::kNone) {
-    enter_fault(FaultCode::kSyncLost, 0);
-  }
+  if (state_.may_latch()) enter_fault(FaultCode::kSyncLost, 0);
   // The amplifier must hear that the torque is off even without a cycle.
   send_command(0.0, false);
 }
 
 void JointModule::enter_fault(FaultCode code, uint32_t detail) noexcept {
-  if (fault_ != FaultCode::kNone) return;  // latched: the first cause stays
-  fault_ = code;
-  drive_ = DriveState::kFault;
+  if (!state_.latch(code)) return;  // latched already: the first cause stays
   ++counters_.faults;
   send_emcy(code, detail);
   send_heartbeat();
@@ -335,7 +312,7 @@ void JointModule::send(const CanFrame& f) noexcept {
 void JointModule::send_command(double tau_nm, bool enable) noexcept {
   CommandMsg m;
   m.motor_torque_nm = tau_nm;
-  m.cycle = static_cast<uint8_t>(sync_cycle_ & 0xFF);
+  m.cycle = cycle_byte(sync_cycle_);
   m.alive = command_alive_.next();
   m.torque_enable = enable;
   CanFrame f;
@@ -351,7 +328,7 @@ void JointModule::send_command(double tau_nm, bool enable) noexcept {
 
 void JointModule::send_heartbeat() noexcept {
   CanFrame f;
-  if (written(encode_heartbeat(cfg_.node, {nmt_}, &f))) send(f);
+  if (written(encode_heartbeat(cfg_.node, {state_.nmt()}, &f))) send(f);
 }
 
 void JointModule::send_status() noexcept {
@@ -359,8 +336,8 @@ void JointModule::send_status() noexcept {
   m.page = status_page_ == 0 ? StatusPage::kDrive : StatusPage::kTiming;
   status_page_ = static_cast<uint8_t>((status_page_ + 1) % 2);
   m.alive = status_alive_.next();
-  m.drive.state = drive_;
-  m.drive.fault = fault_;
+  m.drive.state = state_.drive();
+  m.drive.fault = state_.fault();
   m.drive.active_limits = active_limits_;
   m.drive.missed_cycles = static_cast<uint32_t>(counters_.held_cycles);
   m.drive.rejected_frames = static_cast<uint32_t>(counters_.rejected_frames);
@@ -374,7 +351,7 @@ void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
   m.error_code = static_cast<uint16_t>(emcy_code_for(code));
   m.error_register = error_register_for(code);
   m.fault = code;
-  m.cycle = static_cast<uint8_t>(sync_cycle_ & 0xFF);
+  m.cycle = cycle_byte(sync_cycle_);
   m.detail = detail;
   CanFrame f;
   if (written(encode_emcy(cfg_.node, m, &f))) send(f);

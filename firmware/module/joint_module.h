@@ -1,5 +1,6 @@
-// One joint module's firmware: NMT / drive state machine, sensor-frame
-// supervision (E2E, freshness, limits), the control law, and the frames it
+// One joint module's firmware: NMT / drive state machine
+// (drive_state_machine.h), sensor-frame supervision (E2E, freshness:
+// sensor_supervision.h; limits), the control law, and the frames it
 // owes the bus (command every cycle, STATUS and heartbeat periodically, EMCY
 // on a fault). It knows nothing of Linux: frames go out through a CanPort and
 // come in through handle_frame(); mrm-joint (tools/) drives it from SocketCAN,
@@ -30,7 +31,9 @@
 
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
+#include "firmware/module/drive_state_machine.h"
 #include "firmware/module/safety_params.h"
+#include "firmware/module/sensor_supervision.h"
 #include "firmware/ports/can_port.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/e2e.h"
@@ -111,9 +114,9 @@ class JointModule {
   // Timing figures the driver measured, for STATUS page 1 (microseconds).
   void set_timing(uint32_t wake_p99_us, uint32_t wake_max_us, uint32_t compute_max_us) noexcept;
 
-  NmtState nmt_state() const noexcept { return nmt_; }
-  DriveState drive_state() const noexcept { return drive_; }
-  FaultCode fault() const noexcept { return fault_; }
+  NmtState nmt_state() const noexcept { return state_.nmt(); }
+  DriveState drive_state() const noexcept { return state_.drive(); }
+  FaultCode fault() const noexcept { return state_.fault(); }
   uint8_t active_limits() const noexcept { return active_limits_; }
   const ModuleCounters& counters() const noexcept { return counters_; }
   const control::ControlOutput& last_output() const noexcept { return out_; }
@@ -142,20 +145,16 @@ class JointModule {
   control::ControllerSlot slot_;
   AliveCounterCheck sensor_alive_;
   AliveCounter command_alive_, status_alive_;
-  NmtState nmt_ = NmtState::kBootUp;
-  DriveState drive_ = DriveState::kNotReady;
-  FaultCode fault_ = FaultCode::kNone;
+  DriveStateMachine state_;        // NMT, drive state, latched fault
+  SensorSupervision supervision_;  // cycles without a fresh valid sample
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
-  bool invalid_seen_ = false;   // an invalid frame for us arrived this cycle
   bool auto_started_ = false;   // --auto-start fires once per process
   bool start_pending_ = false;  // NMT start came before the first valid sample
   uint32_t sync_cycle_ = 0;
   bool have_sync_counter_ = false;
   uint32_t last_sync_counter_ = 0;  // the master's, from SYNC frames only (not local ticks)
-  uint32_t bad_cycles_ = 0;         // consecutive cycles without a fresh valid sample
-  bool bad_streak_looked_ = false;  // one of them was a period the joint looked (not skipped)
   bool bus_off_ = false;
   uint32_t status_phase_ = 0;
   uint8_t status_page_ = 0;

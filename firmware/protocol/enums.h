@@ -1,87 +1,60 @@
-// Enumerations carried on the wire, with names for tools and logs.
-// The to_string names are the VAL_ descriptions in config/mrm.dbc (the DBC
-// agreement test compares them), so keep them stable: snake_case, no spaces.
+// Enumerations carried on the wire, with names for tools and logs. Their values
+// and names are declared once, in wire_values.h; the to_string names are the
+// VAL_ descriptions in config/mrm.dbc (generated from the same table).
 #pragma once
 
 #include <cstdint>
 
+#include "firmware/protocol/wire_values.h"
+
 namespace mrm {
 
+#define MRM_WIRE_ENUMERATOR(e, v, ...) e = v,
+
 // NMT command byte (CiA 301).
-enum class NmtCommand : uint8_t {
-  kStart = 1,  // -> operational
-  kStop = 2,   // -> stopped
-  kEnterPreOperational = 128,
-  kResetNode = 129,  // also clears a latched fault
-  kResetCommunication = 130,
-};
+enum class NmtCommand : uint8_t { MRM_WIRE_NMT_COMMANDS(MRM_WIRE_ENUMERATOR) };
 
 // NMT state as sent in the heartbeat (CiA 301).
-enum class NmtState : uint8_t {
-  kBootUp = 0,
-  kStopped = 4,
-  kOperational = 5,
-  kPreOperational = 127,
-};
+enum class NmtState : uint8_t { MRM_WIRE_NMT_STATES(MRM_WIRE_ENUMERATOR) };
 
-// CiA 402-like drive state. "Switched On" and "Quick Stop Active" are not used:
-// the joint goes from ready (pre-operational) straight to operation enabled.
-enum class DriveState : uint8_t {
-  kNotReady = 0,
-  kSwitchOnDisabled = 1,
-  kReadyToSwitchOn = 2,  // NMT pre-operational, amplifier off
-  kOperationEnabled = 3,
-  kFaultReaction = 4,
-  kFault = 5,
-};
-constexpr uint8_t kDriveStateMax = 5;
+// CiA 402-like drive state (wire_values.h).
+enum class DriveState : uint8_t { MRM_WIRE_DRIVE_STATES(MRM_WIRE_ENUMERATOR) };
 
-// Project fault codes (STATUS page 0 byte 1, EMCY byte 3). Numbers are wire
-// values: append, never renumber.
-enum class FaultCode : uint8_t {
-  kNone = 0,
-  kSensorTimeout = 1,  // no valid sensor frame within the deadline
-  kSensorInvalid = 2,  // CRC / alive counter / range failures for N cycles
-  kNonFinite = 3,      // NaN or inf in the control law
-  kPositionLimit = 4,
-  kVelocityLimit = 5,
-  kSyncLost = 6,
-  kBusOff = 7,
-  kTimingOverrun = 8,       // timing violation / cycle overrun
-  kEncoderFault = 9,        // sensor frame's encoder fault flag
-  kTorqueSensorFault = 10,  // sensor frame's torque sensor fault flag
-};
-constexpr uint8_t kFaultCodeMax = 10;
+// Project fault codes (STATUS page 0 byte 1, EMCY byte 3).
+enum class FaultCode : uint8_t { MRM_WIRE_FAULT_CODES(MRM_WIRE_ENUMERATOR) };
 
 // Bits of STATUS page 0 byte 3.
-enum class ActiveLimit : uint8_t {
-  kTorque = 0x01,
-  kVelocity = 0x02,
-  kPosition = 0x04,
-};
+enum class ActiveLimit : uint8_t { MRM_WIRE_ACTIVE_LIMITS(MRM_WIRE_ENUMERATOR) };
 
 // STATUS multiplexer (byte 6 bits 4-7).
-enum class StatusPage : uint8_t {
-  kDrive = 0,
-  kTiming = 1,
-};
+enum class StatusPage : uint8_t { MRM_WIRE_STATUS_PAGES(MRM_WIRE_ENUMERATOR) };
 
 // CANopen EMCY error codes this project sends. The EMCY decoder accepts any
 // u16 (the CANopen space is open); to_string names the known ones.
-enum class EmcyCode : uint16_t {
-  kNoError = 0x0000,  // also "error reset"
-  kCurrent = 0x2310,
-  kHardware = 0x5000,
-  kSoftware = 0x6000,
-  kSoftwareInternal = 0x6100,
-  kSensor = 0x7300,
-  kCommunication = 0x8100,
-  kLifeguard = 0x8130,  // heartbeat / cyclic frame missing
-  kBusOffRecovered = 0x8140,
-  kProtocol = 0x8200,
-  kVelocityController = 0x8400,
-  kPositionController = 0x8500,
-};
+enum class EmcyCode : uint16_t { MRM_WIRE_EMCY_CODES(MRM_WIRE_ENUMERATOR) };
+
+#undef MRM_WIRE_ENUMERATOR
+
+// The largest value of the dense enumerations (0..max), for range checks.
+namespace detail {
+template <typename... T>
+constexpr uint32_t max_of(T... v) {
+  uint32_t m = 0;
+  ((m = static_cast<uint32_t>(v) > m ? static_cast<uint32_t>(v) : m), ...);
+  return m;
+}
+}  // namespace detail
+#define MRM_WIRE_VALUE(e, v, ...) , v
+constexpr uint8_t kDriveStateMax =
+    static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_VALUE)));
+constexpr uint8_t kFaultCodeMax =
+    static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_FAULT_CODES(MRM_WIRE_VALUE)));
+#define MRM_WIRE_ONE(e, v, ...) +1
+static_assert(kDriveStateMax + 1 == 0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_ONE),
+              "drive states are 0..max");
+static_assert(kFaultCodeMax + 1 == 0 MRM_WIRE_FAULT_CODES(MRM_WIRE_ONE), "fault codes are 0..max");
+#undef MRM_WIRE_ONE
+#undef MRM_WIRE_VALUE
 
 // The EMCY error code and CANopen error register a fault is reported with.
 EmcyCode emcy_code_for(FaultCode fault) noexcept;

@@ -5,7 +5,7 @@
 #    hil; each case asserts states, frames (candump) and times.
 include(GoogleTest)
 
-add_executable(faults_module_tests test_joint_module.cc)
+add_executable(faults_module_tests test_joint_module.cc test_state_machines.cc)
 target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim mrm_config GTest::gtest_main)
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

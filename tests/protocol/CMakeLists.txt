@@ -1,5 +1,5 @@
 # Protocol tests: codec, E2E, quantization, the DBC parser, and the agreement
-# between config/mrm.dbc and firmware/protocol/wire_format.h.
+# between config/mrm.dbc (generated from firmware/protocol/wire_table.h) and the codec.
 include(GoogleTest)
 
 add_executable(protocol_tests
@@ -23,3 +23,9 @@ gtest_discover_tests(protocol_alloc_test TEST_PREFIX "protocol." DISCOVERY_TIMEO
 # Benchmark, not a ctest: ./build/tests/protocol/bench_codec
 add_executable(bench_codec bench_codec.cc)
 target_link_libraries(bench_codec PRIVATE mrm_protocol benchmark::benchmark benchmark::benchmark_main)
+
+# config/mrm.dbc and PROTOCOL.md's tables are generated from the wire table
+# (tools/wire_gen); the check fails when a committed file differs.
+add_test(NAME protocol.wire_generated
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wire_generated_test.sh $<TARGET_FILE:mrm-wire-gen>
+                 ${PROJECT_SOURCE_DIR})

@@ -158,24 +158,27 @@ void read_control_keys(const std::string& file, const std::string& path, const Y
   }
 }
 
-// Every entry of a declared parameter table from one map: all required.
+// Every entry of a declared parameter table from a map: all required. The
+// map may hold other keys (read by the caller before its done()).
 template <typename T>
-void read_table(MapReader m, const ParamInfo<T>* table, size_t count, T* out) {
+void read_entries(MapReader& m, const ParamInfo<T>* table, size_t count, T* out) {
   for (size_t i = 0; i < count; ++i) {
     out->*(table[i].member) = m.num(table[i].name, table[i].min, table[i].max, table[i].unit);
   }
+}
+
+// A map that holds exactly one declared table.
+template <typename T>
+void read_table(MapReader m, const ParamInfo<T>* table, size_t count, T* out) {
+  read_entries(m, table, count, out);
   m.done();
 }
 
-void read_friction(MapReader m, sim::TrueFriction* f) {
-  f->bf_nms_per_rad = m.num("bf_nms_per_rad", 0, 10, "Nm*s/rad");
-  f->fc_nm = m.num("fc_nm", 0, 10, "Nm");
-  f->fs_nm = m.num("fs_nm", 0, 10, "Nm");
-  f->ftau_s2_per_rad2 = m.num("ftau_s2_per_rad2", 0, 1e4, "s^2/rad^2");
-  f->fq_amplitude_nm = m.num("fq_amplitude_nm", 0, 10, "Nm");
-  f->fq_wavenumber = m.num("fq_wavenumber", 0, 1e3, "1/rad");
-  f->stiction_v_rad_s = m.num("stiction_v_rad_s", 1e-7, 1, "rad/s");
-  m.done();
+template <typename T>
+void read_table(MapReader m, const ParamInfo<T>* (*table_of)(size_t*) noexcept, T* out) {
+  size_t n = 0;
+  const ParamInfo<T>* t = table_of(&n);
+  read_table(std::move(m), t, n, out);
 }
 
 std::vector<control::SineTerm> read_trajectory(const std::string& file, const std::string& path,
@@ -376,6 +379,20 @@ std::string joint_control_params_markdown() {
   table_markdown(os, control::joint_control_param_table(&n), n);
   os << "\n## Joint module supervision (bench `safety`)\n\n";
   table_markdown(os, module::safety_param_table(&n), n);
+  os << "\n## Simulated plant (bench `plant`)\n\n";
+  table_markdown(os, sim::plant_param_table(&n), n);
+  os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
+        "sensed | B: motor side, unsensed), `substeps_per_cycle` (1..10000, integrator steps per "
+        "control period).\n";
+  os << "\n## Simulated sensors (bench `sensors`)\n\n";
+  table_markdown(os, sim::sensor_param_table(&n), n);
+  os << "\n## Each simulated joint (bench `joints[]`)\n\n";
+  table_markdown(os, sim::joint_plant_param_table(&n), n);
+  os << "\nAlso in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
+        "joint's), `trajectory_of_joint`, `trajectory_scale`, `controller` (the table above), "
+        "`true_friction` (below).\n";
+  os << "\n## True friction of each joint (bench `joints[].true_friction`)\n\n";
+  table_markdown(os, sim::true_friction_param_table(&n), n);
   return os.str();
 }
 
@@ -426,7 +443,9 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     }
 
     MapReader plant(path, "plant", top.get("plant"));
-    b.plant.gravity_m_s2 = plant.num("gravity_m_s2", 0, 100, "m/s^2");
+    size_t plant_count = 0;
+    const auto* plant_table = sim::plant_param_table(&plant_count);
+    read_entries(plant, plant_table, plant_count, &b.plant);
     const std::string model = plant.str("sensor_model");
     if (model == "rigid")
       b.plant.sensor_model = sim::SensorModel::kRigid;
@@ -434,9 +453,6 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
       b.plant.sensor_model = sim::SensorModel::kSpring;
     else
       fail(path, "plant.sensor_model", "'" + model + "' is not one of rigid, spring");
-    b.plant.spring_stiffness_nm_per_rad =
-        plant.num("spring_stiffness_nm_per_rad", 1, 1e8, "Nm/rad");
-    b.plant.spring_damping_ratio = plant.num("spring_damping_ratio", 0, 10, "1");
     b.plant.substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
     const std::string mode = plant.str("disturbance_mode");
     if (mode == "A")
@@ -447,12 +463,8 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
       fail(path, "plant.disturbance_mode", "'" + mode + "' is not one of A, B");
     plant.done();
 
-    MapReader sensors(path, "sensors", top.get("sensors"));
-    b.plant.sensors.encoder_resolution_rad =
-        sensors.num("encoder_resolution_rad", 1e-9, 0.1, "rad");
-    b.plant.sensors.torque_bias_nm = sensors.num("torque_bias_nm", -10, 10, "Nm");
-    b.plant.sensors.torque_noise_sigma_nm = sensors.num("torque_noise_sigma_nm", 0, 10, "Nm");
-    sensors.done();
+    read_table(MapReader(path, "sensors", top.get("sensors")), sim::sensor_param_table,
+               &b.plant.sensors);
 
     const YAML::Node joints = top.get("joints");
     top.done();
@@ -483,18 +495,21 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
                "previous joint to be perpendicular to)");
         }
       }
-      pj.link_mass_kg = j.num("link_mass_kg", 1e-6, 1e3, "kg");
-      pj.link_length_m = j.num("link_length_m", 1e-4, 10, "m");
-      pj.link_com_m = j.num("link_com_m", 0, pj.link_length_m, "m (within the link)");
-      pj.link_inertia_kgm2 = j.num("link_inertia_kgm2", 1e-9, 1e3, "kg*m^2");
-      pj.rotor_inertia_kgm2 = j.num("rotor_inertia_kgm2", 1e-9, 1, "kg*m^2");
-      pj.gear_ratio = j.num("gear_ratio", 1, 1e4, "1");
-      pj.disturbance_gain = j.num("disturbance_gain", 0, 10, "1");
+      size_t joint_count = 0;
+      const auto* joint_table = sim::joint_plant_param_table(&joint_count);
+      read_entries(j, joint_table, joint_count, &pj);
+      if (pj.link_com_m > pj.link_length_m) {
+        std::ostringstream os;
+        os << pj.link_com_m << " m is beyond the link's end (link_length_m " << pj.link_length_m
+           << ")" << where(joints[i]["link_com_m"]);
+        fail(path, jp + ".link_com_m", os.str());
+      }
       sim::JointBench jb;
       jb.trajectory_of_joint = static_cast<int>(j.num("trajectory_of_joint", 1, 8, "1"));
       jb.trajectory_scale = j.num("trajectory_scale", -10, 10, "1");
       b.joints.push_back(jb);
-      read_friction(MapReader(path, jp + ".true_friction", j.get("true_friction")), &pj.friction);
+      read_table(MapReader(path, jp + ".true_friction", j.get("true_friction")),
+                 sim::true_friction_param_table, &pj.friction);
       // The controller knows its own module's rotor, gear and period exactly.
       JointControlParams cp;
       std::map<std::string, std::string> o;

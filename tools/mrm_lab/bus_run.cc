@@ -320,21 +320,15 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   for (const auto& j : list) {
     sim::JointMetrics m;
     m.joint = j["joint"];
-    m.max_abs_pos_err_rad = j["max_abs_pos_err_rad"];
-    m.rms_pos_err_rad = j["rms_pos_err_rad"];
-    m.max_abs_vel_err_rad_s = j["max_abs_vel_err_rad_s"];
-    m.max_abs_vel_err_quiet_rad_s = j["max_abs_vel_err_quiet_rad_s"];
-    m.max_abs_vel_err_reversal_rad_s = j["max_abs_vel_err_reversal_rad_s"];
-    m.p99_abs_vel_err_rad_s = j["p99_abs_vel_err_rad_s"];
-    m.rms_vel_err_rad_s = j["rms_vel_err_rad_s"];
-    m.torque_tv_nm_s = j["torque_tv_nm_s"];
-    m.torque_hf_power_share = j["torque_hf_power_share"];
-    m.saturation_fraction = j["saturation_fraction"];
-    m.osc_rms_rad_s = j["osc_rms_rad_s"];
-    m.osc_window_s = j["osc_window_s"];
-    m.osc_quiet_rms_rad_s = j["osc_quiet_rms_rad_s"];
-    // x3 lives in the joint processes; mrm-sim, whose metrics these are, does
-    // not see it: not measured on the bus (null in metrics.json).
+    for (const sim::MetricInfo& k : sim::joint_metric_table()) {
+      if (k.member == &sim::JointMetrics::eso_disturbance_corr) continue;  // below
+      if (!j.contains(k.name) || !j[k.name].is_number()) {
+        *error = work + "/metrics.json: joint " + std::to_string(m.joint) + ": no number '" +
+                 k.name + "'";
+        return false;
+      }
+      m.*(k.member) = j[k.name];
+    }
     m.eso_disturbance_corr = std::numeric_limits<double>::quiet_NaN();
     for (const auto& e : j["events"]) {
       sim::EventMetrics em;

@@ -39,24 +39,9 @@ nlohmann::json joint_metrics_json(const sim::JointMetrics& m) {
                       {"peak_abs_vel_err_rad_s", e.peak_abs_vel_err_rad_s},
                       {"recovery_s", e.recovery_s}});
   }
-  return {
-      {"joint", m.joint},
-      {"max_abs_pos_err_rad", m.max_abs_pos_err_rad},
-      {"rms_pos_err_rad", m.rms_pos_err_rad},
-      {"max_abs_vel_err_rad_s", m.max_abs_vel_err_rad_s},
-      {"max_abs_vel_err_quiet_rad_s", m.max_abs_vel_err_quiet_rad_s},
-      {"max_abs_vel_err_reversal_rad_s", m.max_abs_vel_err_reversal_rad_s},
-      {"p99_abs_vel_err_rad_s", m.p99_abs_vel_err_rad_s},
-      {"rms_vel_err_rad_s", m.rms_vel_err_rad_s},
-      {"torque_tv_nm_s", m.torque_tv_nm_s},
-      {"torque_hf_power_share", m.torque_hf_power_share},
-      {"saturation_fraction", m.saturation_fraction},
-      {"osc_rms_rad_s", m.osc_rms_rad_s},
-      {"osc_window_s", m.osc_window_s},
-      {"osc_quiet_rms_rad_s", m.osc_quiet_rms_rad_s},
-      {"eso_disturbance_corr", m.eso_disturbance_corr},
-      {"events", events},
-  };
+  nlohmann::json j = {{"joint", m.joint}, {"events", events}};
+  for (const sim::MetricInfo& k : sim::joint_metric_table()) j[k.name] = m.*(k.member);
+  return j;
 }
 
 bool write_metrics_json(const std::string& path, const std::vector<sim::RunResult>& runs,
