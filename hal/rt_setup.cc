@@ -100,7 +100,9 @@ RtResult prefault_stack(size_t kib) {
   pthread_attr_getstack(&attr, &stack_addr, &stack_size);
   pthread_attr_destroy(&attr);
   // What is left below this frame, minus a margin for touch_stack's own frame and callers.
-  const char* here = reinterpret_cast<const char*>(&attr);
+  // The frame address, not a local's: a local may live elsewhere (AddressSanitizer's
+  // detect_stack_use_after_return moves them to a heap "fake stack").
+  const char* here = static_cast<const char*>(__builtin_frame_address(0));
   const char* bottom = static_cast<const char*>(stack_addr);
   const size_t margin = 16 * 1024;
   const size_t free_bytes =

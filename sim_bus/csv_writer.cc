@@ -72,26 +72,25 @@ void CsvWriter::run() {
   std::vector<char> buf(1 << 17);
   size_t used = 0;
   CycleRecord r;
+  // Every row goes through here: flush first when the widest row might not fit.
+  auto append = [&] {
+    if (used + row_capacity(r.n) > buf.size()) {
+      std::fwrite(buf.data(), 1, used, f_);
+      used = 0;
+    }
+    used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
+  };
   for (;;) {
+    // Read before draining: close() sets it after the last write(), so once it
+    // is seen, this drain takes everything that will ever be written.
+    const bool stopping = stop_.load(std::memory_order_acquire);
     bool any = false;
     while (ring_->pop(&r)) {
       any = true;
-      if (used + row_capacity(r.n) > buf.size()) {
-        std::fwrite(buf.data(), 1, used, f_);
-        used = 0;
-      }
-      used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
+      append();
     }
-    if (!any) {
-      if (stop_.load(std::memory_order_acquire)) {
-        if (ring_->pop(&r)) {  // raced with the last write: format it and drain again
-          used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
-          continue;
-        }
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
+    if (stopping) break;
+    if (!any) std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   if (used) std::fwrite(buf.data(), 1, used, f_);
 }

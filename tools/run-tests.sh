@@ -10,6 +10,17 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci
 # Everything that needs no CAN bus: deterministic, run once.
 ctest --preset ci -j2 -LE 'hil|family' "$@"
+# Sanitizers (issue 15, docs/sanitizers.md): the unit tests above again under
+# AddressSanitizer + UBSan, each libFuzzer target for a bounded time (label
+# fuzz, tests/fuzz), and the threaded parts under ThreadSanitizer. Each preset
+# builds only the targets its tests need.
+cmake --preset asan >/dev/null
+cmake --build --preset asan
+ctest --preset asan "$@"
+ctest --preset fuzz "$@"
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan
+ctest --preset tsan "$@"
 # The module family (issue 8): every arm of config/family, 3 situations x 3
 # controllers x 120 s, checked against the acceptance criteria and the listed
 # known failures (a few minutes on 2 cores).

@@ -15,6 +15,9 @@ packages=(
   rt-tests gnuplot-nox python3 python3-can jq clang-format
   # the module family's generator (tools/family/gen_family.py)
   python3-yaml
+  # sanitizer builds and libFuzzer targets (presets asan / tsan, tests/fuzz):
+  # the compiler, its sanitizer + libFuzzer runtimes, llvm-symbolizer for the reports
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()

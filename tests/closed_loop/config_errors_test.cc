@@ -90,6 +90,21 @@ TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
   EXPECT_NE(e.find("situations.delighting.handshakes[0].amplitude_nm"), std::string::npos) << e;
 }
 
+// "[a*]pi[/b]": each part is a whole finite number. An empty factor once read
+// as 0 (and read freed memory: AddressSanitizer, issue 15).
+TEST(ConfigErrors, PiExpressionsAreReadWholeOrRejected) {
+  sim::BenchConfig b;
+  EXPECT_EQ(load_with("situations.yaml", "amplitude_rad: pi/18", "amplitude_rad: 2*pi/36", &b), "");
+  EXPECT_DOUBLE_EQ(b.situations.at("delighting").trajectories[0][1].amplitude_rad, M_PI / 18);
+  for (const char* bad : {"*pi/18", "x*pi/18", "inf*pi", "pi/", "pi/0", "pi/18x", "2*pi*2"}) {
+    const std::string e = load_with("situations.yaml", "amplitude_rad: pi/18",
+                                    std::string("amplitude_rad: '") + bad + "'");
+    EXPECT_NE(e.find("cannot read '" + std::string(bad) + "' as a number"), std::string::npos)
+        << bad << ": " << e;
+    EXPECT_NE(e.find("situations.yaml"), std::string::npos) << e;
+  }
+}
+
 TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
   const std::string e =
       load_with("conditions.yaml", "eso_omega0_rad_s: 400.0", "eso_omega0_rad_s: 1200.0");

@@ -241,9 +241,11 @@ TEST(ControllerSlot, HoldsEachKind) {
   ControllerSlot sgn(p, ControllerKind::kBaselineSgn);
   ControllerSlot sat(p, ControllerKind::kBaselineSat);
   EXPECT_EQ(adrc.kind(), ControllerKind::kAdrc);
-  EXPECT_EQ(typeid(adrc.get()), typeid(AdrcController));
-  EXPECT_EQ(typeid(sgn.get()), typeid(BaselineController));
-  EXPECT_EQ(typeid(sat.get()), typeid(BaselineController));
+  // Named references: typeid of a call expression is a clang warning (side effects).
+  const JointController &held_adrc = adrc.get(), &held_sgn = sgn.get(), &held_sat = sat.get();
+  EXPECT_EQ(typeid(held_adrc), typeid(AdrcController));
+  EXPECT_EQ(typeid(held_sgn), typeid(BaselineController));
+  EXPECT_EQ(typeid(held_sat), typeid(BaselineController));
   // sgn and sat variants differ inside the boundary layer (r = 5e-3 here).
   for (ControllerSlot* s : {&sgn, &sat}) s->get().reset({0.0, 0.0}, {0.0, 0.0, 0.0});
   // q = 0 at rest, q_d = -1e-3: e = 1e-3, edot = 0, r = lambda e = 5e-3,

@@ -20,7 +20,8 @@ CanFrame frame(uint32_t id, uint8_t len = 2, uint8_t flags = 0) {
   f.id = id;
   f.len = len;
   f.flags = flags;
-  for (uint8_t i = 0; i < len; ++i) f.data[i] = static_cast<uint8_t>(id + i);
+  // len may exceed the payload (frames the wire cannot carry): fill what exists.
+  for (size_t i = 0; i < len && i < sizeof f.data; ++i) f.data[i] = static_cast<uint8_t>(id + i);
   return f;
 }
 

@@ -130,6 +130,16 @@ TEST(Candump, TruncatedLines) {
   EXPECT_NE(parse_bad("(1.000001) vcan0 123##").message.find("nibble"), std::string::npos);
 }
 
+// Found by tests/fuzz (fuzz_candump): seconds whose nanoseconds overflow
+// int64 were accepted and timestamp_ns() overflowed (UBSan).
+TEST(Candump, TimestampBeyondInt64NanosecondsIsRefused) {
+  const Error err = parse_bad("(1436509509052.000000) vcan0 123#11");
+  EXPECT_NE(err.message.find("beyond 9223372035 s"), std::string::npos) << err.message;
+  const Entry last = parse_ok("(9223372035.999999999) vcan0 123#11");
+  EXPECT_EQ(last.timestamp_ns(), 9223372035999999999LL);
+  parse_bad("(9223372036.000000) vcan0 123#11");
+}
+
 TEST(Candump, BadHex) {
   EXPECT_NE(parse_bad("(1.000001) vcan0 12G#11").message.find("bad hex"), std::string::npos);
   EXPECT_NE(parse_bad("(1.000001) vcan0 123#1G").message.find("'G'"), std::string::npos);

@@ -40,13 +40,21 @@ std::string where(const YAML::Node& n) {
   return m.line >= 0 ? " (line " + std::to_string(m.line + 1) + ")" : "";
 }
 
+// True when the whole of text is a finite number, put in *v. text must
+// outlive the call: strtod's end pointer points into it.
+bool whole_number(const std::string& text, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' && std::isfinite(*v);
+}
+
 // A number, or "pi", "pi/20", "2*pi", "2*pi/3" for readability of Table 2.
 double number(const std::string& file, const std::string& key, const YAML::Node& n) {
   if (!n.IsScalar()) fail(file, key, "expected a number" + where(n));
   const std::string s = n.Scalar();
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() && *end == '\0' && std::isfinite(v)) return v;
+  double v = 0.0;
+  if (whole_number(s, &v)) return v;
+  const std::string bad = "cannot read '" + s + "' as a number" + where(n);
   // [a*]pi[/b]
   double a = 1.0, b = 1.0;
   std::string rest = s;
@@ -56,17 +64,17 @@ double number(const std::string& file, const std::string& key, const YAML::Node&
   }
   const size_t star = rest.find('*');
   if (star != std::string::npos) {
-    a *= std::strtod(rest.substr(0, star).c_str(), &end);
-    if (*end != '\0') fail(file, key, "cannot read '" + s + "' as a number" + where(n));
+    double factor = 0.0;
+    if (!whole_number(rest.substr(0, star), &factor)) fail(file, key, bad);
+    a *= factor;
     rest = rest.substr(star + 1);
   }
   const size_t slash = rest.find('/');
-  std::string head = rest.substr(0, slash);
+  const std::string head = rest.substr(0, slash);
   if (slash != std::string::npos) {
-    b = std::strtod(rest.substr(slash + 1).c_str(), &end);
-    if (*end != '\0' || b == 0.0) fail(file, key, "cannot read '" + s + "' as a number" + where(n));
+    if (!whole_number(rest.substr(slash + 1), &b) || b == 0.0) fail(file, key, bad);
   }
-  if (head != "pi") fail(file, key, "cannot read '" + s + "' as a number" + where(n));
+  if (head != "pi") fail(file, key, bad);
   return a * M_PI / b;
 }
 

@@ -233,6 +233,12 @@ LineStatus parse_line(std::string_view line, int line_no, Entry* out, Error* err
       !parse_decimal(ts.substr(dot + 1), &frac)) {
     return err("bad timestamp " + quoted(ts) + " (expected seconds.decimals)");
   }
+  // Entry::timestamp_ns() must fit in int64 nanoseconds: up to 2262-04-11.
+  constexpr uint64_t kMaxSeconds = (INT64_MAX - 999'999'999) / 1'000'000'000;
+  if (sec > kMaxSeconds) {
+    return err("timestamp " + quoted(ts) + " beyond " + std::to_string(kMaxSeconds) +
+               " s (int64 nanoseconds)");
+  }
   const size_t digits = ts.size() - dot - 1;
   if (digits != 6 && digits != 9) {
     return err("timestamp " + quoted(ts) + " has " + std::to_string(digits) +

@@ -1,0 +1,30 @@
+# Table 1's three control conditions, plus the parameters the paper does not
+# give (docs/control-law.md; firmware/DEVIATIONS.md row 13), motor
+# side. Each key is listed by `mrm-lab params` with its unit and range.
+# Table 1's row "alpha" is not used: it is most plausibly the filtered-error
+# gain, which here is eta (one gain for the paper's lambda, eta and k1).
+common:
+  tsm_delta_rad: 1.0e-3
+  torque_fb_direct_share: 0.7    # alpha: docs/loop-analysis.md (stable for any carried inertia)
+  torque_fb_lowpass_hz: 1.5      # the other 1 - alpha of tau_s/gamma passes this low-pass
+  torque_fb_start_s: 0.3         # whole feedback for this long after start: the static load at once
+  eso_omega0_rad_s: 400.0        # omega0 h = 0.4 at 1 kHz (sensor-synchronous ESO, loop-analysis.md)
+  eso_ramp_s: 0.2
+  velocity_source: 0             # 0: filtered backward difference, 1: ESO x2
+  velocity_filter_hz: 150.0
+  friction_v_eps_rad_s: 5.0e-3
+  rho_f_nm: 3.0e-3
+  eps_f_rad_s: 0.02
+  rho_n_nm: 2.5e-3
+  eps_n: 0.02
+  adapt_gain: 1.0e-4
+  adapt_deadzone_rad_s: 2.0e-4
+  adapt_bound_frac: 0.5
+  tau_max_nm: 0.5
+  baseline_rho_h_nm: 10.0e-3
+  baseline_eps_h_rad_s: 0.01
+
+conditions:
+  one:   {eta_per_s: 5.0, beta: 1.2, tsm_p: 5, tsm_q: 3, k_per_s: 1.2}
+  two:   {eta_per_s: 2.0, beta: 0.9, tsm_p: 7, tsm_q: 5, k_per_s: 1.1}
+  three: {eta_per_s: 4.0, beta: 1.1, tsm_p: 9, tsm_q: 7, k_per_s: 0.8}
