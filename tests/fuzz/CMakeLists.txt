@@ -47,3 +47,14 @@ foreach(_name codec candump dbc config)
                    ${MRM_FUZZ_SECONDS} ${_fuzz_flags_${_name}})
   set_tests_properties(fuzz.${_name} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()
+
+# Inputs that once crashed a target (regressions/<name>/*), each run once by
+# the target itself: deterministic and quick, so part of the asan unit run.
+# The fix of each also has a unit test in the ordinary suite (docs/sanitizers.md).
+foreach(_name codec candump dbc config)
+  file(GLOB _crashes ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${_name}/*)
+  if(_crashes)
+    add_test(NAME fuzz_regressions.${_name} COMMAND fuzz_${_name} ${_crashes})
+    set_tests_properties(fuzz_regressions.${_name} PROPERTIES TIMEOUT 60)
+  endif()
+endforeach()
