@@ -15,6 +15,7 @@ set(_with_vcan_cases
   uml_boot_failure
   timeout
   concurrent_uml
+  vcan_echo_netem
 )
 foreach(_case IN LISTS _with_vcan_cases)
   add_test(NAME with_vcan.${_case}

@@ -86,6 +86,28 @@ INNER
     expect_rc 0
     grep -qE 'vcan0 +123 +\[4\] +DE AD BE EF' "$T/out" || fail "candump did not show 123#DEADBEEF"
     ;;
+  vcan_echo_netem)
+    # netem acts on vcan traffic only with vcan's echo=1 (--vcan-echo): with
+    # loss 100 % none of 5 frames arrive; with the default echo=0 all do.
+    need_uml
+    command -v tc >/dev/null && command -v candump >/dev/null ||
+      fail "tc/candump not found: install iproute2 can-utils (tools/setup-deps.sh)"
+    cat >"$T/inner.sh" <<'INNER'
+tc qdisc add dev vcan0 root netem loss 100% || exit 20
+candump -n 5 -T 2000 vcan0 >"$1" 2>&1 &
+pid=$!
+sleep 0.3
+for i in 1 2 3 4 5; do cansend vcan0 123#0$i || exit 21; done
+wait $pid
+echo "received $(grep -c ' 123 ' "$1")"
+INNER
+    run -- --vcan-echo -- bash "$T/inner.sh" "$T/dump"
+    expect_rc 0
+    expect_out "received 0"
+    run -- --force-uml -- bash "$T/inner.sh" "$T/dump"
+    expect_rc 0
+    expect_out "received 5"
+    ;;
   missing_command)
     run -- -- no-such-command-for-with-vcan --flag
     expect_rc 127
