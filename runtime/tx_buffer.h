@@ -9,11 +9,11 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/ports/can_port.h"
+#include "firmware/ports/send_only_port.h"
 
 namespace mrm::joint {
 
-class TxBuffer final : public CanPort {
+class TxBuffer final : public SendOnlyCanPort {
  public:
   static constexpr size_t kCapacity = 32;
 
@@ -26,11 +26,6 @@ class TxBuffer final : public CanPort {
     frames_[n_++] = frame;
     return CanTxResult::kOk;
   }
-  // The module never receives through this port.
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
-  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
-  CanCounters counters() const noexcept override { return {}; }
 
   // HARD-REAL-TIME. Sends every queued frame on `bus` in order; returns how
   // many the bus refused (queue full or error: dropped, never waited for).

@@ -3,12 +3,12 @@
 // firmware to the simulated amplifier without a bus. No queue, no lock.
 #pragma once
 
-#include "firmware/ports/can_port.h"
+#include "firmware/ports/send_only_port.h"
 
 namespace mrm::sim {
 
 template <typename Receiver>
-class DirectPort final : public CanPort {
+class DirectPort final : public SendOnlyCanPort {
  public:
   explicit DirectPort(Receiver* r) : r_(r) {}
   CanTxResult send(const CanFrame& f) noexcept override {
@@ -16,9 +16,6 @@ class DirectPort final : public CanPort {
     r_->on_frame(f);
     return CanTxResult::kOk;
   }
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
-  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
   CanCounters counters() const noexcept override { return c_; }
 
  private:

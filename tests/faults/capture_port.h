@@ -4,21 +4,17 @@
 
 #include <vector>
 
-#include "firmware/ports/can_port.h"
+#include "firmware/ports/send_only_port.h"
 #include "firmware/protocol/codec.h"
 
 namespace mrm::test {
 
-class CapturePort final : public CanPort {
+class CapturePort final : public SendOnlyCanPort {
  public:
   CanTxResult send(const CanFrame& f) noexcept override {
     frames.push_back(f);
     return CanTxResult::kOk;
   }
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
-  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
-  CanCounters counters() const noexcept override { return {}; }
 
   std::vector<CanFrame> of(MessageType t) const {
     std::vector<CanFrame> out;

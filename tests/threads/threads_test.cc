@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "firmware/util/spsc_ring.h"
+#include "runtime/telemetry.h"
 #include "sim_bus/csv_writer.h"
-#include "tools/mrm_joint/telemetry.h"
 
 namespace mrm {
 namespace {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "firmware/ports/send_only_port.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
 #include "sim_bus/lockstep_runner.h"
@@ -33,7 +34,7 @@ bool is_drive_status(const CanFrame& f, uint8_t node) {
 }
 
 // Catches what the module sends.
-class CapturePort final : public CanPort {
+class CapturePort final : public SendOnlyCanPort {
  public:
   CapturePort(uint8_t node, Streams* out) : node_(node), out_(out) {}
   void set_module(const module::JointModule* m) { m_ = m; }
@@ -49,10 +50,6 @@ class CapturePort final : public CanPort {
     }
     return CanTxResult::kOk;
   }
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
-  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
-  CanCounters counters() const noexcept override { return {}; }
 
  private:
   uint8_t node_;

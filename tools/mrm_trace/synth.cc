@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "firmware/module/joint_module.h"
+#include "firmware/ports/send_only_port.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
@@ -19,7 +20,7 @@ namespace mrm::trace {
 namespace {
 
 // The "bus": logs each frame, then delivers it to the amplifier endpoint.
-class LoggingPort final : public CanPort {
+class LoggingPort final : public SendOnlyCanPort {
  public:
   LoggingPort(FILE* f, sim::SimEndpoint* ep, const SynthSpec& s) : f_(f), ep_(ep) {
     e_.iface = s.iface;
@@ -45,10 +46,6 @@ class LoggingPort final : public CanPort {
     ep_->on_frame(fr);
     return CanTxResult::kOk;
   }
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
-  bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
-  CanCounters counters() const noexcept override { return {}; }
 
  private:
   FILE* f_;
