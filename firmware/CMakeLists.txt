@@ -3,6 +3,7 @@
 add_library(mrm_control STATIC
   control/adrc_controller.cc
   control/baseline_controller.cc
+  control/elementary.cc
   control/friction_compensation.cc
   control/joint_controller.cc
   control/joint_params.cc
@@ -12,7 +13,9 @@ add_library(mrm_control STATIC
 target_include_directories(mrm_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_control PUBLIC Eigen3::Eigen)
 # Exceptions cannot be thrown from the firmware: compile it as an MCU would.
-target_compile_options(mrm_control PRIVATE -fno-exceptions)
+# -ffp-contract=off: no FMA fusion, so the law computes the same bits on every
+# target (the Cortex-M7 build is checked against the host: firmware/mcu).
+target_compile_options(mrm_control PRIVATE -fno-exceptions -ffp-contract=off)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/protocol/CMakeLists.txt)
   add_subdirectory(protocol)

@@ -1,91 +1,23 @@
 #include "sim_bus/plant.h"
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
+
+#include "firmware/control/elementary.h"
 
 namespace mrm::sim {
 
 namespace plant_math {
-namespace {
 
-constexpr double kRound = 0x1.8p52;  // (x + kRound) - kRound: x rounded to an integer
-constexpr double kInvLn2 = 1.44269504088896338700e+00;
-constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 bits: k * kLn2Hi is exact
-constexpr double kLn2Lo = 1.90821492927058770002e-10;
-constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-constexpr double kPio2Hi = 1.57079632673412561417e+00;  // 33 bits: k * kPio2Hi is exact
-constexpr double kPio2Lo = 6.07710050650619224932e-11;
-
-double pow2(int64_t k) {  // 2^k for a normal result
-  const uint64_t bits = static_cast<uint64_t>(k + 1023) << 52;
-  double d;
-  std::memcpy(&d, &bits, sizeof d);
-  return d;
-}
-
-// expm1(r) for |r| <= ln2/2: Taylor series to r^13 (truncation < 2e-17 relative).
-double expm1_kernel(double r) {
-  double q = 1.0 / 6227020800.0;
-  q = q * r + 1.0 / 479001600.0;
-  q = q * r + 1.0 / 39916800.0;
-  q = q * r + 1.0 / 3628800.0;
-  q = q * r + 1.0 / 362880.0;
-  q = q * r + 1.0 / 40320.0;
-  q = q * r + 1.0 / 5040.0;
-  q = q * r + 1.0 / 720.0;
-  q = q * r + 1.0 / 120.0;
-  q = q * r + 1.0 / 24.0;
-  q = q * r + 1.0 / 6.0;
-  q = q * r + 0.5;
-  return r + r * r * q;
-}
-
-// fdlibm's __kernel_sin / __kernel_cos on |r| <= pi/4 (error < 1 ulp).
-double sin_kernel(double r) {
-  const double z = r * r, v = z * r;
-  const double p = 8.33333333332248946124e-03 +
-                   z * (-1.98412698298579493134e-04 +
-                        z * (2.75573137070700676789e-06 +
-                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)));
-  return r + v * (-1.66666666666666324348e-01 + z * p);
-}
-
-double cos_kernel(double r) {
-  const double z = r * r, w2 = z * z;
-  const double p = z * (4.16666666666666019037e-02 +
-                        z * (-1.38888888888741095749e-03 + z * 2.48015872894767294178e-05)) +
-                   w2 * w2 *
-                       (-2.75573143513906633035e-07 +
-                        z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
-  const double hz = 0.5 * z, w = 1.0 - hz;
-  return w + (((1.0 - w) - hz) + z * p);
-}
-
-// x = k pi/2 + r, |r| <= pi/4, for |x| <= 100.
-double reduce_pio2(double x, int* quadrant) {
-  const double k = (x * kTwoOverPi + kRound) - kRound;
-  *quadrant = static_cast<int>(static_cast<int64_t>(k) & 3);
-  return (x - k * kPio2Hi) - k * kPio2Lo;
-}
-
-}  // namespace
-
+// The kernels are the firmware's (firmware/control/elementary.h); out of the
+// plant's range these go to libm as they always did.
 double exp(double x) {
   if (!(std::fabs(x) <= 700.0)) return std::exp(x);
-  const double k = (x * kInvLn2 + kRound) - kRound;
-  const double r = (x - k * kLn2Hi) - k * kLn2Lo;
-  const double scale = pow2(static_cast<int64_t>(k));
-  return scale + scale * expm1_kernel(r);
+  return control::elementary::exp(x);
 }
 
 double expm1(double x) {
-  if (std::fabs(x) <= 0.34657359027997264) return expm1_kernel(x);
   if (!(std::fabs(x) <= 700.0)) return std::expm1(x);
-  const double k = (x * kInvLn2 + kRound) - kRound;
-  const double r = (x - k * kLn2Hi) - k * kLn2Lo;
-  const double scale = pow2(static_cast<int64_t>(k));
-  return (scale - 1.0) + scale * expm1_kernel(r);
+  return control::elementary::expm1(x);
 }
 
 double tanh(double x) {
@@ -101,43 +33,12 @@ void sincos(double x, double* s, double* c) {
     *c = std::cos(x);
     return;
   }
-  int quadrant;
-  const double r = reduce_pio2(x, &quadrant);
-  const double sr = sin_kernel(r), cr = cos_kernel(r);
-  switch (quadrant) {
-    case 0:
-      *s = sr;
-      *c = cr;
-      return;
-    case 1:
-      *s = cr;
-      *c = -sr;
-      return;
-    case 2:
-      *s = -sr;
-      *c = -cr;
-      return;
-    default:
-      *s = -cr;
-      *c = sr;
-      return;
-  }
+  control::elementary::sincos(x, s, c);
 }
 
 double sin(double x) {
   if (!(std::fabs(x) <= 100.0)) return std::sin(x);
-  int quadrant;
-  const double r = reduce_pio2(x, &quadrant);
-  switch (quadrant) {
-    case 0:
-      return sin_kernel(r);
-    case 1:
-      return cos_kernel(r);
-    case 2:
-      return -sin_kernel(r);
-    default:
-      return -cos_kernel(r);
-  }
+  return control::elementary::sin(x);
 }
 
 }  // namespace plant_math

@@ -63,7 +63,7 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   // inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
   const double tau_c =
-      tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + ff.Y.dot(adapt_.theta() + u_pv);
+      tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + dot4(ff.Y, adapt_.theta() + u_pv);
   if (!std::isfinite(tau_c)) {
     // Never put a NaN on the wire: report it, command nothing, keep states.
     out.finite = false;

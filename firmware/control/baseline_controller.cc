@@ -43,7 +43,7 @@ ControlOutput BaselineController::step(const JointMeasurement& m,
   const double tau_fb = m.tau_sensor_nm / p_.gear_ratio;
   const double tau_c = tau_fb + ff.f_hat +
                        inertia_ * (r.qdd - 2.0 * lambda * edot - lambda * lambda * e) + u_u +
-                       ff.Y.dot(adapt_.theta() + u_pv) - p_.baseline_rho_h_nm * switching;
+                       dot4(ff.Y, adapt_.theta() + u_pv) - p_.baseline_rho_h_nm * switching;
   if (!std::isfinite(tau_c)) {
     out.finite = false;
     return out;

@@ -9,7 +9,7 @@ namespace mrm::control {
 FrictionFeedforward friction_feedforward(const FrictionEstimate& est, double v, double w,
                                          double v_eps) noexcept {
   const double sigma = sat(w / v_eps);
-  const double stribeck = std::exp(-est.ftau * w * w);
+  const double stribeck = elementary::exp(-est.ftau * w * w);
   FrictionFeedforward out;
   out.f_hat = est.bf * v + (est.fc + est.fs * stribeck) * sigma;
   out.Y << v, sigma, stribeck * sigma, -est.fs * w * w * stribeck * sigma;
@@ -48,7 +48,7 @@ bool AdaptiveFrictionIntegral::update(const Row4& Y, double s, double h,
   if (std::fabs(s) < deadzone_) return false;
   const Vec4 step = -h * gain_ * Y.transpose() * s;
   // The command contains Y theta: skip a step that would deepen saturation.
-  const double d_command = Y.dot(step);
+  const double d_command = dot4(Y, step);
   if ((saturation_dir > 0 && d_command > 0.0) || (saturation_dir < 0 && d_command < 0.0)) {
     return false;
   }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "firmware/control/elementary.h"
+
 namespace mrm::control {
 
 // sgn(x): -1, 0 or +1 (the paper's sgn).
@@ -20,13 +22,23 @@ inline double clip(double x, double limit) noexcept {
 // sig(x)^a = sign(x) |x|^a, finite for every finite x and a > 0 (pow of a
 // negative base with a fractional exponent is NaN in floating point).
 inline double sig_pow(double x, double a) noexcept {
-  return std::copysign(std::pow(std::fabs(x), a), x);
+  return std::copysign(elementary::pow(std::fabs(x), a), x);
 }
 
 // The smoothing factor of a first-order low-pass at cutoff_hz, discretised
 // exactly for a held input at period h: y += a (x - y), a = 1 - exp(-2 pi fc h).
 inline double first_order_lowpass_gain(double cutoff_hz, double h) noexcept {
-  return 1.0 - std::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
+  return 1.0 - elementary::exp(-2.0 * 3.14159265358979323846 * cutoff_hz * h);
+}
+
+// a . b summed left to right, ((a0 b0 + a1 b1) + a2 b2) + a3 b3: Eigen's
+// dot() sums in an order that depends on the target's SIMD width (SSE2 pairs
+// on x86-64, scalar on a Cortex-M7), which changes the last bit.
+template <typename A, typename B>
+double dot4(const A& a, const B& b) noexcept {
+  double s = a[0] * b[0];
+  for (int i = 1; i < 4; ++i) s += a[i] * b[i];
+  return s;
 }
 
 inline bool all_finite(const double* v, int n) noexcept {

@@ -1,6 +1,6 @@
 #include "firmware/control/trajectory.h"
 
-#include <cmath>
+#include "firmware/control/elementary.h"
 
 namespace mrm::control {
 
@@ -19,7 +19,8 @@ JointReference SineTrajectory::evaluate(double t) const noexcept {
   for (int i = 0; i < n_; ++i) {
     const SineTerm& k = terms_[i];
     const double arg = k.omega_rad_s * t + k.phase_rad;
-    const double s = std::sin(arg), c = std::cos(arg);
+    double s, c;
+    elementary::sincos(arg, &s, &c);
     r.q += k.amplitude_rad * s;
     r.qd += k.amplitude_rad * k.omega_rad_s * c;
     r.qdd -= k.amplitude_rad * k.omega_rad_s * k.omega_rad_s * s;

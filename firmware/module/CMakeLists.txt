@@ -2,4 +2,4 @@
 add_library(mrm_module STATIC joint_module.cc safety_params.cc)
 target_include_directories(mrm_module PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_module PUBLIC mrm_control mrm_protocol)
-target_compile_options(mrm_module PRIVATE -fno-exceptions -fno-rtti)
+target_compile_options(mrm_module PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
