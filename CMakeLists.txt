@@ -19,6 +19,14 @@ if(MRM_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# The Cortex-M7 cross build (the `mcu` preset, firmware/mcu/README.md): only
+# firmware/ and its test images, none of the host's libraries.
+option(MRM_MCU "Cross-build firmware/ for the Cortex-M7 (firmware/mcu)" OFF)
+if(MRM_MCU)
+  include(firmware/mcu/mcu_build.cmake)
+  return()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)

@@ -7,6 +7,7 @@ add_library(mrm_control STATIC
   control/friction_compensation.cc
   control/joint_controller.cc
   control/joint_params.cc
+  control/joint_params_check.cc
   control/terminal_sliding_mode.cc
   control/trajectory.cc
 )

@@ -7,6 +7,7 @@
 
 #include "tools/loop_analysis/closed_loop_model.h"
 
+#include "firmware/control/joint_params_check.h"
 #include "firmware/module/safety_params.h"
 
 #include <yaml-cpp/yaml.h>
@@ -312,26 +313,11 @@ analysis::WorstCase cached_worst_case(const control::JointControlParams& p) {
 
 std::string validate_joint_control(const control::JointControlParams& p, bool family_margins) {
   std::ostringstream os;
-  const double r = p.tsm_q / p.tsm_p;
-  if (!(r > 0.5 && r < 1.0)) {
-    os << "tsm_q / tsm_p = " << r
-       << " must lie in (0.5, 1) for a nonsingular terminal sliding mode";
-    return os.str();
-  }
-  const double w0h = p.eso_omega0_rad_s * p.period_s;
-  if (w0h >= 1.0) {  // forward Euler: the observer's own poles sit at 1 - w0 h
-    os << "eso_omega0_rad_s * period_s = " << w0h
-       << " must be below 1 (the forward-Euler observer's poles are at 1 - omega0 h)";
-    return os.str();
-  }
-  // Discrete boundary layers (docs/control-law.md step 5): b0 h (rho_f/eps_f +
-  // sum rho_n Y_n^2 / eps_n) <= 0.5, with |Y_n| <= 1 for the sat entries and
-  // the velocity entry bounded by 1 rad/s.
-  const double b0h = p.period_s / (p.rotor_inertia_kgm2 * p.gear_ratio);
-  const double layer = b0h * (p.rho_f_nm / p.eps_f_rad_s + 3.0 * p.rho_n_nm / p.eps_n);
-  if (layer > 0.5) {
-    os << "boundary layers too thin for the sample rate: b0 h (rho_f/eps_f + 3 rho_n/eps_n) = "
-       << layer << " > 0.5";
+  // The firmware's own checks (ranges and the law's cross-parameter rules).
+  const control::ParamCheck c = control::check_joint_control(p);
+  if (!c.ok()) {
+    os << c.what << " = " << c.value << " " << c.requirement;
+    if (c.rule == control::ParamRule::kRange) os << " [" << c.min << ", " << c.max << "]";
     return os.str();
   }
   // Design for the family (docs/loop-analysis.md): the linearised loop must
