@@ -15,6 +15,8 @@ packages=(
   rt-tests gnuplot-nox python3 python3-can jq clang-format
   # the module family's generator (tools/family/gen_family.py)
   python3-yaml
+  # the firmware on a Cortex-M7, run in an emulator (firmware/mcu, ctest -L mcu)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 missing=()

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the golden bench traces and their expected metrics:
 #   tests/data/<situation>_adrc.log   1.2 s of the bench per situation (candump -l format)
+#   tests/data/<situation>_baseline-{sgn,sat}.log   the same for the baselines (the
+#                                     Cortex-M7 replay, firmware/mcu, checks every controller)
 #   tests/data/expected.json          analyze thresholds (one small file)
 # Run after a deliberate change of the control law or the plant:
 #   tests/data/regenerate.sh [BUILD_DIR]     (default: build)
@@ -30,6 +32,10 @@ for sit in delighting sadness fusion; do
   "$trace" synth --situation "$sit" --controller adrc --duration "$duration" --out "$here/${sit}_adrc.log"
   "$trace" resim "$here/${sit}_adrc.log" --situation "$sit" --controller adrc >/dev/null
   "$trace" analyze "$here/${sit}_adrc.log" --situation "$sit" --settle "$settle" --json "$tmp/$sit.json" >/dev/null
+  for ctl in baseline-sgn baseline-sat; do
+    "$trace" synth --situation "$sit" --controller "$ctl" --duration "$duration" --out "$here/${sit}_${ctl}.log"
+    "$trace" resim "$here/${sit}_${ctl}.log" --situation "$sit" --controller "$ctl" >/dev/null
+  done
 done
 python3 - "$tmp" "$here/expected.json" "$settle" <<'PY'
 import json, sys, math
