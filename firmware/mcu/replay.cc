@@ -71,13 +71,15 @@ const char* to_string(ConfigError e) noexcept {
 ConfigError make_config(const ReplayConfig& c, module::JointModuleConfig* out,
                         control::ParamCheck* check) noexcept {
   size_t n = 0;
-  const control::ParamInfo<control::JointControlParams>* ct = control::joint_control_param_table(&n);
+  const control::ParamInfo<control::JointControlParams>* ct =
+      control::joint_control_param_table(&n);
   if (n != c.control_count) return ConfigError::kControlCount;
   for (size_t i = 0; i < n; ++i) out->control.*(ct[i].member) = c.control[i];
   const control::ParamInfo<module::SafetyParams>* st = module::safety_param_table(&n);
   if (n != c.safety_count) return ConfigError::kSafetyCount;
   for (size_t i = 0; i < n; ++i) out->safety.*(st[i].member) = c.safety[i];
-  if (c.kind > static_cast<uint8_t>(control::ControllerKind::kBaselineSat)) return ConfigError::kKind;
+  if (c.kind > static_cast<uint8_t>(control::ControllerKind::kBaselineSat))
+    return ConfigError::kKind;
   out->kind = static_cast<control::ControllerKind>(c.kind);
   out->node = c.node;
   out->auto_start = c.auto_start;

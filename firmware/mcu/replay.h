@@ -47,7 +47,14 @@ struct ReplayRun {
 };
 
 // Why a configuration table cannot become a JointModuleConfig.
-enum class ConfigError : uint8_t { kNone, kControlCount, kSafetyCount, kKind, kTrajectory, kParams };
+enum class ConfigError : uint8_t {
+  kNone,
+  kControlCount,
+  kSafetyCount,
+  kKind,
+  kTrajectory,
+  kParams
+};
 const char* to_string(ConfigError e) noexcept;
 
 // Fills *out from c and checks it with the firmware's parameter check

@@ -105,7 +105,11 @@ extern "C" int mcu_main() {
   constexpr uint32_t kCalTurns = 1000000;
   const uint32_t cal_ticks = calibrate(kCalTurns);
   const uint64_t cal_instr = 2ull * kCalTurns;
-  out.s("mcu-replay: calibration ").u(cal_instr).s(" instructions in ").u(cal_ticks).s(" SysTick ticks")
+  out.s("mcu-replay: calibration ")
+      .u(cal_instr)
+      .s(" instructions in ")
+      .u(cal_ticks)
+      .s(" SysTick ticks")
       .put();
   if (kReplayRunCount == 0) {
     out.s("mcu-replay: no recorded runs in this image (built with no_vectors.cc)").put();
@@ -138,14 +142,35 @@ extern "C" int mcu_main() {
     for (uint32_t c = 0; c < timing.cycles; ++c) all_ticks += g_cycle_ticks[c];
     all_cycles += timing.cycles;
     worst_cycle = std::max(worst_cycle, max);
-    out.s("run ").u(k).s(" ").s(run.trace).s(" joint ").u(run.config.node).s(" ").s(run.controller)
-        .s(": ").u(r.recorded).s(" recorded, ").u(r.produced).s(" produced, ").u(r.differing)
-        .s(" differing COMMAND frames; ").u(timing.cycles).s(" cycles, instructions per cycle median ")
-        .u(med * cal_instr / cal_ticks).s(" max ").u(max * cal_instr / cal_ticks).put();
+    out.s("run ")
+        .u(k)
+        .s(" ")
+        .s(run.trace)
+        .s(" joint ")
+        .u(run.config.node)
+        .s(" ")
+        .s(run.controller)
+        .s(": ")
+        .u(r.recorded)
+        .s(" recorded, ")
+        .u(r.produced)
+        .s(" produced, ")
+        .u(r.differing)
+        .s(" differing COMMAND frames; ")
+        .u(timing.cycles)
+        .s(" cycles, instructions per cycle median ")
+        .u(med * cal_instr / cal_ticks)
+        .s(" max ")
+        .u(max * cal_instr / cal_ticks)
+        .put();
     if (r.differing) {
-      out.s("  first difference: COMMAND #").i(r.first_diff).s(" recorded ")
-          .hex(r.first_recorded, r.first_recorded_len).s(" produced ")
-          .hex(r.first_produced, r.first_produced_len).put();
+      out.s("  first difference: COMMAND #")
+          .i(r.first_diff)
+          .s(" recorded ")
+          .hex(r.first_recorded, r.first_recorded_len)
+          .s(" produced ")
+          .hex(r.first_produced, r.first_produced_len)
+          .put();
     }
     if (!r.well_formed || r.recorded == 0) {
       out.s("  the run's tables are malformed or empty").put();
@@ -154,12 +179,25 @@ extern "C" int mcu_main() {
     total_recorded += r.recorded;
     total_differing += r.differing;
   }
-  out.s("mcu-replay: ").u(kReplayRunCount).s(" runs, ").u(total_recorded)
-      .s(" recorded COMMAND frames, ").u(total_differing).s(" differing").put();
+  out.s("mcu-replay: ")
+      .u(kReplayRunCount)
+      .s(" runs, ")
+      .u(total_recorded)
+      .s(" recorded COMMAND frames, ")
+      .u(total_differing)
+      .s(" differing")
+      .put();
   out.s("mcu-replay: instructions per control cycle, mean ")
-      .u(all_cycles ? all_ticks * cal_instr / cal_ticks / all_cycles : 0).s(", worst ")
-      .u(worst_cycle * cal_instr / cal_ticks).s(" (resolution ").u(cal_instr / cal_ticks)
-      .s(" per tick and module call)").put();
-  out.s("mcu-replay: deepest stack ").u(stack_used_bytes()).s(" bytes (painted, whole image)").put();
+      .u(all_cycles ? all_ticks * cal_instr / cal_ticks / all_cycles : 0)
+      .s(", worst ")
+      .u(worst_cycle * cal_instr / cal_ticks)
+      .s(" (resolution ")
+      .u(cal_instr / cal_ticks)
+      .s(" per tick and module call)")
+      .put();
+  out.s("mcu-replay: deepest stack ")
+      .u(stack_used_bytes())
+      .s(" bytes (painted, whole image)")
+      .put();
   return ok && total_differing == 0 ? 0 : 1;
 }

@@ -56,7 +56,10 @@ __attribute__((section(".vectors"), used)) const Handler kVectors[16] = {
     fault_handler,  // MemManage
     fault_handler,  // BusFault
     fault_handler,  // UsageFault
-    nullptr,        nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     fault_handler,  // SVCall
     fault_handler,  // DebugMonitor
     nullptr,

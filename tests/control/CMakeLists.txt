@@ -10,6 +10,8 @@ add_executable(control_tests
   trajectory_test.cc
   controller_test.cc
   param_table_test.cc
+  elementary_test.cc
+  param_check_test.cc
 )
 target_link_libraries(control_tests PRIVATE mrm_control mrm_sim GTest::gtest_main)
 set_target_properties(control_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

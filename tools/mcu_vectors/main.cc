@@ -97,8 +97,7 @@ int run(int argc, char** argv) {
         const CanFrame& f = e.frame;
         const bool std_data = !(f.flags & (CanFrame::kFlagError | CanFrame::kFlagExtended |
                                            CanFrame::kFlagRemote | CanFrame::kFlagFd));
-        const bool input =
-            f.id == wire::kNmtId || f.id == wire::kSyncId || f.id == sensor_id(node);
+        const bool input = f.id == wire::kNmtId || f.id == wire::kSyncId || f.id == sensor_id(node);
         if (!input && f.id != command_id(node)) return;
         if (!std_data || f.len > 8) {
           if (bad.empty()) bad = "line " + std::to_string(e.line) + ": not a classic data frame";
@@ -108,8 +107,9 @@ int run(int argc, char** argv) {
       });
       if (!w.ok || !bad.empty()) {
         std::fprintf(stderr, "mrm-mcu-vectors: %s: %s\n", path.c_str(),
-                     !w.ok ? ("line " + std::to_string(w.error.line) + ": " + w.error.message).c_str()
-                           : bad.c_str());
+                     !w.ok
+                         ? ("line " + std::to_string(w.error.line) + ": " + w.error.message).c_str()
+                         : bad.c_str());
         return 2;
       }
       // The image's path: tables -> config -> replay. Must reproduce the recording here.
@@ -118,8 +118,8 @@ int run(int argc, char** argv) {
       control::ParamCheck check;
       const mcu::ConfigError ce = mcu::make_config(r.config, &back, &check);
       if (ce != mcu::ConfigError::kNone) {
-        std::fprintf(stderr, "mrm-mcu-vectors: %s joint %d: %s (%s = %g %s)\n", path.c_str(),
-                     j + 1, mcu::to_string(ce), check.what, check.value, check.requirement);
+        std::fprintf(stderr, "mrm-mcu-vectors: %s joint %d: %s (%s = %g %s)\n", path.c_str(), j + 1,
+                     mcu::to_string(ce), check.what, check.value, check.requirement);
         return 2;
       }
       const mcu::ReplayResult res = mcu::replay(r, back, -1, nullptr);

@@ -36,7 +36,10 @@ void doubles(std::string* out, const char* name, const std::vector<double>& v) {
   *out += "[] = {";
   char b[40];
   for (size_t i = 0; i < v.size(); ++i) {
-    std::snprintf(b, sizeof b, "%s%a", i == 0 ? "\n    " : i % 4 ? ", " : ",\n    ",
+    std::snprintf(b, sizeof b, "%s%a",
+                  i == 0  ? "\n    "
+                  : i % 4 ? ", "
+                          : ",\n    ",
                   v[i]);  // %a: exact
     *out += b;
   }
@@ -88,7 +91,8 @@ std::string vectors_source(const std::vector<JointVectors>& runs, const std::str
     s += b;
   }
   if (runs.empty()) s += "    {\"\", \"\", {}, nullptr, 0, nullptr, 0},\n";
-  std::snprintf(b, sizeof b, "};\nconst uint32_t kReplayRunCount = %zu;\n\n}  // namespace mrm::mcu\n",
+  std::snprintf(b, sizeof b,
+                "};\nconst uint32_t kReplayRunCount = %zu;\n\n}  // namespace mrm::mcu\n",
                 runs.size());
   s += b;
   return s;
