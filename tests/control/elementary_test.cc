@@ -34,11 +34,11 @@ TEST(Elementary, AgreesWithLibmToAFewUlp) {
     const double b = std::exp(-20.7 + 23.0 * pos(rng)), a = -1.5 + 2.5 * pos(rng);
     p = std::fmax(p, ulps(elementary::pow(b, a), std::pow(b, a)));
   }
-  // Measured 2026-12-15: exp 1, log 1, sin/cos 1.1e-16 absolute, pow 25 ulp.
+  // Measured 2026-12-15: exp 1, log 1, sin/cos 1.1e-16 absolute, pow 17 ulp.
   EXPECT_LE(e, 2.0);
   EXPECT_LE(l, 2.0);
   EXPECT_LE(s, 2.3e-16);
-  EXPECT_LE(p, 32.0);
+  EXPECT_LE(p, 20.0);
   RecordProperty("pow_max_ulp", std::to_string(p));
   std::printf("max error: exp %.2f ulp, log %.2f ulp, sin/cos %.3g, pow %.2f ulp\n", e, l, s, p);
 }
