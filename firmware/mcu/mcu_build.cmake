@@ -9,7 +9,7 @@ add_library(Eigen3::Eigen INTERFACE IMPORTED)
 target_include_directories(Eigen3::Eigen SYSTEM INTERFACE ${MRM_EIGEN_INCLUDE})
 target_compile_definitions(Eigen3::Eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBUG)
 # Per-function stack frames (.su) and the call graph with them (.ci) for
-# tools/mcu/stack-depth (firmware/mcu/README.md).
+# firmware/mcu/stack_depth.py (firmware/mcu/README.md).
 add_compile_options(-fstack-usage -fcallgraph-info=su)
 add_subdirectory(firmware)
 add_subdirectory(firmware/mcu)
