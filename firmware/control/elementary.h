@@ -6,9 +6,10 @@
 // compute the same bits (firmware/mcu/README.md shows it in an emulator).
 // The plant's own functions (sim_bus/plant.h, plant_math) use these kernels.
 //
-// Accuracy against glibc (tests/control/test_elementary.cc measures it):
+// Accuracy against glibc (tests/control/elementary_test.cc measures it):
 // exp, expm1, log, sin, cos about 1 ulp; pow(x, y) = exp(y log x), whose
-// error grows with |y log x| (a few ulp over the law's range).
+// error grows with |y log x| (at most 17 ulp measured over the law's range:
+// bases 1e-9..10, exponents -1.5..1).
 // Defined for every double input: exp overflows to inf and underflows through
 // the subnormals to 0; sin/cos reduce |x| <= 2^19 pi/2 in two parts and larger
 // |x| with an exact fmod by the double 2 pi first (which loses less than the
