@@ -30,6 +30,7 @@ namespace mrm::sim {
 // bits on every machine, at about a third of libm's cost. Accurate to about 1
 // ulp (tanh: to 1 ulp of 1 near zero as well, via expm1). Arguments outside the
 // plant's range (|x| > 700 for exp, |x| > 100 for sin/cos) go to libm.
+// The kernels are the firmware's (firmware/control/elementary.h).
 namespace plant_math {
 double exp(double x);
 double expm1(double x);
