@@ -18,6 +18,8 @@ packages=(
   # sanitizer builds and libFuzzer targets (presets asan / tsan, tests/fuzz):
   # the compiler, its sanitizer + libFuzzer runtimes, llvm-symbolizer for the reports
   clang-14 libclang-rt-14-dev llvm-14
+  # the firmware on a Cortex-M7, run in an emulator (firmware/mcu, ctest -L mcu)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 missing=()
