@@ -30,7 +30,7 @@ find_package(Threads REQUIRED)
 enable_testing()
 
 # Layers, bottom up. A folder another engineer has not written yet is skipped.
-foreach(_layer firmware hal runtime sim_bus tools tests)
+foreach(_layer firmware hal runtime sim_bus tools deploy tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_layer}/CMakeLists.txt)
     add_subdirectory(${_layer})
   endif()

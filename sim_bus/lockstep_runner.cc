@@ -122,6 +122,8 @@ std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
               {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},
               {"lockstep_timeouts", 0}, {"tx_fail", 0},
               {"rx_overflow", 0}};
+  // The bus master's counts (mrm-master on a bus; the runner is its own master).
+  a["master"] = {{"lockstep_timeouts", 0}, {"sync_tx_failures", 0}, {"nmt_tx_failures", 0}};
   return a;
 }
 

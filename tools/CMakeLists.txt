@@ -11,7 +11,7 @@ endforeach()
 # `cmake --build build --target mrm-tools`: the commands only, without the tests
 # (what the README's main command needs).
 add_custom_target(mrm-tools)
-foreach(_t mrm-lab mrm-sim mrm-joint mrm-trace)
+foreach(_t mrm-lab mrm-sim mrm-joint mrm-trace mrm-master)
   if(TARGET ${_t})
     add_dependencies(mrm-tools ${_t})
   endif()

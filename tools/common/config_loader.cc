@@ -4,6 +4,7 @@
 #include <mutex>
 #include <utility>
 #include <vector>
+#include "tools/common/config_search.h"
 
 #include "tools/loop_analysis/closed_loop_model.h"
 
@@ -392,6 +393,10 @@ const sim::Situation* load_bench_situation(const std::string& path, const std::s
 
 bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error,
                 const LoadOptions& options) {
+  if (path.empty()) {  // default_bench_config() found nothing
+    *error = bench_config_search_text();
+    return false;
+  }
   try {
     sim::BenchConfig b;
     b.source = path;

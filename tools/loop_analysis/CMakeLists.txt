@@ -6,5 +6,4 @@ target_link_libraries(mrm_loop_analysis PUBLIC mrm_control Eigen3::Eigen)
 
 add_executable(mrm-loop-analysis main.cc)
 target_link_libraries(mrm-loop-analysis PRIVATE mrm_loop_analysis mrm_config CLI11::CLI11)
-target_compile_definitions(mrm-loop-analysis PRIVATE MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml")
 set_target_properties(mrm-loop-analysis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tools/common/config_loader.h"
+#include "tools/common/config_search.h"
 #include "tools/loop_analysis/closed_loop_model.h"
 
 namespace {
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
       "sensor delay) as the carried link inertia grows from 0 to --max-ratio x Im gamma^2, "
       "over the friction slopes and velocities of the module's own model. "
       "See docs/loop-analysis.md."};
-  std::string config = MRM_DEFAULT_CONFIG, condition = "all", out, eigen_out;
+  std::string config = mrm::config::default_bench_config(), condition = "all", out, eigen_out;
   int joint = 0;
   double max_ratio = 60.0, friction_error = 0.3, before_omega0 = 200.0;
   bool table = false, check = false;

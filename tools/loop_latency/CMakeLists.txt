@@ -3,5 +3,4 @@
 add_executable(mrm-loop-latency main.cc cyclictest_histogram.cc)
 target_link_libraries(mrm-loop-latency PRIVATE mrm_runtime mrm_hal mrm_sim mrm_config
                       CLI11::CLI11 Threads::Threads)
-target_compile_definitions(mrm-loop-latency PRIVATE MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml")
 set_target_properties(mrm-loop-latency PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -35,6 +35,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tools/common/config_loader.h"
+#include "tools/common/config_search.h"
 #include "tools/loop_latency/cyclictest_histogram.h"
 
 namespace {
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
   int seconds = 10, priority = 80, cpu = -1, period_us = 1000;
   int rounds = 2;
   bool no_traffic = false;
-  std::string cyclictest = "cyclictest", config = MRM_DEFAULT_CONFIG;
+  std::string cyclictest = "cyclictest", config = mrm::config::default_bench_config();
   app.add_option("--seconds", seconds, "length of each of the two runs")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

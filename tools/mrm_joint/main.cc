@@ -35,6 +35,7 @@
 #include "runtime/telemetry.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tools/common/config_loader.h"
+#include "tools/common/config_search.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -169,8 +170,8 @@ bool write_stats(const std::string& path, const mrm::module::JointModule& m,
 int main(int argc, char** argv) {
   CLI::App app{"mrm-joint: one joint module's decentralized robust ADRC controller on a CAN bus."};
   int joint = 1;
-  std::string iface = "vcan0", config = MRM_DEFAULT_CONFIG, situation = "delighting",
-              controller = "adrc", log_path, stats_path;
+  std::string iface = "vcan0", config = mrm::config::default_bench_config(),
+              situation = "delighting", controller = "adrc", log_path, stats_path;
   bool lockstep = true, realtime = false, auto_start = false;
   int rt_priority = 0, cpu = -1;
   size_t prefault_kib = 0;

@@ -10,5 +10,4 @@ target_link_libraries(mrm_sweep PUBLIC mrm_report mrm_config CLI11::CLI11 Thread
 
 add_executable(mrm-lab main.cc)
 target_link_libraries(mrm-lab PRIVATE mrm_sweep mrm_report mrm_config CLI11::CLI11)
-target_compile_definitions(mrm-lab PRIVATE MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml")
 set_target_properties(mrm-lab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -214,8 +214,9 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   const char* want_dump = std::getenv("MRM_LAB_CANDUMP");
   const bool record = !(want_dump && std::string(want_dump) == "0");
   const std::string bus_log = work + "/bus.log";
-  pid_t recorder = -1;
+  pid_t recorder = -1, master = -1;
   auto cleanup = [&] {
+    stop(master);
     for (pid_t p : joints) stop(p);
     stop(recorder);
   };
@@ -238,16 +239,12 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
-  for (int i = 1; i <= spec.joints; ++i) {
-    const std::string log = work + "/joint" + std::to_string(i) + ".csv";
-    logs.push_back(log);
-    joints.push_back(spawn(
-        {spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can", spec.iface, "--config",
-         spec.config_path, "--situation", spec.situation, "--controller", spec.controller, "--log",
-         log, "--stats", work + "/joint" + std::to_string(i) + ".json"},
-        work + "/joint" + std::to_string(i) + ".log"));
-  }
+  // The modules first (they must hear SYNC 0), then the joints (they boot
+  // pre-operational), then the master: it waits for every joint's
+  // heartbeat, paces SYNC on the COMMANDs (lock-step) and starts the joints
+  // after cycle 0, the moment the in-process runner does.
   std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim",
+                                       "--modules-only",
                                        "--can",
                                        spec.iface,
                                        "--config",
@@ -261,20 +258,26 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
                                        "--quiet",
                                        "--stats",
                                        work + "/sim.json"};
+  std::vector<std::string> master_args = {spec.bin_dir + "/mrm-master",
+                                          "run",
+                                          "--lockstep",
+                                          "--can",
+                                          spec.iface,
+                                          "--config",
+                                          spec.config_path,
+                                          "--situation",
+                                          spec.situation,
+                                          "--stats",
+                                          work + "/master.json"};
   if (spec.duration_s > 0) {
-    sim_args.push_back("--duration");
-    sim_args.push_back(std::to_string(spec.duration_s));
+    for (auto* args : {&sim_args, &master_args}) {
+      args->push_back("--duration");
+      args->push_back(std::to_string(spec.duration_s));
+    }
   }
   if (spec.seed) {
     sim_args.push_back("--seed");
     sim_args.push_back(std::to_string(spec.seed));
-  }
-  for (pid_t p : joints) {
-    if (p < 0) {
-      cleanup();
-      *error = std::string("cannot start mrm-joint: fork: ") + std::strerror(errno);
-      return false;
-    }
   }
   const pid_t sim = spawn(sim_args, work + "/sim.log");
   if (sim < 0) {
@@ -282,21 +285,65 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     *error = std::string("cannot start mrm-sim: fork: ") + std::strerror(errno);
     return false;
   }
-  int status = -1;
-  while ((status = wait_for(sim, 0.2)) == -1) {
-    bool joint_died = false;
-    for (pid_t p : joints) {
-      int st = 0;
-      if (waitpid(p, &st, WNOHANG) == p) joint_died = true;
-    }
-    if ((spec.interrupted && spec.interrupted->load()) || joint_died) {
-      stop(sim);
-      cleanup();
-      *error = joint_died ? "a joint process exited early:" + tail(work + "/joint1.log") +
-                                tail(work + "/joint2.log")
-                          : "interrupted";
+  auto stop_all = [&] {
+    stop(sim);
+    cleanup();
+  };
+  // "mrm-sim: modules ready on IFACE": its socket is open.
+  for (int i = 0; read_text(work + "/sim.log").find("modules ready") == std::string::npos; ++i) {
+    int st = 0;
+    if (i > 500 || waitpid(sim, &st, WNOHANG) == sim) {
+      stop_all();
+      *error = "mrm-sim did not get ready:" + tail(work + "/sim.log");
       return false;
     }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 1; i <= spec.joints; ++i) {
+    const std::string log = work + "/joint" + std::to_string(i) + ".csv";
+    logs.push_back(log);
+    joints.push_back(spawn(
+        {spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can", spec.iface, "--config",
+         spec.config_path, "--situation", spec.situation, "--controller", spec.controller, "--log",
+         log, "--stats", work + "/joint" + std::to_string(i) + ".json"},
+        work + "/joint" + std::to_string(i) + ".log"));
+  }
+  for (pid_t p : joints) {
+    if (p < 0) {
+      stop_all();
+      *error = std::string("cannot start mrm-joint: fork: ") + std::strerror(errno);
+      return false;
+    }
+  }
+  master = spawn(master_args, work + "/master.log");
+  if (master < 0) {
+    stop_all();
+    *error = std::string("cannot start mrm-master: fork: ") + std::strerror(errno);
+    return false;
+  }
+  int status = -1;
+  while ((status = wait_for(sim, 0.2)) == -1) {
+    bool died = false;
+    for (pid_t p : joints) {
+      int st = 0;
+      if (waitpid(p, &st, WNOHANG) == p) died = true;
+    }
+    int mst = 0;
+    const bool master_died = waitpid(master, &mst, WNOHANG) == master;
+    if (master_died) master = -1;
+    if ((spec.interrupted && spec.interrupted->load()) || died || master_died) {
+      stop_all();
+      *error = master_died ? "mrm-master exited early:" + tail(work + "/master.log")
+               : died      ? "a joint process exited early:" + tail(work + "/joint1.log") +
+                            tail(work + "/joint2.log")
+                      : "interrupted";
+      return false;
+    }
+  }
+  // The master ends after the same number of cycles and sends every joint
+  // to pre-operational; then the joints are stopped.
+  if (master > 0 && wait_for(master, 10.0) == -1) {
+    result->warnings.push_back("mrm-master did not end after the run's cycles");
   }
   cleanup();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
@@ -382,6 +429,19 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
                      {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts",
                       "tx_fail", "rx_overflow"},
                      &result->anomalies["sim"], &result->warnings);
+    }
+  }
+  {
+    std::ifstream mf2(work + "/master.json");
+    const nlohmann::json j = nlohmann::json::parse(mf2, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      result->warnings.push_back("mrm-master: no stats written");
+    } else {
+      take_anomalies("master", j, {"lockstep_timeouts", "sync_tx_failures", "nmt_tx_failures"},
+                     &result->anomalies["master"], &result->warnings);
+      if (j.value("phase", "") != "running")
+        result->warnings.push_back("mrm-master ended " + j.value("phase", std::string("?")) +
+                                   ", not running");
     }
   }
   if (record) {

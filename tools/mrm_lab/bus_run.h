@@ -1,5 +1,6 @@
 // mrm-lab's bus path: the whole bench as real processes on a CAN interface.
-// Starts one mrm-joint per joint and mrm-sim on IFACE, waits for the run,
+// Starts mrm-sim (--modules-only), one mrm-joint per joint and mrm-master
+// (lock-step) on IFACE, waits for the run,
 // stops every process it started (also on failure or Ctrl-C), and leaves the
 // same <situation>_<controller>.csv in the output folder as the in-process
 // path, with the ESO estimate x3 taken from the joints' own telemetry.
@@ -20,7 +21,7 @@ struct BusRunSpec {
   double duration_s = -1;
   uint64_t seed = 0;
   std::string out_dir;
-  std::string bin_dir;  // where mrm-sim and mrm-joint are
+  std::string bin_dir;  // where mrm-sim, mrm-joint and mrm-master are
   int joints = 2;
   const std::atomic<bool>* interrupted = nullptr;
 };

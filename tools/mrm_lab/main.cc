@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tools/common/config_loader.h"
+#include "tools/common/config_search.h"
 #include "tools/mrm_lab/bus_run.h"
 #include "tools/mrm_lab/metrics_report.h"
 #include "tools/mrm_lab/selection.h"
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
       "the paper's emotional-pHRI situations on a simulated bench."};
   app.require_subcommand(1);
 
-  std::string situation = "all", controller = "all", config = MRM_DEFAULT_CONFIG,
+  std::string situation = "all", controller = "all", config = mrm::config::default_bench_config(),
               out_dir = "results";
   double duration = -1.0;
   uint64_t seed = 0;
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--bus", bus,
                   "inproc (in one process, the default) or a CAN interface such as "
-                  "vcan0 (needs mrm-sim and mrm-joint)")
+                  "vcan0 (needs mrm-sim, mrm-joint and mrm-master)")
       ->capture_default_str();
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--no-series", no_series,
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
                                         "Print every controller parameter with its unit, "
                                         "range and default (Markdown).");
   mrm::lab::SweepOptions sweep;
-  sweep.reference = MRM_DEFAULT_CONFIG;
+  sweep.reference = mrm::config::default_bench_config();
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   CLI11_PARSE(app, argc, argv);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);

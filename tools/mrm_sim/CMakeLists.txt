@@ -1,4 +1,3 @@
-add_executable(mrm-sim main.cc)
+add_executable(mrm-sim main.cc modules_only.cc)
 target_link_libraries(mrm-sim PRIVATE mrm_sim mrm_hal mrm_config mrm_report CLI11::CLI11)
-target_compile_definitions(mrm-sim PRIVATE MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml")
 set_target_properties(mrm-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

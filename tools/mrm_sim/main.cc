@@ -4,7 +4,8 @@
 // COMMAND frames, and advances the plant: in lock-step only when every joint's
 // valid command for the cycle has arrived (or lockstep_timeout_s passes: a
 // miss), in real time on the wall clock. Writes the same CSV and metrics.json
-// as mrm-lab.
+// as mrm-lab. --modules-only: no master role at all; the SYNC comes from
+// mrm-master and the NMT is its business (modules_only.h).
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
@@ -23,7 +24,9 @@
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
 #include "tools/common/config_loader.h"
+#include "tools/common/config_search.h"
 #include "tools/mrm_lab/metrics_report.h"
+#include "tools/mrm_sim/modules_only.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -43,10 +46,11 @@ bool send_all(mrm::CanPort* port, const mrm::CanFrame& f) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mrm-sim: the simulated joint modules of the bench on a CAN bus."};
-  std::string iface = "vcan0", config = MRM_DEFAULT_CONFIG, situation = "delighting",
-              controller = "adrc", out_dir = "results", csv_name, stats_path;
-  bool lockstep = true, realtime = false, quiet = false;
-  double duration = -1.0, wait_joints_s = 10.0;
+  std::string iface = "vcan0", config = mrm::config::default_bench_config(),
+              situation = "delighting", controller = "adrc", out_dir = "results", csv_name,
+              stats_path;
+  bool lockstep = true, realtime = false, quiet = false, modules_only = false;
+  double duration = -1.0, wait_joints_s = 10.0, wait_master_s = 30.0;
   uint64_t seed = 0;
   int inject_joint = 0;
   uint32_t inject_from = 0, inject_cycles = 0;
@@ -59,7 +63,17 @@ int main(int argc, char** argv) {
   app.add_option("--controller", controller, "label of the joints' controller (for the output)")
       ->capture_default_str();
   auto* ls = app.add_flag("--lockstep", lockstep, "advance when every joint answered (default)");
-  app.add_flag("--realtime", realtime, "follow the wall clock at the control period")->excludes(ls);
+  auto* rt = app.add_flag("--realtime", realtime, "follow the wall clock at the control period")
+                 ->excludes(ls);
+  app.add_flag("--modules-only", modules_only,
+               "play only the modules (sensor boards, amplifiers): SYNC and NMT come from "
+               "mrm-master")
+      ->excludes(ls)
+      ->excludes(rt);
+  app.add_option("--wait-master", wait_master_s,
+                 "--modules-only: end (exit 4) after this long without a SYNC")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--duration", duration, "simulated seconds (default: the situation's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (default: the situation's)");
@@ -123,7 +137,11 @@ int main(int argc, char** argv) {
   mrm::MonotonicClock clock;
 
   // Wait for every joint module to report (boot-up / pre-operational heartbeat).
-  {
+  // With --modules-only that is the master's job: the modules wait for SYNC.
+  if (modules_only) {
+    std::fprintf(stderr, "mrm-sim: modules ready on %s (%d joints), waiting for SYNC\n",
+                 iface.c_str(), n);
+  } else {
     bool seen[mrm::sim::kMaxJoints] = {};
     int count = 0;
     const int64_t until = clock.now_ns() + static_cast<int64_t>(wait_joints_s * 1e9);
@@ -165,7 +183,17 @@ int main(int argc, char** argv) {
   int64_t next_deadline = clock.now_ns();
   uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
   uint64_t k = 0;
-  for (; k < cycles && !g_stop.load(); ++k) {
+  bool master_silent = false;
+  if (modules_only) {
+    const mrm::sim::ModulesRun m =
+        mrm::sim::run_modules_only(port.get(), &clock, &plant, &endpoint, &metrics, &csv, cycles,
+                                   static_cast<int64_t>(wait_master_s * 1e9), &g_stop, !quiet);
+    k = m.cycles;
+    tx_fail = m.tx_fail;
+    master_silent = m.master_silent;
+    // A cycle the next SYNC closed lacked a command: the endpoint counted it as missed.
+  }
+  for (; !modules_only && k < cycles && !g_stop.load(); ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
     if (!send_all(port.get(), endpoint.sync_frame(cycle))) ++tx_fail;
     for (int i = 0; i < n; ++i) {
@@ -208,9 +236,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\r  mrm-sim %-12s %6.1f / %.0f s", situation.c_str(), rec.t, run_s);
     }
   }
-  if (!quiet) std::fprintf(stderr, "\r%60s\r", "");
-  // Turn the joints' amplifiers off on the way out: stop every node.
-  {
+  if (!quiet && !modules_only) std::fprintf(stderr, "\r%60s\r", "");
+  // Turn the joints' amplifiers off on the way out: stop every node (with
+  // --modules-only the master does that).
+  if (!modules_only) {
     mrm::CanFrame f;
     mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f);
     send_all(port.get(), f);
@@ -271,6 +300,11 @@ int main(int argc, char** argv) {
                         {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
+  }
+  if (master_silent) {
+    std::fprintf(stderr, "mrm-sim: no SYNC for %.1f s after %llu cycles: the master is gone\n",
+                 wait_master_s, (unsigned long long)k);
+    return 4;
   }
   if (g_stop.load()) {
     std::fprintf(stderr, "mrm-sim: interrupted after %llu cycles\n", (unsigned long long)k);

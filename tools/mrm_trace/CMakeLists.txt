@@ -5,7 +5,4 @@ target_link_libraries(mrm_trace PUBLIC mrm_candump mrm_dbc mrm_sim mrm_module mr
 
 add_executable(mrm-trace main.cc cmd_decode.cc cmd_bench.cc cmd_can.cc cmd_busload.cc)
 target_link_libraries(mrm-trace PRIVATE mrm_trace mrm_config mrm_hal CLI11::CLI11)
-target_compile_definitions(mrm-trace PRIVATE
-  MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml"
-  MRM_DEFAULT_DBC="${PROJECT_SOURCE_DIR}/config/mrm.dbc")
 set_target_properties(mrm-trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

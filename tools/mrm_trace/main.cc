@@ -6,12 +6,13 @@
 //   mrm-trace busload --joints 3 --rate 1000
 #include <CLI/CLI.hpp>
 
+#include "tools/common/config_search.h"
 #include "tools/mrm_trace/commands.h"
 
 namespace {
 
 void add_bench(CLI::App* c, mrm::trace::BenchArgs* b, bool with_controller) {
-  b->config = MRM_DEFAULT_CONFIG;
+  b->config = mrm::config::default_bench_config();
   c->add_option("--config", b->config, "bench file (YAML) the trace was recorded with")
       ->capture_default_str()
       ->check(CLI::ExistingFile);
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   replay->add_flag("--fast", rep.fast, "ignore timestamps: send as fast as possible");
 
   DecodeArgs dec;
-  dec.dbc = MRM_DEFAULT_DBC;
+  dec.dbc = mrm::config::default_dbc();
   CLI::App* decode = app.add_subcommand(
       "decode",
       "Print every frame decoded through the protocol codec (names, units, CRC, alive "

@@ -1,0 +1,135 @@
+// The NMT manager, heartbeat consumer and EMCY watch of mrm-master: the bus
+// master's state of one arm, without I/O of its own but the CAN port it
+// sends NMT commands through. Fed every frame of the bus (on_frame) and
+// polled once per period or whenever the bus is quiet (poll):
+//   wait-boot  every configured node (1..N) has sent a heartbeat;
+//   starting   node 1, then 2, ...: NMT start once the node has answered a
+//              SYNC (its COMMAND), next node once its heartbeat says
+//              operational (start_timeout_ns each);
+//   running    every node operational;
+//   halted     a policy fired: a lost node (no frame for node_timeout_ns,
+//              or a boot-up heartbeat in the middle of operation), a fault
+//              (an EMCY with a fault code) or a start that timed out. The
+//              policy sends every node to pre-operational (the amplifiers
+//              hear torque off each cycle), or stops them (NMT stop), or
+//              only records it (ignore).
+// Liveness is "any frame from the node": its cyclic COMMAND and its
+// heartbeat both count, so a slow lock-step cycle is not a lost node.
+// What happened goes out as MasterEvent records through a lock-free ring.
+//
+// HARD-REAL-TIME: on_frame(), poll(), all_commands() and open_cycle()
+// allocate nothing, take no lock and do no I/O but port->send().
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/ports/can_port.h"
+#include "firmware/protocol/codec.h"
+#include "firmware/util/spsc_ring.h"
+
+namespace mrm::master {
+
+constexpr int kMaxNodes = 63;
+
+enum class Policy : uint8_t { kPreopAll, kStopAll, kIgnore };
+const char* to_string(Policy p) noexcept;
+bool parse_policy(const char* s, Policy* out) noexcept;
+
+struct MasterOptions {
+  int nodes = 2;                             // node ids 1..nodes
+  int64_t node_timeout_ns = 500'000'000;     // no frame from a node this long: lost
+  int64_t start_timeout_ns = 2'000'000'000;  // NMT start -> operational heartbeat
+  Policy on_lost = Policy::kPreopAll;
+  Policy on_fault = Policy::kPreopAll;
+};
+
+// What the bus says about one node (heartbeat, STATUS, EMCY, COMMAND).
+struct NodeState {
+  bool seen = false;  // any frame of this node
+  bool heartbeat = false;
+  NmtState nmt = NmtState::kBootUp;
+  int64_t last_frame_ns = 0;
+  bool answered = false;  // a COMMAND since its last boot-up
+  uint32_t command_cycle = 0;
+  bool command_open = false;  // a COMMAND for the master's open cycle
+  bool lost = false;
+  bool start_sent = false;
+  bool have_status = false;
+  StatusDrive drive;
+  StatusTiming timing;
+  bool have_emcy = false;
+  EmcyMsg last_emcy;
+  uint64_t heartbeats = 0, commands = 0, emcys = 0, bad_frames = 0;
+};
+
+enum class Phase : uint8_t { kWaitBoot, kStarting, kRunning, kHalted };
+const char* to_string(Phase p) noexcept;
+
+struct MasterEvent {
+  enum Kind : uint8_t {
+    kBooted,       // first heartbeat (a = NMT state)
+    kStartSent,    // NMT start to node
+    kOperational,  // node's heartbeat says operational
+    kArmOperational,
+    kLost,          // no frame for node_timeout (detail = ms since last)
+    kRebooted,      // boot-up heartbeat during operation
+    kEmcy,          // code, a = fault, detail
+    kStartTimeout,  // no operational heartbeat within start_timeout
+    kPolicy,        // a = Policy applied, node = cause node
+  } kind;
+  uint8_t node = 0;
+  uint8_t a = 0;
+  uint16_t code = 0;
+  uint32_t detail = 0;
+  uint32_t cycle = 0;
+  int64_t t_ns = 0;
+};
+using EventRing = SpscRing<MasterEvent, 256>;
+
+class BusMaster {
+ public:
+  // `port` may be null: an observer (mrm-master status) that never sends.
+  BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept;
+
+  void on_frame(const CanFrame& f, int64_t now_ns) noexcept;
+  // Advances the start sequence and, when `bus_quiet` (the receive queue is
+  // drained: nothing pending could still prove a node alive), the node
+  // timeouts; applies the policies.
+  void poll(int64_t now_ns, bool bus_quiet) noexcept;
+  // The cycle the next COMMANDs answer (the SYNC just sent).
+  void open_cycle(uint32_t cycle) noexcept;
+  // Every node that is not lost answered the open cycle.
+  bool all_commands() const noexcept;
+  bool all_booted() const noexcept;
+  // NMT to every node (node 0): leaving, or a policy.
+  void send_nmt_all(NmtCommand c) noexcept;
+
+  Phase phase() const noexcept { return phase_; }
+  const NodeState& node(int id) const noexcept { return nodes_[id - 1]; }
+  const MasterOptions& options() const noexcept { return opt_; }
+  uint64_t nmt_tx_failures() const noexcept { return nmt_tx_failures_; }
+  // The cause of a halt (0: none).
+  uint8_t halt_node() const noexcept { return halt_node_; }
+  MasterEvent::Kind halt_reason() const noexcept { return halt_reason_; }
+
+ private:
+  void event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a = 0, uint16_t code = 0,
+             uint32_t detail = 0) noexcept;
+  void halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept;
+  void send_nmt(NmtCommand c, uint8_t node) noexcept;
+  bool configured(uint8_t node) const noexcept { return node >= 1 && node <= opt_.nodes; }
+
+  MasterOptions opt_;
+  CanPort* port_;
+  EventRing* events_;
+  NodeState nodes_[kMaxNodes];
+  Phase phase_ = Phase::kWaitBoot;
+  uint32_t cycle_ = 0;
+  int next_start_ = 0;  // 0-based index of the node being started
+  int64_t start_sent_ns_ = 0;
+  uint64_t nmt_tx_failures_ = 0;
+  uint8_t halt_node_ = 0;
+  MasterEvent::Kind halt_reason_ = MasterEvent::kPolicy;
+};
+
+}  // namespace mrm::master

@@ -1,0 +1,80 @@
+#include "tools/mrm_sim/modules_only.h"
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "firmware/protocol/codec.h"
+
+namespace mrm::sim {
+
+namespace {
+bool send_retry(CanPort* port, const CanFrame& f) {
+  for (int i = 0; i < 1000; ++i) {  // a full vcan queue is transient
+    const CanTxResult r = port->send(f);
+    if (r == CanTxResult::kOk) return true;
+    if (r == CanTxResult::kError) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  return false;
+}
+}  // namespace
+
+ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
+                            SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
+                            uint64_t cycles, int64_t wait_ns, const std::atomic<bool>* stop,
+                            bool progress) {
+  ModulesRun run;
+  const int n = plant->joints();
+  bool open = false;
+  double tau[kMaxJoints] = {};
+  CycleRecord rec;
+  auto close = [&] {
+    endpoint->close_cycle(tau);
+    plant->apply(tau, nullptr, &rec);
+    metrics->add(rec);
+    csv->write(rec);
+    open = false;
+    ++run.cycles;
+    if (progress && (run.cycles % 5000) == 0)
+      std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", rec.t);
+  };
+  int64_t last_sync = clock->now_ns();
+  while (run.cycles < cycles && !stop->load()) {
+    const int64_t left = last_sync + wait_ns - clock->now_ns();
+    if (left <= 0) {
+      run.master_silent = true;
+      break;
+    }
+    RxFrame rx;
+    if (port->receive(&rx, std::min<int64_t>(left, 100'000'000)) != CanRxResult::kFrame) continue;
+    const FrameKind k = classify(rx.frame.id);
+    SyncMsg sync;
+    if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync) == DecodeResult::kOk) {
+      last_sync = clock->now_ns();
+      ++run.syncs;
+      if (open) {
+        ++run.closed_on_sync;
+        close();
+        if (run.cycles >= cycles) break;
+      }
+      endpoint->sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
+      open = true;
+      for (int i = 0; i < n; ++i) {
+        const SensorReading& s = plant->reading(i);
+        CanFrame f;
+        if (endpoint->sensor_frame(i, sync.counter, s.encoder_rad, s.tau_sensor_nm, &f) &&
+            !send_retry(port, f))
+          ++run.tx_fail;
+      }
+      continue;
+    }
+    if (k.type == MessageType::kNmt || k.type == MessageType::kHeartbeat) continue;
+    endpoint->on_frame(rx.frame);
+    if (open && endpoint->all_commands()) close();
+  }
+  if (progress) std::fprintf(stderr, "\r%60s\r", "");
+  return run;
+}
+
+}  // namespace mrm::sim

@@ -1,0 +1,36 @@
+// mrm-sim --modules-only: the simulated modules (sensor boards and
+// amplifiers) without the master's role. The arm's clock is someone else's
+// SYNC (mrm-master, in lock-step or real time): on SYNC c the sensor boards
+// send cycle c's samples; a cycle closes (the amplifiers apply the commands
+// for one period, the plant advances) when every joint's command for it is
+// in, or at the next SYNC with what came (a missed command, counted). So
+// the plant advances one period per SYNC, at the master's pace.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "firmware/ports/can_port.h"
+#include "firmware/ports/clock.h"
+#include "sim_bus/csv_writer.h"
+#include "sim_bus/metrics.h"
+#include "sim_bus/sim_endpoint.h"
+#include "sim_bus/simulated_modules.h"
+
+namespace mrm::sim {
+
+struct ModulesRun {
+  uint64_t cycles = 0;          // closed
+  uint64_t syncs = 0;           // SYNC frames taken
+  uint64_t closed_on_sync = 0;  // cycles the next SYNC closed (a command missing)
+  uint64_t tx_fail = 0;
+  bool master_silent = false;  // no SYNC for wait_ns: the run ended early
+};
+
+// Runs until `cycles` cycles are closed, *stop, or no SYNC for wait_ns.
+ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
+                            SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
+                            uint64_t cycles, int64_t wait_ns, const std::atomic<bool>* stop,
+                            bool progress);
+
+}  // namespace mrm::sim
