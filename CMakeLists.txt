@@ -28,6 +28,9 @@ find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
 
 enable_testing()
+# `cmake --install` and the package install what is built (deploy/); they do
+# not build every test first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 
 # Layers, bottom up. A folder another engineer has not written yet is skipped.
 foreach(_layer firmware hal runtime sim_bus tools deploy tests)

@@ -64,6 +64,7 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
 set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_STRIP_FILES ON)  # debug info stays in the build tree
 # Library dependencies read off the binaries (dpkg-shlibdeps, from dpkg-dev).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
@@ -74,7 +75,6 @@ foreach(_f IN LISTS _config_files)
 endforeach()
 file(WRITE ${PROJECT_BINARY_DIR}/deploy/debian/conffiles "${_conffiles}")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/deploy/debian/conffiles)
-set(CPACK_OUTPUT_FILE_PREFIX ${PROJECT_BINARY_DIR})
 include(CPack)
 
 # `cmake --build build --target mrm-package`: the programs only (not the

@@ -3,7 +3,8 @@
 # the paper's three emotional-pHRI situations
 #   1. in one process with every controller (full 120 s each, the fast path),
 #   2. on a real CAN bus (vcan0; inside user-mode Linux where the kernel has
-#      no CAN): mrm-sim plus one mrm-joint process per joint, in lock-step,
+#      no CAN): mrm-master (lock-step SYNC, NMT), mrm-sim --modules-only and
+#      one mrm-joint process per joint,
 #      the three situations side by side, each checked bit for bit against 1.,
 #   3. and writes the report (figures + metrics table).
 #   tools/run-bench.sh [--bus-duration S] [--out DIR] [--no-bus]
@@ -29,7 +30,7 @@ echo "== 1. in-process: 3 situations x 3 controllers, 120 s each"
 build/mrm-lab run --situation all --controller all --out "$out/inproc"
 
 if [ "$bus" = 1 ]; then
-  echo "== 2. on vcan0: mrm-sim + 2 mrm-joint processes per situation, lock-step, ${bus_duration} s each"
+  echo "== 2. on vcan0: mrm-master + mrm-sim (modules) + 2 mrm-joint processes per situation, lock-step, ${bus_duration} s each"
   mkdir -p "$out/bus"
   pids=()
   for s in delighting sadness fusion; do

@@ -1,0 +1,20 @@
+# Issue 13: the bus master's state machine (no CAN), the systemd units
+# (systemd-analyze verify), the Debian package installed into a scratch root
+# running one arm on vcan0, and the master's policies on vcan0.
+if(NOT TARGET mrm_master)
+  return()
+endif()
+include(GoogleTest)
+add_executable(test_bus_master test_bus_master.cc)
+target_link_libraries(test_bus_master PRIVATE mrm_master GTest::gtest_main)
+gtest_discover_tests(test_bus_master TEST_PREFIX "deploy." DISCOVERY_TIMEOUT 30)
+
+set(_d ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME deploy.systemd_verify COMMAND bash ${_d}/systemd_verify.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(deploy.systemd_verify PROPERTIES TIMEOUT 120)
+add_test(NAME deploy.installed_arm
+         COMMAND bash ${_d}/installed_arm.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 2)
+set_tests_properties(deploy.installed_arm PROPERTIES LABELS hil TIMEOUT 300)
+add_test(NAME deploy.master_policies
+         COMMAND bash ${_d}/master_policies.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.master_policies PROPERTIES LABELS hil TIMEOUT 300)

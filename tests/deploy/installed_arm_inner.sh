@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Runs INSIDE tools/with-vcan (called by installed_arm.sh): the installed
+# programs as the units start them (lock-step instead of --realtime: UML's
+# 100 Hz timer cannot pace a 1 kHz loop), on vcan0 instead of can0.
+# Usage: installed_arm_inner.sh BIN DURATION_S OUT   (MRM_CONFIG set)
+set -u -o pipefail
+BIN=$1 DUR=$2 OUT=$3
+pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+}
+trap cleanup EXIT
+wait_for_line() {  # FILE TEXT SECONDS
+  local i
+  for ((i = 0; i < $3 * 20; ++i)); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
+  echo "no '$2' in $1 within $3 s" >&2
+  return 1
+}
+"$BIN/mrm-sim" --modules-only --can vcan0 --situation delighting --controller adrc \
+  --duration "$DUR" --out "$OUT" --quiet --stats "$OUT/sim.json" >"$OUT/sim.log" 2>&1 &
+sim=$!
+wait_for_line "$OUT/sim.log" "modules ready" 10 || exit 1
+joints=()
+for j in 1 2; do
+  "$BIN/mrm-joint" --joint $j --can vcan0 --stats "$OUT/joint$j.json" >"$OUT/joint$j.log" 2>&1 &
+  joints+=($!)
+  pids+=($!)
+done
+"$BIN/mrm-master" run --can vcan0 --lockstep --duration "$DUR" --boot-timeout 10 \
+  --on-lost-node preop-all --on-fault preop-all --stats "$OUT/master.json" >"$OUT/master.log" 2>&1 &
+master=$!
+wait_for_line "$OUT/master.log" "arm operational" 30 || exit 1
+"$BIN/mrm-master" status --can vcan0 --seconds 5 >"$OUT/status.txt" 2>&1 || exit 1
+wait "$sim" || { echo "mrm-sim exit $?" >&2; exit 1; }
+wait "$master" || { echo "mrm-master exit $?" >&2; exit 1; }
+for p in "${joints[@]}"; do kill -TERM "$p"; done
+for p in "${joints[@]}"; do wait "$p" || { echo "mrm-joint exit $?" >&2; exit 1; }; done
+pids=()

@@ -1,0 +1,202 @@
+// mrm-master's state machine (tools/mrm_master/bus_master.h) without a bus:
+// frames as the joint modules send them, NMT as the master sends it.
+#include <gtest/gtest.h>
+
+#include "firmware/protocol/codec.h"
+#include "tests/faults/capture_port.h"
+#include "tools/mrm_master/bus_master.h"
+
+namespace mrm::master {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+CanFrame heartbeat(uint8_t node, NmtState s) {
+  CanFrame f;
+  encode_heartbeat(node, HeartbeatMsg{s}, &f);
+  return f;
+}
+CanFrame command(uint8_t node, uint32_t cycle) {
+  CanFrame f;
+  CommandMsg m;
+  m.cycle = cycle_byte(cycle);
+  m.alive = static_cast<uint8_t>(cycle & 0xF);
+  encode_command(node, m, &f);
+  return f;
+}
+CanFrame emcy(uint8_t node, FaultCode fault) {
+  CanFrame f;
+  EmcyMsg m;
+  m.fault = fault;
+  m.error_code = static_cast<uint16_t>(emcy_code_for(fault));
+  m.error_register = error_register_for(fault);
+  encode_emcy(node, m, &f);
+  return f;
+}
+
+std::vector<NmtMsg> nmt_sent(const test::CapturePort& p) {
+  std::vector<NmtMsg> out;
+  for (const CanFrame& f : p.of(MessageType::kNmt)) {
+    NmtMsg m;
+    EXPECT_EQ(decode_nmt(f, &m), DecodeResult::kOk);
+    out.push_back(m);
+  }
+  return out;
+}
+
+struct Arm {
+  explicit Arm(MasterOptions o = {}) : master(o, &port, &events) {}
+  // Both nodes boot, answer SYNC 0 and are started in order.
+  void start(int64_t t) {
+    master.on_frame(heartbeat(1, NmtState::kPreOperational), t);
+    master.on_frame(heartbeat(2, NmtState::kPreOperational), t);
+    master.poll(t, true);
+    master.open_cycle(0);
+    master.on_frame(command(1, 0), t);
+    master.on_frame(command(2, 0), t);
+    master.poll(t, false);
+    master.on_frame(heartbeat(1, NmtState::kOperational), t);
+    master.poll(t, false);
+    master.on_frame(heartbeat(2, NmtState::kOperational), t);
+    master.poll(t, false);
+  }
+  test::CapturePort port;
+  EventRing events;
+  BusMaster master;
+};
+
+TEST(BusMaster, StartsEveryNodeInOrderOnceItAnsweredASync) {
+  Arm a;
+  a.master.on_frame(heartbeat(2, NmtState::kBootUp), 0);
+  a.master.poll(0, true);
+  EXPECT_EQ(a.master.phase(), Phase::kWaitBoot);  // node 1 still missing
+  a.master.on_frame(heartbeat(1, NmtState::kPreOperational), kMs);
+  a.master.poll(kMs, true);
+  EXPECT_EQ(a.master.phase(), Phase::kStarting);
+  EXPECT_TRUE(nmt_sent(a.port).empty());  // no sample yet: no start
+  a.master.open_cycle(0);
+  a.master.on_frame(command(2, 0), 2 * kMs);
+  EXPECT_FALSE(a.master.all_commands());
+  a.master.on_frame(command(1, 0), 2 * kMs);
+  EXPECT_TRUE(a.master.all_commands());
+  a.master.poll(2 * kMs, false);
+  a.master.poll(2 * kMs, false);  // node 1 not operational yet: node 2 waits
+  std::vector<NmtMsg> nmt = nmt_sent(a.port);
+  ASSERT_EQ(nmt.size(), 1u);
+  EXPECT_EQ(nmt[0].command, NmtCommand::kStart);
+  EXPECT_EQ(nmt[0].node, 1);
+  a.master.on_frame(heartbeat(1, NmtState::kOperational), 3 * kMs);
+  a.master.poll(3 * kMs, false);
+  nmt = nmt_sent(a.port);
+  ASSERT_EQ(nmt.size(), 2u);
+  EXPECT_EQ(nmt[1].node, 2);
+  a.master.on_frame(heartbeat(2, NmtState::kOperational), 4 * kMs);
+  a.master.poll(4 * kMs, false);
+  EXPECT_EQ(a.master.phase(), Phase::kRunning);
+}
+
+TEST(BusMaster, ALostNodeSendsEveryNodeToPreOperational) {
+  MasterOptions o;
+  o.node_timeout_ns = 100 * kMs;
+  Arm a(o);
+  a.start(0);
+  ASSERT_EQ(a.master.phase(), Phase::kRunning);
+  a.port.clear();
+  a.master.on_frame(command(1, 1), 150 * kMs);  // node 1 alive, node 2 silent
+  a.master.poll(150 * kMs, false);              // frames pending: no verdict
+  EXPECT_EQ(a.master.phase(), Phase::kRunning);
+  a.master.poll(150 * kMs, true);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_TRUE(a.master.node(2).lost);
+  EXPECT_FALSE(a.master.node(1).lost);
+  EXPECT_EQ(a.master.halt_node(), 2);
+  const std::vector<NmtMsg> nmt = nmt_sent(a.port);
+  ASSERT_EQ(nmt.size(), 1u);
+  EXPECT_EQ(nmt[0].command, NmtCommand::kEnterPreOperational);
+  EXPECT_EQ(nmt[0].node, 0);
+  // A lost node's COMMAND is not waited for any more.
+  a.master.open_cycle(2);
+  a.master.on_frame(command(1, 2), 160 * kMs);
+  EXPECT_TRUE(a.master.all_commands());
+}
+
+TEST(BusMaster, AFaultEmcyStopsEveryNodeUnderStopAll) {
+  MasterOptions o;
+  o.on_fault = Policy::kStopAll;
+  Arm a(o);
+  a.start(0);
+  a.port.clear();
+  a.master.on_frame(emcy(1, FaultCode::kNone), kMs);  // an error reset is no fault
+  a.master.poll(kMs, true);
+  EXPECT_EQ(a.master.phase(), Phase::kRunning);
+  a.master.on_frame(emcy(2, FaultCode::kSensorInvalid), 2 * kMs);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_EQ(a.master.node(2).last_emcy.fault, FaultCode::kSensorInvalid);
+  const std::vector<NmtMsg> nmt = nmt_sent(a.port);
+  ASSERT_EQ(nmt.size(), 1u);
+  EXPECT_EQ(nmt[0].command, NmtCommand::kStop);
+}
+
+TEST(BusMaster, IgnoreLogsTheFaultAndKeepsRunning) {
+  MasterOptions o;
+  o.on_fault = Policy::kIgnore;
+  Arm a(o);
+  a.start(0);
+  a.port.clear();
+  a.master.on_frame(emcy(1, FaultCode::kSensorTimeout), kMs);
+  EXPECT_EQ(a.master.phase(), Phase::kRunning);
+  EXPECT_TRUE(nmt_sent(a.port).empty());
+  EXPECT_EQ(a.master.node(1).emcys, 1u);
+}
+
+TEST(BusMaster, ANodeThatRebootsInOperationIsLost) {
+  Arm a;
+  a.start(0);
+  a.port.clear();
+  a.master.on_frame(heartbeat(1, NmtState::kBootUp), kMs);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_EQ(a.master.halt_reason(), MasterEvent::kRebooted);
+  ASSERT_EQ(nmt_sent(a.port).size(), 1u);
+}
+
+TEST(BusMaster, AStartWithoutOperationalHeartbeatTimesOut) {
+  MasterOptions o;
+  o.start_timeout_ns = 50 * kMs;
+  Arm a(o);
+  a.master.on_frame(heartbeat(1, NmtState::kPreOperational), 0);
+  a.master.on_frame(heartbeat(2, NmtState::kPreOperational), 0);
+  a.master.poll(0, true);
+  a.master.open_cycle(0);
+  a.master.on_frame(command(1, 0), 0);
+  a.master.on_frame(command(2, 0), 0);
+  a.master.poll(0, false);  // start node 1
+  a.master.on_frame(command(1, 1), 60 * kMs);
+  a.master.on_frame(command(2, 1), 60 * kMs);
+  a.master.poll(60 * kMs, true);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_EQ(a.master.halt_reason(), MasterEvent::kStartTimeout);
+  EXPECT_EQ(a.master.halt_node(), 1);
+}
+
+TEST(BusMaster, EventsNameWhatHappened) {
+  Arm a;
+  a.start(0);
+  MasterEvent e;
+  std::vector<MasterEvent::Kind> kinds;
+  while (a.events.pop(&e)) kinds.push_back(e.kind);
+  const std::vector<MasterEvent::Kind> expected = {
+      MasterEvent::kBooted,        MasterEvent::kBooted,    MasterEvent::kStartSent,
+      MasterEvent::kOperational,   MasterEvent::kStartSent, MasterEvent::kOperational,
+      MasterEvent::kArmOperational};
+  EXPECT_EQ(kinds, expected);
+}
+
+TEST(BusMaster, PolicyNamesParse) {
+  Policy p;
+  EXPECT_TRUE(parse_policy("stop-all", &p));
+  EXPECT_EQ(p, Policy::kStopAll);
+  EXPECT_FALSE(parse_policy("reboot", &p));
+}
+
+}  // namespace
+}  // namespace mrm::master
