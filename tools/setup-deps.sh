@@ -15,6 +15,8 @@ packages=(
   rt-tests gnuplot-nox python3 python3-can jq clang-format
   # the module family's generator (tools/family/gen_family.py)
   python3-yaml
+  # the Debian package (dpkg-shlibdeps) and its units' check (systemd-analyze verify)
+  dpkg-dev systemd
 )
 
 missing=()

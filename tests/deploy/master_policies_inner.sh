@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Runs INSIDE tools/with-vcan (called by master_policies.sh): the three cases,
+# one after the other, each with fresh processes; exit codes and logs in
+# OUT/<case>/.
+# Usage: master_policies_inner.sh BUILD CFG OUT
+set -u -o pipefail
+BUILD=$1 CFG=$2 OUT=$3
+pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  pids=()
+}
+trap cleanup EXIT
+wait_for_line() {  # FILE TEXT SECONDS
+  local i
+  for ((i = 0; i < $3 * 20; ++i)); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
+  echo "no '$2' in $1 within $3 s" >&2
+  return 1
+}
+joint() {  # CASE N
+  "$BUILD/mrm-joint" --joint "$2" --can vcan0 --config "$CFG" --stats "$OUT/$1/joint$2.json" \
+    >"$OUT/$1/joint$2.log" 2>&1 &
+  pids+=($!)
+}
+sim() {  # CASE ARGS...
+  local c=$1
+  shift
+  "$BUILD/mrm-sim" --modules-only --can vcan0 --config "$CFG" --out "$OUT/$c" --quiet \
+    --stats "$OUT/$c/sim.json" "$@" >"$OUT/$c/sim.log" 2>&1 &
+  pids+=($!)
+  wait_for_line "$OUT/$c/sim.log" "modules ready" 10
+}
+master() {  # CASE ARGS...
+  local c=$1
+  shift
+  "$BUILD/mrm-master" run --can vcan0 --config "$CFG" --stats "$OUT/$c/master.json" "$@" \
+    >"$OUT/$c/master.log" 2>&1 &
+  mpid=$!
+}
+
+mkdir -p "$OUT/never_boots" "$OUT/dies" "$OUT/emcy"
+# never_boots: joint 1 only.
+joint never_boots 1
+master never_boots --boot-timeout 2
+wait "$mpid"; echo $? >"$OUT/never_boots/master.rc"
+cleanup
+
+# dies: the arm runs; joint 2 is killed outright.
+sim dies --duration 600 || exit 1
+joint dies 1
+joint dies 2
+kill2=${pids[-1]}
+master dies --node-timeout 1
+wait_for_line "$OUT/dies/master.log" "arm operational" 60 || exit 1
+sleep 0.5
+kill -KILL "$kill2"
+wait "$kill2" 2>/dev/null
+wait_for_line "$OUT/dies/master.log" "node 2: LOST" 30 || exit 1
+# SYNC goes on for joint 1 (pre-operational): let a few more cycles pass.
+sleep 2
+kill -TERM "$mpid"
+wait "$mpid"; echo $? >"$OUT/dies/master.rc"
+cleanup
+
+# emcy: bad CRC on joint 1's sensor frames for 4 cycles from cycle 300 (the
+# fault latches after safety.sensor_fault_cycles = 3).
+sim emcy --duration 1 --inject-joint 1 --inject-from 300 --inject-cycles 4 --inject-kind crc ||
+  exit 1
+joint emcy 1
+joint emcy 2
+master emcy --duration 1
+wait "$mpid"; echo $? >"$OUT/emcy/master.rc"
+cleanup
+exit 0
