@@ -15,6 +15,8 @@
 //    period, NMT start, takes the commands. Same rt setup as mrm-joint
 //    --rt-priority P --cpu C --mlockall.
 // Prints p50 / p99 / max of both and, last, the ratio at p99 (target <= 1.2).
+// --master: the loop is mrm-master's real-time SYNC loop instead, with the
+// bench's joints played on the link (master_round.h).
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
@@ -37,6 +39,7 @@
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
 #include "tools/loop_latency/cyclictest_histogram.h"
+#include "tools/loop_latency/master_round.h"
 
 namespace {
 
@@ -125,7 +128,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Wake-up latency of mrm-joint's real-time loop next to cyclictest's."};
   int seconds = 10, priority = 80, cpu = -1, period_us = 1000;
   int rounds = 2;
-  bool no_traffic = false;
+  bool no_traffic = false, master = false, arm_started = true;
   std::string cyclictest = "cyclictest", config = mrm::config::default_bench_config();
   app.add_option("--seconds", seconds, "length of each of the two runs")
       ->capture_default_str()
@@ -143,6 +146,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
   app.add_flag("--no-traffic", no_traffic, "the loop runs without a simulator thread");
+  app.add_flag("--master", master,
+               "measure mrm-master's real-time SYNC loop (the bench's joints played on the link)");
   app.add_option("--cyclictest", cyclictest, "cyclictest executable")->capture_default_str();
   app.add_option("--config", config, "bench file (the joint's parameters)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -182,6 +187,17 @@ int main(int argc, char** argv) {
       return 3;
     }
     merge(&ct_all, ct);
+    if (master) {
+      const mrm::latency::MasterRound m =
+          mrm::latency::run_master_round(round_s, period_us, priority, cpu, sim_cpu, bench.plant.n);
+      if (!m.rt_message.empty()) rt_message = m.rt_message;
+      arm_started = arm_started && m.operational;
+      merge(&loop_all, m.loop.wake);
+      st = m.loop;
+      module_cycles += m.syncs;
+      commands_ok += m.commands;
+      continue;
+    }
 
     // 2. The loop, on a thread set up like mrm-joint's main thread.
     mrm::MonotonicClock clock;
@@ -237,17 +253,24 @@ int main(int argc, char** argv) {
       "%llu, missed %llu\n",
       (unsigned long long)module_cycles, (unsigned long long)commands_ok, mrm::to_string(fault),
       (unsigned long long)st.overruns, (unsigned long long)st.missed_cycles);
-  std::printf(
-      "  loop stages us, last round (min/mean/max): read %.1f/%.1f/%.1f compute %.1f/%.1f/%.1f "
-      "write %.1f/%.1f/%.1f\n\n",
-      st.read.min_ns / 1e3, st.read.mean_ns() / 1e3, st.read.max_ns / 1e3, st.compute.min_ns / 1e3,
-      st.compute.mean_ns() / 1e3, st.compute.max_ns / 1e3, st.write.min_ns / 1e3,
-      st.write.mean_ns() / 1e3, st.write.max_ns / 1e3);
+  if (master) {
+    std::printf(
+        "  (--master: \"module cycles\" are SYNC frames sent, commands the master saw; "
+        "every round's arm started: %s)\n",
+        arm_started ? "yes" : "NO");
+  }
+  if (!master)  // the master's loop is timed as a whole (busy_max_us in its --stats)
+    std::printf(
+        "  loop stages us, last round (min/mean/max): read %.1f/%.1f/%.1f compute %.1f/%.1f/%.1f "
+        "write %.1f/%.1f/%.1f\n\n",
+        st.read.min_ns / 1e3, st.read.mean_ns() / 1e3, st.read.max_ns / 1e3,
+        st.compute.min_ns / 1e3, st.compute.mean_ns() / 1e3, st.compute.max_ns / 1e3,
+        st.write.min_ns / 1e3, st.write.mean_ns() / 1e3, st.write.max_ns / 1e3);
   std::printf(
       "  wake-up latency (us)                samples      p50      p99        max      mean  "
       "overflow\n");
   print_row("cyclictest", a);
-  print_row("mrm-joint real-time loop", b);
+  print_row(master ? "mrm-master SYNC loop" : "mrm-joint real-time loop", b);
   const double ratio = a.p99 > 0 ? static_cast<double>(b.p99) / a.p99 : 0.0;
   std::printf("\n  p99 ratio loop / cyclictest: %.2f (target <= 1.2: %s)\n", ratio,
               ratio <= 1.2 ? "met" : "NOT met");
