@@ -20,6 +20,8 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   # the firmware on a Cortex-M7, run in an emulator (firmware/mcu, ctest -L mcu)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+  # the Debian package (dpkg-shlibdeps) and its units' check (systemd-analyze verify)
+  dpkg-dev systemd
 )
 
 missing=()
