@@ -9,6 +9,7 @@
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -49,6 +50,23 @@ bool set_buffer(int fd, int force_name, int name, const char* what, int bytes, s
   return set_option(fd, SOL_SOCKET, name, what, bytes, error);
 }
 
+timeval to_timeval(int64_t ns) {
+  return timeval{static_cast<time_t>(ns / 1000000000),
+                 static_cast<suseconds_t>((ns % 1000000000) / 1000)};
+}
+
+// The kernel keeps SO_RCVTIMEO in scheduler ticks, rounding up: set 1 us and read back
+// one tick (1/HZ: 1 ms to 10 ms). Leaves SO_RCVTIMEO at one tick. 0 on failure.
+int64_t receive_timeout_tick_ns(int fd) {
+  timeval tv = to_timeval(1000);
+  socklen_t len = sizeof(tv);
+  if (setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) != 0 ||
+      getsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, &len) != 0) {
+    return 0;
+  }
+  return static_cast<int64_t>(tv.tv_sec) * 1000000000 + static_cast<int64_t>(tv.tv_usec) * 1000;
+}
+
 }  // namespace
 
 std::unique_ptr<SocketCanPort> SocketCanPort::open(const char* ifname,
@@ -60,7 +78,9 @@ std::unique_ptr<SocketCanPort> SocketCanPort::open(const char* ifname,
     return nullptr;
   }
   const std::string name(ifname);
-  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  // Blocking, so that one recvmmsg can wait (bounded by SO_RCVTIMEO); every call that must
+  // not wait passes MSG_DONTWAIT.
+  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
     const int err = errno;
     std::string message = "socket(PF_CAN, SOCK_RAW, CAN_RAW): " + errno_text(err);
@@ -140,12 +160,23 @@ std::unique_ptr<SocketCanPort> SocketCanPort::open(const char* ifname,
     set_error(error, "bind(" + name + "): " + errno_text(errno));
     return nullptr;
   }
+  const int64_t tick_ns = receive_timeout_tick_ns(fd);
+  if (tick_ns <= 0) {
+    set_error(error, "setsockopt/getsockopt(SO_RCVTIMEO): " + errno_text(errno));
+    return nullptr;
+  }
   guard.fd = -1;
-  return std::unique_ptr<SocketCanPort>(new SocketCanPort(fd, name, options, mtu));
+  return std::unique_ptr<SocketCanPort>(new SocketCanPort(fd, name, options, mtu, tick_ns));
 }
 
-SocketCanPort::SocketCanPort(int fd, std::string ifname, const SocketCanOptions& options, int mtu)
-    : fd_(fd), ifname_(std::move(ifname)), options_(options), mtu_(mtu) {}
+SocketCanPort::SocketCanPort(int fd, std::string ifname, const SocketCanOptions& options, int mtu,
+                             int64_t tick_ns)
+    : fd_(fd),
+      ifname_(std::move(ifname)),
+      options_(options),
+      mtu_(mtu),
+      tick_ns_(tick_ns),
+      receive_timeout_ns_(tick_ns) {}
 
 SocketCanPort::~SocketCanPort() { close(fd_); }
 
@@ -210,38 +241,25 @@ CanTxResult SocketCanPort::send(const CanFrame& frame) noexcept {
   return CanTxResult::kError;
 }
 
-// HARD-REAL-TIME: one recvmsg into stack buffers.
-SocketCanPort::ReadOutcome SocketCanPort::read_one(RxFrame* out) noexcept {
+// HARD-REAL-TIME: one received message (len bytes in buf, its control data in msg) into
+// *out; counters and bus state as it goes.
+SocketCanPort::ReadOutcome SocketCanPort::decode(const void* data, int64_t n, const msghdr& msg,
+                                                 RxFrame* out) noexcept {
+  if (msg.msg_flags & MSG_TRUNC) return ReadOutcome::kSkip;
   union {
     can_frame classic;
     canfd_frame fd;
   } buf;
-  // Room for SCM_TIMESTAMPNS and SO_RXQ_OVFL; aligned for cmsghdr.
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
-  iovec iov{&buf, sizeof(buf)};
-  msghdr msg{};
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof(control);
-  ssize_t n;
-  do {
-    n = recvmsg(fd_, &msg, MSG_DONTWAIT);
-  } while (n < 0 && errno == EINTR);
-  if (n < 0) {
-    return (errno == EAGAIN || errno == EWOULDBLOCK) ? ReadOutcome::kEmpty : ReadOutcome::kError;
-  }
-  if (msg.msg_flags & MSG_TRUNC) return ReadOutcome::kSkip;
-
+  memcpy(&buf, data, sizeof(buf));
   CanFrame& f = out->frame;
   canid_t can_id;
-  if (n == static_cast<ssize_t>(CAN_MTU)) {
+  if (n == static_cast<int64_t>(CAN_MTU)) {
     can_id = buf.classic.can_id;
     f.len = buf.classic.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : buf.classic.len;
     f.flags = (can_id & CAN_RTR_FLAG) ? CanFrame::kFlagRemote : 0;
     memcpy(f.data, buf.classic.data, CAN_MAX_DLEN);
     memset(f.data + CAN_MAX_DLEN, 0, sizeof(f.data) - CAN_MAX_DLEN);
-  } else if (n == static_cast<ssize_t>(CANFD_MTU)) {
+  } else if (n == static_cast<int64_t>(CANFD_MTU)) {
     can_id = buf.fd.can_id;
     f.len = buf.fd.len > CANFD_MAX_DLEN ? CANFD_MAX_DLEN : buf.fd.len;
     f.flags = CanFrame::kFlagFd | ((buf.fd.flags & CANFD_BRS) ? CanFrame::kFlagBrs : 0);
@@ -260,7 +278,8 @@ SocketCanPort::ReadOutcome SocketCanPort::read_one(RxFrame* out) noexcept {
   }
 
   out->timestamp_ns = 0;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+  msghdr* m = const_cast<msghdr*>(&msg);  // CMSG_NXTHDR takes a non-const header
+  for (cmsghdr* c = CMSG_FIRSTHDR(m); c != nullptr; c = CMSG_NXTHDR(m, c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
     if (c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts;
@@ -294,32 +313,99 @@ void SocketCanPort::on_error_frame(const CanFrame& frame) noexcept {
   bus_state_.store(static_cast<uint8_t>(state), std::memory_order_relaxed);
 }
 
-// HARD-REAL-TIME: recvmsg, then ppoll with the remaining time; no allocation.
+// HARD-REAL-TIME: one setsockopt, and only when the value changes.
+bool SocketCanPort::set_receive_timeout(int64_t ns) noexcept {
+  if (ns == receive_timeout_ns_) return true;
+  const timeval tv = to_timeval(ns);
+  if (setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) != 0) return false;
+  receive_timeout_ns_ = ns;
+  return true;
+}
+
+// HARD-REAL-TIME: one receive_burst.
 CanRxResult SocketCanPort::receive(RxFrame* out, int64_t timeout_ns) noexcept {
   if (out == nullptr) return CanRxResult::kError;
-  // Fast path: a frame is usually already queued (the loop runs behind the bus), so try
-  // recvmsg before paying for ppoll. Skips are bounded so a flood cannot pin the loop.
-  int64_t deadline = 0;
-  pollfd pfd{fd_, POLLIN, 0};
+  size_t n;
+  return receive_burst(out, 1, &n, timeout_ns);
+}
+
+// HARD-REAL-TIME: stack buffers only; one recvmmsg per wake-up (see the header).
+CanRxResult SocketCanPort::receive_burst(RxFrame* out, size_t max, size_t* n,
+                                         int64_t timeout_ns) noexcept {
+  if (n == nullptr) return CanRxResult::kError;
+  *n = 0;
+  if (out == nullptr || max == 0) return CanRxResult::kError;
+  if (max > kRxBatch) max = kRxBatch;
+  union Buffer {
+    can_frame classic;
+    canfd_frame fd;
+  };
+  // Room for SCM_TIMESTAMPNS and SO_RXQ_OVFL; aligned for cmsghdr.
+  struct Control {
+    alignas(cmsghdr) char bytes[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
+  };
+  Buffer buf[kRxBatch];
+  Control control[kRxBatch];
+  iovec iov[kRxBatch];
+  mmsghdr msgs[kRxBatch];
+  // The first wait is SO_RCVTIMEO's whole ticks of timeout_ns. When that is all of it (a
+  // caller's constant wait, e.g. 100 ms) the port reads no clock: on user-mode Linux
+  // clock_gettime is a system call. Otherwise it takes the time once, for the deadline.
+  const int64_t first_wait = timeout_ns > 0 ? timeout_ns / tick_ns_ * tick_ns_ : 0;
+  const bool whole_ticks = first_wait == timeout_ns;
+  const int64_t deadline = whole_ticks ? 0 : monotonic_ns() + timeout_ns;
+  // Skipped messages (truncated, CAN XL) and EINTR go round again; bounded so that a
+  // flood of skips cannot pin the loop.
   for (int round = 0; round < 64; ++round) {
-    const ReadOutcome r = read_one(out);
-    if (r == ReadOutcome::kFrame) return CanRxResult::kFrame;
-    if (r == ReadOutcome::kError) return CanRxResult::kError;
-    if (r == ReadOutcome::kSkip) continue;
-    // Queue empty: wait for the rest of the timeout.
-    if (timeout_ns <= 0) return CanRxResult::kTimeout;
-    if (deadline == 0) deadline = monotonic_ns() + timeout_ns;
-    int ready;
-    do {
-      const int64_t remaining = deadline - monotonic_ns();
-      if (remaining <= 0) return CanRxResult::kTimeout;
-      const timespec ts{static_cast<time_t>(remaining / 1000000000),
-                        static_cast<long>(remaining % 1000000000)};
-      ready = ppoll(&pfd, 1, &ts, nullptr);
-    } while (ready < 0 && errno == EINTR);
-    if (ready < 0) return CanRxResult::kError;
-    if (ready == 0) return CanRxResult::kTimeout;
-    // Readable or POLLERR (ENETDOWN ...): the next recvmsg returns the frame or the error.
+    int flags = MSG_DONTWAIT;
+    if (timeout_ns > 0) {
+      const int64_t remaining = round == 0 ? timeout_ns : deadline - monotonic_ns();
+      const int64_t ticks = remaining > 0 ? remaining / tick_ns_ : 0;
+      if (ticks > 0) {
+        if (!set_receive_timeout(ticks * tick_ns_)) return CanRxResult::kError;
+        flags = MSG_WAITFORONE;  // blocks for the first message only
+      } else if (remaining > 0) {
+        // Less than a tick left: SO_RCVTIMEO would round it up, ppoll (an hrtimer) does not.
+        pollfd pfd{fd_, POLLIN, 0};
+        const timespec ts{static_cast<time_t>(remaining / 1000000000),
+                          static_cast<long>(remaining % 1000000000)};
+        const int ready = ppoll(&pfd, 1, &ts, nullptr);
+        if (ready < 0 && errno == EINTR) continue;  // not whole ticks: deadline is set
+        if (ready < 0) return CanRxResult::kError;
+        if (ready == 0) return CanRxResult::kTimeout;
+        // Readable or POLLERR (ENETDOWN ...): the recvmmsg returns the frames or the error.
+      }
+    }
+    for (size_t i = 0; i < max; ++i) {
+      iov[i] = iovec{&buf[i], sizeof(Buffer)};
+      msgs[i].msg_hdr = msghdr{};
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+      msgs[i].msg_hdr.msg_control = control[i].bytes;
+      msgs[i].msg_hdr.msg_controllen = sizeof(control[i].bytes);
+      msgs[i].msg_len = 0;
+    }
+    const int got = recvmmsg(fd_, msgs, static_cast<unsigned>(max), flags, nullptr);
+    if (got < 0) {
+      const bool interrupted = errno == EINTR;
+      if (!interrupted && errno != EAGAIN && errno != EWOULDBLOCK) return CanRxResult::kError;
+      // Nothing queued (poll), SO_RCVTIMEO ran out, or a signal: the deadline decides.
+      // A clock-free wait of whole ticks has no deadline to go back to: it ran out, or a
+      // signal cut it short; either way the port returns (early, never late) and the
+      // caller, who waits in a loop, decides.
+      if (timeout_ns <= 0 || whole_ticks) {
+        if (interrupted && timeout_ns <= 0) continue;
+        return CanRxResult::kTimeout;
+      }
+      if (!interrupted && deadline - monotonic_ns() <= 0) return CanRxResult::kTimeout;
+      continue;
+    }
+    for (int i = 0; i < got; ++i) {
+      if (decode(&buf[i], msgs[i].msg_len, msgs[i].msg_hdr, &out[*n]) == ReadOutcome::kFrame) {
+        ++*n;
+      }
+    }
+    if (*n > 0) return CanRxResult::kFrame;
   }
   return CanRxResult::kTimeout;
 }

@@ -13,6 +13,8 @@
 #include "firmware/ports/can_port.h"
 #include "hal/can_error.h"
 
+struct msghdr;  // <sys/socket.h>
+
 namespace mrm {
 
 struct SocketCanOptions {
@@ -31,7 +33,7 @@ struct SocketCanOptions {
 
 class SocketCanPort final : public CanPort {
  public:
-  // Setup time. Opens a non-blocking CAN_RAW socket on `ifname` with `options`.
+  // Setup time. Opens a CAN_RAW socket on `ifname` with `options`.
   // Returns nullptr and fills *error (if given) with a message naming the failing call,
   // the errno and what to do, e.g. "socket(PF_CAN, SOCK_RAW, CAN_RAW): Address family not
   // supported by protocol (errno 97): this kernel has no CAN; run under tools/with-vcan".
@@ -41,38 +43,56 @@ class SocketCanPort final : public CanPort {
   SocketCanPort(const SocketCanPort&) = delete;
   SocketCanPort& operator=(const SocketCanPort&) = delete;
 
-  // HARD-REAL-TIME. One write() on the non-blocking socket. ENOBUFS (tx queue full) and
+  // HARD-REAL-TIME. One send(MSG_DONTWAIT): never waits. ENOBUFS (tx queue full) and
   // EAGAIN (socket send buffer full) return kQueueFull and count tx_queue_full; a frame
   // the port cannot represent (len > 8 without FD, FD on a classic socket, id too wide)
   // and any other errno (ENETDOWN, ...) return kError and count tx_errors.
   CanTxResult send(const CanFrame& frame) noexcept override;
-  // HARD-REAL-TIME. recvmsg(MSG_DONTWAIT) first; when empty, ppoll() for at most
-  // timeout_ns (0 or negative = do not wait) and recvmsg again. Fills the kernel receive
-  // timestamp (CLOCK_REALTIME, ns), updates rx_overflow from SO_RXQ_OVFL and decodes error
-  // frames into bus_state(); error frames are returned too, with kFlagError.
+  // HARD-REAL-TIME. One system call per wake-up: receive_burst with room for one frame.
   CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept override;
+  // HARD-REAL-TIME. One recvmmsg: MSG_DONTWAIT for timeout_ns <= 0; else a blocking
+  // MSG_WAITFORONE call bounded by SO_RCVTIMEO, which the kernel counts in scheduler
+  // ticks (tick_ns()): the port sets it to the whole ticks that fit in the time left
+  // (a setsockopt only when that value changes: a constant wait costs none) and waits
+  // the sub-tick rest, if any, with ppoll. It never waits past timeout_ns. A timeout of
+  // whole ticks (a caller's constant wait, e.g. 100 ms) needs no clock read (on user-mode
+  // Linux clock_gettime is a system call): it ends when SO_RCVTIMEO does, and a signal
+  // (EINTR) ends it early as kTimeout; the kernel ends it within its last tick (early,
+  // never late). Any other timeout takes the time once: EINTR and
+  // an expired SO_RCVTIMEO go round again against that absolute deadline. Fills each frame's
+  // kernel receive timestamp (CLOCK_REALTIME, ns), updates rx_overflow from SO_RXQ_OVFL
+  // and decodes error frames into bus_state(); error frames are returned too, with
+  // kFlagError. Takes at most kRxBatch frames per call.
+  CanRxResult receive_burst(RxFrame* out, size_t max, size_t* n,
+                            int64_t timeout_ns) noexcept override;
   // Setup time. CAN_RAW_FILTER with up to 512 filters; n == 0 receives no data frames
   // (error frames still follow options.error_mask). Returns false on n > 512 or failure.
   bool set_filters(const CanFilter* filters, size_t n) noexcept override;
   CanBusState bus_state() const noexcept override;
   CanCounters counters() const noexcept override;
 
-  // For tools (poll loops, epoll): the socket. The port keeps ownership.
+  // For tools (poll loops, epoll): the socket (a blocking one: read it with MSG_DONTWAIT).
+  // The port keeps ownership.
   int fd() const noexcept { return fd_; }
   const std::string& ifname() const noexcept { return ifname_; }
   // Interface MTU at open(): 16 (classic only) or 72 (CAN FD capable).
   int mtu() const noexcept { return mtu_; }
 
+  // The kernel's granularity of SO_RCVTIMEO (one scheduler tick, 1/HZ), read at open().
+  int64_t tick_ns() const noexcept { return tick_ns_; }
+
   static constexpr size_t kMaxFilters = 512;
+  static constexpr size_t kRxBatch = 16;
 
  private:
-  SocketCanPort(int fd, std::string ifname, const SocketCanOptions& options, int mtu);
-  // What one recvmsg produced: a frame, nothing queued, a frame to skip (truncated, CAN XL),
-  // or a socket error (ENETDOWN, ...).
-  enum class ReadOutcome : uint8_t { kFrame, kEmpty, kSkip, kError };
-  // HARD-REAL-TIME helpers of receive().
-  ReadOutcome read_one(RxFrame* out) noexcept;
+  SocketCanPort(int fd, std::string ifname, const SocketCanOptions& options, int mtu,
+                int64_t tick_ns);
+  // What one received message is: a frame, or one to skip (truncated, CAN XL).
+  enum class ReadOutcome : uint8_t { kFrame, kSkip };
+  // HARD-REAL-TIME helpers of receive_burst().
+  ReadOutcome decode(const void* buf, int64_t len, const msghdr& msg, RxFrame* out) noexcept;
   void on_error_frame(const CanFrame& frame) noexcept;
+  bool set_receive_timeout(int64_t ns) noexcept;  // SO_RCVTIMEO, only when it changes
 
   int fd_;
   std::string ifname_;
@@ -88,6 +108,8 @@ class SocketCanPort final : public CanPort {
   std::atomic<uint64_t> bus_off_{0};
   // Last cumulative SO_RXQ_OVFL value seen; the kernel's counter is a wrapping uint32.
   uint32_t last_kernel_drops_ = 0;
+  int64_t tick_ns_;
+  int64_t receive_timeout_ns_;  // SO_RCVTIMEO as last set on the socket
 };
 
 }  // namespace mrm

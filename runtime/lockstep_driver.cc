@@ -6,6 +6,10 @@
 
 namespace mrm::joint {
 
+namespace {
+constexpr size_t kReceiveBurst = 16;  // frames taken per wake-up at most
+}  // namespace
+
 // HARD-REAL-TIME loop body: receive, handle, run, send. No allocation.
 DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
                          const module::SafetyParams& safety, TelemetryLogger* telemetry,
@@ -13,7 +17,11 @@ DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
   DriverStats st;
   const int64_t deadline_ns = static_cast<int64_t>(safety.sensor_deadline_s * 1e9);
   const int64_t sync_timeout_ns = static_cast<int64_t>(safety.sync_timeout_s * 1e9);
-  int64_t last_sync = clock->now_ns();
+  // One clock read per wake-up, after the frames are handled: on user-mode Linux
+  // clock_gettime is a system call (~30-300 us), and a read between a sensor frame and its
+  // COMMAND, or after a SYNC before the next wait, would delay the answer by that much.
+  int64_t now = clock->now_ns();
+  int64_t last_sync = now;
   bool sync_lost_reported = false;
   bool seen_sync = false;
   int64_t last_heartbeat = last_sync;
@@ -22,43 +30,48 @@ DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
     if (telemetry) telemetry->push(make_sample(*m));
   };
   while (!stop->load(std::memory_order_relaxed)) {
-    const int64_t now = clock->now_ns();
+    // `now` was read after the last wake-up's frames; only this loop's own code ran since.
     int64_t wait = std::max<int64_t>(0, last_sync + sync_timeout_ns - now);
     if (m->cycle_pending())
       wait = std::min(wait, std::max<int64_t>(0, last_sync + deadline_ns - now));
-    if (!seen_sync) wait = std::min<int64_t>(wait, 100'000'000);
     wait = std::min<int64_t>(wait, 100'000'000);  // wake at least every 100 ms to see *stop
-    RxFrame rx;
-    const CanRxResult r = port->receive(&rx, wait);
-    if (r == CanRxResult::kFrame) {
+    // One system call per wake-up: the frames queued together (a SYNC and its sensor
+    // frame, typically) come in one burst and are handled one by one, as if read singly.
+    RxFrame rx[kReceiveBurst];
+    size_t got = 0;
+    const CanRxResult r = port->receive_burst(rx, kReceiveBurst, &got, wait);
+    if (r == CanRxResult::kError) ++st.rx_errors;
+    bool got_sync = false;
+    for (size_t i = 0; i < got; ++i) {
       ++st.frames;
-      const bool is_sync = classify(rx.frame.id).type == MessageType::kSync &&
-                           !(rx.frame.flags & CanFrame::kFlagError);
+      const CanFrame& frame = rx[i].frame;
+      const bool is_sync =
+          classify(frame.id).type == MessageType::kSync && !(frame.flags & CanFrame::kFlagError);
       if (is_sync) {
         // A pending cycle is closed by the module itself (held data) on SYNC.
         const bool was_pending = m->cycle_pending();
-        m->handle_frame(rx.frame);
+        m->handle_frame(frame);
         if (was_pending && telemetry) telemetry->push(make_sample(*m));
-        last_sync = clock->now_ns();
+        got_sync = true;
         seen_sync = true;
         sync_lost_reported = false;
       } else {
-        m->handle_frame(rx.frame);
+        m->handle_frame(frame);
       }
       if (m->cycle_ready()) run();
-      // No `continue`: the deadline and SYNC-timeout checks below must run
-      // even while other frames keep arriving (a babbling sender).
-    } else if (r == CanRxResult::kError) {
-      ++st.rx_errors;
+      m->on_bus_state(port->bus_state());  // decoded from the controller's error frames
     }
-    m->on_bus_state(port->bus_state());  // decoded from the controller's error frames
-    const int64_t t = clock->now_ns();
-    if (!seen_sync && t - last_heartbeat >= 100'000'000) {
+    if (got == 0) m->on_bus_state(port->bus_state());
+    // After every wake-up, frames or not: the deadline and SYNC-timeout checks must run
+    // even while other frames keep arriving (a babbling sender).
+    now = clock->now_ns();
+    if (got_sync) last_sync = now;  // the frames of a burst were queued together
+    if (!seen_sync && now - last_heartbeat >= 100'000'000) {
       m->idle_heartbeat();
-      last_heartbeat = t;
+      last_heartbeat = now;
     }
-    if (m->cycle_pending() && t - last_sync >= deadline_ns) run();
-    if (seen_sync && !sync_lost_reported && t - last_sync >= sync_timeout_ns) {
+    if (m->cycle_pending() && now - last_sync >= deadline_ns) run();
+    if (seen_sync && !sync_lost_reported && now - last_sync >= sync_timeout_ns) {
       m->on_sync_timeout();
       sync_lost_reported = true;
     }

@@ -25,30 +25,38 @@ void RealtimeLoop::push_telemetry(const module::JointModule& m) noexcept {
   logged_cycles_ = c;
 }
 
-// HARD-REAL-TIME. Non-blocking drain; a module cycle closed by a later SYNC
-// (held data) is logged as it happens.
+// HARD-REAL-TIME. Non-blocking drain, one system call per period while fewer than a
+// burst are queued; a module cycle closed by a later SYNC (held data) is logged as it
+// happens.
 void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
+  constexpr uint32_t kBurst = 16;
   got_sync_ = false;
-  for (uint32_t i = 0; i < opt_.max_drain; ++i) {
-    RxFrame rx;
-    const CanRxResult r = bus_->receive(&rx, 0);
+  for (uint32_t taken = 0; taken < opt_.max_drain;) {
+    RxFrame rx[kBurst];
+    const uint32_t want = opt_.max_drain - taken < kBurst ? opt_.max_drain - taken : kBurst;
+    size_t got = 0;
+    const CanRxResult r = bus_->receive_burst(rx, want, &got, 0);
     if (r != CanRxResult::kFrame) {
       if (r == CanRxResult::kError) ++stats_.rx_errors;
       break;
     }
-    ++stats_.frames;
-    if (!(rx.frame.flags & CanFrame::kFlagError) &&
-        classify(rx.frame.id).type == MessageType::kSync) {
-      got_sync_ = true;
-      seen_sync_ = true;
-      sync_lost_ = false;
-      last_sync_ns_ = now;
+    for (size_t i = 0; i < got; ++i) {
+      ++stats_.frames;
+      if (!(rx[i].frame.flags & CanFrame::kFlagError) &&
+          classify(rx[i].frame.id).type == MessageType::kSync) {
+        got_sync_ = true;
+        seen_sync_ = true;
+        sync_lost_ = false;
+        last_sync_ns_ = now;
+      }
+      m->handle_frame(rx[i].frame);
+      push_telemetry(*m);
+      m->on_bus_state(bus_->bus_state());  // decoded from the controller's error frames
+      // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
+      if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
     }
-    m->handle_frame(rx.frame);
-    push_telemetry(*m);
-    m->on_bus_state(bus_->bus_state());  // decoded from the controller's error frames
-    // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
-    if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
+    taken += static_cast<uint32_t>(got);
+    if (got < want) break;  // the queue was empty when read: the rest comes next period
   }
 }
 

@@ -146,9 +146,8 @@ namespace {
 
 constexpr int kStride = 2 * kMaxJoints;
 
-// Solves A x = b in place for a symmetric positive-definite A (lower triangle
-// used and overwritten by the Cholesky factor L, A = L L^T); b becomes x.
-void cholesky_solve(double (*a)[kStride], double* b, int n) {
+// Factors a symmetric positive-definite A in place: the lower triangle becomes L, A = L L^T.
+void cholesky_factor(double (*a)[kStride], int n) {
   for (int j = 0; j < n; ++j) {
     double d = a[j][j];
     for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
@@ -161,6 +160,10 @@ void cholesky_solve(double (*a)[kStride], double* b, int n) {
       a[i][j] = s * inv;
     }
   }
+}
+
+// Solves L L^T x = b in place (b becomes x) with the factor of cholesky_factor.
+void cholesky_substitute(const double (*a)[kStride], double* b, int n) {
   for (int i = 0; i < n; ++i) {  // L y = b
     double s = b[i];
     for (int k = 0; k < i; ++k) s -= a[i][k] * b[k];
@@ -173,12 +176,22 @@ void cholesky_solve(double (*a)[kStride], double* b, int n) {
   }
 }
 
+// Solves A x = b in place for a symmetric positive-definite A (lower triangle
+// used and overwritten by the Cholesky factor L, A = L L^T); b becomes x.
+void cholesky_solve(double (*a)[kStride], double* b, int n) {
+  cholesky_factor(a, n);
+  cholesky_substitute(a, b, n);
+}
+
 }  // namespace
 
 Plant::Plant(const PlantParams& p, Dynamics dynamics)
     : p_(p), n_(p.n), general_(dynamics == Dynamics::kGeneral || !all_axes_parallel(p)) {
   const int n = n_;
   mode_b_ = p.disturbance_mode == DisturbanceMode::kB;
+  // The spring's stiffness is not in ROS2's matrix: the spring model always takes RK4.
+  rosenbrock_ = p.integrator == PlantParams::Integrator::kRosenbrock2 &&
+                p.sensor_model != SensorModel::kSpring;
   if (p.sensor_model == SensorModel::kSpring) {
     kind_ = Kind::kSpring;
   } else {
@@ -268,6 +281,16 @@ double Plant::friction(const TrueFriction& f, double v, double q) {
          f.fq_amplitude_nm * plant_math::sin(f.fq_wavenumber * q);
 }
 
+double Plant::friction(const TrueFriction& f, double v, double q, double* slope) {
+  const double e = plant_math::exp(-f.ftau_s2_per_rad2 * v * v);
+  const double t = plant_math::tanh(v / f.stiction_v_rad_s);
+  const double level = f.fc_nm + f.fs_nm * e;
+  *slope = f.bf_nms_per_rad + level * (1.0 - t * t) / f.stiction_v_rad_s -
+           2.0 * f.ftau_s2_per_rad2 * v * f.fs_nm * e * t;
+  return f.bf_nms_per_rad * v + level * t +
+         f.fq_amplitude_nm * plant_math::sin(f.fq_wavenumber * q);
+}
+
 void Plant::resample_sensor(const VecN& tau, const VecN& dist) {
   double u[kMaxJoints], d[kMaxJoints], dx[kMaxDim];
   for (int i = 0; i < n_; ++i) {
@@ -300,6 +323,51 @@ void Plant::rk4_step(const double* tau, const double* d0, const double* dm, cons
   for (int i = 0; i < dim; ++i) x_[i] += w * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
+// ROS2 (see plant.h). W = I - gamma dt A with A = [0 I; 0 -M^-1 D], D = diag(slope):
+// W k = F is k_v = (M + gamma dt D)^-1 M F_v, k_q = F_q + gamma dt k_v. M and D are
+// those of the step's start (a W-method keeps its order with any A).
+void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt) {
+  constexpr double kGamma = 1.7071067811865475244;  // 1 + 1/sqrt(2)
+  const int n = n_;
+  const int dim = dim_;
+  Linearization lin;
+  double k1[kMaxDim], k2[kMaxDim], x[kMaxDim], f2[kMaxDim], w[kStride][kStride], b[kMaxJoints];
+  if (kind_ == Kind::kRigid2) {
+    derivative_rigid2(x_, tau, d0, k1, nullptr, &lin);
+  } else {
+    derivative_rigid(x_, tau, d0, k1, nullptr, &lin);
+  }
+  const double gdt = kGamma * dt;
+  for (int i = 0; i < n; ++i) {
+    for (int l = 0; l < i; ++l) w[i][l] = lin.mass[i][l];
+    w[i][i] = lin.mass[i][i] + gdt * lin.slope[i];
+  }
+  cholesky_factor(w, n);
+  // Stage 1: M F_v = M qdd = r.
+  for (int i = 0; i < n; ++i) b[i] = lin.force[i];
+  cholesky_substitute(w, b, n);
+  for (int i = 0; i < n; ++i) {
+    k1[n + i] = b[i];
+    k1[i] = x_[n + i] + gdt * b[i];
+  }
+  for (int i = 0; i < dim; ++i) x[i] = x_[i] + dt * k1[i];
+  derivative(x, tau, d1, f2, nullptr);
+  // Stage 2: F = f(t + dt, x) - 2 k1; its velocity rows times M (symmetric, lower stored).
+  double fv[kMaxJoints];
+  for (int i = 0; i < n; ++i) fv[i] = f2[n + i] - 2.0 * k1[n + i];
+  for (int i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (int l = 0; l < n; ++l) s += (l <= i ? lin.mass[i][l] : lin.mass[l][i]) * fv[l];
+    b[i] = s;
+  }
+  cholesky_substitute(w, b, n);
+  for (int i = 0; i < n; ++i) {
+    k2[n + i] = b[i];
+    k2[i] = (f2[i] - 2.0 * k1[i]) + gdt * b[i];
+  }
+  for (int i = 0; i < dim; ++i) x_[i] += dt * (1.5 * k1[i] + 0.5 * k2[i]);
+}
+
 void Plant::derivative(const double* x, const double* tau, const double* dist, double* dx,
                        double* tau_sensor) const {
   switch (kind_) {
@@ -318,7 +386,7 @@ void Plant::derivative(const double* x, const double* tau, const double* dist, d
 // x = [q1, q2, qd1, qd2]. (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias in
 // closed form; the same equations as derivative_rigid for n = 2.
 void Plant::derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
-                              double* tau_sensor) const {
+                              double* tau_sensor, Linearization* lin) const {
   const double q1 = x[0], q2 = x[1], v1 = x[2], v2 = x[3];
   double s1, c1, s2, c2;
   plant_math::sincos(q1, &s1, &c1);
@@ -328,12 +396,28 @@ void Plant::derivative_rigid2(const double* x, const double* tau, const double* 
   const double hs = k1_ * s2;
   const double bias1 = -hs * (2.0 * v1 * v2 + v2 * v2) + g1_ * c1 + g2_ * c12;
   const double bias2 = hs * v1 * v1 + g2_ * c12;
-  const double f1 = friction(p_.joints[0].friction, v1, q1);
-  const double f2 = friction(p_.joints[1].friction, v2, q2);
+  double f1, f2;
+  if (lin) {
+    double slope1, slope2;
+    f1 = friction(p_.joints[0].friction, v1, q1, &slope1);
+    f2 = friction(p_.joints[1].friction, v2, q2, &slope2);
+    lin->slope[0] = gear_[0] * std::fmax(0.0, slope1);
+    lin->slope[1] = gear_[1] * std::fmax(0.0, slope2);
+  } else {
+    f1 = friction(p_.joints[0].friction, v1, q1);
+    f2 = friction(p_.joints[1].friction, v2, q2);
+  }
   const double drive1 = gear_[0] * (tau[0] - f1 - (mode_b_ ? dist[0] : 0.0));
   const double drive2 = gear_[1] * (tau[1] - f2 - (mode_b_ ? dist[1] : 0.0));
   const double r1 = drive1 - bias1 + (mode_b_ ? 0.0 : dist[0]);
   const double r2 = drive2 - bias2 + (mode_b_ ? 0.0 : dist[1]);
+  if (lin) {
+    lin->mass[0][0] = m11;
+    lin->mass[1][0] = m12;
+    lin->mass[1][1] = m22;
+    lin->force[0] = r1;
+    lin->force[1] = r2;
+  }
   const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
   const double a1 = (m22 * r1 - m12 * r2) * inv_det;
   const double a2 = (m11 * r2 - m12 * r1) * inv_det;
@@ -349,7 +433,7 @@ void Plant::derivative_rigid2(const double* x, const double* tau, const double* 
 
 // x = [q, qd] (theta = q): one n x n system, (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias.
 void Plant::derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
-                             double* tau_sensor) const {
+                             double* tau_sensor, Linearization* lin) const {
   const int n = n_;
   const double* q = x;
   const double* qd = x + n;
@@ -361,11 +445,22 @@ void Plant::derivative_rigid(const double* x, const double* tau, const double* d
     chain_terms(p_, q, qd, t.mass, t.bias);
   }
   for (int i = 0; i < n; ++i) {
-    const double motor =
-        tau[i] - friction(p_.joints[i].friction, qd[i], q[i]) - (mode_b_ ? dist[i] : 0.0);
+    double fr;
+    if (lin) {
+      double slope;
+      fr = friction(p_.joints[i].friction, qd[i], q[i], &slope);
+      lin->slope[i] = gear_[i] * std::fmax(0.0, slope);
+    } else {
+      fr = friction(p_.joints[i].friction, qd[i], q[i]);
+    }
+    const double motor = tau[i] - fr - (mode_b_ ? dist[i] : 0.0);
     drive[i] = gear_[i] * motor;
     rhs[i] = drive[i] - t.bias[i] + (mode_b_ ? 0.0 : dist[i]);
     for (int l = 0; l <= i; ++l) m[i][l] = t.mass[i][l] + rotor_[i][l];  // 0 when general
+    if (lin) {
+      lin->force[i] = rhs[i];
+      for (int l = 0; l <= i; ++l) lin->mass[i][l] = m[i][l];
+    }
   }
   cholesky_solve(m, rhs, n);
   for (int i = 0; i < n; ++i) {

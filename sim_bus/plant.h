@@ -7,9 +7,21 @@
 // axes z_i' omega_{i-1} = sum_{j<i} qd_j) gives the paper's eq. (1) by
 // Lagrange's equations. The sensor torque of joint i is the torque the sensor
 // passes from the gear output to link i: gamma (tau - f - d_B) - Im gamma
-// ds_i/dt (rigid; the rotor's spin equation) or the spring's k, d terms. RK4
+// ds_i/dt (rigid; the rotor's spin equation) or the spring's k, d terms. RK4,
+// or (rigid sensor) the Rosenbrock-W method ROS2 (PlantParams::integrator),
 // with the motor torque held over the control period (zero-order hold of the
 // amplifier).
+//
+// Why ROS2: the true friction's tanh(v / v_s) has a slope (fc + fs) / v_s at
+// v = 0 that makes the velocity equation stiff (|lambda| ~ 1e4 1/s on the
+// bench): RK4 needs >= 5 steps per 1 ms period to stay stable there. ROS2
+// (Verwer et al., SIAM J. Sci. Comput. 20 (1999) 1456: gamma = 1 + 1/sqrt 2,
+// (I - gamma dt A) k1 = f(t, y), (I - gamma dt A) k2 = f(t + dt, y + dt k1) - 2 k1,
+// y += dt (3/2 k1 + 1/2 k2)) is second order for any matrix A and L-stable for
+// the exact one. A here is the friction part of the Jacobian, d qdd / d qd =
+// -M^-1 diag(gamma_i max(0, f_i'(v_i))): the stiff, dissipative part. The
+// physics (friction, dynamics, sensor) is the same function f as RK4's; only
+// the integration differs, checked against RK4 by tests/plant.
 //
 // The inner loop works on plain arrays (no Eigen temporaries, no heap). With
 // all axes parallel (the planar chain) the rotor inertia matrix R is constant
@@ -64,20 +76,33 @@ class Plant {
   const PlantParams& params() const { return p_; }
   // True friction (motor side) at link-equivalent rotor velocity v, angle q.
   static double friction(const TrueFriction& f, double v, double q);
+  // The same friction and *slope = df/dv (the velocity terms' derivative).
+  static double friction(const TrueFriction& f, double v, double q, double* slope);
 
  private:
   static constexpr int kMaxDim = 4 * kMaxJoints;  // [q, qd, theta, thetad]
   enum class Kind { kRigid2, kRigidN, kSpring };
+  // What the Rosenbrock step needs of the state it starts from: the mass matrix
+  // (lower triangle), the generalized force r = M qdd, and each joint's friction
+  // slope times its gear, d(gamma f)/dv >= 0 (the stiff part of the Jacobian).
+  struct Linearization {
+    double mass[2 * kMaxJoints][2 * kMaxJoints];
+    double force[kMaxJoints];
+    double slope[kMaxJoints];
+  };
   // One RK4 step of length dt from x_, the disturbance at its start, middle
   // and end.
   void rk4_step(const double* tau, const double* d0, const double* dm, const double* d1, double dt);
+  // One ROS2 step of length dt from x_ (rigid kinds), the disturbance at its start and end.
+  void rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt);
   // dx = f(x); when tau_sensor is not null also the sensor torque.
   void derivative(const double* x, const double* tau, const double* dist, double* dx,
                   double* tau_sensor) const;
+  // lin (not null): also the Linearization at x.
   void derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
-                         double* tau_sensor) const;
+                         double* tau_sensor, Linearization* lin = nullptr) const;
   void derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
-                        double* tau_sensor) const;
+                        double* tau_sensor, Linearization* lin = nullptr) const;
   void derivative_spring(const double* x, const double* tau, const double* dist, double* dx,
                          double* tau_sensor) const;
   void finish_advance(const double* tau, const double* dist_end);
@@ -89,6 +114,7 @@ class Plant {
   bool general_;  // arm_terms instead of the planar forms
   int dim_;       // 2n (rigid) or 4n (spring)
   bool mode_b_;
+  bool rosenbrock_;  // PlantParams::Integrator::kRosenbrock2
   double x_[kMaxDim];
   PlantState s_;
   VecN tau_sensor_;
@@ -116,11 +142,13 @@ void Plant::advance(const VecN& tau, double h, double t0, const Disturbance& dis
     const double t = t0 + step * dt;
     // The end of the last substep is the end of the period exactly.
     const double t_end = (step + 1 == steps) ? t0 + h : t + dt;
-    for (int i = 0; i < n; ++i) {
-      dm[i] = disturbance(t + 0.5 * dt, i);
-      d1[i] = disturbance(t_end, i);
+    for (int i = 0; i < n; ++i) d1[i] = disturbance(t_end, i);
+    if (rosenbrock_) {
+      rosenbrock2_step(u, d0, d1, dt);
+    } else {
+      for (int i = 0; i < n; ++i) dm[i] = disturbance(t + 0.5 * dt, i);
+      rk4_step(u, d0, dm, d1, dt);
     }
-    rk4_step(u, d0, dm, d1, dt);
     for (int i = 0; i < n; ++i) d0[i] = d1[i];  // the next substep starts here
   }
   if (steps <= 0) {

@@ -60,7 +60,13 @@ struct PlantParams {
   SensorModel sensor_model = SensorModel::kRigid;
   double spring_stiffness_nm_per_rad = 1e4;  // stiff-spring sensor variant
   double spring_damping_ratio = 0.07;
-  int substeps_per_cycle = 10;  // RK4 steps per control period
+  // How the plant steps (plant.h): kRk4, classic Runge-Kutta; kRosenbrock2, the
+  // two-stage Rosenbrock-W method ROS2, linearly implicit in the friction's stiff
+  // velocity slope, so that far fewer steps stay stable in the stiction zone (rigid
+  // sensor only: the spring's stiffness is not in its matrix).
+  enum class Integrator { kRk4, kRosenbrock2 };
+  Integrator integrator = Integrator::kRk4;
+  int substeps_per_cycle = 10;  // integrator steps per control period
   DisturbanceMode disturbance_mode = DisturbanceMode::kA;
   SensorParams sensors;
 };

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "hal/can_error.h"
 #include "hal/socketcan_port.h"
@@ -182,11 +183,57 @@ TEST_F(SocketCan, ReceiveHonoursTheTimeout) {
   int64_t t0 = clock_ns(CLOCK_MONOTONIC);
   EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kTimeout);
   EXPECT_LT(clock_ns(CLOCK_MONOTONIC) - t0, 50 * kMs);
+  // 30 ms is whole ticks at HZ 100, 250 and 1000: the clock-free SO_RCVTIMEO wait, which
+  // the kernel's timer wheel ends within the last tick (early, never late).
   t0 = clock_ns(CLOCK_MONOTONIC);
   EXPECT_EQ(a->receive(&rx, 30 * kMs), CanRxResult::kTimeout);
   const int64_t waited = clock_ns(CLOCK_MONOTONIC) - t0;
-  EXPECT_GE(waited, 30 * kMs);
+  EXPECT_GE(waited, 30 * kMs - a->tick_ns());
   EXPECT_LT(waited, 1000 * kMs);
+}
+
+// A wait of whole ticks and a sub-tick rest (SO_RCVTIMEO, then ppoll) ends at the
+// deadline, not at the next tick: never early, and not a whole tick late.
+TEST_F(SocketCan, ReceiveWaitsTheSubTickRestToo) {
+  OPEN_OR_SKIP(a);
+  ASSERT_TRUE(a->set_filters(nullptr, 0));
+  ASSERT_GT(a->tick_ns(), 0);
+  ASSERT_LE(a->tick_ns(), 100 * kMs);
+  const int64_t timeout = 2 * a->tick_ns() + a->tick_ns() / 3;
+  RxFrame rx;
+  const int64_t t0 = clock_ns(CLOCK_MONOTONIC);
+  EXPECT_EQ(a->receive(&rx, timeout), CanRxResult::kTimeout);
+  const int64_t waited = clock_ns(CLOCK_MONOTONIC) - t0;
+  EXPECT_GE(waited, timeout);
+  EXPECT_LT(waited, timeout + 1000 * kMs);  // loose: UML stalls
+}
+
+// Frames queued together come in one call, in order, each with its kernel stamp and
+// counted; max bounds the batch, and what is left comes with the next call.
+TEST_F(SocketCan, ReceiveBurstTakesWhatIsQueued) {
+  OPEN_OR_SKIP(a);
+  OPEN_OR_SKIP(b);
+  const CanFilter only{0x520, 0x7F0, false};
+  ASSERT_TRUE(b->set_filters(&only, 1));
+  for (uint32_t i = 0; i < 5; ++i) ASSERT_EQ(a->send(frame(0x520 + i)), CanTxResult::kOk);
+  RxFrame rx[4];
+  size_t n = 0;
+  // The first frame is waited for; by then the kernel may not have queued all five.
+  std::vector<uint32_t> ids;
+  while (ids.size() < 5) {
+    ASSERT_EQ(b->receive_burst(rx, 4, &n, kWait), CanRxResult::kFrame);
+    ASSERT_GE(n, 1u);
+    ASSERT_LE(n, 4u);
+    for (size_t i = 0; i < n; ++i) {
+      EXPECT_GT(rx[i].timestamp_ns, 0);
+      ids.push_back(rx[i].frame.id);
+    }
+  }
+  EXPECT_EQ(ids, (std::vector<uint32_t>{0x520, 0x521, 0x522, 0x523, 0x524}));
+  EXPECT_EQ(b->counters().rx_frames, 5u);
+  EXPECT_EQ(b->receive_burst(rx, 4, &n, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(b->receive_burst(rx, 0, &n, 0), CanRxResult::kError);
 }
 
 TEST_F(SocketCan, ErrorFramesSetTheBusState) {

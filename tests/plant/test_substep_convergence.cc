@@ -4,7 +4,8 @@
 // three situations for their whole 120 s (with every disturbance event:
 // delighting's handshakes at 20-28 s and 70-78 s, sadness's taps at 30 s and
 // 90 s, fusion's beating from 20 s and the handshake at 60 s) at the
-// configured plant.substeps_per_cycle N and at 2N, and compares the metrics.
+// configured plant.substeps_per_cycle N and at 2N with the configured integrator,
+// and compares the metrics; then the configured integrator against RK4 at 10.
 // All six runs take a few seconds in RelWithDebInfo, so no shortening.
 //
 // The velocity-error statistics are not smooth functions of the plant: the
@@ -62,9 +63,13 @@ const BenchConfig& bench() {
   return b;
 }
 
-std::vector<JointMetrics> run_adrc(const std::string& situation, int substeps) {
+using Integrator = PlantParams::Integrator;
+
+std::vector<JointMetrics> run_adrc(const std::string& situation, int substeps,
+                                   Integrator integrator) {
   BenchConfig b = bench();
   b.plant.substeps_per_cycle = substeps;
+  b.plant.integrator = integrator;
   RunSpec spec;
   spec.bench = &b;
   spec.situation = &b.situations.at(situation);
@@ -96,9 +101,10 @@ class SubstepConvergence : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SubstepConvergence, HalvingTheSubstepChangesNoMetric) {
   const int n = bench().plant.substeps_per_cycle;
+  const Integrator integrator = bench().plant.integrator;
   ASSERT_GE(n, 1);
-  const std::vector<JointMetrics> coarse = run_adrc(GetParam(), n);
-  const std::vector<JointMetrics> fine = run_adrc(GetParam(), 2 * n);
+  const std::vector<JointMetrics> coarse = run_adrc(GetParam(), n, integrator);
+  const std::vector<JointMetrics> fine = run_adrc(GetParam(), 2 * n, integrator);
   ASSERT_EQ(coarse.size(), 2u);
   ASSERT_EQ(fine.size(), 2u);
   for (const Metric& m : kMetrics) worst_change(coarse, fine, m, true);
@@ -110,11 +116,31 @@ INSTANTIATE_TEST_SUITE_P(Situations, SubstepConvergence,
                            return std::string(p.param);
                          });
 
-// The comparison has teeth: 3 substeps (|lambda| dt beyond RK4's stability
-// limit in the stiction zone) against 6 fail it.
+// The bench's integrator at its substeps against the one it replaced, RK4 at 10
+// substeps (twice the 5 it ran at, i.e. converged by the test above as it stood):
+// the same physics, so no metric may move beyond the floor either.
+class IntegratorAgreement : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(IntegratorAgreement, BenchIntegratorMatchesRk4) {
+  const std::vector<JointMetrics> bench_run =
+      run_adrc(GetParam(), bench().plant.substeps_per_cycle, bench().plant.integrator);
+  const std::vector<JointMetrics> rk4 = run_adrc(GetParam(), 10, Integrator::kRk4);
+  ASSERT_EQ(bench_run.size(), 2u);
+  ASSERT_EQ(rk4.size(), 2u);
+  for (const Metric& m : kMetrics) worst_change(rk4, bench_run, m, true);
+}
+
+INSTANTIATE_TEST_SUITE_P(Situations, IntegratorAgreement,
+                         ::testing::Values("delighting", "sadness", "fusion"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           return std::string(p.param);
+                         });
+
+// The comparison has teeth: RK4 at 3 substeps (|lambda| dt beyond its stability
+// limit in the stiction zone) against 6 fails it.
 TEST(SubstepConvergenceSanity, UnderResolvedPlantIsCaught) {
-  const std::vector<JointMetrics> coarse = run_adrc("sadness", 3);
-  const std::vector<JointMetrics> fine = run_adrc("sadness", 6);
+  const std::vector<JointMetrics> coarse = run_adrc("sadness", 3, Integrator::kRk4);
+  const std::vector<JointMetrics> fine = run_adrc("sadness", 6, Integrator::kRk4);
   double worst = 0.0;
   for (const Metric& m : kMetrics) worst = std::fmax(worst, worst_change(coarse, fine, m, false));
   EXPECT_GT(worst, 2.0);

@@ -438,6 +438,19 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
         plant.num("spring_stiffness_nm_per_rad", 1, 1e8, "Nm/rad");
     b.plant.spring_damping_ratio = plant.num("spring_damping_ratio", 0, 10, "1");
     b.plant.substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
+    // Optional (default rk4): the integrator of sim_bus/plant.h.
+    const std::string integrator = plant.has("integrator") ? plant.str("integrator") : "rk4";
+    if (integrator == "rk4") {
+      b.plant.integrator = sim::PlantParams::Integrator::kRk4;
+    } else if (integrator == "rosenbrock2") {
+      b.plant.integrator = sim::PlantParams::Integrator::kRosenbrock2;
+      if (b.plant.sensor_model == sim::SensorModel::kSpring)
+        fail(path, "plant.integrator",
+             "rosenbrock2 is for the rigid sensor only (the spring's stiffness is not in its "
+             "matrix); use rk4");
+    } else {
+      fail(path, "plant.integrator", "'" + integrator + "' is not one of rk4, rosenbrock2");
+    }
     const std::string mode = plant.str("disturbance_mode");
     if (mode == "A")
       b.plant.disturbance_mode = sim::DisturbanceMode::kA;
