@@ -1,16 +1,26 @@
 // Micro-benchmarks: one joint's control step (ADRC, both baselines), one
-// plant step of the 2-joint bench and of a 6-joint arm (planar against the
-// general axes path), and the chain dynamics for n = 2 and 6.
-// Run: ./build/bench_control (not a ctest).
+// joint-module cycle (SYNC and SENSOR decoded, the law, COMMAND encoded), one
+// plant cycle of the shipped benches of 2, 3, 6 and 7 joints with RK4 and with
+// ROS2, one plant step of a 6-joint arm (planar against the general axes
+// path), and the chain dynamics for n = 2 and 6.
+// Run: ./build/bench_control (not a ctest; the README quotes its figures).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "firmware/control/adrc_controller.h"
 #include "firmware/control/baseline_controller.h"
 #include "firmware/control/trajectory.h"
+#include "firmware/module/joint_module.h"
+#include "firmware/protocol/codec.h"
+#include "firmware/protocol/e2e.h"
 #include "sim_bus/chain_dynamics.h"
+#include "sim_bus/lockstep_runner.h"
 #include "sim_bus/plant.h"
+#include "tools/common/config_loader.h"
 
 namespace {
 
@@ -136,6 +146,106 @@ void BM_PlantAdvance6Joint(benchmark::State& state) {
   AdvanceLoop(state, plant, q0, qd0, tau);
 }
 BENCHMARK(BM_PlantAdvance6Joint)->Arg(0)->Arg(1)->Arg(2);
+
+mrm::sim::BenchConfig LoadBench(const char* relative) {
+  mrm::sim::BenchConfig b;
+  std::string error;
+  if (!mrm::config::load_bench(std::string(MRM_SOURCE_DIR "/") + relative, &b, &error)) {
+    std::fprintf(stderr, "bench_control: %s\n", error.c_str());
+    std::exit(2);
+  }
+  return b;
+}
+
+// A CanPort that only counts what the module sends (the COMMAND, now and then STATUS).
+class CountingPort final : public mrm::CanPort {
+ public:
+  mrm::CanTxResult send(const mrm::CanFrame& f) noexcept override {
+    sent += f.len;
+    return mrm::CanTxResult::kOk;
+  }
+  mrm::CanRxResult receive(mrm::RxFrame*, int64_t) noexcept override {
+    return mrm::CanRxResult::kTimeout;
+  }
+  bool set_filters(const mrm::CanFilter*, size_t) noexcept override { return true; }
+  mrm::CanBusState bus_state() const noexcept override { return mrm::CanBusState::kErrorActive; }
+  mrm::CanCounters counters() const noexcept override { return {}; }
+  uint64_t sent = 0;
+};
+
+// One cycle of joint 1 of the 2-joint bench, operational, ADRC: SYNC and SENSOR
+// frames decoded (E2E checked), the law, COMMAND encoded and sent. The sensor frames
+// follow the trajectory with a small error; they are encoded before timing.
+void BM_JointModuleCycle(benchmark::State& state) {
+  static const mrm::sim::BenchConfig bench = LoadBench("config/bench_2joint.yaml");
+  const mrm::module::JointModuleConfig cfg = mrm::sim::joint_module_config(
+      bench, bench.situations.at("delighting"), 0, mrm::control::ControllerKind::kAdrc);
+  CountingPort port;
+  mrm::module::JointModule m(cfg, &port);
+  m.boot();
+  // A multiple of 256 (the cycle byte) and of 16 (the alive counter); the samples are
+  // periodic in it, so the sequence repeats without a jump.
+  constexpr int kN = 4096;
+  static mrm::CanFrame sensor[kN];
+  mrm::AliveCounter alive;
+  for (int k = 0; k < kN; ++k) {
+    const double phase = 2.0 * kPi * k / kN;
+    mrm::SensorMsg s;
+    s.position_rad = 0.02 * std::sin(phase);
+    s.joint_torque_nm = 0.1 * std::cos(phase);
+    s.cycle = mrm::cycle_byte(static_cast<uint32_t>(k));
+    s.alive = alive.next();
+    mrm::encode_sensor(cfg.node, s, &sensor[k]);
+  }
+  mrm::CanFrame start;
+  mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &start);
+  m.handle_frame(start);
+  uint32_t cycle = 0;  // the SYNC counter never goes back (that would be a master restart)
+  for (auto _ : state) {
+    mrm::CanFrame sync;
+    mrm::encode_sync(mrm::SyncMsg{cycle}, &sync);  // the master's part: a few byte stores
+    m.handle_frame(sync);
+    m.handle_frame(sensor[cycle & (kN - 1)]);
+    if (m.cycle_ready()) m.run_cycle();
+    ++cycle;
+  }
+  benchmark::DoNotOptimize(port.sent);
+  state.counters["faults"] = static_cast<double>(m.counters().faults);
+  state.counters["held"] = static_cast<double>(m.counters().held_cycles);
+}
+BENCHMARK(BM_JointModuleCycle);
+
+// One control period of a shipped bench's plant (no human contact, the initial
+// state of the bench's trajectory, from there again every simulated second):
+// arg 0 the bench, arg 1 the integrator (0: RK4 at the substeps the bench ships with,
+// or 5 for the 2-joint bench, which ran RK4 at 5; 1: ROS2 at 2 steps, what the 2-joint
+// bench ships with). The per-joint figure is the cost at n joints over n.
+void BM_PlantCycle(benchmark::State& state) {
+  static const char* const kBenches[] = {
+      "config/bench_2joint.yaml", "config/family/j3_light_end.yaml", "config/chain_6joint.yaml",
+      "config/family/j7_chain_fric_low.yaml"};
+  mrm::sim::PlantParams pp = LoadBench(kBenches[state.range(0)]).plant;
+  if (state.range(1) == 0) {
+    pp.integrator = mrm::sim::PlantParams::Integrator::kRk4;
+    if (pp.n == 2) pp.substeps_per_cycle = 5;
+  } else {
+    pp.integrator = mrm::sim::PlantParams::Integrator::kRosenbrock2;
+    pp.substeps_per_cycle = 2;
+  }
+  mrm::sim::Plant plant(pp);
+  mrm::sim::VecN q0(pp.n), qd0(pp.n), tau(pp.n);
+  for (int i = 0; i < pp.n; ++i) {
+    q0[i] = 0.1 * (i + 1);
+    qd0[i] = 0.002 * (i % 2 ? -1.0 : 1.0);  // in and out of the stiction zone
+    tau[i] = 0.02 * (i % 3) - 0.01;
+  }
+  AdvanceLoop(state, plant, q0, qd0, tau);
+  state.counters["joints"] = pp.n;
+  state.counters["ns_per_joint"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * pp.n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PlantCycle)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->ArgNames({"bench", "ros2"});
 
 void BM_ChainTerms(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

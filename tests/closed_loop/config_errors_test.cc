@@ -152,5 +152,26 @@ TEST(ConfigErrors, AxisIsOptionalAndRead) {
   EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kPerpendicular);
 }
 
+// plant.integrator: rk4 | rosenbrock2 (optional, default rk4); rosenbrock2 only with
+// the rigid sensor.
+TEST(ConfigErrors, IntegratorIsOptionalReadAndChecked) {
+  sim::BenchConfig b;
+  const std::string line = "  integrator: rosenbrock2 ";
+  EXPECT_EQ(load_with("bench_2joint.yaml", line, "  # no integrator ", &b), "");
+  EXPECT_EQ(b.plant.integrator, sim::PlantParams::Integrator::kRk4);
+  EXPECT_EQ(load_with("bench_2joint.yaml", line, "  integrator: rk4 ", &b), "");
+  EXPECT_EQ(b.plant.integrator, sim::PlantParams::Integrator::kRk4);
+  EXPECT_EQ(load_with("bench_2joint.yaml", "", "", &b), "");
+  EXPECT_EQ(b.plant.integrator, sim::PlantParams::Integrator::kRosenbrock2);
+  std::string e = load_with("bench_2joint.yaml", line, "  integrator: euler ");
+  EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: 'euler' is not one of rk4, rosenbrock2"),
+            std::string::npos)
+      << e;
+  e = load_with("bench_2joint.yaml", "sensor_model: rigid ", "sensor_model: spring ");
+  EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: rosenbrock2 is for the rigid sensor"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace mrm
