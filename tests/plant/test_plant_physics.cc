@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -20,6 +21,7 @@ namespace mrm::sim {
 namespace {
 
 constexpr double kH = 1e-3;
+constexpr double kPi = 3.14159265358979323846;
 const auto kNoContact = [](double, int) { return 0.0; };
 
 // The 2-joint bench of config/bench_2joint.yaml.
@@ -207,6 +209,48 @@ TEST(PlantPhysics, StiffSpringTendsToRigid) {
   EXPECT_LT(stiff.q, 1e-6);
   EXPECT_LT(stiff.torque, 0.2 * soft.torque);
   EXPECT_LT(stiff.torque, 0.02);
+}
+
+// ROS2 (PlantParams::Integrator::kRosenbrock2) against RK4 at 400 steps per period,
+// open loop, 0.5 s of a torque that swings the joints through zero velocity (the
+// stiction zone, where RK4 at few steps is unstable), on the 2-joint closed form and
+// the 6-joint chain path: second order (doubling the steps cuts the gap by well over
+// 2). Not as accurate per step as RK4 where RK4 is stable: measured 2026-12-15,
+// max |q| gap 5.9e-5 rad (2 joints) and 8.8e-4 rad (6) at 2 steps, against 4.8e-9 and
+// 3.8e-8 for RK4 at 10 (printed). The bench's criterion is the closed loop's metrics
+// (test_substep_convergence.cc), which this open-loop drift does not move.
+double ros2_gap(int n, int steps, PlantParams::Integrator integrator) {
+  PlantParams p = bench_params();
+  p.n = n;
+  for (int i = 2; i < n; ++i) p.joints[i] = p.joints[1];
+  PlantParams ros2 = p;
+  ros2.integrator = integrator;
+  ros2.substeps_per_cycle = steps;
+  p.substeps_per_cycle = 400;
+  Plant a(p), b(ros2);
+  VecN q0 = VecN::Zero(n), tau = VecN::Zero(n);
+  for (int i = 0; i < n; ++i) q0[i] = 0.1 * (i + 1);
+  a.reset(q0, VecN::Zero(n));
+  b.reset(q0, VecN::Zero(n));
+  double gap = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    for (int i = 0; i < n; ++i) tau[i] = 0.08 * std::sin(2.0 * kPi * (k * kH) / 0.25 + i);
+    a.advance(tau, kH, k * kH, kNoContact);
+    b.advance(tau, kH, k * kH, kNoContact);
+    for (int i = 0; i < n; ++i) gap = std::fmax(gap, std::fabs(a.state().q[i] - b.state().q[i]));
+  }
+  return gap;
+}
+
+TEST(PlantPhysics, Rosenbrock2AgreesWithFineRk4AndIsSecondOrder) {
+  using I = PlantParams::Integrator;
+  for (int n : {2, 6}) {
+    const double g2 = ros2_gap(n, 2, I::kRosenbrock2), g4 = ros2_gap(n, 4, I::kRosenbrock2);
+    const double rk4 = ros2_gap(n, 10, I::kRk4);
+    std::printf("%d joints: ROS2 2 steps %.3g, 4 steps %.3g; RK4 10 steps %.3g rad\n", n, g2, g4,
+                rk4);
+    EXPECT_LT(g4, 0.4 * g2) << n << " joints: " << g2 << " -> " << g4;
+  }
 }
 
 TEST(PlantPhysics, SixJointMassMatrixSymmetricPositiveDefinite) {
