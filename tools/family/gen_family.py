@@ -303,7 +303,13 @@ def render(member, ctx):
         "sensors": {},
     }
     for name, values in overrides.items():
-        section(lines, name, dict(need(t, name, ctx["template_rel"]), **values))
+        merged = dict(need(t, name, ctx["template_rel"]), **values)
+        if name == "plant":
+            # The family's substeps_per_cycle and the stiction-step check above are
+            # RK4's: its members keep the loader's default integrator (rk4) whatever
+            # the template steps with.
+            merged.pop("integrator", None)
+        section(lines, name, merged)
         lines.append("")
     lines.append("joints:")
     for j in member["joints"]:
