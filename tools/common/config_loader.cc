@@ -377,8 +377,9 @@ std::string joint_control_params_markdown() {
   os << "\n## Simulated plant (bench `plant`)\n\n";
   table_markdown(os, sim::plant_param_table(&n), n);
   os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
-        "sensed | B: motor side, unsensed), `substeps_per_cycle` (1..10000, integrator steps per "
-        "control period).\n";
+        "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid sensor "
+        "only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
+        "period).\n";
   os << "\n## Simulated sensors (bench `sensors`)\n\n";
   table_markdown(os, sim::sensor_param_table(&n), n);
   os << "\n## Each simulated joint (bench `joints[]`)\n\n";
@@ -453,6 +454,19 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     else
       fail(path, "plant.sensor_model", "'" + model + "' is not one of rigid, spring");
     b.plant.substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
+    // Optional (default rk4): the integrator of sim_bus/plant.h.
+    const std::string integrator = plant.has("integrator") ? plant.str("integrator") : "rk4";
+    if (integrator == "rk4") {
+      b.plant.integrator = sim::PlantParams::Integrator::kRk4;
+    } else if (integrator == "rosenbrock2") {
+      b.plant.integrator = sim::PlantParams::Integrator::kRosenbrock2;
+      if (b.plant.sensor_model == sim::SensorModel::kSpring)
+        fail(path, "plant.integrator",
+             "rosenbrock2 is for the rigid sensor only (the spring's stiffness is not in its "
+             "matrix); use rk4");
+    } else {
+      fail(path, "plant.integrator", "'" + integrator + "' is not one of rk4, rosenbrock2");
+    }
     const std::string mode = plant.str("disturbance_mode");
     if (mode == "A")
       b.plant.disturbance_mode = sim::DisturbanceMode::kA;
