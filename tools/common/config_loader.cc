@@ -377,7 +377,8 @@ std::string joint_control_params_markdown() {
   os << "\n## Simulated plant (bench `plant`)\n\n";
   table_markdown(os, sim::plant_param_table(&n), n);
   os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
-        "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid sensor "
+        "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
+        "sensor "
         "only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
         "period).\n";
   os << "\n## Simulated sensors (bench `sensors`)\n\n";
