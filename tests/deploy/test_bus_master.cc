@@ -102,6 +102,7 @@ TEST(BusMaster, ALostNodeSendsEveryNodeToPreOperational) {
   a.start(0);
   ASSERT_EQ(a.master.phase(), Phase::kRunning);
   a.port.clear();
+  a.master.open_cycle(1);                       // SYNC 1 went out
   a.master.on_frame(command(1, 1), 150 * kMs);  // node 1 alive, node 2 silent
   a.master.poll(150 * kMs, false);              // frames pending: no verdict
   EXPECT_EQ(a.master.phase(), Phase::kRunning);
@@ -118,6 +119,26 @@ TEST(BusMaster, ALostNodeSendsEveryNodeToPreOperational) {
   a.master.open_cycle(2);
   a.master.on_frame(command(1, 2), 160 * kMs);
   EXPECT_TRUE(a.master.all_commands());
+}
+
+// Lock-step: node 2 dies after cycle 1 opened; node 1 answered it and waits
+// for SYNC 2, which the master holds back for node 2's COMMAND. Both are then
+// silent for longer than the timeout, node 1 even a little longer: only the
+// node that owes the COMMAND is lost (the policy's cause), whatever the order.
+TEST(BusMaster, InLockStepOnlyTheNodeThatOwesTheCommandIsLost) {
+  MasterOptions o;
+  o.node_timeout_ns = 100 * kMs;
+  Arm a(o);
+  a.start(0);
+  a.master.open_cycle(1);
+  a.master.on_frame(command(2, 0), 5 * kMs);  // node 2's last frame
+  a.master.on_frame(command(1, 1), 1 * kMs);  // node 1 answered the open cycle, earlier
+  ASSERT_FALSE(a.master.all_commands());
+  a.master.poll(200 * kMs, true);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_TRUE(a.master.node(2).lost);
+  EXPECT_FALSE(a.master.node(1).lost);
+  EXPECT_EQ(a.master.halt_node(), 2);
 }
 
 TEST(BusMaster, AFaultEmcyStopsEveryNodeUnderStopAll) {

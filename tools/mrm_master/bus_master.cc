@@ -214,7 +214,13 @@ void BusMaster::poll(int64_t now, bool bus_quiet) noexcept {
   if (!bus_quiet || phase_ == Phase::kWaitBoot) return;
   for (int i = 0; i < opt_.nodes; ++i) {
     NodeState& n = nodes_[i];
-    if (!n.seen || n.lost || now - n.last_frame_ns <= opt_.node_timeout_ns) continue;
+    // A node that has answered the open cycle waits for the master's next
+    // SYNC: in lock-step, while the master waits for another node's COMMAND,
+    // its silence is the master's doing, not a loss (blaming it raced the
+    // really silent node for the policy's cause).
+    if (!n.seen || n.lost || n.command_open || now - n.last_frame_ns <= opt_.node_timeout_ns) {
+      continue;
+    }
     n.lost = true;
     const uint8_t id = static_cast<uint8_t>(i + 1);
     event(MasterEvent::kLost, id, now, 0, 0,
