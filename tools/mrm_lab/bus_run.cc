@@ -329,8 +329,13 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
       if (waitpid(p, &st, WNOHANG) == p) died = true;
     }
     int mst = 0;
-    const bool master_died = waitpid(master, &mst, WNOHANG) == master;
-    if (master_died) master = -1;
+    bool master_died = master > 0 && waitpid(master, &mst, WNOHANG) == master;
+    if (master_died) {
+      master = -1;
+      // A master that ran its cycles and ended (status 0) is done, not dead:
+      // on a loaded host it may end before mrm-sim has written its files.
+      if (WIFEXITED(mst) && WEXITSTATUS(mst) == 0) master_died = false;
+    }
     if ((spec.interrupted && spec.interrupted->load()) || died || master_died) {
       stop_all();
       *error = master_died ? "mrm-master exited early:" + tail(work + "/master.log")
