@@ -364,32 +364,40 @@ void table_markdown(std::ostringstream& os, const ParamInfo<T>* t, size_t n) {
        << "] | " << defaults.*(t[i].member) << " | " << t[i].doc << " |\n";
   }
 }
+// From a declaration table's accessor: the table is fetched before its size
+// is read (as two arguments of one call they would have no order, and the
+// size was read before the accessor set it).
+template <typename T>
+void table_markdown(std::ostringstream& os, const ParamInfo<T>* (*table_of)(size_t*) noexcept) {
+  size_t n = 0;
+  const ParamInfo<T>* t = table_of(&n);
+  table_markdown(os, t, n);
+}
 }  // namespace
 
 std::string joint_control_params_markdown() {
   std::ostringstream os;
-  size_t n = 0;
   os << "## Joint controller (conditions.yaml `common` / `conditions.*`, bench "
         "`joints[].controller`)\n\n";
-  table_markdown(os, control::joint_control_param_table(&n), n);
+  table_markdown(os, control::joint_control_param_table);
   os << "\n## Joint module supervision (bench `safety`)\n\n";
-  table_markdown(os, module::safety_param_table(&n), n);
+  table_markdown(os, module::safety_param_table);
   os << "\n## Simulated plant (bench `plant`)\n\n";
-  table_markdown(os, sim::plant_param_table(&n), n);
+  table_markdown(os, sim::plant_param_table);
   os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
         "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
         "sensor "
         "only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
         "period).\n";
   os << "\n## Simulated sensors (bench `sensors`)\n\n";
-  table_markdown(os, sim::sensor_param_table(&n), n);
+  table_markdown(os, sim::sensor_param_table);
   os << "\n## Each simulated joint (bench `joints[]`)\n\n";
-  table_markdown(os, sim::joint_plant_param_table(&n), n);
+  table_markdown(os, sim::joint_plant_param_table);
   os << "\nAlso in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
         "joint's), `trajectory_of_joint`, `trajectory_scale`, `controller` (the table above), "
         "`true_friction` (below).\n";
   os << "\n## True friction of each joint (bench `joints[].true_friction`)\n\n";
-  table_markdown(os, sim::true_friction_param_table(&n), n);
+  table_markdown(os, sim::true_friction_param_table);
   return os.str();
 }
 
