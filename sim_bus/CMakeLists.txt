@@ -7,6 +7,7 @@ add_library(mrm_sim STATIC
   disturbance.cc
   lockstep_runner.cc
   metrics.cc
+  modules_only.cc
   plant.cc
   plant_params.cc
   sim_endpoint.cc

@@ -61,6 +61,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   }
   MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
   const uint64_t cycles = static_cast<uint64_t>(std::llround(duration / plant.period_s()));
+  metrics.reserve(cycles);
   double tau[kMaxJoints] = {}, x3[kMaxJoints] = {};
   CycleRecord rec;
   for (uint64_t k = 0; k < cycles; ++k) {

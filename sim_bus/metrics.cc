@@ -26,6 +26,18 @@ MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<Event
       dist_(n),
       sat_(n) {}
 
+void MetricsAccumulator::reserve(uint64_t cycles) {
+  // Records before settle_s are not kept (add()); one more for rounding.
+  const double skipped = std::floor(o_.settle_s / h_);
+  const size_t keep = static_cast<size_t>(std::max(0.0, static_cast<double>(cycles) - skipped)) + 1;
+  t_.reserve(keep);
+  for (int i = 0; i < n_; ++i) {
+    for (auto* v : {&e_[i], &edot_[i], &tau_[i], &qdot_des_[i], &x3_[i], &dist_[i]})
+      v->reserve(keep);
+    sat_[i].reserve(keep);
+  }
+}
+
 void MetricsAccumulator::add(const CycleRecord& r) {
   if (r.t < o_.settle_s - 1e-12) return;
   t_.push_back(r.t);

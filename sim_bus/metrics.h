@@ -2,6 +2,7 @@
 // states from t >= settle_s, per joint.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,12 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(int n, double period_s, std::vector<EventWindow> windows,
                      MetricsOptions options = {});
+  // Makes room for a run of `cycles` records up front, so that add() allocates nothing
+  // while the run goes on. A vector doubling in mid-run (15 of them at once for two joints,
+  // at 32768 samples) once stalled mrm-sim inside user-mode Linux for over a second at
+  // cycle 37769 of every 40 s bus run: the joints' sensor deadline fired (held cycle).
+  void reserve(uint64_t cycles);
+  // Allocates only past the reserved room (see reserve()).
   void add(const CycleRecord& r);
   std::vector<JointMetrics> finish() const;
 

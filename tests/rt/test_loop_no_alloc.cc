@@ -33,6 +33,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/thread_io.h"
 #include "tools/common/config_loader.h"
 
 namespace mrm::joint {
@@ -43,25 +44,12 @@ struct Counts {
   long long syscw = -1;  // write system calls of the thread during the region
 };
 
-// The calling thread's write system calls so far (kernel task I/O accounting).
-long long ThreadSyscw() {
-  std::FILE* f = std::fopen("/proc/thread-self/io", "r");
-  if (!f) return -1;
-  char key[64];
-  long long v = 0, out = -1;
-  while (std::fscanf(f, "%63s %lld", key, &v) == 2) {
-    if (std::string(key) == "syscw:") out = v;
-  }
-  std::fclose(f);
-  return out;
-}
-
 // Runs fn on a new thread with the counters armed on that thread only.
 template <typename Fn>
 Counts RunArmed(Fn fn) {
   Counts out;
   std::thread t([&] {
-    const long long w0 = ThreadSyscw();
+    const long long w0 = test::ThreadSyscw();
     {
       test::AllocScope armed;
       fn();
@@ -71,7 +59,7 @@ Counts RunArmed(Fn fn) {
       out.news = n.new_delete;
       out.mutexes = n.mutex;
     }
-    const long long w1 = ThreadSyscw();
+    const long long w1 = test::ThreadSyscw();
     out.syscw = (w0 < 0 || w1 < 0) ? -1 : w1 - w0;
   });
   t.join();

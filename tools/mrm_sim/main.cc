@@ -21,12 +21,12 @@
 #include "hal/socketcan_port.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
+#include "sim_bus/modules_only.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
 #include "tools/mrm_lab/metrics_report.h"
-#include "tools/mrm_sim/modules_only.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -176,6 +176,7 @@ int main(int argc, char** argv) {
   }
   mrm::sim::MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
   const uint64_t cycles = static_cast<uint64_t>(std::llround(run_s / plant.period_s()));
+  metrics.reserve(cycles);  // the cycle loop allocates nothing
   const int64_t period_ns = static_cast<int64_t>(plant.period_s() * 1e9);
   const int64_t lockstep_timeout_ns = static_cast<int64_t>(bench.lockstep_timeout_s * 1e9);
   double tau[mrm::sim::kMaxJoints] = {};

@@ -1,4 +1,4 @@
-#include "tools/mrm_sim/modules_only.h"
+#include "sim_bus/modules_only.h"
 
 #include <chrono>
 #include <cstdio>

@@ -1,0 +1,148 @@
+// Proves that the simulated modules' cycle loop (sim_bus/modules_only.h, what
+// `mrm-sim --modules-only` runs against mrm-master and the joints on vcan)
+// allocates nothing, takes no mutex and writes nothing from its thread once
+// its run is set up as mrm-sim sets it up (MetricsAccumulator::reserve).
+//
+// Why it matters: the modules stand in for the hardware, and their answer to
+// a SYNC is timed by the joints' sensor deadline. Before reserve(), the
+// metrics' 15 vectors (two joints) doubled together at 32768 kept samples;
+// inside user-mode Linux, beside two other runs, that reallocation stalled
+// mrm-sim for over a second at cycle 37769 of every 40 s bus run of
+// tools/run-bench.sh, and both joints ran a held cycle there.
+//
+// The other end of the link (the master's SYNC, paced on the COMMANDs as
+// mrm-master does in lock-step, and the two joints' real firmware) runs on
+// an unarmed thread; the allocation interposer counts per thread.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "firmware/module/joint_module.h"
+#include "firmware/protocol/codec.h"
+#include "hal/monotonic_clock.h"
+#include "runtime/spsc_can_link.h"
+#include "sim_bus/lockstep_runner.h"
+#include "sim_bus/modules_only.h"
+#include "tests/support/alloc_interposer.h"
+#include "tests/support/thread_io.h"
+#include "tools/common/config_loader.h"
+
+namespace mrm::sim {
+namespace {
+
+// Past the metrics' 5 s settle time, so that the run keeps samples (2000).
+constexpr uint64_t kCycles = 7000;
+
+// The master and the joints: SYNC k, the joints answer cycle k's samples, then
+// SYNC k+1. Sets *failed when the modules stop answering.
+void RunMasterAndJoints(CanPort* port, const BenchConfig* bench, const Situation* sit, int n,
+                        std::atomic<bool>* failed) {
+  std::vector<std::unique_ptr<module::JointModule>> joints;
+  for (int i = 0; i < n; ++i) {
+    joints.push_back(std::make_unique<module::JointModule>(
+        joint_module_config(*bench, *sit, i, control::ControllerKind::kAdrc), port));
+    joints[i]->boot();
+  }
+  for (uint32_t k = 0; k < kCycles; ++k) {
+    CanFrame sync;
+    encode_sync(SyncMsg{k}, &sync);
+    port->send(sync);
+    for (auto& j : joints) j->handle_frame(sync);
+    int answered = 0;
+    while (answered < n) {
+      RxFrame rx;
+      if (port->receive(&rx, 2'000'000'000) != CanRxResult::kFrame) {
+        failed->store(true);
+        return;
+      }
+      for (auto& j : joints) {
+        j->handle_frame(rx.frame);
+        if (j->cycle_ready()) {
+          j->run_cycle();
+          ++answered;
+        }
+      }
+    }
+    if (k == 0) {
+      CanFrame start;
+      encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start);
+      for (auto& j : joints) j->handle_frame(start);
+    }
+  }
+}
+
+struct Outcome {
+  test::AllocCounts counts;
+  long long syscw = -1;
+  ModulesRun run;
+  bool master_failed = false;
+};
+
+// One modules-only run of kCycles over a lock-free link; the modules' thread
+// is armed around run_modules_only() only.
+Outcome RunModules(bool reserve) {
+  BenchConfig bench;
+  std::string error;
+  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
+      << error;
+  const Situation& sit = bench.situations.at("delighting");
+  SimulatedModules plant(bench, sit, sit.seed);
+  const int n = plant.joints();
+  SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
+  if (reserve) metrics.reserve(kCycles);  // as mrm-sim does
+  CsvWriter csv;
+  EXPECT_TRUE(csv.open(::testing::TempDir() + "mrm_sim_modules_no_alloc.csv", n, &error)) << error;
+
+  MonotonicClock clock;
+  auto link = std::make_unique<joint::SpscCanLink>(&clock);
+  std::atomic<bool> stop{false}, failed{false};
+  Outcome out;
+  std::thread other(RunMasterAndJoints, link->b(), &bench, &sit, n, &failed);
+  std::thread modules([&] {
+    const long long w0 = test::ThreadSyscw();
+    {
+      test::AllocScope armed;
+      out.run = run_modules_only(link->a(), &clock, &plant, &endpoint, &metrics, &csv, kCycles,
+                                 2'000'000'000, &stop, /*progress=*/false);
+      armed.Disarm();
+      out.counts = armed.counts();
+    }
+    const long long w1 = test::ThreadSyscw();
+    out.syscw = (w0 < 0 || w1 < 0) ? -1 : w1 - w0;
+  });
+  modules.join();
+  other.join();
+  out.master_failed = failed.load();
+  EXPECT_TRUE(csv.close(&error)) << error;
+  return out;
+}
+
+TEST(SimModulesNoAlloc, ModulesCycleLoopAllocatesNothingOnceReserved) {
+  const Outcome o = RunModules(/*reserve=*/true);
+  ASSERT_FALSE(o.master_failed) << "the modules stopped answering SYNC";
+  EXPECT_EQ(o.run.cycles, kCycles);
+  EXPECT_EQ(o.run.closed_on_sync, 0u);  // every cycle closed on its own COMMANDs
+  EXPECT_EQ(o.run.tx_fail, 0u);
+  EXPECT_EQ(o.counts.c_alloc, 0);
+  EXPECT_EQ(o.counts.new_delete, 0);
+  EXPECT_EQ(o.counts.mutex, 0);
+  EXPECT_EQ(o.syscw, 0);  // the CSV is written by its own thread
+}
+
+// The guard above can fail: without the room made up front, the metrics'
+// vectors grow inside the loop and the interposer sees it.
+TEST(SimModulesNoAlloc, WithoutReserveTheMetricsGrowInsideTheLoop) {
+  const Outcome o = RunModules(/*reserve=*/false);
+  ASSERT_FALSE(o.master_failed);
+  EXPECT_EQ(o.run.cycles, kCycles);
+  EXPECT_GT(o.counts.c_alloc + o.counts.new_delete, 0);
+}
+
+}  // namespace
+}  // namespace mrm::sim
