@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# HIL: bad frames injected with cansend while the bench runs on vcan0 are
-# rejected and counted by the right receiver, and both joints keep tracking.
+# HIL: bad frames injected (mrm-trace inject, at fixed SYNC counters) while the
+# bench runs on vcan0 are rejected and counted by the right receiver, and both
+# joints keep tracking.
 #   joint 1 (its kernel filter passes only NMT, SYNC and SENSOR 0x181):
 #     wrong length, bad CRC and a replayed (stale alive counter) SENSOR 0x181
 #   mrm-sim (receives everything): unknown id 0x123, and a bad-CRC and a

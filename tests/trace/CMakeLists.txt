@@ -31,3 +31,9 @@ target_compile_definitions(bench_trace PRIVATE
   MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml"
   MRM_DEFAULT_DBC="${PROJECT_SOURCE_DIR}/config/mrm.dbc")
 set_target_properties(bench_trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# mrm-trace inject's plan parser.
+add_executable(inject_plan_tests inject_plan_test.cc)
+target_link_libraries(inject_plan_tests PRIVATE mrm_trace GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(inject_plan_tests TEST_PREFIX "trace." DISCOVERY_TIMEOUT 30)

@@ -22,6 +22,12 @@ struct ReplayArgs {
 };
 int run_replay(const ReplayArgs& a);
 
+struct InjectArgs {
+  std::string plan, iface, log;
+  double timeout_s = 30.0;  // give up after this long without a SYNC
+};
+int run_inject(const InjectArgs& a);
+
 struct DecodeArgs {
   std::string file, dbc;
   bool quiet = false, stats = false, no_dbc = false;

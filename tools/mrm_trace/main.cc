@@ -56,6 +56,21 @@ int main(int argc, char** argv) {
                      "(repeatable; unmapped interfaces are skipped)");
   replay->add_flag("--fast", rep.fast, "ignore timestamps: send as fast as possible");
 
+  InjectArgs inj;
+  CLI::App* inject = app.add_subcommand(
+      "inject",
+      "Send frames at given SYNC counters (a plan file: `SYNC NAME FRAME` per line, FRAME a "
+      "literal id#data, replay:ID or badcrc:ID for the last frame seen on ID): fault "
+      "injection at the same cycles on any host. Exit 0 when every line was sent.");
+  inject->add_option("plan", inj.plan, "plan file (tools/mrm_trace/inject_plan.h)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  inject->add_option("--can", inj.iface, "CAN interface (vcan0, can0)")->required();
+  inject->add_option("--log", inj.log, "write each sent injection here: NAME id#data sync N");
+  inject->add_option("--timeout", inj.timeout_s, "give up after this many seconds without SYNC")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+
   DecodeArgs dec;
   dec.dbc = mrm::config::default_dbc();
   CLI::App* decode = app.add_subcommand(
@@ -154,6 +169,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (record->parsed()) return run_record(rec);
   if (replay->parsed()) return run_replay(rep);
+  if (inject->parsed()) return run_inject(inj);
   if (decode->parsed()) return run_decode(dec);
   if (analyze->parsed()) {
     if (!an.expect.empty() && an.expect_key.empty()) {
