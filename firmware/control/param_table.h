@@ -24,3 +24,12 @@ struct ParamInfo {
 #define MRM_PARAM_MEMBER(name, def, lo, hi, unit, doc) double name = def;
 // Expands one entry into a ParamInfo row of table type T.
 #define MRM_PARAM_INFO(name, def, lo, hi, unit, doc) {#name, unit, lo, hi, &T::name, doc},
+// Defines `const ParamInfo<Struct>* fn(size_t* count) noexcept`, returning the
+// table of the X-macro list LIST (one row per entry, in declaration order).
+#define MRM_DEFINE_PARAM_TABLE(fn, Struct, LIST)                                     \
+  const ::mrm::control::ParamInfo<Struct>* fn(size_t* count) noexcept {              \
+    using T = Struct;                                                                \
+    static constexpr ::mrm::control::ParamInfo<T> kTable[] = {LIST(MRM_PARAM_INFO)}; \
+    *count = sizeof(kTable) / sizeof(kTable[0]);                                     \
+    return kTable;                                                                   \
+  }

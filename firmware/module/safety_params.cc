@@ -2,14 +2,6 @@
 
 namespace mrm::module {
 
-namespace {
-using T = SafetyParams;
-constexpr control::ParamInfo<T> kTable[] = {MRM_JOINT_SAFETY_PARAMS(MRM_PARAM_INFO)};
-}  // namespace
-
-const control::ParamInfo<SafetyParams>* safety_param_table(size_t* count) noexcept {
-  *count = sizeof(kTable) / sizeof(kTable[0]);
-  return kTable;
-}
+MRM_DEFINE_PARAM_TABLE(safety_param_table, SafetyParams, MRM_JOINT_SAFETY_PARAMS)
 
 }  // namespace mrm::module

@@ -5,19 +5,7 @@
 # Usage: installed_arm_inner.sh BIN DURATION_S OUT   (MRM_CONFIG set)
 set -u -o pipefail
 BIN=$1 DUR=$2 OUT=$3
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-}
-trap cleanup EXIT
-wait_for_line() {  # FILE TEXT SECONDS
-  local i
-  for ((i = 0; i < $3 * 20; ++i)); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
-  echo "no '$2' in $1 within $3 s" >&2
-  return 1
-}
+source "$(dirname "$0")/../hil/inner_common.sh"
 "$BIN/mrm-sim" --modules-only --can vcan0 --situation delighting --controller adrc \
   --duration "$DUR" --out "$OUT" --quiet --stats "$OUT/sim.json" >"$OUT/sim.log" 2>&1 &
 sim=$!

@@ -5,20 +5,7 @@
 # Usage: master_policies_inner.sh BUILD CFG OUT
 set -u -o pipefail
 BUILD=$1 CFG=$2 OUT=$3
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  pids=()
-}
-trap cleanup EXIT
-wait_for_line() {  # FILE TEXT SECONDS
-  local i
-  for ((i = 0; i < $3 * 20; ++i)); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
-  echo "no '$2' in $1 within $3 s" >&2
-  return 1
-}
+source "$(dirname "$0")/../hil/inner_common.sh"
 joint() {  # CASE N
   "$BUILD/mrm-joint" --joint "$2" --can vcan0 --config "$CFG" --stats "$OUT/$1/joint$2.json" \
     >"$OUT/$1/joint$2.log" 2>&1 &

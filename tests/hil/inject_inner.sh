@@ -5,14 +5,7 @@
 # Usage: inject_inner.sh BUILD CFG DURATION_S OUT
 set -u -o pipefail
 BUILD=$1 CFG=$2 DUR=$3 OUT=$4
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+source "$(dirname "$0")/inner_common.sh"
 
 # The plan, paced on the bus's own SYNC (mrm-trace inject): two rounds at fixed
 # cycles, one early and one inside the metrics window (t >= 5 s); inside a round
@@ -37,8 +30,7 @@ done
   2>"$OUT/inject.log" &
 inj=$!
 pids+=($inj)
-for _ in $(seq 400); do grep -q listening "$OUT/inject.log" && break; sleep 0.05; done
-grep -q listening "$OUT/inject.log" || { cat "$OUT/inject.log" >&2; exit 1; }
+wait_for_line "$OUT/inject.log" listening 20 || { cat "$OUT/inject.log" >&2; exit 1; }
 for j in 1 2; do
   "$BUILD/mrm-joint" --joint $j --can vcan0 --config "$CFG" --situation delighting \
     --controller adrc --stats "$OUT/joint$j.json" >"$OUT/joint$j.log" 2>&1 &

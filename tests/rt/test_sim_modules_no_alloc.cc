@@ -97,7 +97,10 @@ Outcome RunModules(bool reserve) {
   MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
   if (reserve) metrics.reserve(kCycles);  // as mrm-sim does
   CsvWriter csv;
-  EXPECT_TRUE(csv.open(::testing::TempDir() + "mrm_sim_modules_no_alloc.csv", n, &error)) << error;
+  // One file per test: ctest runs the two tests of this binary at once.
+  const std::string path = ::testing::TempDir() + "mrm_sim_modules_no_alloc_" +
+                           (reserve ? "reserved" : "unreserved") + ".csv";
+  EXPECT_TRUE(csv.open(path, n, &error)) << error;
 
   MonotonicClock clock;
   auto link = std::make_unique<joint::SpscCanLink>(&clock);
