@@ -18,7 +18,7 @@ bench:
 
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
-  fallback_mode: 0                # 0 zero torque | 1 damping with a torque cap
+  fallback_mode: zero_torque      # zero_torque | damping (with a torque cap)
   fallback_damping_nms_per_rad: 5.0e-3
   fallback_torque_cap_nm: 0.05
   position_limit_rad: 3.2

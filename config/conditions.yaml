@@ -10,7 +10,7 @@ common:
   torque_fb_start_s: 0.3         # whole feedback for this long after start: the static load at once
   eso_omega0_rad_s: 400.0        # omega0 h = 0.4 at 1 kHz (sensor-synchronous ESO, loop-analysis.md)
   eso_ramp_s: 0.2
-  velocity_source: 0             # 0: filtered backward difference, 1: ESO x2
+  velocity_source: filtered_difference  # filtered_difference | eso_x2
   velocity_filter_hz: 150.0
   friction_v_eps_rad_s: 5.0e-3
   rho_f_nm: 3.0e-3

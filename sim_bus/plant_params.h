@@ -18,7 +18,7 @@
 
 // clang-format off
 // X(name, default, min, max, unit, doc)
-#define MRM_TRUE_FRICTION_PARAMS(X)                                                              \
+#define MRM_TRUE_FRICTION_PARAMS(X, E)                                                            \
   X(bf_nms_per_rad,   13e-3, 0.0,  10.0, "Nm*s/rad",  "true viscous friction (motor side)")       \
   X(fc_nm,            34e-3, 0.0,  10.0, "Nm",        "true Coulomb friction")                    \
   X(fs_nm,            36e-3, 0.0,  10.0, "Nm",        "true static friction")                     \
@@ -27,7 +27,7 @@
   X(fq_wavenumber,    3.0,   0.0,  1e3,  "1/rad",     "ripple wavenumber k")                      \
   X(stiction_v_rad_s, 5e-3,  1e-7, 1.0,  "rad/s",     "sgn(v) smoothed as tanh(v / this)")
 
-#define MRM_JOINT_PLANT_PARAMS(X)                                                                \
+#define MRM_JOINT_PLANT_PARAMS(X, E)                                                              \
   X(link_mass_kg,       1.0,    1e-6, 1e3,  "kg",     "link mass")                                \
   X(link_length_m,      0.25,   1e-4, 10.0, "m",      "joint axis to the next joint's axis")      \
   X(link_com_m,         0.12,   0.0,  10.0, "m",      "centre of mass from the joint axis, along the link (at most link_length_m)") \
@@ -36,12 +36,12 @@
   X(gear_ratio,         100.0,  1.0,  1e4,  "1",      "reduction ratio (the controller knows it exactly)") \
   X(disturbance_gain,   1.0,    0.0,  10.0, "1",      "share of the human-contact torque this joint sees")
 
-#define MRM_PLANT_PARAMS(X)                                                                      \
+#define MRM_PLANT_PARAMS(X, E)                                                                    \
   X(gravity_m_s2,                9.81, 0.0, 100.0, "m/s^2",  "gravity, along -y of the base")     \
   X(spring_stiffness_nm_per_rad, 1e4,  1.0, 1e8,   "Nm/rad", "torque sensor stiffness (sensor_model spring)") \
   X(spring_damping_ratio,        0.07, 0.0, 10.0,  "1",      "torque sensor damping ratio (sensor_model spring)")
 
-#define MRM_SENSOR_PARAMS(X)                                                                     \
+#define MRM_SENSOR_PARAMS(X, E)                                                                   \
   X(encoder_resolution_rad, 7.7e-6, 1e-9,  0.1,  "rad", "encoder quantization step")             \
   X(torque_bias_nm,         0.015,  -10.0, 10.0, "Nm",  "joint torque sensor bias")              \
   X(torque_noise_sigma_nm,  0.01,   0.0,   10.0, "Nm",  "joint torque sensor noise, standard deviation")
@@ -52,7 +52,7 @@ namespace mrm::sim {
 constexpr int kMaxJoints = 8;
 
 struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
-  MRM_TRUE_FRICTION_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_TRUE_FRICTION_PARAMS)
 };
 
 // Joint i's axis relative to joint i-1's, in link i-1's frame (x along the
@@ -69,7 +69,7 @@ struct JointPlantParams {
   // to the joint axis. A slender rod: the same about the other transverse
   // axis (the link's y), 0 about the link's own x (matters only when the axes
   // are not all parallel).
-  MRM_JOINT_PLANT_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_JOINT_PLANT_PARAMS)
   TrueFriction friction;
 };
 
@@ -77,13 +77,13 @@ enum class SensorModel { kRigid = 0, kSpring = 1 };
 enum class DisturbanceMode { kA = 0, kB = 1 };  // A: link side, sensed; B: motor eq., unsensed
 
 struct SensorParams {
-  MRM_SENSOR_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_SENSOR_PARAMS)
 };
 
 struct PlantParams {
   int n = 2;
   JointPlantParams joints[kMaxJoints];
-  MRM_PLANT_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_PLANT_PARAMS)
   SensorModel sensor_model = SensorModel::kRigid;
   // How the plant steps (plant.h): kRk4, classic Runge-Kutta; kRosenbrock2, the
   // two-stage Rosenbrock-W method ROS2, linearly implicit in the friction's stiff

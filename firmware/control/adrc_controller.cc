@@ -45,7 +45,7 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   tau_sensed_prev_ = tau_sensed;
   // 1. Errors. The velocity comes from the filtered difference or the ESO.
   const double v_filtered = vel_.update(m.q_rad);
-  const double v = (p_.velocity_source >= 0.5) ? eso_.x2() : v_filtered;
+  const double v = (p_.velocity_source == VelocitySource::kEsoX2) ? eso_.x2() : v_filtered;
   const double e = m.q_rad - r.q;
   const double edot = v - r.qd;
   // 2. Nonsingular TSM: s = e2 + beta g.

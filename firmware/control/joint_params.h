@@ -9,8 +9,17 @@
 
 #include "firmware/control/param_table.h"
 
+namespace mrm::control {
 // clang-format off
-#define MRM_JOINT_CONTROL_PARAMS(X)                                                              \
+#define MRM_VELOCITY_SOURCES(C)                       \
+  C(kFilteredDifference, "filtered_difference")       \
+  C(kEsoX2,              "eso_x2")
+// clang-format on
+MRM_PARAM_ENUM(VelocitySource, MRM_VELOCITY_SOURCES)
+}  // namespace mrm::control
+
+// clang-format off
+#define MRM_JOINT_CONTROL_PARAMS(X, E)                                                            \
   X(period_s,               1e-3,   1e-5,  1e-1, "s",          "control period h")               \
   X(rotor_inertia_kgm2,     1.2e-5, 1e-9,  1.0,  "kg*m^2",     "rotor inertia Im (Table 1: 120 g*cm^2)") \
   X(gear_ratio,             100.0,  1.0,   1e4,  "1",          "reduction ratio gamma (paper's 0.9 is a typo; note)") \
@@ -29,7 +38,7 @@
   X(torque_fb_start_s,      0.3,    0.0,   10.0, "s",          "after start, tau_s/gamma is fed back whole for this long (takes up gravity)") \
   X(eso_omega0_rad_s,       400.0,  1.0,   1e4,  "rad/s",      "ESO bandwidth omega0 (gains 3w0, 3w0^2, w0^3)") \
   X(eso_ramp_s,             0.2,    0.0,   10.0, "s",          "ESO bandwidth ramp-up time after start") \
-  X(velocity_source,        0.0,    0.0,   1.0,  "1",          "0: filtered backward difference, 1: ESO x2") \
+  E(velocity_source,        VelocitySource, kFilteredDifference, "velocity the law uses: the filtered backward difference of q, or the ESO's x2") \
   X(velocity_filter_hz,     150.0,  1.0,   1e4,  "Hz",         "low-pass cut-off of the backward difference") \
   X(friction_v_eps_rad_s,   5e-3,   1e-6,  1.0,  "rad/s",      "boundary of sat(w/v_eps) replacing sgn in friction") \
   X(rho_f_nm,               3e-3,   0.0,   1.0,  "Nm",         "robust gain rho_f against f_q (unmodelled friction)") \
@@ -47,7 +56,7 @@
 namespace mrm::control {
 
 struct JointControlParams {
-  MRM_JOINT_CONTROL_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_JOINT_CONTROL_PARAMS)
 };
 
 // The declaration table: name, unit, range, member, doc of every parameter.

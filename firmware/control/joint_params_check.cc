@@ -7,7 +7,7 @@ ParamCheck check_joint_control(const JointControlParams& p) noexcept {
   size_t n = 0;
   const ParamInfo<JointControlParams>* table = joint_control_param_table(&n);
   for (size_t i = 0; i < n; ++i) {
-    const double v = p.*(table[i].member);
+    const double v = table[i].get(p);
     if (!(v >= table[i].min && v <= table[i].max)) {  // NaN fails too
       c.rule = ParamRule::kRange;
       c.what = table[i].name;

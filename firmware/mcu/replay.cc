@@ -74,10 +74,10 @@ ConfigError make_config(const ReplayConfig& c, module::JointModuleConfig* out,
   const control::ParamInfo<control::JointControlParams>* ct =
       control::joint_control_param_table(&n);
   if (n != c.control_count) return ConfigError::kControlCount;
-  for (size_t i = 0; i < n; ++i) out->control.*(ct[i].member) = c.control[i];
+  for (size_t i = 0; i < n; ++i) ct[i].set(out->control, c.control[i]);
   const control::ParamInfo<module::SafetyParams>* st = module::safety_param_table(&n);
   if (n != c.safety_count) return ConfigError::kSafetyCount;
-  for (size_t i = 0; i < n; ++i) out->safety.*(st[i].member) = c.safety[i];
+  for (size_t i = 0; i < n; ++i) st[i].set(out->safety, c.safety[i]);
   if (c.kind > static_cast<uint8_t>(control::ControllerKind::kBaselineSat))
     return ConfigError::kKind;
   out->kind = static_cast<control::ControllerKind>(c.kind);

@@ -227,7 +227,7 @@ void JointModule::run_cycle() noexcept {
     // Damping needs a velocity from THIS cycle's valid sample: a held velocity
     // would be a constant push. It only ever replaces an enabled operation;
     // a joint that faulted before operation keeps its amplifier off.
-    const bool damp = s.fallback_mode >= 0.5 && fresh_ && state_.operational() &&
+    const bool damp = s.fallback_mode == FallbackMode::kDamping && fresh_ && state_.operational() &&
                       state_.fault() != FaultCode::kEncoderFault;
     state_.fault_output(damp);
     send_command(

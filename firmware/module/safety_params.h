@@ -6,10 +6,19 @@
 
 #include "firmware/control/param_table.h"
 
+namespace mrm::module {
 // clang-format off
-#define MRM_JOINT_SAFETY_PARAMS(X)                                                              \
+#define MRM_FALLBACK_MODES(C)        \
+  C(kZeroTorque, "zero_torque")      \
+  C(kDamping,    "damping")
+// clang-format on
+MRM_PARAM_ENUM(FallbackMode, MRM_FALLBACK_MODES)
+}  // namespace mrm::module
+
+// clang-format off
+#define MRM_JOINT_SAFETY_PARAMS(X, E)                                                            \
   X(sensor_fault_cycles,      3.0,   1.0, 10000., "cycles", "missing/invalid sensor cycles before the fault (N)") \
-  X(fallback_mode,            0.0,   0.0,  1.0,   "1",      "fault reaction: 0 zero torque, 1 damping with a torque cap") \
+  E(fallback_mode,            FallbackMode, kZeroTorque, "fault reaction: zero torque, or damping with a torque cap") \
   X(fallback_damping_nms_per_rad, 5e-3, 0.0, 1.0, "Nm*s/rad", "damping fallback gain (motor torque per link rad/s)") \
   X(fallback_torque_cap_nm,   0.05,  0.0,  10.0,  "Nm",     "damping fallback torque cap") \
   X(position_limit_rad,       3.2,   0.0,  64.0,  "rad",    "|q| beyond this: position-limit fault") \
@@ -24,7 +33,7 @@
 namespace mrm::module {
 
 struct SafetyParams {
-  MRM_JOINT_SAFETY_PARAMS(MRM_PARAM_MEMBER)
+  MRM_PARAM_MEMBERS(MRM_JOINT_SAFETY_PARAMS)
 };
 
 const control::ParamInfo<SafetyParams>* safety_param_table(size_t* count) noexcept;

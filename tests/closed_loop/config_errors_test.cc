@@ -145,6 +145,24 @@ TEST(ConfigErrors, BadAxisNamesKeyAndChoices) {
       << e;
 }
 
+// An enum setting is one of its choices by name; an older file's index (0, 1)
+// still loads; anything else names the key, the choices and the line.
+TEST(ConfigErrors, EnumSettingNamesItsChoices) {
+  const std::string e =
+      load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: dampng");
+  EXPECT_NE(e.find("safety.fallback_mode"), std::string::npos) << e;
+  EXPECT_NE(e.find("'dampng' is not one of zero_torque, damping"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 20"), std::string::npos) << e;
+  EXPECT_EQ(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 1"), "");
+  EXPECT_NE(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 2")
+                .find("'2' is not one of"),
+            std::string::npos);
+  const std::string v = load_with("conditions.yaml", "velocity_source: filtered_difference",
+                                  "velocity_source: [eso_x2]");
+  EXPECT_NE(v.find("velocity_source"), std::string::npos) << v;
+  EXPECT_NE(v.find("expected one of filtered_difference, eso_x2"), std::string::npos) << v;
+}
+
 TEST(ConfigErrors, FirstJointCannotBePerpendicular) {
   const std::string e =
       load_with("bench_2joint.yaml", "  - axis: parallel ", "  - axis: perpendicular ");

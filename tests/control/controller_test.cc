@@ -192,7 +192,7 @@ TEST(AdrcByHand, TorqueFeedbackIsWholeDuringTheStart) {
 
 TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {
   JointControlParams p;
-  p.velocity_source = 1.0;
+  p.velocity_source = VelocitySource::kEsoX2;
   AdrcController c(p);
   c.reset({0.01, 0.0}, {0.0, 0.05, 0.0});
   const ControlOutput o1 = c.step({0.0101, 0.0}, {0.0, 0.05, 0.0});

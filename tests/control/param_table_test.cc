@@ -28,12 +28,13 @@ TEST(ParamTable, EveryDefaultWithinRangeNamesUniqueUnitsNonEmpty) {
     EXPECT_GT(std::strlen(p.doc), 0u) << p.name;
     EXPECT_TRUE(names.insert(p.name).second) << "duplicate " << p.name;
     EXPECT_LE(p.min, p.max) << p.name;
-    const double def = defaults.*(p.member);
+    const double def = p.get(defaults);
     EXPECT_TRUE(std::isfinite(def)) << p.name;
     EXPECT_GE(def, p.min) << p.name;
     EXPECT_LE(def, p.max) << p.name;
   }
-  // Every member is reached by exactly one row (one double per row).
+  // Every member is reached by exactly one row (one double per row; an enum
+  // setting between doubles takes one double's room with its padding).
   EXPECT_EQ(n * sizeof(double), sizeof(JointControlParams));
 }
 
@@ -41,19 +42,54 @@ TEST(ParamTable, MembersPointAtTheirOwnField) {
   size_t n = 0;
   const ParamInfo<JointControlParams>* table = joint_control_param_table(&n);
   JointControlParams p;
-  for (size_t i = 0; i < n; ++i) p.*(table[i].member) = static_cast<double>(i) + 0.5;
+  auto value_of_row = [&](size_t i) {
+    const ParamChoices& c = table[i].choices;
+    return c.names ? static_cast<double>(i % c.count) : static_cast<double>(i) + 0.5;
+  };
+  for (size_t i = 0; i < n; ++i) table[i].set(p, value_of_row(i));
   std::set<double> seen;
-  for (size_t i = 0; i < n; ++i) seen.insert(p.*(table[i].member));
-  EXPECT_EQ(seen.size(), n);
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(table[i].get(p), value_of_row(i)) << table[i].name;
+    if (!table[i].choices.names) seen.insert(table[i].get(p));
+  }
+  size_t numbers = 0;
+  for (size_t i = 0; i < n; ++i) numbers += table[i].choices.names ? 0 : 1;
+  EXPECT_EQ(seen.size(), numbers);
   // Spot checks of names against fields.
   for (size_t i = 0; i < n; ++i) {
     if (std::strcmp(table[i].name, "period_s") == 0) {
-      EXPECT_EQ(table[i].member, &JointControlParams::period_s);
+      EXPECT_EQ(table[i].get, &get_param<&JointControlParams::period_s>);
     }
     if (std::strcmp(table[i].name, "tau_max_nm") == 0) {
-      EXPECT_EQ(table[i].member, &JointControlParams::tau_max_nm);
+      EXPECT_EQ(table[i].get, &get_param<&JointControlParams::tau_max_nm>);
       EXPECT_STREQ(table[i].unit, "Nm");
     }
+  }
+}
+
+// An enum setting is a choice by name; out-of-range indices (NaN included)
+// become an invalid value that the declared range refuses.
+TEST(ParamTable, EnumSettingsAreChoicesByName) {
+  size_t n = 0;
+  const ParamInfo<JointControlParams>* table = joint_control_param_table(&n);
+  const ParamInfo<JointControlParams>* vs = nullptr;
+  for (size_t i = 0; i < n; ++i)
+    if (std::strcmp(table[i].name, "velocity_source") == 0) vs = &table[i];
+  ASSERT_NE(vs, nullptr);
+  ASSERT_EQ(vs->choices.count, 2u);
+  EXPECT_STREQ(vs->choices.names[0], "filtered_difference");
+  EXPECT_STREQ(vs->choices.names[1], "eso_x2");
+  EXPECT_EQ(vs->min, 0.0);
+  EXPECT_EQ(vs->max, 1.0);
+  JointControlParams p;
+  EXPECT_EQ(p.velocity_source, VelocitySource::kFilteredDifference);
+  vs->set(p, 1.0);
+  EXPECT_EQ(p.velocity_source, VelocitySource::kEsoX2);
+  EXPECT_STREQ(to_string(p.velocity_source), "eso_x2");
+  for (double bad : {-1.0, 1e9, std::nan("")}) {
+    vs->set(p, bad);
+    EXPECT_GT(vs->get(p), vs->max) << bad;
+    EXPECT_STREQ(to_string(p.velocity_source), "?");
   }
 }
 

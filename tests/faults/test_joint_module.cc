@@ -273,7 +273,7 @@ TEST_F(JointModuleTest, NonFiniteControlOutputFaultsAndNeverReachesTheWire) {
 
 TEST_F(JointModuleTest, NonFiniteFallbackTorqueIsNotSent) {
   JointModuleConfig cfg = BenchJoint1();
-  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_mode = module::FallbackMode::kDamping;
   cfg.safety.fallback_damping_nms_per_rad = std::numeric_limits<double>::quiet_NaN();
   Make(cfg);
   Operational();
@@ -326,7 +326,7 @@ TEST_F(JointModuleTest, PositionBeyondLimitFaults) {
 
 TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
   JointModuleConfig cfg = BenchJoint1();
-  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_mode = module::FallbackMode::kDamping;
   cfg.safety.fallback_damping_nms_per_rad = 5e-3;
   cfg.safety.fallback_torque_cap_nm = 0.05;
   Make(cfg);
@@ -360,7 +360,7 @@ TEST_F(JointModuleTest, DampingFallbackAppliesCappedDampingTorque) {
 // constant push. After a sensor timeout the fallback turns the amplifier off.
 TEST_F(JointModuleTest, DampingFallbackWithoutSamplesTurnsTheAmplifierOff) {
   JointModuleConfig cfg = BenchJoint1();
-  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_mode = module::FallbackMode::kDamping;
   cfg.safety.fallback_damping_nms_per_rad = 5e-3;
   Make(cfg);
   Operational();
@@ -382,7 +382,7 @@ TEST_F(JointModuleTest, DampingFallbackWithoutSamplesTurnsTheAmplifierOff) {
 // whatever the fallback.
 TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
   JointModuleConfig cfg = BenchJoint1();
-  cfg.safety.fallback_mode = 1.0;
+  cfg.safety.fallback_mode = module::FallbackMode::kDamping;
   Make(cfg);
   m_->boot();
   Cycle(0.0);

@@ -136,6 +136,33 @@ YAML::Node load_file(const std::string& path) {
   }
 }
 
+// The value of one declared parameter: a number in its range, or for an enum
+// setting one of its choices by name (or by index, as older files have it).
+template <typename T>
+double param_value(const std::string& file, const std::string& key, const YAML::Node& n,
+                   const ParamInfo<T>& info) {
+  const control::ParamChoices& c = info.choices;
+  if (c.names) {
+    std::string list;
+    for (size_t i = 0; i < c.count; ++i) list += (i ? ", " : "") + std::string(c.names[i]);
+    if (!n.IsScalar()) fail(file, key, "expected one of " + list + where(n));
+    for (size_t i = 0; i < c.count; ++i) {
+      if (n.Scalar() == c.names[i]) return static_cast<double>(i);
+    }
+    double v = 0.0;
+    if (whole_number(n.Scalar(), &v) && v >= 0 && v < static_cast<double>(c.count)) return v;
+    fail(file, key, "'" + n.Scalar() + "' is not one of " + list + where(n));
+  }
+  const double v = number(file, key, n);
+  if (v < info.min || v > info.max) {
+    std::ostringstream os;
+    os << v << " is out of range [" << info.min << ", " << info.max << "] " << info.unit
+       << where(n);
+    fail(file, key, os.str());
+  }
+  return v;
+}
+
 const ParamInfo<JointControlParams>* find_param(const std::string& name) {
   size_t n = 0;
   const ParamInfo<JointControlParams>* t = control::joint_control_param_table(&n);
@@ -156,14 +183,7 @@ void read_control_keys(const std::string& file, const std::string& path, const Y
     const ParamInfo<JointControlParams>* info = find_param(key);
     if (!info) fail(file, kp, "unknown controller parameter" + where(kv.first));
     if (origin->count(key)) fail(file, kp, "already set in " + (*origin)[key]);
-    const double v = number(file, kp, kv.second);
-    if (v < info->min || v > info->max) {
-      std::ostringstream os;
-      os << v << " is out of range [" << info->min << ", " << info->max << "] " << info->unit
-         << where(kv.second);
-      fail(file, kp, os.str());
-    }
-    p->*(info->member) = v;
+    info->set(*p, param_value(file, kp, kv.second, *info));
     (*origin)[key] = file + " " + kp;
   }
 }
@@ -173,7 +193,8 @@ void read_control_keys(const std::string& file, const std::string& path, const Y
 template <typename T>
 void read_entries(MapReader& m, const ParamInfo<T>* table, size_t count, T* out) {
   for (size_t i = 0; i < count; ++i) {
-    out->*(table[i].member) = m.num(table[i].name, table[i].min, table[i].max, table[i].unit);
+    const ParamInfo<T>& info = table[i];
+    info.set(*out, param_value(m.file(), m.key_path(info.name), m.get(info.name), info));
   }
 }
 
@@ -360,8 +381,15 @@ void table_markdown(std::ostringstream& os, const ParamInfo<T>* t, size_t n) {
   const T defaults;
   os << "| key | unit | range | default | meaning |\n|---|---|---|---|---|\n";
   for (size_t i = 0; i < n; ++i) {
-    os << "| `" << t[i].name << "` | " << t[i].unit << " | [" << t[i].min << ", " << t[i].max
-       << "] | " << defaults.*(t[i].member) << " | " << t[i].doc << " |\n";
+    const control::ParamChoices& c = t[i].choices;
+    os << "| `" << t[i].name << "` | " << t[i].unit << " | ";
+    if (c.names) {
+      for (size_t k = 0; k < c.count; ++k) os << (k ? " \\| " : "") << "`" << c.names[k] << "`";
+      os << " | `" << c.names[static_cast<size_t>(t[i].get(defaults))] << "`";
+    } else {
+      os << "[" << t[i].min << ", " << t[i].max << "] | " << t[i].get(defaults);
+    }
+    os << " | " << t[i].doc << " |\n";
   }
 }
 // From a declaration table's accessor: the table is fetched before its size
@@ -439,10 +467,8 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
     read_table(MapReader(path, "safety", top.get("safety")), safety_table, safety_count, &b.safety);
     const module::SafetyParams& sp = b.safety;
     if (std::floor(sp.sensor_fault_cycles) != sp.sensor_fault_cycles ||
-        std::floor(sp.status_every_cycles) != sp.status_every_cycles ||
-        std::floor(sp.fallback_mode) != sp.fallback_mode) {
-      fail(path, "safety",
-           "sensor_fault_cycles, status_every_cycles and fallback_mode are whole numbers");
+        std::floor(sp.status_every_cycles) != sp.status_every_cycles) {
+      fail(path, "safety", "sensor_fault_cycles and status_every_cycles are whole numbers");
     }
     if (sp.position_warn_rad > sp.position_limit_rad) {
       fail(path, "safety.position_warn_rad", "must not exceed position_limit_rad");

@@ -51,7 +51,7 @@ LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, 
   if (!whole) x2 += -h * b0 * (tau_sensed - x[kTauSensedPrev]);  // sensor-synchronous ESO
   const double alpha_f = control::first_order_lowpass_gain(p.velocity_filter_hz, h);
   const double v_f = x[kVelFilt] + alpha_f * ((q - x[kQPrev]) / h - x[kVelFilt]);
-  const double v = (p.velocity_source >= 0.5) ? x2 : v_f;
+  const double v = (p.velocity_source == mrm::control::VelocitySource::kEsoX2) ? x2 : v_f;
   // The TSM's slope at e = 0 (its linear zone), from the firmware's own term.
   const double l1 = control::tsm_term(0.0, p.tsm_q / p.tsm_p, p.tsm_delta_rad).g_prime;
   const double e = q, edot = v;

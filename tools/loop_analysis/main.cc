@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     for (auto& [name, joints] : bench.control) {
-      for (auto& p : joints) p.*(row->member) = value;
+      for (auto& p : joints) row->set(p, value);
     }
   }
   if (condition != "all" && !bench.control.count(condition)) {

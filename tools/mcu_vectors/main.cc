@@ -37,9 +37,9 @@ bool parse_run(const std::string& text, std::string* sit, std::string* ctl, std:
 void fill_config(const module::JointModuleConfig& c, JointVectors* v) {
   size_t n = 0;
   const auto* ct = control::joint_control_param_table(&n);
-  for (size_t i = 0; i < n; ++i) v->control.push_back(c.control.*(ct[i].member));
+  for (size_t i = 0; i < n; ++i) v->control.push_back(ct[i].get(c.control));
   const auto* st = module::safety_param_table(&n);
-  for (size_t i = 0; i < n; ++i) v->safety.push_back(c.safety.*(st[i].member));
+  for (size_t i = 0; i < n; ++i) v->safety.push_back(st[i].get(c.safety));
   for (int i = 0; i < c.trajectory.size(); ++i) {
     const control::SineTerm& t = c.trajectory.term(i);
     v->trajectory.insert(v->trajectory.end(), {t.amplitude_rad, t.omega_rad_s, t.phase_rad});
