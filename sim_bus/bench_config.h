@@ -11,6 +11,7 @@
 #include "firmware/control/joint_params.h"
 #include "firmware/control/trajectory.h"
 #include "firmware/module/safety_params.h"
+#include "firmware/protocol/wire_table.h"
 #include "sim_bus/disturbance.h"
 #include "sim_bus/plant_params.h"
 
@@ -33,6 +34,24 @@ struct JointBench {
   double trajectory_scale = 1.0;
 };
 
+// One CAN interface of the arm and the joints on it (1-based joint numbers).
+struct BusSegment {
+  std::string interface;  // can0, vcan1, ...
+  std::vector<int> joints;
+};
+
+// The bench's bus (bench file `bus:`, optional: without it one classic bus at
+// 1 Mbit/s carries every joint). The format is declared here once; every
+// program of the bench (mrm-sim, mrm-joint, mrm-master, the in-process runner,
+// mrm-trace) takes it from here.
+struct BusPlan {
+  wire::BusFormat format = wire::BusFormat::kClassic;
+  double bitrate_bps = 1e6;       // nominal (classic, FD arbitration phase)
+  double data_bitrate_bps = 5e6;  // FD data phase (BRS)
+  double load_limit = 0.7;        // mrm-trace busload / mrm-lab --bus: the design margin
+  std::vector<BusSegment> buses;  // empty: one bus, the command line's, every joint on it
+};
+
 struct BenchConfig {
   std::string name;
   std::string source;  // file it came from
@@ -45,6 +64,7 @@ struct BenchConfig {
   module::SafetyParams safety;             // every joint module's supervision
   uint32_t amplifier_watchdog_cycles = 5;  // simulated amplifier: no command -> zero torque
   double lockstep_timeout_s = 0.5;         // mrm-sim: wait this long for a cycle's commands
+  BusPlan bus;
 };
 
 // Joint i's (0-based) desired trajectory in a situation: the situation's

@@ -20,15 +20,16 @@ module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Si
   c.kind = kind;
   c.trajectory = joint_trajectory(bench, sit, i);
   c.safety = bench.safety;
+  c.format = bench.bus.format;
   return c;
 }
 
 namespace {
 // The bench master's NMT start (node 0 = all), after cycle 0 has shown every
 // joint a sensor sample: the same moment as mrm-sim on the bus.
-void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints) {
+void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints, BusFormat fmt) {
   CanFrame f;
-  encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f);
+  encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f, fmt);
   for (auto& j : *joints) j->handle_frame(f);
 }
 }  // namespace
@@ -46,7 +47,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   const int n = plant.joints();
   // The frames travel exactly as on the bus (same codec, same quantization),
   // delivered by direct calls instead of a CAN socket.
-  SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
   DirectPort<SimEndpoint> port(&endpoint);
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
@@ -76,7 +77,7 @@ RunResult run_lockstep(const RunSpec& spec) {
       // sample runs on held data at once.
       if (joints[i]->cycle_pending()) joints[i]->run_cycle();
     }
-    if (k == 0) start_all(&joints);
+    if (k == 0) start_all(&joints, bench.bus.format);
     endpoint.close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.apply(tau, x3, &rec);

@@ -1,17 +1,18 @@
 #include "sim_bus/sim_endpoint.h"
 
 #include "firmware/protocol/quantize.h"
+#include "firmware/protocol/wire_format.h"
 
 namespace mrm::sim {
 
-SimEndpoint::SimEndpoint(int joints, uint32_t watchdog_cycles)
-    : n_(joints), watchdog_(watchdog_cycles) {}
+SimEndpoint::SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt)
+    : n_(joints), watchdog_(watchdog_cycles), fmt_(fmt) {}
 
 CanFrame SimEndpoint::sync_frame(uint32_t cycle) {
   cycle_ = cycle;
   for (int i = 0; i < n_; ++i) got_[i] = false;
   CanFrame f;
-  encode_sync(SyncMsg{cycle}, &f);
+  encode_sync(SyncMsg{cycle}, &f, fmt_);
   return f;
 }
 
@@ -30,16 +31,15 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
   } else {
     m.alive = last_alive_[i] = sensor_alive_[i].next();
   }
-  encode_sensor(static_cast<uint8_t>(i + 1), m, out);
-  if (injecting && inject_.kind == SensorFaultInjection::kBadCrc) out->data[7] ^= 0x5A;
+  encode_sensor(static_cast<uint8_t>(i + 1), m, out, fmt_);
+  if (injecting && inject_.kind == SensorFaultInjection::kBadCrc) out->data[wire::kSensorCrcByte] ^= 0x5A;
   return true;
 }
 
 void SimEndpoint::on_frame(const CanFrame& f) {
   const FrameKind k = classify(f.id);
   if (f.flags & CanFrame::kFlagError) return;
-  if (k.type == MessageType::kUnknown ||
-      (f.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd))) {
+  if (k.type == MessageType::kUnknown || !is_bus_frame(f, fmt_)) {
     ++c_.rejected;
     ++c_.unknown_id;
     return;
@@ -52,7 +52,7 @@ void SimEndpoint::on_frame(const CanFrame& f) {
   }
   const int i = k.node - 1;
   CommandMsg m;
-  const DecodeResult r = decode_command(f, k.node, &m);
+  const DecodeResult r = decode_command(f, k.node, &m, fmt_);
   if (r != DecodeResult::kOk) {
     ++c_.rejected;
     if (r == DecodeResult::kBadCrc)

@@ -34,7 +34,9 @@ struct SensorFaultInjection {
 
 class SimEndpoint {
  public:
-  SimEndpoint(int joints, uint32_t watchdog_cycles);
+  // fmt: the bench's bus format (bench.bus.format); the frames it sends are
+  // in it and it takes only frames in it.
+  SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt = kClassic);
   void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
   CanFrame sync_frame(uint32_t cycle);
   // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
@@ -48,10 +50,12 @@ class SimEndpoint {
   void close_cycle(double* tau_nm);
   bool watchdog_tripped(int i) const { return tripped_[i]; }
   const EndpointCounters& counters() const { return c_; }
+  BusFormat format() const { return fmt_; }
 
  private:
   int n_;
   uint32_t watchdog_;
+  BusFormat fmt_;
   uint32_t cycle_ = 0;
   SensorFaultInjection inject_;
   AliveCounter sensor_alive_[kMaxJoints];

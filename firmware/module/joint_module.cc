@@ -41,8 +41,7 @@ void JointModule::start_operation() noexcept {
 }
 
 void JointModule::handle_frame(const CanFrame& f) noexcept {
-  if (f.flags & (CanFrame::kFlagError | CanFrame::kFlagExtended | CanFrame::kFlagFd |
-                 CanFrame::kFlagRemote)) {
+  if (!is_bus_frame(f, cfg_.format)) {
     if (!(f.flags & CanFrame::kFlagError)) {
       ++counters_.rejected_frames;
       ++counters_.unknown_id;
@@ -53,7 +52,7 @@ void JointModule::handle_frame(const CanFrame& f) noexcept {
   switch (kind.type) {
     case MessageType::kNmt: {
       NmtMsg m;
-      if (decode_nmt(f, &m) == DecodeResult::kOk) {
+      if (decode_nmt(f, &m, cfg_.format) == DecodeResult::kOk) {
         if (nmt_addresses(m, cfg_.node)) on_nmt(m);
       } else {
         ++counters_.rejected_frames;
@@ -63,7 +62,7 @@ void JointModule::handle_frame(const CanFrame& f) noexcept {
     }
     case MessageType::kSync: {
       SyncMsg m;
-      if (decode_sync(f, &m) == DecodeResult::kOk) {
+      if (decode_sync(f, &m, cfg_.format) == DecodeResult::kOk) {
         on_sync(m.counter);
       } else {
         ++counters_.rejected_frames;
@@ -153,7 +152,7 @@ void JointModule::open_cycle(uint32_t cycle) noexcept {
 
 void JointModule::on_sensor(const CanFrame& f) noexcept {
   SensorMsg m;
-  const DecodeResult r = decode_sensor(f, cfg_.node, &m);
+  const DecodeResult r = decode_sensor(f, cfg_.node, &m, cfg_.format);
   if (r != DecodeResult::kOk) {
     ++counters_.rejected_frames;
     if (r == DecodeResult::kBadCrc)
@@ -316,7 +315,7 @@ void JointModule::send_command(double tau_nm, bool enable) noexcept {
   m.alive = command_alive_.next();
   m.torque_enable = enable;
   CanFrame f;
-  if (!written(encode_command(cfg_.node, m, &f))) {
+  if (!written(encode_command(cfg_.node, m, &f, cfg_.format))) {
     // Only NaN/inf get here: never on the wire.
     enter_fault(FaultCode::kNonFinite, 1);
     return;
@@ -328,7 +327,7 @@ void JointModule::send_command(double tau_nm, bool enable) noexcept {
 
 void JointModule::send_heartbeat() noexcept {
   CanFrame f;
-  if (written(encode_heartbeat(cfg_.node, {state_.nmt()}, &f))) send(f);
+  if (written(encode_heartbeat(cfg_.node, {state_.nmt()}, &f, cfg_.format))) send(f);
 }
 
 void JointModule::send_status() noexcept {
@@ -343,7 +342,7 @@ void JointModule::send_status() noexcept {
   m.drive.rejected_frames = static_cast<uint32_t>(counters_.rejected_frames);
   m.timing = timing_;
   CanFrame f;
-  if (written(encode_status(cfg_.node, m, &f))) send(f);
+  if (written(encode_status(cfg_.node, m, &f, cfg_.format))) send(f);
 }
 
 void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
@@ -354,7 +353,7 @@ void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
   m.cycle = cycle_byte(sync_cycle_);
   m.detail = detail;
   CanFrame f;
-  if (written(encode_emcy(cfg_.node, m, &f))) send(f);
+  if (written(encode_emcy(cfg_.node, m, &f, cfg_.format))) send(f);
 }
 
 }  // namespace mrm::module

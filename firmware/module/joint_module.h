@@ -66,6 +66,7 @@ struct JointModuleConfig {
   control::SineTrajectory trajectory;
   SafetyParams safety;
   bool auto_start = false;  // go operational without waiting for NMT start
+  wire::BusFormat format = wire::BusFormat::kClassic;  // the bench's bus (classic / FD with BRS)
 };
 
 class JointModule {

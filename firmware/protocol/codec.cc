@@ -9,8 +9,12 @@ namespace {
 
 using namespace wire;  // NOLINT: this file is the one place the layout is applied
 
-constexpr uint8_t kRejectedFlags =
-    CanFrame::kFlagExtended | CanFrame::kFlagFd | CanFrame::kFlagRemote | CanFrame::kFlagError;
+constexpr uint8_t kFdFlags = CanFrame::kFlagFd | CanFrame::kFlagBrs;
+constexpr uint8_t kFormatFlags =
+    CanFrame::kFlagExtended | kFdFlags | CanFrame::kFlagRemote | CanFrame::kFlagError;
+
+// The flags a data frame of this protocol carries on a bus of this format.
+constexpr uint8_t flags_for(BusFormat fmt) { return fmt == BusFormat::kFd ? kFdFlags : 0; }
 
 // ---- little-endian byte access ---------------------------------------------
 void put_u16(uint8_t* p, uint32_t v) {
@@ -58,12 +62,12 @@ uint16_t sat_u16(uint32_t v, bool* sat) {
   return static_cast<uint16_t>(v);
 }
 
-// Starts a classic data frame.
-CanFrame begin(uint32_t id, uint8_t dlc) {
+// Starts a data frame of message `m` in the bus's format.
+CanFrame begin(uint32_t id, const Message& m, BusFormat fmt) {
   CanFrame f;
   f.id = id;
-  f.len = dlc;
-  f.flags = 0;
+  f.len = dlc_for(m, fmt);
+  f.flags = flags_for(fmt);
   return f;
 }
 
@@ -75,26 +79,40 @@ EncodeResult finish(const CanFrame& f, bool saturated, CanFrame* out) {
 }
 
 // Format, id, node and length, for a per-node message with COB-ID base + node.
-DecodeResult check_node_frame(const CanFrame& f, uint32_t base, uint8_t node, uint8_t dlc) {
-  if (f.flags & kRejectedFlags) return DecodeResult::kWrongFormat;
+DecodeResult check_node_frame(const CanFrame& f, const Message& m, uint8_t node, BusFormat fmt) {
+  const uint32_t base = m.base_id;
+  if ((f.flags & kFormatFlags) != flags_for(fmt)) return DecodeResult::kWrongFormat;
   if (f.id <= base || f.id > base + kMaxNode) return DecodeResult::kWrongId;
   if (!is_valid_node(node) || f.id != base + node) return DecodeResult::kWrongNode;
-  if (f.len != dlc) return DecodeResult::kWrongLength;
+  if (f.len != dlc_for(m, fmt)) return DecodeResult::kWrongLength;
   return DecodeResult::kOk;
 }
 
-DecodeResult check_fixed_frame(const CanFrame& f, uint32_t id, uint8_t dlc) {
-  if (f.flags & kRejectedFlags) return DecodeResult::kWrongFormat;
-  if (f.id != id) return DecodeResult::kWrongId;
-  if (f.len != dlc) return DecodeResult::kWrongLength;
+DecodeResult check_fixed_frame(const CanFrame& f, const Message& m, BusFormat fmt) {
+  if ((f.flags & kFormatFlags) != flags_for(fmt)) return DecodeResult::kWrongFormat;
+  if (f.id != m.base_id) return DecodeResult::kWrongId;
+  if (f.len != dlc_for(m, fmt)) return DecodeResult::kWrongLength;
   return DecodeResult::kOk;
 }
+
+// The table's rows, looked up once at compile time.
+constexpr const Message& kNmt = message("NMT");
+constexpr const Message& kSync = message("SYNC");
+constexpr const Message& kSensor = message("SENSOR");
+constexpr const Message& kCommand = message("COMMAND");
+constexpr const Message& kStatus = message("STATUS");
+constexpr const Message& kEmcy = message("EMCY");
+constexpr const Message& kHeartbeat = message("HEARTBEAT");
 
 bool crc_ok(const CanFrame& f, uint8_t crc_byte) {
   return f.data[crc_byte] == e2e_crc(f.id, f.data, crc_byte);
 }
 
 }  // namespace
+
+bool is_bus_frame(const CanFrame& f, BusFormat fmt) noexcept {
+  return (f.flags & kFormatFlags) == flags_for(fmt);
+}
 
 // ---- ids ---------------------------------------------------------------------
 
@@ -135,18 +153,18 @@ FrameKind classify(uint32_t id) noexcept {
 
 // ---- NMT ---------------------------------------------------------------------
 
-EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out, BusFormat fmt) noexcept {
   if (!is_valid_nmt_command(static_cast<uint8_t>(in.command)) || in.node > kMaxNode) {
     return EncodeResult::kBadField;
   }
-  CanFrame f = begin(kNmtId, kNmtDlc);
+  CanFrame f = begin(kNmtId, kNmt, fmt);
   f.data[kNmtCommandByte] = static_cast<uint8_t>(in.command);
   f.data[kNmtNodeByte] = in.node;
   return finish(f, false, out);
 }
 
-DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out) noexcept {
-  const DecodeResult r = check_fixed_frame(f, kNmtId, kNmtDlc);
+DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out, BusFormat fmt) noexcept {
+  const DecodeResult r = check_fixed_frame(f, kNmt, fmt);
   if (r != DecodeResult::kOk) return r;
   const uint8_t cmd = f.data[kNmtCommandByte];
   const uint8_t node = f.data[kNmtNodeByte];
@@ -158,14 +176,14 @@ DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out) noexcept {
 
 // ---- SYNC --------------------------------------------------------------------
 
-EncodeResult encode_sync(const SyncMsg& in, CanFrame* out) noexcept {
-  CanFrame f = begin(kSyncId, kSyncDlc);
+EncodeResult encode_sync(const SyncMsg& in, CanFrame* out, BusFormat fmt) noexcept {
+  CanFrame f = begin(kSyncId, kSync, fmt);
   put_u32(&f.data[kSyncCounterByte], in.counter);
   return finish(f, false, out);
 }
 
-DecodeResult decode_sync(const CanFrame& f, SyncMsg* out) noexcept {
-  const DecodeResult r = check_fixed_frame(f, kSyncId, kSyncDlc);
+DecodeResult decode_sync(const CanFrame& f, SyncMsg* out, BusFormat fmt) noexcept {
+  const DecodeResult r = check_fixed_frame(f, kSync, fmt);
   if (r != DecodeResult::kOk) return r;
   out->counter = get_u32(&f.data[kSyncCounterByte]);
   return DecodeResult::kOk;
@@ -173,7 +191,8 @@ DecodeResult decode_sync(const CanFrame& f, SyncMsg* out) noexcept {
 
 // ---- SENSOR ------------------------------------------------------------------
 
-EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out,
+                           BusFormat fmt) noexcept {
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (in.alive > kAliveMax) return EncodeResult::kBadField;
   const Quantized pos = quantize_position(in.position_rad);
@@ -181,7 +200,7 @@ EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out) noe
   if (pos.status == QuantStatus::kNotFinite || tau.status == QuantStatus::kNotFinite) {
     return EncodeResult::kNotFinite;
   }
-  CanFrame f = begin(sensor_id(node), kSensorDlc);
+  CanFrame f = begin(sensor_id(node), kSensor, fmt);
   put_i24(&f.data[kSensorPositionByte], pos.counts);
   put_i16(&f.data[kSensorTorqueByte], tau.counts);
   f.data[kSensorCycleByte] = in.cycle;
@@ -195,8 +214,9 @@ EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out) noe
                 out);
 }
 
-DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out) noexcept {
-  const DecodeResult r = check_node_frame(f, kSensorBase, node, kSensorDlc);
+DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out,
+                           BusFormat fmt) noexcept {
+  const DecodeResult r = check_node_frame(f, kSensor, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kSensorCrcByte)) return DecodeResult::kBadCrc;
   const int32_t pos = get_i24(&f.data[kSensorPositionByte]);
@@ -217,12 +237,13 @@ DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out) noex
 
 // ---- COMMAND -----------------------------------------------------------------
 
-EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out,
+                            BusFormat fmt) noexcept {
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (in.alive > kAliveMax) return EncodeResult::kBadField;
   const Quantized tau = quantize_motor_torque(in.motor_torque_nm);
   if (tau.status == QuantStatus::kNotFinite) return EncodeResult::kNotFinite;
-  CanFrame f = begin(command_id(node), kCommandDlc);
+  CanFrame f = begin(command_id(node), kCommand, fmt);
   put_i16(&f.data[kCommandTorqueByte], tau.counts);
   f.data[kCommandCycleByte] = in.cycle;
   f.data[kCommandAliveByte] =
@@ -231,8 +252,9 @@ EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out) n
   return finish(f, tau.status == QuantStatus::kSaturated, out);
 }
 
-DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out) noexcept {
-  const DecodeResult r = check_node_frame(f, kCommandBase, node, kCommandDlc);
+DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out,
+                            BusFormat fmt) noexcept {
+  const DecodeResult r = check_node_frame(f, kCommand, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kCommandCrcByte)) return DecodeResult::kBadCrc;
   const int32_t tau = get_i16(&f.data[kCommandTorqueByte]);
@@ -247,12 +269,13 @@ DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out) no
 
 // ---- STATUS ------------------------------------------------------------------
 
-EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out,
+                           BusFormat fmt) noexcept {
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   const uint8_t page = static_cast<uint8_t>(in.page);
   if (in.alive > kAliveMax || page >= kStatusPageCount) return EncodeResult::kBadField;
   bool sat = false;
-  CanFrame f = begin(status_id(node), kStatusDlc);
+  CanFrame f = begin(status_id(node), kStatus, fmt);
   if (in.page == StatusPage::kDrive) {
     const StatusDrive& d = in.drive;
     if (!is_valid_drive_state(static_cast<uint8_t>(d.state)) ||
@@ -277,8 +300,9 @@ EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out) noe
   return finish(f, sat, out);
 }
 
-DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out) noexcept {
-  const DecodeResult r = check_node_frame(f, kStatusBase, node, kStatusDlc);
+DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
+                           BusFormat fmt) noexcept {
+  const DecodeResult r = check_node_frame(f, kStatus, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kStatusCrcByte)) return DecodeResult::kBadCrc;
   const uint8_t page = static_cast<uint8_t>(f.data[kStatusMuxByte] >> kStatusMuxShift);
@@ -310,7 +334,7 @@ DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out) noex
 
 // ---- EMCY --------------------------------------------------------------------
 
-EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out, BusFormat fmt) noexcept {
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (!is_valid_fault_code(static_cast<uint8_t>(in.fault))) return EncodeResult::kBadField;
   bool sat = false;
@@ -319,7 +343,7 @@ EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out) noexcep
     detail = kEmcyDetailMax;
     sat = true;
   }
-  CanFrame f = begin(emcy_id(node), kEmcyDlc);
+  CanFrame f = begin(emcy_id(node), kEmcy, fmt);
   put_u16(&f.data[kEmcyErrorCodeByte], in.error_code);
   f.data[kEmcyErrorRegisterByte] = in.error_register;
   f.data[kEmcyFaultCodeByte] = static_cast<uint8_t>(in.fault);
@@ -328,8 +352,8 @@ EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out) noexcep
   return finish(f, sat, out);
 }
 
-DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out) noexcept {
-  const DecodeResult r = check_node_frame(f, kEmcyBase, node, kEmcyDlc);
+DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out, BusFormat fmt) noexcept {
+  const DecodeResult r = check_node_frame(f, kEmcy, node, fmt);
   if (r != DecodeResult::kOk) return r;
   const uint8_t fault = f.data[kEmcyFaultCodeByte];
   if (!is_valid_fault_code(fault)) return DecodeResult::kBadField;
@@ -343,16 +367,18 @@ DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out) noexcept
 
 // ---- HEARTBEAT ---------------------------------------------------------------
 
-EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out) noexcept {
+EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out,
+                              BusFormat fmt) noexcept {
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (!is_valid_nmt_state(static_cast<uint8_t>(in.state))) return EncodeResult::kBadField;
-  CanFrame f = begin(heartbeat_id(node), kHeartbeatDlc);
+  CanFrame f = begin(heartbeat_id(node), kHeartbeat, fmt);
   f.data[kHeartbeatStateByte] = static_cast<uint8_t>(in.state);
   return finish(f, false, out);
 }
 
-DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out) noexcept {
-  const DecodeResult r = check_node_frame(f, kHeartbeatBase, node, kHeartbeatDlc);
+DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out,
+                              BusFormat fmt) noexcept {
+  const DecodeResult r = check_node_frame(f, kHeartbeat, node, fmt);
   if (r != DecodeResult::kOk) return r;
   const uint8_t state = f.data[kHeartbeatStateByte];
   if (!is_valid_nmt_state(state)) return DecodeResult::kBadField;

@@ -8,15 +8,19 @@
 // invalid field (kBadNode, kBadField) leave *out untouched: the frame is built
 // in a local and copied only on success, so nothing half-built can be sent.
 //
-// Decoding checks, in this order: frame format (classic, data, 11-bit), id,
-// node, exact DLC, CRC, then field ranges; it reads no byte at or beyond len
-// and writes *out only on kOk.
+// Decoding checks, in this order: frame format (data, 11-bit, and the bus's
+// format: classic, or FD with BRS), id, node, exact DLC (of that format), CRC,
+// then field ranges; it reads no byte at or beyond len and writes *out only on
+// kOk. Every encoder and decoder takes the bus format (default classic): on
+// FD the frame carries kFlagFd | kFlagBrs and the table's fd_dlc; the bytes,
+// the CRC and every check are the same.
 #pragma once
 
 #include <cstdint>
 
 #include "firmware/ports/can_frame.h"
 #include "firmware/protocol/enums.h"
+#include "firmware/protocol/wire_table.h"
 
 namespace mrm {
 
@@ -35,7 +39,7 @@ constexpr bool written(EncodeResult r) noexcept {
 
 enum class DecodeResult : uint8_t {
   kOk = 0,
-  kWrongFormat,  // extended id, remote, error or CAN FD frame
+  kWrongFormat,  // extended id, remote, error frame, or not the bus's format (FD+BRS / classic)
   kWrongId,      // not this message type
   kWrongNode,    // this message type, another node (or expected node invalid)
   kWrongLength,  // DLC differs from the protocol's
@@ -147,21 +151,45 @@ uint32_t heartbeat_id(uint8_t node) noexcept;
 
 // ---- Encode / decode ---------------------------------------------------------
 
-EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_sync(const SyncMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out) noexcept;
-EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out) noexcept;
+using wire::BusFormat;
+constexpr BusFormat kClassic = BusFormat::kClassic;
 
-DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out) noexcept;
-DecodeResult decode_sync(const CanFrame& f, SyncMsg* out) noexcept;
-DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out) noexcept;
-DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out) noexcept;
-DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out) noexcept;
-DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out) noexcept;
-DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out) noexcept;
+// The format a received frame is in (FD when it carries kFlagFd): what a
+// tool that reads any trace decodes it as.
+constexpr BusFormat format_of(const CanFrame& f) noexcept {
+  return (f.flags & CanFrame::kFlagFd) ? BusFormat::kFd : BusFormat::kClassic;
+}
+
+// A data frame with an 11-bit id in the bus's format (classic; or FD with
+// BRS): what a receiver of this protocol looks at. Anything else (error,
+// remote, 29-bit, the other format) it counts and drops.
+bool is_bus_frame(const CanFrame& f, BusFormat fmt) noexcept;
+
+EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out, BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_sync(const SyncMsg& in, CanFrame* out, BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out,
+                           BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out,
+                            BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out,
+                           BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out,
+                         BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out,
+                              BusFormat fmt = kClassic) noexcept;
+
+DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out, BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_sync(const CanFrame& f, SyncMsg* out, BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out,
+                           BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out,
+                            BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
+                           BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out,
+                         BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out,
+                              BusFormat fmt = kClassic) noexcept;
 
 // True if an NMT message addresses this node (its own id or 0 = all).
 constexpr bool nmt_addresses(const NmtMsg& m, uint8_t node) noexcept {

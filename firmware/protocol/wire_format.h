@@ -4,7 +4,8 @@
 // simulator and the tools read these names; the DBC (config/mrm.dbc) and
 // PROTOCOL.md's tables are generated from the same table (`mrm-wire-gen`).
 //
-// Classic CAN, 11-bit ids, all multi-byte fields little endian.
+// 11-bit ids, all multi-byte fields little endian; classic CAN or CAN FD
+// with BRS (BusFormat), the same bytes in both.
 // See firmware/protocol/PROTOCOL.md for the rationale.
 #pragma once
 
@@ -40,6 +41,14 @@ constexpr uint8_t kCommandDlc = message("COMMAND").dlc;
 constexpr uint8_t kStatusDlc = message("STATUS").dlc;
 constexpr uint8_t kEmcyDlc = message("EMCY").dlc;
 constexpr uint8_t kHeartbeatDlc = message("HEARTBEAT").dlc;
+// On a CAN FD bus (BusFormat::kFd): FD frames with BRS of these lengths.
+constexpr uint8_t kNmtFdDlc = message("NMT").fd_dlc;
+constexpr uint8_t kSyncFdDlc = message("SYNC").fd_dlc;
+constexpr uint8_t kSensorFdDlc = message("SENSOR").fd_dlc;
+constexpr uint8_t kCommandFdDlc = message("COMMAND").fd_dlc;
+constexpr uint8_t kStatusFdDlc = message("STATUS").fd_dlc;
+constexpr uint8_t kEmcyFdDlc = message("EMCY").fd_dlc;
+constexpr uint8_t kHeartbeatFdDlc = message("HEARTBEAT").fd_dlc;
 
 // ---- Cycle times (DBC GenMsgCycleTime) -------------------------------------
 constexpr uint16_t kControlCycleMs =

@@ -7,8 +7,16 @@
 // from what the table generates. To add a signal: add its row here, use it in
 // the codec (codec.h/.cc) and its test, run `mrm-wire-gen --write`.
 //
-// Classic CAN, 11-bit ids, every multi-byte field little endian (DBC @1),
-// bit numbering as the DBC's: bit b of byte k is start bit 8 k + b.
+// 11-bit ids, every multi-byte field little endian (DBC @1), bit numbering
+// as the DBC's: bit b of byte k is start bit 8 k + b. A bench runs its bus in
+// one of two formats (bench file `bus.format`, tools/common/bus_config.h):
+// classic CAN, or CAN FD, where every frame is an FD frame with bit-rate
+// switching (BRS) and length fd_dlc. The FD layouts keep the classic bytes
+// (the same signals at the same bits, the same E2E): on FD the load of a
+// frame is mostly its fixed cost at the arbitration rate (34 bits at 1 Mbit/s
+// against 2 us per data byte at 5 Mbit/s), so a frame is as short as its
+// signals allow and a joint sends one frame per direction per cycle; see
+// PROTOCOL.md, "Bus load", for the minimum this reaches.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +35,10 @@ enum class Values : uint8_t {
   kStatusPage,
   kEmcyCode,
 };
+
+// The format of a bench's bus (the frames' FDF and BRS bits, and which
+// length a decoder requires: dlc or fd_dlc).
+enum class BusFormat : uint8_t { kClassic, kFd };
 
 // Who sends a frame (DBC node names: MASTER, CTRL_J<n>, MODULE_J<n>).
 enum class Sender : uint8_t { kMaster, kController, kModule };
@@ -57,7 +69,8 @@ struct Message {
   const char* name;  // DBC message name (per node: NAME_J<n>)
   uint32_t base_id;  // COB-ID, + node id when per_node
   bool per_node;
-  uint8_t dlc;  // exact: a decoder rejects any other length
+  uint8_t dlc;     // exact: a decoder rejects any other length
+  uint8_t fd_dlc;  // the same on a CAN FD bus (a valid FD length: 0..8, 12, 16, ..., 64)
   Sender sender;
   uint16_t cycle_ms;  // 0 = event driven (DBC GenMsgCycleTime)
   bool e2e;           // CRC-8H2F + alive counter
@@ -162,28 +175,28 @@ template <size_t N>
 constexpr uint8_t count_of(const Signal (&)[N]) { return static_cast<uint8_t>(N); }
 
 inline constexpr Message kMessages[] = {
-  {"NMT", 0x000, false, 2, Sender::kMaster, 0, false, "master -> all",
+  {"NMT", 0x000, false, 2, 2, Sender::kMaster, 0, false, "master -> all",
    "NMT module control (CiA 301). Node 0 addresses all joints.",
    kNmtSignals, count_of(kNmtSignals)},
-  {"SYNC", 0x080, false, 4, Sender::kMaster, 1, false, "master -> all",
+  {"SYNC", 0x080, false, 4, 4, Sender::kMaster, 1, false, "master -> all",
    "Starts each control cycle. Counter is the 32-bit cycle index, bench time = Counter * 1 ms; "
    "wraps 4294967295 -> 0 (CANopen SYNC: 0 or 1 byte, 1..240).",
    kSyncSignals, count_of(kSyncSignals)},
-  {"SENSOR", 0x180, true, 8, Sender::kModule, 1, true,
+  {"SENSOR", 0x180, true, 8, 8, Sender::kModule, 1, true,
    "sensor board / simulated module -> joint controller",
    "sensor sample (TPDO1-style), answers SYNC Cycle. E2E protected.",
    kSensorSignals, count_of(kSensorSignals)},
-  {"COMMAND", 0x200, true, 5, Sender::kController, 1, true,
+  {"COMMAND", 0x200, true, 5, 5, Sender::kController, 1, true,
    "joint controller -> amplifier / simulated module",
    "motor torque command (RPDO1-style), answers SYNC Cycle. E2E protected.",
    kCommandSignals, count_of(kCommandSignals)},
-  {"STATUS", 0x280, true, 8, Sender::kController, 100, true, "joint -> all",
+  {"STATUS", 0x280, true, 8, 8, Sender::kController, 100, true, "joint -> all",
    "status, one page per frame, pages alternate. E2E protected.",
    kStatusSignals, count_of(kStatusSignals)},
-  {"EMCY", 0x080, true, 8, Sender::kController, 0, false, "joint -> all",
+  {"EMCY", 0x080, true, 8, 8, Sender::kController, 0, false, "joint -> all",
    "emergency (CiA 301 EMCY), event driven, not CRC protected.",
    kEmcySignals, count_of(kEmcySignals)},
-  {"HEARTBEAT", 0x700, true, 1, Sender::kController, 100, false, "joint -> all",
+  {"HEARTBEAT", 0x700, true, 1, 1, Sender::kController, 100, false, "joint -> all",
    "heartbeat (CiA 301).",
    kHeartbeatSignals, count_of(kHeartbeatSignals)},
 };
@@ -229,6 +242,11 @@ constexpr uint8_t byte_of(const char* msg, const char* sig) {
   return static_cast<uint8_t>(s.start_bit / 8);
 }
 
+// A frame's exact length on a bus of this format.
+constexpr uint8_t dlc_for(const Message& m, BusFormat f) {
+  return f == BusFormat::kFd ? m.fd_dlc : m.dlc;
+}
+
 // The mask of a bit field within its byte.
 constexpr uint8_t mask_of(const char* msg, const char* sig) {
   const Signal& s = signal(msg, sig);
@@ -239,8 +257,13 @@ constexpr uint8_t mask_of(const char* msg, const char* sig) {
 // The table is well formed: every signal inside its frame's DLC, no two
 // signals of the same page on the same bit, every raw range inside its width.
 constexpr bool pages_meet(int8_t a, int8_t b) { return a < 0 || b < 0 || a == b; }
+constexpr bool is_fd_length(uint8_t len) {
+  return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 ||
+         len == 64;
+}
 constexpr bool table_is_well_formed() {
   for (const Message& m : kMessages) {
+    if (m.dlc > 8 || !is_fd_length(m.fd_dlc) || m.fd_dlc < m.dlc) return false;
     for (uint8_t i = 0; i < m.signal_count; ++i) {
       const Signal& a = m.signals[i];
       if (a.start_bit + a.bits > 8 * m.dlc) return false;

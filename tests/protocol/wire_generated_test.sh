@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The committed config/mrm.dbc and PROTOCOL.md's wire tables are what the one
+# The committed config/mrm.dbc, config/mrm_fd.dbc and PROTOCOL.md's wire tables are what the one
 # wire table (firmware/protocol/wire_table.h, wire_values.h) generates; and the
 # check really fails, naming file and line, when either is edited by hand.
 #   wire_generated_test.sh MRM_WIRE_GEN SOURCE_DIR
@@ -14,7 +14,7 @@ check "the committed DBC and PROTOCOL.md match the table" '[ $rc -eq 0 ]'
 
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/config" "$tmp/firmware/protocol"
-cp "$src/config/mrm.dbc" "$tmp/config/"; cp "$src/firmware/protocol/PROTOCOL.md" "$tmp/firmware/protocol/"
+cp "$src/config/mrm.dbc" "$src/config/mrm_fd.dbc" "$tmp/config/"; cp "$src/firmware/protocol/PROTOCOL.md" "$tmp/firmware/protocol/"
 sed -i 's/ SG_ Cycle : 40|8@1+/ SG_ Cycle : 41|8@1+/' "$tmp/config/mrm.dbc"
 out=$("$gen" --check "$tmp" 2>&1); rc=$?
 echo "$out"
@@ -23,6 +23,10 @@ line=$(grep -n ' SG_ Cycle : 41|8' "$tmp/config/mrm.dbc" | head -1 | cut -d: -f1
 check "the message names the DBC and its line $line" 'grep -q "mrm.dbc:$line differs" <<<"$out"'
 
 cp "$src/config/mrm.dbc" "$tmp/config/"
+sed -i 's/^BA_ "VFrameFormat" BO_ 385 14;/BA_ "VFrameFormat" BO_ 385 0;/' "$tmp/config/mrm_fd.dbc"
+out=$("$gen" --check "$tmp" 2>&1); rc=$?
+check "a SENSOR_J1 marked classic in the FD DBC fails the check" '[ $rc -eq 1 ] && grep -q "mrm_fd.dbc:[0-9]* differs" <<<"$out"'
+cp "$src/config/mrm_fd.dbc" "$tmp/config/"
 sed -i 's/| 1 ms | CRC + alive |/| 2 ms | CRC + alive |/' "$tmp/firmware/protocol/PROTOCOL.md"
 out=$("$gen" --check "$tmp" 2>&1); rc=$?
 check "a hand-edited PROTOCOL.md table fails the check" '[ $rc -eq 1 ] && grep -q "PROTOCOL.md:[0-9]* differs" <<<"$out"'

@@ -191,6 +191,71 @@ void read_table(MapReader m, const ParamInfo<T>* (*table_of)(size_t*) noexcept, 
   read_table(std::move(m), t, n, out);
 }
 
+// The optional `bus:` section (sim_bus/bench_config.h, BusPlan).
+void read_bus(MapReader m, int joints, sim::BusPlan* out) {
+  const std::string format = m.str("format");
+  if (format == "classic") {
+    out->format = wire::BusFormat::kClassic;
+  } else if (format == "fd") {
+    out->format = wire::BusFormat::kFd;
+  } else {
+    fail(m.file(), m.key_path("format"), "'" + format + "' is not one of classic, fd");
+  }
+  out->bitrate_bps = m.num("bitrate_bps", 1e4, 1e6, "bit/s");
+  out->data_bitrate_bps = m.num("data_bitrate_bps", 1e4, 1.2e7, "bit/s");
+  if (out->format == wire::BusFormat::kFd && out->data_bitrate_bps < out->bitrate_bps) {
+    fail(m.file(), m.key_path("data_bitrate_bps"), "below bitrate_bps (the data phase is the fast one)");
+  }
+  out->load_limit = m.num("load_limit", 0.01, 1.0, "1");
+  out->buses.clear();
+  if (m.has("buses")) {
+    const YAML::Node list = m.get("buses");
+    if (!list.IsSequence() || list.size() == 0) {
+      fail(m.file(), m.key_path("buses"), "expected a list of {interface, joints}" + where(list));
+    }
+    std::vector<int> owner(static_cast<size_t>(joints) + 1, -1);
+    for (size_t k = 0; k < list.size(); ++k) {
+      const std::string bp = m.key_path("buses") + "[" + std::to_string(k) + "]";
+      MapReader b(m.file(), bp, list[k]);
+      sim::BusSegment seg;
+      seg.interface = b.str("interface");
+      if (seg.interface.empty() || seg.interface.size() > 15 ||
+          seg.interface.find_first_of("/ \t") != std::string::npos) {
+        fail(m.file(), bp + ".interface", "'" + seg.interface + "' is not an interface name");
+      }
+      for (const sim::BusSegment& other : out->buses) {
+        if (other.interface == seg.interface) {
+          fail(m.file(), bp + ".interface", seg.interface + " is listed twice");
+        }
+      }
+      const YAML::Node js = b.get("joints");
+      if (!js.IsSequence() || js.size() == 0) {
+        fail(m.file(), bp + ".joints", "expected a list of joint numbers" + where(js));
+      }
+      for (size_t i = 0; i < js.size(); ++i) {
+        const std::string jp = bp + ".joints[" + std::to_string(i) + "]";
+        const double v = number(m.file(), jp, js[i]);
+        if (v != std::floor(v) || v < 1 || v > joints) {
+          fail(m.file(), jp, "not a joint of this bench (1.." + std::to_string(joints) + ")");
+        }
+        const int j = static_cast<int>(v);
+        if (owner[j] >= 0) {
+          fail(m.file(), jp, "joint " + std::to_string(j) + " is already on bus " +
+                                 out->buses[static_cast<size_t>(owner[j])].interface);
+        }
+        owner[j] = static_cast<int>(out->buses.size());
+        seg.joints.push_back(j);
+      }
+      b.done();
+      out->buses.push_back(std::move(seg));
+    }
+    for (int j = 1; j <= joints; ++j) {
+      if (owner[j] < 0) fail(m.file(), m.key_path("buses"), "joint " + std::to_string(j) + " is on no bus");
+    }
+  }
+  m.done();
+}
+
 std::vector<control::SineTerm> read_trajectory(const std::string& file, const std::string& path,
                                                const YAML::Node& n) {
   if (!n.IsSequence()) fail(file, path, "expected a list of sine terms" + where(n));
@@ -433,6 +498,8 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
         static_cast<uint32_t>(bench.num("amplifier_watchdog_cycles", 1, 1e6, "cycles"));
     b.lockstep_timeout_s = bench.num("lockstep_timeout_s", 1e-3, 600, "s");
     bench.done();
+    const bool has_bus = top.has("bus");
+    const YAML::Node bus = has_bus ? top.get("bus") : YAML::Node();
 
     size_t safety_count = 0;
     const auto* safety_table = module::safety_param_table(&safety_count);
@@ -546,6 +613,7 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
       base.push_back(cp);
       origin.push_back(o);
     }
+    if (has_bus) read_bus(MapReader(path, "bus", bus), b.plant.n, &b.bus);
     read_conditions(conditions_file, base, origin, options.family_margins, &b);
     read_situations(situations_file, &b);
     for (const auto& [name, s] : b.situations) {

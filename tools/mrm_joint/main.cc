@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
   // kernel drops; drops that still happen are counted (SO_RXQ_OVFL).
   opts.rcvbuf_bytes = 4 << 20;
+  opts.fd_frames = bench.bus.format == mrm::wire::BusFormat::kFd;  // the bench's bus (bus.format)
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
   if (!port) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());

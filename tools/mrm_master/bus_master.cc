@@ -54,7 +54,7 @@ void BusMaster::event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a,
 void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
   if (!port_) return;
   CanFrame f;
-  if (!written(encode_nmt(NmtMsg{c, node}, &f))) return;
+  if (!written(encode_nmt(NmtMsg{c, node}, &f, opt_.format))) return;
   // A full queue is retried a few times: an NMT command must not get lost.
   for (int i = 0; i < 100; ++i) {
     const CanTxResult r = port_->send(f);
@@ -67,16 +67,14 @@ void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
 void BusMaster::send_nmt_all(NmtCommand c) noexcept { send_nmt(c, 0); }
 
 void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
-  if (f.flags &
-      (CanFrame::kFlagError | CanFrame::kFlagExtended | CanFrame::kFlagFd | CanFrame::kFlagRemote))
-    return;
+  if (!is_bus_frame(f, opt_.format)) return;
   const FrameKind k = classify(f.id);
   if (k.node < 1 || k.node > kMaxNodes) return;  // NMT, SYNC, unknown ids
   NodeState& n = nodes_[k.node - 1];
   switch (k.type) {
     case MessageType::kHeartbeat: {
       HeartbeatMsg m;
-      if (decode_heartbeat(f, k.node, &m) != DecodeResult::kOk) {
+      if (decode_heartbeat(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
         ++n.bad_frames;
         return;
       }
@@ -101,7 +99,7 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
     }
     case MessageType::kCommand: {
       CommandMsg m;
-      if (decode_command(f, k.node, &m) != DecodeResult::kOk) {
+      if (decode_command(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
         ++n.bad_frames;
         return;
       }
@@ -113,7 +111,7 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
     }
     case MessageType::kStatus: {
       StatusMsg m;
-      if (decode_status(f, k.node, &m) != DecodeResult::kOk) {
+      if (decode_status(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
         ++n.bad_frames;
         return;
       }
@@ -124,7 +122,7 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
     }
     case MessageType::kEmcy: {
       EmcyMsg m;
-      if (decode_emcy(f, k.node, &m) != DecodeResult::kOk) {
+      if (decode_emcy(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
         ++n.bad_frames;
         return;
       }

@@ -41,6 +41,7 @@ struct MasterOptions {
   int64_t start_timeout_ns = 2'000'000'000;  // NMT start -> operational heartbeat
   Policy on_lost = Policy::kPreopAll;
   Policy on_fault = Policy::kPreopAll;
+  BusFormat format = BusFormat::kClassic;  // the bench's bus (bus.format): frames sent and taken
 };
 
 // What the bus says about one node (heartbeat, STATUS, EMCY, COMMAND).

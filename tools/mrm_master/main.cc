@@ -41,8 +41,9 @@ using namespace mrm::master;
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
-std::unique_ptr<mrm::SocketCanPort> open_port(const std::string& iface) {
+std::unique_ptr<mrm::SocketCanPort> open_port(const std::string& iface, bool fd) {
   mrm::SocketCanOptions opts;
+  opts.fd_frames = fd;  // CAN FD frames (bench bus.format fd, or --fd)
   opts.rcvbuf_bytes = 4 << 20;  // bursts are queued, drops counted (SO_RXQ_OVFL)
   std::string error;
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
@@ -139,6 +140,7 @@ int cmd_run(const RunArgs& a) {
   }
   MasterOptions mo;
   mo.nodes = bench.plant.n;
+  mo.format = bench.bus.format;
   if (!parse_policy(a.on_lost.c_str(), &mo.on_lost) ||
       !parse_policy(a.on_fault.c_str(), &mo.on_fault)) {
     std::fprintf(stderr,
@@ -171,7 +173,7 @@ int cmd_run(const RunArgs& a) {
   }
   lo.cycles = run_s > 0 ? static_cast<uint64_t>(std::llround(run_s / bench.period_s)) : 0;
 
-  auto port = open_port(a.iface);
+  auto port = open_port(a.iface, mo.format == mrm::wire::BusFormat::kFd);
   if (!port) return 3;
   // The nodes' EMCY (0x081-0x0FF), COMMAND and STATUS (0x200-0x2FF) and
   // heartbeats (0x700-0x77F) only: the modules' SENSOR frames would cost a
@@ -268,13 +270,14 @@ int cmd_run(const RunArgs& a) {
   return rc;
 }
 
-int cmd_status(const std::string& iface, double seconds, bool watch) {
-  auto port = open_port(iface);
+int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
+  auto port = open_port(iface, fd);
   if (!port) return 3;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   MasterOptions mo;
   mo.nodes = 0;  // an observer: every node that speaks is shown
+  mo.format = fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic;
   BusMaster view(mo, nullptr, nullptr);
   mrm::MonotonicClock clock;
   const bool tty = watch && isatty(STDOUT_FILENO);
@@ -300,15 +303,16 @@ int cmd_status(const std::string& iface, double seconds, bool watch) {
   return 4;
 }
 
-int cmd_nmt(const std::string& iface, const std::string& what, int node) {
+int cmd_nmt(const std::string& iface, const std::string& what, int node, bool fd) {
   const mrm::NmtCommand c = what == "start"   ? mrm::NmtCommand::kStart
                             : what == "stop"  ? mrm::NmtCommand::kStop
                             : what == "preop" ? mrm::NmtCommand::kEnterPreOperational
                                               : mrm::NmtCommand::kResetNode;
-  auto port = open_port(iface);
+  auto port = open_port(iface, fd);
   if (!port) return 3;
   mrm::CanFrame f;
-  mrm::encode_nmt(mrm::NmtMsg{c, static_cast<uint8_t>(node)}, &f);
+  mrm::encode_nmt(mrm::NmtMsg{c, static_cast<uint8_t>(node)}, &f,
+                  fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic);
   if (port->send(f) != mrm::CanTxResult::kOk) {
     std::fprintf(stderr, "mrm-master nmt: %s refused the frame\n", iface.c_str());
     return 3;
@@ -364,13 +368,14 @@ int main(int argc, char** argv) {
 
   std::string s_iface = "can0";
   double s_seconds = 1.5;
-  bool s_watch = false;
+  bool s_watch = false, s_fd = false, n_fd = false;
   CLI::App* status = app.add_subcommand("status", "Listen and print every node's state.");
   status->add_option("--can", s_iface, "CAN interface")->capture_default_str();
   status->add_option("--seconds", s_seconds, "listen this long (heartbeats come every 100 ms)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   status->add_flag("--watch", s_watch, "a live table, redrawn twice a second, until Ctrl-C");
+  status->add_flag("--fd", s_fd, "the bus runs CAN FD (bench bus.format fd)");
 
   std::string n_iface = "can0", n_what;
   int n_node = 0;
@@ -380,8 +385,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"start", "stop", "preop", "reset"}));
   nmt->add_option("--node", n_node, "node id 1..63, 0 = all")->check(CLI::Range(0, 63));
+  nmt->add_flag("--fd", n_fd, "send it as a CAN FD frame (bench bus.format fd)");
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) return cmd_run(a);
-  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch);
-  return cmd_nmt(n_iface, n_what, n_node);
+  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch, s_fd);
+  return cmd_nmt(n_iface, n_what, n_node, n_fd);
 }

@@ -8,9 +8,9 @@ namespace mrm::master {
 
 namespace {
 
-bool send_sync(CanPort* port, uint32_t counter, MasterStats* st) noexcept {
+bool send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) noexcept {
   CanFrame f;
-  encode_sync(SyncMsg{counter}, &f);
+  encode_sync(SyncMsg{counter}, &f, fmt);
   for (int i = 0; i < 100; ++i) {  // a full vcan queue is transient
     const CanTxResult r = port->send(f);
     if (r == CanTxResult::kOk) {
@@ -70,7 +70,7 @@ LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
     if (stop->load(std::memory_order_relaxed)) return LoopEnd::kStopped;
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->open_cycle(cycle);
-    send_sync(port, cycle, st);
+    send_sync(port, cycle, m->options().format, st);
     receive_until(
         m, port, clock, clock->now_ns() + o.lockstep_timeout_ns,
         [&] { return m->all_commands() || stop->load(std::memory_order_relaxed); }, st);
@@ -110,7 +110,7 @@ LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
     ls.wake.add(woke - deadline);
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->open_cycle(cycle);
-    send_sync(port, cycle, st);
+    send_sync(port, cycle, m->options().format, st);
     // Drain what the last period brought (the nodes' answers to SYNC k-1).
     bool quiet = false;
     for (uint32_t i = 0; i < o.max_drain; ++i) {

@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
   // kernel drops; drops that still happen are counted (SO_RXQ_OVFL).
   opts.rcvbuf_bytes = 4 << 20;
+  opts.fd_frames = bench.bus.format == mrm::wire::BusFormat::kFd;
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
   if (!port) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
@@ -123,7 +124,7 @@ int main(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
   mrm::sim::SimulatedModules plant(bench, sit, seed);
   const int n = plant.joints();
-  mrm::sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  mrm::sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
   if (inject_joint > 0) {
     mrm::sim::SensorFaultInjection inj;
     inj.joint = inject_joint;
@@ -225,7 +226,7 @@ int main(int argc, char** argv) {
     }
     if (k == 0) {
       mrm::CanFrame f;
-      mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f);
+      mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f, bench.bus.format);
       if (!send_all(port.get(), f)) ++tx_fail;
     }
     endpoint.close_cycle(tau);
@@ -241,7 +242,7 @@ int main(int argc, char** argv) {
   // --modules-only the master does that).
   if (!modules_only) {
     mrm::CanFrame f;
-    mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f);
+    mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f, bench.bus.format);
     send_all(port.get(), f);
   }
   if (!csv.close(&error)) {

@@ -67,7 +67,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
   }
   sim::SimulatedModules plant(bench, sit, spec.seed ? spec.seed : sit.seed);
   const int n = plant.joints();
-  sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles);
+  sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
   LoggingPort port(f, &endpoint, spec);
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
@@ -107,7 +107,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
     }
     if (k == 0) {  // the bench master's NMT start, as sim_bus/lockstep_runner.cc
       CanFrame start;
-      encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start);
+      encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start, bench.bus.format);
       port.log(start);
       for (auto& j : joints) j->handle_frame(start);
     }

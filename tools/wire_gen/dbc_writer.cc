@@ -74,7 +74,8 @@ std::vector<Instance> instances() {
 
 }  // namespace
 
-std::string dbc_text() {
+std::string dbc_text(wire::BusFormat fmt) {
+  const bool fd = fmt == wire::BusFormat::kFd;
   std::string o;
   auto line = [&o](const std::string& s) {
     o += s;
@@ -95,18 +96,20 @@ std::string dbc_text() {
   line("");
   const std::vector<Instance> all = instances();
   for (const Instance& f : all) {
-    line(fmt::format("BO_ {} {}: {} {}", f.id(), f.name(), f.m->dlc,
+    line(fmt::format("BO_ {} {}: {} {}", f.id(), f.name(), wire::dlc_for(*f.m, fmt),
                      node_name(f.m->sender, f.node)));
     for (uint8_t i = 0; i < f.m->signal_count; ++i)
       line(signal_line(*f.m, f.m->signals[i], f.node));
     line("");
   }
   line(fmt::format(
-      "CM_ \"Modular robot manipulator joint bus, classic CAN 1 Mbit/s, 1 kHz SYNC. Generated "
+      "CM_ \"Modular robot manipulator joint bus, {}, 1 kHz SYNC. Generated "
       "by mrm-wire-gen (tools/wire_gen) from firmware/protocol/wire_table.h: do not edit. "
       "Joints 1..{} are written out; the pattern continues to node 63: EMCY 0x80+N, SENSOR "
       "0x180+N, COMMAND 0x200+N, STATUS 0x280+N, HEARTBEAT 0x700+N. See "
       "firmware/protocol/PROTOCOL.md.\";",
+      fd ? "CAN FD with bit-rate switching (bench bus.format fd, e.g. 1M/5M), every frame FD"
+         : "classic CAN 1 Mbit/s",
       kDbcNodes));
   line("CM_ BU_ MASTER \"SYNC producer and NMT master.\";");
   for (int n = 1; n <= kDbcNodes; ++n) {
@@ -121,7 +124,27 @@ std::string dbc_text() {
     }
   }
   line("BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 65535;");
+  if (fd) {
+    // Vector's FD attributes (CANdb++, cantools): the frame format and BRS per message.
+    line("BA_DEF_ \"BusType\" STRING ;");
+    line(
+        "BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\",\"reserved\","
+        "\"J1939PG\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\","
+        "\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"StandardCAN_FD\","
+        "\"ExtendedCAN_FD\";");
+    line("BA_DEF_ BO_ \"CANFD_BRS\" ENUM \"0\",\"1\";");
+  }
   line("BA_DEF_DEF_ \"GenMsgCycleTime\" 0;");
+  if (fd) {
+    line("BA_DEF_DEF_ \"BusType\" \"CAN\";");
+    line("BA_DEF_DEF_ \"VFrameFormat\" \"StandardCAN\";");
+    line("BA_DEF_DEF_ \"CANFD_BRS\" \"1\";");
+    line("BA_ \"BusType\" \"CAN FD\";");
+    for (const Instance& f : all) {
+      line(fmt::format("BA_ \"VFrameFormat\" BO_ {} 14;", f.id()));
+      line(fmt::format("BA_ \"CANFD_BRS\" BO_ {} 1;", f.id()));
+    }
+  }
   for (const Instance& f : all) {
     if (f.m->cycle_ms)
       line(fmt::format("BA_ \"GenMsgCycleTime\" BO_ {} {};", f.id(), f.m->cycle_ms));

@@ -1,13 +1,17 @@
-// Writes the DBC of the joint bus (config/mrm.dbc) from the wire table.
+// Writes the DBCs of the joint bus from the wire table: config/mrm.dbc
+// (classic CAN) and config/mrm_fd.dbc (the same frames as CAN FD with BRS,
+// lengths fd_dlc, Vector's VFrameFormat / CANFD_BRS attributes).
 #pragma once
 
 #include <string>
+
+#include "firmware/protocol/wire_table.h"
 
 namespace mrm::wire_gen {
 
 // Joints 1..kDbcNodes are written out; the pattern continues to node 63.
 constexpr int kDbcNodes = 6;
 
-std::string dbc_text();
+std::string dbc_text(wire::BusFormat fmt = wire::BusFormat::kClassic);
 
 }  // namespace mrm::wire_gen

@@ -56,23 +56,28 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Writes config/mrm.dbc and PROTOCOL.md's frame tables from the wire table "
       "(firmware/protocol/wire_table.h, wire_values.h)."};
-  bool dbc = false;
+  bool dbc = false, dbc_fd = false;
   std::string protocol, write_root, check_root;
   auto* g = app.add_option_group("what");
   g->add_flag("--dbc", dbc, "print the DBC on stdout");
+  g->add_flag("--dbc-fd", dbc_fd, "print the CAN FD DBC on stdout");
   g->add_option("--protocol", protocol,
                 "print this PROTOCOL.md with its wire-table blocks regenerated")
       ->check(CLI::ExistingFile);
-  g->add_option("--write", write_root,
-                "rewrite SRC/config/mrm.dbc and SRC/firmware/protocol/PROTOCOL.md")
+  g->add_option(
+       "--write", write_root,
+       "rewrite SRC/config/mrm.dbc, SRC/config/mrm_fd.dbc and SRC/firmware/protocol/PROTOCOL.md")
       ->check(CLI::ExistingDirectory);
   g->add_option("--check", check_root, "exit 1 if those files differ from what the table generates")
       ->check(CLI::ExistingDirectory);
   g->require_option(1);
   CLI11_PARSE(app, argc, argv);
 
-  if (dbc) {
-    std::fputs(mrm::wire_gen::dbc_text().c_str(), stdout);
+  if (dbc || dbc_fd) {
+    std::fputs(
+        mrm::wire_gen::dbc_text(dbc_fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic)
+            .c_str(),
+        stdout);
     return 0;
   }
   const std::string root = !write_root.empty() ? write_root : check_root;
@@ -91,8 +96,10 @@ int main(int argc, char** argv) {
     std::fputs(spliced.c_str(), stdout);
     return 0;
   }
-  const Target targets[] = {{root + "/config/mrm.dbc", mrm::wire_gen::dbc_text()},
-                            {doc_path, spliced}};
+  const Target targets[] = {
+      {root + "/config/mrm.dbc", mrm::wire_gen::dbc_text(mrm::wire::BusFormat::kClassic)},
+      {root + "/config/mrm_fd.dbc", mrm::wire_gen::dbc_text(mrm::wire::BusFormat::kFd)},
+      {doc_path, spliced}};
   int differ = 0;
   for (const Target& t : targets) {
     std::string have;
@@ -117,7 +124,8 @@ int main(int argc, char** argv) {
     }
   }
   if (differ == 0 && !check_root.empty()) {
-    std::printf("mrm-wire-gen: config/mrm.dbc and PROTOCOL.md match the wire table\n");
+    std::printf(
+        "mrm-wire-gen: config/mrm.dbc, config/mrm_fd.dbc and PROTOCOL.md match the wire table\n");
   }
   return differ ? 1 : 0;
 }

@@ -126,14 +126,15 @@ std::string frame_table(const Message& m) {
 
 std::string frames_table() {
   std::string o =
-      "| frame | COB-ID | DLC | from → to | period | E2E |\n| --- | --- | --- | --- | --- | --- "
-      "|\n";
+      "| frame | COB-ID | DLC | DLC on CAN FD (BRS) | from → to | period | E2E |\n| --- | --- | "
+      "--- | "
+      "--- | --- | --- | --- |\n";
   for (const Message& m : wire::kMessages) {
     std::string from_to = m.path;
     const size_t arrow = from_to.find("->");
     if (arrow != std::string::npos) from_to.replace(arrow, 2, "→");
-    o += fmt::format("| {} | {} | {} | {} | {} | {} |\n", m.name, id_text(m), m.dlc, from_to,
-                     m.cycle_ms ? fmt::format("{} ms", m.cycle_ms) : std::string("event"),
+    o += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", m.name, id_text(m), m.dlc, m.fd_dlc,
+                     from_to, m.cycle_ms ? fmt::format("{} ms", m.cycle_ms) : std::string("event"),
                      m.e2e ? "CRC + alive" : "no");
   }
   return o;
