@@ -32,7 +32,8 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
     m.alive = last_alive_[i] = sensor_alive_[i].next();
   }
   encode_sensor(static_cast<uint8_t>(i + 1), m, out, fmt_);
-  if (injecting && inject_.kind == SensorFaultInjection::kBadCrc) out->data[wire::kSensorCrcByte] ^= 0x5A;
+  if (injecting && inject_.kind == SensorFaultInjection::kBadCrc)
+    out->data[wire::kSensorCrcByte] ^= 0x5A;
   return true;
 }
 

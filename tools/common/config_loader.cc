@@ -204,7 +204,8 @@ void read_bus(MapReader m, int joints, sim::BusPlan* out) {
   out->bitrate_bps = m.num("bitrate_bps", 1e4, 1e6, "bit/s");
   out->data_bitrate_bps = m.num("data_bitrate_bps", 1e4, 1.2e7, "bit/s");
   if (out->format == wire::BusFormat::kFd && out->data_bitrate_bps < out->bitrate_bps) {
-    fail(m.file(), m.key_path("data_bitrate_bps"), "below bitrate_bps (the data phase is the fast one)");
+    fail(m.file(), m.key_path("data_bitrate_bps"),
+         "below bitrate_bps (the data phase is the fast one)");
   }
   out->load_limit = m.num("load_limit", 0.01, 1.0, "1");
   out->buses.clear();
@@ -240,8 +241,9 @@ void read_bus(MapReader m, int joints, sim::BusPlan* out) {
         }
         const int j = static_cast<int>(v);
         if (owner[j] >= 0) {
-          fail(m.file(), jp, "joint " + std::to_string(j) + " is already on bus " +
-                                 out->buses[static_cast<size_t>(owner[j])].interface);
+          fail(m.file(), jp,
+               "joint " + std::to_string(j) + " is already on bus " +
+                   out->buses[static_cast<size_t>(owner[j])].interface);
         }
         owner[j] = static_cast<int>(out->buses.size());
         seg.joints.push_back(j);
@@ -250,7 +252,8 @@ void read_bus(MapReader m, int joints, sim::BusPlan* out) {
       out->buses.push_back(std::move(seg));
     }
     for (int j = 1; j <= joints; ++j) {
-      if (owner[j] < 0) fail(m.file(), m.key_path("buses"), "joint " + std::to_string(j) + " is on no bus");
+      if (owner[j] < 0)
+        fail(m.file(), m.key_path("buses"), "joint " + std::to_string(j) + " is on no bus");
     }
   }
   m.done();

@@ -43,7 +43,7 @@ void on_signal(int) { g_stop.store(true); }
 
 std::unique_ptr<mrm::SocketCanPort> open_port(const std::string& iface, bool fd) {
   mrm::SocketCanOptions opts;
-  opts.fd_frames = fd;  // CAN FD frames (bench bus.format fd, or --fd)
+  opts.fd_frames = fd;          // CAN FD frames (bench bus.format fd, or --fd)
   opts.rcvbuf_bytes = 4 << 20;  // bursts are queued, drops counted (SO_RXQ_OVFL)
   std::string error;
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);

@@ -50,7 +50,8 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
     if (port->receive(&rx, std::min<int64_t>(left, 100'000'000)) != CanRxResult::kFrame) continue;
     const FrameKind k = classify(rx.frame.id);
     SyncMsg sync;
-    if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync, endpoint->format()) == DecodeResult::kOk) {
+    if (k.type == MessageType::kSync &&
+        decode_sync(rx.frame, &sync, endpoint->format()) == DecodeResult::kOk) {
       last_sync = clock->now_ns();
       ++run.syncs;
       if (open) {
