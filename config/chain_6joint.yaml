@@ -16,6 +16,12 @@ bench:
   amplifier_watchdog_cycles: 5    # simulated amplifier: no valid command for this many cycles -> zero torque
   lockstep_timeout_s: 2.0         # mrm-sim --lockstep: wait this long for a cycle's commands, then count a miss
 
+bus:                              # the arm's bus (sim_bus/bench_config.h, BusPlan; PROTOCOL.md "CAN FD")
+  format: fd                      # classic | fd: six joints at 1 kHz need CAN FD (classic carries 2 within 70 %)
+  bitrate_bps: 1000000            # nominal: arbitration phase
+  data_bitrate_bps: 5000000       # data phase, bit-rate switching
+  load_limit: 0.7                 # mrm-trace busload --config / mrm-lab --bus plan with this margin
+
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
   fallback_mode: 0                # 0 zero torque | 1 damping with a torque cap

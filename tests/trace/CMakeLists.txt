@@ -31,3 +31,10 @@ target_compile_definitions(bench_trace PRIVATE
   MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml"
   MRM_DEFAULT_DBC="${PROJECT_SOURCE_DIR}/config/mrm.dbc")
 set_target_properties(bench_trace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The bus planning of `mrm-trace busload --config` (tools/mrm_trace/busload.h).
+include(GoogleTest)
+add_executable(busload_plan_test busload_plan_test.cc)
+target_link_libraries(busload_plan_test PRIVATE mrm_trace mrm_config GTest::gtest_main)
+target_compile_definitions(busload_plan_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(busload_plan_test TEST_PREFIX "trace." DISCOVERY_TIMEOUT 30)

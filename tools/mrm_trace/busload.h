@@ -6,8 +6,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "firmware/ports/can_frame.h"
+#include "sim_bus/bench_config.h"
 
 namespace mrm::trace {
 
@@ -51,5 +54,37 @@ struct ConfigLoad {
 ConfigLoad config_load(const BusConfig& c, const BusRates& r) noexcept;
 // The largest joint count whose load stays <= limit (0 if not even one fits).
 int max_joints(BusConfig c, const BusRates& r, double limit) noexcept;
+
+// The bus time of one joint-cycle (its SENSOR and its COMMAND, as FD frames
+// with BRS) against two lower bounds for the same data: `two_frames`, the
+// same two frames (one per sender, which a cycle cannot do without) with a
+// data field exactly as long as the signals' bits (no byte padding); and
+// `bits_only`, the signals' bits at the data rate with no frame around them.
+struct JointCycleFd {
+  int sensor_bits = 0, command_bits = 0;  // the signals' bits, CRC and alive counter included
+  double layout_s = 0.0;
+  double two_frames_s = 0.0;
+  double bits_only_s = 0.0;
+};
+JointCycleFd joint_cycle_fd(const BusRates& r) noexcept;
+
+// A bench's bus plan (bench file `bus:`): per bus its joints and the load
+// they put on it as classic and as FD frames at the bench's rate and bit
+// rates; the most joints one bus carries within the load limit, for both.
+struct BusLoadRow {
+  std::string interface;  // "" when the bench names none (one bus, any interface)
+  int joints = 0;
+  ConfigLoad classic, fd;
+  bool fits = false;  // in the bench's own format, within the limit
+};
+struct BenchBusPlan {
+  BusRates rates;
+  double rate_hz = 1000.0, status_hz = 10.0, limit = 0.7;
+  wire::BusFormat format = wire::BusFormat::kClassic;
+  std::vector<BusLoadRow> buses;
+  int max_classic = 0, max_fd = 0;  // joints per bus within the limit
+  bool fits = false;                // every bus
+};
+BenchBusPlan plan_bench_bus(const sim::BenchConfig& bench);
 
 }  // namespace mrm::trace

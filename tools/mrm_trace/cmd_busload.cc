@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "firmware/protocol/codec.h"
+#include "tools/common/config_loader.h"
 #include "tools/mrm_trace/busload.h"
 #include "tools/mrm_trace/commands.h"
 #include "tools/mrm_trace/trace_input.h"
@@ -44,10 +45,65 @@ void print_config(const BusloadArgs& a, const BusRates& r) {
   }
 }
 
+// --config: the bench's buses, classic and FD, against its load limit.
+int print_bench_plan(const std::string& path) {
+  sim::BenchConfig bench;
+  std::string error;
+  if (!config::load_bench(path, &bench, &error)) {
+    std::fprintf(stderr, "mrm-trace busload: %s\n", error.c_str());
+    return 2;
+  }
+  const BenchBusPlan p = plan_bench_bus(bench);
+  const bool fd = p.format == wire::BusFormat::kFd;
+  std::printf(
+      "%s: %d joints at %.0f Hz (STATUS + HEARTBEAT at %.0f Hz), bus format %s, %.0f / %.0f "
+      "bit/s (nominal / FD data), load limit %.0f%%, worst-case stuffing\n",
+      path.c_str(), bench.plant.n, p.rate_hz, p.status_hz, fd ? "fd" : "classic",
+      p.rates.nominal_bps, p.rates.fd_data_bps, 100.0 * p.limit);
+  std::printf("  %-10s %6s %14s %9s %14s %9s\n", "bus", "joints", "classic us/cyc", "classic",
+              "FD us/cyc", "FD");
+  for (const BusLoadRow& b : p.buses) {
+    std::printf("  %-10s %6d %14.1f %8.1f%% %14.1f %8.1f%%  %s\n",
+                b.interface.empty() ? "(one bus)" : b.interface.c_str(), b.joints,
+                b.classic.seconds_per_cycle * 1e6, 100.0 * b.classic.load,
+                b.fd.seconds_per_cycle * 1e6, 100.0 * b.fd.load,
+                b.fits ? (fd ? "fits (fd)" : "fits (classic)")
+                       : (fd ? "DOES NOT FIT (fd)" : "DOES NOT FIT (classic)"));
+  }
+  std::printf(
+      "  => one bus carries at most %d joint(s) classic, %d joint(s) CAN FD at %.0f Hz "
+      "within %.0f%% load\n",
+      p.max_classic, p.max_fd, p.rate_hz, 100.0 * p.limit);
+  const JointCycleFd j = joint_cycle_fd(p.rates);
+  std::printf(
+      "  FD per joint-cycle (SENSOR %d + COMMAND %d signal bits): %.1f us; minimum for the "
+      "data: %.1f us as two frames with unpadded data fields (ratio %.3f), %.1f us as bare "
+      "bits at the data rate (ratio %.2f)\n",
+      j.sensor_bits, j.command_bits, j.layout_s * 1e6, j.two_frames_s * 1e6,
+      j.layout_s / j.two_frames_s, j.bits_only_s * 1e6, j.layout_s / j.bits_only_s);
+  if (!p.fits) {
+    for (const BusLoadRow& b : p.buses) {
+      if (b.fits) continue;
+      const double load = fd ? b.fd.load : b.classic.load;
+      const int most = fd ? p.max_fd : p.max_classic;
+      std::fprintf(stderr,
+                   "mrm-trace busload: WARNING: %s: bus %s: %d joints load it %.1f%% as %s "
+                   "frames, above the limit %.0f%% (at most %d per bus): %s\n",
+                   path.c_str(), b.interface.empty() ? "(one bus)" : b.interface.c_str(), b.joints,
+                   100.0 * load, fd ? "FD" : "classic", 100.0 * p.limit, most,
+                   !fd && b.joints <= p.max_fd ? "use bus.format fd"
+                                               : "spread the joints over more buses (bus.buses)");
+    }
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_busload(const BusloadArgs& a) {
   const BusRates r{a.bitrate, a.fd_data_bitrate};
+  if (!a.config.empty()) return print_bench_plan(a.config);
   if (a.file.empty()) {
     print_config(a, r);
     return 0;
@@ -79,8 +135,8 @@ int run_busload(const BusloadArgs& a) {
     }
     t_last = t;
     const double s = worst_case_bits(e.frame).seconds(r);
-    const bool plain = !(e.frame.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd |
-                                          CanFrame::kFlagError | CanFrame::kFlagRemote));
+    const bool plain =
+        !(e.frame.flags & (CanFrame::kFlagExtended | CanFrame::kFlagError | CanFrame::kFlagRemote));
     PerType& p = per[static_cast<int>(plain ? classify(e.frame.id).type : MessageType::kUnknown)];
     ++p.frames;
     p.seconds += s;

@@ -62,7 +62,8 @@ struct SynthArgs {
 int run_synth(const SynthArgs& a);
 
 struct BusloadArgs {
-  std::string file;  // "" = configuration only
+  std::string file;    // "" = configuration only
+  std::string config;  // a bench file: plan its buses (bus: section)
   double bitrate = 1e6, fd_data_bitrate = 5e6;
   int joints = 0;
   double rate_hz = 1000.0, limit = 0.7, status_hz = 10.0;

@@ -134,7 +134,13 @@ int main(int argc, char** argv) {
       "busload",
       "Bits on the wire and bus load (worst-case stuffing as canbusload) of a trace, or "
       "of a configuration, and the most joints a bus carries at a rate and load limit.");
-  busload->add_option("file", bl.file, "candump log (omit: configuration only)");
+  auto* bl_file = busload->add_option("file", bl.file, "candump log (omit: configuration only)");
+  busload
+      ->add_option("--config", bl.config,
+                   "plan this bench's buses (its bus: section): load per bus, classic and FD, "
+                   "at its rate and bit rates; exit 1 when a bus is above its load limit")
+      ->check(CLI::ExistingFile)
+      ->excludes(bl_file);
   busload->add_option("--bitrate", bl.bitrate, "nominal / arbitration bit rate [bit/s]")
       ->capture_default_str();
   busload->add_option("--fd-data-bitrate", bl.fd_data_bitrate, "CAN FD data-phase bit rate [bit/s]")
