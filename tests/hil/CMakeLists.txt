@@ -23,3 +23,9 @@ set_tests_properties(hil.candump_dbc PROPERTIES LABELS hil TIMEOUT 180)
 add_test(NAME hil.inject
          COMMAND bash ${_hil}/bus_inject.sh ${_bin} ${PROJECT_SOURCE_DIR} 6)
 set_tests_properties(hil.inject PROPERTIES LABELS hil TIMEOUT 240)
+# CAN FD: the 6-joint chain on one FD bus, bit-exact, its log against
+# config/mrm_fd.dbc and its load against the plan (about 60 s in UML).
+add_test(NAME hil.fd_chain6
+         COMMAND bash ${_hil}/bus_fd_chain.sh ${_bin} ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:check_log_against_dbc> 2)
+set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 300)

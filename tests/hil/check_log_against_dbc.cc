@@ -41,36 +41,36 @@ bool parse_expectation(const char* arg, bool exact, std::vector<Expectation>* ou
 }
 
 // The firmware's own verdict on a frame (CRC, length, field ranges).
-mrm::DecodeResult codec_check(const mrm::CanFrame& f) {
+mrm::DecodeResult codec_check(const mrm::CanFrame& f, mrm::BusFormat fmt) {
   const mrm::FrameKind k = mrm::classify(f.id);
   switch (k.type) {
     case mrm::MessageType::kNmt: {
       mrm::NmtMsg m;
-      return mrm::decode_nmt(f, &m);
+      return mrm::decode_nmt(f, &m, fmt);
     }
     case mrm::MessageType::kSync: {
       mrm::SyncMsg m;
-      return mrm::decode_sync(f, &m);
+      return mrm::decode_sync(f, &m, fmt);
     }
     case mrm::MessageType::kSensor: {
       mrm::SensorMsg m;
-      return mrm::decode_sensor(f, k.node, &m);
+      return mrm::decode_sensor(f, k.node, &m, fmt);
     }
     case mrm::MessageType::kCommand: {
       mrm::CommandMsg m;
-      return mrm::decode_command(f, k.node, &m);
+      return mrm::decode_command(f, k.node, &m, fmt);
     }
     case mrm::MessageType::kStatus: {
       mrm::StatusMsg m;
-      return mrm::decode_status(f, k.node, &m);
+      return mrm::decode_status(f, k.node, &m, fmt);
     }
     case mrm::MessageType::kEmcy: {
       mrm::EmcyMsg m;
-      return mrm::decode_emcy(f, k.node, &m);
+      return mrm::decode_emcy(f, k.node, &m, fmt);
     }
     case mrm::MessageType::kHeartbeat: {
       mrm::HeartbeatMsg m;
-      return mrm::decode_heartbeat(f, k.node, &m);
+      return mrm::decode_heartbeat(f, k.node, &m, fmt);
     }
     default:
       return mrm::DecodeResult::kWrongId;
@@ -134,14 +134,29 @@ int main(int argc, char** argv) {
       }
       ++failures;
     };
-    if (f.flags &
-        (mrm::CanFrame::kFlagError | mrm::CanFrame::kFlagRemote | mrm::CanFrame::kFlagFd)) {
-      bad("error / remote / CAN FD frame: the bench sends none");
+    if (f.flags & (mrm::CanFrame::kFlagError | mrm::CanFrame::kFlagRemote)) {
+      bad("error / remote frame: the bench sends none");
       continue;
     }
     const mrm::dbc::Message* m = db.db.message(f.id, f.flags & mrm::CanFrame::kFlagExtended);
     if (!m) {
       bad("id not in " + dbc_path);
+      continue;
+    }
+    // The DBC's frame format (config/mrm_fd.dbc: VFrameFormat 14 = StandardCAN_FD,
+    // CANFD_BRS 1) is the one the frame must have.
+    auto attr = [&](const char* name) {
+      const auto it = m->attributes.find(name);
+      return it == m->attributes.end() ? std::string() : it->second;
+    };
+    const bool want_fd = attr("VFrameFormat") == "14";
+    const bool want_brs = want_fd && attr("CANFD_BRS") == "1";
+    const bool is_fd = f.flags & mrm::CanFrame::kFlagFd, is_brs = f.flags & mrm::CanFrame::kFlagBrs;
+    if (is_fd != want_fd || is_brs != want_brs) {
+      bad(m->name + ": a " +
+          (is_fd ? (is_brs ? "CAN FD frame with BRS" : "CAN FD frame without BRS")
+                 : "classic frame") +
+          ", the DBC says " + (want_fd ? "CAN FD with BRS" : "classic"));
       continue;
     }
     if (f.len != m->dlc) {
@@ -159,7 +174,7 @@ int main(int argc, char** argv) {
       continue;
     }
     ++counts[m->name];
-    const mrm::DecodeResult r = codec_check(f);
+    const mrm::DecodeResult r = codec_check(f, mrm::format_of(f));
     if (r != mrm::DecodeResult::kOk) {
       ++codec_rejects;
       ++rejects[m->name + " " + mrm::to_string(r)];

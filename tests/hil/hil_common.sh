@@ -30,19 +30,20 @@ trap 'exit 130' INT TERM
 #   > 250 ms at load 10); mrm-joint then runs the cycle on held data (counted
 #   as held + late) and the run is no longer bit-exact. The in-process runner
 #   does not use these guards, so the comparison is fair.
+# Usage: make_shifted_config OUT_DIR [BENCH] (default config/bench_2joint.yaml).
 make_shifted_config() {
-  local out=$1
+  local out=$1 base=${2:-$SRC/config/bench_2joint.yaml}
   mkdir -p "$out"
   sed -e "s#conditions_file: .*#conditions_file: $SRC/config/conditions.yaml#" \
       -e "s#situations_file: .*#situations_file: $out/situations.yaml#" \
       -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 4.0#" \
       -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 10.0#" \
       -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 8.0#" \
-      "$SRC/config/bench_2joint.yaml" >"$out/bench.yaml"
+      "$base" >"$out/bench.yaml"
   grep -q 'sensor_deadline_s: 4.0' "$out/bench.yaml" &&
     grep -q 'sync_timeout_s: 10.0' "$out/bench.yaml" &&
     grep -q 'lockstep_timeout_s: 8.0' "$out/bench.yaml" ||
-    die "config/bench_2joint.yaml no longer has the keys make_shifted_config edits"
+    die "$base no longer has the keys make_shifted_config edits"
   sed -e 's/{start_s: 20, end_s: 28, amplitude_nm: 0.3/{start_s: 5.2, end_s: 13.2, amplitude_nm: 0.3/' \
       -e 's/{start_s: 30, end_s: 30,/{start_s: 5.5, end_s: 5.5,/' \
       -e 's/{start_s: 20, end_s: 59.6,/{start_s: 5.2, end_s: 59.6,/' \

@@ -1,6 +1,6 @@
-add_library(mrm_report STATIC metrics_report.cc bus_run.cc selection.cc)
+add_library(mrm_report STATIC metrics_report.cc bus_run.cc bus_check.cc selection.cc)
 target_include_directories(mrm_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_report PUBLIC mrm_sim mrm_config)
+target_link_libraries(mrm_report PUBLIC mrm_sim mrm_config mrm_trace)
 
 # mrm-lab sweep / check: many benches in parallel, the summary, its picture and
 # issue 8's acceptance criteria.

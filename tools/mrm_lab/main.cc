@@ -15,6 +15,7 @@
 
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
+#include "tools/mrm_lab/bus_check.h"
 #include "tools/mrm_lab/bus_run.h"
 #include "tools/mrm_lab/metrics_report.h"
 #include "tools/mrm_lab/selection.h"
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
   double duration = -1.0;
   uint64_t seed = 0;
   bool quiet = false, no_series = false;
-  std::string bus = "inproc";
+  std::string bus = "inproc", overload = "refuse";
   CLI::App* run = app.add_subcommand("run",
                                      "Run situations x controllers; write CSV time series, "
                                      "DIR/metrics.json and print a table.");
@@ -67,9 +68,15 @@ int main(int argc, char** argv) {
                   "output folder for <situation>_<controller>.csv and metrics.json")
       ->capture_default_str();
   run->add_option("--bus", bus,
-                  "inproc (in one process, the default) or a CAN interface such as "
-                  "vcan0 (needs mrm-sim, mrm-joint and mrm-master)")
+                  "inproc (in one process, the default) or the CAN interface(s) of the "
+                  "bench's bus(es), e.g. vcan0, or vcan0,vcan1 for a bench with two "
+                  "(bus.buses; needs mrm-sim, mrm-joint and mrm-master)")
       ->capture_default_str();
+  run->add_option("--overload", overload,
+                  "with --bus: a bench whose traffic is above its bus.load_limit on a bus "
+                  "(mrm-trace busload --config) is refused, or run with a warning")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"refuse", "warn"}));
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--no-series", no_series,
                 "metrics only: no <situation>_<controller>.csv (faster; in-process only)");
@@ -106,6 +113,18 @@ int main(int argc, char** argv) {
   if (no_series && bus != "inproc") {
     std::fprintf(stderr, "mrm-lab: --no-series: only with --bus inproc (a bus run writes CSV)\n");
     return 2;
+  }
+  std::vector<std::string> ifaces;
+  if (bus != "inproc") {
+    if (!mrm::lab::bench_interfaces(bench, bus, &ifaces, &error)) {
+      std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
+      return 2;
+    }
+    if (!mrm::lab::bus_load_allowed(
+            bench, config, ifaces,
+            overload == "warn" ? mrm::lab::Overload::kWarn : mrm::lab::Overload::kRefuse)) {
+      return 2;
+    }
   }
   std::vector<std::string> ctls;
   std::vector<mrm::control::ControllerKind> kinds;

@@ -118,6 +118,11 @@ int run_busload(const BusloadArgs& a) {
     double seconds = 0.0;
   } per[8];
   double total = 0.0, window_busy = 0.0, peak = 0.0;
+  // Per control cycle (from one SYNC to the next): the load of this traffic
+  // at the bench's rate, whatever the recorder's clock did (a lock-step run
+  // on vcan takes milliseconds of wall time per cycle).
+  uint64_t syncs = 0;
+  double cycle_busy = 0.0, cycle_total = 0.0, cycle_max = 0.0;
   int64_t t0 = 0, t_last = 0, window_start = 0;
   bool first = true;
   const int64_t window_ns = static_cast<int64_t>(a.window_s * 1e9);
@@ -137,9 +142,17 @@ int run_busload(const BusloadArgs& a) {
     const double s = worst_case_bits(e.frame).seconds(r);
     const bool plain =
         !(e.frame.flags & (CanFrame::kFlagExtended | CanFrame::kFlagError | CanFrame::kFlagRemote));
-    PerType& p = per[static_cast<int>(plain ? classify(e.frame.id).type : MessageType::kUnknown)];
+    const MessageType type = plain ? classify(e.frame.id).type : MessageType::kUnknown;
+    if (type == MessageType::kSync) {  // a control cycle starts: close the last one
+      if (syncs > 0) cycle_max = std::max(cycle_max, cycle_busy);
+      cycle_busy = 0.0;
+      ++syncs;
+    }
+    PerType& p = per[static_cast<int>(type)];
     ++p.frames;
     p.seconds += s;
+    cycle_busy += s;
+    if (syncs > 0) cycle_total += s;
     total += s;
     window_busy += s;
     ++frames;
@@ -163,6 +176,15 @@ int run_busload(const BusloadArgs& a) {
     std::printf("  average load %.2f%%, peak %.2f%% over %.0f ms windows (limit %.0f%%)\n",
                 100.0 * total / span, 100.0 * std::max(peak, 0.0), a.window_s * 1e3,
                 100.0 * a.limit);
+  }
+  if (syncs >= 2) {
+    // The last cycle may be cut short by the end of the recording: left out.
+    const double per_cycle = (cycle_total - cycle_busy) / static_cast<double>(syncs - 1);
+    std::printf(
+        "  per control cycle (SYNC to SYNC, %llu cycles): %.1f us of bus time on average, %.1f "
+        "us at most: load %.2f%% on average, %.2f%% at most at %.0f Hz\n",
+        static_cast<unsigned long long>(syncs - 1), per_cycle * 1e6, cycle_max * 1e6,
+        100.0 * per_cycle * a.rate_hz, 100.0 * cycle_max * a.rate_hz, a.rate_hz);
   }
   // A trace's time base is the recorder's clock: on vcan (no bit timing) the
   // frames arrive as fast as the processes send them, so this is the load the
