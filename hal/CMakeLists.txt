@@ -3,8 +3,9 @@ add_library(mrm_hal STATIC
   can_error.cc
   monotonic_clock.cc
   socketcan_port.cc
+  multi_can_port.cc
   rt_setup.cc
   sync_clock.cc
 )
 target_include_directories(mrm_hal PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_hal PUBLIC Threads::Threads)
+target_link_libraries(mrm_hal PUBLIC mrm_protocol Threads::Threads)

@@ -122,7 +122,8 @@ std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
   a["sim"] = {{"late", e.late},         {"rejected", e.rejected},
               {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},
               {"lockstep_timeouts", 0}, {"tx_fail", 0},
-              {"rx_overflow", 0}};
+              {"rx_overflow", 0},       {"sync_mismatches", 0},
+              {"sync_overflows", 0}};  // several buses: hal/multi_can_port.h
   // The bus master's counts (mrm-master on a bus; the runner is its own master).
   a["master"] = {{"lockstep_timeouts", 0}, {"sync_tx_failures", 0}, {"nmt_tx_failures", 0}};
   return a;

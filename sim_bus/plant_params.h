@@ -49,7 +49,7 @@
 
 namespace mrm::sim {
 
-constexpr int kMaxJoints = 8;
+constexpr int kMaxJoints = 16;
 
 struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
   MRM_TRUE_FRICTION_PARAMS(MRM_PARAM_MEMBER)

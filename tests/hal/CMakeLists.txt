@@ -1,6 +1,7 @@
 # Unit tests of hal/: need no CAN in the kernel (the SocketCAN part checks the errno-97
 # message there, or real frames where AF_CAN works).
 add_executable(test_hal
+  multi_can_port_test.cc
   can_error_test.cc
   inproc_bus_test.cc
   monotonic_clock_test.cc

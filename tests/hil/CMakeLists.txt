@@ -29,3 +29,8 @@ add_test(NAME hil.fd_chain6
          COMMAND bash ${_hil}/bus_fd_chain.sh ${_bin} ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:check_log_against_dbc> 2)
 set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 300)
+# Several buses: 12 joints on two CAN FD buses, one SYNC clock, bit-exact;
+# the same arm on one bus refused.
+add_test(NAME hil.fd_two_buses12
+         COMMAND bash ${_hil}/bus_two_fd_buses.sh ${_bin} ${PROJECT_SOURCE_DIR} 1)
+set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 400)

@@ -22,17 +22,7 @@ start=$SECONDS
   { cat "$HIL_TMP/run.txt"; die "FD bus run failed"; }
 note "6 joints on one CAN FD bus: ${DUR} s simulated in $((SECONDS - start)) s wall"
 grep WARNING "$HIL_TMP/run.txt" && die "the bus run reported anomalies"
-csv=delighting_adrc.csv
-rows=$(($(wc -l <"$HIL_TMP/inproc/$csv") - 1))
-[[ $rows -eq $((DUR * 1000)) ]] || die "in-process CSV has $rows rows, expected $((DUR * 1000))"
-if ! cmp "$HIL_TMP/inproc/$csv" "$HIL_TMP/run/$csv"; then
-  diff "$HIL_TMP/inproc/$csv" "$HIL_TMP/run/$csv" | head -n 4
-  die "$csv differs between in-process and the FD bus run"
-fi
-metrics_values "$HIL_TMP/inproc/metrics.json" >"$HIL_TMP/m_inproc.json"
-metrics_values "$HIL_TMP/run/metrics.json" >"$HIL_TMP/m_bus.json"
-diff "$HIL_TMP/m_inproc.json" "$HIL_TMP/m_bus.json" || die "metrics values differ"
-note "CSV and metrics identical: $rows cycles, 6 joints"
+same_as_inproc "$HIL_TMP/inproc" "$HIL_TMP/run" delighting_adrc.csv $((DUR * 1000)) 6
 
 logs=("$HIL_TMP"/candump-*.log)
 [[ -f ${logs[0]} ]] || die "candump -l wrote no log"

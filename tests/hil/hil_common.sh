@@ -62,3 +62,21 @@ make_shifted_config() {
 metrics_values() {
   jq -S 'map(del(.realtime_factor, .wall_s, .bus, .eso_disturbance_corr))' "$1"
 }
+
+# The bus run's CSV and metrics equal the in-process run's: same_as_inproc
+# INPROC_DIR BUS_DIR CSV ROWS JOINTS (dies naming the first difference).
+same_as_inproc() {
+  local a=$1 b=$2 csv=$3 want_rows=$4 joints=$5 rows
+  rows=$(($(wc -l <"$a/$csv") - 1))
+  [[ $rows -eq $want_rows ]] || die "in-process CSV has $rows rows, expected $want_rows"
+  [[ $(head -n 1 "$a/$csv" | tr ',' '\n' | grep -c '^q_des') -eq $joints ]] ||
+    die "the CSV does not have $joints joints"
+  if ! cmp "$a/$csv" "$b/$csv"; then
+    diff "$a/$csv" "$b/$csv" | head -n 4
+    die "$csv differs between the in-process and the bus run"
+  fi
+  metrics_values "$a/metrics.json" >"$HIL_TMP/m_inproc.json"
+  metrics_values "$b/metrics.json" >"$HIL_TMP/m_bus.json"
+  diff "$HIL_TMP/m_inproc.json" "$HIL_TMP/m_bus.json" || die "metrics values differ"
+  note "CSV and metrics identical: $rows cycles, $joints joints"
+}

@@ -202,6 +202,17 @@ bool run_on_bus(const BusRunSpec& spec, sim::RunResult* result, std::string* err
 }
 
 bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::string* error) {
+  if (spec.ifaces.empty() ||
+      (!spec.joint_bus.empty() && spec.joint_bus.size() != static_cast<size_t>(spec.joints))) {
+    *error = "no interface for every joint";
+    return false;
+  }
+  for (int b : spec.joint_bus) {
+    if (b < 0 || static_cast<size_t>(b) >= spec.ifaces.size()) {
+      *error = "a joint on a bus with no interface";
+      return false;
+    }
+  }
   const std::string tag = spec.situation + "_" + spec.controller;
   const std::string work = spec.out_dir + "/.bus_" + tag;
   std::error_code ec;
@@ -213,27 +224,39 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   // replay each joint when a run differs; MRM_LAB_CANDUMP=0 turns it off.
   const char* want_dump = std::getenv("MRM_LAB_CANDUMP");
   const bool record = !(want_dump && std::string(want_dump) == "0");
-  const std::string bus_log = work + "/bus.log";
-  pid_t recorder = -1, master = -1;
+  // One recording per bus: bus.log (the first), bus2.log, ...
+  std::string all_ifaces;
+  for (const std::string& i : spec.ifaces) all_ifaces += (all_ifaces.empty() ? "" : ",") + i;
+  std::vector<std::string> bus_logs;
+  for (size_t b = 0; b < spec.ifaces.size(); ++b)
+    bus_logs.push_back(work + (b == 0 ? "/bus.log" : "/bus" + std::to_string(b + 1) + ".log"));
+  const std::string bus_log = bus_logs.empty() ? work + "/bus.log" : bus_logs[0];
+  std::vector<pid_t> recorders;
+  pid_t master = -1;
   auto cleanup = [&] {
     stop(master);
     for (pid_t p : joints) stop(p);
-    stop(recorder);
+    for (pid_t p : recorders) stop(p);
   };
-  if (record) {
-    recorder = spawn({spec.bin_dir + "/mrm-trace", "record", "--can", spec.iface, "--out", bus_log},
-                     work + "/record.log");
+  for (size_t b = 0; record && b < spec.ifaces.size(); ++b) {
+    const std::string rlog = work + "/record" + (b ? std::to_string(b + 1) : "") + ".log";
+    const pid_t recorder = spawn(
+        {spec.bin_dir + "/mrm-trace", "record", "--can", spec.ifaces[b], "--out", bus_logs[b]},
+        rlog);
     if (recorder < 0) {
+      cleanup();
       *error = std::string("cannot start mrm-trace record: fork: ") + std::strerror(errno);
       return false;
     }
+    recorders.push_back(recorder);
     // It opens its socket before it creates the file: wait for that, so the
     // recording starts before the first frame of the run.
-    for (int i = 0; i < 500 && !fs::exists(bus_log + ".tmp"); ++i) {
+    for (int i = 0; i < 500 && !fs::exists(bus_logs[b] + ".tmp"); ++i) {
       int st = 0;
       if (waitpid(recorder, &st, WNOHANG) == recorder) {
-        recorder = -1;
-        *error = "mrm-trace record exited at once:" + tail(work + "/record.log");
+        recorders.pop_back();
+        cleanup();
+        *error = "mrm-trace record exited at once:" + tail(rlog);
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -246,7 +269,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim",
                                        "--modules-only",
                                        "--can",
-                                       spec.iface,
+                                       all_ifaces,
                                        "--config",
                                        spec.config_path,
                                        "--situation",
@@ -262,7 +285,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
                                           "run",
                                           "--lockstep",
                                           "--can",
-                                          spec.iface,
+                                          all_ifaces,
                                           "--config",
                                           spec.config_path,
                                           "--situation",
@@ -303,9 +326,10 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     const std::string log = work + "/joint" + std::to_string(i) + ".csv";
     logs.push_back(log);
     joints.push_back(spawn(
-        {spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can", spec.iface, "--config",
-         spec.config_path, "--situation", spec.situation, "--controller", spec.controller, "--log",
-         log, "--stats", work + "/joint" + std::to_string(i) + ".json"},
+        {spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can",
+         spec.ifaces[spec.joint_bus.empty() ? 0 : static_cast<size_t>(spec.joint_bus[i - 1])],
+         "--config", spec.config_path, "--situation", spec.situation, "--controller",
+         spec.controller, "--log", log, "--stats", work + "/joint" + std::to_string(i) + ".json"},
         work + "/joint" + std::to_string(i) + ".log"));
   }
   for (pid_t p : joints) {
@@ -426,7 +450,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     } else {
       take_anomalies("sim", j,
                      {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts",
-                      "tx_fail", "rx_overflow"},
+                      "tx_fail", "rx_overflow", "sync_mismatches", "sync_overflows"},
                      &result->anomalies["sim"], &result->warnings);
     }
   }
@@ -443,18 +467,19 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
                                    ", not running");
     }
   }
-  if (record) {
+  for (size_t b = 0; record && b < spec.ifaces.size(); ++b) {
     // "mrm-trace record: N frames to F (D dropped by the kernel)"
-    const std::string rl = read_text(work + "/record.log");
+    const std::string rlog = work + "/record" + (b ? std::to_string(b + 1) : "") + ".log";
+    const std::string rl = read_text(rlog);
     unsigned long long frames = 0, dropped = 0;
     const size_t at = rl.find("mrm-trace record: ");
-    if (at == std::string::npos || !fs::exists(bus_log) ||
+    if (at == std::string::npos || !fs::exists(bus_logs[b]) ||
         std::sscanf(rl.c_str() + at, "mrm-trace record: %llu frames to %*s (%llu dropped", &frames,
                     &dropped) != 2) {
-      result->warnings.push_back("the bus recording failed:" + tail(work + "/record.log"));
+      result->warnings.push_back("the recording of " + spec.ifaces[b] + " failed:" + tail(rlog));
     } else if (dropped) {
-      result->warnings.push_back("the bus recording lost " + std::to_string(dropped) +
-                                 " frames (kernel drops)");
+      result->warnings.push_back("the recording of " + spec.ifaces[b] + " lost " +
+                                 std::to_string(dropped) + " frames (kernel drops)");
     }
   }
   // The in-process run of the same bench (a fraction of a second): the bus

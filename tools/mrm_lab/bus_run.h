@@ -1,6 +1,6 @@
 // mrm-lab's bus path: the whole bench as real processes on a CAN interface.
 // Starts mrm-sim (--modules-only), one mrm-joint per joint and mrm-master
-// (lock-step) on IFACE, waits for the run,
+// (lock-step) on the bench's interface(s), records each bus, waits for the run,
 // stops every process it started (also on failure or Ctrl-C), and leaves the
 // same <situation>_<controller>.csv in the output folder as the in-process
 // path, with the ESO estimate x3 taken from the joints' own telemetry.
@@ -8,13 +8,18 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::lab {
 
 struct BusRunSpec {
-  std::string iface;
+  // One interface per bus of the bench (bench file bus.buses, in order), and
+  // the bus of each joint (0-based): mrm-sim and mrm-master get them all,
+  // each mrm-joint its own. One bus: every joint_bus entry 0 (or empty).
+  std::vector<std::string> ifaces;
+  std::vector<int> joint_bus;
   std::string config_path;
   std::string situation;
   std::string controller;

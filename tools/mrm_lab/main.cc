@@ -162,7 +162,12 @@ int main(int argc, char** argv) {
         r = mrm::sim::run_lockstep(spec);
       } else {
         mrm::lab::BusRunSpec b;
-        b.iface = bus;
+        b.ifaces = ifaces;
+        b.joint_bus.assign(static_cast<size_t>(bench.plant.n), 0);
+        for (size_t i = 0; i < bench.bus.buses.size(); ++i) {
+          for (int j : bench.bus.buses[i].joints)
+            b.joint_bus[static_cast<size_t>(j - 1)] = static_cast<int>(i);
+        }
         b.config_path = config;
         b.situation = s;
         b.controller = mrm::control::to_string(k);

@@ -28,6 +28,7 @@
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
+#include "tools/common/arm_ports.h"
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
 #include "tools/mrm_master/bus_master.h"
@@ -121,7 +122,7 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
 }
 
 struct RunArgs {
-  std::string iface = "can0", config, situation, stats;
+  std::string iface, config, situation, stats;  // iface "": the bench's buses, else can0
   bool realtime = false, lockstep = true, quiet = false;
   double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 2;
   std::string on_lost = "preop-all", on_fault = "preop-all";
@@ -173,8 +174,21 @@ int cmd_run(const RunArgs& a) {
   }
   lo.cycles = run_s > 0 ? static_cast<uint64_t>(std::llround(run_s / bench.period_s)) : 0;
 
-  auto port = open_port(a.iface, mo.format == mrm::wire::BusFormat::kFd);
-  if (!port) return 3;
+  // The bench's bus(es): one interface, or one per bus of bus.buses (--can
+  // vcan0,vcan1); SYNC goes out on every bus from this one loop's clock.
+  mrm::config::ArmPorts arm;
+  {
+    mrm::SocketCanOptions opts;
+    opts.rcvbuf_bytes = 4 << 20;  // bursts are queued, drops counted (SO_RXQ_OVFL)
+    const std::string can = a.iface.empty() && bench.bus.buses.empty() ? "can0" : a.iface;
+    if (!mrm::config::open_arm_ports(bench, can, opts, &arm, &error)) {
+      std::fprintf(stderr, "mrm-master: %s\n", error.c_str());
+      return 3;
+    }
+  }
+  mrm::CanPort* const port = arm.port;
+  std::string ifaces;
+  for (const std::string& n : arm.interfaces) ifaces += (ifaces.empty() ? "" : ",") + n;
   // The nodes' EMCY (0x081-0x0FF), COMMAND and STATUS (0x200-0x2FF) and
   // heartbeats (0x700-0x77F) only: the modules' SENSOR frames would cost a
   // wake-up each.
@@ -182,7 +196,7 @@ int cmd_run(const RunArgs& a) {
                                     {mrm::wire::kCommandBase, 0x700, false},
                                     {mrm::wire::kHeartbeatBase, 0x780, false}};
   if (!port->set_filters(filters, 3)) {
-    std::fprintf(stderr, "mrm-master: cannot set CAN filters on %s\n", a.iface.c_str());
+    std::fprintf(stderr, "mrm-master: cannot set CAN filters on %s\n", ifaces.c_str());
     return 3;
   }
   // Signals go to the signal thread only; the loop never sees one.
@@ -226,16 +240,15 @@ int cmd_run(const RunArgs& a) {
     std::fprintf(stderr,
                  "mrm-master: %s on %s, %d nodes, period %.0f us, %s, node timeout %.2f s, "
                  "on lost node %s, on fault %s\n",
-                 config.c_str(), a.iface.c_str(), mo.nodes, bench.period_s * 1e6,
+                 config.c_str(), ifaces.c_str(), mo.nodes, bench.period_s * 1e6,
                  a.realtime ? "real time" : "lock-step", node_timeout, to_string(mo.on_lost),
                  to_string(mo.on_fault));
   }
   mrm::MonotonicClock clock;
-  BusMaster master(mo, port.get(), &events);
+  BusMaster master(mo, port, &events);
   MasterStats stats;
-  const LoopEnd end = a.realtime
-                          ? run_realtime_master(&master, port.get(), &clock, lo, &g_stop, &stats)
-                          : run_lockstep_master(&master, port.get(), &clock, lo, &g_stop, &stats);
+  const LoopEnd end = a.realtime ? run_realtime_master(&master, port, &clock, lo, &g_stop, &stats)
+                                 : run_lockstep_master(&master, port, &clock, lo, &g_stop, &stats);
   // Leaving (done, stopped or halted): every node pre-operational, amplifiers off.
   if (end != LoopEnd::kBootTimeout) master.send_nmt_all(mrm::NmtCommand::kEnterPreOperational);
   finish();
@@ -247,7 +260,7 @@ int cmd_run(const RunArgs& a) {
     for (int id = 1; id <= mo.nodes; ++id) {
       if (!master.node(id).heartbeat)
         std::fprintf(stderr, "mrm-master: node %d sent no heartbeat within %.1f s on %s\n", id,
-                     a.boot_timeout, a.iface.c_str());
+                     a.boot_timeout, ifaces.c_str());
     }
     rc = 4;
   } else if (master.phase() == Phase::kHalted) {
@@ -330,7 +343,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   RunArgs a;
   CLI::App* run = app.add_subcommand("run", "Be the arm's master until stopped (or --duration).");
-  run->add_option("--can", a.iface, "CAN interface")->capture_default_str();
+  run->add_option("--can", a.iface,
+                  "CAN interface, or one per bus of the bench (bus.buses), e.g. vcan0,vcan1 "
+                  "(default: the bench's bus.buses interfaces, else can0)");
   run->add_option("--config", a.config, "bench file (its joints are the nodes 1..N)")
       ->check(CLI::ExistingFile);
   auto* ls = run->add_flag("--lockstep", a.lockstep,

@@ -23,6 +23,7 @@
 #include "sim_bus/metrics.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
+#include "tools/common/arm_ports.h"
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
 #include "tools/mrm_lab/metrics_report.h"
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   int inject_joint = 0;
   uint32_t inject_from = 0, inject_cycles = 0;
   std::string inject_kind = "crc";
-  app.add_option("--can", iface, "CAN interface")->capture_default_str();
+  app.add_option("--can", iface, "CAN interface, or one per bus of the bench: vcan0,vcan1")
+      ->capture_default_str();
   app.add_option("--config", config, "bench file (YAML)")
       ->capture_default_str()
       ->check(CLI::ExistingFile);
@@ -113,12 +115,14 @@ int main(int argc, char** argv) {
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
   // kernel drops; drops that still happen are counted (SO_RXQ_OVFL).
   opts.rcvbuf_bytes = 4 << 20;
-  opts.fd_frames = bench.bus.format == mrm::wire::BusFormat::kFd;
-  auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
-  if (!port) {
+  // The bench's bus(es): --can vcan0,vcan1 names one interface per bus
+  // (bus.buses); the format (classic / FD) is the bench's.
+  mrm::config::ArmPorts arm;
+  if (!mrm::config::open_arm_ports(bench, iface, opts, &arm, &error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 3;
   }
+  mrm::CanPort* const port = arm.port;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -187,7 +191,7 @@ int main(int argc, char** argv) {
   bool master_silent = false;
   if (modules_only) {
     const mrm::sim::ModulesRun m =
-        mrm::sim::run_modules_only(port.get(), &clock, &plant, &endpoint, &metrics, &csv, cycles,
+        mrm::sim::run_modules_only(port, &clock, &plant, &endpoint, &metrics, &csv, cycles,
                                    static_cast<int64_t>(wait_master_s * 1e9), &g_stop, !quiet);
     k = m.cycles;
     tx_fail = m.tx_fail;
@@ -196,12 +200,11 @@ int main(int argc, char** argv) {
   }
   for (; !modules_only && k < cycles && !g_stop.load(); ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
-    if (!send_all(port.get(), endpoint.sync_frame(cycle))) ++tx_fail;
+    if (!send_all(port, endpoint.sync_frame(cycle))) ++tx_fail;
     for (int i = 0; i < n; ++i) {
       const mrm::sim::SensorReading& s = plant.reading(i);
       mrm::CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
-          !send_all(port.get(), f))
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) && !send_all(port, f))
         ++tx_fail;
     }
     next_deadline += period_ns;
@@ -227,7 +230,7 @@ int main(int argc, char** argv) {
     if (k == 0) {
       mrm::CanFrame f;
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f, bench.bus.format);
-      if (!send_all(port.get(), f)) ++tx_fail;
+      if (!send_all(port, f)) ++tx_fail;
     }
     endpoint.close_cycle(tau);
     plant.apply(tau, nullptr, &rec);
@@ -243,7 +246,7 @@ int main(int argc, char** argv) {
   if (!modules_only) {
     mrm::CanFrame f;
     mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f, bench.bus.format);
-    send_all(port.get(), f);
+    send_all(port, f);
   }
   if (!csv.close(&error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
@@ -260,7 +263,7 @@ int main(int argc, char** argv) {
   r.realtime_factor = r.wall_s > 0 ? r.simulated_s / r.wall_s : 0;
   r.endpoint = endpoint.counters();
   mrm::lab::RunContext ctx;
-  ctx.bus = iface;
+  ctx.bus = iface.empty() ? arm.interfaces[0] : iface;
   ctx.bench = &bench;
   if (!mrm::lab::write_metrics_json(out_dir + "/metrics.json", {r}, ctx, &error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
@@ -298,6 +301,10 @@ int main(int argc, char** argv) {
                         {"tx_fail", tx_fail},
                         {"rx_overflow", pc.rx_overflow},
                         {"bus_off", pc.bus_off},
+                        // Several buses: SYNC / NMT copies that differed between them, or
+                        // that one bus ran too far ahead to hold (hal/multi_can_port.h).
+                        {"sync_mismatches", arm.multi ? arm.multi->broadcast_mismatches() : 0},
+                        {"sync_overflows", arm.multi ? arm.multi->broadcast_overflows() : 0},
                         {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
