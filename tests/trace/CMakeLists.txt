@@ -38,3 +38,6 @@ add_executable(busload_plan_test busload_plan_test.cc)
 target_link_libraries(busload_plan_test PRIVATE mrm_trace mrm_config GTest::gtest_main)
 target_compile_definitions(busload_plan_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(busload_plan_test TEST_PREFIX "trace." DISCOVERY_TIMEOUT 30)
+add_test(NAME trace.fd_trace
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fd_trace_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
+set_tests_properties(trace.fd_trace PROPERTIES TIMEOUT 120)

@@ -112,7 +112,7 @@ AnalyzeResult analyze(std::string_view log_text, const AnalyzeSpec& spec) {
     switch (k.type) {
       case MessageType::kSync: {
         SyncMsg s;
-        if (decode_sync(f, &s) != DecodeResult::kOk) return;
+        if (decode_sync(f, &s, format_of(f)) != DecodeResult::kOk) return;
         close_cycle();
         counter = s.counter;
         open = true;
@@ -121,7 +121,7 @@ AnalyzeResult analyze(std::string_view log_text, const AnalyzeSpec& spec) {
       case MessageType::kSensor: {
         if (i >= n) return;
         SensorMsg s;
-        if (decode_sensor(f, k.node, &s) != DecodeResult::kOk) {
+        if (decode_sensor(f, k.node, &s, format_of(f)) != DecodeResult::kOk) {
           ++res.counts[i].invalid;
           return;
         }
@@ -136,7 +136,7 @@ AnalyzeResult analyze(std::string_view log_text, const AnalyzeSpec& spec) {
       case MessageType::kCommand: {
         if (i >= n) return;
         CommandMsg c;
-        if (decode_command(f, k.node, &c) != DecodeResult::kOk) {
+        if (decode_command(f, k.node, &c, format_of(f)) != DecodeResult::kOk) {
           ++res.counts[i].invalid;
           return;
         }

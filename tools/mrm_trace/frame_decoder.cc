@@ -124,8 +124,8 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
     t.add("ERROR FRAME class=0x%08X", static_cast<unsigned>(f.id));
     return v;
   }
-  const bool foreign =
-      f.flags & (CanFrame::kFlagExtended | CanFrame::kFlagFd | CanFrame::kFlagRemote);
+  // Frames of the protocol come in either format (classic, or CAN FD with BRS).
+  const bool foreign = !is_bus_frame(f, BusFormat::kClassic) && !is_bus_frame(f, BusFormat::kFd);
   v.kind = foreign ? FrameKind{} : classify(f.id);
   ++stats_.by_type[static_cast<int>(v.kind.type)];
   if (v.kind.type == MessageType::kUnknown) {
@@ -144,21 +144,21 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
   switch (v.kind.type) {
     case MessageType::kNmt: {
       NmtMsg m;
-      r = decode_nmt(f, &m);
+      r = decode_nmt(f, &m, format_of(f));
       t.add("NMT");
       if (r == DecodeResult::kOk) t.add(" command=%s node=%u", to_string(m.command), m.node);
       break;
     }
     case MessageType::kSync: {
       SyncMsg m;
-      r = decode_sync(f, &m);
+      r = decode_sync(f, &m, format_of(f));
       t.add("SYNC");
       if (r == DecodeResult::kOk) t.add(" counter=%u", m.counter);
       break;
     }
     case MessageType::kSensor: {
       SensorMsg m;
-      r = decode_sensor(f, node, &m);
+      r = decode_sensor(f, node, &m, format_of(f));
       t.add("SENSOR j%u", node);
       if (r == DecodeResult::kOk) {
         t.add(
@@ -172,7 +172,7 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
     }
     case MessageType::kCommand: {
       CommandMsg m;
-      r = decode_command(f, node, &m);
+      r = decode_command(f, node, &m, format_of(f));
       t.add("COMMAND j%u", node);
       if (r == DecodeResult::kOk) {
         t.add(" motor_torque=%.5f Nm cycle=%u enable=%s crc=ok", m.motor_torque_nm, m.cycle,
@@ -183,7 +183,7 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
     }
     case MessageType::kStatus: {
       StatusMsg m;
-      r = decode_status(f, node, &m);
+      r = decode_status(f, node, &m, format_of(f));
       t.add("STATUS j%u", node);
       if (r == DecodeResult::kOk) {
         if (m.page == StatusPage::kDrive) {
@@ -201,7 +201,7 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
     }
     case MessageType::kEmcy: {
       EmcyMsg m;
-      r = decode_emcy(f, node, &m);
+      r = decode_emcy(f, node, &m, format_of(f));
       t.add("EMCY j%u", node);
       if (r == DecodeResult::kOk) {
         t.add(" code=0x%04X (%s) register=0x%02X fault=%s cycle=%u detail=%u", m.error_code,
@@ -212,7 +212,7 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
     }
     case MessageType::kHeartbeat: {
       HeartbeatMsg m;
-      r = decode_heartbeat(f, node, &m);
+      r = decode_heartbeat(f, node, &m, format_of(f));
       t.add("HEARTBEAT j%u", node);
       if (r == DecodeResult::kOk) t.add(" state=%s", to_string(m.state));
       break;
@@ -265,20 +265,20 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
     switch (classify(f.id).type) {
       case MessageType::kNmt: {
         NmtMsg x;
-        decode_nmt(f, &x);
+        decode_nmt(f, &x, format_of(f));
         a("Command", static_cast<double>(x.command));
         a("Node", x.node);
         break;
       }
       case MessageType::kSync: {
         SyncMsg x;
-        decode_sync(f, &x);
+        decode_sync(f, &x, format_of(f));
         a("Counter", x.counter);
         break;
       }
       case MessageType::kSensor: {
         SensorMsg x;
-        decode_sensor(f, node, &x);
+        decode_sensor(f, node, &x, format_of(f));
         a("Position", x.position_rad);
         a("JointTorque", x.joint_torque_nm);
         a("Cycle", x.cycle);
@@ -291,7 +291,7 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
       }
       case MessageType::kCommand: {
         CommandMsg x;
-        decode_command(f, node, &x);
+        decode_command(f, node, &x, format_of(f));
         a("MotorTorque", x.motor_torque_nm);
         a("Cycle", x.cycle);
         a("AliveCounter", x.alive);
@@ -301,7 +301,7 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
       }
       case MessageType::kStatus: {
         StatusMsg x;
-        decode_status(f, node, &x);
+        decode_status(f, node, &x, format_of(f));
         a("Page", static_cast<double>(x.page));
         a("AliveCounter", x.alive);
         if (x.page == StatusPage::kDrive) {
@@ -321,7 +321,7 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
       }
       case MessageType::kEmcy: {
         EmcyMsg x;
-        decode_emcy(f, node, &x);
+        decode_emcy(f, node, &x, format_of(f));
         a("ErrorCode", x.error_code);
         a("ErrorRegister", x.error_register);
         a("FaultCode", static_cast<double>(x.fault));
@@ -331,7 +331,7 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
       }
       case MessageType::kHeartbeat: {
         HeartbeatMsg x;
-        decode_heartbeat(f, node, &x);
+        decode_heartbeat(f, node, &x, format_of(f));
         a("NmtState", static_cast<double>(x.state));
         break;
       }

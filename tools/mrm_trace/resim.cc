@@ -30,7 +30,8 @@ struct Streams {
 
 bool is_drive_status(const CanFrame& f, uint8_t node) {
   StatusMsg s;
-  return decode_status(f, node, &s) == DecodeResult::kOk && s.page == StatusPage::kDrive;
+  return decode_status(f, node, &s, format_of(f)) == DecodeResult::kOk &&
+         s.page == StatusPage::kDrive;
 }
 
 // Catches what the module sends.
@@ -59,7 +60,7 @@ class CapturePort final : public SendOnlyCanPort {
 
 double torque_of(const CanFrame& f, uint8_t node) {
   CommandMsg m;
-  if (decode_command(f, node, &m) != DecodeResult::kOk) return std::nan("");
+  if (decode_command(f, node, &m, format_of(f)) != DecodeResult::kOk) return std::nan("");
   return m.torque_enable ? m.motor_torque_nm : 0.0;
 }
 
@@ -70,7 +71,8 @@ bool same(const CanFrame& a, const CanFrame& b) {
 std::string status_text(const Out* o, uint8_t node) {
   if (!o) return "(none)";
   StatusMsg s;
-  if (decode_status(o->frame, node, &s) != DecodeResult::kOk) return "(undecodable)";
+  if (decode_status(o->frame, node, &s, format_of(o->frame)) != DecodeResult::kOk)
+    return "(undecodable)";
   char b[160];
   std::snprintf(b, sizeof b, "state=%s fault=%s held=%u rejected=%u limits=0x%02X",
                 to_string(s.drive.state), to_string(s.drive.fault), s.drive.missed_cycles,
@@ -80,8 +82,8 @@ std::string status_text(const Out* o, uint8_t node) {
 
 bool same_status(const Out& a, const Out& b, uint8_t node) {
   StatusMsg x, y;
-  if (decode_status(a.frame, node, &x) != DecodeResult::kOk ||
-      decode_status(b.frame, node, &y) != DecodeResult::kOk)
+  if (decode_status(a.frame, node, &x, format_of(a.frame)) != DecodeResult::kOk ||
+      decode_status(b.frame, node, &y, format_of(b.frame)) != DecodeResult::kOk)
     return false;
   return x.drive.state == y.drive.state && x.drive.fault == y.drive.fault &&
          x.drive.active_limits == y.drive.active_limits &&
@@ -143,8 +145,8 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   const WalkResult w = walk(log_text, [&](const candump::Entry& e, std::string_view) {
     const CanFrame& f = e.frame;
     const int64_t ts = e.timestamp_ns();
-    const bool std_data = !(f.flags & (CanFrame::kFlagError | CanFrame::kFlagExtended |
-                                       CanFrame::kFlagRemote | CanFrame::kFlagFd));
+    // A frame of the protocol in either format (classic, or CAN FD with BRS).
+    const bool std_data = is_bus_frame(f, BusFormat::kClassic) || is_bus_frame(f, BusFormat::kFd);
     const bool mine_cmd = std_data && f.id == cmd_id, mine_emcy = std_data && f.id == em_id,
                mine_status = std_data && f.id == st_id;
     // What the live driver's clock did before this frame was on the bus.
@@ -152,7 +154,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
       int64_t t_joint = 0;
       bool fire = joint_sync_ns(&t_joint) && ts - t_joint >= sync_timeout_ns;
       EmcyMsg em;
-      if (!fire && mine_emcy && decode_emcy(f, node, &em) == DecodeResult::kOk &&
+      if (!fire && mine_emcy && decode_emcy(f, node, &em, format_of(f)) == DecodeResult::kOk &&
           em.fault == FaultCode::kSyncLost && recorded.cmd.size() == produced.cmd.size() &&
           ts - sync_log_ns >= sync_timeout_ns - slack_ns) {
         fire = true;  // the live joint's own sync_lost, as late as its clock allows
@@ -166,7 +168,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
     if (mine_cmd) {
       CommandMsg c;
       if (spec.model_driver && m.cycle_pending() && recorded.cmd.size() == produced.cmd.size() &&
-          decode_command(f, node, &c) == DecodeResult::kOk &&
+          decode_command(f, node, &c, format_of(f)) == DecodeResult::kOk &&
           c.cycle == cycle_byte(m.sync_cycle())) {
         // The live joint answered this cycle before its sample, having
         // answered every earlier one: its sensor deadline fired.
@@ -199,7 +201,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
     ++res.input_frames;
     if (is_sync) {
       SyncMsg s;
-      if (decode_sync(f, &s) == DecodeResult::kOk) log_cycle = s.counter;
+      if (decode_sync(f, &s, format_of(f)) == DecodeResult::kOk) log_cycle = s.counter;
     }
     const uint64_t syncs_before = m.counters().syncs;
     m.handle_frame(f);
@@ -222,7 +224,8 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   // COMMAND: the amplifier-off it sends on its way out. Model that exit.
   if (recorded.cmd.size() == produced.cmd.size() + 1) {
     CommandMsg last;
-    if (decode_command(recorded.cmd.back().frame, node, &last) == DecodeResult::kOk &&
+    if (decode_command(recorded.cmd.back().frame, node, &last,
+                       format_of(recorded.cmd.back().frame)) == DecodeResult::kOk &&
         !last.torque_enable && last.motor_torque_nm == 0.0) {
       m.disable_amplifier();
     }
@@ -236,12 +239,14 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
   res.produced_emcy = produced.emcy.size();
   for (const Out& o : recorded.emcy) {
     EmcyMsg em;
-    if (decode_emcy(o.frame, node, &em) == DecodeResult::kOk && em.fault != FaultCode::kNone)
+    if (decode_emcy(o.frame, node, &em, format_of(o.frame)) == DecodeResult::kOk &&
+        em.fault != FaultCode::kNone)
       ++res.recorded_fault_emcy;
   }
   if (!recorded.status.empty()) {
     StatusMsg s;
-    if (decode_status(recorded.status.back().frame, node, &s) == DecodeResult::kOk) {
+    if (decode_status(recorded.status.back().frame, node, &s,
+                      format_of(recorded.status.back().frame)) == DecodeResult::kOk) {
       res.recorded_last_held = s.drive.missed_cycles;
       res.recorded_last_rejected = s.drive.rejected_frames;
     }
