@@ -28,6 +28,7 @@
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
+#include "tools/common/arm_ports.h"
 #include "tools/common/config_loader.h"
 #include "tools/common/config_search.h"
 #include "tools/mrm_master/bus_master.h"
@@ -41,8 +42,9 @@ using namespace mrm::master;
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
-std::unique_ptr<mrm::SocketCanPort> open_port(const std::string& iface) {
+std::unique_ptr<mrm::SocketCanPort> open_port(const std::string& iface, bool fd) {
   mrm::SocketCanOptions opts;
+  opts.fd_frames = fd;          // CAN FD frames (bench bus.format fd, or --fd)
   opts.rcvbuf_bytes = 4 << 20;  // bursts are queued, drops counted (SO_RXQ_OVFL)
   std::string error;
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
@@ -120,7 +122,7 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
 }
 
 struct RunArgs {
-  std::string iface = "can0", config, situation, stats;
+  std::string iface, config, situation, stats;  // iface "": the bench's buses, else can0
   bool realtime = false, lockstep = true, quiet = false;
   double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 2;
   std::string on_lost = "preop-all", on_fault = "preop-all";
@@ -139,6 +141,7 @@ int cmd_run(const RunArgs& a) {
   }
   MasterOptions mo;
   mo.nodes = bench.plant.n;
+  mo.format = bench.bus.format;
   if (!parse_policy(a.on_lost.c_str(), &mo.on_lost) ||
       !parse_policy(a.on_fault.c_str(), &mo.on_fault)) {
     std::fprintf(stderr,
@@ -171,8 +174,21 @@ int cmd_run(const RunArgs& a) {
   }
   lo.cycles = run_s > 0 ? static_cast<uint64_t>(std::llround(run_s / bench.period_s)) : 0;
 
-  auto port = open_port(a.iface);
-  if (!port) return 3;
+  // The bench's bus(es): one interface, or one per bus of bus.buses (--can
+  // vcan0,vcan1); SYNC goes out on every bus from this one loop's clock.
+  mrm::config::ArmPorts arm;
+  {
+    mrm::SocketCanOptions opts;
+    opts.rcvbuf_bytes = 4 << 20;  // bursts are queued, drops counted (SO_RXQ_OVFL)
+    const std::string can = a.iface.empty() && bench.bus.buses.empty() ? "can0" : a.iface;
+    if (!mrm::config::open_arm_ports(bench, can, opts, &arm, &error)) {
+      std::fprintf(stderr, "mrm-master: %s\n", error.c_str());
+      return 3;
+    }
+  }
+  mrm::CanPort* const port = arm.port;
+  std::string ifaces;
+  for (const std::string& n : arm.interfaces) ifaces += (ifaces.empty() ? "" : ",") + n;
   // The nodes' EMCY (0x081-0x0FF), COMMAND and STATUS (0x200-0x2FF) and
   // heartbeats (0x700-0x77F) only: the modules' SENSOR frames would cost a
   // wake-up each.
@@ -180,7 +196,7 @@ int cmd_run(const RunArgs& a) {
                                     {mrm::wire::kCommandBase, 0x700, false},
                                     {mrm::wire::kHeartbeatBase, 0x780, false}};
   if (!port->set_filters(filters, 3)) {
-    std::fprintf(stderr, "mrm-master: cannot set CAN filters on %s\n", a.iface.c_str());
+    std::fprintf(stderr, "mrm-master: cannot set CAN filters on %s\n", ifaces.c_str());
     return 3;
   }
   // Signals go to the signal thread only; the loop never sees one.
@@ -224,16 +240,15 @@ int cmd_run(const RunArgs& a) {
     std::fprintf(stderr,
                  "mrm-master: %s on %s, %d nodes, period %.0f us, %s, node timeout %.2f s, "
                  "on lost node %s, on fault %s\n",
-                 config.c_str(), a.iface.c_str(), mo.nodes, bench.period_s * 1e6,
+                 config.c_str(), ifaces.c_str(), mo.nodes, bench.period_s * 1e6,
                  a.realtime ? "real time" : "lock-step", node_timeout, to_string(mo.on_lost),
                  to_string(mo.on_fault));
   }
   mrm::MonotonicClock clock;
-  BusMaster master(mo, port.get(), &events);
+  BusMaster master(mo, port, &events);
   MasterStats stats;
-  const LoopEnd end = a.realtime
-                          ? run_realtime_master(&master, port.get(), &clock, lo, &g_stop, &stats)
-                          : run_lockstep_master(&master, port.get(), &clock, lo, &g_stop, &stats);
+  const LoopEnd end = a.realtime ? run_realtime_master(&master, port, &clock, lo, &g_stop, &stats)
+                                 : run_lockstep_master(&master, port, &clock, lo, &g_stop, &stats);
   // Leaving (done, stopped or halted): every node pre-operational, amplifiers off.
   if (end != LoopEnd::kBootTimeout) master.send_nmt_all(mrm::NmtCommand::kEnterPreOperational);
   finish();
@@ -245,7 +260,7 @@ int cmd_run(const RunArgs& a) {
     for (int id = 1; id <= mo.nodes; ++id) {
       if (!master.node(id).heartbeat)
         std::fprintf(stderr, "mrm-master: node %d sent no heartbeat within %.1f s on %s\n", id,
-                     a.boot_timeout, a.iface.c_str());
+                     a.boot_timeout, ifaces.c_str());
     }
     rc = 4;
   } else if (master.phase() == Phase::kHalted) {
@@ -268,13 +283,14 @@ int cmd_run(const RunArgs& a) {
   return rc;
 }
 
-int cmd_status(const std::string& iface, double seconds, bool watch) {
-  auto port = open_port(iface);
+int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
+  auto port = open_port(iface, fd);
   if (!port) return 3;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   MasterOptions mo;
   mo.nodes = 0;  // an observer: every node that speaks is shown
+  mo.format = fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic;
   BusMaster view(mo, nullptr, nullptr);
   mrm::MonotonicClock clock;
   const bool tty = watch && isatty(STDOUT_FILENO);
@@ -300,15 +316,16 @@ int cmd_status(const std::string& iface, double seconds, bool watch) {
   return 4;
 }
 
-int cmd_nmt(const std::string& iface, const std::string& what, int node) {
+int cmd_nmt(const std::string& iface, const std::string& what, int node, bool fd) {
   const mrm::NmtCommand c = what == "start"   ? mrm::NmtCommand::kStart
                             : what == "stop"  ? mrm::NmtCommand::kStop
                             : what == "preop" ? mrm::NmtCommand::kEnterPreOperational
                                               : mrm::NmtCommand::kResetNode;
-  auto port = open_port(iface);
+  auto port = open_port(iface, fd);
   if (!port) return 3;
   mrm::CanFrame f;
-  mrm::encode_nmt(mrm::NmtMsg{c, static_cast<uint8_t>(node)}, &f);
+  mrm::encode_nmt(mrm::NmtMsg{c, static_cast<uint8_t>(node)}, &f,
+                  fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic);
   if (port->send(f) != mrm::CanTxResult::kOk) {
     std::fprintf(stderr, "mrm-master nmt: %s refused the frame\n", iface.c_str());
     return 3;
@@ -326,7 +343,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   RunArgs a;
   CLI::App* run = app.add_subcommand("run", "Be the arm's master until stopped (or --duration).");
-  run->add_option("--can", a.iface, "CAN interface")->capture_default_str();
+  run->add_option("--can", a.iface,
+                  "CAN interface, or one per bus of the bench (bus.buses), e.g. vcan0,vcan1 "
+                  "(default: the bench's bus.buses interfaces, else can0)");
   run->add_option("--config", a.config, "bench file (its joints are the nodes 1..N)")
       ->check(CLI::ExistingFile);
   auto* ls = run->add_flag("--lockstep", a.lockstep,
@@ -364,13 +383,14 @@ int main(int argc, char** argv) {
 
   std::string s_iface = "can0";
   double s_seconds = 1.5;
-  bool s_watch = false;
+  bool s_watch = false, s_fd = false, n_fd = false;
   CLI::App* status = app.add_subcommand("status", "Listen and print every node's state.");
   status->add_option("--can", s_iface, "CAN interface")->capture_default_str();
   status->add_option("--seconds", s_seconds, "listen this long (heartbeats come every 100 ms)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   status->add_flag("--watch", s_watch, "a live table, redrawn twice a second, until Ctrl-C");
+  status->add_flag("--fd", s_fd, "the bus runs CAN FD (bench bus.format fd)");
 
   std::string n_iface = "can0", n_what;
   int n_node = 0;
@@ -380,8 +400,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"start", "stop", "preop", "reset"}));
   nmt->add_option("--node", n_node, "node id 1..63, 0 = all")->check(CLI::Range(0, 63));
+  nmt->add_flag("--fd", n_fd, "send it as a CAN FD frame (bench bus.format fd)");
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) return cmd_run(a);
-  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch);
-  return cmd_nmt(n_iface, n_what, n_node);
+  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch, s_fd);
+  return cmd_nmt(n_iface, n_what, n_node, n_fd);
 }
