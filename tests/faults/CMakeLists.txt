@@ -39,3 +39,12 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
 endif()
+
+# The fault matrix's assertable claims (issue 15): 1 % loss, sustained sensor
+# loss, the clean run's noise (tools/fault-matrix boots UML itself).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME faults.matrix
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix_check.py
+                   --build ${PROJECT_BINARY_DIR} --out ${PROJECT_BINARY_DIR}/faults_matrix)
+  set_tests_properties(faults.matrix PROPERTIES LABELS hil TIMEOUT 1600)
+endif()
