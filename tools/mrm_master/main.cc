@@ -147,12 +147,18 @@ int cmd_run(const RunArgs& a) {
     return 2;
   }
   // Default node timeout: real time, 5 heartbeats' worth of cycles; lock-step,
-  // twice the longest wait the lock-step guards allow (a slow cycle is no loss).
+  // more lost frames in a row than a joint may hold (sensor_fault_cycles + 1):
+  // each lost SYNC or COMMAND silences a node for one lock-step wait of the
+  // master, a lost SENSOR frame for a sensor deadline. Twice the longest wait
+  // (the old default) was two losses in a row: at 1 % random loss
+  // (tools/fault-matrix) a lost SYNC then a lost COMMAND read as a lost node
+  // and halted the arm about once in 200 cycles.
   const double status_period_s = bench.safety.status_every_cycles * bench.period_s;
   const double node_timeout =
       a.node_timeout > 0 ? a.node_timeout
       : a.realtime       ? std::max(0.5, 5 * status_period_s)
-                         : 2 * std::max(bench.lockstep_timeout_s, bench.safety.sensor_deadline_s);
+                         : (bench.safety.sensor_fault_cycles + 1.0) * bench.lockstep_timeout_s +
+                         bench.safety.sensor_deadline_s;
   mo.node_timeout_ns = static_cast<int64_t>(node_timeout * 1e9);
   mo.start_timeout_ns = static_cast<int64_t>(a.start_timeout * 1e9);
   LoopOptions lo;
