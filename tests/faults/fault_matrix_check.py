@@ -50,6 +50,12 @@ def main():
         return 1
     n = 3  # config/bench_2joint.yaml safety.sensor_fault_cycles
     c1, c2, loss, sus = (rows[k] for k in ("clean_1", "clean_2", "loss_1pct", "sensor1_lost_10"))
+    for c in (c1, c2, loss):
+        # The noise, printed not asserted: holds no lost or refused frame
+        # explains (a host stall past the guard); a stall is no bench fault.
+        print(f"  info {c['name']}: unexplained holds " + ", ".join(
+            f"joint {j} {max(0, x['held'] - x['lost_sensor'] - x['rejected'])}"
+            for j, x in sorted(c["joints"].items())) + f", longest SYNC->SENSOR {c['lat_sensor_max_s']:.3f} s")
     for j in ("1", "2"):
         for c in (c1, c2):
             check(c["joints"][j]["faults"] == 0, f"{c['name']} joint {j}: no fault")
