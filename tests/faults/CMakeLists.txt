@@ -40,11 +40,17 @@ if(Python3_Interpreter_FOUND)
   endforeach()
 endif()
 
-# The fault matrix's assertable claims (issue 15): 1 % loss, sustained sensor
-# loss, the clean run's noise (tools/fault-matrix boots UML itself).
+# The fault matrix's assertable claims (issue 15): one run (a fixture: it
+# boots UML itself), then 1 % loss / sustained sensor loss / recovery / the
+# clean run's noise, and apart the 2x tracking claim at 1 % loss.
 if(Python3_Interpreter_FOUND)
-  add_test(NAME faults.matrix
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix_check.py
-                   --build ${PROJECT_BINARY_DIR} --out ${PROJECT_BINARY_DIR}/faults_matrix)
-  set_tests_properties(faults.matrix PROPERTIES LABELS hil TIMEOUT 1600)
+  set(_fm ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix_check.py
+      --build ${PROJECT_BINARY_DIR} --out ${PROJECT_BINARY_DIR}/faults_matrix)
+  add_test(NAME faults.matrix.run COMMAND ${_fm} --step run)
+  add_test(NAME faults.matrix.claims COMMAND ${_fm} --step claims)
+  add_test(NAME faults.matrix.tracking_1pct COMMAND ${_fm} --step tracking)
+  set_tests_properties(faults.matrix.run PROPERTIES LABELS hil TIMEOUT 1600
+                       FIXTURES_SETUP faults_matrix)
+  set_tests_properties(faults.matrix.claims faults.matrix.tracking_1pct PROPERTIES LABELS hil
+                       TIMEOUT 60 FIXTURES_REQUIRED faults_matrix)
 endif()

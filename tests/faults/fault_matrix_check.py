@@ -1,22 +1,23 @@
 #!/usr/bin/env python3
 """The claims of issue 15 that the fault matrix can assert (ctest faults.matrix, label hil).
 
-  fault_matrix_check.py --build DIR --out DIR
+  fault_matrix_check.py --build DIR --out DIR --step run|claims|tracking
 
-Runs tools/fault-matrix (one user-mode Linux boot) on the rows clean_1,
-loss_1pct, sensor1_lost_10, clean_2 and asserts, from its rows.json (the
-recorded trace and every process's counters):
+run: tools/fault-matrix (one user-mode Linux boot) on the rows clean_1,
+loss_1pct, sensor1_lost_10, clean_2 (ctest fixture faults.matrix.run); then
+each step asserts from its rows.json (the recorded trace and every process's
+counters). claims (faults.matrix.claims):
   - the clean run's noise: both clean runs fault nothing, and their tracking
     differs by less than the 2x the claim allows (the lock-step bench is
     deterministic: equal unless a host stall held a cycle past the guard);
-  - 1 % random frame loss: frames were lost, no joint faults, tracking (max
-    |e| and rms e) within 2x of clean_1's;
+  - 1 % random frame loss: frames were lost, no joint faults;
   - sustained loss of joint 1's SENSOR for 10 cycles (> N): one fault, the
     amplifier hears torque off within N+1 cycles of the first lost frame
     (counted in SYNC cycles on the trace), joint 2 does not fault, and after
     NMT reset-node + start joint 1 is operational again;
   - in every row the amplifier applied no torque that the joint did not send.
-Exit 0 = pass, 1 = fail.
+tracking (faults.matrix.tracking_1pct): at 1 % loss, max |e| and rms e within
+2x of clean_1's, per joint. Exit 0 = pass, 1 = fail.
 """
 import argparse, json, os, subprocess, sys
 
@@ -34,11 +35,18 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--step", choices=["run", "claims", "tracking"], required=True,
+                    help="run: the matrix (one boot); claims / tracking: assert on its rows.json")
     a = ap.parse_args()
-    rc = subprocess.run([os.path.join(SRC, "tools", "fault-matrix"), "--build", a.build, "--out",
-                         a.out, "--rows", "clean_1,loss_1pct,sensor1_lost_10,clean_2",
-                         "--duration", "1", "--timeout", "1500"]).returncode
-    check(rc == 0, f"tools/fault-matrix exit {rc}")
+    if a.step == "run":
+        rows_json = os.path.join(a.out, "rows.json")
+        if os.path.exists(rows_json):
+            os.remove(rows_json)  # never assert on an older run's rows
+        rc = subprocess.run([os.path.join(SRC, "tools", "fault-matrix"), "--build", a.build, "--out",
+                             a.out, "--rows", "clean_1,loss_1pct,sensor1_lost_10,clean_2",
+                             "--duration", "1", "--timeout", "1500"]).returncode
+        check(rc == 0, f"tools/fault-matrix exit {rc}")
+        return 1 if FAILS else 0
     try:
         rows = {r["name"]: r for r in json.load(open(os.path.join(a.out, "rows.json")))}
     except (OSError, ValueError) as e:
@@ -64,10 +72,15 @@ def main():
             check(a2 < 2 * a1 and a1 < 2 * a2,
                   f"clean noise joint {j} {k}: clean_2/clean_1 = {a2 / a1:.3f} (within 2x)")
         lj = loss["joints"][j]
-        check(lj["faults"] == 0, f"1 % loss joint {j}: faults {lj['faults']} (0)")
+        if a.step == "claims":
+            check(lj["faults"] == 0, f"1 % loss joint {j}: faults {lj['faults']} (0)")
         for k in ("max_e", "rms_e"):
             a1, al = c1["tracking"][j][k], loss["tracking"][j][k]
-            check(al <= 2 * a1, f"1 % loss joint {j} {k}: {al * 1e3:.4f} mrad = {al / a1:.2f} x clean (<= 2)")
+            if a.step == "tracking":
+                check(al <= 2 * a1, f"1 % loss joint {j} {k}: {al * 1e3:.4f} mrad = {al / a1:.2f} x clean (<= 2)")
+    if a.step == "tracking":
+        print("FAIL" if FAILS else "PASS", flush=True)
+        return 1 if FAILS else 0
     lost = sum(loss["joints"][j]["lost_sensor"] + loss["joints"][j]["lost_cmd"] for j in ("1", "2"))
     check(lost > 0, f"1 % loss: {lost} SENSOR/COMMAND frames lost on the trace (> 0: the fault acted)")
     s1, s2 = sus["joints"]["1"], sus["joints"]["2"]
