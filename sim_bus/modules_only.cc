@@ -40,7 +40,13 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
       std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", rec.t);
   };
   int64_t last_sync = clock->now_ns();
-  while (run.cycles < cycles && !stop->load()) {
+  bool have_counter = false;
+  uint32_t last_counter = 0;
+  // The master's last SYNC is counter cycles-1: once that cycle is closed the
+  // run is over, also when lost SYNCs left fewer cycles run (counting cycles
+  // run waited for SYNCs the master never sends: tools/fault-matrix).
+  auto last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
+  while (run.cycles < cycles && !stop->load() && !last_closed()) {
     const int64_t left = last_sync + wait_ns - clock->now_ns();
     if (left <= 0) {
       run.master_silent = true;
@@ -52,11 +58,20 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
     SyncMsg sync;
     if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync) == DecodeResult::kOk) {
       last_sync = clock->now_ns();
+      if (have_counter && sync.counter == last_counter) {
+        // A duplicated SYNC (netem duplicate, a repeating master): running it
+        // stepped the plant twice and sent a second SENSOR frame for the
+        // cycle, which the joints refuse as stale.
+        ++run.repeated_syncs;
+        continue;
+      }
+      have_counter = true;
+      last_counter = sync.counter;
       ++run.syncs;
       if (open) {
         ++run.closed_on_sync;
         close();
-        if (run.cycles >= cycles) break;
+        if (run.cycles >= cycles || last_counter >= cycles) break;
       }
       endpoint->sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
       open = true;

@@ -39,9 +39,11 @@ namespace {
 constexpr uint64_t kCycles = 7000;
 
 // The master and the joints: SYNC k, the joints answer cycle k's samples, then
-// SYNC k+1. Sets *failed when the modules stop answering.
+// SYNC k+1. Sets *failed when the modules stop answering. SYNC repeat_at goes
+// out twice (a duplicated frame), SYNC skip_at never (a lost one).
+constexpr uint32_t kNever = ~0u;
 void RunMasterAndJoints(CanPort* port, const BenchConfig* bench, const Situation* sit, int n,
-                        std::atomic<bool>* failed) {
+                        std::atomic<bool>* failed, uint32_t repeat_at, uint32_t skip_at) {
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
     joints.push_back(std::make_unique<module::JointModule>(
@@ -49,9 +51,11 @@ void RunMasterAndJoints(CanPort* port, const BenchConfig* bench, const Situation
     joints[i]->boot();
   }
   for (uint32_t k = 0; k < kCycles; ++k) {
+    if (k == skip_at) continue;
     CanFrame sync;
     encode_sync(SyncMsg{k}, &sync);
     port->send(sync);
+    if (k == repeat_at) port->send(sync);
     for (auto& j : joints) j->handle_frame(sync);
     int answered = 0;
     while (answered < n) {
@@ -85,7 +89,7 @@ struct Outcome {
 
 // One modules-only run of kCycles over a lock-free link; the modules' thread
 // is armed around run_modules_only() only.
-Outcome RunModules(bool reserve) {
+Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at = kNever) {
   BenchConfig bench;
   std::string error;
   EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
@@ -103,7 +107,7 @@ Outcome RunModules(bool reserve) {
   auto link = std::make_unique<joint::SpscCanLink>(&clock);
   std::atomic<bool> stop{false}, failed{false};
   Outcome out;
-  std::thread other(RunMasterAndJoints, link->b(), &bench, &sit, n, &failed);
+  std::thread other(RunMasterAndJoints, link->b(), &bench, &sit, n, &failed, repeat_at, skip_at);
   std::thread modules([&] {
     const long long w0 = test::ThreadSyscw();
     {
@@ -142,6 +146,20 @@ TEST(SimModulesNoAlloc, WithoutReserveTheMetricsGrowInsideTheLoop) {
   ASSERT_FALSE(o.master_failed);
   EXPECT_EQ(o.run.cycles, kCycles);
   EXPECT_GT(o.counts.c_alloc + o.counts.new_delete, 0);
+}
+
+// A duplicated SYNC is not a cycle (running it stepped the plant twice and
+// sent a second SENSOR frame the joints refuse as stale), and a lost SYNC
+// does not leave the modules waiting for one more than the master sends
+// (both seen under netem in tools/fault-matrix).
+TEST(SimModulesOnly, RepeatedSyncIgnoredAndTheRunEndsOnTheMastersLastCounter) {
+  const Outcome o = RunModules(/*reserve=*/true, /*repeat_at=*/100, /*skip_at=*/200);
+  ASSERT_FALSE(o.master_failed);
+  EXPECT_EQ(o.run.repeated_syncs, 1u);
+  EXPECT_EQ(o.run.syncs, kCycles - 1);
+  EXPECT_EQ(o.run.cycles, kCycles - 1);
+  EXPECT_EQ(o.run.closed_on_sync, 0u);
+  EXPECT_FALSE(o.run.master_silent);
 }
 
 }  // namespace
