@@ -65,6 +65,13 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
         ++run.repeated_syncs;
         continue;
       }
+      // SYNCs lost on the bus: the plant moved on through those periods (the
+      // amplifier holding its torque, its watchdog counting), so they are run
+      // without commands and the plant's time stays the master's counter (a
+      // plant that stood still put the joints' trajectory ahead of it by a
+      // period per lost SYNC: the tracking error tools/fault-matrix showed).
+      const uint32_t gap_from = last_counter + 1;
+      const bool gap = have_counter && sync.counter > gap_from && sync.counter - gap_from < cycles;
       have_counter = true;
       last_counter = sync.counter;
       ++run.syncs;
@@ -73,6 +80,12 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
         close();
         if (run.cycles >= cycles || last_counter >= cycles) break;
       }
+      for (uint32_t c = gap_from; gap && c != sync.counter && run.cycles < cycles; ++c) {
+        endpoint->sync_frame(c);
+        ++run.lost_syncs;
+        close();
+      }
+      if (run.cycles >= cycles) break;
       endpoint->sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
       open = true;
       for (int i = 0; i < n; ++i) {

@@ -24,6 +24,7 @@ struct ModulesRun {
   uint64_t syncs = 0;           // SYNC frames taken
   uint64_t closed_on_sync = 0;  // cycles the next SYNC closed (a command missing)
   uint64_t repeated_syncs = 0;  // SYNCs with the last one's counter (a duplicate): ignored
+  uint64_t lost_syncs = 0;      // counters skipped (SYNCs lost): run without commands
   uint64_t tx_fail = 0;
   bool master_silent = false;  // no SYNC for wait_ns: the run ended early
 };

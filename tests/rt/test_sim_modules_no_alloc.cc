@@ -149,15 +149,17 @@ TEST(SimModulesNoAlloc, WithoutReserveTheMetricsGrowInsideTheLoop) {
 }
 
 // A duplicated SYNC is not a cycle (running it stepped the plant twice and
-// sent a second SENSOR frame the joints refuse as stale), and a lost SYNC
-// does not leave the modules waiting for one more than the master sends
-// (both seen under netem in tools/fault-matrix).
+// sent a second SENSOR frame the joints refuse as stale); a lost SYNC's
+// period is still run (the plant does not stand still), and the run ends on
+// the master's last counter, not waiting for one more SYNC than it sends
+// (all seen under netem in tools/fault-matrix).
 TEST(SimModulesOnly, RepeatedSyncIgnoredAndTheRunEndsOnTheMastersLastCounter) {
   const Outcome o = RunModules(/*reserve=*/true, /*repeat_at=*/100, /*skip_at=*/200);
   ASSERT_FALSE(o.master_failed);
   EXPECT_EQ(o.run.repeated_syncs, 1u);
   EXPECT_EQ(o.run.syncs, kCycles - 1);
-  EXPECT_EQ(o.run.cycles, kCycles - 1);
+  EXPECT_EQ(o.run.lost_syncs, 1u);   // SYNC 200's period run without commands
+  EXPECT_EQ(o.run.cycles, kCycles);  // the plant's time is the master's counter
   EXPECT_EQ(o.run.closed_on_sync, 0u);
   EXPECT_FALSE(o.run.master_silent);
 }

@@ -426,7 +426,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     } else {
       take_anomalies("sim", j,
                      {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts",
-                      "tx_fail", "rx_overflow", "repeated_syncs"},
+                      "tx_fail", "rx_overflow", "repeated_syncs", "lost_syncs"},
                      &result->anomalies["sim"], &result->warnings);
     }
   }

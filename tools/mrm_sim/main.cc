@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
   uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
   uint64_t k = 0;
   bool master_silent = false;
-  uint64_t repeated_syncs = 0;
+  uint64_t repeated_syncs = 0, lost_syncs = 0;
   if (modules_only) {
     const mrm::sim::ModulesRun m =
         mrm::sim::run_modules_only(port.get(), &clock, &plant, &endpoint, &metrics, &csv, cycles,
@@ -194,6 +194,7 @@ int main(int argc, char** argv) {
     tx_fail = m.tx_fail;
     master_silent = m.master_silent;
     repeated_syncs = m.repeated_syncs;
+    lost_syncs = m.lost_syncs;
     // A cycle the next SYNC closed lacked a command: the endpoint counted it as missed.
   }
   for (; !modules_only && k < cycles && !g_stop.load(); ++k) {
@@ -295,6 +296,7 @@ int main(int argc, char** argv) {
                         {"late", c.late},
                         {"missed", c.missed},
                         {"repeated_syncs", repeated_syncs},
+                        {"lost_syncs", lost_syncs},
                         {"watchdog_trips", c.watchdog_trips},
                         {"lockstep_timeouts", timeouts},
                         {"realtime_overruns", overruns},
