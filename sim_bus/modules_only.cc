@@ -40,7 +40,13 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
       std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", rec.t);
   };
   int64_t last_sync = clock->now_ns();
-  while (run.cycles < cycles && !stop->load()) {
+  bool have_counter = false;
+  uint32_t last_counter = 0;
+  // The master's last SYNC is counter cycles-1: once that cycle is closed the
+  // run is over, also when lost SYNCs left fewer cycles run (counting cycles
+  // run waited for SYNCs the master never sends: tools/fault-matrix).
+  auto last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
+  while (run.cycles < cycles && !stop->load() && !last_closed()) {
     const int64_t left = last_sync + wait_ns - clock->now_ns();
     if (left <= 0) {
       run.master_silent = true;
@@ -53,12 +59,34 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
     if (k.type == MessageType::kSync &&
         decode_sync(rx.frame, &sync, endpoint->format()) == DecodeResult::kOk) {
       last_sync = clock->now_ns();
+      if (have_counter && sync.counter == last_counter) {
+        // A duplicated SYNC (netem duplicate, a repeating master): running it
+        // stepped the plant twice and sent a second SENSOR frame for the
+        // cycle, which the joints refuse as stale.
+        ++run.repeated_syncs;
+        continue;
+      }
+      // SYNCs lost on the bus: the plant moved on through those periods (the
+      // amplifier holding its torque, its watchdog counting), so they are run
+      // without commands and the plant's time stays the master's counter (a
+      // plant that stood still put the joints' trajectory ahead of it by a
+      // period per lost SYNC: the tracking error tools/fault-matrix showed).
+      const uint32_t gap_from = last_counter + 1;
+      const bool gap = have_counter && sync.counter > gap_from && sync.counter - gap_from < cycles;
+      have_counter = true;
+      last_counter = sync.counter;
       ++run.syncs;
       if (open) {
         ++run.closed_on_sync;
         close();
-        if (run.cycles >= cycles) break;
+        if (run.cycles >= cycles || last_counter >= cycles) break;
       }
+      for (uint32_t c = gap_from; gap && c != sync.counter && run.cycles < cycles; ++c) {
+        endpoint->sync_frame(c);
+        ++run.lost_syncs;
+        close();
+      }
+      if (run.cycles >= cycles) break;
       endpoint->sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
       open = true;
       for (int i = 0; i < n; ++i) {

@@ -27,5 +27,8 @@ ctest --preset tsan "$@"
 ctest --preset ci -L family "$@"
 # The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
 # not something to retry (issue 9; the loaded-host campaign behind this is in
-# tests/hil/README.md).
-ctest --preset ci -j2 -L hil "$@"
+# tests/hil/README.md). Label `open`: a test that asserts a claim an open issue
+# has not met yet (faults.matrix.tracking_1pct: issue 15's "tracking within 2x at
+# 1 % loss", measured 2.5-2.7x on joint 1); it stays red until the claim is met,
+# and runs apart: ctest --preset ci -L open.
+ctest --preset ci -j2 -L hil -LE open "$@"

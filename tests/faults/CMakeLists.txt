@@ -39,3 +39,22 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
 endif()
+
+# The fault matrix's assertable claims (issue 15): one run (a fixture: it
+# boots UML itself), then 1 % loss / sustained sensor loss / recovery / the
+# clean run's noise, and apart the 2x tracking claim at 1 % loss.
+if(Python3_Interpreter_FOUND)
+  set(_fm ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix_check.py
+      --build ${PROJECT_BINARY_DIR} --out ${PROJECT_BINARY_DIR}/faults_matrix)
+  add_test(NAME faults.matrix.run COMMAND ${_fm} --step run)
+  add_test(NAME faults.matrix.claims COMMAND ${_fm} --step claims)
+  add_test(NAME faults.matrix.tracking_1pct COMMAND ${_fm} --step tracking)
+  set_tests_properties(faults.matrix.run PROPERTIES LABELS hil TIMEOUT 1600
+                       FIXTURES_SETUP faults_matrix)
+  set_tests_properties(faults.matrix.claims PROPERTIES LABELS hil TIMEOUT 60
+                       FIXTURES_REQUIRED faults_matrix)
+  # Asserts issue 15's 2x claim, not met yet (joint 1: 2.5-2.7x): label `open`,
+  # left out of tools/run-tests.sh's HIL step until it is (see there).
+  set_tests_properties(faults.matrix.tracking_1pct PROPERTIES LABELS "hil;open" TIMEOUT 60
+                       FIXTURES_REQUIRED faults_matrix)
+endif()

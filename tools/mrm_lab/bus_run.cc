@@ -448,10 +448,11 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     if (j.is_discarded() || !j.is_object()) {
       result->warnings.push_back("mrm-sim: no stats written");
     } else {
-      take_anomalies("sim", j,
-                     {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts",
-                      "tx_fail", "rx_overflow", "sync_mismatches", "sync_overflows"},
-                     &result->anomalies["sim"], &result->warnings);
+      take_anomalies(
+          "sim", j,
+          {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts", "tx_fail",
+           "rx_overflow", "sync_mismatches", "sync_overflows", "repeated_syncs", "lost_syncs"},
+          &result->anomalies["sim"], &result->warnings);
     }
   }
   {
