@@ -101,32 +101,59 @@ RunResult run_lockstep(const RunSpec& spec) {
   return res;
 }
 
+const std::vector<std::string>& joint_anomaly_names() {
+  static const std::vector<std::string> k = {
+      "held_cycles",   "late",          "rejected_frames", "tx_failures", "faults",
+      "rx_overflow",   "tx_queue_full", "tx_errors",       "bus_off",     "stale_syncs",
+      "sync_restarts", "late_syncs",    "missed_periods"};
+  return k;
+}
+const std::vector<std::string>& sim_anomaly_names() {
+  static const std::vector<std::string> k = {
+      "late",      "rejected",    "missed",          "watchdog_trips", "lockstep_timeouts",
+      "tx_fail",   "rx_overflow", "sync_mismatches", "sync_overflows", "repeated_syncs",
+      "lost_syncs"};
+  return k;
+}
+const std::vector<std::string>& master_anomaly_names() {
+  static const std::vector<std::string> k = {"lockstep_timeouts", "sync_tx_failures",
+                                             "nmt_tx_failures"};
+  return k;
+}
+
 std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
     const std::vector<module::ModuleCounters>& modules, const EndpointCounters& e) {
   std::map<std::string, std::map<std::string, uint64_t>> a;
+  auto zeros = [](const std::vector<std::string>& names) {
+    std::map<std::string, uint64_t> m;
+    for (const std::string& n : names) m[n] = 0;
+    return m;
+  };
   for (size_t i = 0; i < modules.size(); ++i) {
     const module::ModuleCounters& c = modules[i];
-    a["joint" + std::to_string(i + 1)] = {{"held_cycles", c.held_cycles},
-                                          {"late", c.late},
-                                          {"rejected_frames", c.rejected_frames},
-                                          {"tx_failures", c.tx_failures},
-                                          {"faults", c.faults},
-                                          {"rx_overflow", 0},
-                                          {"tx_queue_full", 0},
-                                          {"tx_errors", 0},
-                                          {"bus_off", c.bus_off},
-                                          {"stale_syncs", c.stale_syncs},
-                                          {"sync_restarts", c.sync_restarts},
-                                          {"late_syncs", c.late_syncs},
-                                          {"missed_periods", c.missed_periods}};
+    std::map<std::string, uint64_t>& j = a["joint" + std::to_string(i + 1)];
+    j = zeros(joint_anomaly_names());  // socket overflows, tx queue and errors: a bus's
+    j["held_cycles"] = c.held_cycles;
+    j["late"] = c.late;
+    j["rejected_frames"] = c.rejected_frames;
+    j["tx_failures"] = c.tx_failures;
+    j["faults"] = c.faults;
+    j["bus_off"] = c.bus_off;
+    j["stale_syncs"] = c.stale_syncs;
+    j["sync_restarts"] = c.sync_restarts;
+    j["late_syncs"] = c.late_syncs;
+    j["missed_periods"] = c.missed_periods;
   }
-  a["sim"] = {{"late", e.late},         {"rejected", e.rejected},
-              {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},
-              {"lockstep_timeouts", 0}, {"tx_fail", 0},
-              {"rx_overflow", 0},       {"sync_mismatches", 0},
-              {"sync_overflows", 0}};  // several buses: hal/multi_can_port.h
+  // The rest are a bus's: timeouts, sockets, several buses (hal/multi_can_port.h),
+  // lost and repeated SYNCs.
+  std::map<std::string, uint64_t>& s = a["sim"];
+  s = zeros(sim_anomaly_names());
+  s["late"] = e.late;
+  s["rejected"] = e.rejected;
+  s["missed"] = e.missed;
+  s["watchdog_trips"] = e.watchdog_trips;
   // The bus master's counts (mrm-master on a bus; the runner is its own master).
-  a["master"] = {{"lockstep_timeouts", 0}, {"sync_tx_failures", 0}, {"nmt_tx_failures", 0}};
+  a["master"] = zeros(master_anomaly_names());
   return a;
 }
 

@@ -53,8 +53,16 @@ struct RunResult {
   std::map<std::string, std::map<std::string, uint64_t>> anomalies;
 };
 
+// The names of every process's anomaly counters, one list each for the
+// in-process runner (bus_anomalies) and mrm-lab --bus (which reads them from
+// the processes' stats), so that the two metrics.json agree key for key.
+const std::vector<std::string>& joint_anomaly_names();
+const std::vector<std::string>& sim_anomaly_names();
+const std::vector<std::string>& master_anomaly_names();
+
 // The anomaly counters of a run from its modules' and endpoint's counters;
-// the counters only a bus has (socket overflows, lock-step timeouts, ...) are 0.
+// the counters only a bus has (socket overflows, lock-step timeouts, lost or
+// repeated SYNCs, ...) are 0.
 std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
     const std::vector<module::ModuleCounters>& modules, const EndpointCounters& endpoint);
 

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim_bus/lockstep_runner.h"
 #include "tools/common/config_loader.h"
 
 namespace mrm::lab {
@@ -424,10 +425,8 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   }
   // What each process counted. Anything a clean lock-step run never has is
   // an anomaly: warned, written to metrics.json, and the work folder stays.
-  const std::vector<std::string> joint_keys = {
-      "held_cycles",   "late",          "rejected_frames", "tx_failures", "faults",
-      "rx_overflow",   "tx_queue_full", "tx_errors",       "bus_off",     "stale_syncs",
-      "sync_restarts", "late_syncs",    "missed_periods"};
+  // The names: sim_bus/lockstep_runner.h (the in-process run reports the same).
+  const std::vector<std::string>& joint_keys = sim::joint_anomaly_names();
   for (int i = 1; i <= spec.joints; ++i) {
     const std::string who = "joint" + std::to_string(i);
     std::ifstream jf(work + "/joint" + std::to_string(i) + ".json");
@@ -448,11 +447,8 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     if (j.is_discarded() || !j.is_object()) {
       result->warnings.push_back("mrm-sim: no stats written");
     } else {
-      take_anomalies(
-          "sim", j,
-          {"late", "rejected", "missed", "watchdog_trips", "lockstep_timeouts", "tx_fail",
-           "rx_overflow", "sync_mismatches", "sync_overflows", "repeated_syncs", "lost_syncs"},
-          &result->anomalies["sim"], &result->warnings);
+      take_anomalies("sim", j, sim::sim_anomaly_names(), &result->anomalies["sim"],
+                     &result->warnings);
     }
   }
   {
@@ -461,8 +457,8 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     if (j.is_discarded() || !j.is_object()) {
       result->warnings.push_back("mrm-master: no stats written");
     } else {
-      take_anomalies("master", j, {"lockstep_timeouts", "sync_tx_failures", "nmt_tx_failures"},
-                     &result->anomalies["master"], &result->warnings);
+      take_anomalies("master", j, sim::master_anomaly_names(), &result->anomalies["master"],
+                     &result->warnings);
       if (j.value("phase", "") != "running")
         result->warnings.push_back("mrm-master ended " + j.value("phase", std::string("?")) +
                                    ", not running");
