@@ -30,5 +30,7 @@ ctest --preset ci -L family "$@"
 # tests/hil/README.md). Label `open`: a test that asserts a claim an open issue
 # has not met yet (faults.matrix.tracking_1pct: issue 15's "tracking within 2x at
 # 1 % loss", measured 2.5-2.7x on joint 1); it stays red until the claim is met,
-# and runs apart: ctest --preset ci -L open.
-ctest --preset ci -j2 -L hil -LE open "$@"
+# and runs apart: ctest --preset ci -L open. Label `native_vcan`: a real-time
+# claim that user-mode Linux cannot keep (faults.vcan.sim_stop_realtime: its
+# 1 kHz SYNC stalls 0.5-10 s in the VM); run it where the kernel has vcan.
+ctest --preset ci -j2 -L hil -LE 'open|native_vcan' "$@"
