@@ -143,7 +143,7 @@ int run_inject(const InjectArgs& a) {
              "\n";
     }
   }
-  const size_t sent = plan.size() - static_cast<size_t>(failures) - (plan.size() - next);
+  const size_t sent = next - static_cast<size_t>(failures);  // reached, less the failed
   if (!a.log.empty() && !write_log(a.log, log)) {
     std::fprintf(stderr, "mrm-trace inject: cannot write %s: %s\n", a.log.c_str(),
                  std::strerror(errno));
