@@ -28,9 +28,14 @@ set_tests_properties(hil.inject PROPERTIES LABELS hil TIMEOUT 240)
 add_test(NAME hil.fd_chain6
          COMMAND bash ${_hil}/bus_fd_chain.sh ${_bin} ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:check_log_against_dbc> 2)
-set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 300)
+# The wall-clock guards of these two (with-vcan --timeout in the scripts, TIMEOUT
+# here) only catch a hang: the claims are bit-exactness. Their margin is the
+# measured spread: hil.fd_two_buses12 takes 43 s on a quiet host and did not
+# finish in 210 s beside two busy processes at load 8 (tools/hil-campaign,
+# 2026-12-17); hil.fd_chain6 took 54 s and 178 s.
+set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 700)
 # Several buses: 12 joints on two CAN FD buses, one SYNC clock, bit-exact;
 # the same arm on one bus refused.
 add_test(NAME hil.fd_two_buses12
          COMMAND bash ${_hil}/bus_two_fd_buses.sh ${_bin} ${PROJECT_SOURCE_DIR} 1)
-set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 400)
+set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 800)

@@ -17,7 +17,7 @@ grep -q '^  format: fd ' "$cfg" || die "config/chain_6joint.yaml does not declar
   --quiet --out "$HIL_TMP/inproc" >"$HIL_TMP/inproc.txt" 2>&1 ||
   { cat "$HIL_TMP/inproc.txt"; die "in-process run failed"; }
 start=$SECONDS
-"$SRC/tools/with-vcan" --timeout $((DUR * 60 + 90)) -- \
+"$SRC/tools/with-vcan" --timeout $((DUR * 240 + 120)) -- \
   bash "$(dirname "$0")/interop_inner.sh" "$BUILD" "$cfg" "$DUR" "$HIL_TMP" ||
   { cat "$HIL_TMP/run.txt"; die "FD bus run failed"; }
 note "6 joints on one CAN FD bus: ${DUR} s simulated in $((SECONDS - start)) s wall"

@@ -29,7 +29,7 @@ out=$("$BUILD/mrm-lab" run --config "$HIL_TMP/cfg/onebus.yaml" "${args[@]}" --bu
 note "refused: $(grep 'refused' <<<"$out" | head -n 1)"
 
 start=$SECONDS
-"$SRC/tools/with-vcan" --iface vcan0 --iface vcan1 --timeout $((DUR * 120 + 90)) -- \
+"$SRC/tools/with-vcan" --iface vcan0 --iface vcan1 --timeout $((DUR * 480 + 120)) -- \
   "$BUILD/mrm-lab" "${common[@]}" --bus vcan0,vcan1 --out "$HIL_TMP/bus" >"$HIL_TMP/bus.txt" 2>&1 ||
   { cat "$HIL_TMP/bus.txt"; die "bus run on two buses failed"; }
 note "12 joints on two CAN FD buses: ${DUR} s simulated in $((SECONDS - start)) s wall"

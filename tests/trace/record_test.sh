@@ -5,37 +5,40 @@
 # is not installed). Runs on vcan0 through tools/with-vcan.
 set -uo pipefail
 with_vcan=$1 trace=$2 data=$3
+here=$(cd "$(dirname "$0")" && pwd)
 command -v canplayer >/dev/null || { echo "SKIP: canplayer not installed (can-utils)"; exit 77; }
 tmp=$(mktemp -d /tmp/trace_record.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 head -n 300 "$data/sadness_adrc.log" > "$tmp/in.log"
+want=$(( $(wc -l < "$tmp/in.log") + 3 ))
+# Paced by what the processes say, not by sleeps: a recorder is started, and the
+# frames sent, only once it says its socket is bound; it stops by itself after
+# the frames it must see (--count), with --duration as the guard against a hang.
 cat > "$tmp/inner.sh" <<INNER
 set -u
+source "$here/../hil/inner_common.sh"
 cd "$tmp"
-"$trace" record --can vcan0 --out rec.log & rec=\$!
-sleep 0.5
+"$trace" record --can vcan0 --out rec.log --count $want --duration 60 2>rec.err & rec=\$!
+wait_for_line rec.err 'recording vcan0' 30 || exit 9
 canplayer -I in.log
 cansend vcan0 123##1DEADBEEF       # CAN FD with BRS
 cansend vcan0 1ABCDE00#0102        # 29-bit id
 cansend vcan0 7FF#R                # remote frame
-sleep 0.3
-kill -TERM \$rec; wait \$rec || exit 10
+wait \$rec || exit 10
 [ -f rec.log ] && [ ! -e rec.log.tmp ] || exit 11
 # canplayer accepts the recording: replay it and record the replay.
-candump -L vcan0 > replay.log & dump=\$!
-sleep 0.3
+"$trace" record --can vcan0 --out replay.log --count $want --duration 60 2>replay.err & dump=\$!
+wait_for_line replay.err 'recording vcan0' 30 || exit 13
 canplayer -I rec.log || exit 12
-sleep 0.3
-kill -INT \$dump; wait \$dump
+wait \$dump || exit 14
 exit 0
 INNER
 "$with_vcan" --timeout 150 -- bash "$tmp/inner.sh"
 rc=$?
 [[ $rc -eq 77 || $rc -eq 2 ]] && { echo "SKIP: no vcan (with-vcan exit $rc)"; exit 77; }
-[[ $rc -eq 0 ]] || { echo "FAIL: inner script exit $rc"; exit 1; }
+[[ $rc -eq 0 ]] || { echo "FAIL: inner script exit $rc"; cat "$tmp"/*.err 2>/dev/null; exit 1; }
 frames() { awk '{print $3}' "$1"; }
 fail=0
-want=$(( $(wc -l < "$tmp/in.log") + 3 ))
 got=$(wc -l < "$tmp/rec.log")
 [[ $got -eq $want ]] || { echo "FAIL: recorded $got frames, sent $want"; fail=1; }
 diff <(frames "$tmp/in.log") <(frames "$tmp/rec.log" | head -n "$(wc -l < "$tmp/in.log")") >/dev/null \

@@ -57,7 +57,7 @@ void logger(EventRing* ring, const std::atomic<bool>* done) {
   for (;;) {
     MasterEvent e;
     bool any = false;
-    while (ring->pop(&e)) {
+    while (ring->hrt_pop(&e)) {
       any = true;
       std::fprintf(stderr, "mrm-master: %s\n", describe(e).c_str());
     }
@@ -107,9 +107,9 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
                    {"overruns", l.overruns},
                    {"missed_cycles", l.missed_cycles},
                    {"wake_us",
-                    {{"p50", l.wake.percentile_us(0.5)},
-                     {"p99", l.wake.percentile_us(0.99)},
-                     {"p999", l.wake.percentile_us(0.999)},
+                    {{"p50", l.wake.hrt_percentile_us(0.5)},
+                     {"p99", l.wake.hrt_percentile_us(0.99)},
+                     {"p999", l.wake.hrt_percentile_us(0.999)},
                      {"max", l.wake.max_ns / 1e3},
                      {"mean", l.wake.mean_us()},
                      {"overflow", l.wake.overflow}}},
@@ -124,7 +124,7 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
 struct RunArgs {
   std::string iface, config, situation, stats;  // iface "": the bench's buses, else can0
   bool realtime = false, lockstep = true, quiet = false;
-  double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 2;
+  double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 0;
   std::string on_lost = "preop-all", on_fault = "preop-all";
   int rt_priority = 0, cpu = -1;
   size_t prefault_kib = 0;
@@ -163,7 +163,13 @@ int cmd_run(const RunArgs& a) {
                          : (bench.safety.sensor_fault_cycles + 1.0) * bench.lockstep_timeout_s +
                          bench.safety.sensor_deadline_s;
   mo.node_timeout_ns = static_cast<int64_t>(node_timeout * 1e9);
-  mo.start_timeout_ns = static_cast<int64_t>(a.start_timeout * 1e9);
+  // Lock-step: a node's answer to NMT start waits on the same stalls as its
+  // COMMANDs, so it gets the node timeout (a fixed 2 s halted the arm at cycle 0
+  // in a loaded run of tools/fault-matrix, whose node timeout was 4.5 s).
+  const double start_timeout = a.start_timeout > 0 ? a.start_timeout
+                               : a.realtime        ? 2.0
+                                                   : std::max(2.0, node_timeout);
+  mo.start_timeout_ns = static_cast<int64_t>(start_timeout * 1e9);
   LoopOptions lo;
   lo.period_ns = static_cast<int64_t>(std::llround(bench.period_s * 1e9));
   lo.boot_timeout_ns = static_cast<int64_t>(a.boot_timeout * 1e9);
@@ -245,10 +251,10 @@ int cmd_run(const RunArgs& a) {
   if (!a.quiet) {
     std::fprintf(stderr,
                  "mrm-master: %s on %s, %d nodes, period %.0f us, %s, node timeout %.2f s, "
-                 "on lost node %s, on fault %s\n",
+                 "start timeout %.2f s, on lost node %s, on fault %s\n",
                  config.c_str(), ifaces.c_str(), mo.nodes, bench.period_s * 1e6,
-                 a.realtime ? "real time" : "lock-step", node_timeout, to_string(mo.on_lost),
-                 to_string(mo.on_fault));
+                 a.realtime ? "real time" : "lock-step", node_timeout, start_timeout,
+                 to_string(mo.on_lost), to_string(mo.on_fault));
   }
   mrm::MonotonicClock clock;
   BusMaster master(mo, port, &events);
@@ -274,7 +280,7 @@ int cmd_run(const RunArgs& a) {
                  master.halt_node());
     rc = 6;
   }
-  if (!a.quiet) print_node_table(master, clock.now_ns(), stderr);
+  if (!a.quiet) print_node_table(master, clock.hrt_now_ns(), stderr);
   std::fprintf(stderr,
                "mrm-master: %s after %llu SYNC (tx failures %llu), lock-step timeouts %llu, "
                "frames %llu\n",
@@ -300,20 +306,20 @@ int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
   BusMaster view(mo, nullptr, nullptr);
   mrm::MonotonicClock clock;
   const bool tty = watch && isatty(STDOUT_FILENO);
-  int64_t next_draw = clock.now_ns() + 500'000'000;
-  const int64_t until = clock.now_ns() + static_cast<int64_t>(seconds * 1e9);
-  while (!g_stop.load() && (watch || clock.now_ns() < until)) {
+  int64_t next_draw = clock.hrt_now_ns() + 500'000'000;
+  const int64_t until = clock.hrt_now_ns() + static_cast<int64_t>(seconds * 1e9);
+  while (!g_stop.load() && (watch || clock.hrt_now_ns() < until)) {
     mrm::RxFrame rx;
-    if (port->receive(&rx, 50'000'000) == mrm::CanRxResult::kFrame)
-      view.on_frame(rx.frame, clock.now_ns());
-    if (watch && clock.now_ns() >= next_draw) {
+    if (port->hrt_receive(&rx, 50'000'000) == mrm::CanRxResult::kFrame)
+      view.on_frame(rx.frame, clock.hrt_now_ns());
+    if (watch && clock.hrt_now_ns() >= next_draw) {
       if (tty) std::fputs("\033[H\033[2J", stdout);
-      print_node_table(view, clock.now_ns(), stdout);
+      print_node_table(view, clock.hrt_now_ns(), stdout);
       std::fflush(stdout);
       next_draw += 500'000'000;
     }
   }
-  if (!watch) print_node_table(view, clock.now_ns(), stdout);
+  if (!watch) print_node_table(view, clock.hrt_now_ns(), stdout);
   for (int id = 1; id <= kMaxNodes; ++id) {
     if (view.node(id).seen) return 0;
   }
@@ -332,7 +338,7 @@ int cmd_nmt(const std::string& iface, const std::string& what, int node, bool fd
   mrm::CanFrame f;
   mrm::encode_nmt(mrm::NmtMsg{c, static_cast<uint8_t>(node)}, &f,
                   fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic);
-  if (port->send(f) != mrm::CanTxResult::kOk) {
+  if (port->hrt_send(f) != mrm::CanTxResult::kOk) {
     std::fprintf(stderr, "mrm-master nmt: %s refused the frame\n", iface.c_str());
     return 3;
   }
@@ -367,11 +373,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_option("--node-timeout", a.node_timeout,
                   "a node silent this long is lost (default: real time max(0.5 s, 5 heartbeat "
-                  "periods); lock-step 2 x the lock-step guard)")
+                  "periods); lock-step (N+1) lock-step timeouts + the sensor deadline)")
       ->check(CLI::PositiveNumber);
   run->add_option("--start-timeout", a.start_timeout,
-                  "seconds from a node's NMT start to its operational heartbeat")
-      ->capture_default_str()
+                  "seconds from a node's NMT start to its operational heartbeat (default: "
+                  "real time 2 s; lock-step the node timeout, at least 2 s)")
       ->check(CLI::PositiveNumber);
   run->add_option("--on-lost-node", a.on_lost, "preop-all | stop-all | ignore")
       ->capture_default_str();

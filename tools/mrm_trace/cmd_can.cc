@@ -62,17 +62,7 @@ int run_record(const RecordArgs& a) {
   e.iface = a.iface;
   e.frac_digits = 6;
   uint64_t frames = 0;
-  while (!g_stop.load()) {
-    const int64_t now = now_ns(CLOCK_MONOTONIC);
-    if (t_end && now >= t_end) break;
-    const int64_t wait = std::min<int64_t>(100'000'000, t_end ? t_end - now : 100'000'000);
-    RxFrame rx;
-    const CanRxResult r = port->receive(&rx, wait);
-    if (r == CanRxResult::kError) {
-      std::fprintf(stderr, "mrm-trace record: %s: receive failed\n", a.iface.c_str());
-      break;
-    }
-    if (r != CanRxResult::kFrame) continue;
+  const auto write_frame = [&](const RxFrame& rx) {
     const int64_t ts = rx.timestamp_ns ? rx.timestamp_ns : now_ns(CLOCK_REALTIME);
     e.sec = ts / 1'000'000'000;
     e.frac = static_cast<uint32_t>((ts % 1'000'000'000) / 1000);
@@ -86,7 +76,30 @@ int run_record(const RecordArgs& a) {
     std::fputs(line.c_str(), f);
     std::fputc('\n', f);
     ++frames;
+  };
+  const auto done = [&] { return a.count && frames >= a.count; };
+  // The socket is bound: from here on no frame is missed. A script waits for this
+  // line instead of sleeping before it sends.
+  std::fprintf(stderr, "mrm-trace record: recording %s to %s\n", a.iface.c_str(), a.out.c_str());
+  bool failed = false;
+  while (!g_stop.load() && !done()) {
+    const int64_t now = now_ns(CLOCK_MONOTONIC);
+    if (t_end && now >= t_end) break;
+    const int64_t wait = std::min<int64_t>(100'000'000, t_end ? t_end - now : 100'000'000);
+    RxFrame rx;
+    const CanRxResult r = port->hrt_receive(&rx, wait);
+    if (r == CanRxResult::kError) {
+      std::fprintf(stderr, "mrm-trace record: %s: receive failed\n", a.iface.c_str());
+      failed = true;
+      break;
+    }
+    if (r == CanRxResult::kFrame) write_frame(rx);
   }
+  // Stopped by a signal or the duration: what the socket already holds was on the bus
+  // before the stop, so it belongs in the log (a sender's last frames, queued while this
+  // process was descheduled, were lost otherwise).
+  for (RxFrame rx; !failed && !done() && port->hrt_receive(&rx, 0) == CanRxResult::kFrame;)
+    write_frame(rx);
   const bool ok = std::fflush(f) == 0 && fsync(fileno(f)) == 0 && std::fclose(f) == 0;
   if (!ok || std::rename(tmp.c_str(), a.out.c_str()) != 0) {
     std::fprintf(stderr, "mrm-trace record: cannot write %s: %s\n", a.out.c_str(),
@@ -98,7 +111,7 @@ int run_record(const RecordArgs& a) {
   std::fprintf(stderr, "mrm-trace record: %llu frames to %s (%llu dropped by the kernel)\n",
                static_cast<unsigned long long>(frames), a.out.c_str(),
                static_cast<unsigned long long>(c.rx_overflow));
-  return 0;
+  return failed ? 3 : 0;
 }
 
 int run_replay(const ReplayArgs& a) {
@@ -175,7 +188,7 @@ int run_replay(const ReplayArgs& a) {
     // vcan has no queue, a real netdev's is 10 frames: wait out a full queue
     // briefly (as fast as possible still means no frame lost on purpose).
     for (int i = 0;; ++i) {
-      const CanTxResult r = p->send(e.frame);
+      const CanTxResult r = p->hrt_send(e.frame);
       if (r == CanTxResult::kOk) {
         ++sent;
         break;

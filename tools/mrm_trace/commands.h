@@ -11,6 +11,7 @@ namespace mrm::trace {
 struct RecordArgs {
   std::string iface, out;
   double duration_s = 0.0;  // 0: until SIGINT / SIGTERM
+  uint64_t count = 0;       // 0: no limit; else stop after this many frames
   bool fd = true;
 };
 int run_record(const RecordArgs& a);

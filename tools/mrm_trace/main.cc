@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   record->add_option("--out", rec.out, "log file to write")->required();
   record->add_option("--duration", rec.duration_s, "seconds to record (default: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  record->add_option("--count", rec.count,
+                     "stop after this many frames (like candump -n; default: no limit)");
 
   ReplayArgs rep;
   CLI::App* replay = app.add_subcommand("replay",
