@@ -6,14 +6,14 @@
 namespace mrm {
 
 // HARD-REAL-TIME
-int64_t MonotonicClock::now_ns() noexcept {
+int64_t MonotonicClock::hrt_now_ns() noexcept {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
 // HARD-REAL-TIME
-void MonotonicClock::sleep_until(int64_t deadline_ns) noexcept {
+void MonotonicClock::hrt_sleep_until(int64_t deadline_ns) noexcept {
   if (deadline_ns <= 0) return;  // CLOCK_MONOTONIC is past zero since boot
   const timespec deadline{static_cast<time_t>(deadline_ns / 1000000000),
                           static_cast<long>(deadline_ns % 1000000000)};

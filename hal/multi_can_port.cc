@@ -44,12 +44,12 @@ MultiCanPort::MultiCanPort(CanPort* const* ports, const int* fds, int n,
   for (int id = 0; id <= kMaxNode; ++id) node_bus_[id] = node_bus ? node_bus[id] : -1;
 }
 
-CanTxResult MultiCanPort::send(const CanFrame& f) noexcept {
+CanTxResult MultiCanPort::hrt_send(const CanFrame& f) noexcept {
   const FrameKind k = classify(f.id);
   if (!arm_wide(f) && k.node >= 1 && k.node <= kMaxNode) {
     const int bus = node_bus_[k.node];
     if (bus < 0 || bus >= n_) return CanTxResult::kError;
-    return ports_[bus]->send(f);
+    return ports_[bus]->hrt_send(f);
   }
   // Every bus. A bus whose queue was full still owes this frame: the caller's
   // retry of the same frame goes to the buses that owe it only, so that no
@@ -60,7 +60,7 @@ CanTxResult MultiCanPort::send(const CanFrame& f) noexcept {
   uint32_t still = 0;
   for (int i = 0; i < n_; ++i) {
     if (!(owed & (1u << i))) continue;
-    const CanTxResult r = ports_[i]->send(f);
+    const CanTxResult r = ports_[i]->hrt_send(f);
     if (r == CanTxResult::kQueueFull) still |= 1u << i;
     if (r == CanTxResult::kError) error = true;
   }
@@ -101,7 +101,7 @@ bool MultiCanPort::hold(int i, const RxFrame& rx, RxFrame* out) noexcept {
   return true;
 }
 
-CanRxResult MultiCanPort::receive(RxFrame* out, int64_t timeout_ns) noexcept {
+CanRxResult MultiCanPort::hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept {
   if (n_ == 0) return CanRxResult::kError;
   int64_t deadline = -1;  // read the clock only when a wait is needed
   for (;;) {
@@ -111,7 +111,7 @@ CanRxResult MultiCanPort::receive(RxFrame* out, int64_t timeout_ns) noexcept {
       for (int k = 0; k < n_; ++k) {
         const int i = (next_ + k) % n_;
         RxFrame rx;
-        const CanRxResult r = ports_[i]->receive(&rx, 0);
+        const CanRxResult r = ports_[i]->hrt_receive(&rx, 0);
         if (r == CanRxResult::kError) return r;
         if (r != CanRxResult::kFrame) continue;
         any = true;
@@ -152,10 +152,10 @@ bool MultiCanPort::set_filters(const CanFilter* filters, size_t n) noexcept {
   return ok;
 }
 
-CanBusState MultiCanPort::bus_state() const noexcept {
+CanBusState MultiCanPort::hrt_bus_state() const noexcept {
   CanBusState worst = CanBusState::kErrorActive;
   for (int i = 0; i < n_; ++i) {
-    const CanBusState s = ports_[i]->bus_state();
+    const CanBusState s = ports_[i]->hrt_bus_state();
     if (static_cast<uint8_t>(s) > static_cast<uint8_t>(worst)) worst = s;
   }
   return worst;

@@ -33,10 +33,10 @@ class MultiCanPort final : public CanPort {
   // is the bus of node id 1..63 (-1: on none; its frames go nowhere).
   MultiCanPort(CanPort* const* ports, const int* fds, int n, const int8_t* node_bus) noexcept;
 
-  CanTxResult send(const CanFrame& frame) noexcept override;
-  CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept override;
+  CanTxResult hrt_send(const CanFrame& frame) noexcept override;
+  CanRxResult hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept override;
   bool set_filters(const CanFilter* filters, size_t n) noexcept override;  // on every bus
-  CanBusState bus_state() const noexcept override;                         // the worst
+  CanBusState hrt_bus_state() const noexcept override;                     // the worst
   CanCounters counters() const noexcept override;                          // the sum
 
   int buses() const noexcept { return n_; }

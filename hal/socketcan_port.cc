@@ -181,7 +181,7 @@ SocketCanPort::SocketCanPort(int fd, std::string ifname, const SocketCanOptions&
 SocketCanPort::~SocketCanPort() { close(fd_); }
 
 // HARD-REAL-TIME: stack buffers only, one syscall, no errno-to-string work.
-CanTxResult SocketCanPort::send(const CanFrame& frame) noexcept {
+CanTxResult SocketCanPort::hrt_send(const CanFrame& frame) noexcept {
   const bool extended = frame.flags & CanFrame::kFlagExtended;
   const bool is_error = frame.flags & CanFrame::kFlagError;
   canid_t can_id;
@@ -322,16 +322,16 @@ bool SocketCanPort::set_receive_timeout(int64_t ns) noexcept {
   return true;
 }
 
-// HARD-REAL-TIME: one receive_burst.
-CanRxResult SocketCanPort::receive(RxFrame* out, int64_t timeout_ns) noexcept {
+// HARD-REAL-TIME: one hrt_receive_burst.
+CanRxResult SocketCanPort::hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept {
   if (out == nullptr) return CanRxResult::kError;
   size_t n;
-  return receive_burst(out, 1, &n, timeout_ns);
+  return hrt_receive_burst(out, 1, &n, timeout_ns);
 }
 
 // HARD-REAL-TIME: stack buffers only; one recvmmsg per wake-up (see the header).
-CanRxResult SocketCanPort::receive_burst(RxFrame* out, size_t max, size_t* n,
-                                         int64_t timeout_ns) noexcept {
+CanRxResult SocketCanPort::hrt_receive_burst(RxFrame* out, size_t max, size_t* n,
+                                             int64_t timeout_ns) noexcept {
   if (n == nullptr) return CanRxResult::kError;
   *n = 0;
   if (out == nullptr || max == 0) return CanRxResult::kError;
@@ -429,7 +429,7 @@ bool SocketCanPort::set_filters(const CanFilter* filters, size_t n) noexcept {
 }
 
 // HARD-REAL-TIME: one atomic load.
-CanBusState SocketCanPort::bus_state() const noexcept {
+CanBusState SocketCanPort::hrt_bus_state() const noexcept {
   return static_cast<CanBusState>(bus_state_.load(std::memory_order_relaxed));
 }
 

@@ -47,9 +47,9 @@ class SocketCanPort final : public CanPort {
   // EAGAIN (socket send buffer full) return kQueueFull and count tx_queue_full; a frame
   // the port cannot represent (len > 8 without FD, FD on a classic socket, id too wide)
   // and any other errno (ENETDOWN, ...) return kError and count tx_errors.
-  CanTxResult send(const CanFrame& frame) noexcept override;
-  // HARD-REAL-TIME. One system call per wake-up: receive_burst with room for one frame.
-  CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept override;
+  CanTxResult hrt_send(const CanFrame& frame) noexcept override;
+  // HARD-REAL-TIME. One system call per wake-up: hrt_receive_burst with room for one frame.
+  CanRxResult hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept override;
   // HARD-REAL-TIME. One recvmmsg: MSG_DONTWAIT for timeout_ns <= 0; else a blocking
   // MSG_WAITFORONE call bounded by SO_RCVTIMEO, which the kernel counts in scheduler
   // ticks (tick_ns()): the port sets it to the whole ticks that fit in the time left
@@ -63,12 +63,12 @@ class SocketCanPort final : public CanPort {
   // kernel receive timestamp (CLOCK_REALTIME, ns), updates rx_overflow from SO_RXQ_OVFL
   // and decodes error frames into bus_state(); error frames are returned too, with
   // kFlagError. Takes at most kRxBatch frames per call.
-  CanRxResult receive_burst(RxFrame* out, size_t max, size_t* n,
-                            int64_t timeout_ns) noexcept override;
+  CanRxResult hrt_receive_burst(RxFrame* out, size_t max, size_t* n,
+                                int64_t timeout_ns) noexcept override;
   // Setup time. CAN_RAW_FILTER with up to 512 filters; n == 0 receives no data frames
   // (error frames still follow options.error_mask). Returns false on n > 512 or failure.
   bool set_filters(const CanFilter* filters, size_t n) noexcept override;
-  CanBusState bus_state() const noexcept override;
+  CanBusState hrt_bus_state() const noexcept override;
   CanCounters counters() const noexcept override;
 
   // For tools (poll loops, epoll): the socket (a blocking one: read it with MSG_DONTWAIT).
@@ -89,7 +89,7 @@ class SocketCanPort final : public CanPort {
                 int64_t tick_ns);
   // What one received message is: a frame, or one to skip (truncated, CAN XL).
   enum class ReadOutcome : uint8_t { kFrame, kSkip };
-  // HARD-REAL-TIME helpers of receive_burst().
+  // HARD-REAL-TIME helpers of hrt_receive_burst().
   ReadOutcome decode(const void* buf, int64_t len, const msghdr& msg, RxFrame* out) noexcept;
   void on_error_frame(const CanFrame& frame) noexcept;
   bool set_receive_timeout(int64_t ns) noexcept;  // SO_RCVTIMEO, only when it changes

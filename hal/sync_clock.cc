@@ -17,10 +17,10 @@ void SyncClock::set_time_ns(int64_t t_ns) noexcept {
 }
 
 // HARD-REAL-TIME
-int64_t SyncClock::now_ns() noexcept { return now_ns_.load(std::memory_order_acquire); }
+int64_t SyncClock::hrt_now_ns() noexcept { return now_ns_.load(std::memory_order_acquire); }
 
 // HARD-REAL-TIME
-void SyncClock::sleep_until(int64_t deadline_ns) noexcept {
+void SyncClock::hrt_sleep_until(int64_t deadline_ns) noexcept {
   if (deadline_ns > now_ns_.load(std::memory_order_acquire)) {
     early_.fetch_add(1, std::memory_order_relaxed);
   }

@@ -5,14 +5,14 @@
 // Intended use: the control loop does not sleep, it blocks on the CAN port.
 //
 //   for (;;) {
-//     port.receive(&rx, kSimDeadTimeoutNs);           // wall-clock guard: simulator gone?
-//     if (is_sync(rx.frame)) { clock.on_sync(); run_one_cycle(clock.now_ns()); }
+//     port.hrt_receive(&rx, kSimDeadTimeoutNs);           // wall-clock guard: simulator gone?
+//     if (is_sync(rx.frame)) { clock.on_sync(); run_one_cycle(clock.hrt_now_ns()); }
 //     ...
-//     clock.sleep_until(next_deadline);               // no-op here; paces MonotonicClock
+//     clock.hrt_sleep_until(next_deadline);               // no-op here; paces MonotonicClock
 //   }
 //
-// So the same loop runs on MonotonicClock (sleep_until paces it) and on SyncClock (SYNC
-// paces it). sleep_until() never blocks: time advances only through on_sync(), which the
+// So the same loop runs on MonotonicClock (hrt_sleep_until paces it) and on SyncClock (SYNC
+// paces it). hrt_sleep_until() never blocks: time advances only through on_sync(), which the
 // sleeping thread itself would have to call, so blocking would dead-lock the loop.
 #pragma once
 
@@ -35,11 +35,11 @@ class SyncClock final : public Clock {
   void set_time_ns(int64_t t_ns) noexcept;
 
   // HARD-REAL-TIME. The simulated time.
-  int64_t now_ns() noexcept override;
+  int64_t hrt_now_ns() noexcept override;
   // HARD-REAL-TIME. Returns at once, never spins. A deadline still in the future is
   // counted in early_wakeups(): in lock-step that is expected (the next SYNC ends the
   // wait); tests use the count to see that a loop does not rely on sleeping.
-  void sleep_until(int64_t deadline_ns) noexcept override;
+  void hrt_sleep_until(int64_t deadline_ns) noexcept override;
 
   int64_t period_ns() const noexcept { return period_ns_; }
   uint64_t sync_count() const noexcept { return syncs_.load(std::memory_order_relaxed); }

@@ -19,8 +19,8 @@ struct DriverStats {
 };
 
 // Runs until *stop becomes true. Telemetry may be null.
-DriverStats run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
-                         const module::SafetyParams& safety, TelemetryLogger* telemetry,
-                         const std::atomic<bool>* stop);
+DriverStats hrt_run_lockstep(module::JointModule* m, CanPort* port, Clock* clock,
+                             const module::SafetyParams& safety, TelemetryLogger* telemetry,
+                             const std::atomic<bool>* stop);
 
 }  // namespace mrm::joint

@@ -5,7 +5,7 @@
 namespace mrm::joint {
 
 // HARD-REAL-TIME.
-uint32_t LatencyHistogram::percentile_us(double p) const noexcept {
+uint32_t LatencyHistogram::hrt_percentile_us(double p) const noexcept {
   if (count == 0) return 0;
   const double want = p * static_cast<double>(count);
   uint64_t cum = 0;
@@ -33,8 +33,8 @@ void print_loop_stats(const LoopStats& s, int64_t period_ns, const char* who, FI
   std::fprintf(out,
                "%s: wake-up latency us: min %.1f p50 %u p99 %u p99.9 %u max %.1f mean %.1f "
                "overflow(>=%u)=%llu;",
-               who, s.wake.count ? us(s.wake.min_ns) : 0.0, s.wake.percentile_us(0.5),
-               s.wake.percentile_us(0.99), s.wake.percentile_us(0.999), us(s.wake.max_ns),
+               who, s.wake.count ? us(s.wake.min_ns) : 0.0, s.wake.hrt_percentile_us(0.5),
+               s.wake.hrt_percentile_us(0.99), s.wake.hrt_percentile_us(0.999), us(s.wake.max_ns),
                s.wake.mean_us(), LatencyHistogram::kBuckets, (unsigned long long)s.wake.overflow);
   std::fprintf(out, " stages us min/mean/max:");
   stage("read", s.read);

@@ -16,7 +16,7 @@ struct StageStats {
   int64_t max_ns = 0;
   int64_t sum_ns = 0;
   uint64_t n = 0;
-  void add(int64_t ns) noexcept {
+  void hrt_add(int64_t ns) noexcept {
     if (ns < min_ns) min_ns = ns;
     if (ns > max_ns) max_ns = ns;
     sum_ns += ns;
@@ -37,7 +37,7 @@ struct LatencyHistogram {
 
   // HARD-REAL-TIME. A negative latency (woken early: cannot happen with
   // TIMER_ABSTIME, but a test clock might) counts as 0.
-  void add(int64_t ns) noexcept {
+  void hrt_add(int64_t ns) noexcept {
     if (ns < 0) ns = 0;
     const int64_t us = ns / 1000;
     if (us < kBuckets) {
@@ -53,7 +53,7 @@ struct LatencyHistogram {
   // HARD-REAL-TIME (O(kBuckets)). The bucket (µs, rounded down, as
   // cyclictest's histogram) where the cumulative count first reaches
   // fraction p of the samples; in the overflow: the max, rounded up.
-  uint32_t percentile_us(double p) const noexcept;
+  uint32_t hrt_percentile_us(double p) const noexcept;
   double mean_us() const noexcept { return count ? sum_ns / 1e3 / count : 0.0; }
 };
 

@@ -5,7 +5,7 @@
 namespace mrm::joint {
 
 namespace {
-uint32_t to_us_sat(int64_t ns) noexcept {
+uint32_t hrt_to_us_sat(int64_t ns) noexcept {
   if (ns <= 0) return 0;
   const int64_t us = (ns + 999) / 1000;
   return us > 0xFFFFFFFF ? 0xFFFFFFFFu : static_cast<uint32_t>(us);
@@ -17,25 +17,25 @@ RealtimeLoop::RealtimeLoop(CanPort* bus, Clock* clock, const RealtimeLoopOptions
     : bus_(bus), clock_(clock), opt_(options), telemetry_(telemetry) {}
 
 // HARD-REAL-TIME.
-void RealtimeLoop::push_telemetry(const module::JointModule& m) noexcept {
+void RealtimeLoop::hrt_push_telemetry(const module::JointModule& m) noexcept {
   const uint64_t c = m.counters().cycles;
   // The period index of the joint's clock: periods run plus periods skipped.
   if (telemetry_ && c != logged_cycles_)
-    telemetry_->push(make_sample(m, stats_.cycles + stats_.missed_cycles));
+    telemetry_->hrt_push(hrt_make_sample(m, stats_.cycles + stats_.missed_cycles));
   logged_cycles_ = c;
 }
 
 // HARD-REAL-TIME. Non-blocking drain, one system call per period while fewer than a
 // burst are queued; a module cycle closed by a later SYNC (held data) is logged as it
 // happens.
-void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
+void RealtimeLoop::hrt_read_stage(module::JointModule* m, int64_t now) noexcept {
   constexpr uint32_t kBurst = 16;
   got_sync_ = false;
   for (uint32_t taken = 0; taken < opt_.max_drain;) {
     RxFrame rx[kBurst];
     const uint32_t want = opt_.max_drain - taken < kBurst ? opt_.max_drain - taken : kBurst;
     size_t got = 0;
-    const CanRxResult r = bus_->receive_burst(rx, want, &got, 0);
+    const CanRxResult r = bus_->hrt_receive_burst(rx, want, &got, 0);
     if (r != CanRxResult::kFrame) {
       if (r == CanRxResult::kError) ++stats_.rx_errors;
       break;
@@ -49,11 +49,11 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
         sync_lost_ = false;
         last_sync_ns_ = now;
       }
-      m->handle_frame(rx[i].frame);
-      push_telemetry(*m);
-      m->on_bus_state(bus_->bus_state());  // decoded from the controller's error frames
+      m->hrt_handle_frame(rx[i].frame);
+      hrt_push_telemetry(*m);
+      m->hrt_on_bus_state(bus_->hrt_bus_state());  // decoded from the controller's error frames
       // A backlog of SYNCs closes one cycle each: keep the buffer from filling.
-      if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.flush(bus_);
+      if (tx_.pending() + 8 > TxBuffer::kCapacity) stats_.tx_failures += tx_.hrt_flush(bus_);
     }
     taken += static_cast<uint32_t>(got);
     if (got < want) break;  // the queue was empty when read: the rest comes next period
@@ -61,64 +61,64 @@ void RealtimeLoop::read_stage(module::JointModule* m, int64_t now) noexcept {
 }
 
 // HARD-REAL-TIME.
-void RealtimeLoop::compute_stage(module::JointModule* m, int64_t now) noexcept {
+void RealtimeLoop::hrt_compute_stage(module::JointModule* m, int64_t now) noexcept {
   bool ran = false;
   if (seen_sync_ && !got_sync_) {
     const int64_t since = now - last_sync_ns_;
     if (static_cast<double>(since) >= opt_.local_tick_after_periods * opt_.period_ns) {
-      m->local_tick();  // runs a still-open cycle first (held data)
+      m->hrt_local_tick();  // runs a still-open cycle first (held data)
       ++stats_.local_ticks;
-      push_telemetry(*m);
+      hrt_push_telemetry(*m);
       ran = true;
     }
     if (!sync_lost_ && since >= opt_.sync_timeout_ns) {
-      m->on_sync_timeout();
+      m->hrt_on_sync_timeout();
       sync_lost_ = true;
       ++stats_.sync_timeouts;
     }
   }
   // A cycle whose SYNC came this period but whose sample has not (yet) is
   // left open for one period: the next SYNC, or the next period, closes it on
-  // held data. A cycle opened earlier, or by local_tick(), runs now.
+  // held data. A cycle opened earlier, or by hrt_local_tick(), runs now.
   if (m->cycle_ready() || (m->cycle_pending() && !got_sync_)) {
-    m->run_cycle();
-    push_telemetry(*m);
+    m->hrt_run_cycle();
+    hrt_push_telemetry(*m);
     ran = true;
   }
   // A period with no SYNC and no cycle still counts for the supervision.
-  if (seen_sync_ && !got_sync_ && !ran) m->note_idle_period();
+  if (seen_sync_ && !got_sync_ && !ran) m->hrt_note_idle_period();
   if (!seen_sync_ && now - last_idle_heartbeat_ns_ >= opt_.idle_heartbeat_ns) {
-    m->idle_heartbeat();
+    m->hrt_idle_heartbeat();
     last_idle_heartbeat_ns_ = now;
   }
   if (++timing_phase_ >= opt_.timing_every_cycles) {
     timing_phase_ = 0;
-    m->set_timing(stats_.wake.percentile_us(0.99), to_us_sat(stats_.wake.max_ns),
-                  to_us_sat(stats_.compute.max_ns));
+    m->hrt_set_timing(stats_.wake.hrt_percentile_us(0.99), hrt_to_us_sat(stats_.wake.max_ns),
+                      hrt_to_us_sat(stats_.compute.max_ns));
   }
 }
 
 // HARD-REAL-TIME.
-void RealtimeLoop::run(module::JointModule* m, const std::atomic<bool>* stop) noexcept {
+void RealtimeLoop::hrt_run(module::JointModule* m, const std::atomic<bool>* stop) noexcept {
   const int64_t period = opt_.period_ns;
-  int64_t next = clock_->now_ns() + period;
+  int64_t next = clock_->hrt_now_ns() + period;
   last_idle_heartbeat_ns_ = next - opt_.idle_heartbeat_ns;  // first period: at once
-  tx_.flush(bus_);                                          // boot frames queued before the loop
+  tx_.hrt_flush(bus_);                                      // boot frames queued before the loop
   while (!stop->load(std::memory_order_relaxed)) {
     if (opt_.max_cycles && stats_.cycles >= opt_.max_cycles) break;
-    clock_->sleep_until(next);
-    const int64_t t_wake = clock_->now_ns();
-    stats_.wake.add(t_wake - next);
-    read_stage(m, t_wake);
-    const int64_t t_read = clock_->now_ns();
-    compute_stage(m, t_wake);
-    const int64_t t_compute = clock_->now_ns();
-    stats_.tx_failures += tx_.flush(bus_);
-    const int64_t t_write = clock_->now_ns();
-    stats_.read.add(t_read - t_wake);
-    stats_.compute.add(t_compute - t_read);
-    stats_.write.add(t_write - t_compute);
-    stats_.busy.add(t_write - t_wake);
+    clock_->hrt_sleep_until(next);
+    const int64_t t_wake = clock_->hrt_now_ns();
+    stats_.wake.hrt_add(t_wake - next);
+    hrt_read_stage(m, t_wake);
+    const int64_t t_read = clock_->hrt_now_ns();
+    hrt_compute_stage(m, t_wake);
+    const int64_t t_compute = clock_->hrt_now_ns();
+    stats_.tx_failures += tx_.hrt_flush(bus_);
+    const int64_t t_write = clock_->hrt_now_ns();
+    stats_.read.hrt_add(t_read - t_wake);
+    stats_.compute.hrt_add(t_compute - t_read);
+    stats_.write.hrt_add(t_write - t_compute);
+    stats_.busy.hrt_add(t_write - t_wake);
     ++stats_.cycles;
     next += period;
     if (t_write >= next) {
@@ -128,14 +128,14 @@ void RealtimeLoop::run(module::JointModule* m, const std::atomic<bool>* stop) no
       ++stats_.overruns;
       stats_.missed_cycles += static_cast<uint64_t>(missed);
       // Periods of the joint's clock that nobody looked at: supervision counts them.
-      m->on_missed_periods(static_cast<uint32_t>(missed > 0xFFFFFFFF ? 0xFFFFFFFF : missed));
-      push_telemetry(*m);
+      m->hrt_on_missed_periods(static_cast<uint32_t>(missed > 0xFFFFFFFF ? 0xFFFFFFFF : missed));
+      hrt_push_telemetry(*m);
       overruns_.store(stats_.overruns, std::memory_order_relaxed);
       missed_.store(stats_.missed_cycles, std::memory_order_relaxed);
     }
     if (snapshot_requested_.load(std::memory_order_acquire)) {
       snapshot_requested_.store(false, std::memory_order_relaxed);
-      snapshots_.push(stats_);
+      snapshots_.hrt_push(stats_);
     }
   }
 }

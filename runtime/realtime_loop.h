@@ -5,16 +5,16 @@
 //   read:    drain the CAN port without waiting, every frame to the module
 //            (the cycle index comes from the most recent SYNC: the simulator
 //            is the time master);
-//   compute: no SYNC for 1.5 periods -> JointModule::local_tick() (held data,
-//            supervision counts it); then run_cycle() if the cycle has its
+//   compute: no SYNC for 1.5 periods -> JointModule::hrt_local_tick() (held data,
+//            supervision counts it); then hrt_run_cycle() if the cycle has its
 //            sample, or was opened before this period (held data);
 //   write:   flush the frames the module queued (TxBuffer) to the port.
 // A cycle that ends past the next deadline counts an overrun and skips ahead
 // over the missed periods, which the module's supervision counts
-// (JointModule::on_missed_periods: N skipped in a row -> kTimingOverrun). A
-// bus-off reported by the port reaches the module (on_bus_state). Wake-up latency (now - deadline)
-// goes into a 1 µs histogram; each stage is timed; p99 / max wake-up and max compute reach STATUS
-// page 1 through JointModule::set_timing().
+// (JointModule::hrt_on_missed_periods: N skipped in a row -> kTimingOverrun). A
+// bus-off reported by the port reaches the module (hrt_on_bus_state). Wake-up latency (now -
+// deadline) goes into a 1 µs histogram; each stage is timed; p99 / max wake-up and max compute
+// reach STATUS page 1 through JointModule::hrt_set_timing().
 //
 // HARD-REAL-TIME: run() and everything it calls allocate nothing, take no
 // lock and touch no file (tests/rt/test_loop_no_alloc.cc proves it). Other
@@ -36,11 +36,11 @@ namespace mrm::joint {
 
 struct RealtimeLoopOptions {
   int64_t period_ns = 1'000'000;
-  int64_t sync_timeout_ns = 500'000'000;  // no SYNC this long: on_sync_timeout()
+  int64_t sync_timeout_ns = 500'000'000;  // no SYNC this long: hrt_on_sync_timeout()
   // No SYNC for this many periods (since the last one was read): local tick.
   // 1.5 absorbs the phase jitter between the master's clock and ours.
   double local_tick_after_periods = 1.5;
-  uint32_t timing_every_cycles = 100;       // set_timing() this often
+  uint32_t timing_every_cycles = 100;       // hrt_set_timing() this often
   int64_t idle_heartbeat_ns = 100'000'000;  // heartbeat before the first SYNC
   uint32_t max_drain = 64;                  // frames read per period at most
   uint64_t max_cycles = 0;                  // 0: run until *stop
@@ -59,17 +59,17 @@ class RealtimeLoop {
   CanPort* module_port() noexcept { return &tx_; }
   // Sends what the module queued since the loop stopped (e.g. the final
   // amplifier-off command) to the bus.
-  void flush_queued(CanPort* bus) noexcept { tx_.flush(bus); }
+  void flush_queued(CanPort* bus) noexcept { tx_.hrt_flush(bus); }
 
   // HARD-REAL-TIME. The loop; returns when *stop is true (checked once a
   // period) or after options.max_cycles. `m` must have been built on
   // module_port(). Call from the thread that rt_setup() prepared.
-  void run(module::JointModule* m, const std::atomic<bool>* stop) noexcept;
+  void hrt_run(module::JointModule* m, const std::atomic<bool>* stop) noexcept;
 
   // Any other thread (one consumer): ask for a copy of the statistics; the
   // loop posts it at the end of its next period; take it with take_snapshot().
   void request_snapshot() noexcept { snapshot_requested_.store(true, std::memory_order_release); }
-  bool take_snapshot(LoopStats* out) noexcept { return snapshots_.pop(out); }
+  bool take_snapshot(LoopStats* out) noexcept { return snapshots_.hrt_pop(out); }
   // Any thread: overruns so far (for a rate-limited warning outside the loop).
   uint64_t overruns() const noexcept { return overruns_.load(std::memory_order_relaxed); }
   uint64_t missed_cycles() const noexcept { return missed_.load(std::memory_order_relaxed); }
@@ -79,9 +79,9 @@ class RealtimeLoop {
   const RealtimeLoopOptions& options() const noexcept { return opt_; }
 
  private:
-  void read_stage(module::JointModule* m, int64_t now) noexcept;
-  void compute_stage(module::JointModule* m, int64_t now) noexcept;
-  void push_telemetry(const module::JointModule& m) noexcept;
+  void hrt_read_stage(module::JointModule* m, int64_t now) noexcept;
+  void hrt_compute_stage(module::JointModule* m, int64_t now) noexcept;
+  void hrt_push_telemetry(const module::JointModule& m) noexcept;
 
   CanPort* bus_;
   Clock* clock_;

@@ -22,8 +22,8 @@ class SpscCanLink {
    public:
     Port(Ring* tx, Ring* rx, Clock* clock) : tx_(tx), rx_(rx), clock_(clock) {}
     // HARD-REAL-TIME: one ring push.
-    CanTxResult send(const CanFrame& f) noexcept override {
-      if (!tx_->push(f)) {
+    CanTxResult hrt_send(const CanFrame& f) noexcept override {
+      if (!tx_->hrt_push(f)) {
         ++c_.tx_queue_full;
         return CanTxResult::kQueueFull;
       }
@@ -32,20 +32,20 @@ class SpscCanLink {
     }
     // HARD-REAL-TIME for timeout 0 (one ring pop). A positive timeout spins
     // with yields on the clock (the simulator side of a test only).
-    CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept override {
-      const int64_t until = timeout_ns > 0 ? clock_->now_ns() + timeout_ns : 0;
+    CanRxResult hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept override {
+      const int64_t until = timeout_ns > 0 ? clock_->hrt_now_ns() + timeout_ns : 0;
       for (;;) {
-        if (rx_->pop(&out->frame)) {
+        if (rx_->hrt_pop(&out->frame)) {
           out->timestamp_ns = 0;
           ++c_.rx_frames;
           return CanRxResult::kFrame;
         }
-        if (timeout_ns <= 0 || clock_->now_ns() >= until) return CanRxResult::kTimeout;
+        if (timeout_ns <= 0 || clock_->hrt_now_ns() >= until) return CanRxResult::kTimeout;
         std::this_thread::yield();
       }
     }
     bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-    CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
+    CanBusState hrt_bus_state() const noexcept override { return CanBusState::kErrorActive; }
     CanCounters counters() const noexcept override { return c_; }
 
    private:

@@ -6,7 +6,7 @@
 
 namespace mrm::joint {
 
-TelemetrySample make_sample(const module::JointModule& m, uint64_t loop_cycle) noexcept {
+TelemetrySample hrt_make_sample(const module::JointModule& m, uint64_t loop_cycle) noexcept {
   const control::ControlOutput& o = m.last_output();
   TelemetrySample s;
   s.cycle = m.sync_cycle();
@@ -51,14 +51,14 @@ void TelemetryLogger::run() {
   TelemetrySample s;
   for (;;) {
     bool any = false;
-    while (ring_.pop(&s)) {
+    while (ring_.hrt_pop(&s)) {
       any = true;
       write_row(f_, s);
       ++written_;
     }
     if (!any) {
       if (stop_.load(std::memory_order_acquire)) {
-        if (!ring_.pop(&s)) break;
+        if (!ring_.hrt_pop(&s)) break;
         // one more came in: write it and go on draining
         write_row(f_, s);
         ++written_;

@@ -24,7 +24,7 @@ struct TelemetrySample {
 };
 
 // HARD-REAL-TIME: fills a sample from the module, no allocation.
-TelemetrySample make_sample(const module::JointModule& m, uint64_t loop_cycle = 0) noexcept;
+TelemetrySample hrt_make_sample(const module::JointModule& m, uint64_t loop_cycle = 0) noexcept;
 
 class TelemetryLogger {
  public:
@@ -32,7 +32,7 @@ class TelemetryLogger {
   // Starts the logger thread writing `path` (".tmp" until stop()).
   bool start(const std::string& path, std::string* error);
   // HARD-REAL-TIME.
-  void push(const TelemetrySample& s) noexcept { ring_.push(s); }
+  void hrt_push(const TelemetrySample& s) noexcept { ring_.hrt_push(s); }
   // Drains, closes and renames into place.
   bool stop(std::string* error);
   uint64_t dropped() const noexcept { return ring_.dropped(); }

@@ -18,7 +18,7 @@ class TxBuffer final : public SendOnlyCanPort {
   static constexpr size_t kCapacity = 32;
 
   // HARD-REAL-TIME. Queues the frame; kQueueFull when the buffer is full.
-  CanTxResult send(const CanFrame& frame) noexcept override {
+  CanTxResult hrt_send(const CanFrame& frame) noexcept override {
     if (n_ >= kCapacity) {
       ++overflow_;
       return CanTxResult::kQueueFull;
@@ -29,10 +29,10 @@ class TxBuffer final : public SendOnlyCanPort {
 
   // HARD-REAL-TIME. Sends every queued frame on `bus` in order; returns how
   // many the bus refused (queue full or error: dropped, never waited for).
-  size_t flush(CanPort* bus) noexcept {
+  size_t hrt_flush(CanPort* bus) noexcept {
     size_t failed = 0;
     for (size_t i = 0; i < n_; ++i) {
-      if (bus->send(frames_[i]) != CanTxResult::kOk) ++failed;
+      if (bus->hrt_send(frames_[i]) != CanTxResult::kOk) ++failed;
     }
     n_ = 0;
     return failed;

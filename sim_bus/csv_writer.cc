@@ -65,7 +65,7 @@ char* CsvWriter::format_row(const CycleRecord& r, char* out) {
 
 void CsvWriter::write(const CycleRecord& r) {
   while (ring_->full()) std::this_thread::yield();  // never drop a sample
-  ring_->push(r);
+  ring_->hrt_push(r);
 }
 
 void CsvWriter::run() {
@@ -85,7 +85,7 @@ void CsvWriter::run() {
     // is seen, this drain takes everything that will ever be written.
     const bool stopping = stop_.load(std::memory_order_acquire);
     bool any = false;
-    while (ring_->pop(&r)) {
+    while (ring_->hrt_pop(&r)) {
       any = true;
       append();
     }

@@ -11,7 +11,7 @@ template <typename Receiver>
 class DirectPort final : public SendOnlyCanPort {
  public:
   explicit DirectPort(Receiver* r) : r_(r) {}
-  CanTxResult send(const CanFrame& f) noexcept override {
+  CanTxResult hrt_send(const CanFrame& f) noexcept override {
     ++c_.tx_frames;
     r_->on_frame(f);
     return CanTxResult::kOk;

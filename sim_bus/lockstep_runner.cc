@@ -30,7 +30,7 @@ namespace {
 void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints, BusFormat fmt) {
   CanFrame f;
   encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f, fmt);
-  for (auto& j : *joints) j->handle_frame(f);
+  for (auto& j : *joints) j->hrt_handle_frame(f);
 }
 }  // namespace
 
@@ -68,15 +68,15 @@ RunResult run_lockstep(const RunSpec& spec) {
   for (uint64_t k = 0; k < cycles; ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
     const CanFrame sync = endpoint.sync_frame(cycle);
-    for (auto& j : joints) j->handle_frame(sync);
+    for (auto& j : joints) j->hrt_handle_frame(sync);
     for (int i = 0; i < n; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
       if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f))
-        joints[i]->handle_frame(f);
+        joints[i]->hrt_handle_frame(f);
       // In-process the sensor deadline is now: a cycle without a valid
       // sample runs on held data at once.
-      if (joints[i]->cycle_pending()) joints[i]->run_cycle();
+      if (joints[i]->cycle_pending()) joints[i]->hrt_run_cycle();
     }
     if (k == 0) start_all(&joints, bench.bus.format);
     endpoint.close_cycle(tau);

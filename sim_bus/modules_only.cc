@@ -11,7 +11,7 @@ namespace mrm::sim {
 namespace {
 bool send_retry(CanPort* port, const CanFrame& f) {
   for (int i = 0; i < 1000; ++i) {  // a full vcan queue is transient
-    const CanTxResult r = port->send(f);
+    const CanTxResult r = port->hrt_send(f);
     if (r == CanTxResult::kOk) return true;
     if (r == CanTxResult::kError) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(50));
@@ -39,7 +39,7 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
     if (progress && (run.cycles % 5000) == 0)
       std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", rec.t);
   };
-  int64_t last_sync = clock->now_ns();
+  int64_t last_sync = clock->hrt_now_ns();
   bool have_counter = false;
   uint32_t last_counter = 0;
   // The master's last SYNC is counter cycles-1: once that cycle is closed the
@@ -47,18 +47,19 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
   // run waited for SYNCs the master never sends: tools/fault-matrix).
   auto last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
   while (run.cycles < cycles && !stop->load() && !last_closed()) {
-    const int64_t left = last_sync + wait_ns - clock->now_ns();
+    const int64_t left = last_sync + wait_ns - clock->hrt_now_ns();
     if (left <= 0) {
       run.master_silent = true;
       break;
     }
     RxFrame rx;
-    if (port->receive(&rx, std::min<int64_t>(left, 100'000'000)) != CanRxResult::kFrame) continue;
+    if (port->hrt_receive(&rx, std::min<int64_t>(left, 100'000'000)) != CanRxResult::kFrame)
+      continue;
     const FrameKind k = classify(rx.frame.id);
     SyncMsg sync;
     if (k.type == MessageType::kSync &&
         decode_sync(rx.frame, &sync, endpoint->format()) == DecodeResult::kOk) {
-      last_sync = clock->now_ns();
+      last_sync = clock->hrt_now_ns();
       if (have_counter && sync.counter == last_counter) {
         // A duplicated SYNC (netem duplicate, a repeating master): running it
         // stepped the plant twice and sent a second SENSOR frame for the

@@ -56,17 +56,10 @@ void SimEndpoint::on_frame(const CanFrame& f) {
   const DecodeResult r = decode_command(f, k.node, &m, fmt_);
   if (r != DecodeResult::kOk) {
     ++c_.rejected;
-    if (r == DecodeResult::kBadCrc)
-      ++c_.bad_crc;
-    else if (r == DecodeResult::kWrongLength)
-      ++c_.bad_length;
-    else
-      ++c_.bad_field;
+    count_refused(r, &c_.bad_crc, &c_.bad_length, &c_.bad_field);
     return;
   }
-  const AliveResult a = command_alive_[i].check(m.alive);
-  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence ||
-      a == AliveResult::kInvalid) {
+  if (refuses(command_alive_[i].check(m.alive))) {
     ++c_.rejected;
     ++c_.stale;
     return;

@@ -28,7 +28,8 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
 }
 
 // HARD-REAL-TIME.
-ControlOutput AdrcController::step(const JointMeasurement& m, const JointReference& r) noexcept {
+ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
+                                       const JointReference& r) noexcept {
   ControlOutput out;
   if (!inputs_finite(m, r)) {  // report it and command nothing
     out.finite = false;

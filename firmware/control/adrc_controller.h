@@ -19,7 +19,7 @@ class AdrcController final : public JointController {
  public:
   explicit AdrcController(const JointControlParams& p) noexcept;
   void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
-  ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+  ControlOutput hrt_step(const JointMeasurement& m, const JointReference& r) noexcept override;
 
   const LinearEso& eso() const noexcept { return eso_; }
   const AdaptiveFrictionIntegral& adaptation() const noexcept { return adapt_; }

@@ -22,8 +22,8 @@ void BaselineController::reset(const JointMeasurement& m, const JointReference& 
 }
 
 // HARD-REAL-TIME.
-ControlOutput BaselineController::step(const JointMeasurement& m,
-                                       const JointReference& r) noexcept {
+ControlOutput BaselineController::hrt_step(const JointMeasurement& m,
+                                           const JointReference& r) noexcept {
   ControlOutput out;
   if (!inputs_finite(m, r)) {  // report it and command nothing
     out.finite = false;

@@ -18,7 +18,7 @@ class BaselineController final : public JointController {
  public:
   BaselineController(const JointControlParams& p, bool saturated_switching) noexcept;
   void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
-  ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+  ControlOutput hrt_step(const JointMeasurement& m, const JointReference& r) noexcept override;
 
  private:
   JointControlParams p_;

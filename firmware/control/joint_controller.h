@@ -49,7 +49,7 @@ class JointController {
   // Start at the measured angle with the desired velocity (no step at t = 0).
   virtual void reset(const JointMeasurement& m, const JointReference& r) noexcept = 0;
   // HARD-REAL-TIME: one control period. Never allocates, locks or throws.
-  virtual ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept = 0;
+  virtual ControlOutput hrt_step(const JointMeasurement& m, const JointReference& r) noexcept = 0;
 };
 
 enum class ControllerKind : uint8_t { kAdrc = 0, kBaselineSgn, kBaselineSat };

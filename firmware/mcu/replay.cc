@@ -27,14 +27,14 @@ bool next_frame(const uint8_t* s, uint32_t size, uint32_t* pos, CanFrame* f) noe
 class CapturePort final : public CanPort {
  public:
   static constexpr int kMax = 8;
-  CanTxResult send(const CanFrame& f) noexcept override {
+  CanTxResult hrt_send(const CanFrame& f) noexcept override {
     if (n_ < kMax) sent_[n_] = f;
     ++n_;
     return CanTxResult::kOk;
   }
-  CanRxResult receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
+  CanRxResult hrt_receive(RxFrame*, int64_t) noexcept override { return CanRxResult::kTimeout; }
   bool set_filters(const CanFilter*, size_t) noexcept override { return true; }
-  CanBusState bus_state() const noexcept override { return CanBusState::kErrorActive; }
+  CanBusState hrt_bus_state() const noexcept override { return CanBusState::kErrorActive; }
   CanCounters counters() const noexcept override { return {}; }
   int count() const noexcept { return n_; }
   const CanFrame& at(int i) const noexcept { return sent_[i]; }
@@ -152,8 +152,8 @@ ReplayResult replay(const ReplayRun& run, const module::JointModuleConfig& cfg,
       in_cycle = true;
     }
     const uint32_t t0 = (timing && timing->ticks) ? timing->ticks() : 0;
-    m->handle_frame(f);
-    if (m->cycle_ready()) m->run_cycle();
+    m->hrt_handle_frame(f);
+    if (m->cycle_ready()) m->hrt_run_cycle();
     if (timing && timing->ticks) cycle_acc += timing->ticks() - t0;
     compare_sent();
   }

@@ -63,7 +63,7 @@ ConfigError make_config(const ReplayConfig& c, module::JointModuleConfig* out,
                         control::ParamCheck* check) noexcept;
 
 // Optional per-cycle timing: ticks() reads a free-running up-counter; the
-// replay adds the ticks spent in the module's calls (handle_frame, run_cycle)
+// replay adds the ticks spent in the module's calls (hrt_handle_frame, hrt_run_cycle)
 // from one SYNC to the next and stores each cycle's sum in cycle_ticks.
 struct ReplayTiming {
   uint32_t (*ticks)() = nullptr;

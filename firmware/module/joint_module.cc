@@ -40,7 +40,7 @@ void JointModule::start_operation() noexcept {
   send_heartbeat();
 }
 
-void JointModule::handle_frame(const CanFrame& f) noexcept {
+void JointModule::hrt_handle_frame(const CanFrame& f) noexcept {
   if (!is_bus_frame(f, cfg_.format)) {
     if (!(f.flags & CanFrame::kFlagError)) {
       ++counters_.rejected_frames;
@@ -119,7 +119,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     have_sample_ = false;  // no velocity across the restart
   } else if (synced_ && cycle <= sync_cycle_) {
     // Real-time mode: the joint's clock opened this cycle already
-    // (local_tick): the master's SYNC is late. Still open: this SYNC is its
+    // (hrt_local_tick): the master's SYNC is late. Still open: this SYNC is its
     // SYNC and its sample may come (one run). Run already, on held data at
     // the joint's own deadline: the master's count wins and the cycle opens
     // again for its sample; the law steps once per cycle all the same (a
@@ -134,7 +134,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
   open_cycle(cycle);
 }
 
-void JointModule::local_tick() noexcept {
+void JointModule::hrt_local_tick() noexcept {
   if (!synced_) return;
   ++counters_.local_ticks;
   open_cycle(sync_cycle_ + 1);
@@ -142,7 +142,7 @@ void JointModule::local_tick() noexcept {
 
 void JointModule::open_cycle(uint32_t cycle) noexcept {
   // A cycle that never got a valid sample runs now, on held data.
-  if (synced_ && !stepped_) run_cycle();
+  if (synced_ && !stepped_) hrt_run_cycle();
   synced_ = true;
   sync_cycle_ = cycle;
   fresh_ = false;
@@ -155,18 +155,11 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   const DecodeResult r = decode_sensor(f, cfg_.node, &m, cfg_.format);
   if (r != DecodeResult::kOk) {
     ++counters_.rejected_frames;
-    if (r == DecodeResult::kBadCrc)
-      ++counters_.bad_crc;
-    else if (r == DecodeResult::kWrongLength)
-      ++counters_.bad_length;
-    else
-      ++counters_.bad_field;
+    count_refused(r, &counters_.bad_crc, &counters_.bad_length, &counters_.bad_field);
     supervision_.on_invalid_frame();
     return;
   }
-  const AliveResult a = sensor_alive_.check(m.alive);
-  if (a == AliveResult::kRepeated || a == AliveResult::kWrongSequence ||
-      a == AliveResult::kInvalid) {
+  if (refuses(sensor_alive_.check(m.alive))) {
     ++counters_.rejected_frames;
     ++counters_.stale;
     supervision_.on_invalid_frame();
@@ -198,7 +191,7 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
 }
 
 // HARD-REAL-TIME.
-void JointModule::run_cycle() noexcept {
+void JointModule::hrt_run_cycle() noexcept {
   ++counters_.cycles;
   stepped_ = true;
   const SafetyParams& s = cfg_.safety;
@@ -238,7 +231,7 @@ void JointModule::run_cycle() noexcept {
     // angle would read as a velocity dip, then a jump on the next sample.
     send_command(out_.tau_applied_nm, true);
   } else if (state_.operational()) {
-    out_ = slot_.get().step(sample_, cfg_.trajectory.evaluate(time_s()));
+    out_ = slot_.get().hrt_step(sample_, cfg_.trajectory.evaluate(time_s()));
     if (!out_.finite) {
       enter_fault(FaultCode::kNonFinite, 0);
       send_command(0.0, false);
@@ -259,14 +252,14 @@ void JointModule::run_cycle() noexcept {
 void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 
 // HARD-REAL-TIME.
-void JointModule::note_idle_period() noexcept {
+void JointModule::hrt_note_idle_period() noexcept {
   if (!state_.may_latch()) return;
   const FaultCode f = supervision_.on_held_period();
   if (f != FaultCode::kNone) enter_fault(f, supervision_.streak());
 }
 
 // HARD-REAL-TIME.
-void JointModule::on_missed_periods(uint32_t n) noexcept {
+void JointModule::hrt_on_missed_periods(uint32_t n) noexcept {
   counters_.missed_periods += n;
   if (n == 0 || !state_.may_latch()) return;
   const FaultCode f = supervision_.on_skipped_periods(n);
@@ -274,7 +267,7 @@ void JointModule::on_missed_periods(uint32_t n) noexcept {
 }
 
 // HARD-REAL-TIME.
-void JointModule::on_bus_state(CanBusState state) noexcept {
+void JointModule::hrt_on_bus_state(CanBusState state) noexcept {
   const bool off = state == CanBusState::kBusOff;
   if (off == bus_off_) return;
   bus_off_ = off;
@@ -286,7 +279,7 @@ void JointModule::on_bus_state(CanBusState state) noexcept {
   }
 }
 
-void JointModule::on_sync_timeout() noexcept {
+void JointModule::hrt_on_sync_timeout() noexcept {
   if (state_.may_latch()) enter_fault(FaultCode::kSyncLost, 0);
   // The amplifier must hear that the torque is off even without a cycle.
   send_command(0.0, false);
@@ -299,13 +292,13 @@ void JointModule::enter_fault(FaultCode code, uint32_t detail) noexcept {
   send_heartbeat();
 }
 
-void JointModule::set_timing(uint32_t wake_p99_us, uint32_t wake_max_us,
-                             uint32_t compute_max_us) noexcept {
+void JointModule::hrt_set_timing(uint32_t wake_p99_us, uint32_t wake_max_us,
+                                 uint32_t compute_max_us) noexcept {
   timing_ = {wake_p99_us, wake_max_us, compute_max_us};
 }
 
 void JointModule::send(const CanFrame& f) noexcept {
-  if (port_->send(f) != CanTxResult::kOk) ++counters_.tx_failures;
+  if (port_->hrt_send(f) != CanTxResult::kOk) ++counters_.tx_failures;
 }
 
 void JointModule::send_command(double tau_nm, bool enable) noexcept {

@@ -3,19 +3,19 @@
 // sensor_supervision.h; limits), the control law, and the frames it
 // owes the bus (command every cycle, STATUS and heartbeat periodically, EMCY
 // on a fault). It knows nothing of Linux: frames go out through a CanPort and
-// come in through handle_frame(); mrm-joint (tools/) drives it from SocketCAN,
+// come in through hrt_handle_frame(); mrm-joint (tools/) drives it from SocketCAN,
 // the in-process runner (sim_bus/) drives it directly, one day an MCU's CAN
 // interrupt will. Decentralized: it reads only its own joint's frames.
 //
 // Cycle: SYNC(k) starts cycle k; the first valid SENSOR frame answering k
-// makes cycle_ready(); run_cycle() steps the law and sends COMMAND(k). A cycle
+// makes cycle_ready(); hrt_run_cycle() steps the law and sends COMMAND(k). A cycle
 // without a valid sample holds the last valid data and counts; N such cycles in
 // a row latch a fault (zero torque or damping), send an EMCY, and only an NMT
 // reset-node clears it. A cycle runs once: a SYNC whose counter is not after
 // the last one opens nothing (a repeat is ignored; a counter that went back
 // means the master restarted: fault when operational, then the new count is
 // followed). In real-time mode a late SYNC of a cycle the joint opened on its
-// own clock (local_tick) is counted (late_syncs): still open, it is that
+// own clock (hrt_local_tick) is counted (late_syncs): still open, it is that
 // cycle's SYNC; already run on held data, the master's count wins and the
 // cycle opens again for its sample. The law steps at most once per cycle
 // index either way: a held run never steps it.
@@ -23,7 +23,7 @@
 // Drive state (CiA 402): a latched fault is kFaultReaction while the damping
 // fallback acts (amplifier on, damping torque), kFault while the torque is off.
 //
-// HARD-REAL-TIME: handle_frame(), run_cycle(), on_sync_timeout(): no heap, no
+// HARD-REAL-TIME: hrt_handle_frame(), hrt_run_cycle(), hrt_on_sync_timeout(): no heap, no
 // locks, no exceptions, no I/O but the CanPort.
 #pragma once
 
@@ -42,7 +42,7 @@
 namespace mrm::module {
 
 struct ModuleCounters {
-  uint64_t cycles = 0;           // run_cycle() calls
+  uint64_t cycles = 0;           // hrt_run_cycle() calls
   uint64_t held_cycles = 0;      // cycles run on held data (no fresh valid sample)
   uint64_t rejected_frames = 0;  // invalid frames for this node + unknown ids
   uint64_t bad_crc = 0, bad_length = 0, stale = 0, bad_field = 0, unknown_id = 0, late = 0;
@@ -76,44 +76,44 @@ class JointModule {
   // Boot: heartbeat boot-up, then pre-operational (reads sensors, no torque).
   void boot() noexcept;
   // HARD-REAL-TIME. Every received frame goes here.
-  void handle_frame(const CanFrame& f) noexcept;
+  void hrt_handle_frame(const CanFrame& f) noexcept;
   // A valid sample for the current SYNC cycle is waiting and the cycle has not run.
   bool cycle_ready() const noexcept { return synced_ && fresh_ && !stepped_; }
   // The current cycle has not run yet (the driver may run it on held data).
   bool cycle_pending() const noexcept { return synced_ && !stepped_; }
   // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
-  void run_cycle() noexcept;
+  void hrt_run_cycle() noexcept;
   // HARD-REAL-TIME. Real-time mode: a loop period passed with no SYNC and no
   // cycle run. It counts toward the sensor supervision like a held cycle, so
   // the fault comes within N+1 periods of the joint's own clock.
-  void note_idle_period() noexcept;
+  void hrt_note_idle_period() noexcept;
   // The process is going away: tell the amplifier the torque is off now
   // rather than leaving it to its watchdog.
   void disable_amplifier() noexcept;
   // HARD-REAL-TIME. The driver saw no SYNC for safety.sync_timeout_s.
-  void on_sync_timeout() noexcept;
+  void hrt_on_sync_timeout() noexcept;
   // HARD-REAL-TIME. Real-time mode: the loop overran and skipped n periods of
   // the joint's own clock. They count toward the sensor supervision like held
   // periods (the joint did not look); N in a row made of skipped periods only
   // latch kTimingOverrun, a streak that also holds a looked-at period without
   // a sample the sensor fault.
-  void on_missed_periods(uint32_t n) noexcept;
+  void hrt_on_missed_periods(uint32_t n) noexcept;
   // HARD-REAL-TIME. The driver passes the CAN port's state after each frame.
   // Entering bus-off latches kBusOff when operational (the amplifier no
   // longer hears us; its watchdog zeroes the torque); leaving it announces a
   // latched kBusOff again (EMCY 0x8140 "bus off recovered": the first EMCY
   // could not be sent).
-  void on_bus_state(CanBusState state) noexcept;
+  void hrt_on_bus_state(CanBusState state) noexcept;
   // HARD-REAL-TIME. Real-time mode: a period of the joint's own clock passed
   // without a SYNC. Opens the next cycle (index extrapolated from the last
-  // SYNC: +1) so run_cycle() holds the data and supervision counts it; N such
+  // SYNC: +1) so hrt_run_cycle() holds the data and supervision counts it; N such
   // cycles latch kSensorTimeout. No-op before the first SYNC.
-  void local_tick() noexcept;
+  void hrt_local_tick() noexcept;
   // Announces the node while no SYNC drives it (the heartbeat producer of
   // CiA 301): a bench master that starts later still finds every joint.
-  void idle_heartbeat() noexcept { send_heartbeat(); }
+  void hrt_idle_heartbeat() noexcept { send_heartbeat(); }
   // Timing figures the driver measured, for STATUS page 1 (microseconds).
-  void set_timing(uint32_t wake_p99_us, uint32_t wake_max_us, uint32_t compute_max_us) noexcept;
+  void hrt_set_timing(uint32_t wake_p99_us, uint32_t wake_max_us, uint32_t compute_max_us) noexcept;
 
   NmtState nmt_state() const noexcept { return state_.nmt(); }
   DriveState drive_state() const noexcept { return state_.drive(); }

@@ -48,26 +48,26 @@ class CanPort {
  public:
   virtual ~CanPort() = default;
   // HARD-REAL-TIME. Never blocks: a full queue returns kQueueFull.
-  virtual CanTxResult send(const CanFrame& frame) noexcept = 0;
+  virtual CanTxResult hrt_send(const CanFrame& frame) noexcept = 0;
   // HARD-REAL-TIME. Waits at most timeout_ns (0 = poll) for one frame.
-  virtual CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept = 0;
+  virtual CanRxResult hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept = 0;
   // HARD-REAL-TIME. Waits at most timeout_ns (0 = poll) for the first frame, then takes
   // what else is queued without waiting, up to max frames into out[0..*n). kFrame with
   // *n >= 1, or kTimeout / kError with *n = 0. A port that can read a batch in one call
-  // (SocketCAN: recvmmsg) overrides it; this default is receive() in a loop.
-  virtual CanRxResult receive_burst(RxFrame* out, size_t max, size_t* n,
-                                    int64_t timeout_ns) noexcept {
+  // (SocketCAN: recvmmsg) overrides it; this default is hrt_receive() in a loop.
+  virtual CanRxResult hrt_receive_burst(RxFrame* out, size_t max, size_t* n,
+                                        int64_t timeout_ns) noexcept {
     *n = 0;
     if (max == 0) return CanRxResult::kError;
-    CanRxResult r = receive(&out[0], timeout_ns);
+    CanRxResult r = hrt_receive(&out[0], timeout_ns);
     if (r != CanRxResult::kFrame) return r;
-    for (*n = 1; *n < max && receive(&out[*n], 0) == CanRxResult::kFrame; ++*n) {
+    for (*n = 1; *n < max && hrt_receive(&out[*n], 0) == CanRxResult::kFrame; ++*n) {
     }
     return CanRxResult::kFrame;
   }
   // Setup time: replaces the acceptance filters (n == 0: receive nothing).
   virtual bool set_filters(const CanFilter* filters, size_t n) noexcept = 0;
-  virtual CanBusState bus_state() const noexcept = 0;
+  virtual CanBusState hrt_bus_state() const noexcept = 0;
   virtual CanCounters counters() const noexcept = 0;
 };
 

@@ -11,9 +11,9 @@ class Clock {
  public:
   virtual ~Clock() = default;
   // HARD-REAL-TIME. Nanoseconds on this clock's own time base.
-  virtual int64_t now_ns() noexcept = 0;
+  virtual int64_t hrt_now_ns() noexcept = 0;
   // HARD-REAL-TIME. Sleeps until now_ns() >= deadline_ns (absolute).
-  virtual void sleep_until(int64_t deadline_ns) noexcept = 0;
+  virtual void hrt_sleep_until(int64_t deadline_ns) noexcept = 0;
 };
 
 }  // namespace mrm

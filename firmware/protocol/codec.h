@@ -47,6 +47,15 @@ enum class DecodeResult : uint8_t {
   kBadField,  // enum out of range, reserved bits set, reserved raw value
 };
 
+// HARD-REAL-TIME. A receiver's (the joint's, the simulated board's) count of one
+// frame the decoder refused (r != kOk), by its reason: CRC, length, else a field.
+inline void count_refused(DecodeResult r, uint64_t* bad_crc, uint64_t* bad_length,
+                          uint64_t* bad_field) noexcept {
+  ++*(r == DecodeResult::kBadCrc        ? bad_crc
+      : r == DecodeResult::kWrongLength ? bad_length
+                                        : bad_field);
+}
+
 const char* to_string(EncodeResult r) noexcept;
 const char* to_string(DecodeResult r) noexcept;
 

@@ -30,6 +30,12 @@ enum class AliveResult : uint8_t {
 
 const char* to_string(AliveResult r) noexcept;
 
+// Whether the check refuses the frame (stale, out of sequence, invalid counter).
+constexpr bool refuses(AliveResult r) noexcept {
+  return r == AliveResult::kRepeated || r == AliveResult::kWrongSequence ||
+         r == AliveResult::kInvalid;
+}
+
 // Receiver-side alive counter supervision for one sender. Fixed size, no heap.
 //
 // delta = (counter - last) mod 16. 1 is in sequence; 2..max_delta means frames

@@ -1,7 +1,7 @@
 // Lock-free single-producer / single-consumer ring of trivially copyable
 // items: the real-time loop pushes telemetry, a logger thread pops it. When
 // the ring is full the sample is dropped and counted, never waited for.
-// HARD-REAL-TIME (push): two atomic loads, one copy, one atomic store.
+// HARD-REAL-TIME (hrt_push, hrt_pop): two atomic loads, one copy, one atomic store.
 #pragma once
 
 #include <atomic>
@@ -18,7 +18,7 @@ class SpscRing {
 
  public:
   // Producer side. False (and counted) when full.
-  bool push(const T& item) noexcept {
+  bool hrt_push(const T& item) noexcept {
     const size_t head = head_.load(std::memory_order_relaxed);
     const size_t tail = tail_.load(std::memory_order_acquire);
     if (head - tail >= Capacity) {
@@ -30,7 +30,7 @@ class SpscRing {
     return true;
   }
   // Consumer side. False when empty.
-  bool pop(T* out) noexcept {
+  bool hrt_pop(T* out) noexcept {
     const size_t tail = tail_.load(std::memory_order_relaxed);
     const size_t head = head_.load(std::memory_order_acquire);
     if (tail == head) return false;

@@ -56,7 +56,7 @@ void StepLoop(benchmark::State& state, JointController& c) {
   c.reset(meas[0], refs[0]);
   int k = 0;
   for (auto _ : state) {
-    ControlOutput o = c.step(meas[k], refs[k]);
+    ControlOutput o = c.hrt_step(meas[k], refs[k]);
     benchmark::DoNotOptimize(o);
     k = (k + 1) & (kN - 1);
     if (k == 0) c.reset(meas[0], refs[0]);
@@ -160,15 +160,17 @@ mrm::sim::BenchConfig LoadBench(const char* relative) {
 // A CanPort that only counts what the module sends (the COMMAND, now and then STATUS).
 class CountingPort final : public mrm::CanPort {
  public:
-  mrm::CanTxResult send(const mrm::CanFrame& f) noexcept override {
+  mrm::CanTxResult hrt_send(const mrm::CanFrame& f) noexcept override {
     sent += f.len;
     return mrm::CanTxResult::kOk;
   }
-  mrm::CanRxResult receive(mrm::RxFrame*, int64_t) noexcept override {
+  mrm::CanRxResult hrt_receive(mrm::RxFrame*, int64_t) noexcept override {
     return mrm::CanRxResult::kTimeout;
   }
   bool set_filters(const mrm::CanFilter*, size_t) noexcept override { return true; }
-  mrm::CanBusState bus_state() const noexcept override { return mrm::CanBusState::kErrorActive; }
+  mrm::CanBusState hrt_bus_state() const noexcept override {
+    return mrm::CanBusState::kErrorActive;
+  }
   mrm::CanCounters counters() const noexcept override { return {}; }
   uint64_t sent = 0;
 };
@@ -199,14 +201,14 @@ void BM_JointModuleCycle(benchmark::State& state) {
   }
   mrm::CanFrame start;
   mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &start);
-  m.handle_frame(start);
+  m.hrt_handle_frame(start);
   uint32_t cycle = 0;  // the SYNC counter never goes back (that would be a master restart)
   for (auto _ : state) {
     mrm::CanFrame sync;
     mrm::encode_sync(mrm::SyncMsg{cycle}, &sync);  // the master's part: a few byte stores
-    m.handle_frame(sync);
-    m.handle_frame(sensor[cycle & (kN - 1)]);
-    if (m.cycle_ready()) m.run_cycle();
+    m.hrt_handle_frame(sync);
+    m.hrt_handle_frame(sensor[cycle & (kN - 1)]);
+    if (m.cycle_ready()) m.hrt_run_cycle();
     ++cycle;
   }
   benchmark::DoNotOptimize(port.sent);

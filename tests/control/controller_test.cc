@@ -81,7 +81,7 @@ TEST(AdrcByHand, FirstStepWithRobustAdaptiveAndEsoZeroed) {
   p.torque_fb_start_s = 0.0;  // the split torque feedback from the first step
   AdrcController c(p);
   c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
-  const ControlOutput o = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
+  const ControlOutput o = c.hrt_step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
   const HandStep1 k = Step1ByHand(p);
   // tau_c = tau_f/gamma + f_hat + J (a_d - x3), x3 = 0 after reset, J = 1.2e-3.
   const double tau = k.tau_fb + k.f_hat + 1.2e-5 * 100.0 * (k.a_d - 0.0);
@@ -106,7 +106,7 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
   p.torque_fb_start_s = 0.0;  // the split torque feedback from the first step
   AdrcController c(p);
   c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
-  const ControlOutput o1 = c.step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
+  const ControlOutput o1 = c.hrt_step({0.0101, 0.3}, {5e-5, 0.05, 0.1});
 
   const double h = 1e-3, J = 1.2e-3, b0 = 1.0 / J, w0 = 400.0;
   const double rho_f = 3e-3, eps_f = 0.02, rho_n = 2.5e-3, eps_n = 0.02;
@@ -140,7 +140,7 @@ TEST(AdrcByHand, TwoStepsWithEveryTermOn) {
   EXPECT_NEAR(x3, 3.2, 1e-9);
 
   // Step 2.
-  const ControlOutput o2 = c.step({0.0102, 0.35}, {1e-4, 0.05, 0.1});
+  const ControlOutput o2 = c.hrt_step({0.0102, 0.35}, {1e-4, 0.05, 0.1});
   const double alpha = Alpha(150.0, h);
   const double v = k.v + alpha * ((0.0102 - 0.0101) / h - k.v);
   const double e = 0.0102 - 1e-4, edot = v - 0.05;
@@ -168,7 +168,7 @@ TEST(AdrcByHand, EsoBandwidthRampStartsAtOneFifth) {
   JointControlParams p;  // eso_ramp_s = 0.2: w0 starts at 0.2 * 400 = 80
   AdrcController c(p);
   c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
-  c.step({1e-4, 0.0}, {0.0, 0.0, 0.0});
+  c.hrt_step({1e-4, 0.0}, {0.0, 0.0, 0.0});
   EXPECT_NEAR(c.eso().x3(), 1e-3 * 80.0 * 80.0 * 80.0 * 1e-4, 1e-14);
   EXPECT_NEAR(c.eso().x1(), 1e-3 * 3.0 * 80.0 * 1e-4, 1e-18);
 }
@@ -182,8 +182,8 @@ TEST(AdrcByHand, TorqueFeedbackIsWholeDuringTheStart) {
   p.torque_fb_start_s = 0.0;
   AdrcController split(p);
   for (AdrcController* c : {&whole, &split}) c->reset({0.0, 0.2}, {0.0, 0.0, 0.0});
-  const ControlOutput a = whole.step({0.0, 0.3}, {0.0, 0.0, 0.0});
-  const ControlOutput b = split.step({0.0, 0.3}, {0.0, 0.0, 0.0});
+  const ControlOutput a = whole.hrt_step({0.0, 0.3}, {0.0, 0.0, 0.0});
+  const ControlOutput b = split.hrt_step({0.0, 0.3}, {0.0, 0.0, 0.0});
   // Same law but for the torque feedback: 0.3/100 whole against the split.
   const double lp = 0.2 / 100.0 + Alpha(1.5, 1e-3) * (0.3 / 100.0 - 0.2 / 100.0);
   EXPECT_NEAR(a.tau_command_nm - b.tau_command_nm, 0.3 / 100.0 - (0.7 * 0.3 / 100.0 + 0.3 * lp),
@@ -195,9 +195,9 @@ TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {
   p.velocity_source = VelocitySource::kEsoX2;
   AdrcController c(p);
   c.reset({0.01, 0.0}, {0.0, 0.05, 0.0});
-  const ControlOutput o1 = c.step({0.0101, 0.0}, {0.0, 0.05, 0.0});
+  const ControlOutput o1 = c.hrt_step({0.0101, 0.0}, {0.0, 0.05, 0.0});
   EXPECT_DOUBLE_EQ(o1.velocity, 0.05);  // x2 after reset = qd0
-  const ControlOutput o2 = c.step({0.0102, 0.0}, {0.0, 0.05, 0.0});
+  const ControlOutput o2 = c.hrt_step({0.0102, 0.0}, {0.0, 0.05, 0.0});
   EXPECT_DOUBLE_EQ(o2.velocity, o1.x2);
 }
 
@@ -221,7 +221,7 @@ TEST(BaselineByHand, FirstStepSgnAndSat) {
   for (bool use_sat : {false, true}) {
     BaselineController c(p, use_sat);
     c.reset({0.01005, 0.2}, {0.0, 0.05, 0.0});
-    const ControlOutput o = c.step({0.0101, 0.3}, {0.0151, 0.05, 0.1});
+    const ControlOutput o = c.hrt_step({0.0101, 0.3}, {0.0151, 0.05, 0.1});
     const double sw = use_sat ? r / 0.01 : 1.0;
     EXPECT_NEAR(o.s, r, 1e-12);
     EXPECT_NEAR(o.f_hat, f_hat, 1e-14);
@@ -250,8 +250,8 @@ TEST(ControllerSlot, HoldsEachKind) {
   for (ControllerSlot* s : {&sgn, &sat}) s->get().reset({0.0, 0.0}, {0.0, 0.0, 0.0});
   // q = 0 at rest, q_d = -1e-3: e = 1e-3, edot = 0, r = lambda e = 5e-3,
   // sat(r / 0.01) = 0.5 against sgn(r) = 1: the commands differ by rho_h / 2.
-  const double a = sgn.get().step({0.0, 0.0}, {-1e-3, 0.0, 0.0}).tau_command_nm;
-  const double b = sat.get().step({0.0, 0.0}, {-1e-3, 0.0, 0.0}).tau_command_nm;
+  const double a = sgn.get().hrt_step({0.0, 0.0}, {-1e-3, 0.0, 0.0}).tau_command_nm;
+  const double b = sat.get().hrt_step({0.0, 0.0}, {-1e-3, 0.0, 0.0}).tau_command_nm;
   EXPECT_NEAR(a - b, -10e-3 * (1.0 - 0.5), 1e-12);
 }
 
@@ -273,16 +273,16 @@ TEST(Controllers, SaturateAndReportDirection) {
     JointController& c = slot.get();
     c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
     // 100 Nm on the link reflects 1 Nm to the motor: beyond tau_max = 0.5.
-    ControlOutput o = c.step({0.0, 100.0}, {0.0, 0.0, 0.0});
+    ControlOutput o = c.hrt_step({0.0, 100.0}, {0.0, 0.0, 0.0});
     ExpectFiniteOutput(o, p.tau_max_nm);
     EXPECT_GT(o.tau_command_nm, 0.5) << to_string(kind);
     EXPECT_EQ(o.tau_applied_nm, 0.5);
     EXPECT_EQ(o.saturation_dir, 1);
-    o = c.step({0.0, -100.0}, {0.0, 0.0, 0.0});
+    o = c.hrt_step({0.0, -100.0}, {0.0, 0.0, 0.0});
     EXPECT_LT(o.tau_command_nm, -0.5);
     EXPECT_EQ(o.tau_applied_nm, -0.5);
     EXPECT_EQ(o.saturation_dir, -1);
-    o = c.step({0.0, 1.0}, {0.0, 0.0, 0.0});
+    o = c.hrt_step({0.0, 1.0}, {0.0, 0.0, 0.0});
     EXPECT_EQ(o.saturation_dir, 0);
     EXPECT_EQ(o.tau_applied_nm, o.tau_command_nm);
   }
@@ -298,7 +298,7 @@ TEST(Controllers, AdaptationFrozenWhileSaturated) {
   AdrcController c(p);
   c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
   for (int i = 0; i < 10000; ++i) {
-    const ControlOutput o = c.step({0.0, 100.0}, {0.05, 0.1, 0.0});
+    const ControlOutput o = c.hrt_step({0.0, 100.0}, {0.05, 0.1, 0.0});
     ASSERT_EQ(o.saturation_dir, 1);
     ASSERT_LT(o.s, 0.0);
   }
@@ -314,9 +314,9 @@ TEST(Controllers, NanMeasurementNeverReachesTheWire) {
       ControllerSlot slot(p, kind);
       JointController& c = slot.get();
       c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
-      c.step({1e-5, 0.1}, {0.0, 0.0, 0.0});
+      c.hrt_step({1e-5, 0.1}, {0.0, 0.0, 0.0});
       const ControlOutput o =
-          (i < 3) ? c.step(bad_m[i], {0.0, 0.0, 0.0}) : c.step({2e-5, 0.1}, bad_r[i - 3]);
+          (i < 3) ? c.hrt_step(bad_m[i], {0.0, 0.0, 0.0}) : c.hrt_step({2e-5, 0.1}, bad_r[i - 3]);
       EXPECT_FALSE(o.finite) << to_string(kind) << " case " << i;
       EXPECT_EQ(o.tau_applied_nm, 0.0) << to_string(kind) << " case " << i;
       EXPECT_EQ(o.tau_command_nm, 0.0);
@@ -340,10 +340,10 @@ TEST(Controllers, RecoverAfterOneNanEncoderSample) {
     ControllerSlot slot(p, kind);
     JointController& c = slot.get();
     c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
-    c.step({1e-5, 0.1}, {0.0, 0.0, 0.0});
-    EXPECT_FALSE(c.step({kNan, 0.1}, {0.0, 0.0, 0.0}).finite);
+    c.hrt_step({1e-5, 0.1}, {0.0, 0.0, 0.0});
+    EXPECT_FALSE(c.hrt_step({kNan, 0.1}, {0.0, 0.0, 0.0}).finite);
     ControlOutput o;
-    for (int k = 0; k < 10; ++k) o = c.step({2e-5, 0.1}, {0.0, 0.0, 0.0});
+    for (int k = 0; k < 10; ++k) o = c.hrt_step({2e-5, 0.1}, {0.0, 0.0, 0.0});
     EXPECT_TRUE(o.finite) << to_string(kind);
     EXPECT_TRUE(std::isfinite(o.velocity)) << to_string(kind);
     EXPECT_NE(o.tau_applied_nm, 0.0) << to_string(kind);
@@ -369,7 +369,7 @@ TEST(Controllers, NonFiniteEsoStateZeroesTheOutput) {
   int first_bad = -1;
   ControlOutput bad;
   for (int k = 0; k < 2000 && first_bad < 0; ++k) {
-    const ControlOutput o = c.step({1e-5 * std::sin(0.01 * k), 0.0}, {0.0, 0.0, 0.0});
+    const ControlOutput o = c.hrt_step({1e-5 * std::sin(0.01 * k), 0.0}, {0.0, 0.0, 0.0});
     if (!o.finite) {
       first_bad = k;
       bad = o;
@@ -427,7 +427,7 @@ LoopResult RunClosedLoop(ControllerKind kind, double duration) {
     const double t = k * h;
     for (int i = 0; i < 2; ++i) {
       const JointReference r = traj[i].evaluate(t);
-      const ControlOutput o = c[i]->step({plant.state().q[i], plant.sensor_torque()[i]}, r);
+      const ControlOutput o = c[i]->hrt_step({plant.state().q[i], plant.sensor_torque()[i]}, r);
       res.all_finite = res.all_finite && o.finite && std::isfinite(o.tau_applied_nm);
       res.max_abs_tau = std::fmax(res.max_abs_tau, std::fabs(o.tau_applied_nm));
       tau[i] = o.tau_applied_nm;

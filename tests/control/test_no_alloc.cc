@@ -105,7 +105,7 @@ Drive RunSteps(JointController& c, const SineTrajectory& traj, int steps) {
     // One NaN sample: rejected without touching any state (controller_test.cc,
     // RecoverAfterOneNanEncoderSample).
     if (k == steps - 100) m.q_rad = std::nan("");
-    const ControlOutput o = c.step(m, r);
+    const ControlOutput o = c.hrt_step(m, r);
     d.sum_tau += o.tau_applied_nm;
     if (!o.finite) ++d.non_finite;
     if (o.saturation_dir != 0) ++d.saturated;

@@ -204,7 +204,7 @@ TEST(BusMaster, EventsNameWhatHappened) {
   a.start(0);
   MasterEvent e;
   std::vector<MasterEvent::Kind> kinds;
-  while (a.events.pop(&e)) kinds.push_back(e.kind);
+  while (a.events.hrt_pop(&e)) kinds.push_back(e.kind);
   const std::vector<MasterEvent::Kind> expected = {
       MasterEvent::kBooted,        MasterEvent::kBooted,    MasterEvent::kStartSent,
       MasterEvent::kOperational,   MasterEvent::kStartSent, MasterEvent::kOperational,

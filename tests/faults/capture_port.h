@@ -11,7 +11,7 @@ namespace mrm::test {
 
 class CapturePort final : public SendOnlyCanPort {
  public:
-  CanTxResult send(const CanFrame& f) noexcept override {
+  CanTxResult hrt_send(const CanFrame& f) noexcept override {
     frames.push_back(f);
     return CanTxResult::kOk;
   }

@@ -37,15 +37,15 @@ void Script(InprocBus* bus, CanPort* sim, const CanPort* joint_port) {
   for (uint32_t k = 0; k < 5; ++k) {
     CanFrame f;
     encode_sync(SyncMsg{k}, &f);
-    sim->send(f);
+    sim->hrt_send(f);
     SensorMsg s;
     s.cycle = cycle_byte(k);
     s.alive = alive.next();
     encode_sensor(1, s, &f);
-    sim->send(f);
+    sim->hrt_send(f);
     if (k == 0) {
       encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f);
-      sim->send(f);
+      sim->hrt_send(f);
     }
     Pause(20);
   }
@@ -58,7 +58,7 @@ void Script(InprocBus* bus, CanPort* sim, const CanPort* joint_port) {
 int BusOffRecoveredEmcys(CanPort* sim) {
   int n = 0;
   RxFrame rx;
-  while (sim->receive(&rx, 0) == CanRxResult::kFrame) {
+  while (sim->hrt_receive(&rx, 0) == CanRxResult::kFrame) {
     EmcyMsg e;
     if (rx.frame.id == emcy_id(1) && decode_emcy(rx.frame, 1, &e) == DecodeResult::kOk &&
         e.error_code == static_cast<uint16_t>(EmcyCode::kBusOffRecovered))
@@ -77,7 +77,7 @@ TEST(DriverBusOff, LockstepDriverLatchesBusOff) {
   m.boot();
   MonotonicClock clock;
   std::atomic<bool> stop{false};
-  std::thread driver([&] { run_lockstep(&m, jp.get(), &clock, bench.safety, nullptr, &stop); });
+  std::thread driver([&] { hrt_run_lockstep(&m, jp.get(), &clock, bench.safety, nullptr, &stop); });
   Script(&bus, sp.get(), jp.get());
   stop = true;
   driver.join();
@@ -100,7 +100,7 @@ TEST(DriverBusOff, RealtimeLoopLatchesBusOff) {
   module::JointModule m(cfg, loop.module_port());
   m.boot();
   std::atomic<bool> stop{false};
-  std::thread driver([&] { loop.run(&m, &stop); });
+  std::thread driver([&] { loop.hrt_run(&m, &stop); });
   Script(&bus, sp.get(), jp.get());
   stop = true;
   driver.join();

@@ -38,7 +38,7 @@ class JointModuleTest : public ::testing::Test {
   void Sync(uint32_t k) {
     CanFrame f;
     ASSERT_TRUE(written(encode_sync(SyncMsg{k}, &f)));
-    m_->handle_frame(f);
+    m_->hrt_handle_frame(f);
     k_ = k;
   }
   CanFrame SensorFrame(uint32_t k, double q, bool corrupt = false) {
@@ -54,14 +54,14 @@ class JointModuleTest : public ::testing::Test {
   // One lock-step cycle: SYNC, the sample (unless missing), run.
   void Cycle(double q, bool sample = true, bool corrupt = false) {
     Sync(k_ + 1);
-    if (sample) m_->handle_frame(SensorFrame(k_, q, corrupt));
+    if (sample) m_->hrt_handle_frame(SensorFrame(k_, q, corrupt));
     ASSERT_TRUE(m_->cycle_pending());
-    m_->run_cycle();
+    m_->hrt_run_cycle();
   }
   void Nmt(NmtCommand c) {
     CanFrame f;
     ASSERT_TRUE(written(encode_nmt(NmtMsg{c, cfg_.node}, &f)));
-    m_->handle_frame(f);
+    m_->hrt_handle_frame(f);
   }
   void Operational(double q = 0.0) {
     m_->boot();
@@ -393,8 +393,8 @@ TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
   CanFrame f;
   ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
   Sync(k_ + 1);
-  m_->handle_frame(f);
-  m_->run_cycle();
+  m_->hrt_handle_frame(f);
+  m_->hrt_run_cycle();
   ASSERT_EQ(m_->fault(), FaultCode::kEncoderFault);
   EXPECT_FALSE(LastCommand().torque_enable);
 }
@@ -411,15 +411,15 @@ TEST_F(JointModuleTest, AutoStartGoesOperationalOnTheFirstSample) {
 }
 
 TEST_F(JointModuleTest, LocalTicksWithoutSyncFaultAsSensorTimeout) {
-  m_->local_tick();  // before any SYNC: nothing
+  m_->hrt_local_tick();  // before any SYNC: nothing
   EXPECT_FALSE(m_->cycle_pending());
   Operational();
   const uint32_t k0 = m_->sync_cycle();
   int ticks = 0;
   while (m_->fault() == FaultCode::kNone && ticks < 10) {
-    m_->local_tick();
+    m_->hrt_local_tick();
     ASSERT_TRUE(m_->cycle_pending());
-    m_->run_cycle();
+    m_->hrt_run_cycle();
     ++ticks;
   }
   EXPECT_EQ(ticks, 3);
@@ -432,7 +432,7 @@ TEST_F(JointModuleTest, LocalTicksWithoutSyncFaultAsSensorTimeout) {
 TEST_F(JointModuleTest, SyncTimeoutFaultsAndTurnsTheAmplifierOff) {
   Operational();
   Cycle(0.0);
-  m_->on_sync_timeout();
+  m_->hrt_on_sync_timeout();
   EXPECT_EQ(m_->fault(), FaultCode::kSyncLost);
   EXPECT_FALSE(LastCommand().torque_enable);
   EmcyMsg e;
@@ -471,9 +471,9 @@ TEST_F(JointModuleTest, SyncCounterGoingBackFaultsAnOperationalJoint) {
   const std::vector<EmcyMsg> e = Emcys();
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].detail, 1u);
-  m_->handle_frame(SensorFrame(0, 0.0));
+  m_->hrt_handle_frame(SensorFrame(0, 0.0));
   ASSERT_TRUE(m_->cycle_pending());
-  m_->run_cycle();
+  m_->hrt_run_cycle();
   EXPECT_FALSE(LastCommand().torque_enable);
   EXPECT_EQ(LastCommand().cycle, 0);
   EXPECT_EQ(m_->counters().rejected_frames, 0u);  // the new alive sequence is accepted
@@ -507,31 +507,31 @@ TEST_F(JointModuleTest, LateSyncOfALocallyOpenedCycle) {
   Cycle(0.0);
   Cycle(1e-3);
   // Still open when the late SYNC comes.
-  m_->local_tick();
+  m_->hrt_local_tick();
   ++k_;
   ASSERT_TRUE(m_->cycle_pending());
   const uint64_t cycles = m_->counters().cycles, held = m_->counters().held_cycles;
   Sync(k_);
   EXPECT_EQ(m_->counters().late_syncs, 1u);
   EXPECT_EQ(m_->counters().cycles, cycles);  // nothing ran on held data
-  m_->handle_frame(SensorFrame(k_, 2e-3));
+  m_->hrt_handle_frame(SensorFrame(k_, 2e-3));
   ASSERT_TRUE(m_->cycle_ready());
-  m_->run_cycle();
+  m_->hrt_run_cycle();
   EXPECT_EQ(m_->counters().cycles, cycles + 1);
   EXPECT_EQ(m_->counters().held_cycles, held);
   EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
   // Run on held data before the late SYNC comes: the law's output stays.
-  m_->local_tick();
+  m_->hrt_local_tick();
   ++k_;
-  m_->run_cycle();
+  m_->hrt_run_cycle();
   const double x3_held = m_->last_output().x3;
   EXPECT_EQ(m_->counters().held_cycles, held + 1);
   Sync(k_);
   EXPECT_EQ(m_->counters().late_syncs, 2u);
   ASSERT_TRUE(m_->cycle_pending());
-  m_->handle_frame(SensorFrame(k_, 3e-3));
+  m_->hrt_handle_frame(SensorFrame(k_, 3e-3));
   ASSERT_TRUE(m_->cycle_ready());
-  m_->run_cycle();  // the cycle's run on its sample: the law's one step for it
+  m_->hrt_run_cycle();  // the cycle's run on its sample: the law's one step for it
   EXPECT_NE(m_->last_output().x3, x3_held);
   EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
   EXPECT_EQ(m_->counters().late, 0u);
@@ -545,12 +545,12 @@ TEST_F(JointModuleTest, NSkippedPeriodsLatchTimingOverrun) {
   const uint32_t n = static_cast<uint32_t>(cfg_.safety.sensor_fault_cycles);
   Operational();
   Cycle(0.0);
-  m_->on_missed_periods(n - 1);
+  m_->hrt_on_missed_periods(n - 1);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
   Cycle(0.0);  // a fresh sample ends the streak
-  m_->on_missed_periods(n - 1);
+  m_->hrt_on_missed_periods(n - 1);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
-  m_->on_missed_periods(1);
+  m_->hrt_on_missed_periods(1);
   EXPECT_EQ(m_->fault(), FaultCode::kTimingOverrun);
   const std::vector<EmcyMsg> e = Emcys();
   ASSERT_EQ(e.size(), 1u);
@@ -566,7 +566,7 @@ TEST_F(JointModuleTest, SkippedPeriodsAfterAHeldCycleCountForTheSensor) {
   Operational();
   Cycle(0.0);
   Cycle(0.0, /*sample=*/false);
-  m_->on_missed_periods(n - 1);
+  m_->hrt_on_missed_periods(n - 1);
   EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
   EXPECT_EQ(Emcys().at(0).detail, n);
 }
@@ -574,11 +574,11 @@ TEST_F(JointModuleTest, SkippedPeriodsAfterAHeldCycleCountForTheSensor) {
 TEST_F(JointModuleTest, BusOffLatchesAndIsAnnouncedOnRecovery) {
   Operational();
   Cycle(0.0);
-  m_->on_bus_state(CanBusState::kBusOff);
+  m_->hrt_on_bus_state(CanBusState::kBusOff);
   EXPECT_EQ(m_->fault(), FaultCode::kBusOff);
   EXPECT_EQ(m_->drive_state(), DriveState::kFault);
   EXPECT_EQ(m_->counters().bus_off, 1u);
-  m_->on_bus_state(CanBusState::kErrorActive);
+  m_->hrt_on_bus_state(CanBusState::kErrorActive);
   const std::vector<EmcyMsg> e = Emcys();
   ASSERT_EQ(e.size(), 2u);  // the first one is lost on a real bus-off bus
   for (const EmcyMsg& x : e) {
@@ -594,7 +594,7 @@ TEST_F(JointModuleTest, BusOffLatchesAndIsAnnouncedOnRecovery) {
 
 TEST_F(JointModuleTest, BusOffBeforeOperationIsCountedNotLatched) {
   m_->boot();
-  m_->on_bus_state(CanBusState::kBusOff);
+  m_->hrt_on_bus_state(CanBusState::kBusOff);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
   EXPECT_EQ(m_->counters().bus_off, 1u);
 }

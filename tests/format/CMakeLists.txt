@@ -2,3 +2,11 @@ add_test(NAME format.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check
 # A lint, not a timing claim: one clang-format per file takes 30 s on an idle
 # 2-core machine and was seen past 120 s beside a loaded build.
 set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The hard-real-time naming convention at the loops' call sites (docs/hard-real-time.md).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME format.hrt_call_sites
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME format.hrt_call_sites_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py --self-test)
+endif()

@@ -30,15 +30,15 @@ TEST(InprocBus, FrameReachesEveryOtherPortButNotTheSender) {
   auto a = bus.attach();
   auto b = bus.attach();
   auto c = bus.attach();
-  ASSERT_EQ(a->send(frame(0x123)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x123)), CanTxResult::kOk);
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x123u);
   EXPECT_EQ(rx.frame.len, 2);
   EXPECT_EQ(rx.frame.data[1], 0x24);
-  ASSERT_EQ(c->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(c->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x123u);
-  EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kTimeout);
   EXPECT_EQ(a->counters().tx_frames, 1u);
   EXPECT_EQ(b->counters().rx_frames, 1u);
   EXPECT_EQ(bus.frames_sent(), 1u);
@@ -48,18 +48,18 @@ TEST(InprocBus, KeepsOrderAndFlags) {
   InprocBus bus;
   auto a = bus.attach();
   auto b = bus.attach();
-  ASSERT_EQ(a->send(frame(0x1ABCDEF0, 8, CanFrame::kFlagExtended)), CanTxResult::kOk);
-  ASSERT_EQ(a->send(frame(0x10, 64, CanFrame::kFlagFd | CanFrame::kFlagBrs)), CanTxResult::kOk);
-  ASSERT_EQ(a->send(frame(0x11, 0, CanFrame::kFlagRemote)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x1ABCDEF0, 8, CanFrame::kFlagExtended)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x10, 64, CanFrame::kFlagFd | CanFrame::kFlagBrs)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x11, 0, CanFrame::kFlagRemote)), CanTxResult::kOk);
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x1ABCDEF0u);
   EXPECT_EQ(rx.frame.flags, CanFrame::kFlagExtended);
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.len, 64);
   EXPECT_EQ(rx.frame.flags, CanFrame::kFlagFd | CanFrame::kFlagBrs);
   EXPECT_EQ(rx.frame.data[63], static_cast<uint8_t>(0x10 + 63));
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.flags, CanFrame::kFlagRemote);
 }
 
@@ -67,13 +67,14 @@ TEST(InprocBus, RejectsFramesTheWireCannotCarry) {
   InprocBus bus;
   auto a = bus.attach();
   auto b = bus.attach();
-  EXPECT_EQ(a->send(frame(0x800)), CanTxResult::kError);   // 12 bits without kFlagExtended
-  EXPECT_EQ(a->send(frame(0x1, 9)), CanTxResult::kError);  // 9 bytes classic
-  EXPECT_EQ(a->send(frame(0x1, 65, CanFrame::kFlagFd)), CanTxResult::kError);
-  EXPECT_EQ(a->send(frame(0x1, 8, CanFrame::kFlagFd | CanFrame::kFlagRemote)), CanTxResult::kError);
+  EXPECT_EQ(a->hrt_send(frame(0x800)), CanTxResult::kError);   // 12 bits without kFlagExtended
+  EXPECT_EQ(a->hrt_send(frame(0x1, 9)), CanTxResult::kError);  // 9 bytes classic
+  EXPECT_EQ(a->hrt_send(frame(0x1, 65, CanFrame::kFlagFd)), CanTxResult::kError);
+  EXPECT_EQ(a->hrt_send(frame(0x1, 8, CanFrame::kFlagFd | CanFrame::kFlagRemote)),
+            CanTxResult::kError);
   EXPECT_EQ(a->counters().tx_errors, 4u);
   RxFrame rx;
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
 }
 
 TEST(InprocBus, FiltersMatchIdMaskAndFormat) {
@@ -85,19 +86,19 @@ TEST(InprocBus, FiltersMatchIdMaskAndFormat) {
       {0x18FF0000, 0x1FFF0000, true}  // extended 0x18FFxxxx
   };
   ASSERT_TRUE(b->set_filters(filters, 2));
-  a->send(frame(0x105));
-  a->send(frame(0x205));
-  a->send(frame(0x10F));
-  a->send(frame(0x105, 2, CanFrame::kFlagExtended));  // right id, wrong format
-  a->send(frame(0x18FF1234, 2, CanFrame::kFlagExtended));
+  a->hrt_send(frame(0x105));
+  a->hrt_send(frame(0x205));
+  a->hrt_send(frame(0x10F));
+  a->hrt_send(frame(0x105, 2, CanFrame::kFlagExtended));  // right id, wrong format
+  a->hrt_send(frame(0x18FF1234, 2, CanFrame::kFlagExtended));
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x105u);
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x10Fu);
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x18FF1234u);
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
 }
 
 TEST(InprocBus, NoFiltersReceivesNoDataButStillErrorFrames) {
@@ -105,11 +106,11 @@ TEST(InprocBus, NoFiltersReceivesNoDataButStillErrorFrames) {
   auto a = bus.attach();
   auto b = bus.attach();
   ASSERT_TRUE(b->set_filters(nullptr, 0));
-  a->send(frame(0x1));
+  a->hrt_send(frame(0x1));
   RxFrame rx;
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
   bus.inject(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kErrorWarning));
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_TRUE(rx.frame.flags & CanFrame::kFlagError);
   EXPECT_FALSE(b->set_filters(nullptr, 513));
 }
@@ -120,18 +121,18 @@ TEST(InprocBus, FullQueueDropsAndCountsOverflow) {
   InprocPortOptions small;
   small.queue_capacity = 4;
   auto b = bus.attach(small);
-  for (uint32_t i = 0; i < 10; ++i) ASSERT_EQ(a->send(frame(i)), CanTxResult::kOk);
+  for (uint32_t i = 0; i < 10; ++i) ASSERT_EQ(a->hrt_send(frame(i)), CanTxResult::kOk);
   RxFrame rx;
   for (uint32_t i = 0; i < 4; ++i) {
-    ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+    ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
     EXPECT_EQ(rx.frame.id, i);  // the oldest frames survive, as in a socket buffer
   }
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
   EXPECT_EQ(b->counters().rx_overflow, 6u);
   EXPECT_EQ(b->counters().rx_frames, 4u);
   // The queue works again once drained.
-  a->send(frame(0x77));
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  a->hrt_send(frame(0x77));
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x77u);
 }
 
@@ -140,11 +141,11 @@ TEST(InprocBus, ReceiveWaitsForTheTimeout) {
   auto a = bus.attach();
   RxFrame rx;
   const auto t0 = steady_clock::now();
-  EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kTimeout);
-  EXPECT_EQ(a->receive(&rx, -1), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, -1), CanRxResult::kTimeout);
   EXPECT_LT(steady_clock::now() - t0, milliseconds(10));
   const auto t1 = steady_clock::now();
-  EXPECT_EQ(a->receive(&rx, 30 * kMs), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 30 * kMs), CanRxResult::kTimeout);
   const auto waited = steady_clock::now() - t1;
   EXPECT_GE(waited, milliseconds(30));
   EXPECT_LT(waited, milliseconds(1000));
@@ -156,11 +157,11 @@ TEST(InprocBus, ReceiveWakesWhenAnotherThreadSends) {
   auto b = bus.attach();
   std::thread sender([&] {
     std::this_thread::sleep_for(milliseconds(20));
-    a->send(frame(0x42));
+    a->hrt_send(frame(0x42));
   });
   RxFrame rx;
   const auto t0 = steady_clock::now();
-  const CanRxResult r = b->receive(&rx, 5000 * kMs);
+  const CanRxResult r = b->hrt_receive(&rx, 5000 * kMs);
   const auto waited = steady_clock::now() - t0;
   sender.join();
   ASSERT_EQ(r, CanRxResult::kFrame);
@@ -173,13 +174,13 @@ TEST(InprocBus, DropNextLosesFramesOnTheWire) {
   auto a = bus.attach();
   auto b = bus.attach();
   bus.drop_next(2);
-  EXPECT_EQ(a->send(frame(1)), CanTxResult::kOk);
-  EXPECT_EQ(a->send(frame(2)), CanTxResult::kOk);
-  EXPECT_EQ(a->send(frame(3)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(1)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(2)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(3)), CanTxResult::kOk);
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 3u);
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
   EXPECT_EQ(a->counters().tx_frames, 3u);
   EXPECT_EQ(bus.frames_dropped(), 2u);
   EXPECT_EQ(bus.frames_sent(), 3u);
@@ -190,15 +191,15 @@ TEST(InprocBus, ForcedTxQueueFull) {
   auto a = bus.attach();
   auto b = bus.attach();
   ASSERT_TRUE(bus.set_tx_queue_full(a.get(), true));
-  EXPECT_EQ(a->send(frame(1)), CanTxResult::kQueueFull);
-  EXPECT_EQ(a->send(frame(2)), CanTxResult::kQueueFull);
-  EXPECT_EQ(b->send(frame(3)), CanTxResult::kOk);  // only a's queue is full
+  EXPECT_EQ(a->hrt_send(frame(1)), CanTxResult::kQueueFull);
+  EXPECT_EQ(a->hrt_send(frame(2)), CanTxResult::kQueueFull);
+  EXPECT_EQ(b->hrt_send(frame(3)), CanTxResult::kOk);  // only a's queue is full
   EXPECT_EQ(a->counters().tx_queue_full, 2u);
   EXPECT_EQ(a->counters().tx_frames, 0u);
   ASSERT_TRUE(bus.set_tx_queue_full(a.get(), false));
-  EXPECT_EQ(a->send(frame(4)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(4)), CanTxResult::kOk);
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 4u);
 }
 
@@ -208,26 +209,26 @@ TEST(InprocBus, BusOffBlocksSendingAndIsReportedAsErrorFrame) {
   auto b = bus.attach();
   ASSERT_TRUE(bus.set_bus_state(a.get(), CanBusState::kErrorPassive));
   ASSERT_TRUE(bus.set_bus_state(a.get(), CanBusState::kBusOff));
-  EXPECT_EQ(a->bus_state(), CanBusState::kBusOff);
-  EXPECT_EQ(b->bus_state(), CanBusState::kErrorActive);
-  EXPECT_EQ(a->send(frame(1)), CanTxResult::kError);
+  EXPECT_EQ(a->hrt_bus_state(), CanBusState::kBusOff);
+  EXPECT_EQ(b->hrt_bus_state(), CanBusState::kErrorActive);
+  EXPECT_EQ(a->hrt_send(frame(1)), CanTxResult::kError);
   EXPECT_EQ(a->counters().tx_errors, 1u);
   EXPECT_EQ(a->counters().bus_off, 1u);
 
   RxFrame rx;
-  ASSERT_EQ(a->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_TRUE(rx.frame.flags & CanFrame::kFlagError);
   EXPECT_EQ(rx.frame.id, kCanErrCrtl);
-  EXPECT_EQ(a->bus_state(), CanBusState::kBusOff);  // reading old reports does not rewind
-  ASSERT_EQ(a->receive(&rx, 0), CanRxResult::kFrame);
+  EXPECT_EQ(a->hrt_bus_state(), CanBusState::kBusOff);  // reading old reports does not rewind
+  ASSERT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, kCanErrBusOff);
   EXPECT_EQ(a->counters().error_frames, 2u);
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);  // another node's controller
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);  // another node's controller
 
   ASSERT_TRUE(bus.set_bus_state(a.get(), CanBusState::kErrorActive));
-  ASSERT_EQ(a->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, kCanErrRestarted);
-  EXPECT_EQ(a->send(frame(1)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(1)), CanTxResult::kOk);
   EXPECT_EQ(a->counters().bus_off, 1u);
 }
 
@@ -238,21 +239,21 @@ TEST(InprocBus, BusStateForAllPortsAndWithoutErrorFrames) {
   auto a = bus.attach();
   auto b = bus.attach(quiet);
   ASSERT_TRUE(bus.set_bus_state(nullptr, CanBusState::kErrorWarning));
-  EXPECT_EQ(a->bus_state(), CanBusState::kErrorWarning);
-  EXPECT_EQ(b->bus_state(), CanBusState::kErrorWarning);
+  EXPECT_EQ(a->hrt_bus_state(), CanBusState::kErrorWarning);
+  EXPECT_EQ(b->hrt_bus_state(), CanBusState::kErrorWarning);
   RxFrame rx;
-  EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kFrame);
-  EXPECT_EQ(b->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kFrame);
+  EXPECT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kTimeout);
 }
 
 TEST(InprocBus, InjectedErrorFramesAreDecoded) {
   InprocBus bus;
   auto a = bus.attach();
   bus.inject(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kBusOff));
-  EXPECT_EQ(a->bus_state(), CanBusState::kErrorActive);  // not read yet, as on SocketCAN
+  EXPECT_EQ(a->hrt_bus_state(), CanBusState::kErrorActive);  // not read yet, as on SocketCAN
   RxFrame rx;
-  ASSERT_EQ(a->receive(&rx, 0), CanRxResult::kFrame);
-  EXPECT_EQ(a->bus_state(), CanBusState::kBusOff);
+  ASSERT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kFrame);
+  EXPECT_EQ(a->hrt_bus_state(), CanBusState::kBusOff);
   EXPECT_EQ(a->counters().bus_off, 1u);
   EXPECT_EQ(a->counters().error_frames, 1u);
   EXPECT_EQ(a->counters().rx_frames, 0u);
@@ -272,13 +273,13 @@ TEST(InprocBus, TimestampsComeFromTheGivenClock) {
   auto a = bus.attach();
   auto b = bus.attach();
   clock.on_sync();
-  a->send(frame(1));
+  a->hrt_send(frame(1));
   clock.on_sync();
-  a->send(frame(2));
+  a->hrt_send(frame(2));
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.timestamp_ns, 1000);
-  ASSERT_EQ(b->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.timestamp_ns, 2000);
 }
 
@@ -288,11 +289,11 @@ TEST(InprocBus, PortsMayOutliveTheBusAndDetachOnDestruction) {
     InprocBus bus;
     a = bus.attach();
     { auto b = bus.attach(); }  // b detached: sending must not touch it
-    EXPECT_EQ(a->send(frame(1)), CanTxResult::kOk);
+    EXPECT_EQ(a->hrt_send(frame(1)), CanTxResult::kOk);
   }
-  EXPECT_EQ(a->send(frame(2)), CanTxResult::kOk);
+  EXPECT_EQ(a->hrt_send(frame(2)), CanTxResult::kOk);
   RxFrame rx;
-  EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kTimeout);
 }
 
 }  // namespace

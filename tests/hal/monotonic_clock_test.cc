@@ -19,7 +19,7 @@ int64_t raw_monotonic_ns() {
 TEST(MonotonicClock, IsClockMonotonic) {
   MonotonicClock clock;
   const int64_t a = raw_monotonic_ns();
-  const int64_t b = clock.now_ns();
+  const int64_t b = clock.hrt_now_ns();
   const int64_t c = raw_monotonic_ns();
   EXPECT_LE(a, b);
   EXPECT_LE(b, c);
@@ -27,31 +27,31 @@ TEST(MonotonicClock, IsClockMonotonic) {
 
 TEST(MonotonicClock, SleepUntilReachesTheDeadline) {
   MonotonicClock clock;
-  const int64_t deadline = clock.now_ns() + 20 * kMs;
-  clock.sleep_until(deadline);
-  EXPECT_GE(clock.now_ns(), deadline);
+  const int64_t deadline = clock.hrt_now_ns() + 20 * kMs;
+  clock.hrt_sleep_until(deadline);
+  EXPECT_GE(clock.hrt_now_ns(), deadline);
 }
 
 TEST(MonotonicClock, SleepUntilIsAbsoluteNotRelative) {
   MonotonicClock clock;
-  const int64_t t0 = clock.now_ns();
+  const int64_t t0 = clock.hrt_now_ns();
   // Spend 40 ms before sleeping to t0 + 60 ms: an absolute sleep ends near t0 + 60 ms,
   // a relative one (60 ms from the call) near t0 + 100 ms.
-  while (clock.now_ns() < t0 + 40 * kMs) {
+  while (clock.hrt_now_ns() < t0 + 40 * kMs) {
   }
-  clock.sleep_until(t0 + 60 * kMs);
-  const int64_t end = clock.now_ns();
+  clock.hrt_sleep_until(t0 + 60 * kMs);
+  const int64_t end = clock.hrt_now_ns();
   EXPECT_GE(end, t0 + 60 * kMs);
   EXPECT_LT(end, t0 + 95 * kMs) << "slept relative to the call, not to the deadline";
 }
 
 TEST(MonotonicClock, DeadlineInThePastReturnsAtOnce) {
   MonotonicClock clock;
-  const int64_t t0 = clock.now_ns();
-  clock.sleep_until(t0 - 1000 * kMs);
-  clock.sleep_until(0);
-  clock.sleep_until(-5);
-  EXPECT_LT(clock.now_ns() - t0, 20 * kMs);
+  const int64_t t0 = clock.hrt_now_ns();
+  clock.hrt_sleep_until(t0 - 1000 * kMs);
+  clock.hrt_sleep_until(0);
+  clock.hrt_sleep_until(-5);
+  EXPECT_LT(clock.hrt_now_ns() - t0, 20 * kMs);
 }
 
 void on_alarm(int) {}
@@ -67,9 +67,9 @@ TEST(MonotonicClock, SignalsDoNotCutTheSleepShort) {
   ASSERT_EQ(setitimer(ITIMER_REAL, &timer, nullptr), 0);
 
   MonotonicClock clock;
-  const int64_t deadline = clock.now_ns() + 40 * kMs;
-  clock.sleep_until(deadline);
-  const int64_t end = clock.now_ns();
+  const int64_t deadline = clock.hrt_now_ns() + 40 * kMs;
+  clock.hrt_sleep_until(deadline);
+  const int64_t end = clock.hrt_now_ns();
 
   itimerval off{};
   setitimer(ITIMER_REAL, &off, nullptr);

@@ -45,18 +45,18 @@ CanFrame command(uint8_t node) {
 TEST(MultiCanPort, NodeFramesGoToTheirBusAndArmFramesToEvery) {
   TwoBuses t;
   RxFrame rx;
-  ASSERT_EQ(t.multi->send(command(3)), CanTxResult::kOk);
-  ASSERT_EQ(t.peer[0]->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(t.multi->hrt_send(command(3)), CanTxResult::kOk);
+  ASSERT_EQ(t.peer[0]->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, command_id(3));
-  EXPECT_EQ(t.peer[1]->receive(&rx, 0), CanRxResult::kTimeout);
-  ASSERT_EQ(t.multi->send(command(9)), CanTxResult::kOk);
-  EXPECT_EQ(t.peer[0]->receive(&rx, 0), CanRxResult::kTimeout);
-  ASSERT_EQ(t.peer[1]->receive(&rx, 0), CanRxResult::kFrame);
+  EXPECT_EQ(t.peer[1]->hrt_receive(&rx, 0), CanRxResult::kTimeout);
+  ASSERT_EQ(t.multi->hrt_send(command(9)), CanTxResult::kOk);
+  EXPECT_EQ(t.peer[0]->hrt_receive(&rx, 0), CanRxResult::kTimeout);
+  ASSERT_EQ(t.peer[1]->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, command_id(9));
-  EXPECT_EQ(t.multi->send(command(13)), CanTxResult::kError);  // on no bus
-  ASSERT_EQ(t.multi->send(sync(7)), CanTxResult::kOk);
+  EXPECT_EQ(t.multi->hrt_send(command(13)), CanTxResult::kError);  // on no bus
+  ASSERT_EQ(t.multi->hrt_send(sync(7)), CanTxResult::kOk);
   for (int i = 0; i < 2; ++i) {
-    ASSERT_EQ(t.peer[i]->receive(&rx, 0), CanRxResult::kFrame) << i;
+    ASSERT_EQ(t.peer[i]->hrt_receive(&rx, 0), CanRxResult::kFrame) << i;
     SyncMsg m;
     ASSERT_EQ(decode_sync(rx.frame, &m, BusFormat::kFd), DecodeResult::kOk);
     EXPECT_EQ(m.counter, 7u);
@@ -66,24 +66,24 @@ TEST(MultiCanPort, NodeFramesGoToTheirBusAndArmFramesToEvery) {
 TEST(MultiCanPort, ASyncIsTakenOnceWhenEveryBusHasCarriedIt) {
   TwoBuses t;
   RxFrame rx;
-  ASSERT_EQ(t.peer[0]->send(sync(1)), CanTxResult::kOk);
-  EXPECT_EQ(t.multi->receive(&rx, 2'000'000), CanRxResult::kTimeout);  // bus 1 has not yet
-  ASSERT_EQ(t.peer[1]->send(command(8)), CanTxResult::kOk);            // node frames pass at once
-  ASSERT_EQ(t.multi->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(t.peer[0]->hrt_send(sync(1)), CanTxResult::kOk);
+  EXPECT_EQ(t.multi->hrt_receive(&rx, 2'000'000), CanRxResult::kTimeout);  // bus 1 has not yet
+  ASSERT_EQ(t.peer[1]->hrt_send(command(8)), CanTxResult::kOk);  // node frames pass at once
+  ASSERT_EQ(t.multi->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, command_id(8));
-  ASSERT_EQ(t.peer[1]->send(sync(1)), CanTxResult::kOk);
-  ASSERT_EQ(t.multi->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(t.peer[1]->hrt_send(sync(1)), CanTxResult::kOk);
+  ASSERT_EQ(t.multi->hrt_receive(&rx, 0), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, sync(1).id);
-  EXPECT_EQ(t.multi->receive(&rx, 0), CanRxResult::kTimeout);  // once, not twice
+  EXPECT_EQ(t.multi->hrt_receive(&rx, 0), CanRxResult::kTimeout);  // once, not twice
   EXPECT_EQ(t.multi->broadcast_mismatches(), 0u);
 }
 
 TEST(MultiCanPort, DisagreeingCopiesAreCountedAndBusZeroWins) {
   TwoBuses t;
   RxFrame rx;
-  ASSERT_EQ(t.peer[0]->send(sync(5)), CanTxResult::kOk);
-  ASSERT_EQ(t.peer[1]->send(sync(6)), CanTxResult::kOk);
-  ASSERT_EQ(t.multi->receive(&rx, 0), CanRxResult::kFrame);
+  ASSERT_EQ(t.peer[0]->hrt_send(sync(5)), CanTxResult::kOk);
+  ASSERT_EQ(t.peer[1]->hrt_send(sync(6)), CanTxResult::kOk);
+  ASSERT_EQ(t.multi->hrt_receive(&rx, 0), CanRxResult::kFrame);
   SyncMsg m;
   ASSERT_EQ(decode_sync(rx.frame, &m, BusFormat::kFd), DecodeResult::kOk);
   EXPECT_EQ(m.counter, 5u);

@@ -61,10 +61,10 @@ TEST(SocketCanOpen, CarriesAFrameWhereVcan0IsUp) {
   f.len = 3;
   f.data[0] = 1;
   f.data[2] = 3;
-  ASSERT_EQ(a->send(f), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(f), CanTxResult::kOk);
   RxFrame rx;
   for (;;) {  // other processes may share vcan0: look for ours
-    ASSERT_EQ(b->receive(&rx, 2000000000), CanRxResult::kFrame);
+    ASSERT_EQ(b->hrt_receive(&rx, 2000000000), CanRxResult::kFrame);
     if (rx.frame.id == 0x7A1) break;
   }
   EXPECT_EQ(rx.frame.len, 3);

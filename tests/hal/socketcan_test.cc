@@ -62,7 +62,7 @@ class SocketCan : public ::testing::Test {
 // Receives the next frame whose id is `id` (other traffic on a shared bus is skipped).
 CanRxResult receive_id(SocketCanPort& port, uint32_t id, RxFrame* rx, int64_t timeout = kWait) {
   for (int i = 0; i < 1000; ++i) {
-    const CanRxResult r = port.receive(rx, timeout);
+    const CanRxResult r = port.hrt_receive(rx, timeout);
     if (r != CanRxResult::kFrame || rx->frame.id == id) return r;
   }
   return CanRxResult::kTimeout;
@@ -73,9 +73,9 @@ TEST_F(SocketCan, SendsAndReceivesClassicFrames) {
   OPEN_OR_SKIP(b);
   EXPECT_GE(a->fd(), 0);
   EXPECT_EQ(a->ifname(), iface());
-  ASSERT_EQ(a->send(frame(0x123, 8)), CanTxResult::kOk);
-  ASSERT_EQ(a->send(frame(0x1ABCDE01, 4, CanFrame::kFlagExtended)), CanTxResult::kOk);
-  ASSERT_EQ(a->send(frame(0x124, 0, CanFrame::kFlagRemote)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x123, 8)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x1ABCDE01, 4, CanFrame::kFlagExtended)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x124, 0, CanFrame::kFlagRemote)), CanTxResult::kOk);
   RxFrame rx;
   ASSERT_EQ(receive_id(*b, 0x123, &rx), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.len, 8);
@@ -95,8 +95,8 @@ TEST_F(SocketCan, SenderDoesNotHearItselfUnlessAsked) {
   own.receive_own_messages = true;
   OPEN_OR_SKIP(a);
   OPEN_WITH_OR_SKIP(echo, own);
-  ASSERT_EQ(a->send(frame(0x201)), CanTxResult::kOk);
-  ASSERT_EQ(echo->send(frame(0x202)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x201)), CanTxResult::kOk);
+  ASSERT_EQ(echo->hrt_send(frame(0x202)), CanTxResult::kOk);
   RxFrame rx;
   ASSERT_EQ(receive_id(*echo, 0x202, &rx), CanRxResult::kFrame);  // its own frame
   ASSERT_EQ(receive_id(*a, 0x202, &rx), CanRxResult::kFrame);
@@ -109,7 +109,7 @@ TEST_F(SocketCan, TimestampsAreKernelRealtimeAndMonotoneIsh) {
   const int64_t before = clock_ns(CLOCK_REALTIME);
   int64_t last = 0;
   for (uint32_t i = 0; i < 20; ++i) {
-    ASSERT_EQ(a->send(frame(0x300 + i, 1)), CanTxResult::kOk);
+    ASSERT_EQ(a->hrt_send(frame(0x300 + i, 1)), CanTxResult::kOk);
     RxFrame rx;
     ASSERT_EQ(receive_id(*b, 0x300 + i, &rx), CanRxResult::kFrame);
     EXPECT_NE(rx.timestamp_ns, 0);
@@ -130,21 +130,21 @@ TEST_F(SocketCan, FiltersSelectIdsAndZeroFiltersSelectNothing) {
   ASSERT_TRUE(b->set_filters(filters, 2));
   ASSERT_TRUE(none->set_filters(nullptr, 0));
   EXPECT_FALSE(b->set_filters(filters, SocketCanPort::kMaxFilters + 1));
-  a->send(frame(0x105));
-  a->send(frame(0x205));
-  a->send(frame(0x105, 8, CanFrame::kFlagExtended));  // right bits, wrong format
-  a->send(frame(0x18FF1234, 8, CanFrame::kFlagExtended));
-  a->send(frame(0x10F));
+  a->hrt_send(frame(0x105));
+  a->hrt_send(frame(0x205));
+  a->hrt_send(frame(0x105, 8, CanFrame::kFlagExtended));  // right bits, wrong format
+  a->hrt_send(frame(0x18FF1234, 8, CanFrame::kFlagExtended));
+  a->hrt_send(frame(0x10F));
   RxFrame rx;
-  ASSERT_EQ(b->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x105u);
   EXPECT_EQ(rx.frame.flags, 0);
-  ASSERT_EQ(b->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x18FF1234u);
-  ASSERT_EQ(b->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(b->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x10Fu);
-  EXPECT_EQ(b->receive(&rx, 50 * kMs), CanRxResult::kTimeout);
-  EXPECT_EQ(none->receive(&rx, 50 * kMs), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive(&rx, 50 * kMs), CanRxResult::kTimeout);
+  EXPECT_EQ(none->hrt_receive(&rx, 50 * kMs), CanRxResult::kTimeout);
 }
 
 TEST_F(SocketCan, FdFramesOnFdSocketsOnly) {
@@ -154,12 +154,13 @@ TEST_F(SocketCan, FdFramesOnFdSocketsOnly) {
   if (classic->mtu() < 72) GTEST_SKIP() << iface() << " is not CAN FD capable";
   OPEN_WITH_OR_SKIP(a, fd);
   OPEN_WITH_OR_SKIP(b, fd);
-  EXPECT_EQ(classic->send(frame(0x400, 12, CanFrame::kFlagFd)), CanTxResult::kError);
-  EXPECT_EQ(a->send(frame(0x400, 9)), CanTxResult::kError);  // > 8 bytes needs kFlagFd
+  EXPECT_EQ(classic->hrt_send(frame(0x400, 12, CanFrame::kFlagFd)), CanTxResult::kError);
+  EXPECT_EQ(a->hrt_send(frame(0x400, 9)), CanTxResult::kError);  // > 8 bytes needs kFlagFd
   EXPECT_EQ(a->counters().tx_errors, 1u);
-  ASSERT_EQ(a->send(frame(0x401, 64, CanFrame::kFlagFd | CanFrame::kFlagBrs)), CanTxResult::kOk);
-  ASSERT_EQ(a->send(frame(0x402, 8)), CanTxResult::kOk);  // classic on an FD socket
-  ASSERT_EQ(a->send(frame(0x403, 12, CanFrame::kFlagFd)), CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x401, 64, CanFrame::kFlagFd | CanFrame::kFlagBrs)),
+            CanTxResult::kOk);
+  ASSERT_EQ(a->hrt_send(frame(0x402, 8)), CanTxResult::kOk);  // classic on an FD socket
+  ASSERT_EQ(a->hrt_send(frame(0x403, 12, CanFrame::kFlagFd)), CanTxResult::kOk);
   RxFrame rx;
   ASSERT_EQ(receive_id(*b, 0x401, &rx), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.len, 64);
@@ -171,9 +172,9 @@ TEST_F(SocketCan, FdFramesOnFdSocketsOnly) {
   EXPECT_EQ(rx.frame.flags, CanFrame::kFlagFd);
   EXPECT_EQ(rx.frame.len, 12);
   // The classic socket saw only the classic frame: the kernel keeps FD frames from it.
-  ASSERT_EQ(classic->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(classic->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, 0x402u);
-  EXPECT_EQ(classic->receive(&rx, 50 * kMs), CanRxResult::kTimeout);
+  EXPECT_EQ(classic->hrt_receive(&rx, 50 * kMs), CanRxResult::kTimeout);
 }
 
 TEST_F(SocketCan, ReceiveHonoursTheTimeout) {
@@ -181,12 +182,12 @@ TEST_F(SocketCan, ReceiveHonoursTheTimeout) {
   ASSERT_TRUE(a->set_filters(nullptr, 0));  // nothing on a shared bus can wake it
   RxFrame rx;
   int64_t t0 = clock_ns(CLOCK_MONOTONIC);
-  EXPECT_EQ(a->receive(&rx, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 0), CanRxResult::kTimeout);
   EXPECT_LT(clock_ns(CLOCK_MONOTONIC) - t0, 50 * kMs);
   // 30 ms is whole ticks at HZ 100, 250 and 1000: the clock-free SO_RCVTIMEO wait, which
   // the kernel's timer wheel ends within the last tick (early, never late).
   t0 = clock_ns(CLOCK_MONOTONIC);
-  EXPECT_EQ(a->receive(&rx, 30 * kMs), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, 30 * kMs), CanRxResult::kTimeout);
   const int64_t waited = clock_ns(CLOCK_MONOTONIC) - t0;
   EXPECT_GE(waited, 30 * kMs - a->tick_ns());
   EXPECT_LT(waited, 1000 * kMs);
@@ -202,7 +203,7 @@ TEST_F(SocketCan, ReceiveWaitsTheSubTickRestToo) {
   const int64_t timeout = 2 * a->tick_ns() + a->tick_ns() / 3;
   RxFrame rx;
   const int64_t t0 = clock_ns(CLOCK_MONOTONIC);
-  EXPECT_EQ(a->receive(&rx, timeout), CanRxResult::kTimeout);
+  EXPECT_EQ(a->hrt_receive(&rx, timeout), CanRxResult::kTimeout);
   const int64_t waited = clock_ns(CLOCK_MONOTONIC) - t0;
   EXPECT_GE(waited, timeout);
   EXPECT_LT(waited, timeout + 1000 * kMs);  // loose: UML stalls
@@ -215,13 +216,13 @@ TEST_F(SocketCan, ReceiveBurstTakesWhatIsQueued) {
   OPEN_OR_SKIP(b);
   const CanFilter only{0x520, 0x7F0, false};
   ASSERT_TRUE(b->set_filters(&only, 1));
-  for (uint32_t i = 0; i < 5; ++i) ASSERT_EQ(a->send(frame(0x520 + i)), CanTxResult::kOk);
+  for (uint32_t i = 0; i < 5; ++i) ASSERT_EQ(a->hrt_send(frame(0x520 + i)), CanTxResult::kOk);
   RxFrame rx[4];
   size_t n = 0;
   // The first frame is waited for; by then the kernel may not have queued all five.
   std::vector<uint32_t> ids;
   while (ids.size() < 5) {
-    ASSERT_EQ(b->receive_burst(rx, 4, &n, kWait), CanRxResult::kFrame);
+    ASSERT_EQ(b->hrt_receive_burst(rx, 4, &n, kWait), CanRxResult::kFrame);
     ASSERT_GE(n, 1u);
     ASSERT_LE(n, 4u);
     for (size_t i = 0; i < n; ++i) {
@@ -231,9 +232,9 @@ TEST_F(SocketCan, ReceiveBurstTakesWhatIsQueued) {
   }
   EXPECT_EQ(ids, (std::vector<uint32_t>{0x520, 0x521, 0x522, 0x523, 0x524}));
   EXPECT_EQ(b->counters().rx_frames, 5u);
-  EXPECT_EQ(b->receive_burst(rx, 4, &n, 0), CanRxResult::kTimeout);
+  EXPECT_EQ(b->hrt_receive_burst(rx, 4, &n, 0), CanRxResult::kTimeout);
   EXPECT_EQ(n, 0u);
-  EXPECT_EQ(b->receive_burst(rx, 0, &n, 0), CanRxResult::kError);
+  EXPECT_EQ(b->hrt_receive_burst(rx, 0, &n, 0), CanRxResult::kError);
 }
 
 TEST_F(SocketCan, ErrorFramesSetTheBusState) {
@@ -247,30 +248,31 @@ TEST_F(SocketCan, ErrorFramesSetTheBusState) {
   OPEN_WITH_OR_SKIP(no_errors, deaf);
   OPEN_OR_SKIP(plain);
   ASSERT_TRUE(joint->set_filters(nullptr, 0));  // error frames bypass data filters
-  EXPECT_EQ(plain->send(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kBusOff)),
-            CanTxResult::kError);  // not allowed by default
+  EXPECT_EQ(
+      plain->hrt_send(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kBusOff)),
+      CanTxResult::kError);  // not allowed by default
   ASSERT_EQ(
-      sim->send(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kErrorPassive)),
+      sim->hrt_send(make_state_error_frame(CanBusState::kErrorActive, CanBusState::kErrorPassive)),
       CanTxResult::kOk);
-  ASSERT_EQ(sim->send(make_state_error_frame(CanBusState::kErrorPassive, CanBusState::kBusOff)),
+  ASSERT_EQ(sim->hrt_send(make_state_error_frame(CanBusState::kErrorPassive, CanBusState::kBusOff)),
             CanTxResult::kOk);
   RxFrame rx;
-  ASSERT_EQ(joint->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(joint->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_TRUE(rx.frame.flags & CanFrame::kFlagError);
   EXPECT_EQ(rx.frame.id, kCanErrCrtl);
-  EXPECT_EQ(joint->bus_state(), CanBusState::kErrorPassive);
-  ASSERT_EQ(joint->receive(&rx, kWait), CanRxResult::kFrame);
+  EXPECT_EQ(joint->hrt_bus_state(), CanBusState::kErrorPassive);
+  ASSERT_EQ(joint->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(rx.frame.id, kCanErrBusOff);
-  EXPECT_EQ(joint->bus_state(), CanBusState::kBusOff);
-  ASSERT_EQ(sim->send(make_state_error_frame(CanBusState::kBusOff, CanBusState::kErrorActive)),
+  EXPECT_EQ(joint->hrt_bus_state(), CanBusState::kBusOff);
+  ASSERT_EQ(sim->hrt_send(make_state_error_frame(CanBusState::kBusOff, CanBusState::kErrorActive)),
             CanTxResult::kOk);
-  ASSERT_EQ(joint->receive(&rx, kWait), CanRxResult::kFrame);
-  EXPECT_EQ(joint->bus_state(), CanBusState::kErrorActive);
+  ASSERT_EQ(joint->hrt_receive(&rx, kWait), CanRxResult::kFrame);
+  EXPECT_EQ(joint->hrt_bus_state(), CanBusState::kErrorActive);
   const CanCounters c = joint->counters();
   EXPECT_EQ(c.error_frames, 3u);
   EXPECT_EQ(c.bus_off, 1u);
   EXPECT_EQ(c.rx_frames, 0u);
-  EXPECT_EQ(no_errors->receive(&rx, 50 * kMs) == CanRxResult::kFrame &&
+  EXPECT_EQ(no_errors->hrt_receive(&rx, 50 * kMs) == CanRxResult::kFrame &&
                 (rx.frame.flags & CanFrame::kFlagError),
             false);
 }
@@ -284,17 +286,17 @@ TEST_F(SocketCan, KernelDropsAreCountedAsOverflow) {
   ASSERT_TRUE(b->set_filters(&only, 1));
   int sent = 0;
   for (int i = 0; i < 2000 && sent < 500; ++i) {
-    if (a->send(frame(0x5AA, 8)) == CanTxResult::kOk) ++sent;
+    if (a->hrt_send(frame(0x5AA, 8)) == CanTxResult::kOk) ++sent;
   }
   ASSERT_EQ(sent, 500);
   int got = 0;
   RxFrame rx;
-  while (b->receive(&rx, 100 * kMs) == CanRxResult::kFrame) ++got;
+  while (b->hrt_receive(&rx, 100 * kMs) == CanRxResult::kFrame) ++got;
   EXPECT_LT(got, sent);
   // SO_RXQ_OVFL rides on frames queued after a drop (the frames above were all queued
   // before it), so one more frame brings the count; then received + dropped = sent.
-  ASSERT_EQ(a->send(frame(0x5AA, 8)), CanTxResult::kOk);
-  ASSERT_EQ(b->receive(&rx, kWait), CanRxResult::kFrame);
+  ASSERT_EQ(a->hrt_send(frame(0x5AA, 8)), CanTxResult::kOk);
+  ASSERT_EQ(b->hrt_receive(&rx, kWait), CanRxResult::kFrame);
   EXPECT_EQ(b->counters().rx_overflow + static_cast<uint64_t>(got), static_cast<uint64_t>(sent))
       << "received " << got;
 }
@@ -338,10 +340,10 @@ TEST_F(PrivateVcan, InterfaceGoingDownIsAnError) {
   auto b = open();
   ASSERT_TRUE(a && b);
   ASSERT_TRUE(sh("ip link set down " + name_));
-  EXPECT_EQ(a->send(frame(0x1)), CanTxResult::kError);
+  EXPECT_EQ(a->hrt_send(frame(0x1)), CanTxResult::kError);
   EXPECT_EQ(a->counters().tx_errors, 1u);
   RxFrame rx;
-  EXPECT_EQ(b->receive(&rx, 100 * kMs), CanRxResult::kError);  // ENETDOWN, reported once
+  EXPECT_EQ(b->hrt_receive(&rx, 100 * kMs), CanRxResult::kError);  // ENETDOWN, reported once
 }
 
 TEST_F(PrivateVcan, FullTxQueueIsQueueFullAndNeverBlocks) {
@@ -360,7 +362,7 @@ TEST_F(PrivateVcan, FullTxQueueIsQueueFullAndNeverBlocks) {
   int ok = 0, full = 0, error = 0;
   const int64_t t0 = clock_ns(CLOCK_MONOTONIC);
   for (int i = 0; i < 200; ++i) {
-    switch (a->send(frame(0x600, 8))) {
+    switch (a->hrt_send(frame(0x600, 8))) {
       case CanTxResult::kOk:
         ++ok;
         break;

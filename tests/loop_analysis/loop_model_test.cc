@@ -71,7 +71,7 @@ double FirmwareVsModel(const LoopPoint& at, double* peak_error) {
     for (int k = 0; k < kKickStep + 400; ++k) {
       if (run == 1 && k == kKickStep) joint.qd += kick;
       const control::ControlOutput out =
-          law.step({joint.q, joint.sensor(tau_prev)}, {0.3 + w * k * h, w, 0.0});
+          law.hrt_step({joint.q, joint.sensor(tau_prev)}, {0.3 + w * k * h, w, 0.0});
       EXPECT_TRUE(out.finite);
       e_run[run][k] = out.e;
       joint.advance(out.tau_applied_nm, h);

@@ -48,9 +48,9 @@ case $mode in
     # Worst stack depth of the control path, from the compiler's call graph
     # (fails on recursion, a dynamic frame or an unresolved virtual call).
     python3 "$src/firmware/mcu/stack_depth.py" "$mcu" \
-      --root 'JointModule::(handle_frame|run_cycle|on_sync_timeout)\(' \
-      --indirect 'JointModule::(run_cycle|start_operation)\(=>(AdrcController|BaselineController)::(step|reset)\(' \
-      --indirect 'JointModule::=>CapturePort::send\(' || { echo "FAIL: stack depth"; exit 1; }
+      --root 'JointModule::(hrt_handle_frame|hrt_run_cycle|hrt_on_sync_timeout)\(' \
+      --indirect 'JointModule::(hrt_run_cycle|start_operation)\(=>(AdrcController|BaselineController)::(hrt_step|reset)\(' \
+      --indirect 'JointModule::=>CapturePort::hrt_send\(' || { echo "FAIL: stack depth"; exit 1; }
     qemu "$image" >"$mcu/replay.out" 2>&1
     rc=$?
     cat "$mcu/replay.out"

@@ -114,26 +114,26 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
   inj.kind = sim::SensorFaultInjection::kBadCrc;
   ep.set_fault_injection(inj);
   const int64_t period = 1'000'000;
-  int64_t next = clock->now_ns();
+  int64_t next = clock->hrt_now_ns();
   double tau[1] = {};
   auto send_nmt = [&](NmtCommand c) {
     CanFrame f;
     encode_nmt(NmtMsg{c, 1}, &f);
-    port->send(f);
+    port->hrt_send(f);
   };
   for (uint32_t k = 0; !stop->load(); ++k) {
     const bool silent = k >= s.silent_from && k < s.silent_until;
     if (!silent) {
-      port->send(ep.sync_frame(k));
+      port->hrt_send(ep.sync_frame(k));
       CanFrame f;
-      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 0.0, &f)) port->send(f);
+      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 0.0, &f)) port->hrt_send(f);
     }
     if (k == s.start_at || k == s.restart_at) send_nmt(NmtCommand::kStart);
     if (k == s.reset_at) send_nmt(NmtCommand::kResetNode);
     next += period;
-    clock->sleep_until(next);
+    clock->hrt_sleep_until(next);
     RxFrame rx;
-    while (port->receive(&rx, 0) == CanRxResult::kFrame) {
+    while (port->hrt_receive(&rx, 0) == CanRxResult::kFrame) {
       if (classify(rx.frame.id).type == MessageType::kEmcy) ++*emcy_frames;
       ep.on_frame(rx.frame);
     }
@@ -183,7 +183,7 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
     }
   });
 
-  const Counts c = RunArmed([&] { loop->run(&m, &stop_loop); });
+  const Counts c = RunArmed([&] { loop->hrt_run(&m, &stop_loop); });
   armed_loop_done = true;
   reporter.join();
   stop_sim = true;

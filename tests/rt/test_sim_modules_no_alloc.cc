@@ -54,20 +54,20 @@ void RunMasterAndJoints(CanPort* port, const BenchConfig* bench, const Situation
     if (k == skip_at) continue;
     CanFrame sync;
     encode_sync(SyncMsg{k}, &sync);
-    port->send(sync);
-    if (k == repeat_at) port->send(sync);
-    for (auto& j : joints) j->handle_frame(sync);
+    port->hrt_send(sync);
+    if (k == repeat_at) port->hrt_send(sync);
+    for (auto& j : joints) j->hrt_handle_frame(sync);
     int answered = 0;
     while (answered < n) {
       RxFrame rx;
-      if (port->receive(&rx, 2'000'000'000) != CanRxResult::kFrame) {
+      if (port->hrt_receive(&rx, 2'000'000'000) != CanRxResult::kFrame) {
         failed->store(true);
         return;
       }
       for (auto& j : joints) {
-        j->handle_frame(rx.frame);
+        j->hrt_handle_frame(rx.frame);
         if (j->cycle_ready()) {
-          j->run_cycle();
+          j->hrt_run_cycle();
           ++answered;
         }
       }
@@ -75,7 +75,7 @@ void RunMasterAndJoints(CanPort* port, const BenchConfig* bench, const Situation
     if (k == 0) {
       CanFrame start;
       encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start);
-      for (auto& j : joints) j->handle_frame(start);
+      for (auto& j : joints) j->hrt_handle_frame(start);
     }
   }
 }

@@ -56,7 +56,7 @@ class InprocPort final : public CanPort {
   }
 
   // HARD-REAL-TIME on the interface; here test-only: takes the bus mutex.
-  CanTxResult send(const CanFrame& frame) noexcept override {
+  CanTxResult hrt_send(const CanFrame& frame) noexcept override {
     std::lock_guard<std::mutex> lock(core_->mutex);
     if (tx_full_) {
       ++counters_.tx_queue_full;
@@ -78,7 +78,7 @@ class InprocPort final : public CanPort {
   }
 
   // HARD-REAL-TIME on the interface; here test-only: mutex + condition variable.
-  CanRxResult receive(RxFrame* out, int64_t timeout_ns) noexcept override {
+  CanRxResult hrt_receive(RxFrame* out, int64_t timeout_ns) noexcept override {
     if (out == nullptr) return CanRxResult::kError;
     std::unique_lock<std::mutex> lock(core_->mutex);
     if (count_ == 0 && timeout_ns > 0) {
@@ -109,7 +109,7 @@ class InprocPort final : public CanPort {
     return true;
   }
 
-  CanBusState bus_state() const noexcept override {
+  CanBusState hrt_bus_state() const noexcept override {
     std::lock_guard<std::mutex> lock(core_->mutex);
     return state_;
   }
@@ -178,7 +178,7 @@ InprocPort* InprocBus::Core::find(const CanPort* port) {
 void InprocBus::Core::deliver(const CanFrame& frame, const InprocPort* sender) {
   RxFrame rx;
   rx.frame = frame;
-  rx.timestamp_ns = clock ? clock->now_ns() : 0;
+  rx.timestamp_ns = clock ? clock->hrt_now_ns() : 0;
   for (InprocPort* p : ports) {
     if (p != sender) p->push(rx);
   }

@@ -36,7 +36,7 @@ TEST(SpscRing, EveryItemArrivesOnceInOrderAcrossThreads) {
   std::thread producer([&] {
     for (uint64_t i = 0; i < kItems; ++i) {
       Item it{i, {double(i), -double(i), 0.5 * double(i)}};
-      while (!ring->push(it)) std::this_thread::yield();
+      while (!ring->hrt_push(it)) std::this_thread::yield();
       ++pushed;
     }
   });
@@ -44,7 +44,7 @@ TEST(SpscRing, EveryItemArrivesOnceInOrderAcrossThreads) {
   bool ordered = true, intact = true;
   while (next < kItems) {
     Item it;
-    if (!ring->pop(&it)) {
+    if (!ring->hrt_pop(&it)) {
       std::this_thread::yield();
       continue;
     }
@@ -55,7 +55,7 @@ TEST(SpscRing, EveryItemArrivesOnceInOrderAcrossThreads) {
   }
   producer.join();
   Item extra;
-  EXPECT_FALSE(ring->pop(&extra));
+  EXPECT_FALSE(ring->hrt_pop(&extra));
   EXPECT_TRUE(ordered);
   EXPECT_TRUE(intact);
   EXPECT_EQ(pushed, kItems);
@@ -76,7 +76,7 @@ TEST(TelemetryLogger, WritesEveryPushedSampleOrCountsItDropped) {
       s.cycle = k;
       s.t = 1e-3 * k;
       s.loop_cycle = k;
-      logger.push(s);
+      logger.hrt_push(s);
     }
   });
   loop.join();

@@ -61,8 +61,8 @@ void merge(LatencyHistogram* into, const LatencyHistogram& h) {
 }
 
 Summary summarize(const LatencyHistogram& h) {
-  return {h.percentile_us(0.5),
-          h.percentile_us(0.99),
+  return {h.hrt_percentile_us(0.5),
+          h.hrt_percentile_us(0.99),
           h.max_ns / 1e3,
           h.mean_us(),
           h.count,
@@ -99,19 +99,19 @@ void play_simulator(mrm::CanPort* port, mrm::Clock* clock, int64_t period_ns,
                     const std::atomic<bool>* stop, uint64_t* commands_ok) {
   mrm::sim::SimEndpoint ep(1, 5);
   double tau[1] = {};
-  int64_t next = clock->now_ns();
+  int64_t next = clock->hrt_now_ns();
   for (uint32_t k = 0; !stop->load(std::memory_order_relaxed); ++k) {
-    port->send(ep.sync_frame(k));
+    port->hrt_send(ep.sync_frame(k));
     mrm::CanFrame f;
-    if (ep.sensor_frame(0, k, 0.05 * std::sin(k * 1e-3), 0.0, &f)) port->send(f);
+    if (ep.sensor_frame(0, k, 0.05 * std::sin(k * 1e-3), 0.0, &f)) port->hrt_send(f);
     if (k == 5) {
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 1}, &f);
-      port->send(f);
+      port->hrt_send(f);
     }
     next += period_ns;
-    clock->sleep_until(next);
+    clock->hrt_sleep_until(next);
     mrm::RxFrame rx;
-    while (port->receive(&rx, 0) == mrm::CanRxResult::kFrame) ep.on_frame(rx.frame);
+    while (port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame) ep.on_frame(rx.frame);
     ep.close_cycle(tau);
   }
   *commands_ok = ep.counters().commands_ok;
@@ -227,7 +227,7 @@ int main(int argc, char** argv) {
       const mrm::RtResult r = mrm::rt_setup(o);
       if (!r.ok) rt_message = r.message;
       module.boot();
-      loop->run(&module, &stop_loop);
+      loop->hrt_run(&module, &stop_loop);
     });
     rt.join();
     stop_sim = true;

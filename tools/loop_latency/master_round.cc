@@ -19,12 +19,12 @@ void play_joints(CanPort* port, int nodes, const std::atomic<bool>* stop) {
   CanFrame f;
   for (int n = 1; n <= nodes; ++n) {
     encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kPreOperational}, &f);
-    port->send(f);
+    port->hrt_send(f);
   }
   uint8_t alive = 0;
   while (!stop->load(std::memory_order_relaxed)) {
     RxFrame rx;
-    if (port->receive(&rx, 1'000'000) != CanRxResult::kFrame) continue;
+    if (port->hrt_receive(&rx, 1'000'000) != CanRxResult::kFrame) continue;
     const FrameKind k = classify(rx.frame.id);
     SyncMsg sync;
     NmtMsg nmt;
@@ -35,12 +35,12 @@ void play_joints(CanPort* port, int nodes, const std::atomic<bool>* stop) {
         c.cycle = cycle_byte(sync.counter);
         c.alive = alive;
         encode_command(static_cast<uint8_t>(n), c, &f);
-        port->send(f);
+        port->hrt_send(f);
       }
     } else if (k.type == MessageType::kNmt && decode_nmt(rx.frame, &nmt) == DecodeResult::kOk &&
                nmt.command == NmtCommand::kStart) {
       encode_heartbeat(nmt.node, HeartbeatMsg{NmtState::kOperational}, &f);
-      port->send(f);
+      port->hrt_send(f);
     }
   }
 }

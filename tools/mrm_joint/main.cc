@@ -97,8 +97,8 @@ nlohmann::json timing_json(const mrm::joint::LoopStats& s, int64_t period_ns) {
           {"tx_failures", s.tx_failures},
           {"wake_us",
            {{"min", s.wake.count ? s.wake.min_ns / 1e3 : 0.0},
-            {"p50", s.wake.percentile_us(0.5)},
-            {"p99", s.wake.percentile_us(0.99)},
+            {"p50", s.wake.hrt_percentile_us(0.5)},
+            {"p99", s.wake.hrt_percentile_us(0.99)},
             {"max", s.wake.max_ns / 1e3},
             {"mean", s.wake.mean_us()},
             {"overflow", s.wake.overflow}}},
@@ -304,9 +304,9 @@ int main(int argc, char** argv) {
   mrm::module::JointModule module(cfg, loop ? loop->module_port() : port.get());
   module.boot();
   if (loop) {
-    loop->run(&module, &g_stop);
+    loop->hrt_run(&module, &g_stop);
   } else {
-    mrm::joint::run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr, &g_stop);
+    mrm::joint::hrt_run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr, &g_stop);
   }
   // Leaving: the amplifier hears "torque off" now, not after its watchdog.
   module.disable_amplifier();

@@ -427,49 +427,37 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   // an anomaly: warned, written to metrics.json, and the work folder stays.
   // The names: sim_bus/lockstep_runner.h (the in-process run reports the same).
   const std::vector<std::string>& joint_keys = sim::joint_anomaly_names();
+  // One process's stats file: its counters taken, or a warning that it wrote none.
+  const auto take_process = [&](const char* file, const char* who, const char* program,
+                                const std::vector<std::string>& names) {
+    std::ifstream in(work + "/" + file);
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      result->warnings.push_back(std::string(program) + ": no stats written");
+      return nlohmann::json();
+    }
+    take_anomalies(who, j, names, &result->anomalies[who], &result->warnings);
+    return j;
+  };
   for (int i = 1; i <= spec.joints; ++i) {
-    const std::string who = "joint" + std::to_string(i);
-    std::ifstream jf(work + "/joint" + std::to_string(i) + ".json");
-    const nlohmann::json j = nlohmann::json::parse(jf, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
-      result->warnings.push_back("joint " + std::to_string(i) + ": no stats written");
-      continue;
-    }
-    if (j.value("fault", "none") != "none") {
-      result->warnings.push_back("joint " + std::to_string(i) + " ended in fault " +
-                                 j.value("fault", std::string("?")));
-    }
-    take_anomalies(who, j, joint_keys, &result->anomalies[who], &result->warnings);
+    const std::string who = "joint" + std::to_string(i), name = "joint " + std::to_string(i);
+    const nlohmann::json j =
+        take_process((who + ".json").c_str(), who.c_str(), name.c_str(), joint_keys);
+    if (j.is_object() && j.value("fault", "none") != "none")
+      result->warnings.push_back(name + " ended in fault " + j.value("fault", std::string("?")));
   }
-  {
-    std::ifstream sf(work + "/sim.json");
-    const nlohmann::json j = nlohmann::json::parse(sf, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
-      result->warnings.push_back("mrm-sim: no stats written");
-    } else {
-      take_anomalies("sim", j, sim::sim_anomaly_names(), &result->anomalies["sim"],
-                     &result->warnings);
-    }
-  }
-  {
-    std::ifstream mf2(work + "/master.json");
-    const nlohmann::json j = nlohmann::json::parse(mf2, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
-      result->warnings.push_back("mrm-master: no stats written");
-    } else {
-      take_anomalies("master", j, sim::master_anomaly_names(), &result->anomalies["master"],
-                     &result->warnings);
-      if (j.value("phase", "") != "running")
-        result->warnings.push_back("mrm-master ended " + j.value("phase", std::string("?")) +
-                                   ", not running");
-    }
-  }
+  take_process("sim.json", "sim", "mrm-sim", sim::sim_anomaly_names());
+  const nlohmann::json master_stats =
+      take_process("master.json", "master", "mrm-master", sim::master_anomaly_names());
+  if (master_stats.is_object() && master_stats.value("phase", "") != "running")
+    result->warnings.push_back("mrm-master ended " + master_stats.value("phase", std::string("?")) +
+                               ", not running");
   for (size_t b = 0; record && b < spec.ifaces.size(); ++b) {
-    // "mrm-trace record: N frames to F (D dropped by the kernel)"
+    // The last line: "mrm-trace record: N frames to F (D dropped by the kernel)"
     const std::string rlog = work + "/record" + (b ? std::to_string(b + 1) : "") + ".log";
     const std::string rl = read_text(rlog);
     unsigned long long frames = 0, dropped = 0;
-    const size_t at = rl.find("mrm-trace record: ");
+    const size_t at = rl.rfind("mrm-trace record: ");
     if (at == std::string::npos || !fs::exists(bus_logs[b]) ||
         std::sscanf(rl.c_str() + at, "mrm-trace record: %llu frames to %*s (%llu dropped", &frames,
                     &dropped) != 2) {

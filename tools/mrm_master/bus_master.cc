@@ -48,7 +48,7 @@ void BusMaster::event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a,
                       uint32_t detail) noexcept {
   if (!events_) return;
   MasterEvent e{k, node, a, code, detail, cycle_, now};
-  events_->push(e);  // full: dropped and counted by the ring, never waited for
+  events_->hrt_push(e);  // full: dropped and counted by the ring, never waited for
 }
 
 void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
@@ -57,7 +57,7 @@ void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
   if (!written(encode_nmt(NmtMsg{c, node}, &f, opt_.format))) return;
   // A full queue is retried a few times: an NMT command must not get lost.
   for (int i = 0; i < 100; ++i) {
-    const CanTxResult r = port_->send(f);
+    const CanTxResult r = port_->hrt_send(f);
     if (r == CanTxResult::kOk) return;
     if (r == CanTxResult::kError) break;
   }

@@ -18,7 +18,7 @@
 // What happened goes out as MasterEvent records through a lock-free ring.
 //
 // HARD-REAL-TIME: on_frame(), poll(), all_commands() and open_cycle()
-// allocate nothing, take no lock and do no I/O but port->send().
+// allocate nothing, take no lock and do no I/O but port->hrt_send().
 #pragma once
 
 #include <cstdint>

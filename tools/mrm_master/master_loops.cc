@@ -12,7 +12,7 @@ bool send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) 
   CanFrame f;
   encode_sync(SyncMsg{counter}, &f, fmt);
   for (int i = 0; i < 100; ++i) {  // a full vcan queue is transient
-    const CanTxResult r = port->send(f);
+    const CanTxResult r = port->hrt_send(f);
     if (r == CanTxResult::kOk) {
       ++st->syncs;
       return true;
@@ -30,28 +30,28 @@ void receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns, 
                    MasterStats* st) noexcept {
   for (;;) {
     if (done()) return;
-    const int64_t now = clock->now_ns();
+    const int64_t now = clock->hrt_now_ns();
     if (now >= until_ns) return;
     RxFrame rx;
     // Wake at least every 20 ms: node timeouts and the stop flag.
-    const CanRxResult r = port->receive(&rx, std::min<int64_t>(until_ns - now, 20'000'000));
+    const CanRxResult r = port->hrt_receive(&rx, std::min<int64_t>(until_ns - now, 20'000'000));
     if (r == CanRxResult::kFrame) {
       ++st->frames;
-      m->on_frame(rx.frame, clock->now_ns());
-      m->poll(clock->now_ns(), false);
+      m->on_frame(rx.frame, clock->hrt_now_ns());
+      m->poll(clock->hrt_now_ns(), false);
     } else {
       if (r == CanRxResult::kError) ++st->rx_errors;
-      m->poll(clock->now_ns(), true);
+      m->poll(clock->hrt_now_ns(), true);
     }
   }
 }
 
 bool wait_boot(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
                const std::atomic<bool>* stop, MasterStats* st) noexcept {
-  const int64_t until = clock->now_ns() + o.boot_timeout_ns;
-  while (!stop->load(std::memory_order_relaxed) && clock->now_ns() < until) {
+  const int64_t until = clock->hrt_now_ns() + o.boot_timeout_ns;
+  while (!stop->load(std::memory_order_relaxed) && clock->hrt_now_ns() < until) {
     receive_until(
-        m, port, clock, std::min(until, clock->now_ns() + 100'000'000),
+        m, port, clock, std::min(until, clock->hrt_now_ns() + 100'000'000),
         [&] { return m->all_booted(); }, st);
     if (m->all_booted()) return true;
   }
@@ -65,20 +65,20 @@ LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
   if (!wait_boot(m, port, clock, o, stop, st)) {
     return stop->load() ? LoopEnd::kStopped : LoopEnd::kBootTimeout;
   }
-  m->poll(clock->now_ns(), false);  // -> starting
+  m->poll(clock->hrt_now_ns(), false);  // -> starting
   for (uint64_t k = 0; o.cycles == 0 || k < o.cycles; ++k) {
     if (stop->load(std::memory_order_relaxed)) return LoopEnd::kStopped;
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->open_cycle(cycle);
     send_sync(port, cycle, m->options().format, st);
     receive_until(
-        m, port, clock, clock->now_ns() + o.lockstep_timeout_ns,
+        m, port, clock, clock->hrt_now_ns() + o.lockstep_timeout_ns,
         [&] { return m->all_commands() || stop->load(std::memory_order_relaxed); }, st);
     if (!m->all_commands() && !stop->load()) ++st->lockstep_timeouts;
     // The start sequence holds the next SYNC: every node starts between
     // this cycle's COMMANDs and the next SYNC, as in-process.
     while (m->phase() == Phase::kStarting && !stop->load(std::memory_order_relaxed)) {
-      const int64_t slice = clock->now_ns() + 20'000'000;
+      const int64_t slice = clock->hrt_now_ns() + 20'000'000;
       receive_until(
           m, port, clock, slice, [&] { return m->phase() != Phase::kStarting; }, st);
       // A node that has not answered any SYNC yet needs the next one.
@@ -102,12 +102,12 @@ LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
     return stop->load() ? LoopEnd::kStopped : LoopEnd::kBootTimeout;
   }
   joint::LoopStats& ls = st->loop;
-  int64_t deadline = clock->now_ns() + o.period_ns;
+  int64_t deadline = clock->hrt_now_ns() + o.period_ns;
   for (uint64_t k = 0; o.cycles == 0 || k < o.cycles; ++k) {
     if (stop->load(std::memory_order_relaxed)) return LoopEnd::kStopped;
-    clock->sleep_until(deadline);
-    const int64_t woke = clock->now_ns();
-    ls.wake.add(woke - deadline);
+    clock->hrt_sleep_until(deadline);
+    const int64_t woke = clock->hrt_now_ns();
+    ls.wake.hrt_add(woke - deadline);
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->open_cycle(cycle);
     send_sync(port, cycle, m->options().format, st);
@@ -115,18 +115,18 @@ LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
     bool quiet = false;
     for (uint32_t i = 0; i < o.max_drain; ++i) {
       RxFrame rx;
-      const CanRxResult r = port->receive(&rx, 0);
+      const CanRxResult r = port->hrt_receive(&rx, 0);
       if (r != CanRxResult::kFrame) {
         if (r == CanRxResult::kError) ++st->rx_errors;
         quiet = true;
         break;
       }
       ++st->frames;
-      m->on_frame(rx.frame, clock->now_ns());
+      m->on_frame(rx.frame, clock->hrt_now_ns());
     }
-    m->poll(clock->now_ns(), quiet);
-    const int64_t done = clock->now_ns();
-    ls.busy.add(done - woke);
+    m->poll(clock->hrt_now_ns(), quiet);
+    const int64_t done = clock->hrt_now_ns();
+    ls.busy.hrt_add(done - woke);
     ++ls.cycles;
     deadline += o.period_ns;
     if (done > deadline) {

@@ -36,7 +36,7 @@ void on_signal(int) { g_stop.store(true); }
 bool send_all(mrm::CanPort* port, const mrm::CanFrame& f) {
   // A full queue on vcan is transient: retry briefly, never forever.
   for (int i = 0; i < 1000; ++i) {
-    const mrm::CanTxResult r = port->send(f);
+    const mrm::CanTxResult r = port->hrt_send(f);
     if (r == mrm::CanTxResult::kOk) return true;
     if (r == mrm::CanTxResult::kError) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(50));
@@ -149,12 +149,12 @@ int main(int argc, char** argv) {
   } else {
     bool seen[mrm::sim::kMaxJoints] = {};
     int count = 0;
-    const int64_t until = clock.now_ns() + static_cast<int64_t>(wait_joints_s * 1e9);
+    const int64_t until = clock.hrt_now_ns() + static_cast<int64_t>(wait_joints_s * 1e9);
     while (count < n && !g_stop.load()) {
-      const int64_t left = until - clock.now_ns();
+      const int64_t left = until - clock.hrt_now_ns();
       if (left <= 0) break;
       mrm::RxFrame rx;
-      if (port->receive(&rx, left) != mrm::CanRxResult::kFrame) continue;
+      if (port->hrt_receive(&rx, left) != mrm::CanRxResult::kFrame) continue;
       const mrm::FrameKind k = mrm::classify(rx.frame.id);
       if (k.type == mrm::MessageType::kHeartbeat && k.node >= 1 && k.node <= n &&
           !seen[k.node - 1]) {
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
   const int64_t lockstep_timeout_ns = static_cast<int64_t>(bench.lockstep_timeout_s * 1e9);
   double tau[mrm::sim::kMaxJoints] = {};
   mrm::sim::CycleRecord rec;
-  int64_t next_deadline = clock.now_ns();
+  int64_t next_deadline = clock.hrt_now_ns();
   uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
   uint64_t k = 0;
   bool master_silent = false;
@@ -212,22 +212,22 @@ int main(int argc, char** argv) {
         ++tx_fail;
     }
     next_deadline += period_ns;
-    const int64_t wait_until = realtime ? next_deadline : clock.now_ns() + lockstep_timeout_ns;
+    const int64_t wait_until = realtime ? next_deadline : clock.hrt_now_ns() + lockstep_timeout_ns;
     for (;;) {
       if (!realtime && endpoint.all_commands()) break;
-      const int64_t left = wait_until - clock.now_ns();
+      const int64_t left = wait_until - clock.hrt_now_ns();
       mrm::RxFrame rx;
       if (left <= 0) {
         // Late: take what is already queued, without waiting, then close the cycle.
-        while (port->receive(&rx, 0) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+        while (port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
         if (!realtime && !endpoint.all_commands()) ++timeouts;
         break;
       }
-      if (port->receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+      if (port->hrt_receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
     }
     // Real time: a cycle that overran its period skips ahead instead of bursting.
-    if (realtime && clock.now_ns() > next_deadline + period_ns) {
-      const int64_t behind = (clock.now_ns() - next_deadline) / period_ns;
+    if (realtime && clock.hrt_now_ns() > next_deadline + period_ns) {
+      const int64_t behind = (clock.hrt_now_ns() - next_deadline) / period_ns;
       next_deadline += behind * period_ns;
       overruns += static_cast<uint64_t>(behind);
     }

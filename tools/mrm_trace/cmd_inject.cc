@@ -28,7 +28,7 @@ void on_signal(int) { g_stop.store(true); }
 
 bool send_retry(SocketCanPort* p, const CanFrame& f) {
   for (int i = 0; i < 2000; ++i) {  // a full queue is transient
-    const CanTxResult r = p->send(f);
+    const CanTxResult r = p->hrt_send(f);
     if (r == CanTxResult::kOk) return true;
     if (r == CanTxResult::kError) return false;
     std::this_thread::sleep_for(std::chrono::microseconds(50));
@@ -100,7 +100,7 @@ int run_inject(const InjectArgs& a) {
   int64_t quiet_ns = 0;
   while (next < plan.size() && !g_stop.load()) {
     RxFrame rx;
-    const CanRxResult r = port->receive(&rx, 100'000'000);
+    const CanRxResult r = port->hrt_receive(&rx, 100'000'000);
     if (r == CanRxResult::kError) {
       std::fprintf(stderr, "mrm-trace inject: %s: receive failed\n", a.iface.c_str());
       break;

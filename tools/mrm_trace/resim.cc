@@ -39,7 +39,7 @@ class CapturePort final : public SendOnlyCanPort {
  public:
   CapturePort(uint8_t node, Streams* out) : node_(node), out_(out) {}
   void set_module(const module::JointModule* m) { m_ = m; }
-  CanTxResult send(const CanFrame& f) noexcept override {
+  CanTxResult hrt_send(const CanFrame& f) noexcept override {
     if (f.flags & CanFrame::kFlagExtended) return CanTxResult::kOk;
     const Out o{f, m_->sync_cycle(), 0, 0};
     if (f.id == command_id(node_)) {
@@ -160,7 +160,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
         fire = true;  // the live joint's own sync_lost, as late as its clock allows
       }
       if (fire) {
-        m.on_sync_timeout();
+        m.hrt_on_sync_timeout();
         timeout_reported = true;
         ++res.driver_sync_timeouts;
       }
@@ -180,7 +180,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
                         m.sync_cycle(), e.line, (ts - sync_log_ns) / 1e6, deadline_ns / 1e6);
           res.listing += line;
         }
-        m.run_cycle();
+        m.hrt_run_cycle();
         ++res.driver_held;
         answer_held = true;
         settle_answer();
@@ -204,7 +204,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
       if (decode_sync(f, &s, format_of(f)) == DecodeResult::kOk) log_cycle = s.counter;
     }
     const uint64_t syncs_before = m.counters().syncs;
-    m.handle_frame(f);
+    m.hrt_handle_frame(f);
     if (m.counters().syncs != syncs_before) {
       seen_sync = true;
       timeout_reported = false;
@@ -212,7 +212,7 @@ ResimResult resim(std::string_view log_text, const ResimSpec& spec) {
       cmds_at_open = produced.cmd.size();  // a held close of the previous cycle is in already
       answer_known = answered_silently = answer_held = false;
     }
-    if (m.cycle_ready()) m.run_cycle();
+    if (m.cycle_ready()) m.hrt_run_cycle();
     settle_answer();
   });
   if (!w.ok) {

@@ -41,7 +41,7 @@ class LoggingPort final : public SendOnlyCanPort {
     std::fputc('\n', f_);
     now_us_ += 10;
   }
-  CanTxResult send(const CanFrame& fr) noexcept override {
+  CanTxResult hrt_send(const CanFrame& fr) noexcept override {
     log(fr);
     ep_->on_frame(fr);
     return CanTxResult::kOk;
@@ -86,13 +86,13 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
     now_us = port.cycle_start(static_cast<int64_t>(k) * period_us);
     const CanFrame sync = endpoint.sync_frame(cycle);
     port.log(sync);
-    for (auto& j : joints) j->handle_frame(sync);
+    for (auto& j : joints) j->hrt_handle_frame(sync);
     if (std::find(spec.late_sensor_cycles.begin(), spec.late_sensor_cycles.end(), cycle) !=
         spec.late_sensor_cycles.end()) {
       // The sensor deadline passes before the samples come: held data.
       now_us = port.cycle_start(now_us + deadline_us);
       for (auto& j : joints) {
-        if (j->cycle_pending()) j->run_cycle();
+        if (j->cycle_pending()) j->hrt_run_cycle();
       }
     }
     for (int i = 0; i < n; ++i) {
@@ -101,15 +101,15 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
       if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &fr)) {
         port.log(fr);
         // Every joint sees every frame on a bus; each takes its own.
-        for (auto& j : joints) j->handle_frame(fr);
+        for (auto& j : joints) j->hrt_handle_frame(fr);
       }
-      if (joints[i]->cycle_pending()) joints[i]->run_cycle();
+      if (joints[i]->cycle_pending()) joints[i]->hrt_run_cycle();
     }
     if (k == 0) {  // the bench master's NMT start, as sim_bus/lockstep_runner.cc
       CanFrame start;
       encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start, bench.bus.format);
       port.log(start);
-      for (auto& j : joints) j->handle_frame(start);
+      for (auto& j : joints) j->hrt_handle_frame(start);
     }
     endpoint.close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
@@ -117,7 +117,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
   }
   if (spec.end == SynthEnd::kSyncTimeout) {
     port.cycle_start(port.now() + std::llround(bench.safety.sync_timeout_s * 1e6));
-    for (auto& j : joints) j->on_sync_timeout();
+    for (auto& j : joints) j->hrt_on_sync_timeout();
   }
   if (spec.end != SynthEnd::kNone) {
     port.cycle_start(port.now() + 500'000);
