@@ -120,6 +120,18 @@ SineTrajectory PaperTrajectory() {
   return t;
 }
 
+// Runs f with the allocation counter armed and expects it to allocate nothing
+// (operator new/delete and the C allocator alike).
+template <class F>
+void ExpectNoAllocation(F&& f) {
+  AllocScope armed;
+  f();
+  armed.Disarm();
+  const AllocCounts n = armed.counts();
+  EXPECT_EQ(n.new_delete, 0);
+  EXPECT_EQ(n.c_alloc, 0);
+}
+
 TEST(NoAlloc, ControlStepOfEveryKind) {
   const JointControlParams p;
   const SineTrajectory traj = PaperTrajectory();
@@ -127,17 +139,9 @@ TEST(NoAlloc, ControlStepOfEveryKind) {
   BaselineController sgn(p, false), sat(p, true);
   JointController* kinds[3] = {&adrc, &sgn, &sat};
   Drive drive[3];
-  long news = -1, cs = -1;
-  {
-    AllocScope armed;
+  ExpectNoAllocation([&] {
     for (int i = 0; i < 3; ++i) drive[i] = RunSteps(*kinds[i], traj, 12000);
-    armed.Disarm();
-    const AllocCounts n = armed.counts();
-    news = n.new_delete;
-    cs = n.c_alloc;
-  }
-  EXPECT_EQ(news, 0);
-  EXPECT_EQ(cs, 0);
+  });
   for (const Drive& d : drive) {
     EXPECT_TRUE(std::isfinite(d.sum_tau));
     EXPECT_GE(d.non_finite, 1);  // the NaN step ran (and, see controller_test, more)
@@ -149,38 +153,22 @@ TEST(NoAlloc, ControllerSlotConstructionAndSteps) {
   const JointControlParams p;
   const SineTrajectory traj = PaperTrajectory();
   Drive d;
-  long news = -1, cs = -1;
-  {
-    AllocScope armed;
+  ExpectNoAllocation([&] {
     ControllerSlot slot(p, ControllerKind::kAdrc);
     d = RunSteps(slot.get(), traj, 10000);
-    armed.Disarm();
-    const AllocCounts n = armed.counts();
-    news = n.new_delete;
-    cs = n.c_alloc;
-  }
-  EXPECT_EQ(news, 0);
-  EXPECT_EQ(cs, 0);
+  });
   EXPECT_TRUE(std::isfinite(d.sum_tau));
 }
 
 TEST(NoAlloc, TrajectoryEvaluate) {
   const SineTrajectory traj = PaperTrajectory();
   double sum = 0.0;
-  long news = -1, cs = -1;
-  {
-    AllocScope armed;
+  ExpectNoAllocation([&] {
     for (int k = 0; k < 20000; ++k) {
       const JointReference r = traj.evaluate(k * 1e-3);
       sum += r.q + r.qd + r.qdd;
     }
-    armed.Disarm();
-    const AllocCounts n = armed.counts();
-    news = n.new_delete;
-    cs = n.c_alloc;
-  }
-  EXPECT_EQ(news, 0);
-  EXPECT_EQ(cs, 0);
+  });
   EXPECT_TRUE(std::isfinite(sum));
 }
 

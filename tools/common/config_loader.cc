@@ -1,5 +1,6 @@
 #include "tools/common/config_loader.h"
 
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <utility>
@@ -506,6 +507,15 @@ const sim::Situation* load_bench_situation(const std::string& path, const std::s
     return nullptr;
   }
   return &it->second;
+}
+
+const sim::Situation* load_bench_situation_or_report(const char* program, const std::string& path,
+                                                     const std::string& situation,
+                                                     sim::BenchConfig* out) {
+  std::string error;
+  const sim::Situation* sit = load_bench_situation(path, situation, out, &error);
+  if (!sit) std::fprintf(stderr, "%s: %s\n", program, error.c_str());
+  return sit;
 }
 
 bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error,

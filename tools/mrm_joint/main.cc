@@ -205,13 +205,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   mrm::sim::BenchConfig bench;
-  std::string error;
   const mrm::sim::Situation* situation_cfg =
-      mrm::config::load_bench_situation(config, situation, &bench, &error);
-  if (!situation_cfg) {
-    std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
-    return 2;
-  }
+      mrm::config::load_bench_situation_or_report("mrm-joint", config, situation, &bench);
+  if (!situation_cfg) return 2;
+  std::string error;
   if (joint > bench.plant.n) {
     std::fprintf(stderr, "mrm-joint: --joint %d: the bench %s has %d joints\n", joint,
                  config.c_str(), bench.plant.n);

@@ -95,13 +95,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   mrm::sim::BenchConfig bench;
-  std::string error;
   const mrm::sim::Situation* situation_cfg =
-      mrm::config::load_bench_situation(config, situation, &bench, &error);
-  if (!situation_cfg) {
-    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
-    return 2;
-  }
+      mrm::config::load_bench_situation_or_report("mrm-sim", config, situation, &bench);
+  if (!situation_cfg) return 2;
+  std::string error;
   const mrm::sim::Situation& sit = *situation_cfg;
   seed = seed ? seed : sit.seed;
   const double run_s = duration > 0 ? duration : sit.duration_s;
