@@ -48,7 +48,9 @@ RunResult run_lockstep(const RunSpec& spec) {
   // The frames travel exactly as on the bus (same codec, same quantization),
   // delivered by direct calls instead of a CAN socket.
   SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
-  DirectPort<SimEndpoint> port(&endpoint);
+  FrameLoss loss(spec.loss);
+  LossyLink<SimEndpoint> link(&endpoint, &loss);
+  DirectPort<LossyLink<SimEndpoint>> port(&link);
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
     joints.push_back(std::make_unique<module::JointModule>(
@@ -67,12 +69,19 @@ RunResult run_lockstep(const RunSpec& spec) {
   CycleRecord rec;
   for (uint64_t k = 0; k < cycles; ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
+    loss.set_cycle(cycle);
     const CanFrame sync = endpoint.sync_frame(cycle);
-    for (auto& j : joints) j->handle_frame(sync);
-    for (int i = 0; i < n; ++i) {
+    // A lost SYNC opens no cycle anywhere: no SENSOR frame, no command, the
+    // amplifier holds its torque over the period (mrm-sim --modules-only).
+    const bool sync_lost = loss.lose_sync();
+    for (auto& j : joints) {
+      if (!sync_lost) j->handle_frame(sync);
+    }
+    for (int i = 0; i < n && !sync_lost; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f))
+      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
+          !loss.lose_sensor())
         joints[i]->handle_frame(f);
       // In-process the sensor deadline is now: a cycle without a valid
       // sample runs on held data at once.
@@ -83,6 +92,7 @@ RunResult run_lockstep(const RunSpec& spec) {
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.apply(tau, x3, &rec);
     metrics.add(rec);
+    if (spec.on_record) spec.on_record(rec);
     if (!spec.csv_path.empty()) csv.write(rec);
     if (spec.progress && (k % spec.progress_every) == 0) spec.progress(rec.t, duration);
   }
@@ -96,6 +106,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   res.realtime_factor = res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0;
   res.endpoint = endpoint.counters();
+  res.lost = loss.counters();
   for (auto& j : joints) res.modules.push_back(j->counters());
   res.anomalies = bus_anomalies(res.modules, res.endpoint);
   return res;

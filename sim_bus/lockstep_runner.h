@@ -13,6 +13,7 @@
 #include "firmware/control/joint_controller.h"
 #include "firmware/module/joint_module.h"
 #include "sim_bus/bench_config.h"
+#include "sim_bus/frame_loss.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
@@ -29,6 +30,10 @@ struct RunSpec {
   // Called about every progress_every cycles with the simulated time.
   std::function<void(double t, double duration)> progress;
   uint64_t progress_every = 5000;
+  // Random frame loss (experiments: mrm-lab loss); inactive by default.
+  FrameLossSpec loss;
+  // Called with every cycle's record (windowed metrics of experiments).
+  std::function<void(const CycleRecord&)> on_record;
 };
 
 struct RunResult {
@@ -45,6 +50,7 @@ struct RunResult {
   // lock-step timeout); printed and written with the metrics.
   std::vector<std::string> warnings;
   EndpointCounters endpoint;                    // the simulated amplifier's view
+  FrameLossCounters lost;                       // frames the loss model lost
   std::vector<module::ModuleCounters> modules;  // each joint module's counters
   // Every count of something that should not happen on a clean lock-step run,
   // by process ("joint1", ..., "sim"): all zero in-process and on a faithful

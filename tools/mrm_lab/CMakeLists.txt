@@ -8,6 +8,6 @@ add_library(mrm_sweep STATIC sweep.cc sweep_summary.cc sweep_check.cc sweep_plot
                              sweep_progress.cc)
 target_link_libraries(mrm_sweep PUBLIC mrm_report mrm_config CLI11::CLI11 Threads::Threads)
 
-add_executable(mrm-lab main.cc)
+add_executable(mrm-lab main.cc loss_sweep.cc)
 target_link_libraries(mrm-lab PRIVATE mrm_sweep mrm_report mrm_config CLI11::CLI11)
 set_target_properties(mrm-lab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -2,6 +2,7 @@
 //   mrm-lab run --situation all --controller all --out results/
 //   mrm-lab params            (the controller parameter table, with units)
 //   mrm-lab sweep --family config/family --check   (many benches; tools/mrm_lab/sweep.h)
+//   mrm-lab loss --rate 0.01 --seeds 50   (random frame loss in-process; loss_sweep.h)
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,7 @@
 #include "tools/common/config_search.h"
 #include "tools/mrm_lab/bus_check.h"
 #include "tools/mrm_lab/bus_run.h"
+#include "tools/mrm_lab/loss_sweep.h"
 #include "tools/mrm_lab/metrics_report.h"
 #include "tools/mrm_lab/selection.h"
 #include "tools/mrm_lab/sweep.h"
@@ -86,7 +88,10 @@ int main(int argc, char** argv) {
   mrm::lab::SweepOptions sweep;
   sweep.reference = mrm::config::default_bench_config();
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
+  mrm::lab::LossOptions loss;
+  CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
   CLI11_PARSE(app, argc, argv);
+  if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
   if (sweep_cmds.check->parsed()) return mrm::lab::run_check(sweep);
 
