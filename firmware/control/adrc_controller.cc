@@ -25,6 +25,20 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
   elapsed_s_ = 0.0;
   tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
   torque_fb_.reset(tau_sensed_prev_);
+  u_e_prev_ = 0.0;
+}
+
+// HARD-REAL-TIME. Over a gap the amplifier held the last command: the ESO
+// predicts under the last step's input, the velocity filter's next
+// difference spans the gap, and the law's clock (the ESO ramp, the torque
+// feedback's start) moves on.
+void AdrcController::coast(uint32_t periods) noexcept {
+  const double h = p_.period_s;
+  for (uint32_t i = 0; i < periods; ++i) {
+    eso_.predict(u_e_prev_, h);
+    elapsed_s_ += h;
+  }
+  vel_.skip(periods);
 }
 
 // HARD-REAL-TIME.
@@ -79,7 +93,8 @@ ControlOutput AdrcController::step(const JointMeasurement& m, const JointReferen
   const double ramp = (p_.eso_ramp_s > 0.0 && elapsed_s_ < p_.eso_ramp_s)
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
-  eso_.update(m.q_rad, b0_ * (tau_a - tau_sensed - ff.f_hat), p_.eso_omega0_rad_s * ramp, h);
+  u_e_prev_ = b0_ * (tau_a - tau_sensed - ff.f_hat);
+  eso_.update(m.q_rad, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
   elapsed_s_ += h;
 
   out.tau_command_nm = tau_c;

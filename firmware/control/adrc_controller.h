@@ -20,6 +20,7 @@ class AdrcController final : public JointController {
   explicit AdrcController(const JointControlParams& p) noexcept;
   void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
   ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+  void coast(uint32_t periods) noexcept override;
 
   const LinearEso& eso() const noexcept { return eso_; }
   const AdaptiveFrictionIntegral& adaptation() const noexcept { return adapt_; }
@@ -37,6 +38,7 @@ class AdrcController final : public JointController {
   TorqueFeedback torque_fb_;
   double elapsed_s_ = 0.0;
   double tau_sensed_prev_ = 0.0;  // tau_s / gamma the ESO assumed for the last interval [Nm]
+  double u_e_prev_ = 0.0;         // the ESO's known input of the last step [rad/s^2]
 };
 
 }  // namespace mrm::control

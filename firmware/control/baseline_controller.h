@@ -19,6 +19,8 @@ class BaselineController final : public JointController {
   BaselineController(const JointControlParams& p, bool saturated_switching) noexcept;
   void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
   ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept override;
+  // A gap: the next velocity difference spans it (the law has no other clock).
+  void coast(uint32_t periods) noexcept override { vel_.skip(periods); }
 
  private:
   JointControlParams p_;

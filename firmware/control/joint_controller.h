@@ -50,6 +50,15 @@ class JointController {
   virtual void reset(const JointMeasurement& m, const JointReference& r) noexcept = 0;
   // HARD-REAL-TIME: one control period. Never allocates, locks or throws.
   virtual ControlOutput step(const JointMeasurement& m, const JointReference& r) noexcept = 0;
+  // HARD-REAL-TIME. `periods` control periods passed since the last step
+  // without a sample (lost or refused SENSOR frames, lost SYNCs), the
+  // amplifier holding the last command over them; the next step's sample is
+  // periods + 1 periods after the last one. The law's states that integrate
+  // time move on over the gap instead of reading it as one period (a backward
+  // difference over two periods read as one is twice the velocity: the
+  // tracking error issue 15 measured at 1 % frame loss). Never called on a
+  // run without gaps. See docs/frame-loss.md.
+  virtual void coast(uint32_t periods) noexcept = 0;
 };
 
 enum class ControllerKind : uint8_t { kAdrc = 0, kBaselineSgn, kBaselineSat };

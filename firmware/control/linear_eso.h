@@ -32,6 +32,15 @@ class LinearEso {
   // been u_e_assumed + du (the sensor torque that acted over that interval
   // arrives one sample later). Forward Euler: only x2 saw the input.
   void correct_last_input(double du, double h) noexcept { x2_ += h * du; }
+  // One step of length h with no measurement (a lost sample): the model
+  // alone, under the known input u_e the last step assumed (the amplifier
+  // held the command). No innovation: x3 stays, x1 and x2 move on.
+  void predict(double u_e, double h) noexcept {
+    const double x1 = x1_ + h * x2_;
+    const double x2 = x2_ + h * (x3_ + u_e);
+    x1_ = x1;
+    x2_ = x2;
+  }
   double x1() const noexcept { return x1_; }  // position estimate [rad]
   double x2() const noexcept { return x2_; }  // velocity estimate [rad/s]
   double x3() const noexcept { return x3_; }  // lumped disturbance h [rad/s^2]

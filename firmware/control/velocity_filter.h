@@ -20,17 +20,32 @@ class VelocityFilter {
   void reset(double q, double v) noexcept {
     q_prev_ = q - v * h_;
     v_ = v;
+    missed_ = 0;
   }
   double update(double q) noexcept {
+    if (missed_ != 0) return update_after_gap(q);
     const double raw = (q - q_prev_) / h_;
     q_prev_ = q;
     v_ += alpha_ * (raw - v_);
     return v_;
   }
+  // `periods` samples were missed: the next update is the difference over
+  // periods + 1 periods, fed to the filter once per period (the exact
+  // discretisation for a held input; the angle between is not known).
+  void skip(uint32_t periods) noexcept { missed_ += periods; }
   double value() const noexcept { return v_; }
 
  private:
+  double update_after_gap(double q) noexcept {
+    const uint32_t n = missed_ + 1;
+    missed_ = 0;
+    const double raw = (q - q_prev_) / (h_ * static_cast<double>(n));
+    q_prev_ = q;
+    for (uint32_t i = 0; i < n; ++i) v_ += alpha_ * (raw - v_);
+    return v_;
+  }
   double alpha_ = 1.0, h_ = 1e-3, q_prev_ = 0.0, v_ = 0.0;
+  uint32_t missed_ = 0;  // samples missed since the last update (skip())
 };
 
 }  // namespace mrm::control

@@ -36,6 +36,7 @@ void JointModule::start_operation() noexcept {
   }
   start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
+  law_cycle_ = sync_cycle_;
   state_.start();
   send_heartbeat();
 }
@@ -238,6 +239,14 @@ void JointModule::run_cycle() noexcept {
     // angle would read as a velocity dip, then a jump on the next sample.
     send_command(out_.tau_applied_nm, true);
   } else if (state_.operational()) {
+    // The periods since the law last stepped that it never saw (held cycles,
+    // lost SYNCs): it coasts over them, so the sample reads as what it is,
+    // several periods after the last (docs/frame-loss.md). A gap beyond
+    // kMaxCoastPeriods is coasted that far only (bounded time; the amplifier's
+    // watchdog and the supervision act long before).
+    const uint32_t gap = sync_cycle_ - law_cycle_;
+    if (gap > 1) slot_.get().coast(gap - 1 < kMaxCoastPeriods ? gap - 1 : kMaxCoastPeriods);
+    law_cycle_ = sync_cycle_;
     out_ = slot_.get().step(sample_, cfg_.trajectory.evaluate(time_s()));
     if (!out_.finite) {
       enter_fault(FaultCode::kNonFinite, 0);

@@ -164,7 +164,9 @@ class JointModule {
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
-  double velocity_ = 0.0;      // for limits and the damping fallback
+  uint32_t law_cycle_ = 0;     // SYNC cycle the law last stepped at (or was reset at)
+  static constexpr uint32_t kMaxCoastPeriods = 64;
+  double velocity_ = 0.0;  // for limits and the damping fallback
   control::ControlOutput out_{};
   double tau_sent_ = 0.0;
   StatusTiming timing_{};

@@ -201,6 +201,41 @@ TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {
   EXPECT_DOUBLE_EQ(o2.velocity, o1.x2);
 }
 
+// A lost sample (issue 15): on a joint moving exactly along a ramp, the step
+// after a gap the law coasted over reads the true velocity and the ESO stays
+// on the ramp, as in a run without the gap; the same step without coast()
+// reads the difference over two periods as one (the velocity error the fault
+// matrix measured at 1 % loss).
+TEST(Coast, StepAfterAGapReadsTheTrueVelocity) {
+  const JointControlParams p;
+  const double h = p.period_s, v = 0.4;
+  for (ControllerKind kind : kKinds) {
+    ControllerSlot full(p, kind), coasted(p, kind), not_told(p, kind);
+    auto ramp = [&](int k) { return JointReference{v * k * h, v, 0.0}; };
+    for (ControllerSlot* c : {&full, &coasted, &not_told}) c->get().reset({0.0, 0.0}, ramp(0));
+    ControlOutput of, oc, on;
+    for (int k = 1; k <= 40; ++k) {
+      const JointMeasurement m{v * k * h, 0.0};
+      of = full.get().step(m, ramp(k));
+      if (k == 20) continue;  // coasted and not_told lose this sample
+      if (k == 21) coasted.get().coast(1);
+      oc = coasted.get().step(m, ramp(k));
+      on = not_told.get().step(m, ramp(k));
+      if (k == 21) {
+        EXPECT_NEAR(oc.velocity, v, 1e-9) << to_string(kind);
+        EXPECT_GT(on.velocity, 1.5 * v) << to_string(kind);  // 2v through the filter
+      }
+    }
+    EXPECT_NEAR(oc.velocity, of.velocity, 1e-9) << to_string(kind);
+    if (kind == ControllerKind::kAdrc) {
+      // The ESO predicted over the gap: its velocity and position stay with
+      // the uninterrupted run's.
+      EXPECT_NEAR(oc.x2, of.x2, 1e-3 * v);
+      EXPECT_NEAR(oc.x1, of.x1, 1e-6);
+    }
+  }
+}
+
 TEST(BaselineByHand, FirstStepSgnAndSat) {
   // tau = tau_f/gamma + f_hat + J (qdd - 2 lambda edot - lambda^2 e) + u_u
   //       + Y (theta + u_pv) - rho_h sw(r), r = edot + lambda e, theta = 0.

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "firmware/control/linear_eso.h"
+#include "firmware/control/math.h"
 #include "firmware/control/velocity_filter.h"
 
 namespace mrm::control {
@@ -159,6 +160,40 @@ TEST(VelocityFilter, RampConvergesToTrueVelocity) {
   // sample first (as the joint module does): no transient at all.
   f.reset(0.0, v);
   for (int k = 0; k <= 5; ++k) EXPECT_NEAR(f.update(v * k * h), v, 1e-12);
+}
+
+// A missed sample (skip): the next difference spans the gap and the filter
+// runs once per period, so a ramp reads at its true velocity across it; the
+// difference over two periods read as one would be twice the velocity.
+TEST(VelocityFilter, SkippedSamplesSpanTheGap) {
+  VelocityFilter f;
+  const double h = 1e-3, v = 0.8, alpha = first_order_lowpass_gain(150.0, h);
+  f.configure(150.0, h);
+  f.reset(0.0, v);
+  EXPECT_NEAR(f.update(v * h), v, 1e-12);
+  f.skip(1);  // the sample at 2h is lost
+  EXPECT_NEAR(f.update(3 * v * h), v, 1e-12);
+  f.skip(2);
+  EXPECT_NEAR(f.update(6 * v * h), v, 1e-12);
+  // By hand from rest: raw = q / (3h), fed three times.
+  f.reset(0.0, 0.0);
+  f.skip(2);
+  const double raw = 3e-3 / (3 * h);
+  double want = 0.0;
+  for (int i = 0; i < 3; ++i) want += alpha * (raw - want);
+  EXPECT_DOUBLE_EQ(f.update(3e-3), want);
+  // The gap is used once: the next sample is one period on again.
+  EXPECT_DOUBLE_EQ(f.update(4e-3), want + alpha * (1e-3 / h - want));
+}
+
+// A step without a measurement: the model alone (no innovation), x3 kept.
+TEST(LinearEso, PredictByHand) {
+  LinearEso eso;
+  eso.reset(0.5, 1.0, 2.0);
+  eso.predict(3.0, 1e-3);
+  EXPECT_DOUBLE_EQ(eso.x1(), 0.5 + 1e-3 * 1.0);
+  EXPECT_DOUBLE_EQ(eso.x2(), 1.0 + 1e-3 * (2.0 + 3.0));
+  EXPECT_DOUBLE_EQ(eso.x3(), 2.0);
 }
 
 }  // namespace

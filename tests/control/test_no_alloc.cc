@@ -105,6 +105,12 @@ Drive RunSteps(JointController& c, const SineTrajectory& traj, int steps) {
     // One NaN sample: rejected without touching any state (controller_test.cc,
     // RecoverAfterOneNanEncoderSample).
     if (k == steps - 100) m.q_rad = std::nan("");
+    // Lost samples now and then: the law coasts over them (every kind's coast()).
+    if (k % 300 == 7) {  // periods k, k+1, k+2 without a sample
+      c.coast(3);
+      k += 2;
+      continue;
+    }
     const ControlOutput o = c.step(m, r);
     d.sum_tau += o.tau_applied_nm;
     if (!o.finite) ++d.non_finite;

@@ -206,6 +206,27 @@ TEST_F(JointModuleTest, VelocityAfterMissingSamplesSpansTheGap) {
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
+// The law coasts over the periods it never saw (issue 15): a held cycle (a
+// lost SENSOR frame) or a lost SYNC, and the next sample's velocity is the
+// joint's, not the difference over the gap read as one period.
+TEST_F(JointModuleTest, LawCoastsOverAHeldCycleAndALostSync) {
+  Operational();
+  const double v = 0.4, h = cfg_.control.period_s;
+  const uint32_t k0 = k_;
+  auto q = [&] { return v * (k_ + 1 - k0) * h; };
+  for (int i = 0; i < 30; ++i) Cycle(q());
+  ASSERT_NEAR(m_->last_output().velocity, v, 1e-6);
+  Cycle(0.0, /*sample=*/false);  // SENSOR lost: held, the law not stepped
+  EXPECT_EQ(m_->counters().held_cycles, 1u);
+  Cycle(q());
+  EXPECT_NEAR(m_->last_output().velocity, v, 1e-6);
+  ++k_;  // SYNC k_ + 1 lost: the joint sees k_ + 2 next
+  Cycle(q());
+  EXPECT_NEAR(m_->last_output().velocity, v, 1e-6);
+  EXPECT_EQ(m_->counters().held_cycles, 1u);  // a lost SYNC is no held cycle
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
 TEST_F(JointModuleTest, NInvalidCyclesFaultAsSensorInvalid) {
   Operational();
   for (int i = 0; i < 3; ++i) Cycle(0.0, true, /*corrupt=*/true);
