@@ -25,6 +25,12 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
   const bool injecting = inject_.joint == i + 1 && cycle >= inject_.from_cycle &&
                          cycle < inject_.from_cycle + inject_.cycles;
   if (injecting && inject_.kind == SensorFaultInjection::kDrop) return false;
+  if (injecting && inject_.kind == SensorFaultInjection::kFrozen) {
+    m.position_rad = last_position_[i];
+    m.joint_torque_nm = last_torque_[i];
+  }
+  last_position_[i] = m.position_rad;
+  last_torque_[i] = m.joint_torque_nm;
   // A stale counter repeats the last value sent instead of advancing.
   if (injecting && inject_.kind == SensorFaultInjection::kStaleCounter) {
     m.alive = last_alive_[i];

@@ -29,7 +29,9 @@ struct SensorFaultInjection {
   int joint = 0;  // 1-based; 0 = none
   uint32_t from_cycle = 0;
   uint32_t cycles = 0;
-  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop } kind = kBadCrc;
+  // kFrozen: the sensor board sends on (fresh alive counter, right Cycle
+  // byte, good CRC) the reading of its last frame before the window.
+  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop, kFrozen } kind = kBadCrc;
 };
 
 class SimEndpoint {
@@ -60,6 +62,8 @@ class SimEndpoint {
   SensorFaultInjection inject_;
   AliveCounter sensor_alive_[kMaxJoints];
   uint8_t last_alive_[kMaxJoints] = {};
+  double last_position_[kMaxJoints] = {},
+         last_torque_[kMaxJoints] = {};  // the last frame's reading
   AliveCounterCheck command_alive_[kMaxJoints];
   bool got_[kMaxJoints] = {};
   bool tripped_[kMaxJoints] = {};

@@ -28,9 +28,10 @@ ctest --preset ci -L family "$@"
 # The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
 # not something to retry (issue 9; the loaded-host campaign behind this is in
 # tests/hil/README.md). Label `open`: a test that asserts a claim an open issue
-# has not met yet (faults.matrix.tracking_1pct: issue 15's "tracking within 2x at
-# 1 % loss", measured 2.5-2.7x on joint 1); it stays red until the claim is met,
-# and runs apart: ctest --preset ci -L open. Label `native_vcan`: a real-time
+# has not met yet; it stays red until the claim is met, and runs apart: ctest
+# --preset ci -L open (none today: faults.matrix.tracking_1pct, issue 15's
+# "tracking within 2x at 1 % loss", is met since docs/frame-loss.md's fix and
+# runs here with the other HIL tests). Label `native_vcan`: a real-time
 # claim that user-mode Linux cannot keep (faults.vcan.sim_stop_realtime: its
 # 1 kHz SYNC stalls 0.5-10 s in the VM); run it where the kernel has vcan.
 ctest --preset ci -j2 -L hil -LE 'open|native_vcan' "$@"

@@ -10,7 +10,8 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
     : cfg_(cfg),
       port_(port),
       slot_(cfg.control, cfg.kind),
-      supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)) {}
+      supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)),
+      frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {}
 
 void JointModule::boot() noexcept {
   state_.boot();
@@ -23,6 +24,7 @@ void JointModule::enter_preop() noexcept {
   supervision_.on_pre_operational();
   start_pending_ = false;
   sensor_alive_.reset();
+  frozen_.reset();
   send_heartbeat();
 }
 
@@ -179,6 +181,12 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   }
   if (m.encoder_fault || m.torque_sensor_fault) {
     enter_fault(m.encoder_fault ? FaultCode::kEncoderFault : FaultCode::kTorqueSensorFault, 0);
+    return;
+  }
+  // A reading that stopped changing under a live alive counter
+  // (frozen_sensor_check.h): the sample is not used, like a flagged one.
+  if (frozen_.on_sample(joint_torque_to_counts(m.joint_torque_nm)) && state_.may_latch()) {
+    enter_fault(FaultCode::kSensorFrozen, frozen_.run());
     return;
   }
   // Velocity over the cycles since the last valid sample (held or lost cycles

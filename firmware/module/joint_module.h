@@ -32,6 +32,7 @@
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
 #include "firmware/module/drive_state_machine.h"
+#include "firmware/module/frozen_sensor_check.h"
 #include "firmware/module/safety_params.h"
 #include "firmware/module/sensor_supervision.h"
 #include "firmware/ports/can_port.h"
@@ -148,6 +149,7 @@ class JointModule {
   AliveCounter command_alive_, status_alive_;
   DriveStateMachine state_;        // NMT, drive state, latched fault
   SensorSupervision supervision_;  // cycles without a fresh valid sample
+  FrozenSensorCheck frozen_;       // a reading that stopped changing
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;

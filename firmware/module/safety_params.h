@@ -18,6 +18,7 @@ MRM_PARAM_ENUM(FallbackMode, MRM_FALLBACK_MODES)
 // clang-format off
 #define MRM_JOINT_SAFETY_PARAMS(X, E)                                                            \
   X(sensor_fault_cycles,      3.0,   1.0, 10000., "cycles", "missing/invalid sensor cycles before the fault (N)") \
+  X(frozen_sensor_cycles,     50.0,  0.0, 1e5,   "samples", "torque reading bit-identical in this many valid samples: sensor-frozen fault (0: off; needs sensor noise of 1 count or more, frozen_sensor_check.h)") \
   E(fallback_mode,            FallbackMode, kZeroTorque, "fault reaction: zero torque, or damping with a torque cap") \
   X(fallback_damping_nms_per_rad, 5e-3, 0.0, 1.0, "Nm*s/rad", "damping fallback gain (motor torque per link rad/s)") \
   X(fallback_torque_cap_nm,   0.05,  0.0,  10.0,  "Nm",     "damping fallback torque cap") \

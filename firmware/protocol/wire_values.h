@@ -53,7 +53,9 @@
     "real-time mode: N periods in a row skipped (overruns); detail: the count")                \
   X(kEncoderFault, 9, "encoder_fault", 0x7300, 0x01, "the sensor frame's encoder fault flag")  \
   X(kTorqueSensorFault, 10, "torque_sensor_fault", 0x7300, 0x01,                               \
-    "the sensor frame's torque sensor fault flag")
+    "the sensor frame's torque sensor fault flag")                                             \
+  X(kSensorFrozen, 11, "sensor_frozen", 0x7300, 0x01,                                          \
+    "torque reading bit-identical in N valid samples (frozen sensor); detail: N")
 
 // Bits of STATUS page 0 byte 3.
 #define MRM_WIRE_ACTIVE_LIMITS(X)                                        \

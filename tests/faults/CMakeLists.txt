@@ -5,7 +5,8 @@
 #    hil; each case asserts states, frames (candump) and times.
 include(GoogleTest)
 
-add_executable(faults_module_tests test_joint_module.cc test_state_machines.cc)
+add_executable(faults_module_tests test_joint_module.cc test_state_machines.cc
+                                   test_frozen_sensor.cc)
 target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim mrm_config GTest::gtest_main)
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -58,8 +59,8 @@ if(Python3_Interpreter_FOUND)
                        FIXTURES_SETUP faults_matrix)
   set_tests_properties(faults.matrix.claims PROPERTIES LABELS hil TIMEOUT 60
                        FIXTURES_REQUIRED faults_matrix)
-  # Asserts issue 15's 2x claim, not met yet (joint 1: 2.5-2.7x): label `open`,
-  # left out of tools/run-tests.sh's HIL step until it is (see there).
-  set_tests_properties(faults.matrix.tracking_1pct PROPERTIES LABELS "hil;open" TIMEOUT 60
+  # Asserts issue 15's 2x claim: met since the law coasts over the samples it
+  # never saw (docs/frame-loss.md; joint 1 was 2.5-2.7x before).
+  set_tests_properties(faults.matrix.tracking_1pct PROPERTIES LABELS hil TIMEOUT 60
                        FIXTURES_REQUIRED faults_matrix)
 endif()

@@ -15,6 +15,10 @@ counters). claims (faults.matrix.claims):
     amplifier hears torque off within N+1 cycles of the first lost frame
     (counted in SYNC cycles on the trace), joint 2 does not fault, and after
     NMT reset-node + start joint 1 is operational again;
+  - joint 1's sensor frozen with a valid alive counter for 100 cycles (mrm-sim's
+    injection): one fault, EMCY 0x7300 detail N_frozen (sensor_frozen), the
+    amplifier hears torque off within N_frozen cycles of the window's start,
+    joint 2 does not fault, NMT reset-node + start recover joint 1;
   - in every row the amplifier applied no torque that the joint did not send.
 tracking (faults.matrix.tracking_1pct): at 1 % loss, max |e| and rms e within
 2x of clean_1's, per joint. Exit 0 = pass, 1 = fail.
@@ -43,7 +47,8 @@ def main():
         if os.path.exists(rows_json):
             os.remove(rows_json)  # never assert on an older run's rows
         rc = subprocess.run([os.path.join(SRC, "tools", "fault-matrix"), "--build", a.build, "--out",
-                             a.out, "--rows", "clean_1,loss_1pct,sensor1_lost_10,clean_2",
+                             a.out, "--rows",
+                             "clean_1,loss_1pct,sensor1_lost_10,sensor1_frozen,clean_2",
                              "--duration", "1", "--timeout", "1500"]).returncode
         check(rc == 0, f"tools/fault-matrix exit {rc}")
         return 1 if FAILS else 0
@@ -57,6 +62,7 @@ def main():
     if FAILS:
         return 1
     n = 3  # config/bench_2joint.yaml safety.sensor_fault_cycles
+    n_frozen = 50  # config/bench_2joint.yaml safety.frozen_sensor_cycles (its default)
     c1, c2, loss, sus = (rows[k] for k in ("clean_1", "clean_2", "loss_1pct", "sensor1_lost_10"))
     for c in (c1, c2, loss):
         # The noise, printed not asserted: holds no lost or refused frame
@@ -91,6 +97,14 @@ def main():
           f"sustained: torque off {s1['safe_cycles']} cycles after the first lost frame (<= N+1 = {n + 1})")
     check(s2["faults"] == 0, f"sustained: joint 2 faults {s2['faults']} (0)")
     check(s1["recovered_at"] is not None, f"sustained: joint 1 operational again at SYNC {s1['recovered_at']} (NMT)")
+    f1, f2 = rows["sensor1_frozen"]["joints"]["1"], rows["sensor1_frozen"]["joints"]["2"]
+    check(f1["faults"] == 1 and len(f1["emcy"]) == 1, f"frozen: joint 1 faults {f1['faults']}, EMCY {f1['emcy']} (1)")
+    check(f1["emcy"] and f1["emcy"][0][1] == "0x7300" and f1["emcy"][0][2] == n_frozen,
+          f"frozen: EMCY code 0x7300 detail {n_frozen} (sensor_frozen)")
+    check(len(f1["safe_cycles"]) == 1 and f1["safe_cycles"][0] is not None and f1["safe_cycles"][0] <= n_frozen,
+          f"frozen: torque off {f1['safe_cycles']} cycles after the window began (<= {n_frozen})")
+    check(f2["faults"] == 0, f"frozen: joint 2 faults {f2['faults']} (0)")
+    check(f1["recovered_at"] is not None, f"frozen: joint 1 operational again at SYNC {f1['recovered_at']} (NMT)")
     for name, r in rows.items():
         check(all(v == 0 for v in r["amp_not_sent"].values()),
               f"{name}: the amplifier applied no torque the joint did not send ({r['amp_not_sent']})")

@@ -44,6 +44,9 @@ class JointModuleTest : public ::testing::Test {
   CanFrame SensorFrame(uint32_t k, double q, bool corrupt = false) {
     SensorMsg s;
     s.position_rad = q;
+    // A live torque sensor is never bit-identical for long (its noise):
+    // a count of dither, unless a test freezes it.
+    s.joint_torque_nm = frozen_torque_ ? *frozen_torque_ : 1e-3 * static_cast<double>(k % 3);
     s.cycle = cycle_byte(k);
     s.alive = alive_.next();
     CanFrame f;
@@ -104,6 +107,7 @@ class JointModuleTest : public ::testing::Test {
   std::unique_ptr<JointModule> m_;
   AliveCounter alive_;
   uint32_t k_ = 99;
+  const double* frozen_torque_ = nullptr;  // the torque every frame carries (a frozen sensor)
 };
 
 TEST_F(JointModuleTest, BootSendsBootUpThenPreOperationalHeartbeat) {
@@ -225,6 +229,74 @@ TEST_F(JointModuleTest, LawCoastsOverAHeldCycleAndALostSync) {
   EXPECT_NEAR(m_->last_output().velocity, v, 1e-6);
   EXPECT_EQ(m_->counters().held_cycles, 1u);  // a lost SYNC is no held cycle
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+// A sensor frozen with a valid alive counter (frozen_sensor_check.h): the
+// N-th valid sample with a bit-identical torque latches kSensorFrozen, EMCY
+// 0x7300 with detail N, and the amplifier hears torque off in that cycle.
+TEST_F(JointModuleTest, FrozenTorqueReadingForNSamplesFaults) {
+  Operational();
+  const uint32_t n = static_cast<uint32_t>(cfg_.safety.frozen_sensor_cycles);
+  ASSERT_GE(n, 2u);
+  for (int i = 0; i < 10; ++i) Cycle(0.001);
+  const double tau = 0.731;
+  frozen_torque_ = &tau;
+  for (uint32_t i = 1; i < n; ++i) {
+    Cycle(0.001);
+    ASSERT_EQ(m_->fault(), FaultCode::kNone) << "sample " << i;
+  }
+  EXPECT_TRUE(LastCommand().torque_enable);
+  port_.clear();
+  Cycle(0.001);  // the N-th identical reading
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorFrozen);
+  EXPECT_EQ(m_->drive_state(), DriveState::kFault);
+  const std::vector<EmcyMsg> e = Emcys();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].fault, FaultCode::kSensorFrozen);
+  EXPECT_EQ(e[0].error_code, 0x7300);
+  EXPECT_EQ(e[0].detail, n);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  EXPECT_EQ(m_->counters().faults, 1u);
+  // Latched until NMT reset-node; after it the run starts again from one.
+  Nmt(NmtCommand::kResetNode);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  Cycle(0.001);
+  Nmt(NmtCommand::kStart);
+  ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
+  for (uint32_t i = 2; i < n; ++i) Cycle(0.001);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  Cycle(0.001);
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorFrozen);
+}
+
+// Held cycles between frozen samples do not break the run; a reading that
+// changes by one count does.
+TEST_F(JointModuleTest, FrozenRunSurvivesHeldCyclesAndEndsOnAChange) {
+  Operational();
+  const uint32_t n = static_cast<uint32_t>(cfg_.safety.frozen_sensor_cycles);
+  double tau = 0.5;
+  frozen_torque_ = &tau;
+  for (uint32_t i = 1; i < n; ++i) Cycle(0.001);
+  tau = 0.501;  // one count: a live sensor
+  for (uint32_t i = 1; i < n; ++i) {
+    Cycle(0.001);
+    if (i % 10 == 0) Cycle(0.0, /*sample=*/false);  // a lost frame now and then
+  }
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_GT(m_->counters().held_cycles, 0u);
+  Cycle(0.001);  // the N-th identical valid sample
+  EXPECT_EQ(m_->fault(), FaultCode::kSensorFrozen);
+}
+
+// Before operation a frozen reading latches nothing (the joint never enabled
+// the amplifier), as every other sensor fault.
+TEST_F(JointModuleTest, FrozenBeforeOperationIsNotLatched) {
+  m_->boot();
+  const double tau = 0.2;
+  frozen_torque_ = &tau;
+  for (int i = 0; i < 2 * static_cast<int>(cfg_.safety.frozen_sensor_cycles); ++i) Cycle(0.0);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
 }
 
 TEST_F(JointModuleTest, NInvalidCyclesFaultAsSensorInvalid) {

@@ -216,11 +216,18 @@ void values_match(const Message& m, const char* signal, std::initializer_list<E>
 }
 
 TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
-  const auto faults = {
-      FaultCode::kNone,         FaultCode::kSensorTimeout,    FaultCode::kSensorInvalid,
-      FaultCode::kNonFinite,    FaultCode::kPositionLimit,    FaultCode::kVelocityLimit,
-      FaultCode::kSyncLost,     FaultCode::kBusOff,           FaultCode::kTimingOverrun,
-      FaultCode::kEncoderFault, FaultCode::kTorqueSensorFault};
+  const auto faults = {FaultCode::kNone,
+                       FaultCode::kSensorTimeout,
+                       FaultCode::kSensorInvalid,
+                       FaultCode::kNonFinite,
+                       FaultCode::kPositionLimit,
+                       FaultCode::kVelocityLimit,
+                       FaultCode::kSyncLost,
+                       FaultCode::kBusOff,
+                       FaultCode::kTimingOverrun,
+                       FaultCode::kEncoderFault,
+                       FaultCode::kTorqueSensorFault,
+                       FaultCode::kSensorFrozen};
   ASSERT_EQ(faults.size(), kFaultCodeMax + 1u);
   values_match(msg("NMT"), "Command",
                {NmtCommand::kStart, NmtCommand::kStop, NmtCommand::kEnterPreOperational,

@@ -303,6 +303,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     sim_args.push_back("--seed");
     sim_args.push_back(std::to_string(spec.seed));
   }
+  sim_args.insert(sim_args.end(), spec.sim_extra.begin(), spec.sim_extra.end());
   const pid_t sim = spawn(sim_args, work + "/sim.log");
   if (sim < 0) {
     cleanup();

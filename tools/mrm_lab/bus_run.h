@@ -28,6 +28,9 @@ struct BusRunSpec {
   std::string out_dir;
   std::string bin_dir;  // where mrm-sim, mrm-joint and mrm-master are
   int joints = 2;
+  // Passed to mrm-sim as they are (its fault injection, --inject-*:
+  // tools/fault-matrix's frozen-sensor row).
+  std::vector<std::string> sim_extra;
   const std::atomic<bool>* interrupted = nullptr;
 };
 

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   double duration = -1.0;
   uint64_t seed = 0;
   bool quiet = false, no_series = false;
-  std::string bus = "inproc", overload = "refuse";
+  std::string bus = "inproc", overload = "refuse", sim_args;
   CLI::App* run = app.add_subcommand("run",
                                      "Run situations x controllers; write CSV time series, "
                                      "DIR/metrics.json and print a table.");
@@ -79,6 +79,10 @@ int main(int argc, char** argv) {
                   "(mrm-trace busload --config) is refused, or run with a warning")
       ->capture_default_str()
       ->check(CLI::IsMember({"refuse", "warn"}));
+  run->add_option("--sim-args", sim_args,
+                  "with --bus: more arguments for mrm-sim, one string split at spaces (its "
+                  "fault injection, e.g. \"--inject-joint 1 --inject-kind frozen --inject-from "
+                  "300 --inject-cycles 100\")");
   run->add_flag("--quiet", quiet, "no progress display");
   run->add_flag("--no-series", no_series,
                 "metrics only: no <situation>_<controller>.csv (faster; in-process only)");
@@ -118,6 +122,16 @@ int main(int argc, char** argv) {
   if (no_series && bus != "inproc") {
     std::fprintf(stderr, "mrm-lab: --no-series: only with --bus inproc (a bus run writes CSV)\n");
     return 2;
+  }
+  if (!sim_args.empty() && bus == "inproc") {
+    std::fprintf(stderr, "mrm-lab: --sim-args: only with --bus (they are mrm-sim's)\n");
+    return 2;
+  }
+  std::vector<std::string> sim_extra;
+  for (size_t i = 0; i < sim_args.size();) {
+    const size_t j = std::min(sim_args.find(' ', i), sim_args.size());
+    if (j > i) sim_extra.push_back(sim_args.substr(i, j - i));
+    i = j + 1;
   }
   std::vector<std::string> ifaces;
   if (bus != "inproc") {
@@ -181,6 +195,7 @@ int main(int argc, char** argv) {
         b.out_dir = out_dir;
         b.bin_dir = own_dir();
         b.joints = bench.plant.n;
+        b.sim_extra = sim_extra;
         b.interrupted = &g_interrupted;
         if (tty) std::fprintf(stderr, "\r  %-26s running on %s ...", label.c_str(), bus.c_str());
         r.ok = mrm::lab::run_on_bus(b, &r, &r.error);

@@ -89,8 +89,10 @@ int main(int argc, char** argv) {
                  "fault injection: corrupt this joint's sensor frames");
   app.add_option("--inject-from", inject_from, "fault injection: first cycle");
   app.add_option("--inject-cycles", inject_cycles, "fault injection: number of cycles");
-  app.add_option("--inject-kind", inject_kind, "fault injection: crc | stale | drop")
-      ->check(CLI::IsMember({"crc", "stale", "drop"}));
+  app.add_option("--inject-kind", inject_kind,
+                 "fault injection: crc | stale | drop | frozen (the last reading again, "
+                 "valid counter and CRC)")
+      ->check(CLI::IsMember({"crc", "stale", "drop", "frozen"}));
   app.add_flag("--quiet", quiet, "no progress display");
   CLI11_PARSE(app, argc, argv);
 
@@ -134,9 +136,10 @@ int main(int argc, char** argv) {
     inj.joint = inject_joint;
     inj.from_cycle = inject_from;
     inj.cycles = inject_cycles;
-    inj.kind = inject_kind == "crc"     ? mrm::sim::SensorFaultInjection::kBadCrc
-               : inject_kind == "stale" ? mrm::sim::SensorFaultInjection::kStaleCounter
-                                        : mrm::sim::SensorFaultInjection::kDrop;
+    inj.kind = inject_kind == "crc"      ? mrm::sim::SensorFaultInjection::kBadCrc
+               : inject_kind == "stale"  ? mrm::sim::SensorFaultInjection::kStaleCounter
+               : inject_kind == "frozen" ? mrm::sim::SensorFaultInjection::kFrozen
+                                         : mrm::sim::SensorFaultInjection::kDrop;
     endpoint.set_fault_injection(inj);
   }
   mrm::MonotonicClock clock;
