@@ -31,6 +31,8 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
   }
   last_position_[i] = m.position_rad;
   last_torque_[i] = m.joint_torque_nm;
+  if (injecting && inject_.kind == SensorFaultInjection::kPayload)
+    m.position_rad += SensorFaultInjection::kPayloadStep_rad;
   // A stale counter repeats the last value sent instead of advancing.
   if (injecting && inject_.kind == SensorFaultInjection::kStaleCounter) {
     m.alive = last_alive_[i];

@@ -31,7 +31,10 @@ struct SensorFaultInjection {
   uint32_t cycles = 0;
   // kFrozen: the sensor board sends on (fresh alive counter, right Cycle
   // byte, good CRC) the reading of its last frame before the window.
-  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop, kFrozen } kind = kBadCrc;
+  // kPayload: a corrupted payload whose CRC is valid (corrupted before the
+  // CRC was computed, or a CRC collision): the position off by kPayloadStep_rad.
+  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop, kFrozen, kPayload } kind = kBadCrc;
+  static constexpr double kPayloadStep_rad = 0.05;
 };
 
 class SimEndpoint {

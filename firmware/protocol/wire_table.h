@@ -130,7 +130,7 @@ inline constexpr Signal kStatusSignals[] = {
   {"Page", 52, 4, false, 1, 0, 1, "", kMultiplexer, false, Values::kStatusPage,
    "Multiplexer: which page this frame carries; pages alternate."},
   {"DriveState", 0, 8, false, 1, 0, 5, "", 0, false, Values::kDriveState, "Drive state."},
-  {"FaultCode", 8, 8, false, 1, 0, 10, "", 0, false, Values::kFaultCode,
+  {"FaultCode", 8, 8, false, 1, 0, 11, "", 0, false, Values::kFaultCode,
    "Latched fault; cleared by NMT reset node."},
   {"TorqueLimitActive", 24, 1, false, 1, 0, 1, "", 0, false, Values::kNone,
    "The command is at its torque limit."},
@@ -159,7 +159,7 @@ inline constexpr Signal kEmcySignals[] = {
   {"ErrorRegister", 16, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "CiA 301 error register: bit0 generic, bit1 current, bit2 voltage, bit3 temperature, bit4 "
    "communication, bit5 device profile, bit7 manufacturer."},
-  {"FaultCode", 24, 8, false, 1, 0, 10, "", kEveryPage, false, Values::kFaultCode,
+  {"FaultCode", 24, 8, false, 1, 0, 11, "", kEveryPage, false, Values::kFaultCode,
    "Project fault code."},
   {"Cycle", 32, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "SYNC Counter & 0xFF at the fault."},

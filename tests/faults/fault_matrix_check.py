@@ -19,6 +19,10 @@ counters). claims (faults.matrix.claims):
     injection): one fault, EMCY 0x7300 detail N_frozen (sensor_frozen), the
     amplifier hears torque off within N_frozen cycles of the window's start,
     joint 2 does not fault, NMT reset-node + start recover joint 1;
+  - one SENSOR frame of joint 1 with its position 0.05 rad off and a valid CRC
+    (a corrupted payload the E2E checks cannot see): the joint's plausibility
+    check latches velocity_limit (EMCY 0x8400) and the torque is off in that
+    very cycle; NMT recovers it;
   - in every row the amplifier applied no torque that the joint did not send.
 tracking (faults.matrix.tracking_1pct): at 1 % loss, max |e| and rms e within
 2x of clean_1's, per joint. Exit 0 = pass, 1 = fail.
@@ -48,7 +52,7 @@ def main():
             os.remove(rows_json)  # never assert on an older run's rows
         rc = subprocess.run([os.path.join(SRC, "tools", "fault-matrix"), "--build", a.build, "--out",
                              a.out, "--rows",
-                             "clean_1,loss_1pct,sensor1_lost_10,sensor1_frozen,clean_2",
+                             "clean_1,loss_1pct,sensor1_lost_10,sensor1_frozen,sensor1_payload,clean_2",
                              "--duration", "1", "--timeout", "1500"]).returncode
         check(rc == 0, f"tools/fault-matrix exit {rc}")
         return 1 if FAILS else 0
@@ -105,6 +109,12 @@ def main():
           f"frozen: torque off {f1['safe_cycles']} cycles after the window began (<= {n_frozen})")
     check(f2["faults"] == 0, f"frozen: joint 2 faults {f2['faults']} (0)")
     check(f1["recovered_at"] is not None, f"frozen: joint 1 operational again at SYNC {f1['recovered_at']} (NMT)")
+    p1, p2 = rows["sensor1_payload"]["joints"]["1"], rows["sensor1_payload"]["joints"]["2"]
+    check(p1["faults"] == 1 and p1["emcy"] and p1["emcy"][0][1] == "0x8400",
+          f"payload: joint 1 faults {p1['faults']}, EMCY {p1['emcy']} (1, 0x8400 velocity_limit)")
+    check(p1["safe_cycles"] == [1], f"payload: torque off {p1['safe_cycles']} cycles after the frame (1)")
+    check(p2["faults"] == 0, f"payload: joint 2 faults {p2['faults']} (0)")
+    check(p1["recovered_at"] is not None, f"payload: joint 1 operational again at SYNC {p1['recovered_at']} (NMT)")
     for name, r in rows.items():
         check(all(v == 0 for v in r["amp_not_sent"].values()),
               f"{name}: the amplifier applied no torque the joint did not send ({r['amp_not_sent']})")

@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
   app.add_option("--inject-cycles", inject_cycles, "fault injection: number of cycles");
   app.add_option("--inject-kind", inject_kind,
                  "fault injection: crc | stale | drop | frozen (the last reading again, "
-                 "valid counter and CRC)")
-      ->check(CLI::IsMember({"crc", "stale", "drop", "frozen"}));
+                 "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)")
+      ->check(CLI::IsMember({"crc", "stale", "drop", "frozen", "payload"}));
   app.add_flag("--quiet", quiet, "no progress display");
   CLI11_PARSE(app, argc, argv);
 
@@ -136,10 +136,11 @@ int main(int argc, char** argv) {
     inj.joint = inject_joint;
     inj.from_cycle = inject_from;
     inj.cycles = inject_cycles;
-    inj.kind = inject_kind == "crc"      ? mrm::sim::SensorFaultInjection::kBadCrc
-               : inject_kind == "stale"  ? mrm::sim::SensorFaultInjection::kStaleCounter
-               : inject_kind == "frozen" ? mrm::sim::SensorFaultInjection::kFrozen
-                                         : mrm::sim::SensorFaultInjection::kDrop;
+    inj.kind = inject_kind == "crc"       ? mrm::sim::SensorFaultInjection::kBadCrc
+               : inject_kind == "stale"   ? mrm::sim::SensorFaultInjection::kStaleCounter
+               : inject_kind == "frozen"  ? mrm::sim::SensorFaultInjection::kFrozen
+               : inject_kind == "payload" ? mrm::sim::SensorFaultInjection::kPayload
+                                          : mrm::sim::SensorFaultInjection::kDrop;
     endpoint.set_fault_injection(inj);
   }
   mrm::MonotonicClock clock;
