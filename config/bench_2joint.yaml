@@ -17,6 +17,7 @@ bench:
 
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
+  frozen_sensor_cycles: 50        # torque reading bit-identical in this many valid samples -> sensor_frozen (0: off)
   fallback_mode: zero_torque      # zero_torque | damping (with a torque cap)
   fallback_damping_nms_per_rad: 5.0e-3
   fallback_torque_cap_nm: 0.05

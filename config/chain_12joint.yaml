@@ -31,6 +31,7 @@ bus:                              # the arm's bus (sim_bus/bench_config.h, BusPl
 
 safety:                           # every joint module's supervision (firmware/module/safety_params.h)
   sensor_fault_cycles: 3          # N: missing/invalid sensor cycles -> fault within N+1
+  frozen_sensor_cycles: 50        # torque reading bit-identical in this many valid samples -> sensor_frozen (0: off)
   fallback_mode: 0                # 0 zero torque | 1 damping with a torque cap
   fallback_damping_nms_per_rad: 5.0e-3
   fallback_torque_cap_nm: 0.05

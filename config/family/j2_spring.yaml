@@ -17,6 +17,7 @@ bench:
 
 safety:
   sensor_fault_cycles: 3
+  frozen_sensor_cycles: 50
   fallback_mode: zero_torque
   fallback_damping_nms_per_rad: 0.005
   fallback_torque_cap_nm: 0.05

@@ -218,15 +218,19 @@ TEST_F(JointModuleTest, LawCoastsOverAHeldCycleAndALostSync) {
   const double v = 0.4, h = cfg_.control.period_s;
   const uint32_t k0 = k_;
   auto q = [&] { return v * (k_ + 1 - k0) * h; };
+  // The wire rounds the angle to 7.7e-6 rad: a difference over one period is
+  // off by 7.7e-3 rad/s at most, and so is the filtered velocity. Read as one
+  // period, a difference over two would be off by 0.61 v = 0.24 rad/s.
+  const double tol = 7.7e-3;
   for (int i = 0; i < 30; ++i) Cycle(q());
-  ASSERT_NEAR(m_->last_output().velocity, v, 1e-6);
+  ASSERT_NEAR(m_->last_output().velocity, v, tol);
   Cycle(0.0, /*sample=*/false);  // SENSOR lost: held, the law not stepped
   EXPECT_EQ(m_->counters().held_cycles, 1u);
   Cycle(q());
-  EXPECT_NEAR(m_->last_output().velocity, v, 1e-6);
+  EXPECT_NEAR(m_->last_output().velocity, v, tol);
   ++k_;  // SYNC k_ + 1 lost: the joint sees k_ + 2 next
   Cycle(q());
-  EXPECT_NEAR(m_->last_output().velocity, v, 1e-6);
+  EXPECT_NEAR(m_->last_output().velocity, v, tol);
   EXPECT_EQ(m_->counters().held_cycles, 1u);  // a lost SYNC is no held cycle
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
