@@ -222,7 +222,10 @@ TEST(Coast, StepAfterAGapReadsTheTrueVelocity) {
       oc = coasted.get().step(m, ramp(k));
       on = not_told.get().step(m, ramp(k));
       if (k == 21) {
-        EXPECT_NEAR(oc.velocity, v, 1e-9) << to_string(kind);
+        // The uninterrupted run's velocity (v, but for what is left of the
+        // start: the first difference after reset spans the reset sample).
+        EXPECT_NEAR(oc.velocity, of.velocity, 1e-9) << to_string(kind);
+        EXPECT_NEAR(oc.velocity, v, 1e-8) << to_string(kind);
         EXPECT_GT(on.velocity, 1.5 * v) << to_string(kind);  // 2v through the filter
       }
     }

@@ -169,7 +169,8 @@ TEST(VelocityFilter, SkippedSamplesSpanTheGap) {
   VelocityFilter f;
   const double h = 1e-3, v = 0.8, alpha = first_order_lowpass_gain(150.0, h);
   f.configure(150.0, h);
-  f.reset(0.0, v);
+  f.reset(0.0, v);  // and fed that sample first (RampConvergesToTrueVelocity)
+  EXPECT_NEAR(f.update(0.0), v, 1e-12);
   EXPECT_NEAR(f.update(v * h), v, 1e-12);
   f.skip(1);  // the sample at 2h is lost
   EXPECT_NEAR(f.update(3 * v * h), v, 1e-12);

@@ -336,7 +336,7 @@ TEST(StatusCodec, InvalidFieldsRejected) {
     uint8_t byte, value;
   } tampers[] = {{kStatusMuxByte, 0x20},
                  {kStatusDriveStateByte, 6},
-                 {kStatusFaultCodeByte, 11},
+                 {kStatusFaultCodeByte, static_cast<uint8_t>(kFaultCodeMax + 1)},
                  {kStatusReservedByte, 1},
                  {kStatusActiveLimitsByte, 8}};
   for (const Tamper& t : tampers) {
@@ -378,7 +378,7 @@ TEST(EmcyCodec, RoundTripAndSaturation) {
   in.fault = static_cast<FaultCode>(200);
   EXPECT_EQ(encode_emcy(9, in, &f), EncodeResult::kBadField);
   CanFrame g = f;
-  g.data[kEmcyFaultCodeByte] = 11;
+  g.data[kEmcyFaultCodeByte] = kFaultCodeMax + 1;  // the first code past the table
   EXPECT_EQ(decode_emcy(g, 9, &out), DecodeResult::kBadField);
 }
 
