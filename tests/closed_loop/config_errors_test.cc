@@ -152,7 +152,7 @@ TEST(ConfigErrors, EnumSettingNamesItsChoices) {
       load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: dampng");
   EXPECT_NE(e.find("safety.fallback_mode"), std::string::npos) << e;
   EXPECT_NE(e.find("'dampng' is not one of zero_torque, damping"), std::string::npos) << e;
-  EXPECT_NE(e.find("line 20"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 21"), std::string::npos) << e;
   EXPECT_EQ(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 1"), "");
   EXPECT_NE(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 2")
                 .find("'2' is not one of"),

@@ -126,7 +126,9 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
     if (!silent) {
       port->send(ep.sync_frame(k));
       CanFrame f;
-      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 0.0, &f)) port->send(f);
+      // A live torque sensor: a count of noise (a constant reading is a frozen one).
+      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 1e-3 * static_cast<double>(k % 3), &f))
+        port->send(f);
     }
     if (k == s.start_at || k == s.restart_at) send_nmt(NmtCommand::kStart);
     if (k == s.reset_at) send_nmt(NmtCommand::kResetNode);
