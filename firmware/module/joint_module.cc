@@ -10,7 +10,8 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
     : cfg_(cfg),
       port_(port),
       slot_(cfg.control, cfg.kind),
-      supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)) {}
+      supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)),
+      frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {}
 
 void JointModule::boot() noexcept {
   state_.boot();
@@ -23,6 +24,7 @@ void JointModule::enter_preop() noexcept {
   supervision_.on_pre_operational();
   start_pending_ = false;
   sensor_alive_.reset();
+  frozen_.reset();
   send_heartbeat();
 }
 
@@ -36,6 +38,7 @@ void JointModule::start_operation() noexcept {
   }
   start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
+  law_cycle_ = sync_cycle_;
   state_.start();
   send_heartbeat();
 }
@@ -173,6 +176,12 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
     enter_fault(m.encoder_fault ? FaultCode::kEncoderFault : FaultCode::kTorqueSensorFault, 0);
     return;
   }
+  // A reading that stopped changing under a live alive counter
+  // (frozen_sensor_check.h): the sample is not used, like a flagged one.
+  if (frozen_.on_sample(joint_torque_to_counts(m.joint_torque_nm)) && state_.may_latch()) {
+    enter_fault(FaultCode::kSensorFrozen, frozen_.run());
+    return;
+  }
   // Velocity over the cycles since the last valid sample (held or lost cycles
   // in between must not read as a jump).
   const uint32_t cycles_since = have_sample_ ? sync_cycle_ - sample_cycle_ : 1;
@@ -231,6 +240,14 @@ void JointModule::hrt_run_cycle() noexcept {
     // angle would read as a velocity dip, then a jump on the next sample.
     send_command(out_.tau_applied_nm, true);
   } else if (state_.operational()) {
+    // The periods since the law last stepped that it never saw (held cycles,
+    // lost SYNCs): it coasts over them, so the sample reads as what it is,
+    // several periods after the last (docs/frame-loss.md). A gap beyond
+    // kMaxCoastPeriods is coasted that far only (bounded time; the amplifier's
+    // watchdog and the supervision act long before).
+    const uint32_t gap = sync_cycle_ - law_cycle_;
+    if (gap > 1) slot_.get().hrt_coast(gap - 1 < kMaxCoastPeriods ? gap - 1 : kMaxCoastPeriods);
+    law_cycle_ = sync_cycle_;
     out_ = slot_.get().hrt_step(sample_, cfg_.trajectory.evaluate(time_s()));
     if (!out_.finite) {
       enter_fault(FaultCode::kNonFinite, 0);

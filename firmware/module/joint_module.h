@@ -32,6 +32,7 @@
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
 #include "firmware/module/drive_state_machine.h"
+#include "firmware/module/frozen_sensor_check.h"
 #include "firmware/module/safety_params.h"
 #include "firmware/module/sensor_supervision.h"
 #include "firmware/ports/can_port.h"
@@ -148,6 +149,7 @@ class JointModule {
   AliveCounter command_alive_, status_alive_;
   DriveStateMachine state_;        // NMT, drive state, latched fault
   SensorSupervision supervision_;  // cycles without a fresh valid sample
+  FrozenSensorCheck frozen_;       // a reading that stopped changing
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
@@ -164,7 +166,9 @@ class JointModule {
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
-  double velocity_ = 0.0;      // for limits and the damping fallback
+  uint32_t law_cycle_ = 0;     // SYNC cycle the law last stepped at (or was reset at)
+  static constexpr uint32_t kMaxCoastPeriods = 64;
+  double velocity_ = 0.0;  // for limits and the damping fallback
   control::ControlOutput out_{};
   double tau_sent_ = 0.0;
   StatusTiming timing_{};
