@@ -5,7 +5,7 @@
 // (config/mrm.dbc) and PROTOCOL.md's frame tables from it, and
 // tests/protocol/wire_generated_test.sh fails when a committed file differs
 // from what the table generates. To add a signal: add its row here, use it in
-// the codec (codec.h/.cc) and its test, run `mrm-wire-gen --write`.
+// the codec (codec.h/.cc) and its test, run `mrm-wire-gen --write` (docs/adding-a-signal.md).
 //
 // 11-bit ids, every multi-byte field little endian (DBC @1), bit numbering
 // as the DBC's: bit b of byte k is start bit 8 k + b. A bench runs its bus in

@@ -138,22 +138,28 @@ def config_value(path, key):
 
 # ---- cases --------------------------------------------------------------------
 
-def sim_stop_lockstep(b):
-    """Lock-step: the simulator dies (SIGKILL) -> SYNC lost on every joint after
-    the bench's sync_timeout_s: EMCY 0x8100, zero torque, fault in the stats."""
-    timeout_s = config_value(b.config, "sync_timeout_s")
+def run_then_kill_sim(b, joint_mode, emcy_wait_s):
+    """Both joints (in joint_mode), the simulator for 500 cycles, then SIGKILL;
+    waits for each joint's EMCY (the event, not a fixed time a loaded host may
+    overrun), then stops everything."""
     for n in (1, 2):
-        b.joint(n)
+        b.joint(n, joint_mode)
     time.sleep(1.0)
     b.sim()
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("sim", signal.SIGKILL)
     b.wait("sim")
-    # Wait for the event, not a fixed time a loaded host may overrun.
     for n in (1, 2):
-        b.wait_frames(0x080 + n, 1, timeout_s + 60)
+        b.wait_frames(0x080 + n, 1, emcy_wait_s)
     time.sleep(0.2)
     b.stop_all()
+
+
+def sim_stop_lockstep(b):
+    """Lock-step: the simulator dies (SIGKILL) -> SYNC lost on every joint after
+    the bench's sync_timeout_s: EMCY 0x8100, zero torque, fault in the stats."""
+    timeout_s = config_value(b.config, "sync_timeout_s")
+    run_then_kill_sim(b, "--lockstep", timeout_s + 60)
     fr = b.frames()
     t_last_sync = max(t for (t, i, d) in fr if i == 0x080)
     for n in (1, 2):
@@ -192,17 +198,7 @@ def sim_stop_realtime(b, n_fault=5000):
     before the kill (a joint faults on that silence, rightly: it must be
     shorter than N periods). The fault must come after the kill, and before
     the SYNC timeout (20 s in this bench copy)."""
-    for n in (1, 2):
-        b.joint(n, "--realtime")
-    time.sleep(1.0)
-    b.sim()
-    check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
-    b.signal("sim", signal.SIGKILL)
-    b.wait("sim")
-    for n in (1, 2):
-        b.wait_frames(0x080 + n, 1, 60)
-    time.sleep(0.2)
-    b.stop_all()
+    run_then_kill_sim(b, "--realtime", 60)
     fr = b.frames()
     for n in (1, 2):
         s = b.stats(f"j{n}")

@@ -267,32 +267,19 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   // pre-operational), then the master: it waits for every joint's
   // heartbeat, paces SYNC on the COMMANDs (lock-step) and starts the joints
   // after cycle 0, the moment the in-process runner does.
-  std::vector<std::string> sim_args = {spec.bin_dir + "/mrm-sim",
-                                       "--modules-only",
-                                       "--can",
-                                       all_ifaces,
-                                       "--config",
-                                       spec.config_path,
-                                       "--situation",
-                                       spec.situation,
-                                       "--controller",
-                                       spec.controller,
-                                       "--out",
-                                       work,
-                                       "--quiet",
-                                       "--stats",
-                                       work + "/sim.json"};
-  std::vector<std::string> master_args = {spec.bin_dir + "/mrm-master",
-                                          "run",
-                                          "--lockstep",
-                                          "--can",
-                                          all_ifaces,
-                                          "--config",
-                                          spec.config_path,
-                                          "--situation",
-                                          spec.situation,
-                                          "--stats",
-                                          work + "/master.json"};
+  // Both read the same bench on the same buses.
+  const auto with_bench = [&](std::vector<std::string> head, std::vector<std::string> tail) {
+    for (const std::string& a : {std::string("--can"), all_ifaces, std::string("--config"),
+                                 spec.config_path, std::string("--situation"), spec.situation})
+      head.push_back(a);
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+  std::vector<std::string> sim_args = with_bench(
+      {spec.bin_dir + "/mrm-sim", "--modules-only"},
+      {"--controller", spec.controller, "--out", work, "--quiet", "--stats", work + "/sim.json"});
+  std::vector<std::string> master_args = with_bench(
+      {spec.bin_dir + "/mrm-master", "run", "--lockstep"}, {"--stats", work + "/master.json"});
   if (spec.duration_s > 0) {
     for (auto* args : {&sim_args, &master_args}) {
       args->push_back("--duration");
