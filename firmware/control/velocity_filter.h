@@ -22,21 +22,11 @@ class VelocityFilter {
     v_ = v;
     missed_ = 0;
   }
+  // The difference over the periods since the last sample (one, or more after
+  // skip()), fed to the filter once per period: the exact discretisation for a
+  // held input (the angle between is not known). With no gap, n = 1 and h_ * 1.0
+  // is h_ exactly: the same bits as a plain backward difference.
   double update(double q) noexcept {
-    if (missed_ != 0) return update_after_gap(q);
-    const double raw = (q - q_prev_) / h_;
-    q_prev_ = q;
-    v_ += alpha_ * (raw - v_);
-    return v_;
-  }
-  // `periods` samples were missed: the next update is the difference over
-  // periods + 1 periods, fed to the filter once per period (the exact
-  // discretisation for a held input; the angle between is not known).
-  void skip(uint32_t periods) noexcept { missed_ += periods; }
-  double value() const noexcept { return v_; }
-
- private:
-  double update_after_gap(double q) noexcept {
     const uint32_t n = missed_ + 1;
     missed_ = 0;
     const double raw = (q - q_prev_) / (h_ * static_cast<double>(n));
@@ -44,6 +34,11 @@ class VelocityFilter {
     for (uint32_t i = 0; i < n; ++i) v_ += alpha_ * (raw - v_);
     return v_;
   }
+  // `periods` samples were missed: the next update spans periods + 1 periods.
+  void skip(uint32_t periods) noexcept { missed_ += periods; }
+  double value() const noexcept { return v_; }
+
+ private:
   double alpha_ = 1.0, h_ = 1e-3, q_prev_ = 0.0, v_ = 0.0;
   uint32_t missed_ = 0;  // samples missed since the last update (skip())
 };

@@ -45,9 +45,8 @@ def strip(text):
 
 
 def bodies(text):
-    """(name, line, body) of every hrt_ function defined in text."""
+    """(name, body, offset of its brace) of every hrt_ function defined in text."""
     for m in DEF_START_RE.finditer(text):
-        start = m.start()
         brace = text.find("{", m.end())
         semi = text.find(";", m.end())
         if brace < 0 or (0 <= semi < brace):
@@ -61,20 +60,17 @@ def bodies(text):
                 if depth == 0:
                     break
             i += 1
-        yield m.group(1), text.count("\n", 0, start) + 1, text[brace:i + 1], brace
+        yield m.group(1), text[brace:i + 1], brace
 
 
 def check_text(path, text):
     text = strip(text)
     found, bad = 0, []
-    for name, line, body, offset in bodies(text):
+    for name, body, offset in bodies(text):
         found += 1
-        lambdas = set(re.findall(r"\bauto\s+(\w+)\s*=\s*\[", body))
         for c in CALL_RE.finditer(body):
             callee = c.group(2)
             if callee.startswith("hrt_") or callee in ALLOWED or callee in KEYWORDS:
-                continue
-            if callee in lambdas and callee.startswith("hrt_"):
                 continue
             if not c.group(1) and re.match(r"[A-Z]", callee):
                 continue  # a type's constructor (e.g. RxFrame rx[...]) or a macro

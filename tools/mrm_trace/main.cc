@@ -44,8 +44,17 @@ int main(int argc, char** argv) {
   record->add_option("--out", rec.out, "log file to write")->required();
   record->add_option("--duration", rec.duration_s, "seconds to record (default: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
-  record->add_option("--count", rec.count,
-                     "stop after this many frames (like candump -n; default: no limit)");
+  // Checked as text: CLI11 reads "-1" into an unsigned as 2^64 - 1 (no limit).
+  record
+      ->add_option("--count", rec.count,
+                   "stop after this many frames (like candump -n; default 0: no limit)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
+                       ? std::string()
+                       : "'" + v + "' is not a whole number >= 0";
+          },
+          "N"));
 
   ReplayArgs rep;
   CLI::App* replay = app.add_subcommand("replay",
