@@ -31,7 +31,6 @@ ctest --preset ci -L family "$@"
 # has not met yet; it stays red until the claim is met, and runs apart: ctest
 # --preset ci -L open (none today: faults.matrix.tracking_1pct, issue 15's
 # "tracking within 2x at 1 % loss", is met since docs/frame-loss.md's fix and
-# runs here with the other HIL tests). Label `native_vcan`: a real-time
-# claim that user-mode Linux cannot keep (faults.vcan.sim_stop_realtime: its
-# 1 kHz SYNC stalls 0.5-10 s in the VM); run it where the kernel has vcan.
-ctest --preset ci -j2 -L hil -LE 'open|native_vcan' "$@"
+# runs here with the other HIL tests). Every HIL test runs here, in
+# user-mode Linux where the kernel has no vcan.
+ctest --preset ci -j2 -L hil -LE open "$@"

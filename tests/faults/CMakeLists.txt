@@ -39,11 +39,6 @@ if(Python3_Interpreter_FOUND)
                      --build ${PROJECT_BINARY_DIR} --case ${_case})
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
-  # A 1 kHz real-time loop inside user-mode Linux (100 Hz timer, host stalls):
-  # SYNC gaps of 0.57-9.8 s measured there, whoever owns the clock. Its claim
-  # needs a kernel with native vcan; label `native_vcan`, left out of
-  # tools/run-tests.sh's HIL step (run it there: ctest -L native_vcan).
-  set_tests_properties(faults.vcan.sim_stop_realtime PROPERTIES LABELS "hil;native_vcan")
 endif()
 
 # The fault matrix's assertable claims (issue 15): one run (a fixture: it

@@ -139,13 +139,13 @@ def config_value(path, key):
 # ---- cases --------------------------------------------------------------------
 
 def run_then_kill_sim(b, joint_mode, emcy_wait_s):
-    """Both joints (in joint_mode), the simulator for 500 cycles, then SIGKILL;
-    waits for each joint's EMCY (the event, not a fixed time a loaded host may
-    overrun), then stops everything."""
+    """Both joints (in joint_mode), the simulator in the same mode for 500
+    cycles, then SIGKILL; waits for each joint's EMCY (the event, not a fixed
+    time a loaded host may overrun), then stops everything."""
     for n in (1, 2):
         b.joint(n, joint_mode)
     time.sleep(1.0)
-    b.sim()
+    b.sim(joint_mode)
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("sim", signal.SIGKILL)
     b.wait("sim")
@@ -190,13 +190,14 @@ def sim_stop_realtime(b, n_fault=5000):
     joints tick on their own clock on held data -> sensor timeout once N
     periods of the joint's clock passed without a sample (periods its loop
     skipped count too), EMCY 0x8130, zero torque. The simulator runs
-    --lockstep (paced by the joints' answers): under UML it cannot hold 1 kHz
-    wall time. N = 5000 here: UML's timer ticks at 100 Hz, so the loop skips
-    ~9 of every 10 periods, and under load (2 busy processes beside the
-    suite) the lock-step simulator, flooded by the joints' local-tick
-    COMMAND frames, was seen silent for up to 3.7 s between two SYNC frames
-    before the kill (a joint faults on that silence, rightly: it must be
-    shorter than N periods). The fault must come after the kill, and before
+    --realtime too, so that SYNC keeps coming on its own clock whatever the
+    joints do: a lock-step simulator, waiting for the joints' answers and
+    flooded by their local-tick COMMAND frames, was seen silent for 1-8 s
+    before the kill under load, and a joint faults on that silence, rightly.
+    Inside UML (100 Hz timer) the simulator skips ahead to the period it
+    wakes in (SYNC every ~10 ms; the longest silence at load 4 was 0.6 s)
+    and the joints' loops skip ~9 of every 10 periods, so N = 5000 here:
+    5 s, 8x that silence. The fault must come after the kill, and before
     the SYNC timeout (20 s in this bench copy)."""
     run_then_kill_sim(b, "--realtime", 60)
     fr = b.frames()

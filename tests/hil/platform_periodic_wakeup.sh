@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# The platform fault behind the `native_vcan` label, reproduced without any of
-# this project's code: a 1 kHz periodic thread (cyclictest, rt-tests) on the
-# host and inside user-mode Linux (tools/with-vcan's VM), the same minute, and
-# its worst wake-up latency in each. faults.vcan.sim_stop_realtime needs a
-# 1 kHz SYNC master whose period holds; inside the VM a period can stretch to
-# seconds (the VM's whole kernel is one host process, woken by the host's
-# scheduler), which this shows as cyclictest's max latency.
+# The VM's periodic wake-up against the host's, without any of this project's
+# code: a 1 kHz periodic thread (cyclictest, rt-tests) on the host and inside
+# user-mode Linux (tools/with-vcan's VM), the same minute, and its worst
+# wake-up latency in each. It is what the real-time HIL tests must allow for
+# (faults.vcan.sim_stop_realtime's N: the VM's whole kernel is one host
+# process, woken by the host's scheduler on a 100 Hz tick).
 #   tests/hil/platform_periodic_wakeup.sh [SECONDS]     (default 30)
 # Prints one line per place and the ratio; exit 0 (a measurement, not a test),
 # 2 if cyclictest or the VM is missing.
