@@ -5,6 +5,7 @@ add_library(mrm_control STATIC
   control/baseline_controller.cc
   control/elementary.cc
   control/friction_compensation.cc
+  control/robust_friction_law.cc
   control/joint_controller.cc
   control/joint_params.cc
   control/joint_params_check.cc

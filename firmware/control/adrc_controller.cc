@@ -2,7 +2,6 @@
 
 #include "firmware/control/math.h"
 #include "firmware/control/terminal_sliding_mode.h"
-#include "firmware/control/torque_limit.h"
 
 namespace mrm::control {
 
@@ -11,17 +10,15 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
       inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),
       b0_(1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio)),
       r_(p.tsm_q / p.tsm_p),
-      est_{p.bf_hat_nms_per_rad, p.fc_hat_nm, p.fs_hat_nm, p.ftau_hat_s2_per_rad2},
-      gains_{p.friction_v_eps_rad_s, p.rho_f_nm, p.eps_f_rad_s, p.rho_n_nm, p.eps_n} {
+      friction_(p) {
   vel_.configure(p.velocity_filter_hz, p.period_s);
-  adapt_.configure(est_.as_vector(), p.adapt_bound_frac, p.adapt_gain, p.adapt_deadzone_rad_s);
   torque_fb_.configure(p.torque_fb_direct_share, p.torque_fb_lowpass_hz, p.period_s);
 }
 
 void AdrcController::reset(const JointMeasurement& m, const JointReference& r) noexcept {
   eso_.reset(m.q_rad, r.qd, 0.0);
   vel_.reset(m.q_rad, r.qd);
-  adapt_.reset();
+  friction_.reset();
   elapsed_s_ = 0.0;
   tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
   torque_fb_.reset(tau_sensed_prev_);
@@ -70,45 +67,32 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   const double a_d =
       r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
   // 4-5. Friction feed-forward on the desired velocity, robust terms on s.
-  const RobustFriction rf = robust_friction(est_, gains_, v, r.qd, s);
-  const FrictionFeedforward& ff = rf.ff;
-  const double u_u = rf.u_u;
-  const Vec4& u_pv = rf.u_pv;
+  const RobustFrictionLaw::Terms f = friction_.hrt_terms(v, r.qd, s);
   // 6. Command: torque feedback (split, torque_feedback.h) + friction +
   // inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
-  const double tau_c =
-      tau_fb + ff.f_hat + inertia_ * (a_d - eso_.x3()) + u_u + dot4(ff.Y, adapt_.theta() + u_pv);
+  const double tau_c = tau_fb + f.ff.f_hat + inertia_ * (a_d - eso_.x3()) + f.u_u + f.adaptive;
   if (!std::isfinite(tau_c)) {
     // Never put a NaN on the wire: report it, command nothing, keep states.
     out.finite = false;
     return out;
   }
-  const TorqueLimitResult limited = apply_torque_limit(tau_c, p_.tau_max_nm);
+  // 7. The torque limit, the adaptation with projection and anti-windup.
+  const TorqueLimitResult limited = friction_.hrt_limit_and_adapt(tau_c, f, s);
   const double tau_a = limited.tau_nm;
-  const int sat_dir = limited.active_dir;
-  // 7. Adaptation with projection and anti-windup.
-  adapt_.update(ff.Y, s, h, sat_dir);
   // 8. ESO, driven by the applied torque. Bandwidth ramps up after start so the
   // initial innovation does not kick x3.
   const double ramp = (p_.eso_ramp_s > 0.0 && elapsed_s_ < p_.eso_ramp_s)
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
-  u_e_prev_ = b0_ * (tau_a - tau_sensed - ff.f_hat);
+  u_e_prev_ = b0_ * (tau_a - tau_sensed - f.ff.f_hat);
   eso_.update(m.q_rad, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
   elapsed_s_ += h;
 
-  out.tau_command_nm = tau_c;
-  out.tau_applied_nm = tau_a;
-  out.saturation_dir = sat_dir;
-  out.e = e;
-  out.edot = edot;
-  out.s = s;
-  out.velocity = v;
+  out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f.ff.f_hat);
   out.x1 = eso_.x1();
   out.x2 = eso_.x2();
   out.x3 = eso_.x3();
-  out.f_hat = ff.f_hat;
   const double state[3] = {eso_.x1(), eso_.x2(), eso_.x3()};
   out.finite = all_finite(state, 3);
   if (!out.finite) {  // the observer diverged: the output is 0, as documented

@@ -6,10 +6,10 @@
 // single consistent law instead. See firmware/DEVIATIONS.md, term by term.
 #pragma once
 
-#include "firmware/control/friction_compensation.h"
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
+#include "firmware/control/robust_friction_law.h"
 #include "firmware/control/torque_feedback.h"
 #include "firmware/control/velocity_filter.h"
 
@@ -23,18 +23,16 @@ class AdrcController final : public JointController {
   void hrt_coast(uint32_t periods) noexcept override;
 
   const LinearEso& eso() const noexcept { return eso_; }
-  const AdaptiveFrictionIntegral& adaptation() const noexcept { return adapt_; }
+  const AdaptiveFrictionIntegral& adaptation() const noexcept { return friction_.adaptation(); }
 
  private:
   JointControlParams p_;
   double inertia_;  // J = Im gamma [kg m^2 / rad... motor-side torque per link acceleration]
   double b0_;       // 1 / J
   double r_;        // q / p
-  FrictionEstimate est_;
-  RobustFrictionGains gains_;
+  RobustFrictionLaw friction_;
   LinearEso eso_;
   VelocityFilter vel_;
-  AdaptiveFrictionIntegral adapt_;
   TorqueFeedback torque_fb_;
   double elapsed_s_ = 0.0;
   double tau_sensed_prev_ = 0.0;  // tau_s / gamma the ESO assumed for the last interval [Nm]

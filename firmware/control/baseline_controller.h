@@ -7,9 +7,9 @@
 // robust parameters, same velocity estimate as the ADRC law.
 #pragma once
 
-#include "firmware/control/friction_compensation.h"
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
+#include "firmware/control/robust_friction_law.h"
 #include "firmware/control/velocity_filter.h"
 
 namespace mrm::control {
@@ -26,10 +26,8 @@ class BaselineController final : public JointController {
   JointControlParams p_;
   bool use_sat_;
   double inertia_;
-  FrictionEstimate est_;
-  RobustFrictionGains gains_;
+  RobustFrictionLaw friction_;
   VelocityFilter vel_;
-  AdaptiveFrictionIntegral adapt_;
 };
 
 }  // namespace mrm::control

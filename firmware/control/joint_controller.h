@@ -31,6 +31,22 @@ struct ControlOutput {
   bool finite = true;                   // false: a NaN/inf appeared; the output is 0
 };
 
+// What every law reports of a step that produced a command, the same way.
+inline ControlOutput command_output(double tau_command_nm, double tau_applied_nm,
+                                    int saturation_dir, double e, double edot, double s,
+                                    double velocity, double f_hat) noexcept {
+  ControlOutput out;
+  out.tau_command_nm = tau_command_nm;
+  out.tau_applied_nm = tau_applied_nm;
+  out.saturation_dir = saturation_dir;
+  out.e = e;
+  out.edot = edot;
+  out.s = s;
+  out.velocity = velocity;
+  out.f_hat = f_hat;
+  return out;
+}
+
 // A NaN/inf input must not reach any controller state (one bad sample would
 // poison the filters for good): every law checks this first.
 inline bool inputs_finite(const JointMeasurement& m, const JointReference& r) noexcept {

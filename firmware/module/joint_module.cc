@@ -170,6 +170,18 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   }
   if (!synced_ || m.cycle != cycle_byte(sync_cycle_) || stepped_) {
     ++counters_.late;  // valid but not for the cycle that is open
+    // The open cycle's sample after the cycle ran held, and the joint has no
+    // measured angle yet: it is one all the same. Without it, a first SENSOR
+    // later than the sensor deadline left an NMT start pending until the next
+    // cycle's sample, and a lock-step master sends the next SYNC only once
+    // the node is operational (a 9 s start timeout, the arm halted: issue
+    // 9's loaded campaign). Once the joint has a sample, a late one is only
+    // counted: the law's data stay the cycles' own.
+    if (synced_ && m.cycle == cycle_byte(sync_cycle_) && !have_sample_ && !m.encoder_fault &&
+        !m.torque_sensor_fault) {
+      take_sample(m);
+      if (start_pending_ && state_.nmt() == NmtState::kPreOperational) start_operation();
+    }
     return;
   }
   if (m.encoder_fault || m.torque_sensor_fault) {
@@ -182,6 +194,16 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
     enter_fault(FaultCode::kSensorFrozen, frozen_.run());
     return;
   }
+  take_sample(m);
+  fresh_ = true;
+  if (cfg_.auto_start && !auto_started_ && state_.nmt() == NmtState::kPreOperational) {
+    auto_started_ = true;  // once: after a reset the joint waits for NMT start
+    start_pending_ = true;
+  }
+  if (start_pending_ && state_.nmt() == NmtState::kPreOperational) start_operation();
+}
+
+void JointModule::take_sample(const SensorMsg& m) noexcept {
   // Velocity over the cycles since the last valid sample (held or lost cycles
   // in between must not read as a jump).
   const uint32_t cycles_since = have_sample_ ? sync_cycle_ - sample_cycle_ : 1;
@@ -191,12 +213,6 @@ void JointModule::on_sensor(const CanFrame& f) noexcept {
   velocity_ = (m.position_rad - prev_q_) /
               (cfg_.control.period_s * static_cast<double>(cycles_since == 0 ? 1 : cycles_since));
   have_sample_ = true;
-  fresh_ = true;
-  if (cfg_.auto_start && !auto_started_ && state_.nmt() == NmtState::kPreOperational) {
-    auto_started_ = true;  // once: after a reset the joint waits for NMT start
-    start_pending_ = true;
-  }
-  if (start_pending_ && state_.nmt() == NmtState::kPreOperational) start_operation();
 }
 
 // HARD-REAL-TIME.

@@ -133,6 +133,9 @@ class JointModule {
   void on_sync(uint32_t cycle) noexcept;
   void open_cycle(uint32_t cycle) noexcept;
   void on_sensor(const CanFrame& f) noexcept;
+  // The sample of the open cycle becomes the joint's measurement (angle,
+  // torque, velocity since the last one).
+  void take_sample(const SensorMsg& m) noexcept;
   void enter_fault(FaultCode code, uint32_t detail) noexcept;
   void enter_preop() noexcept;
   void start_operation() noexcept;

@@ -114,6 +114,13 @@ def emcy(data):
             "cycle": data[4], "detail": int.from_bytes(data[5:8], "little")}
 
 
+def first_emcy(frames, node):
+    """(time, fields) of the node's first EMCY on the bus, checked present; None if not."""
+    em = [(t, emcy(d)) for (t, i, d) in frames if i == 0x080 + node]
+    check(len(em) >= 1, f"EMCY 0x{0x80 + node:03X} on the bus")
+    return em[0] if em else None
+
+
 def commands_after(frames, node, t):
     return [command(d) for (ft, i, d) in frames if i == 0x200 + node and ft > t]
 
@@ -168,11 +175,10 @@ def sim_stop_lockstep(b):
               f"joint {n}: stats fault={s['fault']} state={s['drive_state']} (sync_lost, fault)")
         check(any(command(d)[1] for (t, i, d) in fr if i == 0x200 + n),
               f"joint {n} was operational (enabled commands) before")
-        em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]
-        check(len(em) >= 1, f"EMCY 0x{0x80 + n:03X} on the bus")
+        em = first_emcy(fr, n)
         if not em:
             continue
-        t, e = em[0]
+        t, e = em
         check(e["code"] == 0x8100 and e["fault"] == 6 and e["register"] == 0x11,
               f"joint {n}: EMCY code 0x{e['code']:04X} fault {e['fault']} reg 0x{e['register']:02X} "
               "(0x8100, 6 sync_lost, 0x11)")
@@ -225,11 +231,10 @@ def sim_stop_realtime(b, n_fault=5000):
               f"joint {n}: no fault {loop(fault_i - 1)} periods after the last fresh sample, "
               f"fault at {loop(fault_i)} ({held} of them held cycles; N = {n_fault}: the first "
               f"period the joint ran after N)")
-        em = [(t, emcy(d)) for (t, i, d) in fr if i == 0x080 + n]
-        check(len(em) >= 1, f"EMCY 0x{0x80 + n:03X} on the bus")
+        em = first_emcy(fr, n)
         if not em:
             continue
-        t, e = em[0]
+        t, e = em
         syncs = [ft for (ft, i, d) in fr if i == 0x080]
         gap = max((y - x for (x, y) in zip(syncs, syncs[1:])), default=0.0)
         check(t > syncs[-1],

@@ -146,6 +146,57 @@ TEST_F(JointModuleTest, StartBeforeAnySampleWaitsForTheFirstSample) {
   EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
 }
 
+// The first SENSOR later than the sensor deadline (its cycle ran held) is still
+// the measured angle a start waits for: the start goes ahead on it, whether the
+// NMT start came before or after it. A lock-step master sends no next SYNC
+// before the node is operational, so waiting for the next sample deadlocked.
+TEST_F(JointModuleTest, StartTakesAFirstSampleThatCameAfterItsCycleRanHeld) {
+  m_->boot();
+  Sync(k_ + 1);
+  m_->hrt_run_cycle();  // the sensor deadline: held
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  m_->hrt_handle_frame(SensorFrame(k_, 0.02));
+  EXPECT_EQ(m_->counters().late, 1u);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  EXPECT_EQ(Heartbeats().back(), NmtState::kOperational);
+  EXPECT_FALSE(m_->cycle_pending());  // the held cycle is not run again
+  Cycle(0.02);
+  EXPECT_TRUE(LastCommand().torque_enable);
+}
+
+TEST_F(JointModuleTest, LateFirstSampleBeforeTheStartIsTheStartsAngle) {
+  m_->boot();
+  Sync(k_ + 1);
+  m_->hrt_run_cycle();
+  m_->hrt_handle_frame(SensorFrame(k_, 0.02));
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+}
+
+// Once the joint has a sample, a late one is counted and not used: the held
+// cycle keeps its data, and a wrong cycle's sample is never taken.
+TEST_F(JointModuleTest, LateSampleAfterTheFirstChangesNothing) {
+  Operational(0.01);
+  const double q = m_->last_sample().q_rad;
+  Sync(k_ + 1);
+  m_->hrt_run_cycle();
+  m_->hrt_handle_frame(SensorFrame(k_, 0.5));
+  EXPECT_EQ(m_->counters().late, 1u);
+  EXPECT_EQ(m_->last_sample().q_rad, q);
+}
+
+TEST_F(JointModuleTest, LateSampleOfAnotherCycleIsNeverTheStartsAngle) {
+  m_->boot();
+  Sync(k_ + 1);
+  m_->hrt_run_cycle();
+  m_->hrt_handle_frame(SensorFrame(k_ - 1, 0.5));  // the previous cycle's
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->counters().late, 1u);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+}
+
 TEST_F(JointModuleTest, MissingSensorForNCyclesFaultsWithinNPlusOne) {
   const int n = static_cast<int>(cfg_.safety.sensor_fault_cycles);
   ASSERT_EQ(n, 3);

@@ -99,9 +99,9 @@ struct SimScript {
   uint32_t start_at = 5;         // NMT start
   uint32_t crc_from = 1000;      // 2 corrupted samples: held, no fault
   uint32_t silent_from = 1500;   // the master goes silent (no SYNC, no SENSOR)...
-  uint32_t silent_until = 1800;  // ...for 300 ms: sensor timeout, then SYNC lost
-  uint32_t reset_at = 1810;      // NMT reset node (clears the latched fault)
-  uint32_t restart_at = 1820;    // NMT start again
+  uint32_t silent_until = 2500;  // ...for 1 s: sensor timeout, then SYNC lost
+  uint32_t reset_at = 2510;      // NMT reset node (clears the latched fault)
+  uint32_t restart_at = 2520;    // NMT start again
 };
 
 void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const SimScript& s,
@@ -151,9 +151,12 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
       << error;
   module::JointModuleConfig cfg = sim::joint_module_config(bench, bench.situations.at("delighting"),
                                                            0, control::ControllerKind::kAdrc);
-  // 50 ms of held data before the fault: a loaded CI host may stall a thread
-  // for several ms, which must not add a fault; the 300 ms silence still does.
-  cfg.safety.sensor_fault_cycles = 50;
+  // 300 ms of held (or skipped) periods before the fault: a stall of the
+  // loop thread must not add one. Measured: cyclictest's worst wake-up on
+  // this 2-core host at load 8.6 was 154 ms (tests/hil/platform_periodic_wakeup.sh),
+  // and with N = 50 a 54.9 ms stall after the restart latched kTimingOverrun
+  // (1 run in 12 at load 6). The 1 s silence still faults.
+  cfg.safety.sensor_fault_cycles = 300;
 
   MonotonicClock clock;
   auto link = std::make_unique<SpscCanLink>(&clock);
@@ -163,8 +166,8 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
 
   RealtimeLoopOptions opt;
   opt.period_ns = 1'000'000;
-  opt.sync_timeout_ns = 200'000'000;  // inside the 300 ms silence
-  opt.max_cycles = 3000;
+  opt.sync_timeout_ns = 600'000'000;  // inside the 1 s silence, 4x the worst stall
+  opt.max_cycles = 4000;
   auto loop = std::make_unique<RealtimeLoop>(link->a(), &clock, opt, &telemetry);
   module::JointModule m(cfg, loop->module_port());
   m.boot();
@@ -201,7 +204,7 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   // And that the loop really ran everything the test claims.
   const LoopStats& st = loop->stats();
   print_loop_stats(st, opt.period_ns, "test loop", stdout);
-  EXPECT_EQ(st.cycles, 3000u);
+  EXPECT_EQ(st.cycles, 4000u);
   EXPECT_GT(st.frames, 2000u);
   EXPECT_GT(st.local_ticks, 0u);
   EXPECT_EQ(st.sync_timeouts, 1u);

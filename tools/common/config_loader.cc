@@ -300,6 +300,23 @@ std::vector<control::SineTerm> read_trajectory(const std::string& file, const st
   return out;
 }
 
+// A situation's list of disturbance entries (may be []): each a map read by
+// read_one, every key of it used (MapReader::done).
+template <typename T, typename ReadOne>
+std::vector<T> read_list(const std::string& file, const std::string& p, MapReader& m,
+                         const char* key, ReadOne read_one) {
+  const YAML::Node list = m.get(key);
+  const std::string path = p + "." + key;
+  if (!list.IsSequence()) fail(file, path, "expected a list (may be [])" + where(list));
+  std::vector<T> out;
+  for (size_t j = 0; j < list.size(); ++j) {
+    MapReader h(file, path + "[" + std::to_string(j) + "]", list[j]);
+    out.push_back(read_one(h));
+    h.done();
+  }
+  return out;
+}
+
 void read_situations(const std::string& file, sim::BenchConfig* b) {
   const YAML::Node root = load_file(file);
   MapReader top(file, "", root);
@@ -324,10 +341,7 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
       s.trajectories.push_back(
           read_trajectory(file, p + ".trajectories[" + std::to_string(j) + "]", trajs[j]));
     }
-    const YAML::Node hs = m.get("handshakes");
-    if (!hs.IsSequence()) fail(file, p + ".handshakes", "expected a list (may be [])" + where(hs));
-    for (size_t j = 0; j < hs.size(); ++j) {
-      MapReader h(file, p + ".handshakes[" + std::to_string(j) + "]", hs[j]);
+    s.handshakes = read_list<sim::HandshakeSpec>(file, p, m, "handshakes", [&](MapReader& h) {
       sim::HandshakeSpec x;
       x.start_s = h.num("start_s", 0, 1e5, "s");
       x.end_s = h.num("end_s", x.start_s, 1e5, "s");
@@ -335,13 +349,9 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
       x.ramp_s = h.num("ramp_s", 1e-3, 0.5 * (x.end_s - x.start_s) + 1e-3, "s");
       x.freq_min_hz = h.num("freq_min_hz", 0.01, 100, "Hz");
       x.freq_max_hz = h.num("freq_max_hz", x.freq_min_hz, 100, "Hz");
-      h.done();
-      s.handshakes.push_back(x);
-    }
-    const YAML::Node ps = m.get("pulses");
-    if (!ps.IsSequence()) fail(file, p + ".pulses", "expected a list (may be [])" + where(ps));
-    for (size_t j = 0; j < ps.size(); ++j) {
-      MapReader h(file, p + ".pulses[" + std::to_string(j) + "]", ps[j]);
+      return x;
+    });
+    s.pulses = read_list<sim::PulseTrainSpec>(file, p, m, "pulses", [&](MapReader& h) {
       sim::PulseTrainSpec x;
       x.start_s = h.num("start_s", 0, 1e5, "s");
       x.end_s = h.num("end_s", x.start_s, 1e5, "s");
@@ -349,9 +359,8 @@ void read_situations(const std::string& file, sim::BenchConfig* b) {
       x.width_s = h.num("width_s", 1e-4, x.interval_s, "s");
       x.amplitude_nm = h.num("amplitude_nm", 0, bound, "Nm (Table 2 bound)");
       x.amplitude_min_frac = h.num("amplitude_min_frac", 0, 1, "1");
-      h.done();
-      s.pulses.push_back(x);
-    }
+      return x;
+    });
     m.done();
     b->situations[s.name] = s;
   }

@@ -328,6 +328,24 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
       return false;
     }
   }
+  // Every joint up ("mrm-joint N: up on IFACE": socket bound, boot-up
+  // heartbeat sent) before the master, whose boot timeout (10 s) guards a
+  // missing node, not the joints' start-up: inside a loaded UML the 12th of
+  // 12 joint processes came up 13 s after the first.
+  for (size_t j = 0; j < joints.size(); ++j) {
+    const std::string log = work + "/joint" + std::to_string(j + 1) + ".log";
+    for (int i = 0; read_text(log).find(": up on ") == std::string::npos; ++i) {
+      int st = 0;
+      if (i > 6000 || waitpid(joints[j], &st, WNOHANG) == joints[j]) {
+        stop_all();
+        *error = "mrm-joint " + std::to_string(j + 1) +
+                 (i > 6000 ? " did not come up in 120 s:" : " exited before it came up:") +
+                 tail(log);
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   master = spawn(master_args, work + "/master.log");
   if (master < 0) {
     stop_all();

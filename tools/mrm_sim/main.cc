@@ -33,6 +33,11 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
+// Frames taken from the queue once a cycle's window has closed, at most: a
+// cycle's own answers are n COMMAND frames; the bound keeps a flood from
+// holding the next SYNC back.
+constexpr int kLateDrainMax = 64;
+
 bool send_all(mrm::CanPort* port, const mrm::CanFrame& f) {
   // A full queue on vcan is transient: retry briefly, never forever.
   for (int i = 0; i < 1000; ++i) {
@@ -219,8 +224,14 @@ int main(int argc, char** argv) {
       const int64_t left = wait_until - clock.hrt_now_ns();
       mrm::RxFrame rx;
       if (left <= 0) {
-        // Late: take what is already queued, without waiting, then close the cycle.
-        while (port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+        // Late: take what is already queued, without waiting, then close the
+        // cycle. At most kLateDrainMax frames: "until the queue is empty" never
+        // ended under a flood the host was too slow for (real-time joints'
+        // local-tick COMMANDs inside a loaded UML: SYNC silent for 10.9 s).
+        // What is left waits for the next cycle's window.
+        for (int i = 0; i < kLateDrainMax && port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame;
+             ++i)
+          endpoint.on_frame(rx.frame);
         if (!realtime && !endpoint.all_commands()) ++timeouts;
         break;
       }
