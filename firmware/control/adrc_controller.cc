@@ -41,11 +41,7 @@ void AdrcController::hrt_coast(uint32_t periods) noexcept {
 // HARD-REAL-TIME.
 ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
                                        const JointReference& r) noexcept {
-  ControlOutput out;
-  if (!inputs_finite(m, r)) {  // report it and command nothing
-    out.finite = false;
-    return out;
-  }
+  if (!inputs_finite(m, r)) return non_finite_output();  // report it, command nothing
   const double h = p_.period_s;
   // 0. The sensed link torque, motor side. Sensor-synchronous ESO: the last
   // step assumed the interval's link torque was tau_sensed_prev_; this sample
@@ -72,11 +68,8 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   // inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
   const double tau_c = tau_fb + f.ff.f_hat + inertia_ * (a_d - eso_.x3()) + f.u_u + f.adaptive;
-  if (!std::isfinite(tau_c)) {
-    // Never put a NaN on the wire: report it, command nothing, keep states.
-    out.finite = false;
-    return out;
-  }
+  // Never put a NaN on the wire: report it, command nothing, keep states.
+  if (!std::isfinite(tau_c)) return non_finite_output();
   // 7. The torque limit, the adaptation with projection and anti-windup.
   const TorqueLimitResult limited = friction_.hrt_limit_and_adapt(tau_c, f, s);
   const double tau_a = limited.tau_nm;
@@ -89,7 +82,7 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   eso_.update(m.q_rad, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
   elapsed_s_ += h;
 
-  out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f.ff.f_hat);
+  ControlOutput out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f.ff.f_hat);
   out.x1 = eso_.x1();
   out.x2 = eso_.x2();
   out.x3 = eso_.x3();

@@ -21,11 +21,7 @@ void BaselineController::reset(const JointMeasurement& m, const JointReference& 
 // HARD-REAL-TIME.
 ControlOutput BaselineController::hrt_step(const JointMeasurement& m,
                                            const JointReference& r) noexcept {
-  ControlOutput out;
-  if (!inputs_finite(m, r)) {  // report it and command nothing
-    out.finite = false;
-    return out;
-  }
+  if (!inputs_finite(m, r)) return non_finite_output();  // report it, command nothing
   const double lambda = p_.eta_per_s;
   const double v = vel_.update(m.q_rad);
   const double e = m.q_rad - r.q;
@@ -38,10 +34,7 @@ ControlOutput BaselineController::hrt_step(const JointMeasurement& m,
   const double tau_c = tau_fb + f.ff.f_hat +
                        inertia_ * (r.qdd - 2.0 * lambda * edot - lambda * lambda * e) + f.u_u +
                        f.adaptive - p_.baseline_rho_h_nm * switching;
-  if (!std::isfinite(tau_c)) {
-    out.finite = false;
-    return out;
-  }
+  if (!std::isfinite(tau_c)) return non_finite_output();
   const TorqueLimitResult limited = friction_.hrt_limit_and_adapt(tau_c, f, rr);
   return command_output(tau_c, limited.tau_nm, limited.active_dir, e, edot, rr, v, f.ff.f_hat);
 }

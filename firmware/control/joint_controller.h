@@ -31,6 +31,14 @@ struct ControlOutput {
   bool finite = true;                   // false: a NaN/inf appeared; the output is 0
 };
 
+// A step that commands nothing: a NaN/inf input or result, reported (finite
+// false) with every output 0.
+inline ControlOutput non_finite_output() noexcept {
+  ControlOutput out;
+  out.finite = false;
+  return out;
+}
+
 // What every law reports of a step that produced a command, the same way.
 inline ControlOutput command_output(double tau_command_nm, double tau_applied_nm,
                                     int saturation_dir, double e, double edot, double s,

@@ -69,26 +69,27 @@ TEST(RobustTerms, SaturatedRobustTerm) {
   EXPECT_EQ(saturated_robust_term(0.0, 3e-3, 0.02), 0.0);
 }
 
-TEST(RobustTerms, PerParameterInsideBoundaryLayer) {
-  // zeta = Y^T s = [1e-3, 0.01, 5e-3, -2e-6]; u_n = -rho sat(zeta_n / eps).
+// The regressor of the per-parameter tests, and their element-wise check.
+Row4 ExampleRegressor() {
   Row4 y;
   y << 0.1, 1.0, 0.5, -2e-4;
-  const Vec4 u = per_parameter_robust_term(y, 0.01, 2.5e-3, 0.02);
-  EXPECT_DOUBLE_EQ(u[0], -1.25e-4);
-  EXPECT_DOUBLE_EQ(u[1], -1.25e-3);
-  EXPECT_DOUBLE_EQ(u[2], -6.25e-4);
-  EXPECT_DOUBLE_EQ(u[3], 2.5e-7);
+  return y;
+}
+void ExpectEach(const Vec4& u, const Vec4& want) {
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(u[i], want[i]) << i;
+}
+
+TEST(RobustTerms, PerParameterInsideBoundaryLayer) {
+  // zeta = Y^T s = [1e-3, 0.01, 5e-3, -2e-6]; u_n = -rho sat(zeta_n / eps).
+  const Vec4 u = per_parameter_robust_term(ExampleRegressor(), 0.01, 2.5e-3, 0.02);
+  ExpectEach(u, Vec4(-1.25e-4, -1.25e-3, -6.25e-4, 2.5e-7));
 }
 
 TEST(RobustTerms, PerParameterOutsideBoundaryLayer) {
   // s = 1: zeta/eps = [5, 50, 25, -0.01] -> the first three saturate.
-  Row4 y;
-  y << 0.1, 1.0, 0.5, -2e-4;
+  const Row4 y = ExampleRegressor();
   const Vec4 u = per_parameter_robust_term(y, 1.0, 2.5e-3, 0.02);
-  EXPECT_DOUBLE_EQ(u[0], -2.5e-3);
-  EXPECT_DOUBLE_EQ(u[1], -2.5e-3);
-  EXPECT_DOUBLE_EQ(u[2], -2.5e-3);
-  EXPECT_DOUBLE_EQ(u[3], 2.5e-5);
+  ExpectEach(u, Vec4(-2.5e-3, -2.5e-3, -2.5e-3, 2.5e-5));
   // Negative s flips every sign; Y u_pv always opposes s.
   const Vec4 n = per_parameter_robust_term(y, -1.0, 2.5e-3, 0.02);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(n[i], -u[i]);

@@ -39,6 +39,13 @@ if(Python3_Interpreter_FOUND)
                      --build ${PROJECT_BINARY_DIR} --case ${_case})
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
+  # Real-time joints and a real-time simulator inside a loaded UML: 8 of 10
+  # runs passed beside the loaded campaign (2026-12-17, tests/hil/README.md).
+  # Two failures are open (issue 9): the joint's telemetry counted 4999
+  # periods where its supervision counted 5000, and a run whose EMCY frames
+  # never reached the test's candump. Label `open`: run apart (ctest -L open)
+  # until both are explained.
+  set_tests_properties(faults.vcan.sim_stop_realtime PROPERTIES LABELS "hil;open")
 endif()
 
 # The fault matrix's assertable claims (issue 15): one run (a fixture: it
