@@ -41,10 +41,11 @@ if(Python3_Interpreter_FOUND)
   endforeach()
   # Real-time joints and a real-time simulator inside a loaded UML: 8 of 10
   # runs passed beside the loaded campaign (2026-12-17, tests/hil/README.md).
-  # Two failures are open (issue 9): the joint's telemetry counted 4999
-  # periods where its supervision counted 5000, and a run whose EMCY frames
-  # never reached the test's candump. Label `open`: run apart (ctest -L open)
-  # until both are explained.
+  # One failure is open (issue 9): the joint's telemetry counted 4999
+  # periods where its supervision counted 5000. (The other, a run whose EMCY
+  # frames never reached the test's candump: candump had lost ~40 % of the
+  # flood with its default buffer; it has 4 MiB now and a drop fails the
+  # case.) Label `open`: run apart (ctest -L open) until it is explained.
   set_tests_properties(faults.vcan.sim_stop_realtime PROPERTIES LABELS "hil;open")
 endif()
 

@@ -29,7 +29,11 @@ class Bench:
         self.procs = {}
         # Line-buffered, so that waiting for a frame sees it when it is on the bus.
         stdbuf = ["stdbuf", "-oL"] if shutil.which("stdbuf") else []
-        self.candump = subprocess.Popen(stdbuf + ["candump", "-L", "vcan0"],
+        # -r 4 MiB: real-time joints flood the bus with local-tick COMMANDs, and a
+        # candump with the default buffer, descheduled in a loaded UML, lost ~40 %
+        # of a run's frames, the EMCYs among them. -d: a drop is a DROPCOUNT line,
+        # never silent (frames() fails on it).
+        self.candump = subprocess.Popen(stdbuf + ["candump", "-d", "-r", "4194304", "-L", "vcan0"],
                                         stdout=open(self.path("candump.log"), "w"),
                                         stderr=subprocess.DEVNULL)
         time.sleep(0.3)
@@ -71,12 +75,15 @@ class Bench:
         self.candump.wait(5)
 
     def frames(self):
-        """[(t, id, bytes)] from candump -L."""
-        out = []
+        """[(t, id, bytes)] from candump -L; a frame candump dropped fails the case."""
+        out, drops = [], []
         for line in open(self.path("candump.log")):
             m = re.match(r"\((\d+\.\d+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
             if m:
                 out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
+            elif line.startswith("DROPCOUNT"):
+                drops.append(line.strip())
+        check(not drops, "candump dropped no frame" + (f" ({drops[-1]})" if drops else ""))
         return out
 
     def stats(self, name):
