@@ -130,6 +130,12 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     ++counters_.late_syncs;
     last_sync_counter_ = cycle;
     if (cycle == sync_cycle_ && !stepped_) return;
+    // An older cycle than the one the joint's clock has open: that one's
+    // period has not ended, so it is not run on held data here (a run now
+    // counted a second held period inside one period of the joint's clock:
+    // the supervision faulted at 4999 periods with N = 5000, issue 9). It is
+    // re-labelled as the master's cycle, and its period counts when it ends.
+    if (!stepped_) stepped_ = true;
   }
   have_sync_counter_ = true;
   last_sync_counter_ = cycle;

@@ -687,6 +687,30 @@ TEST_F(JointModuleTest, LateSyncOfALocallyOpenedCycle) {
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
+// A SYNC older than the cycle the joint's clock has open (two local ticks
+// ahead of the master): the open cycle's period has not ended, so it is not
+// run on held data; one period of the joint's clock counts once.
+TEST_F(JointModuleTest, LateSyncOfAnOlderCycleDoesNotRunTheOpenOne) {
+  Operational();
+  Cycle(0.0);
+  m_->hrt_local_tick();  // opens k+1
+  m_->hrt_local_tick();  // runs k+1 held, opens k+2
+  const uint64_t cycles = m_->counters().cycles, held = m_->counters().held_cycles;
+  ASSERT_TRUE(m_->cycle_pending());
+  Sync(k_ + 1);  // the master's SYNC for k+1, late
+  EXPECT_EQ(m_->counters().late_syncs, 1u);
+  EXPECT_EQ(m_->counters().cycles, cycles);
+  EXPECT_EQ(m_->counters().held_cycles, held);
+  ASSERT_TRUE(m_->cycle_pending());
+  EXPECT_EQ(m_->sync_cycle(), k_);
+  m_->hrt_handle_frame(SensorFrame(k_, 1e-3));
+  ASSERT_TRUE(m_->cycle_ready());
+  m_->hrt_run_cycle();
+  EXPECT_EQ(m_->counters().held_cycles, held);
+  EXPECT_EQ(LastCommand().cycle, cycle_byte(k_));
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
 // ---- Timing overrun, bus-off, fault reaction --------------------------------
 
 TEST_F(JointModuleTest, NSkippedPeriodsLatchTimingOverrun) {
