@@ -39,13 +39,16 @@ if(Python3_Interpreter_FOUND)
                      --build ${PROJECT_BINARY_DIR} --case ${_case})
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
-  # Real-time joints and a real-time simulator inside a loaded UML: 8 of 10
-  # runs passed beside the loaded campaign (2026-12-17, tests/hil/README.md).
-  # One failure is open (issue 9): the joint's telemetry counted 4999
-  # periods where its supervision counted 5000. (The other, a run whose EMCY
-  # frames never reached the test's candump: candump had lost ~40 % of the
-  # flood with its default buffer; it has 4 MiB now and a drop fails the
-  # case.) Label `open`: run apart (ctest -L open) until it is explained.
+  # Real-time joints and a real-time simulator inside a loaded UML
+  # (tests/hil/README.md, 2026-12-17): 8 of 10 runs passed, both failures were
+  # causes in the project (a late SYNC of an older cycle ran the open one
+  # twice; candump lost the flood's frames) and are fixed; then 9 of 10 at
+  # load 5-8. The one left: the test's own accounting asserts the fault at the
+  # first run after exactly N periods of the telemetry's loop_cycle, while the
+  # module documents N+1 (a SYNC's cycle whose sample has not come stays open
+  # one more period), and its "last fresh sample" row can be a frame's row.
+  # Label `open`: run apart (ctest -L open) until the check says what the
+  # module claims.
   set_tests_properties(faults.vcan.sim_stop_realtime PROPERTIES LABELS "hil;open")
 endif()
 
