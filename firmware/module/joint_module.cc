@@ -135,7 +135,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     // counted a second held period inside one period of the joint's clock:
     // the supervision faulted at 4999 periods with N = 5000, issue 9). It is
     // re-labelled as the master's cycle, and its period counts when it ends.
-    if (!stepped_) stepped_ = true;
+    stepped_ = true;
   }
   have_sync_counter_ = true;
   last_sync_counter_ = cycle;

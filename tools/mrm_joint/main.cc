@@ -300,9 +300,10 @@ int main(int argc, char** argv) {
 
   mrm::module::JointModule module(cfg, loop ? loop->module_port() : port.get());
   module.boot();
-  // Said once its socket is bound and its boot-up heartbeat is out: mrm-lab
-  // starts the master only when every joint has said it (a master's boot
-  // timeout must not race the joints' process start-up).
+  // Said once its socket is bound and its boot-up heartbeat is sent (lock-step)
+  // or queued for the loop's first period (real-time): mrm-lab starts the
+  // master only when every joint has said it (a master's boot timeout must
+  // not race the joints' process start-up).
   std::fprintf(stderr, "mrm-joint %d: up on %s (%s)\n", joint, iface.c_str(),
                loop ? "real-time" : "lock-step");
   if (loop) {

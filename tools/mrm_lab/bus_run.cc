@@ -173,6 +173,20 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+enum class Ready { kSaid, kExited, kTimeout };
+// Waits until the process's log holds `line` (the process says it is ready),
+// it exits, or `timeout_s` passes.
+Ready wait_until_said(pid_t pid, const std::string& log, const char* line, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (read_text(log).find(line) == std::string::npos) {
+    int st = 0;
+    if (waitpid(pid, &st, WNOHANG) != 0) return Ready::kExited;  // ended, or not our child
+    if (std::chrono::steady_clock::now() > until) return Ready::kTimeout;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return Ready::kSaid;
+}
+
 // Every nonzero count of a process's stats that a clean lock-step run never
 // has, into *anomalies and one warning each.
 void take_anomalies(const std::string& who, const nlohmann::json& stats,
@@ -250,17 +264,13 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
       return false;
     }
     recorders.push_back(recorder);
-    // It opens its socket before it creates the file: wait for that, so the
-    // recording starts before the first frame of the run.
-    for (int i = 0; i < 500 && !fs::exists(bus_logs[b] + ".tmp"); ++i) {
-      int st = 0;
-      if (waitpid(recorder, &st, WNOHANG) == recorder) {
-        recorders.pop_back();
-        cleanup();
-        *error = "mrm-trace record exited at once:" + tail(rlog);
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // "mrm-trace record: recording IFACE to FILE" once its socket is bound:
+    // the recording starts before the first frame of the run.
+    if (wait_until_said(recorder, rlog, ": recording ", 10.0) == Ready::kExited) {
+      recorders.pop_back();
+      cleanup();
+      *error = "mrm-trace record exited at once:" + tail(rlog);
+      return false;
     }
   }
   // The modules first (they must hear SYNC 0), then the joints (they boot
@@ -302,14 +312,10 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     cleanup();
   };
   // "mrm-sim: modules ready on IFACE": its socket is open.
-  for (int i = 0; read_text(work + "/sim.log").find("modules ready") == std::string::npos; ++i) {
-    int st = 0;
-    if (i > 500 || waitpid(sim, &st, WNOHANG) == sim) {
-      stop_all();
-      *error = "mrm-sim did not get ready:" + tail(work + "/sim.log");
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (wait_until_said(sim, work + "/sim.log", "modules ready", 10.0) != Ready::kSaid) {
+    stop_all();
+    *error = "mrm-sim did not get ready:" + tail(work + "/sim.log");
+    return false;
   }
   for (int i = 1; i <= spec.joints; ++i) {
     const std::string log = work + "/joint" + std::to_string(i) + ".csv";
@@ -334,16 +340,14 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   // 12 joint processes came up 13 s after the first.
   for (size_t j = 0; j < joints.size(); ++j) {
     const std::string log = work + "/joint" + std::to_string(j + 1) + ".log";
-    for (int i = 0; read_text(log).find(": up on ") == std::string::npos; ++i) {
-      int st = 0;
-      if (i > 6000 || waitpid(joints[j], &st, WNOHANG) == joints[j]) {
-        stop_all();
-        *error = "mrm-joint " + std::to_string(j + 1) +
-                 (i > 6000 ? " did not come up in 120 s:" : " exited before it came up:") +
-                 tail(log);
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const Ready r = wait_until_said(joints[j], log, ": up on ", 120.0);
+    if (r != Ready::kSaid) {
+      stop_all();
+      *error =
+          "mrm-joint " + std::to_string(j + 1) +
+          (r == Ready::kTimeout ? " did not come up in 120 s:" : " exited before it came up:") +
+          tail(log);
+      return false;
     }
   }
   master = spawn(master_args, work + "/master.log");
