@@ -62,14 +62,12 @@ void RealtimeLoop::hrt_read_stage(module::JointModule* m, int64_t now) noexcept 
 
 // HARD-REAL-TIME.
 void RealtimeLoop::hrt_compute_stage(module::JointModule* m, int64_t now) noexcept {
-  bool ran = false;
   if (seen_sync_ && !got_sync_) {
     const int64_t since = now - last_sync_ns_;
     if (static_cast<double>(since) >= opt_.local_tick_after_periods * opt_.period_ns) {
       m->hrt_local_tick();  // runs a still-open cycle first (held data)
       ++stats_.local_ticks;
       hrt_push_telemetry(*m);
-      ran = true;
     }
     if (!sync_lost_ && since >= opt_.sync_timeout_ns) {
       m->hrt_on_sync_timeout();
@@ -77,16 +75,17 @@ void RealtimeLoop::hrt_compute_stage(module::JointModule* m, int64_t now) noexce
       ++stats_.sync_timeouts;
     }
   }
+  // The sensor supervision counts this period of the joint's clock unless a
+  // fresh sample came in it: before the cycle runs, so that a fault latched
+  // here already makes this period's command torque off.
+  if (seen_sync_) m->hrt_supervise_period();
   // A cycle whose SYNC came this period but whose sample has not (yet) is
   // left open for one period: the next SYNC, or the next period, closes it on
   // held data. A cycle opened earlier, or by hrt_local_tick(), runs now.
   if (m->cycle_ready() || (m->cycle_pending() && !got_sync_)) {
     m->hrt_run_cycle();
     hrt_push_telemetry(*m);
-    ran = true;
   }
-  // A period with no SYNC and no cycle still counts for the supervision.
-  if (seen_sync_ && !got_sync_ && !ran) m->hrt_note_idle_period();
   if (!seen_sync_ && now - last_idle_heartbeat_ns_ >= opt_.idle_heartbeat_ns) {
     m->hrt_idle_heartbeat();
     last_idle_heartbeat_ns_ = now;
@@ -104,6 +103,7 @@ void RealtimeLoop::hrt_run(module::JointModule* m, const std::atomic<bool>* stop
   int64_t next = clock_->hrt_now_ns() + period;
   last_idle_heartbeat_ns_ = next - opt_.idle_heartbeat_ns;  // first period: at once
   tx_.hrt_flush(bus_);                                      // boot frames queued before the loop
+  m->supervise_by_period();  // the supervision counts this loop's periods
   while (!stop->load(std::memory_order_relaxed)) {
     if (opt_.max_cycles && stats_.cycles >= opt_.max_cycles) break;
     clock_->hrt_sleep_until(next);

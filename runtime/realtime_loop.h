@@ -5,9 +5,10 @@
 //   read:    drain the CAN port without waiting, every frame to the module
 //            (the cycle index comes from the most recent SYNC: the simulator
 //            is the time master);
-//   compute: no SYNC for 1.5 periods -> JointModule::hrt_local_tick() (held data,
-//            supervision counts it); then hrt_run_cycle() if the cycle has its
-//            sample, or was opened before this period (held data);
+//   compute: no SYNC for 1.5 periods -> JointModule::hrt_local_tick() (held data);
+//            then the sensor supervision counts the period unless a fresh sample
+//            came in it (JointModule::hrt_supervise_period); then hrt_run_cycle()
+//            if the cycle has its sample, or was opened before this period (held data);
 //   write:   flush the frames the module queued (TxBuffer) to the port.
 // A cycle that ends past the next deadline counts an overrun and skips ahead
 // over the missed periods, which the module's supervision counts

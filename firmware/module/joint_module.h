@@ -84,10 +84,20 @@ class JointModule {
   bool cycle_pending() const noexcept { return synced_ && !stepped_; }
   // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
   void hrt_run_cycle() noexcept;
-  // HARD-REAL-TIME. Real-time mode: a loop period passed with no SYNC and no
-  // cycle run. It counts toward the sensor supervision like a held cycle, so
-  // the fault comes within N+1 periods of the joint's own clock.
-  void hrt_note_idle_period() noexcept;
+  // Setup time. Real-time mode (runtime/realtime_loop): the sensor supervision
+  // counts periods of the joint's own clock, not cycles. The loop calls
+  // hrt_supervise_period() once a period; a cycle run on held data no longer
+  // counts by itself. Counting runs instead left a period uncounted whenever a
+  // SYNC's cycle stayed open into the next period (the fault came 4 periods
+  // late at N = 5000 under load, issue 9). Lock-step mode keeps one count per
+  // held cycle: there a cycle is a period.
+  void supervise_by_period() noexcept { supervise_by_period_ = true; }
+  // HARD-REAL-TIME. Real-time mode: once a period, before the period's cycle
+  // runs. A period in which no fresh valid sample came (nor is one waiting)
+  // counts one toward N, so the fault latches in the N-th such period of the
+  // joint's clock after the last fresh sample (skipped periods count too:
+  // hrt_on_missed_periods), and this period's command is already torque off.
+  void hrt_supervise_period() noexcept;
   // The process is going away: tell the amplifier the torque is off now
   // rather than leaving it to its watchdog.
   void disable_amplifier() noexcept;
@@ -156,8 +166,11 @@ class JointModule {
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
-  bool auto_started_ = false;   // --auto-start fires once per process
-  bool start_pending_ = false;  // NMT start came before the first valid sample
+  bool supervise_by_period_ = false;  // real-time mode: supervise_by_period()
+  uint32_t fresh_runs_ = 0;           // cycles run on a fresh sample (wrapping)
+  uint32_t fresh_runs_at_check_ = 0;  // fresh_runs_ as hrt_supervise_period() accounted
+  bool auto_started_ = false;         // --auto-start fires once per process
+  bool start_pending_ = false;        // NMT start came before the first valid sample
   uint32_t sync_cycle_ = 0;
   bool have_sync_counter_ = false;
   uint32_t last_sync_counter_ = 0;  // the master's, from SYNC frames only (not local ticks)

@@ -1,9 +1,9 @@
 // The sensor supervision of one joint: the cycles in a row without a fresh
 // valid sample, and the fault they latch when they reach N
-// (safety.sensor_fault_cycles). Three kinds of period count toward N:
-//  - a cycle run on held data (no valid sample for it);
-//  - real-time mode: a period of the joint's clock with no SYNC and no cycle
-//    (an idle period: the joint looked, nothing came);
+// (safety.sensor_fault_cycles). What counts toward N:
+//  - lock-step mode: a cycle run on held data (no valid sample for it);
+//  - real-time mode: each period of the joint's clock in which no fresh valid
+//    sample came, once (JointModule::hrt_supervise_period: the joint looked);
 //  - real-time mode: periods the loop skipped (overruns: the joint did not look).
 // A streak made of skipped periods only is the loop's fault (kTimingOverrun);
 // a streak that holds a looked-at period is the sensor's: kSensorInvalid when
@@ -36,7 +36,8 @@ class SensorSupervision {
     streak_ = 0;
     streak_looked_ = false;
   }
-  // A cycle ran on held data, or an idle period passed: one looked-at period.
+  // A cycle ran on held data (lock-step), or a period passed without a fresh
+  // sample (real-time): one looked-at period.
   // Returns the fault to latch, or kNone while the streak is below N.
   FaultCode on_held_period() noexcept {
     ++streak_;

@@ -13,7 +13,7 @@ set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_TIMEOUT 30)
 
 # The drivers of mrm-joint hand the port's bus-off to the module (tests/support/inproc_bus).
-add_executable(faults_driver_tests test_drivers_bus_off.cc)
+add_executable(faults_driver_tests test_drivers_bus_off.cc test_realtime_supervision.cc)
 target_link_libraries(faults_driver_tests PRIVATE mrm_runtime mrm_hal mrm_test_inproc_bus mrm_sim mrm_config
                       GTest::gtest_main)
 target_compile_definitions(faults_driver_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,17 +39,6 @@ if(Python3_Interpreter_FOUND)
                      --build ${PROJECT_BINARY_DIR} --case ${_case})
     set_tests_properties(faults.vcan.${_case} PROPERTIES LABELS hil TIMEOUT 300)
   endforeach()
-  # Real-time joints and a real-time simulator inside a loaded UML
-  # (tests/hil/README.md, 2026-12-17): 8 of 10 runs passed, both failures were
-  # causes in the project (a late SYNC of an older cycle ran the open one
-  # twice; candump lost the flood's frames) and are fixed; then 9 of 10 at
-  # load 5-8. The one left: the test's own accounting asserts the fault at the
-  # first run after exactly N periods of the telemetry's loop_cycle, while the
-  # module documents N+1 (a SYNC's cycle whose sample has not come stays open
-  # one more period), and its "last fresh sample" row can be a frame's row.
-  # Label `open`: run apart (ctest -L open) until the check says what the
-  # module claims.
-  set_tests_properties(faults.vcan.sim_stop_realtime PROPERTIES LABELS "hil;open")
 endif()
 
 # The fault matrix's assertable claims (issue 15): one run (a fixture: it

@@ -200,9 +200,10 @@ def sim_stop_lockstep(b):
 
 def sim_stop_realtime(b, n_fault=5000):
     """Real-time joints (own 1 kHz clock): the simulator dies -> no SYNC, the
-    joints tick on their own clock on held data -> sensor timeout once N
-    periods of the joint's clock passed without a sample (periods its loop
-    skipped count too), EMCY 0x8130, zero torque. The simulator runs
+    joints tick on their own clock on held data -> sensor timeout in the N-th
+    period of the joint's clock without a fresh sample (periods its loop
+    skipped count too; JointModule::hrt_supervise_period), EMCY 0x8130, zero
+    torque. The simulator runs
     --realtime too, so that SYNC keeps coming on its own clock whatever the
     joints do: a lock-step simulator, waiting for the joints' answers and
     flooded by their local-tick COMMAND frames, was seen silent for 1-8 s
@@ -224,7 +225,8 @@ def sim_stop_realtime(b, n_fault=5000):
               f"(UML), overruns {s['timing']['overruns']}, periods skipped "
               f"{s['timing']['missed_cycles']}")
         # Periods of the joint's clock (run or skipped) from the last fresh
-        # sample to the fault, from the joint's telemetry.
+        # sample to the fault, from the joint's telemetry: a row per cycle run,
+        # with the loop's period index; a fresh run leaves held_cycles as it was.
         rows = list(csv.DictReader(open(b.path(f"j{n}.csv"))))
         fault_i = next((i for i, r in enumerate(rows) if int(r["fault"]) != 0), None)
         check(fault_i is not None and fault_i >= 2, f"joint {n}: telemetry shows the fault")
