@@ -29,8 +29,6 @@ ctest --preset ci -L family "$@"
 # not something to retry (issue 9; the loaded-host campaign behind this is in
 # tests/hil/README.md). Label `open`: a test that asserts a claim an open issue
 # has not met yet; it stays red until the claim is met, and runs apart: ctest
-# --preset ci -L open (today faults.vcan.sim_stop_realtime, issue 9: see
-# tests/faults/CMakeLists.txt. faults.matrix.tracking_1pct, issue 15's
-# "tracking within 2x at 1 % loss", is met since docs/frame-loss.md's fix and
-# runs here with the other HIL tests).
+# --preset ci -L open (none today: faults.vcan.sim_stop_realtime runs here
+# since the real-time supervision counts periods, not runs; tests/hil/README.md).
 ctest --preset ci -j2 -L hil -LE open "$@"
