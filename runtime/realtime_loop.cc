@@ -103,7 +103,7 @@ void RealtimeLoop::hrt_run(module::JointModule* m, const std::atomic<bool>* stop
   int64_t next = clock_->hrt_now_ns() + period;
   last_idle_heartbeat_ns_ = next - opt_.idle_heartbeat_ns;  // first period: at once
   tx_.hrt_flush(bus_);                                      // boot frames queued before the loop
-  m->supervise_by_period();  // the supervision counts this loop's periods
+  m->hrt_supervise_by_period();  // the supervision counts this loop's periods
   while (!stop->load(std::memory_order_relaxed)) {
     if (opt_.max_cycles && stats_.cycles >= opt_.max_cycles) break;
     clock_->hrt_sleep_until(next);

@@ -22,7 +22,7 @@ bool send_retry(CanPort* port, const CanFrame& f) {
 
 ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
                             SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
-                            uint64_t cycles, int64_t wait_ns, const std::atomic<bool>* stop,
+                            uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
                             bool progress) {
   ModulesRun run;
   const int n = plant->joints();
@@ -47,7 +47,8 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
   // run waited for SYNCs the master never sends: tools/fault-matrix).
   auto last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
   while (run.cycles < cycles && !stop->load() && !last_closed()) {
-    const int64_t left = last_sync + wait_ns - clock->hrt_now_ns();
+    const int64_t left =
+        last_sync + (have_counter ? wait.between_ns : wait.first_ns) - clock->hrt_now_ns();
     if (left <= 0) {
       run.master_silent = true;
       break;

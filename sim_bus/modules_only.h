@@ -26,13 +26,22 @@ struct ModulesRun {
   uint64_t repeated_syncs = 0;  // SYNCs with the last one's counter (a duplicate): ignored
   uint64_t lost_syncs = 0;      // counters skipped (SYNCs lost): run without commands
   uint64_t tx_fail = 0;
-  bool master_silent = false;  // no SYNC for wait_ns: the run ended early
+  bool master_silent = false;  // no SYNC in time: the run ended early
 };
 
-// Runs until `cycles` cycles are closed, *stop, or no SYNC for wait_ns.
+// How long the modules wait for the master's SYNC before they end the run.
+struct MasterWait {
+  // Until the first SYNC: the master's start-up (mrm-lab starts every joint
+  // and then the master after the modules said they are ready; 12 joint
+  // processes in a loaded UML took 36 s, campaign of 2026-12-18).
+  int64_t first_ns;
+  int64_t between_ns;  // after it: the master is gone
+};
+
+// Runs until `cycles` cycles are closed, *stop, or no SYNC in time (wait).
 ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
                             SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
-                            uint64_t cycles, int64_t wait_ns, const std::atomic<bool>* stop,
+                            uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
                             bool progress);
 
 }  // namespace mrm::sim

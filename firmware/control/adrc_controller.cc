@@ -1,7 +1,6 @@
 #include "firmware/control/adrc_controller.h"
 
 #include "firmware/control/math.h"
-#include "firmware/control/terminal_sliding_mode.h"
 
 namespace mrm::control {
 
@@ -9,7 +8,7 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
     : p_(p),
       inertia_(p.rotor_inertia_kgm2 * p.gear_ratio),
       b0_(1.0 / (p.rotor_inertia_kgm2 * p.gear_ratio)),
-      r_(p.tsm_q / p.tsm_p),
+      tsm_(p.tsm_q / p.tsm_p, p.tsm_delta_rad),
       friction_(p) {
   vel_.configure(p.velocity_filter_hz, p.period_s);
   torque_fb_.configure(p.torque_fb_direct_share, p.torque_fb_lowpass_hz, p.period_s);
@@ -57,7 +56,7 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   const double e = m.q_rad - r.q;
   const double edot = v - r.qd;
   // 2. Nonsingular TSM: s = e2 + beta g.
-  const TsmTerm tsm = tsm_term(e, r_, p_.tsm_delta_rad);
+  const TsmTerm tsm = tsm_.hrt_term(e);
   const double s = sliding_surface(e, edot, p_.eta_per_s, p_.beta, tsm.g);
   // 3. Desired acceleration: s' = -k s - e.
   const double a_d =

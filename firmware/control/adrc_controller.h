@@ -10,6 +10,7 @@
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
 #include "firmware/control/robust_friction_law.h"
+#include "firmware/control/terminal_sliding_mode.h"
 #include "firmware/control/torque_feedback.h"
 #include "firmware/control/velocity_filter.h"
 
@@ -29,7 +30,7 @@ class AdrcController final : public JointController {
   JointControlParams p_;
   double inertia_;  // J = Im gamma [kg m^2 / rad... motor-side torque per link acceleration]
   double b0_;       // 1 / J
-  double r_;        // q / p
+  TerminalSlidingMode tsm_;  // r = q / p, delta
   RobustFrictionLaw friction_;
   LinearEso eso_;
   VelocityFilter vel_;

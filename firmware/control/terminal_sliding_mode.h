@@ -14,7 +14,25 @@ struct TsmTerm {
   double g_prime;  // dg/de                                [rad^(r-1)]
 };
 
-// r = q/p in (0, 1); delta > 0. Odd symmetric in e.
+// The term for one joint's r = q/p in (0, 1) and delta > 0, with the blend's
+// coefficients l1, l2 (powers of the constant delta) computed once: inside
+// |e| <= delta, where a tracking joint spends its time, a step takes no power
+// at all (two elementary::pow per step before: ~1.7k of the 2-joint bench's
+// ~13k instructions per cycle, callgrind). The same expressions as before, so
+// the same bits.
+class TerminalSlidingMode {
+ public:
+  // Setup time.
+  TerminalSlidingMode(double r, double delta) noexcept;
+  // HARD-REAL-TIME. Odd symmetric in e.
+  TsmTerm hrt_term(double e) const noexcept;
+
+ private:
+  double r_, delta_;
+  double l1_, l2_;  // l1 e + l2 e|e| inside delta
+};
+
+// The same, for one e (tests, tools): TerminalSlidingMode(r, delta).hrt_term(e).
 TsmTerm tsm_term(double e, double r, double delta) noexcept;
 
 // s = e2 + beta g, e2 = edot + eta e (the paper's r, e2 and z2 are this one

@@ -84,14 +84,15 @@ class JointModule {
   bool cycle_pending() const noexcept { return synced_ && !stepped_; }
   // HARD-REAL-TIME. Runs the current cycle (fresh sample, or held data).
   void hrt_run_cycle() noexcept;
-  // Setup time. Real-time mode (runtime/realtime_loop): the sensor supervision
-  // counts periods of the joint's own clock, not cycles. The loop calls
-  // hrt_supervise_period() once a period; a cycle run on held data no longer
-  // counts by itself. Counting runs instead left a period uncounted whenever a
-  // SYNC's cycle stayed open into the next period (the fault came 4 periods
-  // late at N = 5000 under load, issue 9). Lock-step mode keeps one count per
-  // held cycle: there a cycle is a period.
-  void supervise_by_period() noexcept { supervise_by_period_ = true; }
+  // HARD-REAL-TIME (one store; the loop calls it as it starts). Real-time
+  // mode (runtime/realtime_loop): the sensor supervision counts periods of the
+  // joint's own clock, not cycles. The loop calls hrt_supervise_period() once
+  // a period; a cycle run on held data no longer counts by itself. Counting
+  // runs instead left a period uncounted whenever a SYNC's cycle stayed open
+  // into the next period (the fault came 4 periods late at N = 5000 under
+  // load, issue 9). Lock-step mode keeps one count per held cycle: there a
+  // cycle is a period.
+  void hrt_supervise_by_period() noexcept { supervise_by_period_ = true; }
   // HARD-REAL-TIME. Real-time mode: once a period, before the period's cycle
   // runs. A period in which no fresh valid sample came (nor is one waiting)
   // counts one toward N, so the fault latches in the N-th such period of the
@@ -166,7 +167,7 @@ class JointModule {
   uint8_t active_limits_ = 0;
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
-  bool supervise_by_period_ = false;  // real-time mode: supervise_by_period()
+  bool supervise_by_period_ = false;  // real-time mode: hrt_supervise_by_period()
   uint32_t fresh_runs_ = 0;           // cycles run on a fresh sample (wrapping)
   uint32_t fresh_runs_at_check_ = 0;  // fresh_runs_ as hrt_supervise_period() accounted
   bool auto_started_ = false;         // --auto-start fires once per process

@@ -13,7 +13,8 @@ set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_TIMEOUT 30)
 
 # The drivers of mrm-joint hand the port's bus-off to the module (tests/support/inproc_bus).
-add_executable(faults_driver_tests test_drivers_bus_off.cc test_realtime_supervision.cc)
+add_executable(faults_driver_tests test_drivers_bus_off.cc test_realtime_supervision.cc
+                                   test_sim_master_wait.cc)
 target_link_libraries(faults_driver_tests PRIVATE mrm_runtime mrm_hal mrm_test_inproc_bus mrm_sim mrm_config
                       GTest::gtest_main)
 target_compile_definitions(faults_driver_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -70,21 +70,68 @@ class Bench:
                 p.send_signal(signal.SIGTERM)
         for name in self.procs:
             self.wait(name)
-        time.sleep(0.2)
+        self.stop_candump()
+
+    # Sent once every process has stopped: candump has logged the whole run
+    # when it has logged this. In a loaded UML candump lags the bus by hundreds
+    # of cycles (its 4 MiB buffer holds them); stopping it a fixed 0.2 s after
+    # the run lost that tail (joint_kill_restart: the restart's boot-up and
+    # enabled commands, campaign of 2026-12-18). Not a protocol id (nodes <= 16).
+    END_MARK = "7FF#E0D0F1A5"
+
+    def stop_candump(self, timeout=120):
+        if self.candump.poll() is not None:
+            return
+        subprocess.run(["cansend", "vcan0", self.END_MARK], check=False)
+        mark, logged, t0 = " " + self.END_MARK, False, time.time()
+        with open(self.path("candump.log")) as f:
+            tail = ""
+            while not logged and time.time() - t0 < timeout:
+                tail = tail[-64:] + f.read()
+                logged = mark in tail
+                if not logged:
+                    time.sleep(0.2)
         self.candump.send_signal(signal.SIGINT)
         self.candump.wait(5)
+        check(logged, f"candump logged the whole run (its end marker within {timeout} s: "
+                      f"{time.time() - t0:.1f} s)")
 
-    def frames(self):
-        """[(t, id, bytes)] from candump -L; a frame candump dropped fails the case."""
+    def frames(self, drop_check=True):
+        """[(t, id, bytes)] from candump -L (so far, while it runs); a frame candump
+        dropped fails the case."""
         out, drops = [], []
         for line in open(self.path("candump.log")):
             m = re.match(r"\((\d+\.\d+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
-            if m:
+            if m and m.group(2).upper() != "7FF":
                 out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
             elif line.startswith("DROPCOUNT"):
                 drops.append(line.strip())
-        check(not drops, "candump dropped no frame" + (f" ({drops[-1]})" if drops else ""))
+        if drop_check:
+            check(not drops, "candump dropped no frame" + (f" ({drops[-1]})" if drops else ""))
         return out
+
+    def wait_log(self, pred, timeout):
+        """Until pred(frames logged so far) holds: for an event in bus order, which a
+        count of frames so far (candump lagging the bus) cannot tell."""
+        t0 = time.time()
+        while time.time() - t0 < timeout:
+            if pred(self.frames(drop_check=False)):
+                return True
+            time.sleep(0.3)
+        return False
+
+    def wait_said(self, name, text, timeout):
+        """Until process `name`'s stderr has a line starting with text (e.g. mrm-joint's
+        "up on": its socket is bound and its boot-up heartbeat is out)."""
+        t0 = time.time()
+        while time.time() - t0 < timeout:
+            with open(self.path(name + ".err")) as f:
+                if any(line.startswith(text) for line in f):
+                    return True
+            if self.procs[name].poll() is not None:
+                return False
+            time.sleep(0.1)
+        return False
 
     def stats(self, name):
         with open(self.path(name + ".json")) as f:
@@ -283,19 +330,32 @@ def joint_kill_restart(b):
     b.signal("j2", signal.SIGKILL)
     b.wait("j2")
     t_kill = time.time()
+
+    # Waits in bus order, on the log: candump may lag the bus by hundreds of
+    # cycles, so a count of frames logged so far says nothing about now.
+    def syncs_after_last(fr, fid):
+        last = max((k for k, (t, i, d) in enumerate(fr) if i == fid), default=-1)
+        return sum(1 for (t, i, d) in fr[last + 1:] if i == 0x080)
+
     # Cycles, not seconds: lock-step waits 0.1 s per cycle for the dead joint;
-    # 20 more SYNC frames are 20 cycles without joint 2, >> the 5 of the watchdog.
-    syncs = b.count(0x080)
-    check(b.wait_frames(0x080, syncs + 20, 120), "the simulator ran 20 cycles without joint 2")
-    hb2 = b.count(0x702)
+    # 20 SYNC frames after joint 2's last COMMAND are 20 cycles without it, >>
+    # the 5 of the watchdog.
+    check(b.wait_log(lambda fr: syncs_after_last(fr, 0x202) >= 20, 120),
+          "the simulator ran 20 cycles without joint 2")
     b.joint(2, tag="_restart")
-    check(b.wait_frames(0x702, hb2 + 1, 30), "restarted joint 2 sent a heartbeat")
+    check(b.wait_said("j2_restart", "mrm-joint 2: up on", 30), "restarted joint 2 is up")
     # The joint takes its frames in bus order: the start follows the reset.
     subprocess.run(["cansend", "vcan0", "000#8102"], check=True)  # reset node 2
     subprocess.run(["cansend", "vcan0", "000#0102"], check=True)  # start node 2
     t_start = time.time()
-    cmds2 = b.count(0x202)
-    check(b.wait_frames(0x202, cmds2 + 200, 120), "joint 2 answered 200 cycles after the NMT start")
+
+    def commands_after_start(fr):
+        start = max((k for k, (t, i, d) in enumerate(fr) if i == 0 and d == b"\x01\x02"),
+                    default=None)
+        return 0 if start is None else sum(1 for (t, i, d) in fr[start:] if i == 0x202)
+
+    check(b.wait_log(lambda fr: commands_after_start(fr) >= 200, 120),
+          "joint 2 answered 200 cycles after the NMT start")
     b.signal("sim", signal.SIGTERM)
     b.wait("sim")
     b.stop_all()

@@ -116,7 +116,7 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
     {
       test::AllocScope armed;
       out.run = run_modules_only(link->a(), &clock, &plant, &endpoint, &metrics, &csv, kCycles,
-                                 2'000'000'000, &stop, /*progress=*/false);
+                                 {2'000'000'000, 2'000'000'000}, &stop, /*progress=*/false);
       armed.Disarm();
       out.counts = armed.counts();
     }

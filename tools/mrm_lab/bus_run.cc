@@ -287,7 +287,11 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
   };
   std::vector<std::string> sim_args = with_bench(
       {spec.bin_dir + "/mrm-sim", "--modules-only"},
-      {"--controller", spec.controller, "--out", work, "--quiet", "--stats", work + "/sim.json"});
+      {"--controller", spec.controller, "--out", work, "--quiet", "--stats", work + "/sim.json",
+       // Its first SYNC comes after every joint is up (up to 120 s, below) and
+       // the master has booted them (its node and start timeouts): mrm-sim's
+       // default 30 s ran out while 12 joints started in a loaded UML.
+       "--wait-first-sync", "300"});
   std::vector<std::string> master_args = with_bench(
       {spec.bin_dir + "/mrm-master", "run", "--lockstep"}, {"--stats", work + "/master.json"});
   if (spec.duration_s > 0) {

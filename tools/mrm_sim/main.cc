@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
               situation = "delighting", controller = "adrc", out_dir = "results", csv_name,
               stats_path;
   bool lockstep = true, realtime = false, quiet = false, modules_only = false;
-  double duration = -1.0, wait_joints_s = 10.0, wait_master_s = 30.0;
+  double duration = -1.0, wait_joints_s = 10.0, wait_master_s = 30.0, wait_first_sync_s = -1.0;
   uint64_t seed = 0;
   int inject_joint = 0;
   uint32_t inject_from = 0, inject_cycles = 0;
@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
                  "--modules-only: end (exit 4) after this long without a SYNC")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--wait-first-sync", wait_first_sync_s,
+                 "--modules-only: end (exit 4) when the first SYNC has not come this long "
+                 "after the modules are ready (default: --wait-master's; mrm-lab, which starts "
+                 "the joints and the master afterwards, gives its own start-up budget)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--duration", duration, "simulated seconds (default: the situation's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (default: the situation's)");
@@ -100,6 +105,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"crc", "stale", "drop", "frozen", "payload"}));
   app.add_flag("--quiet", quiet, "no progress display");
   CLI11_PARSE(app, argc, argv);
+  if (wait_first_sync_s <= 0) wait_first_sync_s = wait_master_s;
 
   mrm::sim::BenchConfig bench;
   const mrm::sim::Situation* situation_cfg =
@@ -196,12 +202,14 @@ int main(int argc, char** argv) {
   uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
   uint64_t k = 0;
   bool master_silent = false;
-  uint64_t repeated_syncs = 0, lost_syncs = 0;
+  uint64_t repeated_syncs = 0, lost_syncs = 0, syncs_taken = 0;
   if (modules_only) {
-    const mrm::sim::ModulesRun m =
-        mrm::sim::run_modules_only(port, &clock, &plant, &endpoint, &metrics, &csv, cycles,
-                                   static_cast<int64_t>(wait_master_s * 1e9), &g_stop, !quiet);
+    const mrm::sim::ModulesRun m = mrm::sim::run_modules_only(
+        port, &clock, &plant, &endpoint, &metrics, &csv, cycles,
+        {static_cast<int64_t>(wait_first_sync_s * 1e9), static_cast<int64_t>(wait_master_s * 1e9)},
+        &g_stop, !quiet);
     k = m.cycles;
+    syncs_taken = m.syncs;
     tx_fail = m.tx_fail;
     master_silent = m.master_silent;
     repeated_syncs = m.repeated_syncs;
@@ -326,6 +334,11 @@ int main(int argc, char** argv) {
                         {"wall_s", r.wall_s}};
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
+  }
+  if (master_silent && syncs_taken == 0) {
+    std::fprintf(stderr, "mrm-sim: no first SYNC %.1f s after the modules were ready: no master\n",
+                 wait_first_sync_s);
+    return 4;
   }
   if (master_silent) {
     std::fprintf(stderr, "mrm-sim: no SYNC for %.1f s after %llu cycles: the master is gone\n",
