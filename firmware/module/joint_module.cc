@@ -228,7 +228,6 @@ void JointModule::hrt_run_cycle() noexcept {
   const SafetyParams& s = cfg_.safety;
   if (fresh_) {
     supervision_.on_fresh_cycle();
-    ++fresh_runs_;
   } else {
     ++counters_.held_cycles;
     if (!supervise_by_period_) {  // lock-step: a held cycle is a period without a sample
@@ -295,11 +294,13 @@ void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
 
 // HARD-REAL-TIME.
 void JointModule::hrt_supervise_period() noexcept {
-  // Fresh runs since the last check, or a ready cycle, which the loop runs
-  // next in this period (so that run is this period's, not the next one's).
+  // Fresh runs (every run that was not held) since the last check, or a ready
+  // cycle, which the loop runs next in this period (so that run is this
+  // period's, not the next one's).
+  const uint64_t fresh_runs = counters_.cycles - counters_.held_cycles;
   const bool ready = cycle_ready();
-  const bool fresh = fresh_runs_ != fresh_runs_at_check_ || ready;
-  fresh_runs_at_check_ = fresh_runs_ + (ready ? 1 : 0);
+  const bool fresh = fresh_runs != fresh_runs_at_check_ || ready;
+  fresh_runs_at_check_ = fresh_runs + (ready ? 1 : 0);
   if (fresh) return;  // the streak ended (or ends when the ready cycle runs)
   const FaultCode f = supervision_.on_held_period();
   if (f != FaultCode::kNone && state_.may_latch()) enter_fault(f, supervision_.streak());

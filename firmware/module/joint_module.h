@@ -168,8 +168,7 @@ class JointModule {
   // Cycle bookkeeping.
   bool synced_ = false, fresh_ = false, stepped_ = true;
   bool supervise_by_period_ = false;  // real-time mode: hrt_supervise_by_period()
-  uint32_t fresh_runs_ = 0;           // cycles run on a fresh sample (wrapping)
-  uint32_t fresh_runs_at_check_ = 0;  // fresh_runs_ as hrt_supervise_period() accounted
+  uint64_t fresh_runs_at_check_ = 0;  // cycles - held_cycles, as hrt_supervise_period() accounted
   bool auto_started_ = false;         // --auto-start fires once per process
   bool start_pending_ = false;        // NMT start came before the first valid sample
   uint32_t sync_cycle_ = 0;

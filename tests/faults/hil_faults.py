@@ -27,6 +27,7 @@ class Bench:
     def __init__(self, build, work, config=CONFIG):
         self.build, self.work, self.config = build, work, config
         self.procs = {}
+        self.candump_stopped = False
         # Line-buffered, so that waiting for a frame sees it when it is on the bus.
         stdbuf = ["stdbuf", "-oL"] if shutil.which("stdbuf") else []
         # -r 4 MiB: real-time joints flood the bus with local-tick COMMANDs, and a
@@ -80,13 +81,20 @@ class Bench:
     END_MARK = "7FF#E0D0F1A5"
 
     def stop_candump(self, timeout=120):
-        if self.candump.poll() is not None:
+        if self.candump_stopped:
             return
-        subprocess.run(["cansend", "vcan0", self.END_MARK], check=False)
+        self.candump_stopped = True
+        rc = self.candump.poll()
+        if rc is not None:  # killed or failed mid-run: its log is not the whole run
+            check(False, f"candump exited during the run (status {rc}): the log is incomplete")
+            return
+        sent = subprocess.run(["cansend", "vcan0", self.END_MARK], capture_output=True, text=True)
+        check(sent.returncode == 0, f"cansend vcan0 {self.END_MARK} (the log's end marker): "
+                                    f"status {sent.returncode} {sent.stderr.strip()}")
         mark, logged, t0 = " " + self.END_MARK, False, time.time()
         with open(self.path("candump.log")) as f:
             tail = ""
-            while not logged and time.time() - t0 < timeout:
+            while sent.returncode == 0 and not logged and time.time() - t0 < timeout:
                 tail = tail[-64:] + f.read()
                 logged = mark in tail
                 if not logged:
