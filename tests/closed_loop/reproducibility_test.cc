@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim_bus/lockstep_runner.h"
+#include "tests/support/temp_path.h"
 #include "tools/common/config_loader.h"
 
 namespace mrm {
@@ -26,7 +27,7 @@ std::string run_to_csv(const sim::BenchConfig& b, uint64_t seed, const std::stri
   spec.controller = control::ControllerKind::kAdrc;
   spec.seed = seed;
   spec.duration_s = 22.0;  // includes the first beats at 20 s
-  spec.csv_path = ::testing::TempDir() + "/repro_" + tag + ".csv";
+  spec.csv_path = mrm::test::TempPath("repro_" + tag, ".csv");
   const sim::RunResult r = sim::run_lockstep(spec);
   EXPECT_TRUE(r.ok) << r.error;
   return slurp(spec.csv_path);

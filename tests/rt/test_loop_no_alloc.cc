@@ -33,6 +33,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
 #include "tools/common/config_loader.h"
 
@@ -160,7 +161,7 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
 
   MonotonicClock clock;
   auto link = std::make_unique<SpscCanLink>(&clock);
-  const std::string log = ::testing::TempDir() + "mrm_loop_no_alloc.csv";
+  const std::string log = test::TempPath("mrm_loop_no_alloc", ".csv");
   TelemetryLogger telemetry;
   ASSERT_TRUE(telemetry.start(log, &error)) << error;
 

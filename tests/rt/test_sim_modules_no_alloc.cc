@@ -29,6 +29,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/modules_only.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
 #include "tools/common/config_loader.h"
 
@@ -101,9 +102,8 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
   MetricsAccumulator metrics(n, plant.period_s(), plant.disturbance().windows());
   if (reserve) metrics.reserve(kCycles);  // as mrm-sim does
   CsvWriter csv;
-  // One file per test: ctest runs the two tests of this binary at once.
-  const std::string path = ::testing::TempDir() + "mrm_sim_modules_no_alloc_" +
-                           (reserve ? "reserved" : "unreserved") + ".csv";
+  // One file per test: ctest runs the tests of this binary at once.
+  const std::string path = test::TempPath("mrm_sim_modules_no_alloc", ".csv");
   EXPECT_TRUE(csv.open(path, n, &error)) << error;
 
   MonotonicClock clock;

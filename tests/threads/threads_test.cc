@@ -13,6 +13,7 @@
 #include "firmware/util/spsc_ring.h"
 #include "runtime/telemetry.h"
 #include "sim_bus/csv_writer.h"
+#include "tests/support/temp_path.h"
 
 namespace mrm {
 namespace {
@@ -64,7 +65,7 @@ TEST(SpscRing, EveryItemArrivesOnceInOrderAcrossThreads) {
 }
 
 TEST(TelemetryLogger, WritesEveryPushedSampleOrCountsItDropped) {
-  const std::string path = ::testing::TempDir() + "threads_telemetry.csv";
+  const std::string path = mrm::test::TempPath("threads_telemetry", ".csv");
   std::remove(path.c_str());
   joint::TelemetryLogger logger;
   std::string error;
@@ -105,7 +106,7 @@ sim::CycleRecord Record(int k) {
 }
 
 TEST(CsvWriter, WritesEveryRecordFromTheSimulationThread) {
-  const std::string path = ::testing::TempDir() + "threads_run.csv";
+  const std::string path = mrm::test::TempPath("threads_run", ".csv");
   std::remove(path.c_str());
   constexpr int kRecords = 30000;  // > the ring's 4096 and many 128 KiB buffers
   sim::CsvWriter w;

@@ -2,6 +2,8 @@
 // candump.c log mode) and the malformed lines a truncated or hand-edited log has.
 #include "tools/trace_io/candump.h"
 
+#include "tests/support/temp_path.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -213,7 +215,7 @@ TEST(Candump, MaxErrorsBoundsTheList) {
 }
 
 TEST(Candump, ParseFile) {
-  const std::string path = ::testing::TempDir() + "/candump_test.log";
+  const std::string path = mrm::test::TempPath("candump_test", ".log");
   {
     std::ofstream f(path);
     f << "(1.000001) vcan0 123#11\n(1.000002) vcan0 124#22\n";
