@@ -41,7 +41,9 @@ plant:
   sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
   spring_stiffness_nm_per_rad: 1.0e4
   spring_damping_ratio: 0.07
-  substeps_per_cycle: 10          # RK4 steps per control period (1e-4 s)
+  integrator: rosenbrock2          # ROS2 (sim_bus/plant.h), linearly implicit in the friction's stiff slope
+  substeps_per_cycle: 3           # integrator steps per control period; halving changes no metric beyond its
+                                  # floor, nor does RK4 at 20 (tests/plant); 2 is not converged on this chain
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
 
 sensors:

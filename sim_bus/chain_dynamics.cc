@@ -157,52 +157,56 @@ void arm_terms(const PlantParams& p, const double* q, const double* qd, const do
   }
 }
 
+// M_il = sum_{k >= max(i, l)} m_k Jv_k,i . Jv_k,l + I_k with Jv_k,i = z x (c_k - p_i);
+// in the plane (z x a) . (z x b) = a . b. For l <= i,
+//   (c_k - p_i) . (c_k - p_l) = |c_k - p_i|^2 + (c_k - p_i) . (p_i - p_l),
+// so row i needs only the sums over the links beyond joint i
+//   A_i = sum m_k |c_k - p_i|^2 + I_k,  B_i = sum m_k (c_k - p_i)
+// (M_ii = A_i, M_il = A_i + B_i . (p_i - p_l)): O(n^2) in all, against the
+// O(n^3) of summing every link's Jacobian product; relative coordinates keep
+// the sums as well conditioned as the products were. The bias is the same
+// Jacobian against each COM's acceleration at qdd = 0 plus gravity.
 void chain_terms(const PlantParams& p, const double* q, const double* qd,
                  double (*mass)[kMaxJoints], double* bias) noexcept {
   const int n = p.n;
-  double ux[kMaxJoints], uy[kMaxJoints];  // link directions
   double px[kMaxJoints], py[kMaxJoints];  // joint positions
   double cx[kMaxJoints], cy[kMaxJoints];  // centres of mass
-  double ax[kMaxJoints], ay[kMaxJoints];  // COM acceleration at qdd = 0 (velocity products)
-  double phi = 0.0, omega = 0.0, x = 0.0, y = 0.0, bx = 0.0, by = 0.0;
+  double ax[kMaxJoints], ay[kMaxJoints];  // COM acceleration at qdd = 0, gravity added
+  double phi = 0.0, omega = 0.0, x = 0.0, y = 0.0, bx = 0.0, by = p.gravity_m_s2;
   for (int i = 0; i < n; ++i) {
     const JointPlantParams& j = p.joints[i];
     phi += q[i];
     omega += qd[i];
-    ux[i] = std::cos(phi);
-    uy[i] = std::sin(phi);
+    const double ux = std::cos(phi), uy = std::sin(phi);
     px[i] = x;
     py[i] = y;
-    cx[i] = x + j.link_com_m * ux[i];
-    cy[i] = y + j.link_com_m * uy[i];
+    cx[i] = x + j.link_com_m * ux;
+    cy[i] = y + j.link_com_m * uy;
     // Centripetal acceleration of the COM: -sum of l Omega^2 u over the chain.
     const double w2 = omega * omega;
-    ax[i] = bx - j.link_com_m * w2 * ux[i];
-    ay[i] = by - j.link_com_m * w2 * uy[i];
-    bx -= j.link_length_m * w2 * ux[i];
-    by -= j.link_length_m * w2 * uy[i];
-    x += j.link_length_m * ux[i];
-    y += j.link_length_m * uy[i];
+    ax[i] = bx - j.link_com_m * w2 * ux;
+    ay[i] = by - j.link_com_m * w2 * uy;
+    bx -= j.link_length_m * w2 * ux;
+    by -= j.link_length_m * w2 * uy;
+    x += j.link_length_m * ux;
+    y += j.link_length_m * uy;
   }
   for (int i = 0; i < n; ++i) {
-    bias[i] = 0.0;
-    for (int l = 0; l < n; ++l) mass[i][l] = 0.0;
-  }
-  // Jv_k column i = z x (c_k - p_i) for i <= k.
-  for (int k = 0; k < n; ++k) {
-    const JointPlantParams& j = p.joints[k];
-    double jx[kMaxJoints], jy[kMaxJoints];
-    for (int i = 0; i <= k; ++i) {
-      jx[i] = -(cy[k] - py[i]);
-      jy[i] = cx[k] - px[i];
+    double a = 0.0, sx = 0.0, sy = 0.0, b = 0.0;
+    for (int k = i; k < n; ++k) {
+      const JointPlantParams& j = p.joints[k];
+      const double dx = cx[k] - px[i], dy = cy[k] - py[i];
+      a += j.link_mass_kg * (dx * dx + dy * dy) + j.link_inertia_kgm2;
+      sx += j.link_mass_kg * dx;
+      sy += j.link_mass_kg * dy;
+      b += j.link_mass_kg * (dx * ay[k] - dy * ax[k]);
     }
-    for (int i = 0; i <= k; ++i) {
-      for (int l = 0; l <= i; ++l) {
-        const double m = j.link_mass_kg * (jx[i] * jx[l] + jy[i] * jy[l]) + j.link_inertia_kgm2;
-        mass[i][l] += m;
-        if (l != i) mass[l][i] += m;
-      }
-      bias[i] += j.link_mass_kg * (jx[i] * ax[k] + jy[i] * (ay[k] + p.gravity_m_s2));
+    bias[i] = b;
+    mass[i][i] = a;
+    for (int l = 0; l < i; ++l) {
+      const double m = a + sx * (px[i] - px[l]) + sy * (py[i] - py[l]);
+      mass[i][l] = m;
+      mass[l][i] = m;
     }
   }
 }

@@ -318,6 +318,9 @@ void Plant::derivative_rigid2(const double* x, const double* tau, const double* 
     lin->mass[1][1] = m22;
     lin->force[0] = r1;
     lin->force[1] = r2;
+    dx[0] = v1;
+    dx[1] = v2;
+    return;  // the ROS2 step solves with M + gamma dt D
   }
   const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
   const double a1 = (m22 * r1 - m12 * r2) * inv_det;
@@ -362,6 +365,10 @@ void Plant::derivative_rigid(const double* x, const double* tau, const double* d
       lin->force[i] = rhs[i];
       for (int l = 0; l <= i; ++l) lin->mass[i][l] = m[i][l];
     }
+  }
+  if (lin) {  // the ROS2 step solves with M + gamma dt D
+    for (int i = 0; i < n; ++i) dx[i] = qd[i];
+    return;
   }
   cholesky_solve(m, rhs, n);
   for (int i = 0; i < n; ++i) {

@@ -99,7 +99,10 @@ class Plant {
   // dx = f(x); when tau_sensor is not null also the sensor torque.
   void derivative(const double* x, const double* tau, const double* dist, double* dx,
                   double* tau_sensor) const;
-  // lin (not null): also the Linearization at x.
+  // lin (not null): the Linearization at x instead of the accelerations. The
+  // ROS2 step solves with its own matrix (M + gamma dt D), so dx's velocity rows
+  // are left unwritten, as is tau_sensor (pass null): a solve with M alone
+  // would be thrown away.
   void derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
                          double* tau_sensor, Linearization* lin = nullptr) const;
   void derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,

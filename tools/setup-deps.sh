@@ -13,6 +13,8 @@ packages=(
   user-mode-linux kmod iproute2 can-utils
   # loop timing yardstick (tools/loop-latency), plots (tools/report), trace interop tests
   rt-tests gnuplot-nox python3 python3-can jq clang-format
+  # instruction counts per simulated cycle (tools/cycle-cost)
+  valgrind
   # the module family's generator (tools/family/gen_family.py)
   python3-yaml
   # sanitizer builds and libFuzzer targets (presets asan / tsan, tests/fuzz):

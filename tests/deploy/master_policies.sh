@@ -42,9 +42,24 @@ syncs=$(jq -r .syncs "$C/master.json")
 
 # emcy
 C=$T/emcy
-[ "$(cat "$C/master.rc")" = 6 ] || die "emcy: master exit $(cat "$C/master.rc"), not 6"
+# The longest silences between SYNCs in the case's bus log: on a failure they
+# tell a stalled process (one joint late) from a stalled VM (every timer past).
+sync_gaps() {
+  python3 - "$C/bus.log" <<'PY'
+import re, sys
+t = []
+for line in open(sys.argv[1], errors="replace"):
+    m = re.match(r"\((\d+\.\d+)\) \S+ 080#([0-9A-Fa-f]{8})", line)
+    if m:
+        t.append((float(m.group(1)), int.from_bytes(bytes.fromhex(m.group(2)), "little")))
+gaps = sorted(((b[0] - a[0], a[1], b[1]) for a, b in zip(t, t[1:])), reverse=True)[:5]
+print(f"{len(t)} SYNC logged; longest gaps: " +
+      ", ".join(f"{g:.2f} s ({a} -> {b})" for g, a, b in gaps))
+PY
+}
+[ "$(cat "$C/master.rc")" = 6 ] || die "emcy: master exit $(cat "$C/master.rc"), not 6; $(sync_gaps)"
 grep -q "node 1: EMCY 0x8200 protocol_error (sensor_invalid)" "$C/master.log" ||
-  die "emcy: no EMCY logged: $(grep EMCY "$C/master.log")"
+  die "emcy: no EMCY logged: $(grep EMCY "$C/master.log"); $(sync_gaps)"
 grep -q "policy preop-all (cause: node 1" "$C/master.log" || die "emcy: no preop-all for node 1"
 [ "$(jq -r .fault "$C/joint1.json")" = sensor_invalid ] || die "emcy: joint 1 fault $(jq -r .fault "$C/joint1.json")"
 [ "$(jq -r .drive_state "$C/joint2.json")" = ready_to_switch_on ] ||

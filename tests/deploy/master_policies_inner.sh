@@ -53,6 +53,9 @@ cleanup
 
 # emcy: bad CRC on joint 1's sensor frames for 4 cycles from cycle 300 (the
 # fault latches after safety.sensor_fault_cycles = 3).
+# The bus is logged (kernel stamps) so that a failure shows where the time went.
+candump -L vcan0 >"$OUT/emcy/bus.log" 2>"$OUT/emcy/candump.err" &
+pids+=($!)
 sim emcy --duration 1 --inject-joint 1 --inject-from 300 --inject-cycles 4 --inject-kind crc ||
   exit 1
 joint emcy 1
