@@ -34,9 +34,22 @@ class Bench:
         # candump with the default buffer, descheduled in a loaded UML, lost ~40 %
         # of a run's frames, the EMCYs among them. -d: a drop is a DROPCOUNT line,
         # never silent (frames() fails on it).
-        self.candump = subprocess.Popen(stdbuf + ["candump", "-d", "-r", "4194304", "-L", "vcan0"],
-                                        stdout=open(self.path("candump.log"), "w"),
-                                        stderr=subprocess.DEVNULL)
+        # The live log is on the VM's own tmpfs (/dev/shm) and copied into the
+        # work folder once candump has stopped. The work folder is the host's
+        # (hostfs): a line-buffered candump made one host write per frame there,
+        # each one stopping the whole VM's kernel for its duration, and against
+        # real-time joints' frames it fell behind its 4 MiB buffer and dropped
+        # (the clean-clone CI of 2026-12-18, sim_stop_realtime, idle host: 10723
+        # frames dropped; 1 of 2 runs by hand).
+        shm = "/dev/shm" if os.access("/dev/shm", os.W_OK) else None
+        fd, self.dump_log = tempfile.mkstemp(prefix="candump.", suffix=".log", dir=shm)
+        # SCHED_FIFO (the VM runs the tests as root): the joints are ordinary
+        # tasks, and real-time ones busy the VM's one CPU every period; the
+        # observer must not be the one that waits.
+        fifo = ["chrt", "-f", "10"] if shutil.which("chrt") else []
+        self.candump = subprocess.Popen(fifo + stdbuf + ["candump", "-d", "-r", "4194304", "-L",
+                                                         "vcan0"],
+                                        stdout=os.fdopen(fd, "w"), stderr=subprocess.DEVNULL)
         time.sleep(0.3)
 
     def path(self, name):
@@ -92,7 +105,7 @@ class Bench:
         check(sent.returncode == 0, f"cansend vcan0 {self.END_MARK} (the log's end marker): "
                                     f"status {sent.returncode} {sent.stderr.strip()}")
         mark, logged, t0 = " " + self.END_MARK, False, time.time()
-        with open(self.path("candump.log")) as f:
+        with open(self.dump_log) as f:
             tail = ""
             while sent.returncode == 0 and not logged and time.time() - t0 < timeout:
                 tail = tail[-64:] + f.read()
@@ -101,6 +114,7 @@ class Bench:
                     time.sleep(0.2)
         self.candump.send_signal(signal.SIGINT)
         self.candump.wait(5)
+        shutil.copyfile(self.dump_log, self.path("candump.log"))  # kept with the case's files
         check(logged, f"candump logged the whole run (its end marker within {timeout} s: "
                       f"{time.time() - t0:.1f} s)")
 
@@ -108,7 +122,7 @@ class Bench:
         """[(t, id, bytes)] from candump -L (so far, while it runs); a frame candump
         dropped fails the case."""
         out, drops = [], []
-        for line in open(self.path("candump.log")):
+        for line in open(self.dump_log):
             m = re.match(r"\((\d+\.\d+)\) \S+ ([0-9A-Fa-f]+)#([0-9A-Fa-f]*)", line)
             if m and m.group(2).upper() != "7FF":
                 out.append((float(m.group(1)), int(m.group(2), 16), bytes.fromhex(m.group(3))))
@@ -149,7 +163,7 @@ class Bench:
         """Frames with this id so far (candump is line-buffered through a file: approximate)."""
         n = 0
         try:
-            with open(self.path("candump.log")) as f:
+            with open(self.dump_log) as f:
                 for line in f:
                     if f" {fid:03X}#" in line:
                         n += 1
