@@ -99,6 +99,7 @@ class Bench:
         self.candump_stopped = True
         rc = self.candump.poll()
         if rc is not None:  # killed or failed mid-run: its log is not the whole run
+            self.keep_candump_log()  # what it did log is the evidence
             check(False, f"candump exited during the run (status {rc}): the log is incomplete")
             return
         sent = subprocess.run(["cansend", "vcan0", self.END_MARK], capture_output=True, text=True)
@@ -114,9 +115,17 @@ class Bench:
                     time.sleep(0.2)
         self.candump.send_signal(signal.SIGINT)
         self.candump.wait(5)
-        shutil.copyfile(self.dump_log, self.path("candump.log"))  # kept with the case's files
+        self.keep_candump_log()
         check(logged, f"candump logged the whole run (its end marker within {timeout} s: "
                       f"{time.time() - t0:.1f} s)")
+
+    def keep_candump_log(self):
+        """The live log into the case's folder (read from there from now on); the
+        temporary file goes, so a host fallback (/dev/shm not writable) leaves none."""
+        kept = self.path("candump.log")
+        shutil.copyfile(self.dump_log, kept)
+        os.remove(self.dump_log)
+        self.dump_log = kept
 
     def frames(self, drop_check=True):
         """[(t, id, bytes)] from candump -L (so far, while it runs); a frame candump
