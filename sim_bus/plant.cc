@@ -47,16 +47,27 @@ namespace {
 
 constexpr int kStride = 2 * kMaxJoints;
 
+// The Cholesky loops are written once, for an order N fixed at compile time
+// (N > 0, so that the compiler unrolls them: a 6-joint chain factors ~7 times a
+// cycle) or given at run time (N = 0). Each sum runs in the same order either
+// way, so the bits do not depend on which one ran.
+
 // Factors a symmetric positive-definite A in place: the lower triangle becomes L, A = L L^T.
-void cholesky_factor(double (*a)[kStride], int n) {
+template <int N>
+void cholesky_factor_loops(double (*a)[kStride], int order) {
+  const int n = N > 0 ? N : order;
+#pragma GCC unroll 8
   for (int j = 0; j < n; ++j) {
     double d = a[j][j];
+#pragma GCC unroll 8
     for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
     const double ljj = std::sqrt(d);
     a[j][j] = ljj;
     const double inv = 1.0 / ljj;
+#pragma GCC unroll 8
     for (int i = j + 1; i < n; ++i) {
       double s = a[i][j];
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) s -= a[i][k] * a[j][k];
       a[i][j] = s * inv;
     }
@@ -64,16 +75,56 @@ void cholesky_factor(double (*a)[kStride], int n) {
 }
 
 // Solves L L^T x = b in place (b becomes x) with the factor of cholesky_factor.
-void cholesky_substitute(const double (*a)[kStride], double* b, int n) {
+template <int N>
+void cholesky_substitute_loops(const double (*a)[kStride], double* b, int order) {
+  const int n = N > 0 ? N : order;
+#pragma GCC unroll 8
   for (int i = 0; i < n; ++i) {  // L y = b
     double s = b[i];
+#pragma GCC unroll 8
     for (int k = 0; k < i; ++k) s -= a[i][k] * b[k];
     b[i] = s / a[i][i];
   }
+#pragma GCC unroll 8
   for (int i = n - 1; i >= 0; --i) {  // L^T x = y
     double s = b[i];
+#pragma GCC unroll 8
     for (int k = i + 1; k < n; ++k) s -= a[k][i] * b[k];
     b[i] = s / a[i][i];
+  }
+}
+
+void cholesky_factor(double (*a)[kStride], int n) {
+  switch (n) {
+    case 3:
+      return cholesky_factor_loops<3>(a, n);
+    case 4:
+      return cholesky_factor_loops<4>(a, n);
+    case 5:
+      return cholesky_factor_loops<5>(a, n);
+    case 6:
+      return cholesky_factor_loops<6>(a, n);
+    case 7:
+      return cholesky_factor_loops<7>(a, n);
+    default:
+      return cholesky_factor_loops<0>(a, n);
+  }
+}
+
+void cholesky_substitute(const double (*a)[kStride], double* b, int n) {
+  switch (n) {
+    case 3:
+      return cholesky_substitute_loops<3>(a, b, n);
+    case 4:
+      return cholesky_substitute_loops<4>(a, b, n);
+    case 5:
+      return cholesky_substitute_loops<5>(a, b, n);
+    case 6:
+      return cholesky_substitute_loops<6>(a, b, n);
+    case 7:
+      return cholesky_substitute_loops<7>(a, b, n);
+    default:
+      return cholesky_substitute_loops<0>(a, b, n);
   }
 }
 
@@ -148,6 +199,7 @@ Plant::Plant(const PlantParams& p, Dynamics dynamics)
 
 void Plant::reset(const VecN& q0, const VecN& qd0) {
   const int n = n_;
+  start_terms_valid_ = false;
   for (int i = 0; i < n; ++i) {
     x_[i] = q0[i];
     x_[n + i] = qd0[i];
@@ -204,7 +256,13 @@ void Plant::resample_sensor(const VecN& tau, const VecN& dist) {
 
 void Plant::finish_advance(const double* tau, const double* dist_end) {
   double dx[kMaxDim];
-  derivative(x_, tau, dist_end, dx, tau_sensor_.data());
+  if (rosenbrock_) {  // a rigid kind: keep the terms for the next step, which starts here
+    rigid_terms(x_, true, &start_terms_);
+    start_terms_valid_ = true;
+    rigid_motion(start_terms_, x_, tau, dist_end, dx, tau_sensor_.data());
+  } else {
+    derivative(x_, tau, dist_end, dx, tau_sensor_.data());
+  }
   publish();
 }
 
@@ -222,6 +280,7 @@ void Plant::rk4_step(const double* tau, const double* d0, const double* dm, cons
   derivative(x, tau, d1, k4, nullptr);
   const double w = dt / 6.0;
   for (int i = 0; i < dim; ++i) x_[i] += w * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  start_terms_valid_ = false;
 }
 
 // ROS2 (see plant.h). W = I - gamma dt A with A = [0 I; 0 -M^-1 D], D = diag(slope):
@@ -231,21 +290,19 @@ void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* 
   constexpr double kGamma = 1.7071067811865475244;  // 1 + 1/sqrt(2)
   const int n = n_;
   const int dim = dim_;
-  Linearization lin;
   double k1[kMaxDim], k2[kMaxDim], x[kMaxDim], f2[kMaxDim], w[kStride][kStride], b[kMaxJoints];
-  if (kind_ == Kind::kRigid2) {
-    derivative_rigid2(x_, tau, d0, k1, nullptr, &lin);
-  } else {
-    derivative_rigid(x_, tau, d0, k1, nullptr, &lin);
-  }
+  if (!start_terms_valid_) rigid_terms(x_, true, &start_terms_);
+  const RigidTerms& s0 = start_terms_;
+  double force[kMaxJoints];
+  rigid_motion(s0, x_, tau, d0, k1, nullptr, force);
   const double gdt = kGamma * dt;
   for (int i = 0; i < n; ++i) {
-    for (int l = 0; l < i; ++l) w[i][l] = lin.mass[i][l];
-    w[i][i] = lin.mass[i][i] + gdt * lin.slope[i];
+    for (int l = 0; l < i; ++l) w[i][l] = s0.arm.mass[i][l];
+    w[i][i] = s0.arm.mass[i][i] + gdt * s0.slope[i];
   }
   cholesky_factor(w, n);
   // Stage 1: M F_v = M qdd = r.
-  for (int i = 0; i < n; ++i) b[i] = lin.force[i];
+  for (int i = 0; i < n; ++i) b[i] = force[i];
   cholesky_substitute(w, b, n);
   for (int i = 0; i < n; ++i) {
     k1[n + i] = b[i];
@@ -258,7 +315,7 @@ void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* 
   for (int i = 0; i < n; ++i) fv[i] = f2[n + i] - 2.0 * k1[n + i];
   for (int i = 0; i < n; ++i) {
     double s = 0.0;
-    for (int l = 0; l < n; ++l) s += (l <= i ? lin.mass[i][l] : lin.mass[l][i]) * fv[l];
+    for (int l = 0; l < n; ++l) s += (l <= i ? s0.arm.mass[i][l] : s0.arm.mass[l][i]) * fv[l];
     b[i] = s;
   }
   cholesky_substitute(w, b, n);
@@ -267,114 +324,100 @@ void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* 
     k2[i] = (f2[i] - 2.0 * k1[i]) + gdt * b[i];
   }
   for (int i = 0; i < dim; ++i) x_[i] += dt * (1.5 * k1[i] + 0.5 * k2[i]);
+  start_terms_valid_ = false;
 }
 
 void Plant::derivative(const double* x, const double* tau, const double* dist, double* dx,
                        double* tau_sensor) const {
   switch (kind_) {
     case Kind::kRigid2:
-      derivative_rigid2(x, tau, dist, dx, tau_sensor);
+    case Kind::kRigidN: {
+      RigidTerms t;
+      rigid_terms(x, false, &t);
+      rigid_motion(t, x, tau, dist, dx, tau_sensor);
       return;
-    case Kind::kRigidN:
-      derivative_rigid(x, tau, dist, dx, tau_sensor);
-      return;
+    }
     case Kind::kSpring:
       derivative_spring(x, tau, dist, dx, tau_sensor);
       return;
   }
 }
 
-// x = [q1, q2, qd1, qd2]. (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias in
-// closed form; the same equations as derivative_rigid for n = 2.
-void Plant::derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
-                              double* tau_sensor, Linearization* lin) const {
-  const double q1 = x[0], q2 = x[1], v1 = x[2], v2 = x[3];
-  double s1, c1, s2, c2;
-  plant_math::sincos(q1, &s1, &c1);
-  plant_math::sincos(q2, &s2, &c2);
-  const double c12 = c1 * c2 - s1 * s2;
-  const double m11 = k0_ + 2.0 * k1_ * c2, m12 = k2_ + k1_ * c2, m22 = k3_;
-  const double hs = k1_ * s2;
-  const double bias1 = -hs * (2.0 * v1 * v2 + v2 * v2) + g1_ * c1 + g2_ * c12;
-  const double bias2 = hs * v1 * v1 + g2_ * c12;
-  double f1, f2;
-  if (lin) {
-    double slope1, slope2;
-    f1 = friction(p_.joints[0].friction, v1, q1, &slope1);
-    f2 = friction(p_.joints[1].friction, v2, q2, &slope2);
-    lin->slope[0] = gear_[0] * std::fmax(0.0, slope1);
-    lin->slope[1] = gear_[1] * std::fmax(0.0, slope2);
-  } else {
-    f1 = friction(p_.joints[0].friction, v1, q1);
-    f2 = friction(p_.joints[1].friction, v2, q2);
-  }
-  const double drive1 = gear_[0] * (tau[0] - f1 - (mode_b_ ? dist[0] : 0.0));
-  const double drive2 = gear_[1] * (tau[1] - f2 - (mode_b_ ? dist[1] : 0.0));
-  const double r1 = drive1 - bias1 + (mode_b_ ? 0.0 : dist[0]);
-  const double r2 = drive2 - bias2 + (mode_b_ ? 0.0 : dist[1]);
-  if (lin) {
-    lin->mass[0][0] = m11;
-    lin->mass[1][0] = m12;
-    lin->mass[1][1] = m22;
-    lin->force[0] = r1;
-    lin->force[1] = r2;
-    dx[0] = v1;
-    dx[1] = v2;
-    return;  // the ROS2 step solves with M + gamma dt D
-  }
-  const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
-  const double a1 = (m22 * r1 - m12 * r2) * inv_det;
-  const double a2 = (m11 * r2 - m12 * r1) * inv_det;
-  dx[0] = v1;
-  dx[1] = v2;
-  dx[2] = a1;
-  dx[3] = a2;
-  if (tau_sensor) {
-    tau_sensor[0] = drive1 - rotor_im_[0] * gear_[0] * (gear_[0] * a1);
-    tau_sensor[1] = drive2 - rotor_im_[1] * gear_[1] * (gear_[1] * a2 + a1);
-  }
-}
-
-// x = [q, qd] (theta = q): one n x n system, (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias.
-void Plant::derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
-                             double* tau_sensor, Linearization* lin) const {
+// x = [q, qd] (theta = q). The 2-joint bench in closed form (the same
+// equations as chain_terms for n = 2), other n by chain_terms or arm_terms.
+void Plant::rigid_terms(const double* x, bool with_slope, RigidTerms* t) const {
   const int n = n_;
   const double* q = x;
   const double* qd = x + n;
-  double m[kStride][kStride], rhs[kStride], drive[kMaxJoints];
-  ArmTerms t;  // general axes: mass with R(q), bias with the rotors
-  if (general_) {
-    arm_terms(p_, q, qd, nullptr, ArmRotors::kRigid, &t);
+  if (kind_ == Kind::kRigid2) {
+    double s1, c1, s2, c2;
+    plant_math::sincos(q[0], &s1, &c1);
+    plant_math::sincos(q[1], &s2, &c2);
+    const double c12 = c1 * c2 - s1 * s2;
+    const double v1 = qd[0], v2 = qd[1];
+    const double hs = k1_ * s2;
+    t->arm.mass[0][0] = k0_ + 2.0 * k1_ * c2;
+    t->arm.mass[1][0] = k2_ + k1_ * c2;
+    t->arm.mass[1][1] = k3_;
+    t->arm.bias[0] = -hs * (2.0 * v1 * v2 + v2 * v2) + g1_ * c1 + g2_ * c12;
+    t->arm.bias[1] = hs * v1 * v1 + g2_ * c12;
   } else {
-    chain_terms(p_, q, qd, t.mass, t.bias);
+    if (general_) {  // mass with R(q), bias with the rotors
+      arm_terms(p_, q, qd, nullptr, ArmRotors::kRigid, &t->arm);
+    } else {
+      chain_terms(p_, q, qd, t->arm.mass, t->arm.bias);
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int l = 0; l <= i; ++l) t->arm.mass[i][l] += rotor_[i][l];  // 0 when general
+    }
   }
   for (int i = 0; i < n; ++i) {
-    double fr;
-    if (lin) {
+    if (with_slope) {
       double slope;
-      fr = friction(p_.joints[i].friction, qd[i], q[i], &slope);
-      lin->slope[i] = gear_[i] * std::fmax(0.0, slope);
+      t->friction[i] = friction(p_.joints[i].friction, qd[i], q[i], &slope);
+      t->slope[i] = gear_[i] * std::fmax(0.0, slope);
     } else {
-      fr = friction(p_.joints[i].friction, qd[i], q[i]);
-    }
-    const double motor = tau[i] - fr - (mode_b_ ? dist[i] : 0.0);
-    drive[i] = gear_[i] * motor;
-    rhs[i] = drive[i] - t.bias[i] + (mode_b_ ? 0.0 : dist[i]);
-    for (int l = 0; l <= i; ++l) m[i][l] = t.mass[i][l] + rotor_[i][l];  // 0 when general
-    if (lin) {
-      lin->force[i] = rhs[i];
-      for (int l = 0; l <= i; ++l) lin->mass[i][l] = m[i][l];
+      t->friction[i] = friction(p_.joints[i].friction, qd[i], q[i]);
     }
   }
-  if (lin) {  // the ROS2 step solves with M + gamma dt D
-    for (int i = 0; i < n; ++i) dx[i] = qd[i];
+}
+
+// (M_L + R) qdd = gamma (tau - f - d_B) + d_A - bias: the 2x2 inverse, else
+// one n x n Cholesky solve.
+void Plant::rigid_motion(const RigidTerms& t, const double* x, const double* tau,
+                         const double* dist, double* dx, double* tau_sensor, double* force) const {
+  const int n = n_;
+  const double* qd = x + n;
+  double rhs[kStride], drive[kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    const double motor = tau[i] - t.friction[i] - (mode_b_ ? dist[i] : 0.0);
+    drive[i] = gear_[i] * motor;
+    rhs[i] = drive[i] - t.arm.bias[i] + (mode_b_ ? 0.0 : dist[i]);
+    dx[i] = qd[i];
+  }
+  if (force) {  // the ROS2 step solves with M + gamma dt D
+    for (int i = 0; i < n; ++i) force[i] = rhs[i];
     return;
   }
-  cholesky_solve(m, rhs, n);
-  for (int i = 0; i < n; ++i) {
-    dx[i] = qd[i];
-    dx[n + i] = rhs[i];
+  if (kind_ == Kind::kRigid2) {
+    const double m11 = t.arm.mass[0][0], m12 = t.arm.mass[1][0], m22 = t.arm.mass[1][1];
+    const double inv_det = 1.0 / (m11 * m22 - m12 * m12);
+    const double a1 = (m22 * rhs[0] - m12 * rhs[1]) * inv_det;
+    const double a2 = (m11 * rhs[1] - m12 * rhs[0]) * inv_det;
+    dx[2] = a1;
+    dx[3] = a2;
+    if (tau_sensor) {
+      tau_sensor[0] = drive[0] - rotor_im_[0] * gear_[0] * (gear_[0] * a1);
+      tau_sensor[1] = drive[1] - rotor_im_[1] * gear_[1] * (gear_[1] * a2 + a1);
+    }
+    return;
   }
+  double m[kStride][kStride];
+  for (int i = 0; i < n; ++i) {
+    for (int l = 0; l <= i; ++l) m[i][l] = t.arm.mass[i][l];
+  }
+  cholesky_solve(m, rhs, n);
+  for (int i = 0; i < n; ++i) dx[n + i] = rhs[i];
   if (tau_sensor) {
     // The rotor's spin equation: Im ds_i/dt = tau - f - d_B - tau_sensor / gamma, with
     // ds_i/dt = gamma qdd_i + sum_{j<i} (z_i' z_j) qdd_j (+ spin_accel_i).
@@ -382,8 +425,8 @@ void Plant::derivative_rigid(const double* x, const double* tau, const double* d
     for (int i = 0; i < n; ++i) {
       double coupled = prior;
       if (general_) {
-        coupled = t.spin_accel[i];
-        for (int j = 0; j < i; ++j) coupled += t.axis_dot[i][j] * rhs[j];
+        coupled = t.arm.spin_accel[i];
+        for (int j = 0; j < i; ++j) coupled += t.arm.axis_dot[i][j] * rhs[j];
       }
       tau_sensor[i] = drive[i] - rotor_im_[i] * gear_[i] * (gear_[i] * rhs[i] + coupled);
       prior += rhs[i];

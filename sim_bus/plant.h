@@ -83,12 +83,17 @@ class Plant {
  private:
   static constexpr int kMaxDim = 4 * kMaxJoints;  // [q, qd, theta, thetad]
   enum class Kind { kRigid2, kRigidN, kSpring };
-  // What the Rosenbrock step needs of the state it starts from: the mass matrix
-  // (lower triangle), the generalized force r = M qdd, and each joint's friction
-  // slope times its gear, d(gamma f)/dv >= 0 (the stiff part of the Jacobian).
-  struct Linearization {
-    double mass[2 * kMaxJoints][2 * kMaxJoints];
-    double force[kMaxJoints];
+  // What the rigid kinds' derivative takes from the state alone, not from the
+  // torque or the disturbance: M = M_L + R (arm.mass, lower triangle), the bias,
+  // the general path's rotor couplings, each joint's friction and (with_slope)
+  // its slope times its gear, d(gamma f)/dv >= 0 (the stiff part of ROS2's
+  // Jacobian). finish_advance computes them at x_ for the sensor, and the next
+  // ROS2 step starts from that same x_: it takes them from start_terms_ instead
+  // of computing them again (the same operations on the same bits, so no
+  // figure moves).
+  struct RigidTerms {
+    ArmTerms arm;
+    double friction[kMaxJoints];
     double slope[kMaxJoints];
   };
   // One RK4 step of length dt from x_, the disturbance at its start, middle
@@ -99,14 +104,16 @@ class Plant {
   // dx = f(x); when tau_sensor is not null also the sensor torque.
   void derivative(const double* x, const double* tau, const double* dist, double* dx,
                   double* tau_sensor) const;
-  // lin (not null): the Linearization at x instead of the accelerations. The
-  // ROS2 step solves with its own matrix (M + gamma dt D), so dx's velocity rows
-  // are left unwritten, as is tau_sensor (pass null): a solve with M alone
-  // would be thrown away.
-  void derivative_rigid2(const double* x, const double* tau, const double* dist, double* dx,
-                         double* tau_sensor, Linearization* lin = nullptr) const;
-  void derivative_rigid(const double* x, const double* tau, const double* dist, double* dx,
-                        double* tau_sensor, Linearization* lin = nullptr) const;
+  // The RigidTerms at x (rigid kinds): the 2-joint closed form or chain_terms /
+  // arm_terms, and the friction.
+  void rigid_terms(const double* x, bool with_slope, RigidTerms* t) const;
+  // The rigid kinds' dx = f(x) from the terms at x. force (not null): the
+  // generalized force r = M qdd instead of the accelerations. The ROS2 step
+  // solves with its own matrix (M + gamma dt D), so dx's velocity rows are left
+  // unwritten, as is tau_sensor (pass null): a solve with M alone would be
+  // thrown away.
+  void rigid_motion(const RigidTerms& t, const double* x, const double* tau, const double* dist,
+                    double* dx, double* tau_sensor, double* force = nullptr) const;
   void derivative_spring(const double* x, const double* tau, const double* dist, double* dx,
                          double* tau_sensor) const;
   void finish_advance(const double* tau, const double* dist_end);
@@ -120,6 +127,8 @@ class Plant {
   bool mode_b_;
   bool rosenbrock_;  // PlantParams::Integrator::kRosenbrock2
   double x_[kMaxDim];
+  RigidTerms start_terms_;          // at x_, when start_terms_valid_
+  bool start_terms_valid_ = false;  // with slopes; reset by every change of x_
   PlantState s_;
   VecN tau_sensor_;
   double gear_[kMaxJoints], rotor_im_[kMaxJoints], spring_damping_[kMaxJoints];

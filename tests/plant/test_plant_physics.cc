@@ -332,6 +332,42 @@ TEST(PlantPhysics, SameInputsSameBits) {
   EXPECT_EQ(std::memcmp(a.sensor_torque().data(), b.sensor_torque().data(), 2 * sizeof(double)), 0);
 }
 
+// The ROS2 step takes its start's terms from the sensor's evaluation at the
+// end of the last period (plant.h, RigidTerms). A reset moves the state
+// without a period: a plant reset mid-run must go on exactly as a fresh plant
+// reset to the same state, bit for bit, or the kept terms were stale.
+TEST(PlantPhysics, ResetForgetsTheKeptStartTerms) {
+  for (int n : {2, 6}) {
+    PlantParams p = bench_params();
+    p.n = n;
+    for (int i = 2; i < n; ++i) p.joints[i] = p.joints[1];
+    p.integrator = PlantParams::Integrator::kRosenbrock2;
+    p.substeps_per_cycle = 2;
+    Plant used(p), fresh(p);
+    VecN q0(n), qd0(n), q1(n), qd1(n), tau(n);
+    for (int i = 0; i < n; ++i) {
+      q0[i] = 0.3 - 0.1 * i;
+      qd0[i] = 0.5;
+      q1[i] = -0.2 + 0.15 * i;
+      qd1[i] = -0.3 + 0.1 * i;
+      tau[i] = 0.01 * (i + 1);
+    }
+    used.reset(q0, qd0);
+    for (int k = 0; k < 50; ++k) used.advance(tau, kH, k * kH, kNoContact);
+    used.reset(q1, qd1);
+    fresh.reset(q1, qd1);
+    for (int k = 0; k < 50; ++k) {
+      used.advance(tau, kH, k * kH, kNoContact);
+      fresh.advance(tau, kH, k * kH, kNoContact);
+    }
+    const size_t bytes = n * sizeof(double);
+    EXPECT_EQ(std::memcmp(used.state().q.data(), fresh.state().q.data(), bytes), 0) << n;
+    EXPECT_EQ(std::memcmp(used.state().qd.data(), fresh.state().qd.data(), bytes), 0) << n;
+    EXPECT_EQ(std::memcmp(used.sensor_torque().data(), fresh.sensor_torque().data(), bytes), 0)
+        << n;
+  }
+}
+
 double ulp_distance(double a, double b) {
   if (a == b) return 0.0;
   return std::fabs(a - b) / std::fabs(std::nextafter(b, 2.0 * b + 1.0) - b);
