@@ -220,16 +220,20 @@ BENCHMARK(BM_JointModuleCycle);
 // One control period of a shipped bench's plant (no human contact, the initial
 // state of the bench's trajectory, from there again every simulated second):
 // arg 0 the bench, arg 1 the integrator (0: RK4 at the substeps the bench ships with,
-// or 5 for the 2-joint bench, which ran RK4 at 5; 1: ROS2 at 2 steps, what the 2-joint
-// bench ships with). The per-joint figure is the cost at n joints over n.
+// or, for a bench that ships ROS2, at those it had with RK4: 5 on the 2-joint bench, 10 on
+// the chain; 1: ROS2 at 2 steps, what the 2-joint bench ships with, the same on every
+// bench so that the rows compare joint counts). The per-joint figure is the cost at n
+// joints over n.
 void BM_PlantCycle(benchmark::State& state) {
   static const char* const kBenches[] = {
       "config/bench_2joint.yaml", "config/family/j3_light_end.yaml", "config/chain_6joint.yaml",
       "config/family/j7_chain_fric_low.yaml"};
   mrm::sim::PlantParams pp = LoadBench(kBenches[state.range(0)]).plant;
   if (state.range(1) == 0) {
+    if (pp.integrator == mrm::sim::PlantParams::Integrator::kRosenbrock2) {
+      pp.substeps_per_cycle = pp.n == 2 ? 5 : 10;  // RK4 is not stable at ROS2's steps
+    }
     pp.integrator = mrm::sim::PlantParams::Integrator::kRk4;
-    if (pp.n == 2) pp.substeps_per_cycle = 5;
   } else {
     pp.integrator = mrm::sim::PlantParams::Integrator::kRosenbrock2;
     pp.substeps_per_cycle = 2;

@@ -3,7 +3,14 @@
 // in the same run, one after the other (alternating --rounds times, each
 // S / rounds seconds), same period, priority and CPU.
 //
-//   tools/loop-latency [--seconds 10] [--rounds 2] [--priority 80] [--cpu N] [--no-traffic]
+//   tools/loop-latency [--seconds 30] [--rounds 10] [--priority 80] [--cpu N] [--no-traffic]
+//
+// Why 10 rounds of 3 s: this shared host's latency comes in bursts of seconds
+// (cyclictest's own p99 went from 75 to 6858 us between runs minutes apart).
+// With 2 rounds of 5 s one burst can fall in one side's share: four runs on an
+// idle host gave p99 ratios 0.69-2.05. Finer rounds share the bursts more
+// evenly but do not remove them: six runs at 10 x 3 s gave 0.14-1.38, median
+// 0.90 (2026-12-20). Judge the median of several runs.
 //
 // 1. cyclictest -m -q --default-system -t 1 -p P -a C -i PERIOD -D S -h 1000
 //    (rt-tests; --default-system: it leaves /dev/cpu_dma_latency alone, as the
@@ -126,8 +133,8 @@ void print_row(const char* name, const Summary& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Wake-up latency of mrm-joint's real-time loop next to cyclictest's."};
-  int seconds = 10, priority = 80, cpu = -1, period_us = 1000;
-  int rounds = 2;
+  int seconds = 30, priority = 80, cpu = -1, period_us = 1000;
+  int rounds = 10;
   bool no_traffic = false, master = false, arm_started = true;
   std::string cyclictest = "cyclictest", config = mrm::config::default_bench_config();
   app.add_option("--seconds", seconds, "length of each of the two runs")
