@@ -344,7 +344,8 @@ void Plant::derivative(const double* x, const double* tau, const double* dist, d
 }
 
 // x = [q, qd] (theta = q). The 2-joint bench in closed form (the same
-// equations as chain_terms for n = 2), other n by chain_terms or arm_terms.
+// equations as chain_terms plus the rotors' R for n = 2), other n by
+// chain_terms (+ R) or arm_terms.
 void Plant::rigid_terms(const double* x, bool with_slope, RigidTerms* t) const {
   const int n = n_;
   const double* q = x;

@@ -87,10 +87,10 @@ class Plant {
   // torque or the disturbance: M = M_L + R (arm.mass, lower triangle), the bias,
   // the general path's rotor couplings, each joint's friction and (with_slope)
   // its slope times its gear, d(gamma f)/dv >= 0 (the stiff part of ROS2's
-  // Jacobian). finish_advance computes them at x_ for the sensor, and the next
-  // ROS2 step starts from that same x_: it takes them from start_terms_ instead
-  // of computing them again (the same operations on the same bits, so no
-  // figure moves).
+  // Jacobian). Under ROS2, finish_advance computes them at x_ for the sensor,
+  // and the next ROS2 step starts from that same x_: it takes them from
+  // start_terms_ instead of computing them again (the same operations on the
+  // same bits, so no figure moves).
   struct RigidTerms {
     ArmTerms arm;
     double friction[kMaxJoints];

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "sim_bus/chain_dynamics.h"
 #include "sim_bus/disturbance.h"
@@ -336,13 +337,25 @@ TEST(PlantPhysics, SameInputsSameBits) {
 // end of the last period (plant.h, RigidTerms). A reset moves the state
 // without a period: a plant reset mid-run must go on exactly as a fresh plant
 // reset to the same state, bit for bit, or the kept terms were stale.
-TEST(PlantPhysics, ResetForgetsTheKeptStartTerms) {
-  for (int n : {2, 6}) {
+// ROS2 plants of the three rigid paths: the 2-joint closed form, the planar
+// chain (chain_terms), the general axes (arm_terms).
+std::vector<PlantParams> ros2_plants(int substeps) {
+  std::vector<PlantParams> out;
+  for (int n : {2, 6, 3}) {
     PlantParams p = bench_params();
     p.n = n;
     for (int i = 2; i < n; ++i) p.joints[i] = p.joints[1];
+    if (n == 3) p.joints[1].axis = JointAxis::kPerpendicular;
     p.integrator = PlantParams::Integrator::kRosenbrock2;
-    p.substeps_per_cycle = 2;
+    p.substeps_per_cycle = substeps;
+    out.push_back(p);
+  }
+  return out;
+}
+
+TEST(PlantPhysics, ResetForgetsTheKeptStartTerms) {
+  for (const PlantParams& p : ros2_plants(2)) {
+    const int n = p.n;
     Plant used(p), fresh(p);
     VecN q0(n), qd0(n), q1(n), qd1(n), tau(n);
     for (int i = 0; i < n; ++i) {
@@ -365,6 +378,35 @@ TEST(PlantPhysics, ResetForgetsTheKeptStartTerms) {
     EXPECT_EQ(std::memcmp(used.state().qd.data(), fresh.state().qd.data(), bytes), 0) << n;
     EXPECT_EQ(std::memcmp(used.sensor_torque().data(), fresh.sensor_torque().data(), bytes), 0)
         << n;
+  }
+}
+
+// Each ROS2 step leaves x_ where its kept start terms no longer hold. A plant
+// stepping twice a period must equal, bit for bit, one stepping once over each
+// half period (whose second step starts from terms computed afresh at the
+// half), or a step used terms of a state it had left.
+TEST(PlantPhysics, TwoStepsAPeriodEqualOneStepAHalfPeriod) {
+  for (const PlantParams& p : ros2_plants(2)) {
+    const int n = p.n;
+    PlantParams half_p = p;
+    half_p.substeps_per_cycle = 1;
+    Plant two(p), half(half_p);
+    VecN q0(n), qd0(n), tau(n);
+    for (int i = 0; i < n; ++i) {
+      q0[i] = 0.3 - 0.1 * i;
+      qd0[i] = 0.4 - 0.2 * i;
+      tau[i] = 0.01 * (i + 1);
+    }
+    two.reset(q0, qd0);
+    half.reset(q0, qd0);
+    for (int k = 0; k < 50; ++k) {
+      two.advance(tau, kH, k * kH, kNoContact);
+      half.advance(tau, kH / 2, k * kH, kNoContact);
+      half.advance(tau, kH / 2, k * kH + kH / 2, kNoContact);
+    }
+    const size_t bytes = n * sizeof(double);
+    EXPECT_EQ(std::memcmp(two.state().q.data(), half.state().q.data(), bytes), 0) << n;
+    EXPECT_EQ(std::memcmp(two.state().qd.data(), half.state().qd.data(), bytes), 0) << n;
   }
 }
 

@@ -137,7 +137,9 @@ int main(int argc, char** argv) {
   int rounds = 10;
   bool no_traffic = false, master = false, arm_started = true;
   std::string cyclictest = "cyclictest", config = mrm::config::default_bench_config();
-  app.add_option("--seconds", seconds, "length of each of the two runs")
+  app.add_option("--seconds", seconds,
+                 "length of each of the two runs (in whole seconds a round: seconds / rounds, "
+                 "rounded down)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--priority", priority, "SCHED_FIFO priority of both")
@@ -174,8 +176,9 @@ int main(int argc, char** argv) {
   // host must not fault the joint (a faulted joint skips the control law).
   cfg.safety.sensor_fault_cycles = 1000;
 
+  const int round_s = std::max(1, seconds / rounds);  // what runs: whole seconds a round
   std::printf(
-      "loop-latency: %d s each, period %d us, SCHED_FIFO %d, CPU %d of %d; %s\n", seconds,
+      "loop-latency: %d s each, period %d us, SCHED_FIFO %d, CPU %d of %d; %s\n", round_s * rounds,
       period_us, priority, cpu, ncpu,
       no_traffic ? "no traffic" : ("simulator thread on CPU " + std::to_string(sim_cpu)).c_str());
   std::fflush(stdout);
@@ -185,7 +188,6 @@ int main(int argc, char** argv) {
   std::string ct_cmd, rt_message;
   uint64_t commands_ok = 0, module_cycles = 0;
   mrm::FaultCode fault = mrm::FaultCode::kNone;
-  const int round_s = std::max(1, seconds / rounds);
   for (int round = 0; round < rounds; ++round) {
     // 1. cyclictest.
     LatencyHistogram ct;
