@@ -10,6 +10,12 @@ source "$(dirname "$0")/../hil/inner_common.sh"
   --duration "$DUR" --out "$OUT" --quiet --stats "$OUT/sim.json" >"$OUT/sim.log" 2>&1 &
 sim=$!
 wait_for_line "$OUT/sim.log" "modules ready" 10 || exit 1
+# The status view listens from before the start: it stops as soon as both
+# nodes run, however short the run (a fixed window read the table after a
+# fast run had ended: both pre-operational).
+"$BIN/mrm-master" status --can vcan0 --until-running 2 --seconds 60 >"$OUT/status.txt" 2>&1 &
+status=$!
+pids+=($status)
 joints=()
 for j in 1 2; do
   "$BIN/mrm-joint" --joint $j --can vcan0 --stats "$OUT/joint$j.json" >"$OUT/joint$j.log" 2>&1 &
@@ -20,7 +26,7 @@ done
   --on-lost-node preop-all --on-fault preop-all --stats "$OUT/master.json" >"$OUT/master.log" 2>&1 &
 master=$!
 wait_for_line "$OUT/master.log" "arm operational" 30 || exit 1
-"$BIN/mrm-master" status --can vcan0 --seconds 5 >"$OUT/status.txt" 2>&1 || exit 1
+wait "$status" || { echo "mrm-master status exit $?" >&2; exit 1; }
 wait "$sim" || { echo "mrm-sim exit $?" >&2; exit 1; }
 wait "$master" || { echo "mrm-master exit $?" >&2; exit 1; }
 for p in "${joints[@]}"; do kill -TERM "$p"; done

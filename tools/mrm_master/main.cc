@@ -1,6 +1,6 @@
 // mrm-master: the CANopen-style bus master of one arm (bus_master.h).
 //   mrm-master run --can can0 [--config F] [--realtime] ...   the master
-//   mrm-master status --can can0 [--seconds S] [--watch]       the nodes' table
+//   mrm-master status --can can0 [--seconds S] [--watch | --until-running N]  the nodes' table
 //   mrm-master nmt --can can0 start|stop|preop|reset [--node N] one NMT command
 // `run` reads the arm's nodes (1..joints) and its period from the bench file,
 // waits for every node's heartbeat, starts them in order, then produces
@@ -9,7 +9,8 @@
 // real-time loop (--realtime). Events (boot-ups, starts, lost nodes, EMCYs,
 // policy actions) go to stderr, one line each, from a logger thread.
 // Exit: 0 done or stopped, 2 bad input, 3 CAN, 4 a node never booted,
-// 5 real-time setup failed with --require-rt, 6 a policy halted the arm.
+// 5 real-time setup failed with --require-rt, 6 a policy halted the arm;
+// status: 5 fewer than N nodes running within S with --until-running.
 #include <pthread.h>
 #include <unistd.h>
 
@@ -295,7 +296,23 @@ int cmd_run(const RunArgs& a) {
   return rc;
 }
 
-int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
+// Nodes the view shows running: NMT operational, the drive enabled, no fault.
+int running_nodes(const BusMaster& view) {
+  int count = 0;
+  for (int id = 1; id <= kMaxNodes; ++id) {
+    const NodeState& n = view.node(id);
+    if (n.seen && n.heartbeat && n.nmt == mrm::NmtState::kOperational && n.have_status &&
+        n.drive.state == mrm::DriveState::kOperationEnabled &&
+        n.drive.fault == mrm::FaultCode::kNone)
+      ++count;
+  }
+  return count;
+}
+
+// until_running > 0: stop listening as soon as that many nodes run (a script's
+// "is the arm up?", race-free however short the run: each joint's heartbeat
+// announces its NMT change at once), exit 5 if they do not within `seconds`.
+int cmd_status(const std::string& iface, double seconds, bool watch, bool fd, int until_running) {
   auto port = open_port(iface, fd);
   if (!port) return 3;
   std::signal(SIGINT, on_signal);
@@ -310,8 +327,10 @@ int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
   const int64_t until = clock.hrt_now_ns() + static_cast<int64_t>(seconds * 1e9);
   while (!g_stop.load() && (watch || clock.hrt_now_ns() < until)) {
     mrm::RxFrame rx;
-    if (port->hrt_receive(&rx, 50'000'000) == mrm::CanRxResult::kFrame)
+    if (port->hrt_receive(&rx, 50'000'000) == mrm::CanRxResult::kFrame) {
       view.on_frame(rx.frame, clock.hrt_now_ns());
+      if (until_running > 0 && running_nodes(view) >= until_running) break;
+    }
     if (watch && clock.hrt_now_ns() >= next_draw) {
       if (tty) std::fputs("\033[H\033[2J", stdout);
       print_node_table(view, clock.hrt_now_ns(), stdout);
@@ -320,6 +339,11 @@ int cmd_status(const std::string& iface, double seconds, bool watch, bool fd) {
     }
   }
   if (!watch) print_node_table(view, clock.hrt_now_ns(), stdout);
+  if (until_running > 0 && running_nodes(view) < until_running) {
+    std::fprintf(stderr, "mrm-master status: %d of %d node(s) running on %s within %.1f s\n",
+                 running_nodes(view), until_running, iface.c_str(), seconds);
+    return 5;
+  }
   for (int id = 1; id <= kMaxNodes; ++id) {
     if (view.node(id).seen) return 0;
   }
@@ -403,6 +427,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   status->add_flag("--watch", s_watch, "a live table, redrawn twice a second, until Ctrl-C");
   status->add_flag("--fd", s_fd, "the bus runs CAN FD (bench bus.format fd)");
+  int s_until_running = 0;
+  status
+      ->add_option("--until-running", s_until_running,
+                   "stop as soon as N nodes are operational, drive enabled, no fault, and print "
+                   "the table; exit 5 if not within --seconds")
+      ->check(CLI::Range(1, kMaxNodes))
+      ->excludes("--watch");
 
   std::string n_iface = "can0", n_what;
   int n_node = 0;
@@ -415,6 +446,6 @@ int main(int argc, char** argv) {
   nmt->add_flag("--fd", n_fd, "send it as a CAN FD frame (bench bus.format fd)");
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) return cmd_run(a);
-  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch, s_fd);
+  if (status->parsed()) return cmd_status(s_iface, s_seconds, s_watch, s_fd, s_until_running);
   return cmd_nmt(n_iface, n_what, n_node, n_fd);
 }
