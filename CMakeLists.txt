@@ -2,9 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(mrm_adrc VERSION 0.1.0 LANGUAGES CXX)
 
 # Decentralized robust ADRC for modular robot manipulator joint modules.
-# Layers (the tree shows the architecture): firmware -> hal -> bus <- sim_bus,
-# tools on top; runtime/ runs the firmware on a host. firmware/ knows nothing
-# of Linux.
+# One folder per library, named as its target; the README's folder map draws
+# the layers. firmware/ knows nothing of Linux; tools/ holds programs only.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,9 +39,25 @@ enable_testing()
 # not build every test first.
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 
-# Layers, bottom up. A folder another engineer has not written yet is skipped.
-foreach(_layer firmware hal runtime sim_bus tools deploy tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_layer}/CMakeLists.txt)
-    add_subdirectory(${_layer})
-  endif()
+# The folders, bottom up: each depends only on folders listed before it.
+set(_layers
+  firmware       # the control core, protocol and module state machine (no OS)
+  hal            # SocketCAN, clocks, real-time setup: the only code that touches the OS
+  runtime        # a joint module's fixed-rate loop on a host
+  master         # the bus master: SYNC, NMT, heartbeats, EMCY
+  arm_config     # the arm's deployment configuration: bus, joints, controller, safety
+  arm_ports      # the arm's bus(es) as one port (hal + arm_config)
+  sim_bus        # the simulated bench: plant, sensors, contacts, metrics
+  loop_analysis  # the linearised closed loop and the family margins
+  bench_config   # the bench's configuration: the arm's, plus the plant (sim_bus)
+  dbc            # DBC parser
+  candump        # can-utils log lines
+  trace          # decode, analyse, re-simulate traces
+  lab            # runs over the bus, bench selection
+  sweep          # many benches in parallel
+  tools          # the programs and scripts
+  deploy         # installation and the Debian packages
+  tests)
+foreach(_layer IN LISTS _layers)
+  add_subdirectory(${_layer})
 endforeach()

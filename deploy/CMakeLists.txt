@@ -9,7 +9,7 @@
 #   <prefix>/share/mrm/mrm.dbc                the wire format for CAN tools
 #   <prefix>/share/doc/mrm/                   README, deploy guide, protocol, law
 # The programs find /etc/mrm by the search order of
-# tools/common/config_search.h; nothing points back at this source folder.
+# arm_config/config_search.h; nothing points back at this source folder.
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
   # What the package installs to; GNUInstallDirs then puts config in /etc.
   set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "install prefix" FORCE)

@@ -3,7 +3,6 @@ add_library(mrm_hal STATIC
   can_error.cc
   monotonic_clock.cc
   socketcan_port.cc
-  multi_can_port.cc
   rt_setup.cc
   sync_clock.cc
 )

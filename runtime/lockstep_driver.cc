@@ -4,7 +4,7 @@
 
 #include "firmware/protocol/codec.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 namespace {
 constexpr size_t kReceiveBurst = 16;  // frames taken per wake-up at most
@@ -79,4 +79,4 @@ DriverStats hrt_run_lockstep(module::JointModule* m, CanPort* port, Clock* clock
   return st;
 }
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

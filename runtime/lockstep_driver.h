@@ -11,7 +11,7 @@
 #include "firmware/ports/clock.h"
 #include "runtime/telemetry.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 struct DriverStats {
   uint64_t frames = 0;
@@ -23,4 +23,4 @@ DriverStats hrt_run_lockstep(module::JointModule* m, CanPort* port, Clock* clock
                              const module::SafetyParams& safety, TelemetryLogger* telemetry,
                              const std::atomic<bool>* stop);
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 // HARD-REAL-TIME.
 uint32_t LatencyHistogram::hrt_percentile_us(double p) const noexcept {
@@ -44,4 +44,4 @@ void print_loop_stats(const LoopStats& s, int64_t period_ns, const char* who, FI
   std::fprintf(out, "\n");
 }
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 // HARD-REAL-TIME (add).
 struct StageStats {
@@ -73,4 +73,4 @@ struct LoopStats {
 // Setup/exit time (prints): a human summary, two lines.
 void print_loop_stats(const LoopStats& s, int64_t period_ns, const char* who, FILE* out);
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

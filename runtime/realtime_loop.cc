@@ -2,7 +2,7 @@
 
 #include "firmware/protocol/codec.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 namespace {
 uint32_t hrt_to_us_sat(int64_t ns) noexcept {
@@ -140,4 +140,4 @@ void RealtimeLoop::hrt_run(module::JointModule* m, const std::atomic<bool>* stop
   }
 }
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -33,7 +33,7 @@
 #include "runtime/telemetry.h"
 #include "runtime/tx_buffer.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 struct RealtimeLoopOptions {
   int64_t period_ns = 1'000'000;
@@ -100,4 +100,4 @@ class RealtimeLoop {
   uint32_t timing_phase_ = 0;
 };
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstring>
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 TelemetrySample hrt_make_sample(const module::JointModule& m, uint64_t loop_cycle) noexcept {
   const control::ControlOutput& o = m.last_output();
@@ -83,4 +83,4 @@ bool TelemetryLogger::stop(std::string* error) {
   return true;
 }
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

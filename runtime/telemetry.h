@@ -12,7 +12,7 @@
 #include "firmware/module/joint_module.h"
 #include "firmware/util/spsc_ring.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 struct TelemetrySample {
   uint32_t cycle;
@@ -49,4 +49,4 @@ class TelemetryLogger {
   uint64_t written_ = 0;
 };
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -11,7 +11,7 @@
 
 #include "firmware/ports/send_only_port.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 
 class TxBuffer final : public SendOnlyCanPort {
  public:
@@ -46,4 +46,4 @@ class TxBuffer final : public SendOnlyCanPort {
   uint64_t overflow_ = 0;
 };
 
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

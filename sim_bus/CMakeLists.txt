@@ -1,17 +1,18 @@
 # The simulated bench: plant, sensors, human-contact disturbances, metrics and
 # the in-process lock-step runner. Stands in for the QPIDe board and amplifier.
-add_library(mrm_sim STATIC
+add_library(mrm_sim_bus STATIC
   bench_config.cc
   chain_dynamics.cc
   csv_writer.cc
   disturbance.cc
   lockstep_runner.cc
   metrics.cc
+  metrics_report.cc
   modules_only.cc
   plant.cc
   plant_params.cc
   sim_endpoint.cc
   simulated_modules.cc
 )
-target_include_directories(mrm_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_sim PUBLIC mrm_control mrm_module mrm_protocol Eigen3::Eigen)
+target_include_directories(mrm_sim_bus PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrm_sim_bus PUBLIC mrm_control mrm_module mrm_protocol Eigen3::Eigen)

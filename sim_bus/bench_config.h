@@ -1,6 +1,6 @@
 // A whole bench as loaded from config/: the plant, each joint's controller
 // parameters per control condition (Table 1), and the situations (Table 2).
-// Plain data; tools/common/config_loader fills and validates it.
+// Plain data; bench_config/config_loader fills and validates it.
 #pragma once
 
 #include <cstdint>

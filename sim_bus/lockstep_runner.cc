@@ -155,7 +155,7 @@ std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
     j["late_syncs"] = c.late_syncs;
     j["missed_periods"] = c.missed_periods;
   }
-  // The rest are a bus's: timeouts, sockets, several buses (hal/multi_can_port.h),
+  // The rest are a bus's: timeouts, sockets, several buses (arm_ports/multi_can_port.h),
   // lost and repeated SYNCs.
   std::map<std::string, uint64_t>& s = a["sim"];
   s = zeros(sim_anomaly_names());

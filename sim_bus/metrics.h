@@ -21,7 +21,7 @@ struct EventMetrics {
 };
 
 // The scalar metrics of one joint, declared once: JointMetrics' members,
-// metrics.json's keys (tools/mrm_lab/metrics_report.cc writes them, bus_run.cc
+// metrics.json's keys (sim_bus/metrics_report.cc writes them, bus_run.cc
 // reads mrm-sim's back), the report's tables. X(name, unit, meaning)
 // clang-format off
 #define MRM_JOINT_METRICS(X)                                                                      \

@@ -8,7 +8,7 @@
 //
 // Every number a bench file sets is declared once here, in an X-macro list
 // with its default, range, unit and meaning (firmware/control/param_table.h):
-// the struct, the loader's checks (tools/common/config_loader) and
+// the struct, the loader's checks (bench_config/config_loader) and
 // `mrm-lab params` expand the same list.
 #pragma once
 

@@ -1,11 +1,8 @@
-# Each subfolder with a CMakeLists.txt is one component owned by its folder.
-file(GLOB _subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT _subdirs)
-foreach(_d IN LISTS _subdirs)
-  # MRM_SKIP_COMPONENTS (a ;-list of folder names) leaves components out of a build.
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/CMakeLists.txt AND NOT _d IN_LIST MRM_SKIP_COMPONENTS)
-    add_subdirectory(${_d})
-  endif()
+# The programs, one folder each, named after the program; the scripts beside
+# them. Programs link libraries, never another program's sources.
+foreach(_program mrm_joint mrm_master mrm_sim mrm_lab mrm_trace mrm_loop_analysis
+                 mrm_loop_latency mrm_can_latency mrm_mcu_vectors mrm_wire_gen)
+  add_subdirectory(${_program})
 endforeach()
 
 # `cmake --build build --target mrm-tools`: the commands only, without the tests

@@ -70,7 +70,7 @@ if [ "$bus" = 1 ]; then
   [ "$fail" = 0 ] || { echo "run-bench: the bus part failed; logs in $out/bus-*.log" >&2; exit 1; }
 fi
 
-if [ -x tools/report/make-report ]; then
+if [ -x tools/make-report ]; then
   echo "== 3. report"
-  tools/report/make-report "$out/inproc"
+  tools/make-report "$out/inproc"
 fi

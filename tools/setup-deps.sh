@@ -15,7 +15,7 @@ packages=(
   rt-tests gnuplot-nox python3 python3-can jq clang-format
   # instruction counts per simulated cycle (tools/cycle-cost)
   valgrind
-  # the module family's generator (tools/family/gen_family.py)
+  # the module family's generator (tools/gen_family.py)
   python3-yaml
   # sanitizer builds and libFuzzer targets (presets asan / tsan, tests/fuzz):
   # the compiler, its sanitizer + libFuzzer runtimes, llvm-symbolizer for the reports

@@ -1,10 +1,10 @@
 # The module family of issue 8 ("modular robustness"): the joint modules a
 # user can assemble into an arm, and the arms (members) that mrm-lab sweep
 # runs. The same controller and the same conditions.yaml gains must work on
-# every member. This is the one description; tools/family/gen_family.py
+# every member. This is the one description; tools/gen_family.py
 # writes one complete bench file per member next to it (<name>.yaml,
 # committed, checked up to date by the ctest family.generated):
-#   python3 tools/family/gen_family.py            # rewrite config/family/*.yaml
+#   python3 tools/gen_family.py            # rewrite config/family/*.yaml
 #   build/mrm-lab sweep --family config/family --check
 # Units are in the key names. The generator refuses a member whose static
 # gravity torque at any motor (arm stretched horizontally: the worst case of

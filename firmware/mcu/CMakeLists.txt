@@ -5,6 +5,17 @@
 #   mrm-mcu-sizes.elf    the same code without the recorded frames: the
 #                        firmware's flash and RAM (arm-none-eabi-size)
 #   mcu-no-heap-probe    a program that calls malloc and new: its link must fail
+#
+# mrm_mcu_replay (both builds): the replay itself, which the host's
+# mrm-mcu-vectors runs on a trace before it writes the MCU's table.
+add_library(mrm_mcu_replay STATIC replay.cc)
+target_include_directories(mrm_mcu_replay PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mrm_mcu_replay PUBLIC mrm_module)
+target_compile_options(mrm_mcu_replay PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
+if(NOT MRM_MCU)
+  return()
+endif()
+
 set(MRM_MCU_VECTORS "" CACHE FILEPATH "generated replay table (mrm-mcu-vectors --out)")
 
 # No heap: every allocation entry point is wrapped to an undefined symbol.
@@ -23,9 +34,9 @@ target_link_options(mrm_mcu_runtime INTERFACE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2
                     ${MRM_MCU_NO_HEAP_FLAGS})
 
 function(mrm_mcu_image name vectors)
-  add_executable(${name} replay_main.cc replay.cc ${vectors})
+  add_executable(${name} replay_main.cc ${vectors})
   target_link_libraries(${name} PRIVATE -Wl,--whole-archive mrm_mcu_runtime -Wl,--no-whole-archive
-                        mrm_module mrm_control mrm_protocol)
+                        mrm_mcu_replay mrm_module mrm_control mrm_protocol)
   target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                         LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)

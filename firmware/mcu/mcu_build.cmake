@@ -1,6 +1,6 @@
 # Included by the top-level CMakeLists.txt when MRM_MCU=ON (with
 # toolchain-cortex-m7.cmake): the firmware libraries exactly as the host
-# builds them (firmware/CMakeLists.txt), then the images of firmware/mcu.
+# builds them (firmware/CMakeLists.txt), with the images of firmware/mcu.
 # Eigen is header-only: the host's headers, fixed-size only (no allocation).
 find_path(MRM_EIGEN_INCLUDE Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH
           NO_DEFAULT_PATH REQUIRED)
@@ -12,4 +12,3 @@ target_compile_definitions(Eigen3::Eigen INTERFACE EIGEN_NO_MALLOC EIGEN_NO_DEBU
 # firmware/mcu/stack_depth.py (firmware/mcu/README.md).
 add_compile_options(-fstack-usage -fcallgraph-info=su)
 add_subdirectory(firmware)
-add_subdirectory(firmware/mcu)

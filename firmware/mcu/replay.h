@@ -1,5 +1,5 @@
 // Replay of one joint's recorded frames through the joint module firmware,
-// the same code on the host (tools/mcu_vectors checks a trace with it before
+// the same code on the host (tools/mrm_mcu_vectors checks a trace with it before
 // writing the MCU's table) and on the Cortex-M7 (replay_main.cc in QEMU).
 // The module gets what mrm-joint's kernel filters pass (NMT, SYNC, its own
 // SENSOR) in the recorded order and runs each cycle as soon as it is ready

@@ -1,5 +1,5 @@
 // The replay image's table of recorded joints, generated at build time by
-// tools/mcu_vectors (mrm-mcu-vectors) from the golden traces (tests/data).
+// tools/mrm_mcu_vectors (mrm-mcu-vectors) from the golden traces (tests/data).
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // The frames of the joint bus and their signals, declared once: COB-ID, DLC,
 // sender, period, and for each signal its bit position, width, sign, scale,
 // range, unit and meaning. wire_format.h takes the codec's constants from this
-// table (at compile time), `mrm-wire-gen` (tools/wire_gen) writes the DBC
+// table (at compile time), `mrm-wire-gen` (tools/mrm_wire_gen) writes the DBC
 // (config/mrm.dbc) and PROTOCOL.md's frame tables from it, and
 // tests/protocol/wire_generated_test.sh fails when a committed file differs
 // from what the table generates. To add a signal: add its row here, use it in

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "bench_config/config_loader.h"
 #include "firmware/control/adrc_controller.h"
 #include "firmware/control/baseline_controller.h"
 #include "firmware/control/trajectory.h"
@@ -20,7 +21,6 @@
 #include "sim_bus/chain_dynamics.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/plant.h"
-#include "tools/common/config_loader.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
+#include "bench_config/config_loader.h"
 #include "sim_bus/lockstep_runner.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm {
 namespace {

@@ -6,8 +6,8 @@
 #include <map>
 #include <string>
 
+#include "bench_config/config_loader.h"
 #include "sim_bus/lockstep_runner.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm {
 namespace {

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <string>
 
+#include "bench_config/config_loader.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/temp_path.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm {
 namespace {

@@ -13,7 +13,7 @@ add_executable(control_tests
   elementary_test.cc
   param_check_test.cc
 )
-target_link_libraries(control_tests PRIVATE mrm_control mrm_sim GTest::gtest_main)
+target_link_libraries(control_tests PRIVATE mrm_control mrm_sim_bus GTest::gtest_main)
 set_target_properties(control_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(control_tests TEST_PREFIX "control." DISCOVERY_TIMEOUT 30)
 

@@ -1,10 +1,10 @@
-// mrm-master's state machine (tools/mrm_master/bus_master.h) without a bus:
+// mrm-master's state machine (master/bus_master.h) without a bus:
 // frames as the joint modules send them, NMT as the master sends it.
 #include <gtest/gtest.h>
 
 #include "firmware/protocol/codec.h"
+#include "master/bus_master.h"
 #include "tests/faults/capture_port.h"
-#include "tools/mrm_master/bus_master.h"
 
 namespace mrm::master {
 namespace {

@@ -7,7 +7,7 @@ include(GoogleTest)
 
 add_executable(faults_module_tests test_joint_module.cc test_state_machines.cc
                                    test_frozen_sensor.cc)
-target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim mrm_config GTest::gtest_main)
+target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim_bus mrm_bench_config GTest::gtest_main)
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_TIMEOUT 30)
@@ -15,7 +15,7 @@ gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_
 # The drivers of mrm-joint hand the port's bus-off to the module (tests/support/inproc_bus).
 add_executable(faults_driver_tests test_drivers_bus_off.cc test_realtime_supervision.cc
                                    test_sim_master_wait.cc)
-target_link_libraries(faults_driver_tests PRIVATE mrm_runtime mrm_hal mrm_test_inproc_bus mrm_sim mrm_config
+target_link_libraries(faults_driver_tests PRIVATE mrm_runtime mrm_hal mrm_test_inproc_bus mrm_sim_bus mrm_bench_config
                       GTest::gtest_main)
 target_compile_definitions(faults_driver_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_driver_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

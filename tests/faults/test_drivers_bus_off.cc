@@ -8,6 +8,7 @@
 #include <chrono>
 #include <thread>
 
+#include "bench_config/config_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
@@ -15,9 +16,8 @@
 #include "runtime/realtime_loop.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/inproc_bus.h"
-#include "tools/common/config_loader.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 namespace {
 
 module::JointModuleConfig Joint1(sim::BenchConfig* bench) {
@@ -110,4 +110,4 @@ TEST(DriverBusOff, RealtimeLoopLatchesBusOff) {
 }
 
 }  // namespace
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

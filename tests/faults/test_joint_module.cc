@@ -7,11 +7,11 @@
 #include <cmath>
 #include <limits>
 
+#include "bench_config/config_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/faults/capture_port.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm::module {
 namespace {

@@ -14,14 +14,14 @@
 #include <functional>
 #include <vector>
 
+#include "bench_config/config_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "runtime/realtime_loop.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/inproc_bus.h"
-#include "tools/common/config_loader.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 namespace {
 
 constexpr int64_t kPeriodNs = 1'000'000;
@@ -190,4 +190,4 @@ TEST(RealtimeSupervision, AFreshSampleRestartsTheCount) {
 }
 
 }  // namespace
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

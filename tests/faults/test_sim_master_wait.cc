@@ -10,12 +10,12 @@
 
 #include <atomic>
 
+#include "bench_config/config_loader.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/modules_only.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm::sim {
 namespace {

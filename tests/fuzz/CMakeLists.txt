@@ -16,14 +16,14 @@ endif()
 set(MRM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz.<name> ctest runs its target")
 
 # Coverage feedback from the code under test, not only from the harness.
-foreach(_lib mrm_protocol mrm_candump mrm_dbc mrm_config)
+foreach(_lib mrm_protocol mrm_candump mrm_dbc mrm_bench_config)
   target_compile_options(${_lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
 set(_fuzz_libs_codec mrm_protocol)
 set(_fuzz_libs_candump mrm_candump)
 set(_fuzz_libs_dbc mrm_dbc)
-set(_fuzz_libs_config mrm_config)
+set(_fuzz_libs_config mrm_bench_config)
 # Longest seed + room: the shipped mrm.dbc is 27 KB, a bench file 5 KB.
 set(_fuzz_flags_codec -max_len=128)
 set(_fuzz_flags_candump -max_len=4096)

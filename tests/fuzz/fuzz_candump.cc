@@ -1,4 +1,4 @@
-// libFuzzer target: a can-utils log through tools/trace_io's parser. Asserts
+// libFuzzer target: a can-utils log through candump's parser. Asserts
 // that every error names a line of the text, and that each parsed entry
 // written back with format_line() parses to the same frame and timestamp
 // (what mrm-trace's record/replay relies on).
@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "tools/trace_io/candump.h"
+#include "candump/candump.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "tools/common/config_loader.h"
+#include "bench_config/config_loader.h"
 
 namespace {
 

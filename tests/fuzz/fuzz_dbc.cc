@@ -1,4 +1,4 @@
-// libFuzzer target: DBC text through tools/dbc's parser, then every parsed
+// libFuzzer target: DBC text through dbc's parser, then every parsed
 // message's signals decoded from a payload of every length 0..64. Asserts
 // that a signal reported as extracted lies inside the payload (extract_raw's
 // contract) and that a failed parse names a line of the text.
@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "tools/dbc/dbc.h"
+#include "dbc/dbc.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

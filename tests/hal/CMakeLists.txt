@@ -9,7 +9,7 @@ add_executable(test_hal
   socketcan_open_test.cc
   sync_clock_test.cc
 )
-target_link_libraries(test_hal PRIVATE mrm_hal mrm_test_inproc_bus GTest::gtest_main)
+target_link_libraries(test_hal PRIVATE mrm_arm_ports mrm_hal mrm_test_inproc_bus GTest::gtest_main)
 add_test(NAME hal_unit COMMAND test_hal)
 
 # SocketCAN against a real interface (MRM_CAN_IFACE, default vcan0). Plain: skips where

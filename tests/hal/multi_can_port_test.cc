@@ -1,7 +1,7 @@
-// MultiCanPort (hal/multi_can_port.h) over two in-process buses: node frames
+// MultiCanPort (arm_ports/multi_can_port.h) over two in-process buses: node frames
 // go to their node's bus, SYNC and NMT to every bus; a SYNC is taken once,
 // when every bus has carried it; disagreeing copies are counted.
-#include "hal/multi_can_port.h"
+#include "arm_ports/multi_can_port.h"
 
 #include <gtest/gtest.h>
 

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "candump/candump.h"
+#include "dbc/dbc.h"
 #include "firmware/protocol/codec.h"
-#include "tools/dbc/dbc.h"
-#include "tools/trace_io/candump.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The linearised loop of tools/loop_analysis against the firmware itself, and
+// The linearised loop of loop_analysis against the firmware itself, and
 // the stability margins of the shipped gains over every arm the modules can
 // build (docs/loop-analysis.md).
 #include <gtest/gtest.h>
@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bench_config/config_loader.h"
 #include "firmware/control/adrc_controller.h"
-#include "tools/common/config_loader.h"
-#include "tools/loop_analysis/closed_loop_model.h"
+#include "loop_analysis/closed_loop_model.h"
 
 namespace mrm::analysis {
 namespace {

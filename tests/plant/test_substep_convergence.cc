@@ -43,8 +43,8 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_config/config_loader.h"
 #include "sim_bus/lockstep_runner.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm::sim {
 namespace {

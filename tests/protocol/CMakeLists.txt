@@ -26,7 +26,7 @@ add_executable(bench_codec bench_codec.cc)
 target_link_libraries(bench_codec PRIVATE mrm_protocol benchmark::benchmark benchmark::benchmark_main)
 
 # config/mrm.dbc and PROTOCOL.md's tables are generated from the wire table
-# (tools/wire_gen); the check fails when a committed file differs.
+# (tools/mrm_wire_gen); the check fails when a committed file differs.
 add_test(NAME protocol.wire_generated
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wire_generated_test.sh $<TARGET_FILE:mrm-wire-gen>
                  ${PROJECT_SOURCE_DIR})

@@ -8,10 +8,10 @@
 #include <map>
 #include <string>
 
+#include "dbc/dbc.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/quantize.h"
 #include "firmware/protocol/wire_format.h"
-#include "tools/dbc/dbc.h"
 
 namespace mrm {
 namespace {

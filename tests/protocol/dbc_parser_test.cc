@@ -1,6 +1,6 @@
 // The DBC parser on small inline databases: syntax, errors with line numbers,
 // Intel/Motorola, signed/unsigned, multiplexing.
-#include "tools/dbc/dbc.h"
+#include "dbc/dbc.h"
 
 #include <gtest/gtest.h>
 

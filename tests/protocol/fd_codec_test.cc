@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "dbc/dbc.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
-#include "tools/dbc/dbc.h"
 
 namespace mrm {
 namespace {

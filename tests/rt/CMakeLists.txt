@@ -6,7 +6,7 @@ include(GoogleTest)
 
 function(mrm_rt_test target source)
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE mrm_runtime mrm_hal mrm_sim mrm_config
+  target_link_libraries(${target} PRIVATE mrm_runtime mrm_hal mrm_sim_bus mrm_bench_config
                         mrm_test_alloc_interposer GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

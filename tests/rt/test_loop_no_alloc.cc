@@ -26,6 +26,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_config/config_loader.h"
 #include "firmware/module/joint_module.h"
 #include "hal/monotonic_clock.h"
 #include "runtime/realtime_loop.h"
@@ -35,9 +36,8 @@
 #include "tests/support/alloc_interposer.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
-#include "tools/common/config_loader.h"
 
-namespace mrm::joint {
+namespace mrm::runtime {
 namespace {
 
 struct Counts {
@@ -231,4 +231,4 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
 }
 
 }  // namespace
-}  // namespace mrm::joint
+}  // namespace mrm::runtime

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_config/config_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
@@ -31,7 +32,6 @@
 #include "tests/support/alloc_interposer.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
-#include "tools/common/config_loader.h"
 
 namespace mrm::sim {
 namespace {
@@ -107,7 +107,7 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
   EXPECT_TRUE(csv.open(path, n, &error)) << error;
 
   MonotonicClock clock;
-  auto link = std::make_unique<joint::SpscCanLink>(&clock);
+  auto link = std::make_unique<runtime::SpscCanLink>(&clock);
   std::atomic<bool> stop{false}, failed{false};
   Outcome out;
   std::thread other(RunMasterAndJoints, link->b(), &bench, &sit, n, &failed, repeat_at, skip_at);

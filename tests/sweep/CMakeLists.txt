@@ -4,7 +4,7 @@ set(_lab $<TARGET_FILE:mrm-lab>)
 if(Python3_Interpreter_FOUND)
   # The committed bench files are what family.yaml generates (and no stale ones).
   add_test(NAME family.generated
-           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/family/gen_family.py
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/gen_family.py
                    --family ${PROJECT_SOURCE_DIR}/config/family/family.yaml --check)
   # The generator refuses an infeasible member and a bad key, naming them.
   add_test(NAME family.generator_refuses

@@ -11,7 +11,7 @@ cp "$src/config/bench_2joint.yaml" "$src/config/conditions.yaml" "$src/config/si
 desc="$src/config/family/family.yaml"
 fail=0
 expect() {  # expect NAME PATTERN: run on $tmp/config/family/family.yaml, want exit 2 and PATTERN
-  out=$("$py" "$src/tools/family/gen_family.py" --family "$tmp/config/family/family.yaml" \
+  out=$("$py" "$src/tools/gen_family.py" --family "$tmp/config/family/family.yaml" \
         --out "$tmp/out" 2>&1)
   rc=$?
   if [[ $rc -ne 2 ]] || ! grep -q -- "$2" <<<"$out"; then

@@ -4,6 +4,6 @@
 # ThreadSanitizer, where a missing acquire/release shows up as a data race.
 include(GoogleTest)
 add_executable(threads_tests threads_test.cc)
-target_link_libraries(threads_tests PRIVATE mrm_runtime mrm_sim GTest::gtest_main)
+target_link_libraries(threads_tests PRIVATE mrm_runtime mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(threads_tests TEST_PREFIX "threads." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120)

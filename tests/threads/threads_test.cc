@@ -67,13 +67,13 @@ TEST(SpscRing, EveryItemArrivesOnceInOrderAcrossThreads) {
 TEST(TelemetryLogger, WritesEveryPushedSampleOrCountsItDropped) {
   const std::string path = mrm::test::TempPath("threads_telemetry", ".csv");
   std::remove(path.c_str());
-  joint::TelemetryLogger logger;
+  runtime::TelemetryLogger logger;
   std::string error;
   ASSERT_TRUE(logger.start(path, &error)) << error;
   constexpr uint32_t kSamples = 100000;  // > the ring's 16384: it fills and drops
   std::thread loop([&] {
     for (uint32_t k = 0; k < kSamples; ++k) {
-      joint::TelemetrySample s{};
+      runtime::TelemetrySample s{};
       s.cycle = k;
       s.t = 1e-3 * k;
       s.loop_cycle = k;

@@ -26,7 +26,7 @@ set_tests_properties(trace.record_readers trace.joint_replay PROPERTIES
 # Parse + decode and analyze rates (>= 1 M frames/s wanted). Not a ctest:
 #   ./build/bench_trace
 add_executable(bench_trace bench_trace.cc)
-target_link_libraries(bench_trace PRIVATE mrm_trace mrm_config benchmark::benchmark)
+target_link_libraries(bench_trace PRIVATE mrm_trace mrm_bench_config benchmark::benchmark)
 target_compile_definitions(bench_trace PRIVATE
   MRM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/bench_2joint.yaml"
   MRM_DEFAULT_DBC="${PROJECT_SOURCE_DIR}/config/mrm.dbc")
@@ -38,9 +38,9 @@ target_link_libraries(inject_plan_tests PRIVATE mrm_trace GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(inject_plan_tests TEST_PREFIX "trace." DISCOVERY_TIMEOUT 30)
 
-# The bus planning of `mrm-trace busload --config` (tools/mrm_trace/busload.h).
+# The bus planning of `mrm-trace busload --config` (trace/busload.h).
 add_executable(busload_plan_test busload_plan_test.cc)
-target_link_libraries(busload_plan_test PRIVATE mrm_trace mrm_config GTest::gtest_main)
+target_link_libraries(busload_plan_test PRIVATE mrm_trace mrm_bench_config GTest::gtest_main)
 target_compile_definitions(busload_plan_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(busload_plan_test TEST_PREFIX "trace." DISCOVERY_TIMEOUT 30)
 add_test(NAME trace.fd_trace

@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <string>
 
-#include "tools/common/config_loader.h"
-#include "tools/mrm_trace/analyze.h"
-#include "tools/mrm_trace/frame_decoder.h"
-#include "tools/mrm_trace/synth.h"
-#include "tools/mrm_trace/trace_input.h"
+#include "bench_config/config_loader.h"
+#include "trace/analyze.h"
+#include "trace/frame_decoder.h"
+#include "trace/synth.h"
+#include "trace/trace_input.h"
 
 namespace {
 

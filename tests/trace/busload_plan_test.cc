@@ -1,12 +1,12 @@
-// mrm-trace busload's planning (tools/mrm_trace/busload.h): the FD frame
+// mrm-trace busload's planning (trace/busload.h): the FD frame
 // times worked out by hand from the bit counts, a bench's buses against its
 // load limit, and the minimum a joint-cycle's FD frames are compared with.
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "tools/common/config_loader.h"
-#include "tools/mrm_trace/busload.h"
+#include "bench_config/config_loader.h"
+#include "trace/busload.h"
 
 namespace mrm::trace {
 namespace {

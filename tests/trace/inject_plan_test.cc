@@ -1,6 +1,6 @@
-// mrm-trace inject's plan (tools/mrm_trace/inject_plan.h): what it accepts,
+// mrm-trace inject's plan (trace/inject_plan.h): what it accepts,
 // what it refuses and where, and the frames it derives.
-#include "tools/mrm_trace/inject_plan.h"
+#include "trace/inject_plan.h"
 
 #include <gtest/gtest.h>
 

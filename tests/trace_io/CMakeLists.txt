@@ -1,4 +1,4 @@
-# Unit tests of tools/trace_io (mrm_candump): no CAN needed.
+# Unit tests of candump (mrm_candump): no CAN needed.
 include(GoogleTest)
 add_executable(candump_tests candump_test.cc)
 target_link_libraries(candump_tests PRIVATE mrm_candump GTest::gtest_main)

@@ -1,6 +1,6 @@
 // mrm_candump against the syntax can-utils writes (lib.c sprint_canframe,
 // candump.c log mode) and the malformed lines a truncated or hand-edited log has.
-#include "tools/trace_io/candump.h"
+#include "candump/candump.h"
 
 #include "tests/support/temp_path.h"
 

@@ -26,6 +26,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/config_search.h"
+#include "bench_config/config_loader.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
@@ -34,8 +36,6 @@
 #include "runtime/realtime_loop.h"
 #include "runtime/telemetry.h"
 #include "sim_bus/lockstep_runner.h"
-#include "tools/common/config_loader.h"
-#include "tools/common/config_search.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -43,7 +43,7 @@ std::atomic<bool> g_stop{false};
 // SIGINT/SIGTERM stop the loop, SIGUSR1 prints the loop's statistics (a
 // snapshot through the loop's lock-free ring), SIGUSR2 ends this thread.
 // Overruns are reported at most once a second (ros2_control style).
-void signal_thread(const sigset_t* set, mrm::joint::RealtimeLoop* loop, int joint) {
+void signal_thread(const sigset_t* set, mrm::runtime::RealtimeLoop* loop, int joint) {
   uint64_t reported_overruns = 0;
   char who[32];
   std::snprintf(who, sizeof who, "mrm-joint %d", joint);
@@ -57,7 +57,7 @@ void signal_thread(const sigset_t* set, mrm::joint::RealtimeLoop* loop, int join
         std::fprintf(stderr, "%s: SIGUSR1: timing statistics exist in --realtime mode only\n", who);
       } else {
         loop->request_snapshot();
-        mrm::joint::LoopStats snap;
+        mrm::runtime::LoopStats snap;
         bool got = false;
         for (int i = 0; i < 200 && !(got = loop->take_snapshot(&snap)); ++i) {
           std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -79,13 +79,13 @@ void signal_thread(const sigset_t* set, mrm::joint::RealtimeLoop* loop, int join
   }
 }
 
-nlohmann::json stage_json(const mrm::joint::StageStats& s) {
+nlohmann::json stage_json(const mrm::runtime::StageStats& s) {
   return {{"min_us", s.n ? s.min_ns / 1e3 : 0.0},
           {"mean_us", s.mean_ns() / 1e3},
           {"max_us", s.max_ns / 1e3}};
 }
 
-nlohmann::json timing_json(const mrm::joint::LoopStats& s, int64_t period_ns) {
+nlohmann::json timing_json(const mrm::runtime::LoopStats& s, int64_t period_ns) {
   return {{"period_us", period_ns / 1e3},
           {"cycles", s.cycles},
           {"overruns", s.overruns},
@@ -131,7 +131,7 @@ void print_counters(const mrm::module::JointModule& m, const mrm::CanCounters& p
 }
 
 bool write_stats(const std::string& path, const mrm::module::JointModule& m,
-                 const mrm::CanCounters& p, const mrm::joint::RealtimeLoop* loop) {
+                 const mrm::CanCounters& p, const mrm::runtime::RealtimeLoop* loop) {
   const mrm::module::ModuleCounters& c = m.counters();
   nlohmann::json j = {{"joint", m.node()},
                       {"drive_state", mrm::to_string(m.drive_state())},
@@ -251,19 +251,19 @@ int main(int argc, char** argv) {
   for (int sig : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaddset(&sigs, sig);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
-  mrm::joint::TelemetryLogger telemetry;
+  mrm::runtime::TelemetryLogger telemetry;
   if (!log_path.empty() && !telemetry.start(log_path, &error)) {
     std::fprintf(stderr, "mrm-joint: --log: %s\n", error.c_str());
     return 2;
   }
-  mrm::joint::TelemetryLogger* telemetry_ptr = log_path.empty() ? nullptr : &telemetry;
+  mrm::runtime::TelemetryLogger* telemetry_ptr = log_path.empty() ? nullptr : &telemetry;
   mrm::MonotonicClock clock;
-  std::unique_ptr<mrm::joint::RealtimeLoop> loop;
+  std::unique_ptr<mrm::runtime::RealtimeLoop> loop;
   if (realtime) {
-    mrm::joint::RealtimeLoopOptions ro;
+    mrm::runtime::RealtimeLoopOptions ro;
     ro.period_ns = static_cast<int64_t>(std::llround(cfg.control.period_s * 1e9));
     ro.sync_timeout_ns = static_cast<int64_t>(std::llround(bench.safety.sync_timeout_s * 1e9));
-    loop = std::make_unique<mrm::joint::RealtimeLoop>(port.get(), &clock, ro, telemetry_ptr);
+    loop = std::make_unique<mrm::runtime::RealtimeLoop>(port.get(), &clock, ro, telemetry_ptr);
   }
   std::thread signals(signal_thread, &sigs, loop.get(), joint);
   auto finish_threads = [&] {
@@ -309,7 +309,8 @@ int main(int argc, char** argv) {
   if (loop) {
     loop->hrt_run(&module, &g_stop);
   } else {
-    mrm::joint::hrt_run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr, &g_stop);
+    mrm::runtime::hrt_run_lockstep(&module, port.get(), &clock, bench.safety, telemetry_ptr,
+                                   &g_stop);
   }
   // Leaving: the amplifier hears "torque off" now, not after its watchdog.
   module.disable_amplifier();

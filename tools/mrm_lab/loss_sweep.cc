@@ -7,9 +7,9 @@
 #include <sstream>
 #include <vector>
 
+#include "arm_config/config_search.h"
+#include "bench_config/config_loader.h"
 #include "sim_bus/lockstep_runner.h"
-#include "tools/common/config_loader.h"
-#include "tools/common/config_search.h"
 
 namespace mrm::lab {
 

@@ -1,7 +1,7 @@
 // mrm-lab: runs the emotional-pHRI situations with the joint controllers.
 //   mrm-lab run --situation all --controller all --out results/
 //   mrm-lab params            (the controller parameter table, with units)
-//   mrm-lab sweep --family config/family --check   (many benches; tools/mrm_lab/sweep.h)
+//   mrm-lab sweep --family config/family --check   (many benches; sweep/sweep.h)
 //   mrm-lab loss --rate 0.01 --seeds 50   (random frame loss in-process; loss_sweep.h)
 #include <unistd.h>
 
@@ -14,14 +14,14 @@
 #include <string>
 #include <vector>
 
-#include "tools/common/config_loader.h"
-#include "tools/common/config_search.h"
-#include "tools/mrm_lab/bus_check.h"
-#include "tools/mrm_lab/bus_run.h"
+#include "arm_config/config_search.h"
+#include "bench_config/config_loader.h"
+#include "lab/bus_check.h"
+#include "lab/bus_run.h"
+#include "lab/selection.h"
+#include "sim_bus/metrics_report.h"
+#include "sweep/sweep.h"
 #include "tools/mrm_lab/loss_sweep.h"
-#include "tools/mrm_lab/metrics_report.h"
-#include "tools/mrm_lab/selection.h"
-#include "tools/mrm_lab/sweep.h"
 
 namespace {
 

@@ -25,16 +25,16 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/config_search.h"
+#include "arm_ports/arm_ports.h"
+#include "bench_config/config_loader.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
-#include "tools/common/arm_ports.h"
-#include "tools/common/config_loader.h"
-#include "tools/common/config_search.h"
-#include "tools/mrm_master/bus_master.h"
-#include "tools/mrm_master/master_loops.h"
-#include "tools/mrm_master/status_view.h"
+#include "master/bus_master.h"
+#include "master/master_loops.h"
+#include "master/status_view.h"
 
 namespace {
 
@@ -90,7 +90,7 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
                  const LoopOptions& lo, bool realtime, const char* end) {
   nlohmann::json nodes = nlohmann::json::object();
   for (int id = 1; id <= m.options().nodes; ++id) nodes[std::to_string(id)] = node_json(m.node(id));
-  const mrm::joint::LoopStats& l = s.loop;
+  const mrm::runtime::LoopStats& l = s.loop;
   nlohmann::json j = {{"mode", realtime ? "realtime" : "lockstep"},
                       {"end", end},
                       {"phase", to_string(m.phase())},
@@ -288,7 +288,7 @@ int cmd_run(const RunArgs& a) {
                end_name, (unsigned long long)stats.syncs,
                (unsigned long long)stats.sync_tx_failures,
                (unsigned long long)stats.lockstep_timeouts, (unsigned long long)stats.frames);
-  if (a.realtime) mrm::joint::print_loop_stats(stats.loop, lo.period_ns, "mrm-master", stderr);
+  if (a.realtime) mrm::runtime::print_loop_stats(stats.loop, lo.period_ns, "mrm-master", stderr);
   if (!a.stats.empty() && !write_stats(a.stats, master, stats, lo, a.realtime, end_name)) {
     std::fprintf(stderr, "mrm-master: cannot write %s\n", a.stats.c_str());
     if (rc == 0) rc = 1;

@@ -16,18 +16,18 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/config_search.h"
+#include "arm_ports/arm_ports.h"
+#include "bench_config/config_loader.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
 #include "hal/socketcan_port.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
+#include "sim_bus/metrics_report.h"
 #include "sim_bus/modules_only.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
-#include "tools/common/arm_ports.h"
-#include "tools/common/config_loader.h"
-#include "tools/common/config_search.h"
-#include "tools/mrm_lab/metrics_report.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
                         {"rx_overflow", pc.rx_overflow},
                         {"bus_off", pc.bus_off},
                         // Several buses: SYNC / NMT copies that differed between them, or
-                        // that one bus ran too far ahead to hold (hal/multi_can_port.h).
+                        // that one bus ran too far ahead to hold (arm_ports/multi_can_port.h).
                         {"sync_mismatches", arm.multi ? arm.multi->broadcast_mismatches() : 0},
                         {"sync_overflows", arm.multi ? arm.multi->broadcast_overflows() : 0},
                         {"wall_s", r.wall_s}};

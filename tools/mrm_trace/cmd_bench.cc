@@ -6,12 +6,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tools/common/config_loader.h"
-#include "tools/mrm_trace/analyze.h"
+#include "bench_config/config_loader.h"
 #include "tools/mrm_trace/commands.h"
-#include "tools/mrm_trace/resim.h"
-#include "tools/mrm_trace/synth.h"
-#include "tools/mrm_trace/trace_input.h"
+#include "trace/analyze.h"
+#include "trace/resim.h"
+#include "trace/synth.h"
+#include "trace/trace_input.h"
 
 namespace mrm::trace {
 

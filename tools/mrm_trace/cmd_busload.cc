@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <vector>
 
+#include "bench_config/config_loader.h"
 #include "firmware/protocol/codec.h"
-#include "tools/common/config_loader.h"
-#include "tools/mrm_trace/busload.h"
 #include "tools/mrm_trace/commands.h"
-#include "tools/mrm_trace/trace_input.h"
+#include "trace/busload.h"
+#include "trace/trace_input.h"
 
 namespace mrm::trace {
 

@@ -15,7 +15,7 @@
 
 #include "hal/socketcan_port.h"
 #include "tools/mrm_trace/commands.h"
-#include "tools/mrm_trace/trace_input.h"
+#include "trace/trace_input.h"
 
 namespace mrm::trace {
 

@@ -4,8 +4,8 @@
 #include <map>
 
 #include "tools/mrm_trace/commands.h"
-#include "tools/mrm_trace/frame_decoder.h"
-#include "tools/mrm_trace/trace_input.h"
+#include "trace/frame_decoder.h"
+#include "trace/trace_input.h"
 
 namespace mrm::trace {
 

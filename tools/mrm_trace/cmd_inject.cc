@@ -1,5 +1,5 @@
 // mrm-trace inject: send a plan's frames on a CAN interface at given SYNC
-// counters (tools/mrm_trace/inject_plan.h), for fault tests that must land at
+// counters (trace/inject_plan.h), for fault tests that must land at
 // the same cycles on any host.
 #include <algorithm>
 #include <atomic>
@@ -11,13 +11,13 @@
 #include <map>
 #include <thread>
 
+#include "candump/candump.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/socketcan_port.h"
 #include "tools/mrm_trace/commands.h"
-#include "tools/mrm_trace/inject_plan.h"
-#include "tools/mrm_trace/trace_input.h"
-#include "tools/trace_io/candump.h"
+#include "trace/inject_plan.h"
+#include "trace/trace_input.h"
 
 namespace mrm::trace {
 

@@ -6,7 +6,7 @@
 //   mrm-trace busload --joints 3 --rate 1000
 #include <CLI/CLI.hpp>
 
-#include "tools/common/config_search.h"
+#include "arm_config/config_search.h"
 #include "tools/mrm_trace/commands.h"
 
 namespace {
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       "Send frames at given SYNC counters (a plan file: `SYNC NAME FRAME` per line, FRAME a "
       "literal id#data, replay:ID or badcrc:ID for the last frame seen on ID): fault "
       "injection at the same cycles on any host. Exit 0 when every line was sent.");
-  inject->add_option("plan", inj.plan, "plan file (tools/mrm_trace/inject_plan.h)")
+  inject->add_option("plan", inj.plan, "plan file (trace/inject_plan.h)")
       ->required()
       ->check(CLI::ExistingFile);
   inject->add_option("--can", inj.iface, "CAN interface (vcan0, can0)")->required();

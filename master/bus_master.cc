@@ -1,0 +1,230 @@
+#include "master/bus_master.h"
+
+#include <cstring>
+#include <initializer_list>
+
+namespace mrm::master {
+
+const char* to_string(Policy p) noexcept {
+  switch (p) {
+    case Policy::kPreopAll:
+      return "preop-all";
+    case Policy::kStopAll:
+      return "stop-all";
+    case Policy::kIgnore:
+      return "ignore";
+  }
+  return "unknown";
+}
+
+bool parse_policy(const char* s, Policy* out) noexcept {
+  for (Policy p : {Policy::kPreopAll, Policy::kStopAll, Policy::kIgnore}) {
+    if (std::strcmp(s, to_string(p)) == 0) {
+      *out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* to_string(Phase p) noexcept {
+  switch (p) {
+    case Phase::kWaitBoot:
+      return "wait-boot";
+    case Phase::kStarting:
+      return "starting";
+    case Phase::kRunning:
+      return "running";
+    case Phase::kHalted:
+      return "halted";
+  }
+  return "unknown";
+}
+
+BusMaster::BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept
+    : opt_(options), port_(port), events_(events) {}
+
+void BusMaster::event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a, uint16_t code,
+                      uint32_t detail) noexcept {
+  if (!events_) return;
+  MasterEvent e{k, node, a, code, detail, cycle_, now};
+  events_->hrt_push(e);  // full: dropped and counted by the ring, never waited for
+}
+
+void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
+  if (!port_) return;
+  CanFrame f;
+  if (!written(encode_nmt(NmtMsg{c, node}, &f, opt_.format))) return;
+  // A full queue is retried a few times: an NMT command must not get lost.
+  for (int i = 0; i < 100; ++i) {
+    const CanTxResult r = port_->hrt_send(f);
+    if (r == CanTxResult::kOk) return;
+    if (r == CanTxResult::kError) break;
+  }
+  ++nmt_tx_failures_;
+}
+
+void BusMaster::send_nmt_all(NmtCommand c) noexcept { send_nmt(c, 0); }
+
+void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
+  if (!is_bus_frame(f, opt_.format)) return;
+  const FrameKind k = classify(f.id);
+  if (k.node < 1 || k.node > kMaxNodes) return;  // NMT, SYNC, unknown ids
+  NodeState& n = nodes_[k.node - 1];
+  switch (k.type) {
+    case MessageType::kHeartbeat: {
+      HeartbeatMsg m;
+      if (decode_heartbeat(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
+        ++n.bad_frames;
+        return;
+      }
+      const bool first = !n.heartbeat;
+      ++n.heartbeats;
+      n.heartbeat = true;
+      const NmtState before = n.nmt;
+      n.nmt = m.state;
+      if (m.state == NmtState::kBootUp) n.answered = false;
+      if (first && configured(k.node)) event(MasterEvent::kBooted, k.node, now, uint8_t(m.state));
+      if (!configured(k.node)) break;
+      if (m.state == NmtState::kOperational && before != NmtState::kOperational)
+        event(MasterEvent::kOperational, k.node, now);
+      // A node that boots while the arm is started lost its state (a crash
+      // and restart, a power cycle): it is lost to the arm.
+      if (m.state == NmtState::kBootUp && !first &&
+          (phase_ == Phase::kStarting || phase_ == Phase::kRunning)) {
+        event(MasterEvent::kRebooted, k.node, now);
+        halt(MasterEvent::kRebooted, opt_.on_lost, k.node, now);
+      }
+      break;
+    }
+    case MessageType::kCommand: {
+      CommandMsg m;
+      if (decode_command(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
+        ++n.bad_frames;
+        return;
+      }
+      ++n.commands;
+      n.answered = true;
+      n.command_cycle = m.cycle;
+      if (m.cycle == cycle_byte(cycle_)) n.command_open = true;
+      break;
+    }
+    case MessageType::kStatus: {
+      StatusMsg m;
+      if (decode_status(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
+        ++n.bad_frames;
+        return;
+      }
+      n.have_status = true;
+      if (m.page == StatusPage::kDrive) n.drive = m.drive;
+      if (m.page == StatusPage::kTiming) n.timing = m.timing;
+      break;
+    }
+    case MessageType::kEmcy: {
+      EmcyMsg m;
+      if (decode_emcy(f, k.node, &m, opt_.format) != DecodeResult::kOk) {
+        ++n.bad_frames;
+        return;
+      }
+      ++n.emcys;
+      n.have_emcy = true;
+      n.last_emcy = m;
+      if (!configured(k.node)) break;
+      event(MasterEvent::kEmcy, k.node, now, uint8_t(m.fault), m.error_code, m.detail);
+      // An EMCY 0x0000 is the "error reset" after a reset-node: no fault.
+      if (m.fault != FaultCode::kNone) halt(MasterEvent::kEmcy, opt_.on_fault, k.node, now);
+      break;
+    }
+    default:
+      return;  // SENSOR frames are the modules'
+  }
+  n.seen = true;
+  n.last_frame_ns = now;
+  if (n.lost && configured(k.node)) n.lost = false;  // back: the status shows it, the halt stays
+}
+
+void BusMaster::halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept {
+  if (phase_ == Phase::kHalted) return;  // first cause stays
+  if (p == Policy::kIgnore) {
+    event(MasterEvent::kPolicy, node, now, uint8_t(p));
+    return;
+  }
+  if (p == Policy::kPreopAll) send_nmt_all(NmtCommand::kEnterPreOperational);
+  if (p == Policy::kStopAll) send_nmt_all(NmtCommand::kStop);
+  phase_ = Phase::kHalted;
+  halt_node_ = node;
+  halt_reason_ = why;
+  event(MasterEvent::kPolicy, node, now, uint8_t(p));
+}
+
+void BusMaster::open_cycle(uint32_t cycle) noexcept {
+  cycle_ = cycle;
+  for (int i = 0; i < opt_.nodes; ++i) nodes_[i].command_open = false;
+}
+
+bool BusMaster::all_commands() const noexcept {
+  for (int i = 0; i < opt_.nodes; ++i) {
+    if (!nodes_[i].lost && !nodes_[i].command_open) return false;
+  }
+  return true;
+}
+
+bool BusMaster::all_booted() const noexcept {
+  for (int i = 0; i < opt_.nodes; ++i) {
+    if (!nodes_[i].heartbeat) return false;
+  }
+  return true;
+}
+
+void BusMaster::poll(int64_t now, bool bus_quiet) noexcept {
+  if (phase_ == Phase::kWaitBoot && all_booted()) {
+    phase_ = Phase::kStarting;
+    next_start_ = 0;
+  }
+  if (phase_ == Phase::kStarting) {
+    // In order: one node at a time, the next once this one is operational.
+    while (next_start_ < opt_.nodes) {
+      NodeState& n = nodes_[next_start_];
+      const uint8_t id = static_cast<uint8_t>(next_start_ + 1);
+      if (n.nmt == NmtState::kOperational) {
+        ++next_start_;
+        continue;
+      }
+      if (!n.start_sent) {
+        if (!n.answered) break;  // its first sample first: the law starts from it
+        send_nmt(NmtCommand::kStart, id);
+        n.start_sent = true;
+        start_sent_ns_ = now;
+        event(MasterEvent::kStartSent, id, now);
+        break;
+      }
+      if (bus_quiet && now - start_sent_ns_ > opt_.start_timeout_ns) {
+        event(MasterEvent::kStartTimeout, id, now);
+        halt(MasterEvent::kStartTimeout, opt_.on_fault, id, now);
+      }
+      break;
+    }
+    if (phase_ == Phase::kStarting && next_start_ >= opt_.nodes) {
+      phase_ = Phase::kRunning;
+      event(MasterEvent::kArmOperational, 0, now);
+    }
+  }
+  if (!bus_quiet || phase_ == Phase::kWaitBoot) return;
+  for (int i = 0; i < opt_.nodes; ++i) {
+    NodeState& n = nodes_[i];
+    // A node that has answered the open cycle waits for the master's next
+    // SYNC: in lock-step, while the master waits for another node's COMMAND,
+    // its silence is the master's doing, not a loss (blaming it raced the
+    // really silent node for the policy's cause).
+    if (!n.seen || n.lost || n.command_open || now - n.last_frame_ns <= opt_.node_timeout_ns) {
+      continue;
+    }
+    n.lost = true;
+    const uint8_t id = static_cast<uint8_t>(i + 1);
+    event(MasterEvent::kLost, id, now, 0, 0,
+          static_cast<uint32_t>((now - n.last_frame_ns) / 1'000'000));
+    halt(MasterEvent::kLost, opt_.on_lost, id, now);
+  }
+}
+
+}  // namespace mrm::master

@@ -1,6 +1,0 @@
-# mrm-loop-latency (wrapper: tools/loop-latency): the real-time loop's wake-up
-# latency next to cyclictest's (rt-tests), same run.
-add_executable(mrm-loop-latency main.cc cyclictest_histogram.cc master_round.cc)
-target_link_libraries(mrm-loop-latency PRIVATE mrm_master mrm_runtime mrm_hal mrm_sim mrm_config
-                      CLI11::CLI11 Threads::Threads)
-set_target_properties(mrm-loop-latency PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
