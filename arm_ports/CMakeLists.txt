@@ -2,4 +2,4 @@
 # sockets routed by the bench's bus plan.
 add_library(mrm_arm_ports STATIC arm_ports.cc multi_can_port.cc)
 target_include_directories(mrm_arm_ports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_arm_ports PUBLIC mrm_hal mrm_sim_bus)
+target_link_libraries(mrm_arm_ports PUBLIC mrm_hal mrm_arm_config)

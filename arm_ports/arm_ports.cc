@@ -4,15 +4,15 @@
 
 namespace mrm::config {
 
-bool open_arm_ports(const sim::BenchConfig& bench, const std::string& can, SocketCanOptions options,
+bool open_arm_ports(const arm::ArmConfig& bench, const std::string& can, SocketCanOptions options,
                     ArmPorts* out, std::string* error) {
   *out = ArmPorts{};
   std::vector<std::string> names;
   std::stringstream ss(can);
   for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
-  const std::vector<sim::BusSegment>& buses = bench.bus.buses;
+  const std::vector<arm::BusSegment>& buses = bench.bus.buses;
   if (names.empty()) {
-    for (const sim::BusSegment& b : buses) names.push_back(b.interface);
+    for (const arm::BusSegment& b : buses) names.push_back(b.interface);
     if (names.empty()) {
       *error = "no CAN interface: give --can (the bench names none in bus.buses)";
       return false;

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "arm_config/arm_config.h"
 #include "arm_ports/multi_can_port.h"
 #include "hal/socketcan_port.h"
-#include "sim_bus/bench_config.h"
 
 namespace mrm::config {
 
@@ -24,7 +24,7 @@ struct ArmPorts {
 // `can` is the command line's "vcan0" or "vcan0,vcan1" (one interface per bus,
 // in the bench's order; "" = the bench's own interfaces). Opens them with
 // `options` (fd_frames follows the bench's bus.format); false with *error.
-bool open_arm_ports(const sim::BenchConfig& bench, const std::string& can, SocketCanOptions options,
+bool open_arm_ports(const arm::ArmConfig& bench, const std::string& can, SocketCanOptions options,
                     ArmPorts* out, std::string* error);
 
 }  // namespace mrm::config

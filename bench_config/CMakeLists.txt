@@ -1,4 +1,6 @@
-# mrm_bench_config: a bench file (config/*.yaml) loaded and validated (yaml-cpp).
-add_library(mrm_bench_config STATIC config_loader.cc)
+# mrm_bench_config: a bench file (config/*.yaml) loaded and validated: the
+# arm's part by arm_config, the simulated plant and contacts here, and the
+# gains against the module family's margins (loop_analysis).
+add_library(mrm_bench_config STATIC bench_loader.cc family_check.cc params_markdown.cc)
 target_include_directories(mrm_bench_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_bench_config PUBLIC mrm_arm_config mrm_sim_bus mrm_loop_analysis yaml-cpp)
+target_link_libraries(mrm_bench_config PUBLIC mrm_arm_config mrm_sim_bus mrm_loop_analysis)

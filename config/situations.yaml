@@ -9,8 +9,6 @@ situations:
     duration_s: 120
     seed: 11
     disturbance_bound_nm: 0.3
-    trajectory_amplitude_rad: 0.5
-    trajectory_period_s: 40
     trajectories:
       - [{amplitude_rad: 0.3, omega_rad_s: pi/20}, {amplitude_rad: pi/18, omega_rad_s: pi/10}]
       - [{amplitude_rad: 0.2, omega_rad_s: pi/10}, {amplitude_rad: pi/9, omega_rad_s: pi/20}]
@@ -23,8 +21,6 @@ situations:
     duration_s: 120
     seed: 22
     disturbance_bound_nm: 2.2
-    trajectory_amplitude_rad: 0.3
-    trajectory_period_s: 60
     trajectories:
       - [{amplitude_rad: -0.1, omega_rad_s: pi/15}, {amplitude_rad: -pi/12, omega_rad_s: pi/30}]
       - [{amplitude_rad: -0.2, omega_rad_s: pi/10}, {amplitude_rad: -pi/6, omega_rad_s: pi/20}]
@@ -37,8 +33,6 @@ situations:
     duration_s: 120
     seed: 33
     disturbance_bound_nm: 1.3
-    trajectory_amplitude_rad: 1.2
-    trajectory_period_s: 55
     trajectories:
       - [{amplitude_rad: 0.4, omega_rad_s: pi/25}, {amplitude_rad: pi/8, omega_rad_s: pi/15}]
       - [{amplitude_rad: 0.8, omega_rad_s: pi/20}, {amplitude_rad: -pi/10, omega_rad_s: pi/30}]

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::lab {

@@ -1,7 +1,6 @@
 # The simulated bench: plant, sensors, human-contact disturbances, metrics and
 # the in-process lock-step runner. Stands in for the QPIDe board and amplifier.
 add_library(mrm_sim_bus STATIC
-  bench_config.cc
   chain_dynamics.cc
   csv_writer.cc
   disturbance.cc
@@ -15,4 +14,4 @@ add_library(mrm_sim_bus STATIC
   simulated_modules.cc
 )
 target_include_directories(mrm_sim_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_sim_bus PUBLIC mrm_control mrm_module mrm_protocol Eigen3::Eigen)
+target_link_libraries(mrm_sim_bus PUBLIC mrm_arm_config mrm_control mrm_module mrm_protocol Eigen3::Eigen)

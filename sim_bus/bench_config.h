@@ -1,6 +1,7 @@
-// A whole bench as loaded from config/: the plant, each joint's controller
-// parameters per control condition (Table 1), and the situations (Table 2).
-// Plain data; bench_config/config_loader fills and validates it.
+// A whole bench as loaded from config/: the arm (arm_config.h: bus, joints,
+// controllers, safety, the situations' tasks) plus what only a simulation
+// has: the plant, its sensors, the simulated amplifier, and each situation's
+// human contacts (Table 2). Plain data; bench_config/ fills and validates it.
 #pragma once
 
 #include <cstdint>
@@ -8,68 +9,38 @@
 #include <string>
 #include <vector>
 
-#include "firmware/control/joint_params.h"
-#include "firmware/control/trajectory.h"
-#include "firmware/module/safety_params.h"
-#include "firmware/protocol/wire_table.h"
+#include "arm_config/arm_config.h"
 #include "sim_bus/disturbance.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::sim {
 
-struct Situation {
-  std::string name;       // delighting | sadness | fusion | ...
-  std::string condition;  // key into BenchConfig::control (Table 1 row)
-  double duration_s = 120.0;
-  uint64_t seed = 1;
-  // Desired trajectory per joint of the paper's 2-joint bench; a bench joint
-  // picks one with trajectory_of_joint and scales it.
-  std::vector<std::vector<control::SineTerm>> trajectories;
+using arm::BusPlan;
+using arm::BusSegment;
+using arm::joint_module_config;
+using arm::joint_trajectory;
+using arm::Situation;
+using JointBench = arm::ArmJoint;
+
+// The human contacts of one situation, at Table 2's bounds.
+struct Contacts {
   std::vector<HandshakeSpec> handshakes;
   std::vector<PulseTrainSpec> pulses;
 };
 
-struct JointBench {
-  int trajectory_of_joint = 1;  // 1-based index into Situation::trajectories
-  double trajectory_scale = 1.0;
-};
-
-// One CAN interface of the arm and the joints on it (1-based joint numbers).
-struct BusSegment {
-  std::string interface;  // can0, vcan1, ...
-  std::vector<int> joints;
-};
-
-// The bench's bus (bench file `bus:`, optional: without it one classic bus at
-// 1 Mbit/s carries every joint). The format is declared here once; every
-// program of the bench (mrm-sim, mrm-joint, mrm-master, the in-process runner,
-// mrm-trace) takes it from here.
-struct BusPlan {
-  wire::BusFormat format = wire::BusFormat::kClassic;
-  double bitrate_bps = 1e6;       // nominal (classic, FD arbitration phase)
-  double data_bitrate_bps = 5e6;  // FD data phase (BRS)
-  double load_limit = 0.7;        // mrm-trace busload / mrm-lab --bus: the design margin
-  std::vector<BusSegment> buses;  // empty: one bus, the command line's, every joint on it
-};
-
-struct BenchConfig {
-  std::string name;
-  std::string source;  // file it came from
+struct BenchConfig : arm::ArmConfig {
   PlantParams plant;
-  std::vector<JointBench> joints;
-  // condition name -> per-joint controller parameters
-  std::map<std::string, std::vector<control::JointControlParams>> control;
-  std::map<std::string, Situation> situations;
-  double period_s = 1e-3;
-  module::SafetyParams safety;             // every joint module's supervision
-  uint32_t amplifier_watchdog_cycles = 5;  // simulated amplifier: no command -> zero torque
-  double lockstep_timeout_s = 0.5;         // mrm-sim: wait this long for a cycle's commands
-  BusPlan bus;
+  uint32_t amplifier_watchdog_cycles = 5;    // simulated amplifier: no command -> zero torque
+  std::map<std::string, Contacts> contacts;  // by situation name
+
+  // A situation without an entry (a bench built in code) has no contacts.
+  const Contacts& contacts_of(const Situation& sit) const {
+    static const Contacts kNone;
+    const auto it = contacts.find(sit.name);
+    return it == contacts.end() ? kNone : it->second;
+  }
 };
 
-// Joint i's (0-based) desired trajectory in a situation: the situation's
-// trajectory_of_joint, scaled. The simulator (for metrics) and the joint's
-// firmware (to track it) both build it here, so they cannot disagree.
-control::SineTrajectory joint_trajectory(const BenchConfig& bench, const Situation& sit, int i);
+static_assert(kMaxJoints == arm::kMaxJoints, "the plant holds every joint an arm may have");
 
 }  // namespace mrm::sim

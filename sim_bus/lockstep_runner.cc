@@ -12,18 +12,6 @@
 
 namespace mrm::sim {
 
-module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit, int i,
-                                              control::ControllerKind kind) {
-  module::JointModuleConfig c;
-  c.node = static_cast<uint8_t>(i + 1);
-  c.control = bench.control.at(sit.condition)[i];
-  c.kind = kind;
-  c.trajectory = joint_trajectory(bench, sit, i);
-  c.safety = bench.safety;
-  c.format = bench.bus.format;
-  return c;
-}
-
 namespace {
 // The bench master's NMT start (node 0 = all), after cycle 0 has shown every
 // joint a sensor sample: the same moment as mrm-sim on the bus.

@@ -72,11 +72,6 @@ const std::vector<std::string>& master_anomaly_names();
 std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
     const std::vector<module::ModuleCounters>& modules, const EndpointCounters& endpoint);
 
-// The firmware configuration of joint i (0-based) for a run: what mrm-joint
-// builds from the same files.
-module::JointModuleConfig joint_module_config(const BenchConfig& bench, const Situation& sit, int i,
-                                              control::ControllerKind kind);
-
 RunResult run_lockstep(const RunSpec& spec);
 
 }  // namespace mrm::sim

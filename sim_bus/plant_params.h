@@ -8,7 +8,7 @@
 //
 // Every number a bench file sets is declared once here, in an X-macro list
 // with its default, range, unit and meaning (firmware/control/param_table.h):
-// the struct, the loader's checks (bench_config/config_loader) and
+// the struct, the loader's checks (arm_config/arm_loader) and
 // `mrm-lab params` expand the same list.
 #pragma once
 
@@ -32,8 +32,6 @@
   X(link_length_m,      0.25,   1e-4, 10.0, "m",      "joint axis to the next joint's axis")      \
   X(link_com_m,         0.12,   0.0,  10.0, "m",      "centre of mass from the joint axis, along the link (at most link_length_m)") \
   X(link_inertia_kgm2,  0.01,   1e-9, 1e3,  "kg*m^2", "about the centre of mass, parallel to the joint axis") \
-  X(rotor_inertia_kgm2, 1.2e-5, 1e-9, 1.0,  "kg*m^2", "rotor inertia (the controller knows it exactly)") \
-  X(gear_ratio,         100.0,  1.0,  1e4,  "1",      "reduction ratio (the controller knows it exactly)") \
   X(disturbance_gain,   1.0,    0.0,  10.0, "1",      "share of the human-contact torque this joint sees")
 
 #define MRM_PLANT_PARAMS(X, E)                                                                    \
@@ -49,7 +47,7 @@
 
 namespace mrm::sim {
 
-constexpr int kMaxJoints = 16;
+constexpr int kMaxJoints = 16;  // arm::kMaxJoints (checked in bench_config.h)
 
 struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
   MRM_PARAM_MEMBERS(MRM_TRUE_FRICTION_PARAMS)
@@ -70,6 +68,10 @@ struct JointPlantParams {
   // axis (the link's y), 0 about the link's own x (matters only when the axes
   // are not all parallel).
   MRM_PARAM_MEMBERS(MRM_JOINT_PLANT_PARAMS)
+  // The module's own, declared and read with the arm (arm_config): the
+  // controller knows them exactly.
+  double rotor_inertia_kgm2 = 1.2e-5;
+  double gear_ratio = 100.0;
   TrueFriction friction;
 };
 

@@ -13,7 +13,7 @@
 #include <map>
 #include <thread>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "lab/selection.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep_plot.h"

@@ -3,7 +3,7 @@
 // cross-parameter rules of the law (docs/control-law.md). In the firmware so
 // that a joint module validates what it is given (from the host's config
 // loader, or on the MCU from flash) with the same rules; the host's loader
-// (bench_config/config_loader) adds the family's loop margins, which need the
+// (arm_config/arm_loader) adds the family's loop margins, which need the
 // loop analysis. No heap: the result names the parameter or quantity, its
 // value and what must hold, all static text.
 #pragma once

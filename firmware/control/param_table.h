@@ -1,5 +1,5 @@
 // A parameter is declared once, in an X-macro list, with its unit, range and
-// documentation. The struct, the loader (bench_config/config_loader), the
+// documentation. The struct, the loader (arm_config/arm_loader), the
 // validation, the telemetry header and the generated docs (`mrm-lab params`)
 // all expand the same list, so they cannot drift apart.
 //

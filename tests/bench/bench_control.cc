@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/control/adrc_controller.h"
 #include "firmware/control/baseline_controller.h"
 #include "firmware/control/trajectory.h"

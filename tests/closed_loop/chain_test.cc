@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm {

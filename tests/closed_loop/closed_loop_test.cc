@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/temp_path.h"
 

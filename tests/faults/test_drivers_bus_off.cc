@@ -8,7 +8,7 @@
 #include <chrono>
 #include <thread>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "sim_bus/lockstep_runner.h"

@@ -14,7 +14,7 @@
 #include <functional>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "runtime/realtime_loop.h"

@@ -10,7 +10,7 @@
 
 #include <atomic>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/modules_only.h"

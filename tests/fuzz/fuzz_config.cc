@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/control/adrc_controller.h"
 #include "loop_analysis/closed_loop_model.h"
 

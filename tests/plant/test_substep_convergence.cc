@@ -43,7 +43,7 @@
 #include <tuple>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::sim {

@@ -26,7 +26,7 @@
 #include <string>
 #include <thread>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/module/joint_module.h"
 #include "hal/monotonic_clock.h"
 #include "runtime/realtime_loop.h"

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "trace/analyze.h"
 #include "trace/frame_decoder.h"
 #include "trace/synth.h"

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "trace/busload.h"
 
 namespace mrm::trace {

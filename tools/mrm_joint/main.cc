@@ -26,8 +26,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
-#include "bench_config/config_loader.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
@@ -35,7 +35,6 @@
 #include "runtime/lockstep_driver.h"
 #include "runtime/realtime_loop.h"
 #include "runtime/telemetry.h"
-#include "sim_bus/lockstep_runner.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -204,14 +203,14 @@ int main(int argc, char** argv) {
   app.add_flag("--require-rt", require_rt, "exit (status 5) if any real-time setup step fails");
   CLI11_PARSE(app, argc, argv);
 
-  mrm::sim::BenchConfig bench;
-  const mrm::sim::Situation* situation_cfg =
-      mrm::config::load_bench_situation_or_report("mrm-joint", config, situation, &bench);
+  mrm::arm::ArmConfig bench;
+  const mrm::arm::Situation* situation_cfg =
+      mrm::config::load_arm_situation_or_report("mrm-joint", config, situation, &bench);
   if (!situation_cfg) return 2;
   std::string error;
-  if (joint > bench.plant.n) {
+  if (joint > bench.n()) {
     std::fprintf(stderr, "mrm-joint: --joint %d: the bench %s has %d joints\n", joint,
-                 config.c_str(), bench.plant.n);
+                 config.c_str(), bench.n());
     return 2;
   }
   mrm::control::ControllerKind kind;
@@ -221,8 +220,8 @@ int main(int argc, char** argv) {
                  controller.c_str());
     return 2;
   }
-  const mrm::sim::Situation& sit = *situation_cfg;
-  mrm::module::JointModuleConfig cfg = mrm::sim::joint_module_config(bench, sit, joint - 1, kind);
+  const mrm::arm::Situation& sit = *situation_cfg;
+  mrm::module::JointModuleConfig cfg = mrm::arm::joint_module_config(bench, sit, joint - 1, kind);
   cfg.auto_start = auto_start;
 
   mrm::SocketCanOptions opts;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "arm_config/config_search.h"
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::lab {

@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "arm_config/config_search.h"
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
+#include "bench_config/params_markdown.h"
 #include "lab/bus_check.h"
 #include "lab/bus_run.h"
 #include "lab/selection.h"

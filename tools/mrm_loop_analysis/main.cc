@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "arm_config/config_search.h"
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "loop_analysis/closed_loop_model.h"
 
 namespace {

@@ -38,7 +38,7 @@
 #include <thread>
 
 #include "arm_config/config_search.h"
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "runtime/realtime_loop.h"

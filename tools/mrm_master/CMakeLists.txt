@@ -1,3 +1,3 @@
 add_executable(mrm-master main.cc)
-target_link_libraries(mrm-master PRIVATE mrm_master mrm_hal mrm_arm_ports mrm_bench_config CLI11::CLI11)
+target_link_libraries(mrm-master PRIVATE mrm_master mrm_hal mrm_arm_ports mrm_arm_config CLI11::CLI11)
 set_target_properties(mrm-master PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

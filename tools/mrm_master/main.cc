@@ -25,9 +25,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
 #include "arm_ports/arm_ports.h"
-#include "bench_config/config_loader.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
@@ -133,15 +133,15 @@ struct RunArgs {
 };
 
 int cmd_run(const RunArgs& a) {
-  mrm::sim::BenchConfig bench;
+  mrm::arm::ArmConfig bench;
   std::string error;
   const std::string config = a.config.empty() ? mrm::config::default_bench_config() : a.config;
-  if (!mrm::config::load_bench(config, &bench, &error)) {
+  if (!mrm::config::load_arm(config, &bench, &error)) {
     std::fprintf(stderr, "mrm-master: %s\n", error.c_str());
     return 2;
   }
   MasterOptions mo;
-  mo.nodes = bench.plant.n;
+  mo.nodes = bench.n();
   mo.format = bench.bus.format;
   if (!parse_policy(a.on_lost.c_str(), &mo.on_lost) ||
       !parse_policy(a.on_fault.c_str(), &mo.on_fault)) {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/control/joint_params_check.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"

@@ -18,7 +18,7 @@
 
 #include "arm_config/config_search.h"
 #include "arm_ports/arm_ports.h"
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
 #include "hal/socketcan_port.h"

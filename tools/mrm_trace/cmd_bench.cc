@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "tools/mrm_trace/commands.h"
 #include "trace/analyze.h"
 #include "trace/resim.h"

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "bench_config/config_loader.h"
+#include "bench_config/bench_loader.h"
 #include "firmware/protocol/codec.h"
 #include "tools/mrm_trace/commands.h"
 #include "trace/busload.h"

@@ -1,8 +1,9 @@
-// Loads a bench (config/*.yaml) into sim::BenchConfig: the bench file names
-// its conditions file (Table 1) and situations file (Table 2). Every key is
-// required (but joints[].axis, parallel unless given; and the sine terms'
-// phase_rad, 0), unknown keys are errors, values are range-checked; the error
-// names the file and the key path. Nothing runs half-configured.
+// Loads a bench (config/*.yaml) into sim::BenchConfig: the arm's part through
+// arm_config's loader, the simulated plant, sensors, amplifier and each
+// situation's contacts through its extension, and every joint's gains
+// checked against the module family's margins. Every key is required (but
+// joints[].axis, parallel unless given; plant.integrator, rk4), unknown keys
+// are errors, values are range-checked; the error names the file and the key.
 #pragma once
 
 #include <string>
@@ -30,15 +31,5 @@ const sim::Situation* load_bench_situation(const std::string& path, const std::s
 const sim::Situation* load_bench_situation_or_report(const char* program, const std::string& path,
                                                      const std::string& situation,
                                                      sim::BenchConfig* out);
-
-// Cross-parameter checks of one joint's controller (TSM exponent, discrete
-// boundary-layer stability, observer bandwidth against the sample rate, and,
-// with family_margins, the loop's margins over the module family).
-// Returns an empty string when valid.
-std::string validate_joint_control(const control::JointControlParams& p,
-                                   bool family_margins = true);
-
-// The parameter table as Markdown (for docs and `mrm-lab params`).
-std::string joint_control_params_markdown();
 
 }  // namespace mrm::config

@@ -1,0 +1,80 @@
+#include "bench_config/params_markdown.h"
+
+#include <sstream>
+
+#include "arm_config/arm_config.h"
+#include "firmware/control/joint_params.h"
+#include "firmware/module/safety_params.h"
+#include "sim_bus/plant_params.h"
+
+namespace mrm::config {
+
+namespace {
+
+template <typename T>
+void table_markdown(std::ostringstream& os, const control::ParamInfo<T>* t, size_t n) {
+  const T defaults{};
+  os << "| key | unit | range | default | meaning |\n|---|---|---|---|---|\n";
+  for (size_t i = 0; i < n; ++i) {
+    const control::ParamChoices& c = t[i].choices;
+    os << "| `" << t[i].name << "` | " << t[i].unit << " | ";
+    if (c.names) {
+      for (size_t k = 0; k < c.count; ++k) os << (k ? " \\| " : "") << "`" << c.names[k] << "`";
+      os << " | `" << c.names[static_cast<size_t>(t[i].get(defaults))] << "`";
+    } else {
+      os << "[" << t[i].min << ", " << t[i].max << "] | " << t[i].get(defaults);
+    }
+    os << " | " << t[i].doc << " |\n";
+  }
+}
+
+// The table is fetched before its size is read (as two arguments of one call
+// they would have no order).
+template <typename T>
+void table_markdown(std::ostringstream& os,
+                    const control::ParamInfo<T>* (*table_of)(size_t*) noexcept) {
+  size_t n = 0;
+  const control::ParamInfo<T>* t = table_of(&n);
+  table_markdown(os, t, n);
+}
+
+}  // namespace
+
+std::string joint_control_params_markdown() {
+  std::ostringstream os;
+  os << "## The arm (bench `bench`)\n\nAlso `name`, `conditions_file`, `situations_file`.\n\n";
+  table_markdown(os, arm::arm_param_table);
+  os << "\n## Each joint's task (bench `joints[]`)\n\n";
+  table_markdown(os, arm::arm_joint_param_table);
+  os << "\n## The bus (bench `bus`, optional)\n\nAlso `format` (classic | fd) and `buses` "
+        "(optional: a list of {interface, joints}).\n\n";
+  table_markdown(os, arm::bus_param_table);
+  os << "\n## Each situation (situations.yaml `situations.*`)\n\nAlso `condition` and "
+        "`trajectories` (lists of sine terms, below), and the bench's `disturbance_bound_nm`, "
+        "`handshakes`, `pulses`.\n\n";
+  table_markdown(os, arm::situation_param_table);
+  os << "\n## A sine term of a trajectory\n\nAlso `phase_rad` (optional, default 0).\n\n";
+  table_markdown(os, arm::sine_term_param_table);
+  os << "\n## Joint controller (conditions.yaml `common` / `conditions.*`, bench "
+        "`joints[].controller`; `rotor_inertia_kgm2` and `gear_ratio` in `joints[]`)\n\n";
+  table_markdown(os, control::joint_control_param_table);
+  os << "\n## Joint module supervision (bench `safety`)\n\n";
+  table_markdown(os, module::safety_param_table);
+  os << "\n## Simulated plant (bench `plant`)\n\n";
+  table_markdown(os, sim::plant_param_table);
+  os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
+        "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
+        "sensor only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
+        "period).\n";
+  os << "\n## Simulated sensors (bench `sensors`)\n\n";
+  table_markdown(os, sim::sensor_param_table);
+  os << "\n## Each simulated joint (bench `joints[]`)\n\n";
+  table_markdown(os, sim::joint_plant_param_table);
+  os << "\nAlso in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
+        "joint's), `controller` (the controller table above), `true_friction` (below).\n";
+  os << "\n## True friction of each joint (bench `joints[].true_friction`)\n\n";
+  table_markdown(os, sim::true_friction_param_table);
+  return os.str();
+}
+
+}  // namespace mrm::config

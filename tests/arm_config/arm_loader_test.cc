@@ -1,0 +1,157 @@
+// The arm's loader (what mrm-joint and mrm-master run) reads the same arm as
+// the bench's loader from every shipped file, refuses what it owns, and skips
+// exactly the keys that the bench reads.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "arm_config/arm_loader.h"
+#include "bench_config/bench_loader.h"
+#include "sim_bus/plant_params.h"
+
+namespace mrm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfig = fs::path(MRM_SOURCE_DIR) / "config";
+
+template <typename T>
+std::set<std::string> names(const control::ParamInfo<T>* (*table_of)(size_t*) noexcept) {
+  size_t n = 0;
+  const control::ParamInfo<T>* t = table_of(&n);
+  std::set<std::string> out;
+  for (size_t i = 0; i < n; ++i) out.insert(t[i].name);
+  return out;
+}
+
+// Every declared row equal (memcmp would compare the structs' padding too).
+template <typename T>
+void expect_same_rows(const control::ParamInfo<T>* (*table_of)(size_t*) noexcept, const T& a,
+                      const T& b) {
+  size_t n = 0;
+  const control::ParamInfo<T>* t = table_of(&n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(t[i].get(a), t[i].get(b)) << t[i].name;
+}
+
+void expect_same_arm(const arm::ArmConfig& a, const arm::ArmConfig& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.period_s, b.period_s);
+  EXPECT_EQ(a.lockstep_timeout_s, b.lockstep_timeout_s);
+  expect_same_rows(module::safety_param_table, a.safety, b.safety);
+  EXPECT_EQ(a.bus.format, b.bus.format);
+  EXPECT_EQ(a.bus.bitrate_bps, b.bus.bitrate_bps);
+  EXPECT_EQ(a.bus.buses.size(), b.bus.buses.size());
+  ASSERT_EQ(a.n(), b.n());
+  for (int i = 0; i < a.n(); ++i) {
+    EXPECT_EQ(a.joints[i].trajectory_of_joint, b.joints[i].trajectory_of_joint);
+    EXPECT_EQ(a.joints[i].trajectory_scale, b.joints[i].trajectory_scale);
+  }
+  ASSERT_EQ(a.control.size(), b.control.size());
+  for (const auto& [name, joints] : a.control) {
+    ASSERT_EQ(joints.size(), b.control.at(name).size());
+    for (size_t i = 0; i < joints.size(); ++i) {
+      SCOPED_TRACE(name + " joint " + std::to_string(i + 1));
+      expect_same_rows(control::joint_control_param_table, joints[i], b.control.at(name)[i]);
+    }
+  }
+  ASSERT_EQ(a.situations.size(), b.situations.size());
+  for (const auto& [name, s] : a.situations) {
+    const arm::Situation& t = b.situations.at(name);
+    EXPECT_EQ(s.condition, t.condition);
+    EXPECT_EQ(s.duration_s, t.duration_s);
+    EXPECT_EQ(s.seed, t.seed);
+    ASSERT_EQ(s.trajectories.size(), t.trajectories.size());
+  }
+}
+
+TEST(ArmLoader, ReadsTheSameArmAsTheBenchFromEveryShippedFile) {
+  int files = 0;
+  for (const fs::path& dir : {kConfig, kConfig / "family"}) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (e.path().extension() != ".yaml" || f == "conditions.yaml" || f == "situations.yaml" ||
+          f == "family.yaml" || f.rfind("conditions", 0) == 0 || f.rfind("situations", 0) == 0)
+        continue;
+      sim::BenchConfig bench;
+      arm::ArmConfig arm;
+      std::string error;
+      if (!config::load_bench(e.path().string(), &bench, &error)) continue;  // not a bench file
+      ASSERT_TRUE(config::load_arm(e.path().string(), &arm, &error)) << f << ": " << error;
+      SCOPED_TRACE(f);
+      expect_same_arm(arm, bench);
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 3);
+}
+
+// A per-joint key that neither the arm nor the bench reads is an error in the
+// arm's loader too: the deployed programs do not run a misspelt file.
+TEST(ArmLoader, RefusesAnUnknownJointKey) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("arm_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* f : {"conditions.yaml", "situations.yaml"}) {
+    fs::copy_file(kConfig / f, dir / f, fs::copy_options::overwrite_existing);
+  }
+  std::ifstream in(kConfig / "bench_2joint.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find("link_mass_kg: 2.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::strlen("link_mass_kg"), "link_mas_kg");
+  std::ofstream(dir / "bench_2joint.yaml") << text;
+  arm::ArmConfig arm;
+  std::string error;
+  EXPECT_FALSE(config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error));
+  EXPECT_NE(error.find("joints[0].link_mas_kg: unknown key"), std::string::npos) << error;
+  fs::remove_all(dir);
+}
+
+TEST(ArmLoader, RefusesAFractionalIndex) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("arm_idx_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* f : {"conditions.yaml", "situations.yaml"}) {
+    fs::copy_file(kConfig / f, dir / f, fs::copy_options::overwrite_existing);
+  }
+  std::ifstream in(kConfig / "bench_2joint.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find("trajectory_of_joint: 2");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::strlen("trajectory_of_joint: 2"), "trajectory_of_joint: 1.5");
+  std::ofstream(dir / "bench_2joint.yaml") << text;
+  arm::ArmConfig arm;
+  std::string error;
+  EXPECT_FALSE(config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error));
+  EXPECT_NE(error.find("joints[1].trajectory_of_joint: expected a whole number"), std::string::npos)
+      << error;
+  fs::remove_all(dir);
+}
+
+// The names the arm's loader skips are the ones the bench's tables declare:
+// a plant key added to sim_bus without this list would make mrm-joint refuse
+// every bench file, and one left here after it went would hide a typo.
+TEST(ArmLoader, SkipsExactlyTheBenchesJointKeys) {
+  std::set<std::string> bench = names(sim::joint_plant_param_table);
+  bench.insert("axis");
+  bench.insert("true_friction");
+  const std::vector<std::string>& listed = config::bench_only_keys().joint;
+  EXPECT_EQ(bench, std::set<std::string>(listed.begin(), listed.end()));
+  // The module's rotor and gear are the arm's (the controller's table).
+  const std::set<std::string> control = names(control::joint_control_param_table);
+  EXPECT_TRUE(control.count("rotor_inertia_kgm2") && control.count("gear_ratio"));
+  for (const std::string& k : listed) EXPECT_FALSE(control.count(k)) << k;
+}
+
+}  // namespace
+}  // namespace mrm
