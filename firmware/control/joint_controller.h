@@ -74,14 +74,11 @@ class JointController {
   virtual void reset(const JointMeasurement& m, const JointReference& r) noexcept = 0;
   // HARD-REAL-TIME: one control period. Never allocates, locks or throws.
   virtual ControlOutput hrt_step(const JointMeasurement& m, const JointReference& r) noexcept = 0;
-  // HARD-REAL-TIME. `periods` control periods passed since the last step
-  // without a sample (lost or refused SENSOR frames, lost SYNCs), the
-  // amplifier holding the last command over them; the next step's sample is
-  // periods + 1 periods after the last one. The law's states that integrate
-  // time move on over the gap instead of reading it as one period (a backward
-  // difference over two periods read as one is twice the velocity: the
-  // tracking error issue 15 measured at 1 % frame loss). Never called on a
-  // run without gaps. See docs/frame-loss.md.
+  // HARD-REAL-TIME. `periods` periods passed without a sample since the last
+  // step (lost or refused SENSOR frames, lost SYNCs; the amplifier held the
+  // last command). The law's time-integrating states move on over the gap, so
+  // the next sample is not read as one period after the last (that doubles a
+  // velocity difference). Not called on a run without gaps; docs/frame-loss.md.
   virtual void hrt_coast(uint32_t periods) noexcept = 0;
 };
 

@@ -86,12 +86,9 @@ class JointModule {
   void hrt_run_cycle() noexcept;
   // HARD-REAL-TIME (one store; the loop calls it as it starts). Real-time
   // mode (runtime/realtime_loop): the sensor supervision counts periods of the
-  // joint's own clock, not cycles. The loop calls hrt_supervise_period() once
-  // a period; a cycle run on held data no longer counts by itself. Counting
-  // runs instead left a period uncounted whenever a SYNC's cycle stayed open
-  // into the next period (the fault came 4 periods late at N = 5000 under
-  // load, issue 9). Lock-step mode keeps one count per held cycle: there a
-  // cycle is a period.
+  // joint's own clock (hrt_supervise_period() once a period), not cycles run
+  // on held data, because a SYNC's cycle can stay open into the next period.
+  // Lock-step mode keeps one count per held cycle: there a cycle is a period.
   void hrt_supervise_by_period() noexcept { supervise_by_period_ = true; }
   // HARD-REAL-TIME. Real-time mode: once a period, before the period's cycle
   // runs. A period in which no fresh valid sample came (nor is one waiting)
