@@ -1,4 +1,4 @@
-# A 12-joint chain for the bus (issue 14): config/chain_6joint.yaml's six
+# A 12-joint chain on two buses: config/chain_6joint.yaml's six
 # modules and six lighter ones after them, parallel axes, lying in a
 # horizontal plane (gravity_m_s2 0: twelve links held up against gravity
 # would load joint 1's motor beyond its 0.5 Nm). Its traffic does not fit one

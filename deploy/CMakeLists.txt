@@ -1,4 +1,4 @@
-# Installation and the Debian package (issue 13).
+# Installation and the Debian package.
 #   cmake --build build --target package     -> build/mrm_<version>_<arch>.deb
 #   sudo cmake --install build               -> the same files, unpackaged
 #   DESTDIR=/tmp/root cmake --install build  -> into a scratch root

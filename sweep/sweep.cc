@@ -46,7 +46,7 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
       "sweep",
       "Run situations x controllers over a set of bench files, in parallel; metrics only. "
       "Writes DIR/summary.json, DIR/sweep.md, DIR/sweep.png and prints one table; --check "
-      "evaluates issue 8's acceptance criteria on it (exit 1 on a FAIL).");
+      "evaluates the module family's acceptance criteria on it (exit 1 on a FAIL).");
   s->add_option("--configs", o->configs, "bench files, comma-separated")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
@@ -80,7 +80,7 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
 
   CLI::App* k = app->add_subcommand(
       "check",
-      "Evaluate issue 8's acceptance criteria on a sweep's summary.json (as sweep --check "
+      "Evaluate the family's acceptance criteria on a sweep's summary.json (as sweep --check "
       "does): PASS/FAIL per bench, situation and joint; exit 1 on any FAIL, 2 on bad input.");
   k->add_option("summary", o->summary, "DIR/summary.json written by mrm-lab sweep")
       ->required()

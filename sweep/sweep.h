@@ -1,7 +1,7 @@
 // mrm-lab sweep: situations x controllers over a set of bench files, in
 // parallel over the cores, metrics only (CSV with --series). Writes
 // DIR/summary.json, DIR/sweep.md and DIR/sweep.png and prints one table;
-// --check then evaluates issue 8's acceptance criteria (sweep_check.h).
+// --check then evaluates the module family's acceptance criteria (sweep_check.h).
 // mrm-lab check: the same criteria on an existing summary.json.
 #pragma once
 

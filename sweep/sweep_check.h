@@ -1,4 +1,4 @@
-// The acceptance criteria of issue 8 ("modular robustness": the same
+// The module family's acceptance criteria ("modular robustness": the same
 // controller and the same conditions.yaml gains on every arm a user can
 // assemble), evaluated on a sweep's summary.json, per (bench, situation,
 // joint):

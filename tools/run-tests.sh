@@ -10,7 +10,7 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci
 # Everything that needs no CAN bus: deterministic, run once.
 ctest --preset ci -j2 -LE 'hil|family' "$@"
-# Sanitizers (issue 15, docs/sanitizers.md): the unit tests above again under
+# Sanitizers (docs/sanitizers.md): the unit tests above again under
 # AddressSanitizer + UBSan, each libFuzzer target for a bounded time (label
 # fuzz, tests/fuzz), and the threaded parts under ThreadSanitizer. Each preset
 # builds only the targets its tests need.
@@ -21,14 +21,14 @@ ctest --preset fuzz "$@"
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan
 ctest --preset tsan "$@"
-# The module family (issue 8): every arm of config/family, 3 situations x 3
+# The module family: every arm of config/family, 3 situations x 3
 # controllers x 120 s, checked against the acceptance criteria and the listed
 # known failures (a few minutes on 2 cores).
 ctest --preset ci -L family "$@"
 # The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
-# not something to retry (issue 9; the loaded-host campaign behind this is in
-# tests/hil/README.md). Label `open`: a test that asserts a claim an open issue
+# not something to retry (the loaded-host campaigns behind this are in
+# CHANGELOG.md). Label `open`: a test that asserts a claim an open issue
 # has not met yet; it stays red until the claim is met, and runs apart: ctest
 # --preset ci -L open (none today: faults.vcan.sim_stop_realtime runs here
-# since the real-time supervision counts periods, not runs; tests/hil/README.md).
+# since the real-time supervision counts periods, not runs; CHANGELOG.md).
 ctest --preset ci -j2 -L hil -LE open "$@"

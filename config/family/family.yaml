@@ -1,4 +1,4 @@
-# The module family of issue 8 ("modular robustness"): the joint modules a
+# The module family ("modular robustness"): the joint modules a
 # user can assemble into an arm, and the arms (members) that mrm-lab sweep
 # runs. The same controller and the same conditions.yaml gains must work on
 # every member. This is the one description; tools/gen_family.py

@@ -133,7 +133,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     // An older cycle than the one the joint's clock has open: that one's
     // period has not ended, so it is not run on held data here (a run now
     // counted a second held period inside one period of the joint's clock:
-    // the supervision faulted at 4999 periods with N = 5000, issue 9). It is
+    // the supervision faulted at 4999 periods with N = 5000). It is
     // re-labelled as the master's cycle, and its period counts when it ends.
     stepped_ = true;
   }

@@ -91,7 +91,7 @@ TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
 }
 
 // "[a*]pi[/b]": each part is a whole finite number. An empty factor once read
-// as 0 (and read freed memory: AddressSanitizer, issue 15).
+// as 0 (and read freed memory, as AddressSanitizer found).
 TEST(ConfigErrors, PiExpressionsAreReadWholeOrRejected) {
   sim::BenchConfig b;
   EXPECT_EQ(load_with("situations.yaml", "amplitude_rad: pi/18", "amplitude_rad: 2*pi/36", &b), "");

@@ -201,7 +201,7 @@ TEST(AdrcByHand, VelocitySourceEsoUsesPreviousX2) {
   EXPECT_DOUBLE_EQ(o2.velocity, o1.x2);
 }
 
-// A lost sample (issue 15): on a joint moving exactly along a ramp, the step
+// A lost sample: on a joint moving exactly along a ramp, the step
 // after a gap the law coasted over reads the true velocity and the ESO stays
 // on the ramp, as in a run without the gap; the same step without hrt_coast()
 // reads the difference over two periods as one (the velocity error the fault

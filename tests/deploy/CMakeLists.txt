@@ -1,4 +1,4 @@
-# Issue 13: the bus master's state machine (no CAN), the systemd units
+# Deployment: the bus master's state machine (no CAN), the systemd units
 # (systemd-analyze verify), the Debian package installed into a scratch root
 # running one arm on vcan0, and the master's policies on vcan0.
 if(NOT TARGET mrm_master)

@@ -42,7 +42,7 @@ if(Python3_Interpreter_FOUND)
   endforeach()
 endif()
 
-# The fault matrix's assertable claims (issue 15): one run (a fixture: it
+# The fault matrix's assertable claims: one run (a fixture: it
 # boots UML itself), then 1 % loss / sustained sensor loss / recovery / the
 # clean run's noise, and apart the 2x tracking claim at 1 % loss.
 if(Python3_Interpreter_FOUND)
@@ -55,7 +55,7 @@ if(Python3_Interpreter_FOUND)
                        FIXTURES_SETUP faults_matrix)
   set_tests_properties(faults.matrix.claims PROPERTIES LABELS hil TIMEOUT 60
                        FIXTURES_REQUIRED faults_matrix)
-  # Asserts issue 15's 2x claim: met since the law coasts over the samples it
+  # Asserts the 2x tracking claim at 1 % loss: met since the law coasts over the samples it
   # never saw (docs/frame-loss.md; joint 1 was 2.5-2.7x before).
   set_tests_properties(faults.matrix.tracking_1pct PROPERTIES LABELS hil TIMEOUT 60
                        FIXTURES_REQUIRED faults_matrix)

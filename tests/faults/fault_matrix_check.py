@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The claims of issue 15 that the fault matrix can assert (ctest faults.matrix, label hil).
+"""The claims about bus faults that the fault matrix can assert (ctest faults.matrix, label hil).
 
   fault_matrix_check.py --build DIR --out DIR --step run|claims|tracking
 

@@ -261,7 +261,7 @@ TEST_F(JointModuleTest, VelocityAfterMissingSamplesSpansTheGap) {
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
-// The law coasts over the periods it never saw (issue 15): a held cycle (a
+// The law coasts over the periods it never saw: a held cycle (a
 // lost SENSOR frame) or a lost SYNC, and the next sample's velocity is the
 // joint's, not the difference over the gap read as one period.
 TEST_F(JointModuleTest, LawCoastsOverAHeldCycleAndALostSync) {

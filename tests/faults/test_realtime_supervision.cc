@@ -4,7 +4,7 @@
 // period's wake-up is one call, the script sends that period's frames) and the
 // in-process bus, one thread.
 //
-// The regression it catches (issue 9, faults.vcan.sim_stop_realtime): counting
+// The regression it catches (seen in faults.vcan.sim_stop_realtime): counting
 // cycle runs instead of periods left a period uncounted whenever a SYNC's
 // cycle stayed open into the next period, so a SYNC every other period
 // without its sample faulted after ~2N periods, not N.

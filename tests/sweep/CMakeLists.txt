@@ -21,7 +21,7 @@ add_test(NAME sweep.check_criteria
 add_test(NAME sweep.jobs_agree
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs_agree.sh ${_lab} ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.check_criteria sweep.jobs_agree PROPERTIES TIMEOUT 300)
-# Issue 8's acceptance: the whole family, 3 situations x 3 controllers x 120 s,
+# The family's acceptance run: the whole family, 3 situations x 3 controllers x 120 s,
 # then --check against config/family/known_failures.txt (each with its reason;
 # a listed one that passes fails too). Long (minutes): run alone with
 # `ctest -L family`; tools/run-tests.sh runs it as its own step.

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """make_summary.py OUT CASE: a minimal summary.json as mrm-lab sweep writes it
 (two benches, one situation, adrc and baseline-sgn) with one criterion of
-issue 8 broken by CASE: ok | osc | ratio | max_e | reference | void | no_sgn."""
+the module family's broken by CASE: ok | osc | ratio | max_e | reference | void | no_sgn."""
 import json
 import sys
 

@@ -19,7 +19,7 @@ must find the recording identical, whatever the lag. With S > G the joint
 falls behind by hundreds of cycles, so the 8-bit cycle byte of a late answer
 meets the same byte of a newer cycle's SYNC, and the player's last SYNC is
 more than sync_timeout_s older than the joint's last answers: the two flaws
-of issue 9. The script counts the places where a late answer's cycle byte
+of resim's first driver model. The script counts the places where a late answer's cycle byte
 equals the byte of a newer SYNC whose sample is not on the bus yet, and the
 player's silences longer than --sync-timeout-s, and exits 1 when the trace
 has none of either (it would not test what it is for).

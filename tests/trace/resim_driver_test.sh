@@ -3,7 +3,7 @@
 # resim's driver model against recordings generated here from the current
 # firmware (nothing depends on the law's numbers):
 #  - a joint lagging hundreds of cycles behind a fast player (the failure of
-#    issue 9: a late answer's 8-bit cycle byte equal to a newer pending
+#    resim's first driver model: a late answer's 8-bit cycle byte equal to a newer pending
 #    cycle's; a player silence longer than sync_timeout_s while the joint still
 #    works through its backlog): 0 differences, counters equal the recording;
 #  - a real held cycle (the samples of cycle 500 after the sensor deadline):
