@@ -6,7 +6,7 @@
 // rigid torque sensor that carries a link inertia M, and a local friction
 // slope c (motor side, per link rad/s). Exact zero-order-hold plant, one
 // sample of sensor delay as on the bus. docs/loop-analysis.md derives it and
-// shows what it says; tests/control/loop_model_test.cc checks it against the
+// shows what it says; tests/loop_analysis/loop_model_test.cc checks it against the
 // firmware itself.
 //
 // Not on the real-time path: analysis and validation only (it allocates).

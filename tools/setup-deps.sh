@@ -11,7 +11,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   # a real vcan0 on a kernel without CAN: user-mode Linux (tools/with-vcan)
   user-mode-linux kmod iproute2 can-utils
-  # loop timing yardstick (tools/loop-latency), plots (tools/report), trace interop tests
+  # loop timing yardstick (tools/loop-latency), plots (tools/make-report), trace interop tests
   rt-tests gnuplot-nox python3 python3-can jq clang-format
   # instruction counts per simulated cycle (tools/cycle-cost)
   valgrind

@@ -9,7 +9,7 @@
 //
 // 11-bit ids, every multi-byte field little endian (DBC @1), bit numbering
 // as the DBC's: bit b of byte k is start bit 8 k + b. A bench runs its bus in
-// one of two formats (bench file `bus.format`, tools/common/bus_config.h):
+// one of two formats (bench file `bus.format`, arm_config/arm_config.h):
 // classic CAN, or CAN FD, where every frame is an FD frame with bit-rate
 // switching (BRS) and length fd_dlc. The FD layouts keep the classic bytes
 // (the same signals at the same bits, the same E2E): on FD the load of a

@@ -3,7 +3,7 @@
 // plant cycle of the shipped benches of 2, 3, 6 and 7 joints with RK4 and with
 // ROS2, one plant step of a 6-joint arm (planar against the general axes
 // path), and the chain dynamics for n = 2 and 6.
-// Run: ./build/bench_control (not a ctest; the README quotes its figures).
+// Run: ./build/bench_control (not a ctest; docs/speed.md quotes its figures).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-# libFuzzer targets (clang only; docs/fuzzing.md): the frame codec + E2E
+# libFuzzer targets (clang only; README.md here): the frame codec + E2E
 # checks, the candump log parser, the DBC parser and the bench loader. Built
 # in the `asan` preset (MRM_FUZZ=ON), where everything already carries
 # AddressSanitizer + UBSan; the libraries under test also get libFuzzer's

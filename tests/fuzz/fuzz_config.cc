@@ -1,4 +1,4 @@
-// libFuzzer target: YAML text through the bench loader (tools/common). A
+// libFuzzer target: YAML text through the bench loader (bench_config/). A
 // bench is three files (bench -> conditions, situations); the first input
 // byte picks which one gets the fuzzed text, the other two are the shipped
 // config/ files, so every reader is reached. Asserts the loader's contract:
