@@ -9,4 +9,14 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py ${PROJECT_SOURCE_DIR})
   add_test(NAME format.hrt_call_sites_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py --self-test)
+  # The documents: every relative link of the tracked Markdown files resolves (file and
+  # heading); the README stays a front door (<= 250 lines, no dated line) and no file
+  # but CHANGELOG.md names a numbered issue.
+  add_test(NAME format.doc_links
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py links ${PROJECT_SOURCE_DIR})
+  add_test(NAME format.readme_front_door
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py front-door
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME format.doc_checks_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py --self-test)
 endif()
