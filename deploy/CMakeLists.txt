@@ -7,7 +7,8 @@
 #   /etc/mrm/*.yaml                           the bench files (conffiles in the .deb)
 #   <prefix>/lib/systemd/system/*.service     units with the real paths
 #   <prefix>/share/mrm/mrm.dbc                the wire format for CAN tools
-#   <prefix>/share/doc/mrm/                   README, deploy guide, protocol, law
+#   <prefix>/share/doc/mrm/                   README, license, changelog, deploy guide,
+#                                             protocol, law
 # The programs find /etc/mrm by the search order of
 # arm_config/config_search.h; nothing points back at this source folder.
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
@@ -48,7 +49,8 @@ endforeach()
 set(MRM_UNIT_OUT ${MRM_UNIT_OUT} PARENT_SCOPE)
 set(MRM_UNITS ${MRM_UNITS} PARENT_SCOPE)
 
-install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/firmware/DEVIATIONS.md
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE
+              ${PROJECT_SOURCE_DIR}/CHANGELOG.md ${PROJECT_SOURCE_DIR}/firmware/DEVIATIONS.md
               ${PROJECT_SOURCE_DIR}/firmware/protocol/PROTOCOL.md
               ${PROJECT_SOURCE_DIR}/docs/control-law.md ${PROJECT_SOURCE_DIR}/docs/loop-analysis.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
