@@ -335,24 +335,23 @@ bool load_arm(const std::string& path, arm::ArmConfig* out, std::string* error,
   return false;
 }
 
-const arm::Situation* load_arm_situation(const std::string& path, const std::string& situation,
-                                         arm::ArmConfig* out, std::string* error) {
-  if (!load_arm(path, out, error)) return nullptr;
-  const auto it = out->situations.find(situation);
-  if (it == out->situations.end()) {
-    *error = "--situation " + situation + ": not a situation of " + path;
-    return nullptr;
-  }
-  return &it->second;
+const arm::Situation* find_situation(const arm::ArmConfig& config, const std::string& situation,
+                                     std::string* error) {
+  const auto it = config.situations.find(situation);
+  if (it != config.situations.end()) return &it->second;
+  *error = "--situation " + situation + ": not a situation of " + config.source;
+  return nullptr;
 }
 
-const arm::Situation* load_arm_situation_or_report(const char* program, const std::string& path,
-                                                   const std::string& situation,
-                                                   arm::ArmConfig* out) {
-  std::string error;
-  const arm::Situation* sit = load_arm_situation(path, situation, out, &error);
+const arm::Situation* report_missing(const char* program, const arm::Situation* sit,
+                                     const std::string& error) {
   if (!sit) std::fprintf(stderr, "%s: %s\n", program, error.c_str());
   return sit;
+}
+
+const arm::Situation* load_arm_situation(const std::string& path, const std::string& situation,
+                                         arm::ArmConfig* out, std::string* error) {
+  return load_arm(path, out, error) ? find_situation(*out, situation, error) : nullptr;
 }
 
 }  // namespace mrm::config

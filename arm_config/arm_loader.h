@@ -50,10 +50,14 @@ bool load_arm(const std::string& path, arm::ArmConfig* out, std::string* error,
 // naming the file and key, or "--situation X: not a situation of FILE".
 const arm::Situation* load_arm_situation(const std::string& path, const std::string& situation,
                                          arm::ArmConfig* out, std::string* error);
-// The same for a program's main: on failure prints "PROGRAM: <error>" on stderr.
-const arm::Situation* load_arm_situation_or_report(const char* program, const std::string& path,
-                                                   const std::string& situation,
-                                                   arm::ArmConfig* out);
+
+// `situation` of a loaded configuration: nullptr with *error
+// "--situation X: not a situation of FILE" when it has none of that name.
+const arm::Situation* find_situation(const arm::ArmConfig& config, const std::string& situation,
+                                     std::string* error);
+// Prints "PROGRAM: <error>" on stderr when sit is nullptr; returns sit.
+const arm::Situation* report_missing(const char* program, const arm::Situation* sit,
+                                     const std::string& error);
 
 // The firmware's own checks of one joint's controller (ranges and the law's
 // cross-parameter rules): "" when valid.

@@ -1,4 +1,4 @@
-# mrm_bench_config: a bench file (config/*.yaml) loaded and validated: the
+#mrm_bench_config : a bench file(config/*.yaml) loaded and validated: the
 # arm's part by arm_config, the simulated plant and contacts here, and the
 # gains against the module family's margins (loop_analysis).
 add_library(mrm_bench_config STATIC bench_loader.cc family_check.cc params_markdown.cc)

@@ -1,6 +1,5 @@
 #include "bench_config/bench_loader.h"
 
-#include <cstdio>
 #include <sstream>
 #include <utility>
 
@@ -149,22 +148,7 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
 
 const sim::Situation* load_bench_situation(const std::string& path, const std::string& situation,
                                            sim::BenchConfig* out, std::string* error) {
-  if (!load_bench(path, out, error)) return nullptr;
-  const auto it = out->situations.find(situation);
-  if (it == out->situations.end()) {
-    *error = "--situation " + situation + ": not a situation of " + path;
-    return nullptr;
-  }
-  return &it->second;
-}
-
-const sim::Situation* load_bench_situation_or_report(const char* program, const std::string& path,
-                                                     const std::string& situation,
-                                                     sim::BenchConfig* out) {
-  std::string error;
-  const sim::Situation* sit = load_bench_situation(path, situation, out, &error);
-  if (!sit) std::fprintf(stderr, "%s: %s\n", program, error.c_str());
-  return sit;
+  return load_bench(path, out, error) ? find_situation(*out, situation, error) : nullptr;
 }
 
 }  // namespace mrm::config

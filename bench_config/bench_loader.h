@@ -27,9 +27,5 @@ bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* err
 // *error naming the file and key, or "--situation X: not a situation of FILE".
 const sim::Situation* load_bench_situation(const std::string& path, const std::string& situation,
                                            sim::BenchConfig* out, std::string* error);
-// The same for a program's main: on failure prints "PROGRAM: <error>" on stderr.
-const sim::Situation* load_bench_situation_or_report(const char* program, const std::string& path,
-                                                     const std::string& situation,
-                                                     sim::BenchConfig* out);
 
 }  // namespace mrm::config

@@ -38,42 +38,44 @@ void table_markdown(std::ostringstream& os,
   table_markdown(os, t, n);
 }
 
+// "## title", an optional note, the table.
+template <typename T>
+void section(std::ostringstream& os, const char* title,
+             const control::ParamInfo<T>* (*table_of)(size_t*) noexcept, const char* note = "") {
+  os << "\n## " << title << "\n\n" << note << (*note ? "\n\n" : "");
+  table_markdown(os, table_of);
+}
+
 }  // namespace
 
 std::string joint_control_params_markdown() {
   std::ostringstream os;
-  os << "## The arm (bench `bench`)\n\nAlso `name`, `conditions_file`, `situations_file`.\n\n";
-  table_markdown(os, arm::arm_param_table);
-  os << "\n## Each joint's task (bench `joints[]`)\n\n";
-  table_markdown(os, arm::arm_joint_param_table);
-  os << "\n## The bus (bench `bus`, optional)\n\nAlso `format` (classic | fd) and `buses` "
-        "(optional: a list of {interface, joints}).\n\n";
-  table_markdown(os, arm::bus_param_table);
-  os << "\n## Each situation (situations.yaml `situations.*`)\n\nAlso `condition` and "
-        "`trajectories` (lists of sine terms, below), and the bench's `disturbance_bound_nm`, "
-        "`handshakes`, `pulses`.\n\n";
-  table_markdown(os, arm::situation_param_table);
-  os << "\n## A sine term of a trajectory\n\nAlso `phase_rad` (optional, default 0).\n\n";
-  table_markdown(os, arm::sine_term_param_table);
-  os << "\n## Joint controller (conditions.yaml `common` / `conditions.*`, bench "
-        "`joints[].controller`; `rotor_inertia_kgm2` and `gear_ratio` in `joints[]`)\n\n";
-  table_markdown(os, control::joint_control_param_table);
-  os << "\n## Joint module supervision (bench `safety`)\n\n";
-  table_markdown(os, module::safety_param_table);
-  os << "\n## Simulated plant (bench `plant`)\n\n";
-  table_markdown(os, sim::plant_param_table);
-  os << "\nAlso in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
-        "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
-        "sensor only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
-        "period).\n";
-  os << "\n## Simulated sensors (bench `sensors`)\n\n";
-  table_markdown(os, sim::sensor_param_table);
-  os << "\n## Each simulated joint (bench `joints[]`)\n\n";
-  table_markdown(os, sim::joint_plant_param_table);
-  os << "\nAlso in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
-        "joint's), `controller` (the controller table above), `true_friction` (below).\n";
-  os << "\n## True friction of each joint (bench `joints[].true_friction`)\n\n";
-  table_markdown(os, sim::true_friction_param_table);
+  section(os, "The arm (bench `bench`)", arm::arm_param_table,
+          "Also `name`, `conditions_file`, `situations_file`.");
+  section(os, "Each joint's task (bench `joints[]`)", arm::arm_joint_param_table);
+  section(os, "The bus (bench `bus`, optional)", arm::bus_param_table,
+          "Also `format` (classic | fd) and `buses` (optional: a list of {interface, joints}).");
+  section(os, "Each situation (situations.yaml `situations.*`)", arm::situation_param_table,
+          "Also `condition` and `trajectories` (lists of sine terms, below), and the bench's "
+          "`disturbance_bound_nm`, `handshakes`, `pulses`.");
+  section(os, "A sine term of a trajectory", arm::sine_term_param_table,
+          "Also `phase_rad` (optional, default 0).");
+  section(os,
+          "Joint controller (conditions.yaml `common` / `conditions.*`, bench "
+          "`joints[].controller`; `rotor_inertia_kgm2` and `gear_ratio` in `joints[]`)",
+          control::joint_control_param_table);
+  section(os, "Joint module supervision (bench `safety`)", module::safety_param_table);
+  section(os, "Simulated plant (bench `plant`)", sim::plant_param_table,
+          "Also in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
+          "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
+          "sensor only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per "
+          "control period).");
+  section(os, "Simulated sensors (bench `sensors`)", sim::sensor_param_table);
+  section(os, "Each simulated joint (bench `joints[]`)", sim::joint_plant_param_table,
+          "Also in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
+          "joint's), `controller` (the controller table above), `true_friction` (below).");
+  section(os, "True friction of each joint (bench `joints[].true_friction`)",
+          sim::true_friction_param_table);
   return os.str();
 }
 

@@ -93,50 +93,46 @@ TEST(ArmLoader, ReadsTheSameArmAsTheBenchFromEveryShippedFile) {
   EXPECT_GE(files, 3);
 }
 
+// Loads bench_2joint.yaml with `from` replaced by `to` through the arm's
+// loader; returns its error ("" when it loads).
+std::string load_arm_edited(const std::string& from, const std::string& to) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) /
+      ("arm_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+       std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* f : {"conditions.yaml", "situations.yaml"}) {
+    fs::copy_file(kConfig / f, dir / f, fs::copy_options::overwrite_existing);
+  }
+  std::ifstream in(kConfig / "bench_2joint.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find(from);
+  if (at == std::string::npos) return "test: '" + from + "' is not in bench_2joint.yaml";
+  text.replace(at, from.size(), to);
+  std::ofstream(dir / "bench_2joint.yaml") << text;
+  arm::ArmConfig arm;
+  std::string error;
+  config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error);
+  fs::remove_all(dir);
+  return error;
+}
+
 // A per-joint key that neither the arm nor the bench reads is an error in the
 // arm's loader too: the deployed programs do not run a misspelt file.
 TEST(ArmLoader, RefusesAnUnknownJointKey) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("arm_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  for (const char* f : {"conditions.yaml", "situations.yaml"}) {
-    fs::copy_file(kConfig / f, dir / f, fs::copy_options::overwrite_existing);
-  }
-  std::ifstream in(kConfig / "bench_2joint.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  const size_t at = text.find("link_mass_kg: 2.0");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, std::strlen("link_mass_kg"), "link_mas_kg");
-  std::ofstream(dir / "bench_2joint.yaml") << text;
-  arm::ArmConfig arm;
-  std::string error;
-  EXPECT_FALSE(config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error));
-  EXPECT_NE(error.find("joints[0].link_mas_kg: unknown key"), std::string::npos) << error;
-  fs::remove_all(dir);
+  const std::string e = load_arm_edited("link_mass_kg: 2.0", "link_mas_kg: 2.0");
+  EXPECT_NE(e.find("joints[0].link_mas_kg: unknown key"), std::string::npos) << e;
 }
 
 TEST(ArmLoader, RefusesAFractionalIndex) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("arm_idx_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  for (const char* f : {"conditions.yaml", "situations.yaml"}) {
-    fs::copy_file(kConfig / f, dir / f, fs::copy_options::overwrite_existing);
-  }
-  std::ifstream in(kConfig / "bench_2joint.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  const size_t at = text.find("trajectory_of_joint: 2");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, std::strlen("trajectory_of_joint: 2"), "trajectory_of_joint: 1.5");
-  std::ofstream(dir / "bench_2joint.yaml") << text;
-  arm::ArmConfig arm;
-  std::string error;
-  EXPECT_FALSE(config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error));
-  EXPECT_NE(error.find("joints[1].trajectory_of_joint: expected a whole number"), std::string::npos)
-      << error;
-  fs::remove_all(dir);
+  const std::string e = load_arm_edited("trajectory_of_joint: 2", "trajectory_of_joint: 1.5");
+  EXPECT_NE(e.find("joints[1].trajectory_of_joint: expected a whole number"), std::string::npos)
+      << e;
 }
+
+TEST(ArmLoader, LoadsTheUneditedFile) { EXPECT_EQ("", load_arm_edited("name:", "name:")); }
 
 // The names the arm's loader skips are the ones the bench's tables declare:
 // a plant key added to sim_bus without this list would make mrm-joint refuse

@@ -204,8 +204,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   mrm::arm::ArmConfig bench;
-  const mrm::arm::Situation* situation_cfg =
-      mrm::config::load_arm_situation_or_report("mrm-joint", config, situation, &bench);
+  std::string load_error;
+  const mrm::arm::Situation* situation_cfg = mrm::config::report_missing(
+      "mrm-joint", mrm::config::load_arm_situation(config, situation, &bench, &load_error),
+      load_error);
   if (!situation_cfg) return 2;
   std::string error;
   if (joint > bench.n()) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
 #include "arm_ports/arm_ports.h"
 #include "bench_config/bench_loader.h"
@@ -108,8 +109,10 @@ int main(int argc, char** argv) {
   if (wait_first_sync_s <= 0) wait_first_sync_s = wait_master_s;
 
   mrm::sim::BenchConfig bench;
-  const mrm::sim::Situation* situation_cfg =
-      mrm::config::load_bench_situation_or_report("mrm-sim", config, situation, &bench);
+  std::string load_error;
+  const mrm::sim::Situation* situation_cfg = mrm::config::report_missing(
+      "mrm-sim", mrm::config::load_bench_situation(config, situation, &bench, &load_error),
+      load_error);
   if (!situation_cfg) return 2;
   std::string error;
   const mrm::sim::Situation& sit = *situation_cfg;
