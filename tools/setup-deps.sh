@@ -22,8 +22,9 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   # the firmware on a Cortex-M7, run in an emulator (firmware/mcu, ctest -L mcu)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  # the Debian package (dpkg-shlibdeps) and its units' check (systemd-analyze verify)
-  dpkg-dev systemd
+  # the Debian packages (dpkg-shlibdeps), their manual pages (help2man), their
+  # check (lintian) and their units' check (systemd-analyze verify)
+  dpkg-dev help2man lintian systemd
 )
 
 missing=()
