@@ -1,90 +1,72 @@
-# Installation and the Debian package (issue 13).
-#   cmake --build build --target package     -> build/mrm_<version>_<arch>.deb
+# Installation and the Debian packages.
+#   cmake --build build --target mrm-package -> build/mrm-arm_<version>_<arch>.deb
+#                                               and build/mrm-bench_<version>_<arch>.deb
 #   sudo cmake --install build               -> the same files, unpackaged
 #   DESTDIR=/tmp/root cmake --install build  -> into a scratch root
+# Two install components, one Debian package each (debian/):
+#   arm    what runs on the arm: mrm-joint, mrm-master, the systemd units,
+#          /etc/mrm, the DBC, the guides                    -> mrm-arm
+#   bench  the bench tools: mrm-sim, mrm-lab, mrm-trace,
+#          mrm-loop-analysis                                -> mrm-bench
 # Layout (prefix /usr unless CMAKE_INSTALL_PREFIX is given):
 #   <prefix>/bin/mrm-*                        the programs
 #   /etc/mrm/*.yaml                           the bench files (conffiles in the .deb)
 #   <prefix>/lib/systemd/system/*.service     units with the real paths
 #   <prefix>/share/mrm/mrm.dbc                the wire format for CAN tools
-#   <prefix>/share/doc/mrm/                   README, deploy guide, protocol, law
+#   <prefix>/share/man/man1/mrm-*.1.gz        manual pages (built by mrm-package)
+#   <prefix>/share/doc/mrm-{arm,bench}/       README, guides, copyright, changelog
 # The programs find /etc/mrm by the search order of
 # arm_config/config_search.h; nothing points back at this source folder.
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
   # What the package installs to; GNUInstallDirs then puts config in /etc.
   set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "install prefix" FORCE)
 endif()
-set(CMAKE_INSTALL_DOCDIR share/doc/mrm CACHE PATH "documentation")
 include(GNUInstallDirs)
 
+set(MRM_COMPONENTS arm bench)
+set(MRM_PACKAGE_arm mrm-arm)
+set(MRM_PACKAGE_bench mrm-bench)
+set(MRM_PROGRAMS_arm mrm-joint mrm-master)
+set(MRM_PROGRAMS_bench mrm-sim mrm-lab mrm-trace mrm-loop-analysis)
+foreach(_c IN LISTS MRM_COMPONENTS)
+  # Debian policy: a package's documents in /usr/share/doc/<package>.
+  set(MRM_DOCDIR_${_c} ${CMAKE_INSTALL_DATAROOTDIR}/doc/${MRM_PACKAGE_${_c}})
+  foreach(_t IN LISTS MRM_PROGRAMS_${_c})
+    if(TARGET ${_t})
+      install(TARGETS ${_t} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${_c})
+    endif()
+  endforeach()
+endforeach()
+
 set(MRM_CONFDIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/mrm)
+set(MRM_BENCH_FILE ${MRM_CONFDIR}/bench_2joint.yaml)
+set(MRM_DBC_DIR ${CMAKE_INSTALL_DATADIR}/mrm)
 set(MRM_STATEDIR /var/lib/mrm)
 # Not CMAKE_INSTALL_LIBDIR: that is multiarch on Debian, units are not.
 set(MRM_UNITDIR lib/systemd/system)
 
-set(_programs mrm-master mrm-joint mrm-sim mrm-lab mrm-trace mrm-loop-analysis)
-foreach(_t IN LISTS _programs)
-  if(TARGET ${_t})
-    install(TARGETS ${_t} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
-endforeach()
-
-set(_config_files bench_2joint.yaml chain_6joint.yaml conditions.yaml situations.yaml)
-list(TRANSFORM _config_files PREPEND ${PROJECT_SOURCE_DIR}/config/ OUTPUT_VARIABLE _config_paths)
-install(FILES ${_config_paths} DESTINATION ${MRM_CONFDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/config/mrm.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/mrm)
+set(MRM_CONFIG_FILES bench_2joint.yaml chain_6joint.yaml conditions.yaml situations.yaml)
+list(TRANSFORM MRM_CONFIG_FILES PREPEND ${PROJECT_SOURCE_DIR}/config/ OUTPUT_VARIABLE _config_paths)
+install(FILES ${_config_paths} DESTINATION ${MRM_CONFDIR} COMPONENT arm)
+install(FILES ${PROJECT_SOURCE_DIR}/config/mrm.dbc DESTINATION ${MRM_DBC_DIR} COMPONENT arm)
 
 # The units, with the installed paths filled in (the .in files are the source).
 set(BIN_DIR ${CMAKE_INSTALL_FULL_BINDIR})
-set(CONFIG ${MRM_CONFDIR}/bench_2joint.yaml)
+set(CONFIG ${MRM_BENCH_FILE})
 set(STATE_DIR ${MRM_STATEDIR})
-set(DOC_DIR ${CMAKE_INSTALL_FULL_DOCDIR})
-set(MRM_UNITS mrm-joint@.service mrm-master.service mrm-arm.target)
-set(MRM_UNIT_OUT ${PROJECT_BINARY_DIR}/deploy/systemd)
-foreach(_u IN LISTS MRM_UNITS)
-  configure_file(systemd/${_u}.in ${MRM_UNIT_OUT}/${_u} @ONLY)
-  install(FILES ${MRM_UNIT_OUT}/${_u} DESTINATION ${MRM_UNITDIR})
+set(DOC_DIR ${CMAKE_INSTALL_PREFIX}/${MRM_DOCDIR_arm})
+set(_unit_out ${PROJECT_BINARY_DIR}/deploy/systemd)
+foreach(_u IN ITEMS mrm-joint@.service mrm-master.service mrm-arm.target)
+  configure_file(systemd/${_u}.in ${_unit_out}/${_u} @ONLY)
+  install(FILES ${_unit_out}/${_u} DESTINATION ${MRM_UNITDIR} COMPONENT arm)
 endforeach()
-set(MRM_UNIT_OUT ${MRM_UNIT_OUT} PARENT_SCOPE)
-set(MRM_UNITS ${MRM_UNITS} PARENT_SCOPE)
 
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/firmware/DEVIATIONS.md
               ${PROJECT_SOURCE_DIR}/firmware/protocol/PROTOCOL.md
-              ${PROJECT_SOURCE_DIR}/docs/control-law.md ${PROJECT_SOURCE_DIR}/docs/loop-analysis.md
-        DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/deploy)
+              ${PROJECT_SOURCE_DIR}/docs/control-law.md
+        DESTINATION ${MRM_DOCDIR_arm} COMPONENT arm)
+install(FILES README.md DESTINATION ${MRM_DOCDIR_arm}/deploy COMPONENT arm)
+install(FILES ${PROJECT_SOURCE_DIR}/docs/loop-analysis.md DESTINATION ${MRM_DOCDIR_bench}
+        COMPONENT bench)
 
-# ---- CPack: one Debian package ----------------------------------------------
-set(CPACK_GENERATOR DEB)
-set(CPACK_PACKAGE_NAME mrm)
-set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGE_CONTACT "mrm-adrc maintainers <mrm@localhost>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "decentralized robust ADRC joint controllers, bus master and bench simulator on CAN")
-set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION misc)
-set(CPACK_STRIP_FILES ON)  # debug info stays in the build tree
-# Library dependencies read off the binaries (dpkg-shlibdeps, from dpkg-dev).
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
-# /etc/mrm/* are conffiles: an upgrade keeps the user's edits.
-set(_conffiles "")
-foreach(_f IN LISTS _config_files)
-  string(APPEND _conffiles "${MRM_CONFDIR}/${_f}\n")
-endforeach()
-file(WRITE ${PROJECT_BINARY_DIR}/deploy/debian/conffiles "${_conffiles}")
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/deploy/debian/conffiles)
-include(CPack)
-
-# `cmake --build build --target mrm-package`: the programs only (not the
-# tests, as `package` would build), then the .deb.
-add_custom_target(mrm-package
-  COMMAND ${CMAKE_CPACK_COMMAND} --config ${PROJECT_BINARY_DIR}/CPackConfig.cmake
-  WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
-  COMMENT "Debian package (CPack DEB)")
-foreach(_t IN LISTS _programs)
-  if(TARGET ${_t})
-    add_dependencies(mrm-package ${_t})
-  endif()
-endforeach()
+add_subdirectory(debian)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The Debian package, installed into a scratch root, runs one arm on vcan0:
-#   1. cpack builds the .deb from BUILD; dpkg -x unpacks it into ROOT;
+# The Debian packages, installed into a scratch root, run one arm on vcan0:
+#   1. cpack builds mrm-arm and mrm-bench from BUILD (after the manual pages
+#      and the changelog); dpkg -x unpacks both into ROOT;
 #   2. the installed programs hold no path of the source tree, and find
 #      their bench file by the search order (MRM_CONFIG here);
 #   3. inside tools/with-vcan: the installed mrm-sim --modules-only, one
@@ -17,15 +18,19 @@ BUILD=$(cd "$1" && pwd) SRC=$(cd "$2" && pwd) DUR=$3
 source "$SRC/tests/hil/hil_common.sh"
 command -v dpkg-deb >/dev/null || die "dpkg-deb missing"
 T=$HIL_TMP
+# cpack packages the manual pages and changelog the package target builds.
+cmake --build "$BUILD" --target mrm-package-files >"$T/files.log" 2>&1 ||
+  { cat "$T/files.log"; die "cmake --build --target mrm-package-files"; }
 cpack --config "$BUILD/CPackConfig.cmake" -B "$T/pkg" >"$T/cpack.log" 2>&1 ||
   { cat "$T/cpack.log"; die "cpack"; }
-deb=$(ls "$T"/pkg/mrm_*.deb) || die "no .deb in $T/pkg"
+arm=$(ls "$T"/pkg/mrm-arm_*.deb) || die "no mrm-arm .deb in $T/pkg"
+bench=$(ls "$T"/pkg/mrm-bench_*.deb) || die "no mrm-bench .deb in $T/pkg"
 ROOT=$T/root
-dpkg-deb -x "$deb" "$ROOT" || die "dpkg-deb -x $deb"
+for deb in "$arm" "$bench"; do dpkg-deb -x "$deb" "$ROOT" || die "dpkg-deb -x $deb"; done
 BIN=$ROOT/usr/bin
-for p in mrm-master mrm-joint mrm-sim mrm-lab; do [ -x "$BIN/$p" ] || die "$deb has no /usr/bin/$p"; done
-dpkg-deb -e "$deb" "$T/control"
-grep -qx /etc/mrm/bench_2joint.yaml "$T/control/conffiles" || die "/etc/mrm/bench_2joint.yaml is no conffile"
+for p in mrm-master mrm-joint mrm-sim mrm-lab; do [ -x "$BIN/$p" ] || die "the packages have no /usr/bin/$p"; done
+dpkg-deb -e "$arm" "$T/control"
+grep -qx /etc/mrm/bench_2joint.yaml "$T/control/conffiles" || die "/etc/mrm/bench_2joint.yaml is no conffile of $arm"
 # Nothing of the build machine's source tree compiled in.
 for p in "$BIN"/mrm-*; do
   if grep -q -F -- "$SRC/config" "$p"; then die "$p holds the path $SRC/config"; fi
@@ -78,4 +83,4 @@ cmp <(strip_x3 "$T/inproc/delighting_adrc.csv") <(strip_x3 "$OUT/delighting_adrc
 maxe=$(awk -F, 'NR > 1 && $1 >= 0.5 { for (j = 0; j < 2; ++j) { e = $(2 + 8*j) - $(3 + 8*j);
   if (e < 0) e = -e; if (e > m) m = e } } END { printf "%.3g", m }' "$OUT/delighting_adrc.csv")
 awk -v m="$maxe" 'BEGIN { exit !(m < 1e-3) }' || die "max |q - q_des| = $maxe rad for t >= 0.5 s"
-note "PASS: the installed package ran the arm on vcan0: operational, $cycles cycles equal to in-process, max |e| $maxe rad, stopped cleanly"
+note "PASS: the installed packages ran the arm on vcan0: operational, $cycles cycles equal to in-process, max |e| $maxe rad, stopped cleanly"
