@@ -18,3 +18,8 @@ set_tests_properties(deploy.installed_arm PROPERTIES LABELS hil TIMEOUT 300)
 add_test(NAME deploy.master_policies
          COMMAND bash ${_d}/master_policies.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.master_policies PROPERTIES LABELS hil TIMEOUT 300)
+# The packages pass lintian, are split as deploy/README.md says and carry
+# their manual pages (no CAN: runs the mrm-package target, then lintian).
+add_test(NAME deploy.package_lintian
+         COMMAND bash ${_d}/package_lintian.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.package_lintian PROPERTIES TIMEOUT 300)

@@ -28,8 +28,11 @@ done
 sysunits=$(pkg-config --variable=systemdsystemunitdir systemd 2>/dev/null || echo /lib/systemd/system)
 cp -an "$sysunits"/. "$units"/ 2>/dev/null || true
 # systemd's own check. The device unit of can0 does not exist on a build
-# machine: that one message is expected, any other is a failure.
-out=$(SYSTEMD_LOG_LEVEL=notice systemd-analyze verify --root="$ROOT" \
+# machine: that one message is expected, any other is a failure. --man=no:
+# verify looks up Documentation=man: pages on this machine, not in ROOT; the
+# pages are built by mrm-package, and package_lintian.sh checks that mrm-arm
+# ships every page its units name.
+out=$(SYSTEMD_LOG_LEVEL=notice systemd-analyze verify --man=no --root="$ROOT" \
   "$units/mrm-arm.target" "$units/mrm-master.service" "$units/mrm-joint@1.service" 2>&1) || true
 echo "$out"
 bad=$(echo "$out" | grep -v -e 'sys-subsystem-net-devices-can0.device' -e '^$' || true)
