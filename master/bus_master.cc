@@ -44,14 +44,14 @@ const char* to_string(Phase p) noexcept {
 BusMaster::BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept
     : opt_(options), port_(port), events_(events) {}
 
-void BusMaster::event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a, uint16_t code,
-                      uint32_t detail) noexcept {
+void BusMaster::hrt_event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a, uint16_t code,
+                          uint32_t detail) noexcept {
   if (!events_) return;
   MasterEvent e{k, node, a, code, detail, cycle_, now};
   events_->hrt_push(e);  // full: dropped and counted by the ring, never waited for
 }
 
-void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
+void BusMaster::hrt_send_nmt(NmtCommand c, uint8_t node) noexcept {
   if (!port_) return;
   CanFrame f;
   if (!written(encode_nmt(NmtMsg{c, node}, &f, opt_.format))) return;
@@ -64,9 +64,9 @@ void BusMaster::send_nmt(NmtCommand c, uint8_t node) noexcept {
   ++nmt_tx_failures_;
 }
 
-void BusMaster::send_nmt_all(NmtCommand c) noexcept { send_nmt(c, 0); }
+void BusMaster::hrt_send_nmt_all(NmtCommand c) noexcept { hrt_send_nmt(c, 0); }
 
-void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
+void BusMaster::hrt_on_frame(const CanFrame& f, int64_t now) noexcept {
   if (!is_bus_frame(f, opt_.format)) return;
   const FrameKind k = classify(f.id);
   if (k.node < 1 || k.node > kMaxNodes) return;  // NMT, SYNC, unknown ids
@@ -84,16 +84,17 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
       const NmtState before = n.nmt;
       n.nmt = m.state;
       if (m.state == NmtState::kBootUp) n.answered = false;
-      if (first && configured(k.node)) event(MasterEvent::kBooted, k.node, now, uint8_t(m.state));
+      if (first && configured(k.node))
+        hrt_event(MasterEvent::kBooted, k.node, now, uint8_t(m.state));
       if (!configured(k.node)) break;
       if (m.state == NmtState::kOperational && before != NmtState::kOperational)
-        event(MasterEvent::kOperational, k.node, now);
+        hrt_event(MasterEvent::kOperational, k.node, now);
       // A node that boots while the arm is started lost its state (a crash
       // and restart, a power cycle): it is lost to the arm.
       if (m.state == NmtState::kBootUp && !first &&
           (phase_ == Phase::kStarting || phase_ == Phase::kRunning)) {
-        event(MasterEvent::kRebooted, k.node, now);
-        halt(MasterEvent::kRebooted, opt_.on_lost, k.node, now);
+        hrt_event(MasterEvent::kRebooted, k.node, now);
+        hrt_halt(MasterEvent::kRebooted, opt_.on_lost, k.node, now);
       }
       break;
     }
@@ -130,9 +131,9 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
       n.have_emcy = true;
       n.last_emcy = m;
       if (!configured(k.node)) break;
-      event(MasterEvent::kEmcy, k.node, now, uint8_t(m.fault), m.error_code, m.detail);
+      hrt_event(MasterEvent::kEmcy, k.node, now, uint8_t(m.fault), m.error_code, m.detail);
       // An EMCY 0x0000 is the "error reset" after a reset-node: no fault.
-      if (m.fault != FaultCode::kNone) halt(MasterEvent::kEmcy, opt_.on_fault, k.node, now);
+      if (m.fault != FaultCode::kNone) hrt_halt(MasterEvent::kEmcy, opt_.on_fault, k.node, now);
       break;
     }
     default:
@@ -143,41 +144,41 @@ void BusMaster::on_frame(const CanFrame& f, int64_t now) noexcept {
   if (n.lost && configured(k.node)) n.lost = false;  // back: the status shows it, the halt stays
 }
 
-void BusMaster::halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept {
+void BusMaster::hrt_halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept {
   if (phase_ == Phase::kHalted) return;  // first cause stays
   if (p == Policy::kIgnore) {
-    event(MasterEvent::kPolicy, node, now, uint8_t(p));
+    hrt_event(MasterEvent::kPolicy, node, now, uint8_t(p));
     return;
   }
-  if (p == Policy::kPreopAll) send_nmt_all(NmtCommand::kEnterPreOperational);
-  if (p == Policy::kStopAll) send_nmt_all(NmtCommand::kStop);
+  if (p == Policy::kPreopAll) hrt_send_nmt_all(NmtCommand::kEnterPreOperational);
+  if (p == Policy::kStopAll) hrt_send_nmt_all(NmtCommand::kStop);
   phase_ = Phase::kHalted;
   halt_node_ = node;
   halt_reason_ = why;
-  event(MasterEvent::kPolicy, node, now, uint8_t(p));
+  hrt_event(MasterEvent::kPolicy, node, now, uint8_t(p));
 }
 
-void BusMaster::open_cycle(uint32_t cycle) noexcept {
+void BusMaster::hrt_open_cycle(uint32_t cycle) noexcept {
   cycle_ = cycle;
   for (int i = 0; i < opt_.nodes; ++i) nodes_[i].command_open = false;
 }
 
-bool BusMaster::all_commands() const noexcept {
+bool BusMaster::hrt_all_commands() const noexcept {
   for (int i = 0; i < opt_.nodes; ++i) {
     if (!nodes_[i].lost && !nodes_[i].command_open) return false;
   }
   return true;
 }
 
-bool BusMaster::all_booted() const noexcept {
+bool BusMaster::hrt_all_booted() const noexcept {
   for (int i = 0; i < opt_.nodes; ++i) {
     if (!nodes_[i].heartbeat) return false;
   }
   return true;
 }
 
-void BusMaster::poll(int64_t now, bool bus_quiet) noexcept {
-  if (phase_ == Phase::kWaitBoot && all_booted()) {
+void BusMaster::hrt_poll(int64_t now, bool bus_quiet) noexcept {
+  if (phase_ == Phase::kWaitBoot && hrt_all_booted()) {
     phase_ = Phase::kStarting;
     next_start_ = 0;
   }
@@ -192,21 +193,21 @@ void BusMaster::poll(int64_t now, bool bus_quiet) noexcept {
       }
       if (!n.start_sent) {
         if (!n.answered) break;  // its first sample first: the law starts from it
-        send_nmt(NmtCommand::kStart, id);
+        hrt_send_nmt(NmtCommand::kStart, id);
         n.start_sent = true;
         start_sent_ns_ = now;
-        event(MasterEvent::kStartSent, id, now);
+        hrt_event(MasterEvent::kStartSent, id, now);
         break;
       }
       if (bus_quiet && now - start_sent_ns_ > opt_.start_timeout_ns) {
-        event(MasterEvent::kStartTimeout, id, now);
-        halt(MasterEvent::kStartTimeout, opt_.on_fault, id, now);
+        hrt_event(MasterEvent::kStartTimeout, id, now);
+        hrt_halt(MasterEvent::kStartTimeout, opt_.on_fault, id, now);
       }
       break;
     }
     if (phase_ == Phase::kStarting && next_start_ >= opt_.nodes) {
       phase_ = Phase::kRunning;
-      event(MasterEvent::kArmOperational, 0, now);
+      hrt_event(MasterEvent::kArmOperational, 0, now);
     }
   }
   if (!bus_quiet || phase_ == Phase::kWaitBoot) return;
@@ -221,9 +222,9 @@ void BusMaster::poll(int64_t now, bool bus_quiet) noexcept {
     }
     n.lost = true;
     const uint8_t id = static_cast<uint8_t>(i + 1);
-    event(MasterEvent::kLost, id, now, 0, 0,
-          static_cast<uint32_t>((now - n.last_frame_ns) / 1'000'000));
-    halt(MasterEvent::kLost, opt_.on_lost, id, now);
+    hrt_event(MasterEvent::kLost, id, now, 0, 0,
+              static_cast<uint32_t>((now - n.last_frame_ns) / 1'000'000));
+    hrt_halt(MasterEvent::kLost, opt_.on_lost, id, now);
   }
 }
 

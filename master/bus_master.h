@@ -1,7 +1,7 @@
 // The NMT manager, heartbeat consumer and EMCY watch of mrm-master: the bus
 // master's state of one arm, without I/O of its own but the CAN port it
-// sends NMT commands through. Fed every frame of the bus (on_frame) and
-// polled once per period or whenever the bus is quiet (poll):
+// sends NMT commands through. Fed every frame of the bus (hrt_on_frame) and
+// polled once per period or whenever the bus is quiet (hrt_poll):
 //   wait-boot  every configured node (1..N) has sent a heartbeat;
 //   starting   node 1, then 2, ...: NMT start once the node has answered a
 //              SYNC (its COMMAND), next node once its heartbeat says
@@ -17,8 +17,8 @@
 // heartbeat both count, so a slow lock-step cycle is not a lost node.
 // What happened goes out as MasterEvent records through a lock-free ring.
 //
-// HARD-REAL-TIME: on_frame(), poll(), all_commands() and open_cycle()
-// allocate nothing, take no lock and do no I/O but port->hrt_send().
+// HARD-REAL-TIME: the hrt_ functions allocate nothing, take no lock and do no
+// I/O but port->hrt_send().
 #pragma once
 
 #include <cstdint>
@@ -92,18 +92,18 @@ class BusMaster {
   // `port` may be null: an observer (mrm-master status) that never sends.
   BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept;
 
-  void on_frame(const CanFrame& f, int64_t now_ns) noexcept;
+  void hrt_on_frame(const CanFrame& f, int64_t now_ns) noexcept;
   // Advances the start sequence and, when `bus_quiet` (the receive queue is
   // drained: nothing pending could still prove a node alive), the node
   // timeouts; applies the policies.
-  void poll(int64_t now_ns, bool bus_quiet) noexcept;
+  void hrt_poll(int64_t now_ns, bool bus_quiet) noexcept;
   // The cycle the next COMMANDs answer (the SYNC just sent).
-  void open_cycle(uint32_t cycle) noexcept;
+  void hrt_open_cycle(uint32_t cycle) noexcept;
   // Every node that is not lost answered the open cycle.
-  bool all_commands() const noexcept;
-  bool all_booted() const noexcept;
+  bool hrt_all_commands() const noexcept;
+  bool hrt_all_booted() const noexcept;
   // NMT to every node (node 0): leaving, or a policy.
-  void send_nmt_all(NmtCommand c) noexcept;
+  void hrt_send_nmt_all(NmtCommand c) noexcept;
 
   Phase phase() const noexcept { return phase_; }
   const NodeState& node(int id) const noexcept { return nodes_[id - 1]; }
@@ -114,10 +114,10 @@ class BusMaster {
   MasterEvent::Kind halt_reason() const noexcept { return halt_reason_; }
 
  private:
-  void event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a = 0, uint16_t code = 0,
-             uint32_t detail = 0) noexcept;
-  void halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept;
-  void send_nmt(NmtCommand c, uint8_t node) noexcept;
+  void hrt_event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a = 0, uint16_t code = 0,
+                 uint32_t detail = 0) noexcept;
+  void hrt_halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept;
+  void hrt_send_nmt(NmtCommand c, uint8_t node) noexcept;
   bool configured(uint8_t node) const noexcept { return node >= 1 && node <= opt_.nodes; }
 
   MasterOptions opt_;

@@ -8,7 +8,7 @@ namespace mrm::master {
 
 namespace {
 
-bool send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) noexcept {
+bool hrt_send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) noexcept {
   CanFrame f;
   encode_sync(SyncMsg{counter}, &f, fmt);
   for (int i = 0; i < 100; ++i) {  // a full vcan queue is transient
@@ -26,10 +26,10 @@ bool send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) 
 // Frames until `until_ns`, or until done() holds; the bus is polled as quiet
 // whenever a wait ends without a frame.
 template <typename Done>
-void receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns, Done done,
-                   MasterStats* st) noexcept {
+void hrt_receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns, Done hrt_done,
+                       MasterStats* st) noexcept {
   for (;;) {
-    if (done()) return;
+    if (hrt_done()) return;
     const int64_t now = clock->hrt_now_ns();
     if (now >= until_ns) return;
     RxFrame rx;
@@ -37,49 +37,49 @@ void receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns, 
     const CanRxResult r = port->hrt_receive(&rx, std::min<int64_t>(until_ns - now, 20'000'000));
     if (r == CanRxResult::kFrame) {
       ++st->frames;
-      m->on_frame(rx.frame, clock->hrt_now_ns());
-      m->poll(clock->hrt_now_ns(), false);
+      m->hrt_on_frame(rx.frame, clock->hrt_now_ns());
+      m->hrt_poll(clock->hrt_now_ns(), false);
     } else {
       if (r == CanRxResult::kError) ++st->rx_errors;
-      m->poll(clock->hrt_now_ns(), true);
+      m->hrt_poll(clock->hrt_now_ns(), true);
     }
   }
 }
 
-bool wait_boot(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
-               const std::atomic<bool>* stop, MasterStats* st) noexcept {
+bool hrt_wait_boot(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
+                   const std::atomic<bool>* stop, MasterStats* st) noexcept {
   const int64_t until = clock->hrt_now_ns() + o.boot_timeout_ns;
   while (!stop->load(std::memory_order_relaxed) && clock->hrt_now_ns() < until) {
-    receive_until(
+    hrt_receive_until(
         m, port, clock, std::min(until, clock->hrt_now_ns() + 100'000'000),
-        [&] { return m->all_booted(); }, st);
-    if (m->all_booted()) return true;
+        [&] { return m->hrt_all_booted(); }, st);
+    if (m->hrt_all_booted()) return true;
   }
-  return m->all_booted();
+  return m->hrt_all_booted();
 }
 
 }  // namespace
 
-LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
-                            const std::atomic<bool>* stop, MasterStats* st) noexcept {
-  if (!wait_boot(m, port, clock, o, stop, st)) {
+LoopEnd hrt_run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
+                                const std::atomic<bool>* stop, MasterStats* st) noexcept {
+  if (!hrt_wait_boot(m, port, clock, o, stop, st)) {
     return stop->load() ? LoopEnd::kStopped : LoopEnd::kBootTimeout;
   }
-  m->poll(clock->hrt_now_ns(), false);  // -> starting
+  m->hrt_poll(clock->hrt_now_ns(), false);  // -> starting
   for (uint64_t k = 0; o.cycles == 0 || k < o.cycles; ++k) {
     if (stop->load(std::memory_order_relaxed)) return LoopEnd::kStopped;
     const uint32_t cycle = static_cast<uint32_t>(k);
-    m->open_cycle(cycle);
-    send_sync(port, cycle, m->options().format, st);
-    receive_until(
+    m->hrt_open_cycle(cycle);
+    hrt_send_sync(port, cycle, m->options().format, st);
+    hrt_receive_until(
         m, port, clock, clock->hrt_now_ns() + o.lockstep_timeout_ns,
-        [&] { return m->all_commands() || stop->load(std::memory_order_relaxed); }, st);
-    if (!m->all_commands() && !stop->load()) ++st->lockstep_timeouts;
+        [&] { return m->hrt_all_commands() || stop->load(std::memory_order_relaxed); }, st);
+    if (!m->hrt_all_commands() && !stop->load()) ++st->lockstep_timeouts;
     // The start sequence holds the next SYNC: every node starts between
     // this cycle's COMMANDs and the next SYNC, as in-process.
     while (m->phase() == Phase::kStarting && !stop->load(std::memory_order_relaxed)) {
       const int64_t slice = clock->hrt_now_ns() + 20'000'000;
-      receive_until(
+      hrt_receive_until(
           m, port, clock, slice, [&] { return m->phase() != Phase::kStarting; }, st);
       // A node that has not answered any SYNC yet needs the next one.
       bool waiting_for_answer = false;
@@ -96,9 +96,9 @@ LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
   return LoopEnd::kDone;
 }
 
-LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
-                            const std::atomic<bool>* stop, MasterStats* st) noexcept {
-  if (!wait_boot(m, port, clock, o, stop, st)) {
+LoopEnd hrt_run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
+                                const std::atomic<bool>* stop, MasterStats* st) noexcept {
+  if (!hrt_wait_boot(m, port, clock, o, stop, st)) {
     return stop->load() ? LoopEnd::kStopped : LoopEnd::kBootTimeout;
   }
   runtime::LoopStats& ls = st->loop;
@@ -109,8 +109,8 @@ LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
     const int64_t woke = clock->hrt_now_ns();
     ls.wake.hrt_add(woke - deadline);
     const uint32_t cycle = static_cast<uint32_t>(k);
-    m->open_cycle(cycle);
-    send_sync(port, cycle, m->options().format, st);
+    m->hrt_open_cycle(cycle);
+    hrt_send_sync(port, cycle, m->options().format, st);
     // Drain what the last period brought (the nodes' answers to SYNC k-1).
     bool quiet = false;
     for (uint32_t i = 0; i < o.max_drain; ++i) {
@@ -122,9 +122,9 @@ LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const Loo
         break;
       }
       ++st->frames;
-      m->on_frame(rx.frame, clock->hrt_now_ns());
+      m->hrt_on_frame(rx.frame, clock->hrt_now_ns());
     }
-    m->poll(clock->hrt_now_ns(), quiet);
+    m->hrt_poll(clock->hrt_now_ns(), quiet);
     const int64_t done = clock->hrt_now_ns();
     ls.busy.hrt_add(done - woke);
     ++ls.cycles;

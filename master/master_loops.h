@@ -1,11 +1,11 @@
 // The two clocks of mrm-master's SYNC:
-//   run_lockstep_master  SYNC k+1 once every (not lost) node's COMMAND for k
+//   hrt_run_lockstep_master  SYNC k+1 once every (not lost) node's COMMAND for k
 //       is on the bus, or lockstep_timeout_ns has passed (counted): the
 //       cycle's COMMAND frames pace the bus, so a run with mrm-sim (which
 //       then plays only the modules) equals the in-process run bit for bit.
 //       The NMT start sequence runs between cycle 0's COMMANDs and SYNC 1,
 //       the moment the in-process runner starts its joints.
-//   run_realtime_master  SYNC on a fixed-rate loop (absolute deadlines,
+//   hrt_run_realtime_master  SYNC on a fixed-rate loop (absolute deadlines,
 //       overrun skip-ahead, wake-up latency histogram), whatever the nodes
 //       do: a silent node never holds the arm's clock.
 // Both first wait (boot_timeout_ns) for every node's heartbeat, stop after
@@ -44,9 +44,9 @@ struct MasterStats {
   runtime::LoopStats loop;  // real-time: wake-up latency of each SYNC, overruns
 };
 
-LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
-                            const std::atomic<bool>* stop, MasterStats* stats) noexcept;
-LoopEnd run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
-                            const std::atomic<bool>* stop, MasterStats* stats) noexcept;
+LoopEnd hrt_run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
+                                const std::atomic<bool>* stop, MasterStats* stats) noexcept;
+LoopEnd hrt_run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
+                                const std::atomic<bool>* stop, MasterStats* stats) noexcept;
 
 }  // namespace mrm::master

@@ -48,17 +48,17 @@ struct Arm {
   explicit Arm(MasterOptions o = {}) : master(o, &port, &events) {}
   // Both nodes boot, answer SYNC 0 and are started in order.
   void start(int64_t t) {
-    master.on_frame(heartbeat(1, NmtState::kPreOperational), t);
-    master.on_frame(heartbeat(2, NmtState::kPreOperational), t);
-    master.poll(t, true);
-    master.open_cycle(0);
-    master.on_frame(command(1, 0), t);
-    master.on_frame(command(2, 0), t);
-    master.poll(t, false);
-    master.on_frame(heartbeat(1, NmtState::kOperational), t);
-    master.poll(t, false);
-    master.on_frame(heartbeat(2, NmtState::kOperational), t);
-    master.poll(t, false);
+    master.hrt_on_frame(heartbeat(1, NmtState::kPreOperational), t);
+    master.hrt_on_frame(heartbeat(2, NmtState::kPreOperational), t);
+    master.hrt_poll(t, true);
+    master.hrt_open_cycle(0);
+    master.hrt_on_frame(command(1, 0), t);
+    master.hrt_on_frame(command(2, 0), t);
+    master.hrt_poll(t, false);
+    master.hrt_on_frame(heartbeat(1, NmtState::kOperational), t);
+    master.hrt_poll(t, false);
+    master.hrt_on_frame(heartbeat(2, NmtState::kOperational), t);
+    master.hrt_poll(t, false);
   }
   test::CapturePort port;
   EventRing events;
@@ -67,31 +67,31 @@ struct Arm {
 
 TEST(BusMaster, StartsEveryNodeInOrderOnceItAnsweredASync) {
   Arm a;
-  a.master.on_frame(heartbeat(2, NmtState::kBootUp), 0);
-  a.master.poll(0, true);
+  a.master.hrt_on_frame(heartbeat(2, NmtState::kBootUp), 0);
+  a.master.hrt_poll(0, true);
   EXPECT_EQ(a.master.phase(), Phase::kWaitBoot);  // node 1 still missing
-  a.master.on_frame(heartbeat(1, NmtState::kPreOperational), kMs);
-  a.master.poll(kMs, true);
+  a.master.hrt_on_frame(heartbeat(1, NmtState::kPreOperational), kMs);
+  a.master.hrt_poll(kMs, true);
   EXPECT_EQ(a.master.phase(), Phase::kStarting);
   EXPECT_TRUE(nmt_sent(a.port).empty());  // no sample yet: no start
-  a.master.open_cycle(0);
-  a.master.on_frame(command(2, 0), 2 * kMs);
-  EXPECT_FALSE(a.master.all_commands());
-  a.master.on_frame(command(1, 0), 2 * kMs);
-  EXPECT_TRUE(a.master.all_commands());
-  a.master.poll(2 * kMs, false);
-  a.master.poll(2 * kMs, false);  // node 1 not operational yet: node 2 waits
+  a.master.hrt_open_cycle(0);
+  a.master.hrt_on_frame(command(2, 0), 2 * kMs);
+  EXPECT_FALSE(a.master.hrt_all_commands());
+  a.master.hrt_on_frame(command(1, 0), 2 * kMs);
+  EXPECT_TRUE(a.master.hrt_all_commands());
+  a.master.hrt_poll(2 * kMs, false);
+  a.master.hrt_poll(2 * kMs, false);  // node 1 not operational yet: node 2 waits
   std::vector<NmtMsg> nmt = nmt_sent(a.port);
   ASSERT_EQ(nmt.size(), 1u);
   EXPECT_EQ(nmt[0].command, NmtCommand::kStart);
   EXPECT_EQ(nmt[0].node, 1);
-  a.master.on_frame(heartbeat(1, NmtState::kOperational), 3 * kMs);
-  a.master.poll(3 * kMs, false);
+  a.master.hrt_on_frame(heartbeat(1, NmtState::kOperational), 3 * kMs);
+  a.master.hrt_poll(3 * kMs, false);
   nmt = nmt_sent(a.port);
   ASSERT_EQ(nmt.size(), 2u);
   EXPECT_EQ(nmt[1].node, 2);
-  a.master.on_frame(heartbeat(2, NmtState::kOperational), 4 * kMs);
-  a.master.poll(4 * kMs, false);
+  a.master.hrt_on_frame(heartbeat(2, NmtState::kOperational), 4 * kMs);
+  a.master.hrt_poll(4 * kMs, false);
   EXPECT_EQ(a.master.phase(), Phase::kRunning);
 }
 
@@ -102,11 +102,11 @@ TEST(BusMaster, ALostNodeSendsEveryNodeToPreOperational) {
   a.start(0);
   ASSERT_EQ(a.master.phase(), Phase::kRunning);
   a.port.clear();
-  a.master.open_cycle(1);                       // SYNC 1 went out
-  a.master.on_frame(command(1, 1), 150 * kMs);  // node 1 alive, node 2 silent
-  a.master.poll(150 * kMs, false);              // frames pending: no verdict
+  a.master.hrt_open_cycle(1);                       // SYNC 1 went out
+  a.master.hrt_on_frame(command(1, 1), 150 * kMs);  // node 1 alive, node 2 silent
+  a.master.hrt_poll(150 * kMs, false);              // frames pending: no verdict
   EXPECT_EQ(a.master.phase(), Phase::kRunning);
-  a.master.poll(150 * kMs, true);
+  a.master.hrt_poll(150 * kMs, true);
   EXPECT_EQ(a.master.phase(), Phase::kHalted);
   EXPECT_TRUE(a.master.node(2).lost);
   EXPECT_FALSE(a.master.node(1).lost);
@@ -116,9 +116,9 @@ TEST(BusMaster, ALostNodeSendsEveryNodeToPreOperational) {
   EXPECT_EQ(nmt[0].command, NmtCommand::kEnterPreOperational);
   EXPECT_EQ(nmt[0].node, 0);
   // A lost node's COMMAND is not waited for any more.
-  a.master.open_cycle(2);
-  a.master.on_frame(command(1, 2), 160 * kMs);
-  EXPECT_TRUE(a.master.all_commands());
+  a.master.hrt_open_cycle(2);
+  a.master.hrt_on_frame(command(1, 2), 160 * kMs);
+  EXPECT_TRUE(a.master.hrt_all_commands());
 }
 
 // Lock-step: node 2 dies after cycle 1 opened; node 1 answered it and waits
@@ -130,11 +130,11 @@ TEST(BusMaster, InLockStepOnlyTheNodeThatOwesTheCommandIsLost) {
   o.node_timeout_ns = 100 * kMs;
   Arm a(o);
   a.start(0);
-  a.master.open_cycle(1);
-  a.master.on_frame(command(2, 0), 5 * kMs);  // node 2's last frame
-  a.master.on_frame(command(1, 1), 1 * kMs);  // node 1 answered the open cycle, earlier
-  ASSERT_FALSE(a.master.all_commands());
-  a.master.poll(200 * kMs, true);
+  a.master.hrt_open_cycle(1);
+  a.master.hrt_on_frame(command(2, 0), 5 * kMs);  // node 2's last frame
+  a.master.hrt_on_frame(command(1, 1), 1 * kMs);  // node 1 answered the open cycle, earlier
+  ASSERT_FALSE(a.master.hrt_all_commands());
+  a.master.hrt_poll(200 * kMs, true);
   EXPECT_EQ(a.master.phase(), Phase::kHalted);
   EXPECT_TRUE(a.master.node(2).lost);
   EXPECT_FALSE(a.master.node(1).lost);
@@ -147,10 +147,10 @@ TEST(BusMaster, AFaultEmcyStopsEveryNodeUnderStopAll) {
   Arm a(o);
   a.start(0);
   a.port.clear();
-  a.master.on_frame(emcy(1, FaultCode::kNone), kMs);  // an error reset is no fault
-  a.master.poll(kMs, true);
+  a.master.hrt_on_frame(emcy(1, FaultCode::kNone), kMs);  // an error reset is no fault
+  a.master.hrt_poll(kMs, true);
   EXPECT_EQ(a.master.phase(), Phase::kRunning);
-  a.master.on_frame(emcy(2, FaultCode::kSensorInvalid), 2 * kMs);
+  a.master.hrt_on_frame(emcy(2, FaultCode::kSensorInvalid), 2 * kMs);
   EXPECT_EQ(a.master.phase(), Phase::kHalted);
   EXPECT_EQ(a.master.node(2).last_emcy.fault, FaultCode::kSensorInvalid);
   const std::vector<NmtMsg> nmt = nmt_sent(a.port);
@@ -164,7 +164,7 @@ TEST(BusMaster, IgnoreLogsTheFaultAndKeepsRunning) {
   Arm a(o);
   a.start(0);
   a.port.clear();
-  a.master.on_frame(emcy(1, FaultCode::kSensorTimeout), kMs);
+  a.master.hrt_on_frame(emcy(1, FaultCode::kSensorTimeout), kMs);
   EXPECT_EQ(a.master.phase(), Phase::kRunning);
   EXPECT_TRUE(nmt_sent(a.port).empty());
   EXPECT_EQ(a.master.node(1).emcys, 1u);
@@ -174,7 +174,7 @@ TEST(BusMaster, ANodeThatRebootsInOperationIsLost) {
   Arm a;
   a.start(0);
   a.port.clear();
-  a.master.on_frame(heartbeat(1, NmtState::kBootUp), kMs);
+  a.master.hrt_on_frame(heartbeat(1, NmtState::kBootUp), kMs);
   EXPECT_EQ(a.master.phase(), Phase::kHalted);
   EXPECT_EQ(a.master.halt_reason(), MasterEvent::kRebooted);
   ASSERT_EQ(nmt_sent(a.port).size(), 1u);
@@ -184,16 +184,16 @@ TEST(BusMaster, AStartWithoutOperationalHeartbeatTimesOut) {
   MasterOptions o;
   o.start_timeout_ns = 50 * kMs;
   Arm a(o);
-  a.master.on_frame(heartbeat(1, NmtState::kPreOperational), 0);
-  a.master.on_frame(heartbeat(2, NmtState::kPreOperational), 0);
-  a.master.poll(0, true);
-  a.master.open_cycle(0);
-  a.master.on_frame(command(1, 0), 0);
-  a.master.on_frame(command(2, 0), 0);
-  a.master.poll(0, false);  // start node 1
-  a.master.on_frame(command(1, 1), 60 * kMs);
-  a.master.on_frame(command(2, 1), 60 * kMs);
-  a.master.poll(60 * kMs, true);
+  a.master.hrt_on_frame(heartbeat(1, NmtState::kPreOperational), 0);
+  a.master.hrt_on_frame(heartbeat(2, NmtState::kPreOperational), 0);
+  a.master.hrt_poll(0, true);
+  a.master.hrt_open_cycle(0);
+  a.master.hrt_on_frame(command(1, 0), 0);
+  a.master.hrt_on_frame(command(2, 0), 0);
+  a.master.hrt_poll(0, false);  // start node 1
+  a.master.hrt_on_frame(command(1, 1), 60 * kMs);
+  a.master.hrt_on_frame(command(2, 1), 60 * kMs);
+  a.master.hrt_poll(60 * kMs, true);
   EXPECT_EQ(a.master.phase(), Phase::kHalted);
   EXPECT_EQ(a.master.halt_reason(), MasterEvent::kStartTimeout);
   EXPECT_EQ(a.master.halt_node(), 1);

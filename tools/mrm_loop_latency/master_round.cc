@@ -76,7 +76,7 @@ MasterRound run_master_round(int seconds, int period_us, int priority, int cpu, 
     o.prefault_stack_kib = 64;
     const RtResult r = rt_setup(o);
     if (!r.ok) out.rt_message = r.message;
-    master::run_realtime_master(&m, link->a(), &clock, lo, &stop_loop, &stats);
+    master::hrt_run_realtime_master(&m, link->a(), &clock, lo, &stop_loop, &stats);
   });
   rt.join();
   stop_player = true;

@@ -260,10 +260,11 @@ int cmd_run(const RunArgs& a) {
   mrm::MonotonicClock clock;
   BusMaster master(mo, port, &events);
   MasterStats stats;
-  const LoopEnd end = a.realtime ? run_realtime_master(&master, port, &clock, lo, &g_stop, &stats)
-                                 : run_lockstep_master(&master, port, &clock, lo, &g_stop, &stats);
+  const LoopEnd end = a.realtime
+                          ? hrt_run_realtime_master(&master, port, &clock, lo, &g_stop, &stats)
+                          : hrt_run_lockstep_master(&master, port, &clock, lo, &g_stop, &stats);
   // Leaving (done, stopped or halted): every node pre-operational, amplifiers off.
-  if (end != LoopEnd::kBootTimeout) master.send_nmt_all(mrm::NmtCommand::kEnterPreOperational);
+  if (end != LoopEnd::kBootTimeout) master.hrt_send_nmt_all(mrm::NmtCommand::kEnterPreOperational);
   finish();
   int rc = 0;
   const char* end_name = end == LoopEnd::kDone      ? "done"
@@ -328,7 +329,7 @@ int cmd_status(const std::string& iface, double seconds, bool watch, bool fd, in
   while (!g_stop.load() && (watch || clock.hrt_now_ns() < until)) {
     mrm::RxFrame rx;
     if (port->hrt_receive(&rx, 50'000'000) == mrm::CanRxResult::kFrame) {
-      view.on_frame(rx.frame, clock.hrt_now_ns());
+      view.hrt_on_frame(rx.frame, clock.hrt_now_ns());
       if (until_running > 0 && running_nodes(view) >= until_running) break;
     }
     if (watch && clock.hrt_now_ns() >= next_draw) {
