@@ -63,7 +63,7 @@ char* CsvWriter::format_row(const CycleRecord& r, char* out) {
   return out;
 }
 
-void CsvWriter::write(const CycleRecord& r) {
+void CsvWriter::hrt_write(const CycleRecord& r) noexcept {
   while (ring_->full()) std::this_thread::yield();  // never drop a sample
   ring_->hrt_push(r);
 }
@@ -81,7 +81,7 @@ void CsvWriter::run() {
     used = static_cast<size_t>(format_row(r, buf.data() + used) - buf.data());
   };
   for (;;) {
-    // Read before draining: close() sets it after the last write(), so once it
+    // Read before draining: close() sets it after the last hrt_write(), so once it
     // is seen, this drain takes everything that will ever be written.
     const bool stopping = stop_.load(std::memory_order_acquire);
     bool any = false;

@@ -25,7 +25,8 @@ class CsvWriter {
   CsvWriter& operator=(const CsvWriter&) = delete;
   // False with *error set when the file cannot be created.
   bool open(const std::string& path, int joints, std::string* error);
-  void write(const CycleRecord& r);
+  // HARD-REAL-TIME: a copy into the ring (a full ring: yields until the writer drained it).
+  void hrt_write(const CycleRecord& r) noexcept;
   // Drains, checks for write errors and renames into place.
   bool close(std::string* error);
   static std::string header(int joints);

@@ -13,7 +13,7 @@ class DirectPort final : public SendOnlyCanPort {
   explicit DirectPort(Receiver* r) : r_(r) {}
   CanTxResult hrt_send(const CanFrame& f) noexcept override {
     ++c_.tx_frames;
-    r_->on_frame(f);
+    r_->hrt_on_frame(f);
     return CanTxResult::kOk;
   }
   CanCounters counters() const noexcept override { return c_; }

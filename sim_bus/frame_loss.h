@@ -65,9 +65,9 @@ template <typename Receiver>
 class LossyLink {
  public:
   LossyLink(Receiver* r, FrameLoss* loss) : r_(r), loss_(loss) {}
-  void on_frame(const CanFrame& f) {
+  void hrt_on_frame(const CanFrame& f) noexcept {
     if (classify(f.id).type == MessageType::kCommand && loss_->lose_command()) return;
-    r_->on_frame(f);
+    r_->hrt_on_frame(f);
   }
 
  private:

@@ -70,7 +70,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   for (uint64_t k = 0; k < cycles; ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
     loss.set_cycle(cycle);
-    const CanFrame sync = endpoint.sync_frame(cycle);
+    const CanFrame sync = endpoint.hrt_sync_frame(cycle);
     // A lost SYNC opens no cycle anywhere: no SENSOR frame, no command, the
     // amplifier holds its torque over the period (mrm-sim --modules-only).
     const bool sync_lost = loss.lose_sync();
@@ -80,7 +80,7 @@ RunResult run_lockstep(const RunSpec& spec) {
     for (int i = 0; i < n && !sync_lost; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
+      if (endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
           !loss.lose_sensor())
         joints[i]->hrt_handle_frame(f);
       // In-process the sensor deadline is now: a cycle without a valid
@@ -88,12 +88,12 @@ RunResult run_lockstep(const RunSpec& spec) {
       if (joints[i]->cycle_pending()) joints[i]->hrt_run_cycle();
     }
     if (k == 0) start_all(&joints, bench.bus.format);
-    endpoint.close_cycle(tau);
+    endpoint.hrt_close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
-    plant.apply(tau, x3, &rec);
+    plant.hrt_apply(tau, x3, &rec);
     metrics.add(rec);
     if (spec.on_record) spec.on_record(rec);
-    if (!spec.csv_path.empty()) csv.write(rec);
+    if (!spec.csv_path.empty()) csv.hrt_write(rec);
     if (spec.progress && (k % spec.progress_every) == 0) spec.progress(rec.t, duration);
   }
   if (!csv.close(&res.error)) {

@@ -27,7 +27,7 @@ MetricsAccumulator::MetricsAccumulator(int n, double period_s, std::vector<Event
       sat_(n) {}
 
 void MetricsAccumulator::reserve(uint64_t cycles) {
-  // Records before settle_s are not kept (add()); one more for rounding.
+  // Records before settle_s are not kept (hrt_add(), add()); one more for rounding.
   const double skipped = std::floor(o_.settle_s / h_);
   const size_t keep = static_cast<size_t>(std::max(0.0, static_cast<double>(cycles) - skipped)) + 1;
   t_.reserve(keep);
@@ -36,10 +36,24 @@ void MetricsAccumulator::reserve(uint64_t cycles) {
       v->reserve(keep);
     sat_[i].reserve(keep);
   }
+  room_ = std::max(room_, keep);
+}
+
+void MetricsAccumulator::hrt_add(const CycleRecord& r) noexcept {
+  if (r.t < o_.settle_s - 1e-12) return;
+  if (t_.size() >= room_) {
+    ++dropped_;
+    return;
+  }
+  append(r);  // within every vector's capacity: no allocation
 }
 
 void MetricsAccumulator::add(const CycleRecord& r) {
   if (r.t < o_.settle_s - 1e-12) return;
+  append(r);
+}
+
+void MetricsAccumulator::append(const CycleRecord& r) {
   t_.push_back(r.t);
   for (int i = 0; i < n_; ++i) {
     const JointCycle& j = r.joint[i];

@@ -87,13 +87,17 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(int n, double period_s, std::vector<EventWindow> windows,
                      MetricsOptions options = {});
-  // Makes room for a run of `cycles` records up front, so that add() allocates nothing
-  // while the run goes on. A vector doubling in mid-run (15 of them at once for two joints,
-  // at 32768 samples) once stalled mrm-sim inside user-mode Linux for over a second at
-  // cycle 37769 of every 40 s bus run: the joints' sensor deadline fired (held cycle).
+  // Makes room for a run of `cycles` records up front, for hrt_add(). A vector
+  // doubling in mid-run (15 of them at once for two joints, at 32768 samples) once
+  // stalled mrm-sim inside user-mode Linux for over a second at cycle 37769 of every
+  // 40 s bus run: the joints' sensor deadline fired (held cycle).
   void reserve(uint64_t cycles);
-  // Allocates only past the reserved room (see reserve()).
+  // HARD-REAL-TIME: keeps r within the reserved room only, never grows; a record
+  // past it is not kept but counted (dropped()).
+  void hrt_add(const CycleRecord& r) noexcept;
+  // Keeps r, growing past the reserved room as needed (a run without a deadline).
   void add(const CycleRecord& r);
+  uint64_t dropped() const noexcept { return dropped_; }
   std::vector<JointMetrics> finish() const;
 
  private:
@@ -104,6 +108,9 @@ class MetricsAccumulator {
   std::vector<double> t_;
   std::vector<std::vector<double>> e_, edot_, tau_, qdot_des_, x3_, dist_;
   std::vector<std::vector<char>> sat_;
+  size_t room_ = 0;  // records every vector has reserved room for
+  uint64_t dropped_ = 0;
+  void append(const CycleRecord& r);
 };
 
 }  // namespace mrm::sim

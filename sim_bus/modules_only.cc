@@ -9,35 +9,34 @@
 namespace mrm::sim {
 
 namespace {
-bool send_retry(CanPort* port, const CanFrame& f) {
+bool hrt_send_retry(CanPort* port, Clock* clock, const CanFrame& f) noexcept {
   for (int i = 0; i < 1000; ++i) {  // a full vcan queue is transient
     const CanTxResult r = port->hrt_send(f);
     if (r == CanTxResult::kOk) return true;
     if (r == CanTxResult::kError) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    clock->hrt_sleep_until(clock->hrt_now_ns() + 50'000);
   }
   return false;
 }
 }  // namespace
 
-ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
-                            SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
-                            uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
-                            bool progress) {
+ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
+                                SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
+                                uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
+                                std::atomic<uint64_t>* closed) noexcept {
   ModulesRun run;
   const int n = plant->joints();
   bool open = false;
   double tau[kMaxJoints] = {};
   CycleRecord rec;
-  auto close = [&] {
-    endpoint->close_cycle(tau);
-    plant->apply(tau, nullptr, &rec);
-    metrics->add(rec);
-    csv->write(rec);
+  auto hrt_close = [&] {
+    endpoint->hrt_close_cycle(tau);
+    plant->hrt_apply(tau, nullptr, &rec);
+    metrics->hrt_add(rec);
+    csv->hrt_write(rec);
     open = false;
     ++run.cycles;
-    if (progress && (run.cycles % 5000) == 0)
-      std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", rec.t);
+    if (closed) closed->store(run.cycles, std::memory_order_relaxed);
   };
   int64_t last_sync = clock->hrt_now_ns();
   bool have_counter = false;
@@ -45,8 +44,8 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
   // The master's last SYNC is counter cycles-1: once that cycle is closed the
   // run is over, also when lost SYNCs left fewer cycles run (counting cycles
   // run waited for SYNCs the master never sends: tools/fault-matrix).
-  auto last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
-  while (run.cycles < cycles && !stop->load() && !last_closed()) {
+  auto hrt_last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
+  while (run.cycles < cycles && !stop->load() && !hrt_last_closed()) {
     const int64_t left =
         last_sync + (have_counter ? wait.between_ns : wait.first_ns) - clock->hrt_now_ns();
     if (left <= 0) {
@@ -80,31 +79,57 @@ ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant
       ++run.syncs;
       if (open) {
         ++run.closed_on_sync;
-        close();
+        hrt_close();
         if (run.cycles >= cycles || last_counter >= cycles) break;
       }
       for (uint32_t c = gap_from; gap && c != sync.counter && run.cycles < cycles; ++c) {
-        endpoint->sync_frame(c);
+        endpoint->hrt_sync_frame(c);
         ++run.lost_syncs;
-        close();
+        hrt_close();
       }
       if (run.cycles >= cycles) break;
-      endpoint->sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
+      endpoint->hrt_sync_frame(sync.counter);  // opens the cycle (the frame is the master's)
       open = true;
       for (int i = 0; i < n; ++i) {
         const SensorReading& s = plant->reading(i);
         CanFrame f;
-        if (endpoint->sensor_frame(i, sync.counter, s.encoder_rad, s.tau_sensor_nm, &f) &&
-            !send_retry(port, f))
+        if (endpoint->hrt_sensor_frame(i, sync.counter, s.encoder_rad, s.tau_sensor_nm, &f) &&
+            !hrt_send_retry(port, clock, f))
           ++run.tx_fail;
       }
       continue;
     }
     if (k.type == MessageType::kNmt || k.type == MessageType::kHeartbeat) continue;
-    endpoint->on_frame(rx.frame);
-    if (open && endpoint->all_commands()) close();
+    endpoint->hrt_on_frame(rx.frame);
+    if (open && endpoint->hrt_all_commands()) hrt_close();
   }
-  if (progress) std::fprintf(stderr, "\r%60s\r", "");
+  return run;
+}
+
+ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
+                            SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
+                            uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
+                            bool progress) {
+  std::atomic<uint64_t> closed{0};
+  std::atomic<bool> done{false};
+  std::thread shown;
+  if (progress) {
+    const double period_s = plant->period_s();
+    shown = std::thread([&closed, &done, period_s] {
+      for (int tick = 1; !done.load(); ++tick) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        if (tick % 50 == 0) {  // every 5 s, as often as the loop closed 5000 cycles of 1 ms
+          const double t = static_cast<double>(closed.load()) * period_s;
+          std::fprintf(stderr, "\r  mrm-sim modules %8.1f s", t);
+        }
+      }
+      std::fprintf(stderr, "\r%60s\r", "");
+    });
+  }
+  const ModulesRun run =
+      hrt_run_modules_only(port, clock, plant, endpoint, metrics, csv, cycles, wait, stop, &closed);
+  done.store(true);
+  if (shown.joinable()) shown.join();
   return run;
 }
 

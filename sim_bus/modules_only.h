@@ -38,7 +38,19 @@ struct MasterWait {
   int64_t between_ns;  // after it: the master is gone
 };
 
-// Runs until `cycles` cycles are closed, *stop, or no SYNC in time (wait).
+// The cycle loop: runs until `cycles` cycles are closed, *stop, or no SYNC in
+// time (wait). *closed (null: none) follows the cycles closed, for a progress
+// display on another thread.
+// HARD-REAL-TIME once set up: metrics->reserve(cycles) first (hrt_add keeps
+// records within the reserved room only) and csv opened.
+ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
+                                SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
+                                uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,
+                                std::atomic<uint64_t>* closed) noexcept;
+
+// mrm-sim's run: the cycle loop on this thread and, when `progress`, the
+// simulated time on stderr from another one (a line from the loop's own
+// thread would be I/O on the period).
 ModulesRun run_modules_only(CanPort* port, Clock* clock, SimulatedModules* plant,
                             SimEndpoint* endpoint, MetricsAccumulator* metrics, CsvWriter* csv,
                             uint64_t cycles, MasterWait wait, const std::atomic<bool>* stop,

@@ -8,7 +8,7 @@ namespace mrm::sim {
 SimEndpoint::SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt)
     : n_(joints), watchdog_(watchdog_cycles), fmt_(fmt) {}
 
-CanFrame SimEndpoint::sync_frame(uint32_t cycle) {
+CanFrame SimEndpoint::hrt_sync_frame(uint32_t cycle) noexcept {
   cycle_ = cycle;
   for (int i = 0; i < n_; ++i) got_[i] = false;
   CanFrame f;
@@ -16,8 +16,8 @@ CanFrame SimEndpoint::sync_frame(uint32_t cycle) {
   return f;
 }
 
-bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
-                               CanFrame* out) {
+bool SimEndpoint::hrt_sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
+                                   CanFrame* out) noexcept {
   SensorMsg m;
   m.position_rad = position_rad;
   m.joint_torque_nm = torque_nm;
@@ -45,7 +45,7 @@ bool SimEndpoint::sensor_frame(int i, uint32_t cycle, double position_rad, doubl
   return true;
 }
 
-void SimEndpoint::on_frame(const CanFrame& f) {
+void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
   const FrameKind k = classify(f.id);
   if (f.flags & CanFrame::kFlagError) return;
   if (k.type == MessageType::kUnknown || !is_bus_frame(f, fmt_)) {
@@ -82,14 +82,14 @@ void SimEndpoint::on_frame(const CanFrame& f) {
   enabled_[i] = m.torque_enable;
 }
 
-bool SimEndpoint::all_commands() const {
+bool SimEndpoint::hrt_all_commands() const noexcept {
   for (int i = 0; i < n_; ++i) {
     if (!got_[i]) return false;
   }
   return true;
 }
 
-void SimEndpoint::close_cycle(double* tau_nm) {
+void SimEndpoint::hrt_close_cycle(double* tau_nm) noexcept {
   for (int i = 0; i < n_; ++i) {
     if (got_[i]) {
       silent_[i] = 0;

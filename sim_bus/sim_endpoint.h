@@ -4,6 +4,8 @@
 // what it rejects, and like a real amplifier has a command watchdog: no valid
 // command for watchdog_cycles cycles and that joint's torque goes to zero.
 // The same code serves the in-process runner and mrm-sim on a real bus.
+//
+// HARD-REAL-TIME: the hrt_ functions (fixed-size state and the firmware's codec).
 #pragma once
 
 #include <cstdint>
@@ -43,19 +45,20 @@ class SimEndpoint {
   // in it and it takes only frames in it.
   SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt = kClassic);
   void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
-  CanFrame sync_frame(uint32_t cycle);
+  CanFrame hrt_sync_frame(uint32_t cycle) noexcept;
   // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
-  bool sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm, CanFrame* out);
+  bool hrt_sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
+                        CanFrame* out) noexcept;
   // Any frame from the bus; commands for the open cycle are kept.
-  void on_frame(const CanFrame& f);
-  bool have_command(int i) const { return got_[i]; }
-  bool all_commands() const;
+  void hrt_on_frame(const CanFrame& f) noexcept;
+  bool have_command(int i) const noexcept { return got_[i]; }
+  bool hrt_all_commands() const noexcept;
   // Closes the cycle: the torque for each joint (held over a missing command,
   // zero once the watchdog trips or when the joint disabled the amplifier).
-  void close_cycle(double* tau_nm);
-  bool watchdog_tripped(int i) const { return tripped_[i]; }
-  const EndpointCounters& counters() const { return c_; }
-  BusFormat format() const { return fmt_; }
+  void hrt_close_cycle(double* tau_nm) noexcept;
+  bool watchdog_tripped(int i) const noexcept { return tripped_[i]; }
+  const EndpointCounters& counters() const noexcept { return c_; }
+  BusFormat format() const noexcept { return fmt_; }
 
  private:
   int n_;

@@ -45,7 +45,8 @@ void SimulatedModules::sample() {
   }
 }
 
-void SimulatedModules::apply(const double* tau_nm, const double* x3, CycleRecord* record) {
+void SimulatedModules::hrt_apply(const double* tau_nm, const double* x3,
+                                 CycleRecord* record) noexcept {
   const double t = time_s();
   const PlantState& s = plant_.state();
   if (record) {

@@ -2,8 +2,12 @@
 // linear power amplifier. It owns the plant, the sensors, the human-contact
 // disturbance and the reference trajectories (for the metrics only: each
 // joint controller generates its own). One cycle: sample() the sensors, then
-// apply() the joints' torque commands for the period. Used in-process by
+// hrt_apply() the joints' torque commands for the period. Used in-process by
 // mrm-lab and over CAN by mrm-sim, so both produce the same records.
+//
+// HARD-REAL-TIME (hrt_apply): the plant's numeric step on fixed-size arrays (no
+// heap: rt.SimModulesNoAlloc). The physics below it keeps its own names: the
+// hrt_ call-site check (tests/format/check_hrt_calls.py) stops here.
 #pragma once
 
 #include <memory>
@@ -26,17 +30,17 @@ struct SensorReading {
 class SimulatedModules {
  public:
   SimulatedModules(const BenchConfig& bench, const Situation& situation, uint64_t seed);
-  int joints() const { return n_; }
-  double period_s() const { return h_; }
-  uint64_t cycle() const { return k_; }
-  double time_s() const { return static_cast<double>(k_) * h_; }
+  int joints() const noexcept { return n_; }
+  double period_s() const noexcept { return h_; }
+  uint64_t cycle() const noexcept { return k_; }
+  double time_s() const noexcept { return static_cast<double>(k_) * h_; }
   // The sensor frame contents of joint i for the current cycle.
-  const SensorReading& reading(int i) const { return readings_[i]; }
+  const SensorReading& reading(int i) const noexcept { return readings_[i]; }
   // The desired trajectory of joint i (what its controller is configured with).
   const control::SineTrajectory& trajectory(int i) const { return traj_[i]; }
   // Applies torques (motor side) for one period; fills the record of the cycle
   // that started at time_s(); then samples the sensors for the next cycle.
-  void apply(const double* tau_nm, const double* x3, CycleRecord* record);
+  void hrt_apply(const double* tau_nm, const double* x3, CycleRecord* record) noexcept;
   const DisturbanceProfile& disturbance() const { return dist_; }
   double disturbance_at(double t, int i) const;
 

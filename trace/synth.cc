@@ -43,7 +43,7 @@ class LoggingPort final : public SendOnlyCanPort {
   }
   CanTxResult hrt_send(const CanFrame& fr) noexcept override {
     log(fr);
-    ep_->on_frame(fr);
+    ep_->hrt_on_frame(fr);
     return CanTxResult::kOk;
   }
 
@@ -84,7 +84,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
   for (uint64_t k = 0; k < cycles; ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
     now_us = port.cycle_start(static_cast<int64_t>(k) * period_us);
-    const CanFrame sync = endpoint.sync_frame(cycle);
+    const CanFrame sync = endpoint.hrt_sync_frame(cycle);
     port.log(sync);
     for (auto& j : joints) j->hrt_handle_frame(sync);
     if (std::find(spec.late_sensor_cycles.begin(), spec.late_sensor_cycles.end(), cycle) !=
@@ -98,7 +98,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
     for (int i = 0; i < n; ++i) {
       const sim::SensorReading& s = plant.reading(i);
       CanFrame fr;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &fr)) {
+      if (endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &fr)) {
         port.log(fr);
         // Every joint sees every frame on a bus; each takes its own.
         for (auto& j : joints) j->hrt_handle_frame(fr);
@@ -111,9 +111,9 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
       port.log(start);
       for (auto& j : joints) j->hrt_handle_frame(start);
     }
-    endpoint.close_cycle(tau);
+    endpoint.hrt_close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
-    plant.apply(tau, x3, &rec);
+    plant.hrt_apply(tau, x3, &rec);
   }
   if (spec.end == SynthEnd::kSyncTimeout) {
     port.cycle_start(port.now() + std::llround(bench.safety.sync_timeout_s * 1e6));

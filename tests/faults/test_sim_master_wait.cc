@@ -67,8 +67,8 @@ TEST(SimMasterWait, TheFirstSyncHasItsOwnWait) {
   SilentBus bus(&clock);
   const std::atomic<bool> stop{false};
   constexpr int64_t kFirst = 300'000'000'000, kBetween = 30'000'000'000;
-  const ModulesRun r = run_modules_only(&bus, &clock, &plant, &endpoint, &metrics, &csv, 1000,
-                                        {kFirst, kBetween}, &stop, /*progress=*/false);
+  const ModulesRun r = hrt_run_modules_only(&bus, &clock, &plant, &endpoint, &metrics, &csv, 1000,
+                                            {kFirst, kBetween}, &stop, /*closed=*/nullptr);
   EXPECT_TRUE(r.master_silent);
   EXPECT_EQ(r.syncs, 0u);
   // It waited the first SYNC's wait, not the 30 s between two.

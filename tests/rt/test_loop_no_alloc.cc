@@ -125,10 +125,11 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
   for (uint32_t k = 0; !stop->load(); ++k) {
     const bool silent = k >= s.silent_from && k < s.silent_until;
     if (!silent) {
-      port->hrt_send(ep.sync_frame(k));
+      port->hrt_send(ep.hrt_sync_frame(k));
       CanFrame f;
       // A live torque sensor: a count of noise (a constant reading is a frozen one).
-      if (ep.sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 1e-3 * static_cast<double>(k % 3), &f))
+      if (ep.hrt_sensor_frame(0, k, 0.02 * std::sin(k * 1e-3), 1e-3 * static_cast<double>(k % 3),
+                              &f))
         port->hrt_send(f);
     }
     if (k == s.start_at || k == s.restart_at) send_nmt(NmtCommand::kStart);
@@ -138,9 +139,9 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
     RxFrame rx;
     while (port->hrt_receive(&rx, 0) == CanRxResult::kFrame) {
       if (classify(rx.frame.id).type == MessageType::kEmcy) ++*emcy_frames;
-      ep.on_frame(rx.frame);
+      ep.hrt_on_frame(rx.frame);
     }
-    if (!silent) ep.close_cycle(tau);
+    if (!silent) ep.hrt_close_cycle(tau);
   }
   *out = ep.counters();
 }

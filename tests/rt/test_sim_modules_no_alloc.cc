@@ -1,7 +1,8 @@
-// Proves that the simulated modules' cycle loop (sim_bus/modules_only.h, what
-// `mrm-sim --modules-only` runs against mrm-master and the joints on vcan)
-// allocates nothing, takes no mutex and writes nothing from its thread once
-// its run is set up as mrm-sim sets it up (MetricsAccumulator::reserve).
+// Proves that the simulated modules' cycle loop (sim_bus/modules_only.h,
+// hrt_run_modules_only: what `mrm-sim --modules-only` runs against mrm-master
+// and the joints on vcan) allocates nothing, takes no mutex and writes nothing
+// from its thread once its run is set up as mrm-sim sets it up
+// (MetricsAccumulator::reserve).
 //
 // Why it matters: the modules stand in for the hardware, and their answer to
 // a SYNC is timed by the joints' sensor deadline. Before reserve(), the
@@ -86,10 +87,11 @@ struct Outcome {
   long long syscw = -1;
   ModulesRun run;
   bool master_failed = false;
+  uint64_t metrics_dropped = 0;
 };
 
 // One modules-only run of kCycles over a lock-free link; the modules' thread
-// is armed around run_modules_only() only.
+// is armed around hrt_run_modules_only() only.
 Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at = kNever) {
   BenchConfig bench;
   std::string error;
@@ -115,8 +117,8 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
     const long long w0 = test::ThreadSyscw();
     {
       test::AllocScope armed;
-      out.run = run_modules_only(link->a(), &clock, &plant, &endpoint, &metrics, &csv, kCycles,
-                                 {2'000'000'000, 2'000'000'000}, &stop, /*progress=*/false);
+      out.run = hrt_run_modules_only(link->a(), &clock, &plant, &endpoint, &metrics, &csv, kCycles,
+                                     {2'000'000'000, 2'000'000'000}, &stop, /*closed=*/nullptr);
       armed.Disarm();
       out.counts = armed.counts();
     }
@@ -126,8 +128,23 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
   modules.join();
   other.join();
   out.master_failed = failed.load();
+  out.metrics_dropped = metrics.dropped();
   EXPECT_TRUE(csv.close(&error)) << error;
   return out;
+}
+
+// The zero counts below can fail: the interposer of this binary counts an
+// allocation on an armed thread.
+TEST(SimModulesNoAlloc, TheInterposerCountsAnAllocation) {
+  test::AllocCounts counts;
+  {
+    test::AllocScope armed;
+    test::g_alloc_sink = new int(1);
+    delete static_cast<int*>(test::g_alloc_sink);
+    armed.Disarm();
+    counts = armed.counts();
+  }
+  EXPECT_GE(counts.new_delete, 2);
 }
 
 TEST(SimModulesNoAlloc, ModulesCycleLoopAllocatesNothingOnceReserved) {
@@ -139,16 +156,20 @@ TEST(SimModulesNoAlloc, ModulesCycleLoopAllocatesNothingOnceReserved) {
   EXPECT_EQ(o.counts.c_alloc, 0);
   EXPECT_EQ(o.counts.new_delete, 0);
   EXPECT_EQ(o.counts.mutex, 0);
-  EXPECT_EQ(o.syscw, 0);  // the CSV is written by its own thread
+  EXPECT_EQ(o.syscw, 0);             // the CSV is written by its own thread
+  EXPECT_EQ(o.metrics_dropped, 0u);  // every record fit the reserved room
 }
 
-// The guard above can fail: without the room made up front, the metrics'
-// vectors grow inside the loop and the interposer sees it.
-TEST(SimModulesNoAlloc, WithoutReserveTheMetricsGrowInsideTheLoop) {
+// Without the room made up front the loop still allocates nothing: the
+// metrics keep no record past the room (none) and count each one, so a run
+// set up wrong is seen (mrm-sim fails on it), not stalled in mid-run by a
+// vector growing (see MetricsAccumulator::reserve).
+TEST(SimModulesNoAlloc, WithoutReserveTheMetricsDropAndCountInsteadOfGrowing) {
   const Outcome o = RunModules(/*reserve=*/false);
   ASSERT_FALSE(o.master_failed);
   EXPECT_EQ(o.run.cycles, kCycles);
-  EXPECT_GT(o.counts.c_alloc + o.counts.new_delete, 0);
+  EXPECT_EQ(o.counts.c_alloc + o.counts.new_delete, 0);
+  EXPECT_EQ(o.metrics_dropped, 2000u);  // the records past the 5 s settle time
 }
 
 // A duplicated SYNC is not a cycle (running it stepped the plant twice and

@@ -114,7 +114,7 @@ TEST(CsvWriter, WritesEveryRecordFromTheSimulationThread) {
   ASSERT_TRUE(w.open(path, kJoints, &error)) << error;
   std::thread simulation([&] {
     for (int k = 0; k < kRecords; ++k) {
-      w.write(Record(k));
+      w.hrt_write(Record(k));
     }
   });
   simulation.join();

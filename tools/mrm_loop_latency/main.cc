@@ -108,9 +108,9 @@ void play_simulator(mrm::CanPort* port, mrm::Clock* clock, int64_t period_ns,
   double tau[1] = {};
   int64_t next = clock->hrt_now_ns();
   for (uint32_t k = 0; !stop->load(std::memory_order_relaxed); ++k) {
-    port->hrt_send(ep.sync_frame(k));
+    port->hrt_send(ep.hrt_sync_frame(k));
     mrm::CanFrame f;
-    if (ep.sensor_frame(0, k, 0.05 * std::sin(k * 1e-3), 0.0, &f)) port->hrt_send(f);
+    if (ep.hrt_sensor_frame(0, k, 0.05 * std::sin(k * 1e-3), 0.0, &f)) port->hrt_send(f);
     if (k == 5) {
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 1}, &f);
       port->hrt_send(f);
@@ -118,8 +118,8 @@ void play_simulator(mrm::CanPort* port, mrm::Clock* clock, int64_t period_ns,
     next += period_ns;
     clock->hrt_sleep_until(next);
     mrm::RxFrame rx;
-    while (port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame) ep.on_frame(rx.frame);
-    ep.close_cycle(tau);
+    while (port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame) ep.hrt_on_frame(rx.frame);
+    ep.hrt_close_cycle(tau);
   }
   *commands_ok = ep.counters().commands_ok;
 }

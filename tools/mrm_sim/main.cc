@@ -218,17 +218,18 @@ int main(int argc, char** argv) {
   }
   for (; !modules_only && k < cycles && !g_stop.load(); ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
-    if (!send_all(port, endpoint.sync_frame(cycle))) ++tx_fail;
+    if (!send_all(port, endpoint.hrt_sync_frame(cycle))) ++tx_fail;
     for (int i = 0; i < n; ++i) {
       const mrm::sim::SensorReading& s = plant.reading(i);
       mrm::CanFrame f;
-      if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) && !send_all(port, f))
+      if (endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
+          !send_all(port, f))
         ++tx_fail;
     }
     next_deadline += period_ns;
     const int64_t wait_until = realtime ? next_deadline : clock.hrt_now_ns() + lockstep_timeout_ns;
     for (;;) {
-      if (!realtime && endpoint.all_commands()) break;
+      if (!realtime && endpoint.hrt_all_commands()) break;
       const int64_t left = wait_until - clock.hrt_now_ns();
       mrm::RxFrame rx;
       if (left <= 0) {
@@ -239,11 +240,11 @@ int main(int argc, char** argv) {
         // What is left waits for the next cycle's window.
         for (int i = 0; i < kLateDrainMax && port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame;
              ++i)
-          endpoint.on_frame(rx.frame);
-        if (!realtime && !endpoint.all_commands()) ++timeouts;
+          endpoint.hrt_on_frame(rx.frame);
+        if (!realtime && !endpoint.hrt_all_commands()) ++timeouts;
         break;
       }
-      if (port->hrt_receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
+      if (port->hrt_receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.hrt_on_frame(rx.frame);
     }
     // Real time: a cycle that overran its period skips ahead instead of bursting.
     if (realtime && clock.hrt_now_ns() > next_deadline + period_ns) {
@@ -256,10 +257,10 @@ int main(int argc, char** argv) {
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f, bench.bus.format);
       if (!send_all(port, f)) ++tx_fail;
     }
-    endpoint.close_cycle(tau);
-    plant.apply(tau, nullptr, &rec);
-    metrics.add(rec);
-    csv.write(rec);
+    endpoint.hrt_close_cycle(tau);
+    plant.hrt_apply(tau, nullptr, &rec);
+    metrics.hrt_add(rec);
+    csv.hrt_write(rec);
     if (!quiet && (k % 5000) == 0) {
       std::fprintf(stderr, "\r  mrm-sim %-12s %6.1f / %.0f s", situation.c_str(), rec.t, run_s);
     }
@@ -274,6 +275,11 @@ int main(int argc, char** argv) {
   }
   if (!csv.close(&error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 1;
+  }
+  if (metrics.dropped() > 0) {  // the loop keeps records within the room reserved for the run
+    std::fprintf(stderr, "mrm-sim: %llu records past the metrics' reserved room were not kept\n",
+                 static_cast<unsigned long long>(metrics.dropped()));
     return 1;
   }
   mrm::sim::RunResult r;
