@@ -20,3 +20,6 @@ mrm_rt_test(rt_loop_no_alloc_test test_loop_no_alloc.cc PROPERTIES TIMEOUT 60 RU
 # The simulated modules' cycle loop (mrm-sim --modules-only), once its run is
 # set up: its answer to SYNC is timed by the joints' sensor deadline.
 mrm_rt_test(rt_sim_modules_no_alloc_test test_sim_modules_no_alloc.cc PROPERTIES TIMEOUT 120)
+# mrm-master's SYNC loops, both clocks: a real 1 ms loop in the real-time runs.
+mrm_rt_test(rt_master_loops_no_alloc_test test_master_loops_no_alloc.cc PROPERTIES TIMEOUT 60)
+target_link_libraries(rt_master_loops_no_alloc_test PRIVATE mrm_master)

@@ -1,0 +1,186 @@
+// Proves that mrm-master's SYNC loops (master/master_loops.h, both clocks:
+// hrt_run_realtime_master and hrt_run_lockstep_master) allocate nothing, take
+// no mutex and write nothing from their thread: the boot wait, the NMT start
+// sequence, thousands of cycles with every node's COMMAND, and a node that
+// falls silent (lost, the pre-operational policy sends NMT, events go to the
+// ring until it is full).
+//
+// The nodes are played on an unarmed thread over the lock-free link
+// (runtime/spsc_can_link.h); the allocation interposer counts per thread
+// (tests/support/alloc_interposer.h), the write system calls come from
+// /proc/thread-self/io.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+
+#include "firmware/protocol/codec.h"
+#include "hal/monotonic_clock.h"
+#include "master/master_loops.h"
+#include "runtime/spsc_can_link.h"
+#include "tests/support/alloc_interposer.h"
+#include "tests/support/thread_io.h"
+
+namespace mrm::master {
+namespace {
+
+constexpr int kNodes = 2;
+constexpr uint64_t kCycles = 3000;
+constexpr uint32_t kNever = ~0u;
+
+// The nodes' side: a boot-up heartbeat, each node's COMMAND for every SYNC,
+// an operational heartbeat on NMT start. From SYNC silent_from on, node 2
+// sends nothing.
+void PlayNodes(CanPort* port, uint32_t silent_from, const std::atomic<bool>* stop) {
+  CanFrame f;
+  for (int n = 1; n <= kNodes; ++n) {
+    encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kPreOperational}, &f);
+    port->hrt_send(f);
+  }
+  uint8_t alive = 0;
+  bool node2_silent = false;
+  while (!stop->load(std::memory_order_relaxed)) {
+    RxFrame rx;
+    if (port->hrt_receive(&rx, 1'000'000) != CanRxResult::kFrame) continue;
+    const FrameKind k = classify(rx.frame.id);
+    SyncMsg sync;
+    NmtMsg nmt;
+    if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync) == DecodeResult::kOk) {
+      node2_silent = sync.counter >= silent_from;
+      alive = static_cast<uint8_t>((alive + 1) & 0xF);
+      for (int n = 1; n <= kNodes; ++n) {
+        if (n == 2 && node2_silent) continue;
+        CommandMsg c;
+        c.cycle = cycle_byte(sync.counter);
+        c.alive = alive;
+        encode_command(static_cast<uint8_t>(n), c, &f);
+        port->hrt_send(f);
+      }
+    } else if (k.type == MessageType::kNmt && decode_nmt(rx.frame, &nmt) == DecodeResult::kOk &&
+               nmt.command == NmtCommand::kStart) {
+      for (int n = 1; n <= kNodes; ++n) {
+        if ((nmt.node != 0 && nmt.node != n) || (n == 2 && node2_silent)) continue;
+        encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kOperational}, &f);
+        port->hrt_send(f);
+      }
+    }
+  }
+}
+
+struct Outcome {
+  test::AllocCounts counts;
+  long long syscw = -1;
+  LoopEnd end = LoopEnd::kBootTimeout;
+  MasterStats stats;
+  Phase phase = Phase::kWaitBoot;
+  uint8_t halt_node = 0;
+  uint64_t events = 0;  // taken from the ring after the run, dropped ones included
+};
+
+// One run of kCycles; the master's thread is armed around the loop only.
+Outcome RunMaster(bool realtime, uint32_t silent_from) {
+  MonotonicClock clock;
+  auto link = std::make_unique<runtime::SpscCanLink>(&clock);
+  MasterOptions mo;
+  mo.nodes = kNodes;
+  // A node lost only when it means it: the silent one after 100 ms, a loaded
+  // machine's stall of the player thread well below the 1 s otherwise.
+  mo.node_timeout_ns = silent_from == kNever ? 1'000'000'000 : 100'000'000;
+  LoopOptions lo;
+  lo.period_ns = 1'000'000;
+  lo.boot_timeout_ns = 5'000'000'000;
+  lo.lockstep_timeout_ns = 20'000'000;
+  lo.cycles = kCycles;
+  auto events = std::make_unique<EventRing>();
+  auto master = std::make_unique<BusMaster>(mo, link->a(), events.get());
+  std::atomic<bool> stop_nodes{false};
+  const std::atomic<bool> stop_loop{false};
+  std::thread nodes(PlayNodes, link->b(), silent_from, &stop_nodes);
+  Outcome out;
+  std::thread loop([&] {
+    const long long w0 = test::ThreadSyscw();
+    {
+      test::AllocScope armed;
+      out.end = realtime ? hrt_run_realtime_master(master.get(), link->a(), &clock, lo, &stop_loop,
+                                                   &out.stats)
+                         : hrt_run_lockstep_master(master.get(), link->a(), &clock, lo, &stop_loop,
+                                                   &out.stats);
+      armed.Disarm();
+      out.counts = armed.counts();
+    }
+    const long long w1 = test::ThreadSyscw();
+    out.syscw = (w0 < 0 || w1 < 0) ? -1 : w1 - w0;
+  });
+  loop.join();
+  stop_nodes = true;
+  nodes.join();
+  out.phase = master->phase();
+  out.halt_node = master->halt_node();
+  MasterEvent e;
+  while (events->hrt_pop(&e)) ++out.events;
+  out.events += events->dropped();
+  return out;
+}
+
+void ExpectNothingFromTheLoopThread(const Outcome& o) {
+  EXPECT_EQ(o.counts.c_alloc, 0) << "malloc-family calls from the loop thread";
+  EXPECT_EQ(o.counts.new_delete, 0) << "operator new/delete from the loop thread";
+  EXPECT_EQ(o.counts.mutex, 0) << "mutex locks from the loop thread";
+  EXPECT_EQ(o.syscw, 0) << "write system calls from the loop thread";
+}
+
+// The zero counts below can fail: the interposer of this binary counts an
+// allocation on an armed thread.
+TEST(MasterLoopsNoAlloc, TheInterposerCountsAnAllocation) {
+  test::AllocCounts counts;
+  {
+    test::AllocScope armed;
+    test::g_alloc_sink = new int(1);
+    delete static_cast<int*>(test::g_alloc_sink);
+    armed.Disarm();
+    counts = armed.counts();
+  }
+  EXPECT_GE(counts.new_delete, 2);
+}
+
+TEST(MasterLoopsNoAlloc, RealtimeLoopAllocatesNothing) {
+  const Outcome o = RunMaster(/*realtime=*/true, kNever);
+  ASSERT_EQ(o.end, LoopEnd::kDone);
+  EXPECT_EQ(o.stats.syncs, kCycles);
+  EXPECT_EQ(o.phase, Phase::kRunning);  // the start sequence ran inside the loop
+  EXPECT_GT(o.stats.frames, kCycles);
+  ExpectNothingFromTheLoopThread(o);
+}
+
+TEST(MasterLoopsNoAlloc, LockstepLoopAllocatesNothing) {
+  const Outcome o = RunMaster(/*realtime=*/false, kNever);
+  ASSERT_EQ(o.end, LoopEnd::kDone);
+  EXPECT_EQ(o.stats.syncs, kCycles);
+  EXPECT_EQ(o.stats.lockstep_timeouts, 0u);  // every cycle closed on its COMMANDs
+  EXPECT_EQ(o.phase, Phase::kRunning);
+  ExpectNothingFromTheLoopThread(o);
+}
+
+// A node lost in mid-run: the policy's NMT and the events leave from the loop
+// thread too.
+TEST(MasterLoopsNoAlloc, RealtimeLoopWithALostNodeAllocatesNothing) {
+  const Outcome o = RunMaster(/*realtime=*/true, /*silent_from=*/1000);
+  ASSERT_EQ(o.end, LoopEnd::kDone);
+  EXPECT_EQ(o.phase, Phase::kHalted);
+  EXPECT_GT(o.events, 0u);
+  ExpectNothingFromTheLoopThread(o);
+}
+
+TEST(MasterLoopsNoAlloc, LockstepLoopWithALostNodeAllocatesNothing) {
+  const Outcome o = RunMaster(/*realtime=*/false, /*silent_from=*/1000);
+  ASSERT_EQ(o.end, LoopEnd::kDone);
+  EXPECT_EQ(o.phase, Phase::kHalted);
+  EXPECT_EQ(o.halt_node, 2);  // lock-step never blames a node that answered the open cycle
+  EXPECT_GT(o.stats.lockstep_timeouts, 0u);  // the cycles until node 2 was lost
+  EXPECT_GT(o.events, 0u);
+  ExpectNothingFromTheLoopThread(o);
+}
+
+}  // namespace
+}  // namespace mrm::master
