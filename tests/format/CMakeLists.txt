@@ -9,4 +9,9 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py ${PROJECT_SOURCE_DIR})
   add_test(NAME format.hrt_call_sites_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py --self-test)
+  # And it still fails on a violation: a fixture with an hrt_ function calling grow().
+  add_test(NAME format.hrt_call_sites_rejects_bad_call
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hrt_rejects_fixture.sh ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/check_hrt_calls.py ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/hrt_bad_call.cc grow)
 endif()
