@@ -95,6 +95,10 @@ CALL_RE = re.compile(
     r"(?:(\.|->)|(?<![\w.>:]))(?:\w+::)*([A-Za-z_]\w*)\s*(?:<[^<>(){};]*>)?\s*\(")
 
 
+class SetupError(Exception):
+    """The tree is not what the checker needs (exit 2, not a violation's 1)."""
+
+
 def strip(text):
     """Comments and string literals out, line structure kept."""
     text = re.sub(r"//[^\n]*", "", text)
@@ -149,20 +153,20 @@ def allowed_names(root):
     def read(h):
         path = root / h
         if not path.is_file():
-            raise SystemExit(f"check_hrt_calls: {h} not found under {root}")
+            raise SetupError(f"check_hrt_calls: {h} not found under {root}")
         return strip(path.read_text())
 
     for h in ACCESSOR_HEADERS:
         found = ACCESSOR_RE.findall(read(h))
         if not found:
-            raise SystemExit(f"check_hrt_calls: no inline accessor found in {h}")
+            raise SetupError(f"check_hrt_calls: no inline accessor found in {h}")
         names.update(found)
     for h, members in FIRMWARE_HEADERS.items():
         text = read(h)
         free = FREE_FN_RE.findall(text)
         missing = set(members) - set(NOEXCEPT_FN_RE.findall(text))
         if missing or not (free or members):
-            raise SystemExit(f"check_hrt_calls: {h} declares no noexcept {sorted(missing) or 'function'}")
+            raise SetupError(f"check_hrt_calls: {h} declares no noexcept {sorted(missing) or 'function'}")
         names.update(free)
         names.update(members)
     return {n for n in names if not n.startswith("hrt_")} - KEYWORDS
@@ -177,7 +181,7 @@ def checked_files(root):
         elif p.is_file():
             files.append(p)
         else:
-            raise SystemExit(f"check_hrt_calls: {entry} (in CHECKED) not found under {root}")
+            raise SetupError(f"check_hrt_calls: {entry} (in CHECKED) not found under {root}")
     return files
 
 
@@ -204,9 +208,13 @@ def main(argv):
         print("usage: " + "\n       ".join(__doc__.strip().splitlines()[-3:]), file=sys.stderr)
         return 2
     root = pathlib.Path(argv[1])
-    allowed = allowed_names(root)
     tree = len(argv) == 2
-    files = checked_files(root) if tree else [pathlib.Path(a) for a in argv[2:]]
+    try:
+        allowed = allowed_names(root)
+        files = checked_files(root) if tree else [pathlib.Path(a) for a in argv[2:]]
+    except SetupError as e:
+        print(e, file=sys.stderr)
+        return 2
     total, problems = 0, []
     for f in files:
         if not f.is_file():
