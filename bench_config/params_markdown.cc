@@ -5,6 +5,7 @@
 #include "arm_config/arm_config.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/module/safety_params.h"
+#include "sim_bus/disturbance.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::config {
@@ -66,16 +67,19 @@ std::string joint_control_params_markdown() {
           control::joint_control_param_table);
   section(os, "Joint module supervision (bench `safety`)", module::safety_param_table);
   section(os, "Simulated plant (bench `plant`)", sim::plant_param_table,
-          "Also in `plant`: `sensor_model` (rigid | spring), `disturbance_mode` (A: link side, "
-          "sensed | B: motor side, unsensed), `integrator` (optional: rk4 | rosenbrock2, rigid "
-          "sensor only; default rk4), `substeps_per_cycle` (1..10000, integrator steps per "
-          "control period).");
+          "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2, rigid sensor only; "
+          "default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
+          "period).");
   section(os, "Simulated sensors (bench `sensors`)", sim::sensor_param_table);
   section(os, "Each simulated joint (bench `joints[]`)", sim::joint_plant_param_table,
           "Also in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "
           "joint's), `controller` (the controller table above), `true_friction` (below).");
   section(os, "True friction of each joint (bench `joints[].true_friction`)",
           sim::true_friction_param_table);
+  section(os, "A handshake (situations.yaml `situations.*.handshakes[]`)",
+          sim::handshake_param_table);
+  section(os, "A pulse train: taps, beating (situations.yaml `situations.*.pulses[]`)",
+          sim::pulse_train_param_table);
   return os.str();
 }
 

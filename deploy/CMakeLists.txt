@@ -61,9 +61,9 @@ foreach(_u IN ITEMS mrm-joint@.service mrm-master.service mrm-arm.target)
   install(FILES ${_unit_out}/${_u} DESTINATION ${MRM_UNITDIR} COMPONENT arm)
 endforeach()
 
-# The license is the package's copyright file (debian/copyright).
-install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CHANGELOG.md
-              ${PROJECT_SOURCE_DIR}/firmware/DEVIATIONS.md
+# The license is the package's copyright file and its history the Debian
+# changelog (debian/); CHANGELOG.md stays with the source.
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/firmware/DEVIATIONS.md
               ${PROJECT_SOURCE_DIR}/firmware/protocol/PROTOCOL.md
               ${PROJECT_SOURCE_DIR}/docs/control-law.md
         DESTINATION ${MRM_DOCDIR_arm} COMPONENT arm)

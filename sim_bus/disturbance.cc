@@ -7,6 +7,9 @@
 
 namespace mrm::sim {
 
+MRM_DEFINE_PARAM_TABLE(handshake_param_table, HandshakeSpec, MRM_HANDSHAKE_PARAMS)
+MRM_DEFINE_PARAM_TABLE(pulse_train_param_table, PulseTrainSpec, MRM_PULSE_TRAIN_PARAMS)
+
 namespace {
 // C1 ramp 0 -> 1 over [0, 1].
 double smoothstep(double x) {

@@ -4,26 +4,46 @@
 // One profile is a sorted list of events; evaluation is a binary search.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "firmware/control/param_table.h"
+
+// clang-format off
+// X(name, default, min, max, unit, doc). The loader also holds each entry to
+// the bounds its doc names (end after start, amplitude within the situation's
+// disturbance_bound_nm, ...).
+#define MRM_HANDSHAKE_PARAMS(X, E)                                                                \
+  X(start_s,      0.0, 0.0,  1e5,   "s",  "start")                                                \
+  X(end_s,        0.0, 0.0,  1e5,   "s",  "end, at or after start_s")                             \
+  X(amplitude_nm, 0.3, 0.0,  100.0, "Nm", "amplitude, within the situation's disturbance_bound_nm") \
+  X(ramp_s,       1.0, 1e-3, 1e5,   "s",  "ramp up and down, at most half the length + 1 ms")     \
+  X(freq_min_hz,  1.0, 0.01, 100.0, "Hz", "lowest frequency")                                     \
+  X(freq_max_hz,  2.0, 0.01, 100.0, "Hz", "highest frequency, at least freq_min_hz")
+
+#define MRM_PULSE_TRAIN_PARAMS(X, E)                                                              \
+  X(start_s,            0.0,  0.0,  1e5,   "s",  "first pulse")                                   \
+  X(end_s,              0.0,  0.0,  1e5,   "s",  "last pulse, at or after start_s")               \
+  X(interval_s,         0.4,  1e-3, 1e5,   "s",  "pulse spacing")                                 \
+  X(width_s,            0.03, 1e-4, 1e5,   "s",  "pulse width, at most interval_s")               \
+  X(amplitude_nm,       1.0,  0.0,  100.0, "Nm", "amplitude, within the situation's disturbance_bound_nm") \
+  X(amplitude_min_frac, 1.0,  0.0,  1.0,   "1",  "amplitudes drawn from U[frac, 1] * amplitude_nm")
+// clang-format on
+
 namespace mrm::sim {
 
 struct HandshakeSpec {
-  double start_s = 0.0, end_s = 0.0;
-  double amplitude_nm = 0.3;
-  double ramp_s = 1.0;
-  double freq_min_hz = 1.0, freq_max_hz = 2.0;
+  MRM_PARAM_MEMBERS(MRM_HANDSHAKE_PARAMS)
 };
 
 struct PulseTrainSpec {  // one tap is a train of one pulse
-  double start_s = 0.0, end_s = 0.0;
-  double interval_s = 0.4;
-  double width_s = 0.03;
-  double amplitude_nm = 1.0;
-  double amplitude_min_frac = 1.0;  // amplitudes drawn from U[frac, 1] * amplitude
+  MRM_PARAM_MEMBERS(MRM_PULSE_TRAIN_PARAMS)
 };
+
+const control::ParamInfo<HandshakeSpec>* handshake_param_table(size_t* count) noexcept;
+const control::ParamInfo<PulseTrainSpec>* pulse_train_param_table(size_t* count) noexcept;
 
 struct DisturbanceEvent {
   enum Kind : uint8_t { kHandshake, kPulse } kind;

@@ -36,8 +36,17 @@
 
 #define MRM_PLANT_PARAMS(X, E)                                                                    \
   X(gravity_m_s2,                9.81, 0.0, 100.0, "m/s^2",  "gravity, along -y of the base")     \
+  E(sensor_model,     SensorModel,     kRigid, "the joint torque sensor: rigid (the paper's Assumption 1) or a stiff spring") \
   X(spring_stiffness_nm_per_rad, 1e4,  1.0, 1e8,   "Nm/rad", "torque sensor stiffness (sensor_model spring)") \
-  X(spring_damping_ratio,        0.07, 0.0, 10.0,  "1",      "torque sensor damping ratio (sensor_model spring)")
+  X(spring_damping_ratio,        0.07, 0.0, 10.0,  "1",      "torque sensor damping ratio (sensor_model spring)") \
+  E(disturbance_mode, DisturbanceMode, kA,     "where contact acts: A link side, sensed; B in the motor equation, unsensed")
+
+// The choices of the enum settings (the file's names), and the optional ones
+// read by hand: axis (per joint) and integrator.
+#define MRM_SENSOR_MODELS(C) C(kRigid, "rigid") C(kSpring, "spring")
+#define MRM_DISTURBANCE_MODES(C) C(kA, "A") C(kB, "B")
+#define MRM_JOINT_AXES(C) C(kParallel, "parallel") C(kPerpendicular, "perpendicular")
+#define MRM_INTEGRATORS(C) C(kRk4, "rk4") C(kRosenbrock2, "rosenbrock2")
 
 #define MRM_SENSOR_PARAMS(X, E)                                                                   \
   X(encoder_resolution_rad, 7.7e-6, 1e-9,  0.1,  "rad", "encoder quantization step")             \
@@ -59,7 +68,7 @@ struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor vel
 // i-1's frame turned -90 degrees about x, so z_i = y_{i-1} (and x_i = x_{i-1}
 // at q_i = 0: the arm is straight along x at q = 0 in either case). Joint 1's
 // axis is the base's z, horizontal (gravity -y); its own `axis` is not used.
-enum class JointAxis { kParallel = 0, kPerpendicular = 1 };
+MRM_PARAM_ENUM(JointAxis, MRM_JOINT_AXES)
 
 struct JointPlantParams {
   JointAxis axis = JointAxis::kParallel;
@@ -75,8 +84,14 @@ struct JointPlantParams {
   TrueFriction friction;
 };
 
-enum class SensorModel { kRigid = 0, kSpring = 1 };
-enum class DisturbanceMode { kA = 0, kB = 1 };  // A: link side, sensed; B: motor eq., unsensed
+MRM_PARAM_ENUM(SensorModel, MRM_SENSOR_MODELS)
+MRM_PARAM_ENUM(DisturbanceMode,
+               MRM_DISTURBANCE_MODES)  // A: link side, sensed; B: motor eq., unsensed
+// How the plant steps (plant.h): kRk4, classic Runge-Kutta; kRosenbrock2, the
+// two-stage Rosenbrock-W method ROS2, linearly implicit in the friction's stiff
+// velocity slope, so that far fewer steps stay stable in the stiction zone (rigid
+// sensor only: the spring's stiffness is not in its matrix).
+MRM_PARAM_ENUM(Integrator, MRM_INTEGRATORS)
 
 struct SensorParams {
   MRM_PARAM_MEMBERS(MRM_SENSOR_PARAMS)
@@ -86,15 +101,9 @@ struct PlantParams {
   int n = 2;
   JointPlantParams joints[kMaxJoints];
   MRM_PARAM_MEMBERS(MRM_PLANT_PARAMS)
-  SensorModel sensor_model = SensorModel::kRigid;
-  // How the plant steps (plant.h): kRk4, classic Runge-Kutta; kRosenbrock2, the
-  // two-stage Rosenbrock-W method ROS2, linearly implicit in the friction's stiff
-  // velocity slope, so that far fewer steps stay stable in the stiction zone (rigid
-  // sensor only: the spring's stiffness is not in its matrix).
-  enum class Integrator { kRk4, kRosenbrock2 };
+  using Integrator = sim::Integrator;
   Integrator integrator = Integrator::kRk4;
   int substeps_per_cycle = 10;  // integrator steps per control period
-  DisturbanceMode disturbance_mode = DisturbanceMode::kA;
   SensorParams sensors;
 };
 
