@@ -1,5 +1,5 @@
 // Where the programs find their bench file when --config is not given. The
-// search order (documented in README.md "Installation" and in each --help):
+// search order (documented in docs/install.md and in each --help):
 //   1. --config FILE (the caller never asks us then),
 //   2. $MRM_CONFIG: a bench file,
 //   3. /etc/mrm/bench_2joint.yaml: the Debian package's conffile,
