@@ -6,6 +6,7 @@ maps every target to the folder that declares it, and fails when
   - a library's folder is not named after it (mrm_<folder>),
   - a target links a program (an executable),
   - the folders' dependency graph has a cycle,
+  - a file includes a header of a folder its own folder does not link,
   - a folder of the README's map does not exist, or a top-level folder of
     the tree is missing from the map.
 usage: folder_graph.py SOURCE_DIR SCRATCH_DIR
@@ -72,6 +73,36 @@ def find_cycle(graph):
     return None
 
 
+def reachable(graph, start):
+    seen, todo = set(), [start]
+    while todo:
+        n = todo.pop()
+        for m in graph.get(n, ()):
+            if m not in seen:
+                seen.add(m)
+                todo.append(m)
+    return seen
+
+
+def include_arrows(src, targets, folders):
+    """An #include of another folder's header needs a link to that folder."""
+    with_target = {f for f, _ in targets.values()}
+    problems = []
+    for path in sorted(src.rglob("*")):
+        rel = path.relative_to(src).as_posix()
+        if path.suffix not in (".cc", ".h") or rel.startswith(("tests/", "build")):
+            continue
+        own = rel.rsplit("/", 1)[0]
+        if own not in with_target:
+            continue  # header-only folders (firmware/ports, firmware/util)
+        allowed = reachable(folders, own) | {own}
+        for inc in re.findall(r'^#include "([^"]+)"', path.read_text(), re.M):
+            folder = inc.rsplit("/", 1)[0] if "/" in inc else own
+            if folder in with_target and folder not in allowed:
+                problems.append(f"{rel} includes {inc}, but {own}/ does not link {folder}/")
+    return problems
+
+
 def readme_map(src):
     text = (src / "README.md").read_text()
     m = re.search(r"## What is where.*?```\n(.*?)```", text, re.S)
@@ -117,6 +148,7 @@ def main():
             continue  # built first (a test or tool runs it), not linked
         if fa != fb:
             folders.setdefault(fa, set()).add(fb)
+    problems += include_arrows(src, targets, folders)
     cycle = find_cycle(folders)
     if cycle:
         problems.append("folder cycle: " + " -> ".join(cycle))
