@@ -21,6 +21,7 @@
 #include "firmware/ports/can_port.h"
 #include "firmware/ports/clock.h"
 #include "master/bus_master.h"
+#include "master/master_counters.h"
 #include "runtime/loop_stats.h"
 
 namespace mrm::master {
@@ -35,14 +36,16 @@ struct LoopOptions {
 
 enum class LoopEnd : uint8_t { kDone, kStopped, kBootTimeout };
 
+// The loops' counts (master_counters.h). nmt_tx_failures is the BusMaster's
+// (it sends the NMT): the program copies it in before it reports, after its
+// last NMT (every node pre-operational once the loop has returned).
 struct MasterStats {
-  uint64_t syncs = 0;
-  uint64_t sync_tx_failures = 0;
-  uint64_t lockstep_timeouts = 0;  // lock-step: cycles closed without every COMMAND
-  uint64_t frames = 0;
-  uint64_t rx_errors = 0;
+  MRM_MASTER_COUNTERS(MRM_COUNTER_FIELD)
   runtime::LoopStats loop;  // real-time: wake-up latency of each SYNC, overruns
 };
+
+template <typename F>
+constexpr void for_each_counter(const MasterStats& c, F&& f){MRM_MASTER_COUNTERS(MRM_COUNTER_VISIT)}
 
 LoopEnd run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
                             const std::atomic<bool>* stop, MasterStats* stats) noexcept;

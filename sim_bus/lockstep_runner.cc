@@ -1,12 +1,15 @@
 #include "sim_bus/lockstep_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 
 #include "firmware/module/joint_module.h"
+#include "master/master_counters.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/direct_port.h"
+#include "sim_bus/sim_bus_counters.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
 
@@ -112,23 +115,41 @@ RunResult run_lockstep(const RunSpec& spec) {
   return res;
 }
 
+namespace {
+// The names of the anomaly rows a visit passes, each once.
+template <typename Visit>
+std::vector<std::string> anomaly_names(Visit visit) {
+  std::vector<std::string> names;
+  visit([&names](const CounterInfo& k, uint64_t) {
+    if (k.kind == CounterKind::kAnomaly &&
+        std::find(names.begin(), names.end(), k.name) == names.end())
+      names.emplace_back(k.name);
+  });
+  return names;
+}
+// The anomaly rows' values into *m.
+template <typename Counters>
+void put_anomalies(const Counters& c, std::map<std::string, uint64_t>* m) {
+  for_each_counter(c, [m](const CounterInfo& k, uint64_t v) {
+    if (k.kind == CounterKind::kAnomaly) (*m)[k.name] = v;
+  });
+}
+}  // namespace
+
 const std::vector<std::string>& joint_anomaly_names() {
-  static const std::vector<std::string> k = {
-      "held_cycles",   "late",          "rejected_frames", "tx_failures", "faults",
-      "rx_overflow",   "tx_queue_full", "tx_errors",       "bus_off",     "stale_syncs",
-      "sync_restarts", "late_syncs",    "missed_periods"};
+  static const std::vector<std::string> k = anomaly_names(
+      [](auto f) { module::for_each_joint_counter(module::ModuleCounters{}, CanCounters{}, f); });
   return k;
 }
 const std::vector<std::string>& sim_anomaly_names() {
-  static const std::vector<std::string> k = {
-      "late",      "rejected",    "missed",          "watchdog_trips", "lockstep_timeouts",
-      "tx_fail",   "rx_overflow", "sync_mismatches", "sync_overflows", "repeated_syncs",
-      "lost_syncs"};
+  static const std::vector<std::string> k =
+      anomaly_names([](auto f) { for_each_sim_counter(EndpointCounters{}, SimBusCounters{}, f); });
   return k;
 }
 const std::vector<std::string>& master_anomaly_names() {
-  static const std::vector<std::string> k = {"lockstep_timeouts", "sync_tx_failures",
-                                             "nmt_tx_failures"};
+  static const std::vector<std::string> k = anomaly_names([](auto f) {
+    for (const CounterInfo& r : master::kMasterCounterRows) f(r, 0);
+  });
   return k;
 }
 
@@ -140,30 +161,17 @@ std::map<std::string, std::map<std::string, uint64_t>> bus_anomalies(
     for (const std::string& n : names) m[n] = 0;
     return m;
   };
+  // What only a bus has stays 0: the joints' sockets, the simulator's bus
+  // (timeouts, several buses, lost and repeated SYNCs), the master's counts
+  // (mrm-master on a bus; the runner is its own master).
   for (size_t i = 0; i < modules.size(); ++i) {
-    const module::ModuleCounters& c = modules[i];
     std::map<std::string, uint64_t>& j = a["joint" + std::to_string(i + 1)];
-    j = zeros(joint_anomaly_names());  // socket overflows, tx queue and errors: a bus's
-    j["held_cycles"] = c.held_cycles;
-    j["late"] = c.late;
-    j["rejected_frames"] = c.rejected_frames;
-    j["tx_failures"] = c.tx_failures;
-    j["faults"] = c.faults;
-    j["bus_off"] = c.bus_off;
-    j["stale_syncs"] = c.stale_syncs;
-    j["sync_restarts"] = c.sync_restarts;
-    j["late_syncs"] = c.late_syncs;
-    j["missed_periods"] = c.missed_periods;
+    j = zeros(joint_anomaly_names());
+    put_anomalies(modules[i], &j);
   }
-  // The rest are a bus's: timeouts, sockets, several buses (arm_ports/multi_can_port.h),
-  // lost and repeated SYNCs.
   std::map<std::string, uint64_t>& s = a["sim"];
   s = zeros(sim_anomaly_names());
-  s["late"] = e.late;
-  s["rejected"] = e.rejected;
-  s["missed"] = e.missed;
-  s["watchdog_trips"] = e.watchdog_trips;
-  // The bus master's counts (mrm-master on a bus; the runner is its own master).
+  put_anomalies(e, &s);
   a["master"] = zeros(master_anomaly_names());
   return a;
 }

@@ -61,7 +61,9 @@ struct RunResult {
 
 // The names of every process's anomaly counters, one list each for the
 // in-process runner (bus_anomalies) and mrm-lab --bus (which reads them from
-// the processes' stats), so that the two metrics.json agree key for key.
+// the processes' stats), so that the two metrics.json agree key for key:
+// the anomaly rows of the counter tables (module_counters.h with the
+// socket's, sim_bus_counters.h, master_counters.h), in their order.
 const std::vector<std::string>& joint_anomaly_names();
 const std::vector<std::string>& sim_anomaly_names();
 const std::vector<std::string>& master_anomaly_names();

@@ -11,18 +11,35 @@
 #include "firmware/ports/can_frame.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/e2e.h"
+#include "firmware/util/counter_table.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::sim {
 
+// What the simulated amplifiers count (firmware/util/counter_table.h): the
+// fields, mrm-sim's stats and printout, the "sim" anomaly counters of every
+// run. X(name, label, kind, meaning)
+#define MRM_ENDPOINT_COUNTERS(X)                                                             \
+  X(commands_ok, "commands ok", kCount, "valid commands for the open cycle")                 \
+  X(rejected, "rejected", kAnomaly, "bad CRC / length / field / stale counter / unknown id") \
+  X(bad_crc, "crc", kCause, "refused: the E2E CRC")                                          \
+  X(bad_length, "len", kCause, "refused: the length")                                        \
+  X(stale, "stale", kCause, "refused: the alive counter (repeated, out of sequence)")        \
+  X(bad_field, "field", kCause, "refused: a field out of range or a reserved bit set")       \
+  X(unknown_id, "unknown", kCause,                                                           \
+    "refused: an unknown id, a node beyond the bench, a frame not in the bus format")        \
+  X(late, "late", kAnomaly, "valid but answering another cycle")                             \
+  X(missed, "missed", kAnomaly, "joint-cycles closed without a command")                     \
+  X(watchdog_trips, "watchdog_trips", kAnomaly, "a joint's command watchdog tripped (torque zero)")
+
 struct EndpointCounters {
-  uint64_t commands_ok = 0;
-  uint64_t rejected = 0;  // bad CRC / length / field / stale counter / unknown id
-  uint64_t bad_crc = 0, bad_length = 0, bad_field = 0, stale = 0, unknown_id = 0;
-  uint64_t late = 0;    // valid but answering another cycle
-  uint64_t missed = 0;  // joint-cycles closed without a command
-  uint64_t watchdog_trips = 0;
+  MRM_ENDPOINT_COUNTERS(MRM_COUNTER_FIELD)
 };
+
+template <typename F>
+constexpr void for_each_counter(const EndpointCounters& c, F&& f) {
+  MRM_ENDPOINT_COUNTERS(MRM_COUNTER_VISIT)
+}
 
 // Fault injection on the sensor frames the endpoint sends (tests only).
 struct SensorFaultInjection {

@@ -33,6 +33,7 @@
 #include "firmware/control/trajectory.h"
 #include "firmware/module/drive_state_machine.h"
 #include "firmware/module/frozen_sensor_check.h"
+#include "firmware/module/module_counters.h"
 #include "firmware/module/safety_params.h"
 #include "firmware/module/sensor_supervision.h"
 #include "firmware/ports/can_port.h"
@@ -41,24 +42,6 @@
 #include "firmware/protocol/quantize.h"
 
 namespace mrm::module {
-
-struct ModuleCounters {
-  uint64_t cycles = 0;           // hrt_run_cycle() calls
-  uint64_t held_cycles = 0;      // cycles run on held data (no fresh valid sample)
-  uint64_t rejected_frames = 0;  // invalid frames for this node + unknown ids
-  uint64_t bad_crc = 0, bad_length = 0, stale = 0, bad_field = 0, unknown_id = 0, late = 0;
-  uint64_t commands_sent = 0;
-  uint64_t tx_failures = 0;  // CanPort::send not kOk
-  uint64_t faults = 0;
-  uint64_t syncs = 0;        // SYNC frames that opened a cycle
-  uint64_t local_ticks = 0;  // real-time mode: cycles opened on the joint's own clock
-  uint64_t stale_syncs = 0;  // SYNC counter equal to the last one: ignored (no cycle twice)
-  uint64_t sync_restarts =
-      0;                    // SYNC counter went back: the master restarted (fault if operational)
-  uint64_t late_syncs = 0;  // real-time: SYNC of a cycle already opened on the joint's clock
-  uint64_t missed_periods = 0;  // real-time: loop periods the driver could not run (overruns)
-  uint64_t bus_off = 0;         // the CAN controller went bus-off
-};
 
 struct JointModuleConfig {
   uint8_t node = 1;

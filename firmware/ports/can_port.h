@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "firmware/ports/can_frame.h"
+#include "firmware/util/counter_table.h"
 
 namespace mrm {
 
@@ -27,15 +28,37 @@ enum class CanRxResult : uint8_t {
 
 enum class CanBusState : uint8_t { kErrorActive = 0, kErrorWarning, kErrorPassive, kBusOff };
 
+// A port's counters (firmware/util/counter_table.h). The labelled rows are the
+// ones a joint process reports (mrm-joint's stats and printout, in this order).
+// X(name, label, kind, meaning)
+#define MRM_CAN_COUNTERS(X)                                                                    \
+  X(rx_frames, nullptr, kCount, "frames received")                                             \
+  X(rx_overflow, "rx_overflow", kAnomaly,                                                      \
+    "frames the kernel dropped (SO_RXQ_OVFL) or the in-process queue lost")                    \
+  X(tx_frames, nullptr, kCount, "frames sent")                                                 \
+  X(tx_queue_full, "tx_queue_full", kAnomaly, "ENOBUFS / EAGAIN on send")                      \
+  X(tx_errors, "tx_errors", kAnomaly, "sends that failed otherwise (bus-off, interface down)") \
+  X(error_frames, nullptr, kCount, "error frames received")                                    \
+  X(bus_off, "bus_off", kAnomaly, "bus-off events")
+
 struct CanCounters {
-  uint64_t tx_frames = 0;
-  uint64_t tx_queue_full = 0;  // ENOBUFS / EAGAIN on send
-  uint64_t tx_errors = 0;
-  uint64_t rx_frames = 0;
-  uint64_t rx_overflow = 0;  // frames the kernel dropped (SO_RXQ_OVFL) or the in-process queue lost
-  uint64_t error_frames = 0;
-  uint64_t bus_off = 0;
+  MRM_CAN_COUNTERS(MRM_COUNTER_FIELD)
 };
+
+inline constexpr CounterInfo kCanCounterRows[] = {MRM_CAN_COUNTERS(MRM_COUNTER_ROW)};
+
+template <typename F>
+constexpr void for_each_counter(const CanCounters& c, F&& f) {
+  MRM_CAN_COUNTERS(MRM_COUNTER_VISIT)
+}
+
+// Whether a port's reported rows (those with a label) have this name.
+constexpr bool socket_reports(const char* name) noexcept {
+  for (const CounterInfo& k : kCanCounterRows) {
+    if (k.label != nullptr && same_counter_name(k.name, name)) return true;
+  }
+  return false;
+}
 
 // Acceptance filter: a frame passes when (frame.id & mask) == (id & mask).
 struct CanFilter {

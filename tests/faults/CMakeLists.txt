@@ -6,8 +6,9 @@
 include(GoogleTest)
 
 add_executable(faults_module_tests test_joint_module.cc test_state_machines.cc
-                                   test_frozen_sensor.cc)
-target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim_bus mrm_bench_config GTest::gtest_main)
+                                   test_frozen_sensor.cc test_counters.cc)
+target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim_bus mrm_bench_config mrm_master
+                      GTest::gtest_main)
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(faults_module_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(faults_module_tests TEST_PREFIX "faults.module." DISCOVERY_TIMEOUT 30)

@@ -29,6 +29,7 @@
 #include "arm_config/config_search.h"
 #include "bench_config/config_loader.h"
 #include "firmware/protocol/wire_format.h"
+#include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
@@ -108,57 +109,24 @@ nlohmann::json timing_json(const mrm::runtime::LoopStats& s, int64_t period_ns) 
           {"busy", stage_json(s.busy)}};
 }
 
-// The socket's own counts: frames the kernel dropped for us (SO_RXQ_OVFL),
-// sends it refused, bus-off events.
+// The module's counts with the socket's (frames the kernel dropped for us,
+// sends it refused, bus-off events): firmware/module/module_counters.h.
 void print_counters(const mrm::module::JointModule& m, const mrm::CanCounters& p, FILE* out) {
-  const mrm::module::ModuleCounters& c = m.counters();
-  std::fprintf(out,
-               "mrm-joint %u: state=%s fault=%s cycles=%llu held=%llu rejected=%llu (crc=%llu "
-               "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu "
-               "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu stale_syncs=%llu "
-               "sync_restarts=%llu late_syncs=%llu missed_periods=%llu\n",
-               m.node(), mrm::to_string(m.drive_state()), mrm::to_string(m.fault()),
-               (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
-               (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
-               (unsigned long long)c.bad_length, (unsigned long long)c.stale,
-               (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
-               (unsigned long long)c.late, (unsigned long long)c.commands_sent,
-               (unsigned long long)c.tx_failures, (unsigned long long)p.rx_overflow,
-               (unsigned long long)p.tx_queue_full, (unsigned long long)p.tx_errors,
-               (unsigned long long)p.bus_off, (unsigned long long)c.stale_syncs,
-               (unsigned long long)c.sync_restarts, (unsigned long long)c.late_syncs,
-               (unsigned long long)c.missed_periods);
+  mrm::CounterLine line;
+  mrm::module::for_each_joint_counter(
+      m.counters(), p, [&line](const mrm::CounterInfo& k, uint64_t v) { line.add(k, v); });
+  std::fprintf(out, "mrm-joint %u: state=%s fault=%s%s\n", m.node(),
+               mrm::to_string(m.drive_state()), mrm::to_string(m.fault()), line.c_str());
 }
 
 bool write_stats(const std::string& path, const mrm::module::JointModule& m,
                  const mrm::CanCounters& p, const mrm::runtime::RealtimeLoop* loop) {
-  const mrm::module::ModuleCounters& c = m.counters();
   nlohmann::json j = {{"joint", m.node()},
                       {"drive_state", mrm::to_string(m.drive_state())},
                       {"fault", mrm::to_string(m.fault())},
-                      {"cycles", c.cycles},
-                      {"held_cycles", c.held_cycles},
-                      {"rejected_frames", c.rejected_frames},
-                      {"bad_crc", c.bad_crc},
-                      {"bad_length", c.bad_length},
-                      {"stale", c.stale},
-                      {"bad_field", c.bad_field},
-                      {"unknown_id", c.unknown_id},
-                      {"late", c.late},
-                      {"commands_sent", c.commands_sent},
-                      {"tx_failures", c.tx_failures},
-                      {"faults", c.faults},
-                      {"syncs", c.syncs},
-                      {"local_ticks", c.local_ticks},
-                      {"stale_syncs", c.stale_syncs},
-                      {"sync_restarts", c.sync_restarts},
-                      {"late_syncs", c.late_syncs},
-                      {"missed_periods", c.missed_periods},
-                      {"rx_overflow", p.rx_overflow},
-                      {"tx_queue_full", p.tx_queue_full},
-                      {"tx_errors", p.tx_errors},
-                      {"bus_off", p.bus_off},
                       {"mode", loop ? "realtime" : "lockstep"}};
+  mrm::module::for_each_joint_counter(
+      m.counters(), p, [&j](const mrm::CounterInfo& k, uint64_t v) { j[k.name] = v; });
   if (loop) j["timing"] = timing_json(loop->stats(), loop->options().period_ns);
   std::ofstream f(path + ".tmp");
   f << j.dump(2) << "\n";

@@ -95,13 +95,8 @@ bool write_stats(const std::string& path, const BusMaster& m, const MasterStats&
                       {"end", end},
                       {"phase", to_string(m.phase())},
                       {"halt_node", m.halt_node()},
-                      {"syncs", s.syncs},
-                      {"sync_tx_failures", s.sync_tx_failures},
-                      {"nmt_tx_failures", m.nmt_tx_failures()},
-                      {"lockstep_timeouts", s.lockstep_timeouts},
-                      {"frames", s.frames},
-                      {"rx_errors", s.rx_errors},
                       {"nodes", nodes}};
+  mrm::master::for_each_counter(s, [&j](const mrm::CounterInfo& k, uint64_t v) { j[k.name] = v; });
   if (realtime) {
     j["timing"] = {{"period_us", lo.period_ns / 1e3},
                    {"cycles", l.cycles},
@@ -282,6 +277,7 @@ int cmd_run(const RunArgs& a) {
     rc = 6;
   }
   if (!a.quiet) print_node_table(master, clock.hrt_now_ns(), stderr);
+  stats.nmt_tx_failures = master.nmt_tx_failures();
   std::fprintf(stderr,
                "mrm-master: %s after %llu SYNC (tx failures %llu), lock-step timeouts %llu, "
                "frames %llu\n",

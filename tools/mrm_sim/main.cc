@@ -20,12 +20,14 @@
 #include "arm_ports/arm_ports.h"
 #include "bench_config/config_loader.h"
 #include "firmware/protocol/codec.h"
+#include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
 #include "hal/socketcan_port.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
 #include "sim_bus/modules_only.h"
+#include "sim_bus/sim_bus_counters.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
 
@@ -199,10 +201,10 @@ int main(int argc, char** argv) {
   double tau[mrm::sim::kMaxJoints] = {};
   mrm::sim::CycleRecord rec;
   int64_t next_deadline = clock.hrt_now_ns();
-  uint64_t timeouts = 0, tx_fail = 0, overruns = 0;
+  mrm::sim::SimBusCounters bus;  // what this process counts of its bus
   uint64_t k = 0;
   bool master_silent = false;
-  uint64_t repeated_syncs = 0, lost_syncs = 0, syncs_taken = 0;
+  uint64_t syncs_taken = 0;
   if (modules_only) {
     const mrm::sim::ModulesRun m = mrm::sim::run_modules_only(
         port, &clock, &plant, &endpoint, &metrics, &csv, cycles,
@@ -210,20 +212,20 @@ int main(int argc, char** argv) {
         &g_stop, !quiet);
     k = m.cycles;
     syncs_taken = m.syncs;
-    tx_fail = m.tx_fail;
+    bus.tx_fail = m.tx_fail;
     master_silent = m.master_silent;
-    repeated_syncs = m.repeated_syncs;
-    lost_syncs = m.lost_syncs;
+    bus.repeated_syncs = m.repeated_syncs;
+    bus.lost_syncs = m.lost_syncs;
     // A cycle the next SYNC closed lacked a command: the endpoint counted it as missed.
   }
   for (; !modules_only && k < cycles && !g_stop.load(); ++k) {
     const uint32_t cycle = static_cast<uint32_t>(k);
-    if (!send_all(port, endpoint.sync_frame(cycle))) ++tx_fail;
+    if (!send_all(port, endpoint.sync_frame(cycle))) ++bus.tx_fail;
     for (int i = 0; i < n; ++i) {
       const mrm::sim::SensorReading& s = plant.reading(i);
       mrm::CanFrame f;
       if (endpoint.sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) && !send_all(port, f))
-        ++tx_fail;
+        ++bus.tx_fail;
     }
     next_deadline += period_ns;
     const int64_t wait_until = realtime ? next_deadline : clock.hrt_now_ns() + lockstep_timeout_ns;
@@ -240,7 +242,7 @@ int main(int argc, char** argv) {
         for (int i = 0; i < kLateDrainMax && port->hrt_receive(&rx, 0) == mrm::CanRxResult::kFrame;
              ++i)
           endpoint.on_frame(rx.frame);
-        if (!realtime && !endpoint.all_commands()) ++timeouts;
+        if (!realtime && !endpoint.all_commands()) ++bus.lockstep_timeouts;
         break;
       }
       if (port->hrt_receive(&rx, left) == mrm::CanRxResult::kFrame) endpoint.on_frame(rx.frame);
@@ -249,12 +251,12 @@ int main(int argc, char** argv) {
     if (realtime && clock.hrt_now_ns() > next_deadline + period_ns) {
       const int64_t behind = (clock.hrt_now_ns() - next_deadline) / period_ns;
       next_deadline += behind * period_ns;
-      overruns += static_cast<uint64_t>(behind);
+      bus.realtime_overruns += static_cast<uint64_t>(behind);
     }
     if (k == 0) {
       mrm::CanFrame f;
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f, bench.bus.format);
-      if (!send_all(port, f)) ++tx_fail;
+      if (!send_all(port, f)) ++bus.tx_fail;
     }
     endpoint.close_cycle(tau);
     plant.apply(tau, nullptr, &rec);
@@ -293,45 +295,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 1;
   }
-  const mrm::sim::EndpointCounters& c = endpoint.counters();
   const mrm::CanCounters pc = port->counters();
-  std::fprintf(
-      stderr,
-      "mrm-sim: %llu cycles in %.1f s wall; commands ok=%llu rejected=%llu (crc=%llu len=%llu "
-      "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
-      "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu rx_overflow=%llu "
-      "bus_off=%llu\n",
-      (unsigned long long)k, r.wall_s, (unsigned long long)c.commands_ok,
-      (unsigned long long)c.rejected, (unsigned long long)c.bad_crc,
-      (unsigned long long)c.bad_length, (unsigned long long)c.stale,
-      (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id, (unsigned long long)c.late,
-      (unsigned long long)c.missed, (unsigned long long)c.watchdog_trips,
-      (unsigned long long)timeouts, (unsigned long long)overruns, (unsigned long long)tx_fail,
-      (unsigned long long)pc.rx_overflow, (unsigned long long)pc.bus_off);
+  bus.rx_overflow = pc.rx_overflow;
+  bus.bus_off = pc.bus_off;
+  bus.sync_mismatches = arm.multi ? arm.multi->broadcast_mismatches() : 0;
+  bus.sync_overflows = arm.multi ? arm.multi->broadcast_overflows() : 0;
+  mrm::CounterLine line;
+  mrm::sim::for_each_sim_counter(
+      endpoint.counters(), bus, [&line](const mrm::CounterInfo& c, uint64_t v) { line.add(c, v); });
+  std::fprintf(stderr, "mrm-sim: %llu cycles in %.1f s wall;%s\n", (unsigned long long)k, r.wall_s,
+               line.c_str());
   if (!stats_path.empty()) {
-    nlohmann::json j = {{"cycles", k},
-                        {"commands_ok", c.commands_ok},
-                        {"rejected", c.rejected},
-                        {"bad_crc", c.bad_crc},
-                        {"bad_length", c.bad_length},
-                        {"stale", c.stale},
-                        {"bad_field", c.bad_field},
-                        {"unknown_id", c.unknown_id},
-                        {"late", c.late},
-                        {"missed", c.missed},
-                        {"repeated_syncs", repeated_syncs},
-                        {"lost_syncs", lost_syncs},
-                        {"watchdog_trips", c.watchdog_trips},
-                        {"lockstep_timeouts", timeouts},
-                        {"realtime_overruns", overruns},
-                        {"tx_fail", tx_fail},
-                        {"rx_overflow", pc.rx_overflow},
-                        {"bus_off", pc.bus_off},
-                        // Several buses: SYNC / NMT copies that differed between them, or
-                        // that one bus ran too far ahead to hold (arm_ports/multi_can_port.h).
-                        {"sync_mismatches", arm.multi ? arm.multi->broadcast_mismatches() : 0},
-                        {"sync_overflows", arm.multi ? arm.multi->broadcast_overflows() : 0},
-                        {"wall_s", r.wall_s}};
+    nlohmann::json j = {{"cycles", k}, {"wall_s", r.wall_s}};
+    mrm::sim::for_each_sim_counter(endpoint.counters(), bus,
+                                   [&j](const mrm::CounterInfo& c, uint64_t v) { j[c.name] = v; });
     std::ofstream f(stats_path);
     f << j.dump(2) << "\n";
   }

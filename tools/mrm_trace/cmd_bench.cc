@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_config/config_loader.h"
+#include "firmware/module/module_counters.h"
+#include "firmware/util/counter_line.h"
 #include "tools/mrm_trace/commands.h"
 #include "trace/analyze.h"
 #include "trace/resim.h"
@@ -16,6 +18,22 @@
 namespace mrm::trace {
 
 namespace {
+
+// The module's counters a re-simulation reproduces from the frames alone (the
+// driver's and the socket's are not in a trace), compared with the live
+// joint's (mrm-joint --stats): rows of firmware/module/module_counters.h.
+constexpr const char* kResimCounters[] = {"held_cycles", "late", "rejected_frames", "faults"};
+constexpr bool all_module_counters() {
+  for (const char* k : kResimCounters) {
+    if (find_counter(module::kModuleCounterRows, k) == nullptr) return false;
+  }
+  return true;
+}
+static_assert(all_module_counters(), "kResimCounters: a name that is no module counter");
+// The row's word in the printouts ("held"), else its name ("faults").
+const char* resim_label(const char* name) {
+  return display_name(*find_counter(module::kModuleCounterRows, name));
+}
 
 bool load(const char* cmd, const BenchArgs& b, sim::BenchConfig* bench, const sim::Situation** sit,
           control::ControllerKind* kind) {
@@ -206,7 +224,7 @@ int run_resim(const ResimArgs& a) {
     }
     std::ifstream f(a.joint_stats);
     live = nlohmann::json::parse(f, nullptr, false);
-    for (const char* k : {"held_cycles", "late", "rejected_frames", "faults"}) {
+    for (const char* k : kResimCounters) {
       if (live.is_discarded() || !live.is_object() || !live.contains(k) ||
           !live[k].is_number_unsigned()) {
         std::fprintf(
@@ -246,18 +264,19 @@ int run_resim(const ResimArgs& a) {
     // held and rejected, saturated at 255; EMCY the faults) and, when given,
     // against the live joint's own final counts.
     std::string counters_line;
+    CounterLine resim_counters;
+    for (const char* k : kResimCounters) resim_counters.add(resim_label(k), counter_value(c, k));
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "  resim counters: held=%llu late=%llu rejected=%llu faults=%llu (driver model: "
+                  "  resim counters:%s (driver model: "
                   "%llu held at the sensor deadline, %llu SYNC timeouts)\n"
                   "  recording: %llu STATUS (last: held=%u rejected=%u), %llu fault EMCY; resim "
                   "sent %llu STATUS, %llu EMCY\n",
-                  (unsigned long long)c.held_cycles, (unsigned long long)c.late,
-                  (unsigned long long)c.rejected_frames, (unsigned long long)c.faults,
-                  (unsigned long long)r.driver_held, (unsigned long long)r.driver_sync_timeouts,
-                  (unsigned long long)r.recorded_status, r.recorded_last_held,
-                  r.recorded_last_rejected, (unsigned long long)r.recorded_fault_emcy,
-                  (unsigned long long)r.produced_status, (unsigned long long)r.produced_emcy);
+                  resim_counters.c_str(), (unsigned long long)r.driver_held,
+                  (unsigned long long)r.driver_sync_timeouts, (unsigned long long)r.recorded_status,
+                  r.recorded_last_held, r.recorded_last_rejected,
+                  (unsigned long long)r.recorded_fault_emcy, (unsigned long long)r.produced_status,
+                  (unsigned long long)r.produced_emcy);
     counters_line = buf;
     bool counters_ok = r.status_differing == 0 && r.emcy_differing == 0;
     if (r.recorded_fault_emcy != c.faults) {
@@ -268,15 +287,15 @@ int run_resim(const ResimArgs& a) {
       counters_ok = false;
     }
     if (!live.is_null()) {
-      const uint64_t lh = live["held_cycles"], ll = live["late"], lr = live["rejected_frames"],
-                     lf = live["faults"];
-      const bool same_live =
-          lh == c.held_cycles && ll == c.late && lr == c.rejected_frames && lf == c.faults;
-      std::snprintf(buf, sizeof buf,
-                    "  live joint (%s): held=%llu late=%llu rejected=%llu faults=%llu: %s\n",
-                    a.joint_stats.c_str(), (unsigned long long)lh, (unsigned long long)ll,
-                    (unsigned long long)lr, (unsigned long long)lf,
-                    same_live ? "the same" : "DIFFERENT from resim's");
+      CounterLine live_counters;
+      bool same_live = true;
+      for (const char* k : kResimCounters) {
+        const uint64_t v = live[k];
+        live_counters.add(resim_label(k), v);
+        same_live = same_live && v == counter_value(c, k);
+      }
+      std::snprintf(buf, sizeof buf, "  live joint (%s):%s: %s\n", a.joint_stats.c_str(),
+                    live_counters.c_str(), same_live ? "the same" : "DIFFERENT from resim's");
       counters_line += buf;
       counters_ok = counters_ok && same_live;
     }
