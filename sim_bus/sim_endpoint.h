@@ -65,12 +65,10 @@ class SimEndpoint {
   bool sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm, CanFrame* out);
   // Any frame from the bus; commands for the open cycle are kept.
   void on_frame(const CanFrame& f);
-  bool have_command(int i) const { return got_[i]; }
   bool all_commands() const;
   // Closes the cycle: the torque for each joint (held over a missing command,
   // zero once the watchdog trips or when the joint disabled the amplifier).
   void close_cycle(double* tau_nm);
-  bool watchdog_tripped(int i) const { return tripped_[i]; }
   const EndpointCounters& counters() const { return c_; }
   BusFormat format() const { return fmt_; }
 
