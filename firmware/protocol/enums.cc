@@ -12,7 +12,7 @@ EmcyCode emcy_code_for(FaultCode fault) noexcept {
   switch (fault) {
 #define MRM_FAULT_EMCY(e, v, name, emcy, reg, ...) \
   case FaultCode::e:                               \
-    return static_cast<EmcyCode>(emcy);
+    return EmcyCode::emcy;
     MRM_WIRE_FAULT_CODES(MRM_FAULT_EMCY)
 #undef MRM_FAULT_EMCY
   }

@@ -56,6 +56,16 @@ static_assert(kFaultCodeMax + 1 == 0 MRM_WIRE_FAULT_CODES(MRM_WIRE_ONE), "fault 
 #undef MRM_WIRE_ONE
 #undef MRM_WIRE_VALUE
 
+// Every EMCY code is some fault's (emcy_code_for): the project sends no other.
+#define MRM_WIRE_FAULT_EMCY(e, v, name, emcy, ...) || code == EmcyCode::emcy
+constexpr bool is_fault_emcy_code(EmcyCode code) {
+  return false MRM_WIRE_FAULT_CODES(MRM_WIRE_FAULT_EMCY);
+}
+#undef MRM_WIRE_FAULT_EMCY
+#define MRM_WIRE_EMCY_SENT(e, ...) &&is_fault_emcy_code(EmcyCode::e)
+static_assert(true MRM_WIRE_EMCY_CODES(MRM_WIRE_EMCY_SENT), "an EMCY code no fault sends");
+#undef MRM_WIRE_EMCY_SENT
+
 // The EMCY error code and CANopen error register a fault is reported with.
 EmcyCode emcy_code_for(FaultCode fault) noexcept;
 uint8_t error_register_for(FaultCode fault) noexcept;

@@ -34,27 +34,28 @@
   X(kFault, 5, "fault", "torque off, latched until NMT reset node")
 
 // Project fault codes (STATUS page 0 byte 1, EMCY byte 3), with the CANopen
-// EMCY error code and error register bits (CiA 301) each is reported with.
+// EMCY error code (an MRM_WIRE_EMCY_CODES enumerator) and error register bits
+// (CiA 301) each is reported with.
 // X(enumerator, value, "name", emcy code, error register, "meaning")
-#define MRM_WIRE_FAULT_CODES(X)                                                                \
-  X(kNone, 0, "none", 0x0000, 0x00, "no fault (the EMCY of an error reset)")                   \
-  X(kSensorTimeout, 1, "sensor_timeout", 0x8130, 0x11,                                         \
-    "no valid sensor frame for N cycles; detail: the periods counted")                         \
-  X(kSensorInvalid, 2, "sensor_invalid", 0x8200, 0x11,                                         \
-    "CRC / alive counter / range failures for N cycles")                                       \
-  X(kNonFinite, 3, "non_finite", 0x6100, 0x01, "NaN or inf in the control law")                \
-  X(kPositionLimit, 4, "position_limit", 0x8500, 0x21, "position outside its limit")           \
-  X(kVelocityLimit, 5, "velocity_limit", 0x8400, 0x21, "velocity outside its limit")           \
-  X(kSyncLost, 6, "sync_lost", 0x8100, 0x11,                                                   \
-    "detail 0: no SYNC for sync_timeout_s, 1: the SYNC counter went back (master restart)")    \
-  X(kBusOff, 7, "bus_off", 0x8140, 0x11,                                                       \
-    "the controller went bus-off; EMCY tried at once (detail 0), sent on recovery (detail 1)") \
-  X(kTimingOverrun, 8, "timing_overrun", 0x6000, 0x01,                                         \
-    "real-time mode: N periods in a row skipped (overruns); detail: the count")                \
-  X(kEncoderFault, 9, "encoder_fault", 0x7300, 0x01, "the sensor frame's encoder fault flag")  \
-  X(kTorqueSensorFault, 10, "torque_sensor_fault", 0x7300, 0x01,                               \
-    "the sensor frame's torque sensor fault flag")                                             \
-  X(kSensorFrozen, 11, "sensor_frozen", 0x7300, 0x01,                                          \
+#define MRM_WIRE_FAULT_CODES(X)                                                                   \
+  X(kNone, 0, "none", kNoError, 0x00, "no fault (the EMCY of an error reset)")                    \
+  X(kSensorTimeout, 1, "sensor_timeout", kLifeguard, 0x11,                                        \
+    "no valid sensor frame for N cycles; detail: the periods counted")                            \
+  X(kSensorInvalid, 2, "sensor_invalid", kProtocol, 0x11,                                         \
+    "CRC / alive counter / range failures for N cycles")                                          \
+  X(kNonFinite, 3, "non_finite", kSoftwareInternal, 0x01, "NaN or inf in the control law")        \
+  X(kPositionLimit, 4, "position_limit", kPositionController, 0x21, "position outside its limit") \
+  X(kVelocityLimit, 5, "velocity_limit", kVelocityController, 0x21, "velocity outside its limit") \
+  X(kSyncLost, 6, "sync_lost", kCommunication, 0x11,                                              \
+    "detail 0: no SYNC for sync_timeout_s, 1: the SYNC counter went back (master restart)")       \
+  X(kBusOff, 7, "bus_off", kBusOffRecovered, 0x11,                                                \
+    "the controller went bus-off; EMCY tried at once (detail 0), sent on recovery (detail 1)")    \
+  X(kTimingOverrun, 8, "timing_overrun", kSoftware, 0x01,                                         \
+    "real-time mode: N periods in a row skipped (overruns); detail: the count")                   \
+  X(kEncoderFault, 9, "encoder_fault", kSensor, 0x01, "the sensor frame's encoder fault flag")    \
+  X(kTorqueSensorFault, 10, "torque_sensor_fault", kSensor, 0x01,                                 \
+    "the sensor frame's torque sensor fault flag")                                                \
+  X(kSensorFrozen, 11, "sensor_frozen", kSensor, 0x01,                                            \
     "torque reading bit-identical in N valid samples (frozen sensor); detail: N")
 
 // Bits of STATUS page 0 byte 3.
@@ -68,12 +69,11 @@
   X(kDrive, 0, "drive", "drive state, fault, limits, counters") \
   X(kTiming, 1, "timing", "the real-time loop's latencies")
 
-// CANopen EMCY error codes this project sends. The EMCY decoder accepts any
-// u16 (the CANopen space is open); to_string names these.
+// CANopen EMCY error codes this project sends: the fault codes' above, each
+// one some fault's (enums.h checks). The EMCY decoder accepts any u16 (the
+// CANopen space is open); to_string names these.
 #define MRM_WIRE_EMCY_CODES(X)                                                           \
   X(kNoError, 0x0000, "no_error", "error reset")                                         \
-  X(kCurrent, 0x2310, "current", "current, device output side")                          \
-  X(kHardware, 0x5000, "device_hardware", "device hardware")                             \
   X(kSoftware, 0x6000, "software", "device software")                                    \
   X(kSoftwareInternal, 0x6100, "software_internal", "internal software")                 \
   X(kSensor, 0x7300, "sensor", "sensor")                                                 \

@@ -242,11 +242,11 @@ TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
     values_match(t, "FaultCode", faults);
     const Message& e = msg(jname("EMCY", n));
     values_match(e, "FaultCode", faults);
-    values_match(e, "ErrorCode",
-                 {EmcyCode::kNoError, EmcyCode::kCurrent, EmcyCode::kHardware, EmcyCode::kSoftware,
-                  EmcyCode::kSoftwareInternal, EmcyCode::kSensor, EmcyCode::kCommunication,
-                  EmcyCode::kLifeguard, EmcyCode::kBusOffRecovered, EmcyCode::kProtocol,
-                  EmcyCode::kVelocityController, EmcyCode::kPositionController});
+    values_match(
+        e, "ErrorCode",
+        {EmcyCode::kNoError, EmcyCode::kSoftware, EmcyCode::kSoftwareInternal, EmcyCode::kSensor,
+         EmcyCode::kCommunication, EmcyCode::kLifeguard, EmcyCode::kBusOffRecovered,
+         EmcyCode::kProtocol, EmcyCode::kVelocityController, EmcyCode::kPositionController});
     values_match(
         msg(jname("HEARTBEAT", n)), "NmtState",
         {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational, NmtState::kPreOperational});
