@@ -16,57 +16,95 @@ constexpr uint8_t kFormatFlags =
 // The flags a data frame of this protocol carries on a bus of this format.
 constexpr uint8_t flags_for(BusFormat fmt) { return fmt == BusFormat::kFd ? kFdFlags : 0; }
 
-// ---- little-endian byte access ---------------------------------------------
-void put_u16(uint8_t* p, uint32_t v) {
-  p[0] = static_cast<uint8_t>(v & 0xFF);
-  p[1] = static_cast<uint8_t>((v >> 8) & 0xFF);
+// ---- the fields, where the wire table puts them ------------------------------
+// Little endian, as wide as the table says; signed fields in two's complement
+// via unsigned arithmetic (no implementation-defined shifts).
+void put(uint8_t* d, ByteField f, int64_t raw) {
+  const uint64_t u = static_cast<uint64_t>(raw);
+  for (uint8_t i = 0; i < f.bytes; ++i) d[f.byte + i] = static_cast<uint8_t>(u >> (8 * i));
 }
-void put_u24(uint8_t* p, uint32_t v) {
-  put_u16(p, v);
-  p[2] = static_cast<uint8_t>((v >> 16) & 0xFF);
+int64_t get(const uint8_t* d, ByteField f) {
+  uint64_t u = 0;
+  for (uint8_t i = 0; i < f.bytes; ++i) u |= static_cast<uint64_t>(d[f.byte + i]) << (8 * i);
+  const uint64_t sign = uint64_t{1} << (8 * f.bytes - 1);
+  return f.is_signed && (u & sign) ? static_cast<int64_t>(u) - static_cast<int64_t>(2 * sign)
+                                   : static_cast<int64_t>(u);
 }
-void put_u32(uint8_t* p, uint32_t v) {
-  put_u24(p, v);
-  p[3] = static_cast<uint8_t>((v >> 24) & 0xFF);
+void put(uint8_t* d, BitField f, uint32_t raw) {
+  d[f.byte] = static_cast<uint8_t>((d[f.byte] & ~f.mask) | ((raw << f.shift) & f.mask));
 }
-uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
-uint32_t get_u24(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
-         (static_cast<uint32_t>(p[2]) << 16);
-}
-uint32_t get_u32(const uint8_t* p) { return get_u24(p) | (static_cast<uint32_t>(p[3]) << 24); }
-// Two's complement via unsigned arithmetic: no implementation-defined shifts.
-void put_i16(uint8_t* p, int32_t v) { put_u16(p, static_cast<uint32_t>(v) & 0xFFFF); }
-void put_i24(uint8_t* p, int32_t v) { put_u24(p, static_cast<uint32_t>(v) & 0xFFFFFF); }
-int32_t get_i16(const uint8_t* p) {
-  const int32_t u = get_u16(p);
-  return (u & 0x8000) ? u - 0x10000 : u;
-}
-int32_t get_i24(const uint8_t* p) {
-  const int32_t u = static_cast<int32_t>(get_u24(p));
-  return (u & 0x800000) ? u - 0x1000000 : u;
+uint8_t get(const uint8_t* d, BitField f) {
+  return static_cast<uint8_t>((d[f.byte] & f.mask) >> f.shift);
 }
 
-uint8_t sat_u8(uint32_t v, bool* sat) {
-  if (v > 0xFF) {
+// A count as the field carries it: at most its largest raw value (*sat set).
+uint32_t saturated(ByteField f, uint32_t v, bool* sat) {
+  if (v > f.max_raw) {
     *sat = true;
-    return 0xFF;
+    return f.max_raw;
   }
-  return static_cast<uint8_t>(v);
+  return v;
 }
-uint16_t sat_u16(uint32_t v, bool* sat) {
-  if (v > 0xFFFF) {
-    *sat = true;
-    return 0xFFFF;
-  }
-  return static_cast<uint16_t>(v);
+
+// The signals the codec reads and writes, looked up once at compile time.
+constexpr ByteField kNmtCommand = byte_field("NMT", "Command");
+constexpr ByteField kNmtNode = byte_field("NMT", "Node");
+constexpr ByteField kSyncCounter = byte_field("SYNC", "Counter");
+constexpr ByteField kSensorPosition = byte_field("SENSOR", "Position");
+constexpr ByteField kSensorTorque = byte_field("SENSOR", "JointTorque");
+constexpr ByteField kSensorCycle = byte_field("SENSOR", "Cycle");
+constexpr BitField kSensorAlive = bit_field("SENSOR", "AliveCounter");
+constexpr BitField kSensorEncoderFault = bit_field("SENSOR", "EncoderFault");
+constexpr BitField kSensorTorqueSensorFault = bit_field("SENSOR", "TorqueSensorFault");
+constexpr BitField kSensorAmpWatchdog = bit_field("SENSOR", "AmpWatchdog");
+constexpr ByteField kCommandTorque = byte_field("COMMAND", "MotorTorque");
+constexpr ByteField kCommandCycle = byte_field("COMMAND", "Cycle");
+constexpr BitField kCommandAlive = bit_field("COMMAND", "AliveCounter");
+constexpr BitField kCommandTorqueEnable = bit_field("COMMAND", "TorqueEnable");
+constexpr BitField kStatusPage = bit_field("STATUS", "Page");
+constexpr BitField kStatusAlive = bit_field("STATUS", "AliveCounter");
+constexpr ByteField kStatusDriveState = byte_field("STATUS", "DriveState");
+constexpr ByteField kStatusFaultCode = byte_field("STATUS", "FaultCode");
+constexpr ByteField kStatusMissedCycles = byte_field("STATUS", "MissedCycles");
+constexpr ByteField kStatusRejectedFrames = byte_field("STATUS", "RejectedFrames");
+constexpr ByteField kStatusWakeP99 = byte_field("STATUS", "WakeLatencyP99");
+constexpr ByteField kStatusWakeMax = byte_field("STATUS", "WakeLatencyMax");
+constexpr ByteField kStatusComputeMax = byte_field("STATUS", "ComputeMax");
+constexpr ByteField kEmcyErrorCode = byte_field("EMCY", "ErrorCode");
+constexpr ByteField kEmcyErrorRegister = byte_field("EMCY", "ErrorRegister");
+constexpr ByteField kEmcyFaultCode = byte_field("EMCY", "FaultCode");
+constexpr ByteField kEmcyCycle = byte_field("EMCY", "Cycle");
+constexpr ByteField kEmcyDetail = byte_field("EMCY", "Detail");
+constexpr ByteField kHeartbeatState = byte_field("HEARTBEAT", "NmtState");
+
+// What the frame checks take of a message's row: its COB-ID (base) and its
+// lengths. Values, not the row: the table with its names and comments stays
+// out of the firmware image whatever the compiler inlines.
+struct Shape {
+  uint32_t base_id;
+  uint8_t dlc;
+  uint8_t fd_dlc;
+};
+constexpr Shape shape_of(const char* name) {
+  const Message& m = message(name);
+  return {m.base_id, m.dlc, m.fd_dlc};
+}
+constexpr Shape kNmt = shape_of("NMT");
+constexpr Shape kSync = shape_of("SYNC");
+constexpr Shape kSensor = shape_of("SENSOR");
+constexpr Shape kCommand = shape_of("COMMAND");
+constexpr Shape kStatus = shape_of("STATUS");
+constexpr Shape kEmcy = shape_of("EMCY");
+constexpr Shape kHeartbeat = shape_of("HEARTBEAT");
+constexpr uint8_t len_for(Shape m, BusFormat fmt) {
+  return fmt == BusFormat::kFd ? m.fd_dlc : m.dlc;
 }
 
 // Starts a data frame of message `m` in the bus's format.
-CanFrame begin(uint32_t id, const Message& m, BusFormat fmt) {
+CanFrame begin(uint32_t id, Shape m, BusFormat fmt) {
   CanFrame f;
   f.id = id;
-  f.len = dlc_for(m, fmt);
+  f.len = len_for(m, fmt);
   f.flags = flags_for(fmt);
   return f;
 }
@@ -79,30 +117,21 @@ EncodeResult finish(const CanFrame& f, bool saturated, CanFrame* out) {
 }
 
 // Format, id, node and length, for a per-node message with COB-ID base + node.
-DecodeResult check_node_frame(const CanFrame& f, const Message& m, uint8_t node, BusFormat fmt) {
+DecodeResult check_node_frame(const CanFrame& f, Shape m, uint8_t node, BusFormat fmt) {
   const uint32_t base = m.base_id;
   if ((f.flags & kFormatFlags) != flags_for(fmt)) return DecodeResult::kWrongFormat;
   if (f.id <= base || f.id > base + kMaxNode) return DecodeResult::kWrongId;
   if (!is_valid_node(node) || f.id != base + node) return DecodeResult::kWrongNode;
-  if (f.len != dlc_for(m, fmt)) return DecodeResult::kWrongLength;
+  if (f.len != len_for(m, fmt)) return DecodeResult::kWrongLength;
   return DecodeResult::kOk;
 }
 
-DecodeResult check_fixed_frame(const CanFrame& f, const Message& m, BusFormat fmt) {
+DecodeResult check_fixed_frame(const CanFrame& f, Shape m, BusFormat fmt) {
   if ((f.flags & kFormatFlags) != flags_for(fmt)) return DecodeResult::kWrongFormat;
   if (f.id != m.base_id) return DecodeResult::kWrongId;
-  if (f.len != dlc_for(m, fmt)) return DecodeResult::kWrongLength;
+  if (f.len != len_for(m, fmt)) return DecodeResult::kWrongLength;
   return DecodeResult::kOk;
 }
-
-// The table's rows, looked up once at compile time.
-constexpr const Message& kNmt = message("NMT");
-constexpr const Message& kSync = message("SYNC");
-constexpr const Message& kSensor = message("SENSOR");
-constexpr const Message& kCommand = message("COMMAND");
-constexpr const Message& kStatus = message("STATUS");
-constexpr const Message& kEmcy = message("EMCY");
-constexpr const Message& kHeartbeat = message("HEARTBEAT");
 
 bool crc_ok(const CanFrame& f, uint8_t crc_byte) {
   return f.data[crc_byte] == e2e_crc(f.id, f.data, crc_byte);
@@ -158,16 +187,16 @@ EncodeResult encode_nmt(const NmtMsg& in, CanFrame* out, BusFormat fmt) noexcept
     return EncodeResult::kBadField;
   }
   CanFrame f = begin(kNmtId, kNmt, fmt);
-  f.data[kNmtCommandByte] = static_cast<uint8_t>(in.command);
-  f.data[kNmtNodeByte] = in.node;
+  put(f.data, kNmtCommand, static_cast<uint8_t>(in.command));
+  put(f.data, kNmtNode, in.node);
   return finish(f, false, out);
 }
 
 DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out, BusFormat fmt) noexcept {
   const DecodeResult r = check_fixed_frame(f, kNmt, fmt);
   if (r != DecodeResult::kOk) return r;
-  const uint8_t cmd = f.data[kNmtCommandByte];
-  const uint8_t node = f.data[kNmtNodeByte];
+  const uint8_t cmd = static_cast<uint8_t>(get(f.data, kNmtCommand));
+  const uint8_t node = static_cast<uint8_t>(get(f.data, kNmtNode));
   if (!is_valid_nmt_command(cmd) || node > kMaxNode) return DecodeResult::kBadField;
   out->command = static_cast<NmtCommand>(cmd);
   out->node = node;
@@ -178,14 +207,14 @@ DecodeResult decode_nmt(const CanFrame& f, NmtMsg* out, BusFormat fmt) noexcept 
 
 EncodeResult encode_sync(const SyncMsg& in, CanFrame* out, BusFormat fmt) noexcept {
   CanFrame f = begin(kSyncId, kSync, fmt);
-  put_u32(&f.data[kSyncCounterByte], in.counter);
+  put(f.data, kSyncCounter, in.counter);
   return finish(f, false, out);
 }
 
 DecodeResult decode_sync(const CanFrame& f, SyncMsg* out, BusFormat fmt) noexcept {
   const DecodeResult r = check_fixed_frame(f, kSync, fmt);
   if (r != DecodeResult::kOk) return r;
-  out->counter = get_u32(&f.data[kSyncCounterByte]);
+  out->counter = static_cast<uint32_t>(get(f.data, kSyncCounter));
   return DecodeResult::kOk;
 }
 
@@ -201,14 +230,13 @@ EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out,
     return EncodeResult::kNotFinite;
   }
   CanFrame f = begin(sensor_id(node), kSensor, fmt);
-  put_i24(&f.data[kSensorPositionByte], pos.counts);
-  put_i16(&f.data[kSensorTorqueByte], tau.counts);
-  f.data[kSensorCycleByte] = in.cycle;
-  uint8_t b = in.alive;
-  if (in.encoder_fault) b |= kSensorFlagEncoderFault;
-  if (in.torque_sensor_fault) b |= kSensorFlagTorqueSensorFault;
-  if (in.amp_watchdog) b |= kSensorFlagAmpWatchdog;
-  f.data[kSensorAliveByte] = b;
+  put(f.data, kSensorPosition, pos.counts);
+  put(f.data, kSensorTorque, tau.counts);
+  put(f.data, kSensorCycle, in.cycle);
+  put(f.data, kSensorAlive, in.alive);
+  put(f.data, kSensorEncoderFault, in.encoder_fault);
+  put(f.data, kSensorTorqueSensorFault, in.torque_sensor_fault);
+  put(f.data, kSensorAmpWatchdog, in.amp_watchdog);
   seal(&f, kSensorCrcByte);
   return finish(f, pos.status == QuantStatus::kSaturated || tau.status == QuantStatus::kSaturated,
                 out);
@@ -219,19 +247,19 @@ DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out,
   const DecodeResult r = check_node_frame(f, kSensor, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kSensorCrcByte)) return DecodeResult::kBadCrc;
-  const int32_t pos = get_i24(&f.data[kSensorPositionByte]);
-  const int32_t tau = get_i16(&f.data[kSensorTorqueByte]);
-  const uint8_t b = f.data[kSensorAliveByte];
-  if (pos < kPositionMinCounts || tau < kJointTorqueMinCounts || (b & kSensorFlagReserved)) {
+  const int32_t pos = static_cast<int32_t>(get(f.data, kSensorPosition));
+  const int32_t tau = static_cast<int32_t>(get(f.data, kSensorTorque));
+  if (pos < kPositionMinCounts || tau < kJointTorqueMinCounts ||
+      (f.data[kSensorAliveByte] & kSensorFlagReserved)) {
     return DecodeResult::kBadField;
   }
   out->position_rad = counts_to_position(pos);
   out->joint_torque_nm = counts_to_joint_torque(tau);
-  out->cycle = f.data[kSensorCycleByte];
-  out->alive = b & 0x0F;
-  out->encoder_fault = (b & kSensorFlagEncoderFault) != 0;
-  out->torque_sensor_fault = (b & kSensorFlagTorqueSensorFault) != 0;
-  out->amp_watchdog = (b & kSensorFlagAmpWatchdog) != 0;
+  out->cycle = static_cast<uint8_t>(get(f.data, kSensorCycle));
+  out->alive = get(f.data, kSensorAlive);
+  out->encoder_fault = get(f.data, kSensorEncoderFault) != 0;
+  out->torque_sensor_fault = get(f.data, kSensorTorqueSensorFault) != 0;
+  out->amp_watchdog = get(f.data, kSensorAmpWatchdog) != 0;
   return DecodeResult::kOk;
 }
 
@@ -244,10 +272,10 @@ EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out,
   const Quantized tau = quantize_motor_torque(in.motor_torque_nm);
   if (tau.status == QuantStatus::kNotFinite) return EncodeResult::kNotFinite;
   CanFrame f = begin(command_id(node), kCommand, fmt);
-  put_i16(&f.data[kCommandTorqueByte], tau.counts);
-  f.data[kCommandCycleByte] = in.cycle;
-  f.data[kCommandAliveByte] =
-      static_cast<uint8_t>(in.alive | (in.torque_enable ? kCommandFlagTorqueEnable : 0));
+  put(f.data, kCommandTorque, tau.counts);
+  put(f.data, kCommandCycle, in.cycle);
+  put(f.data, kCommandAlive, in.alive);
+  put(f.data, kCommandTorqueEnable, in.torque_enable);
   seal(&f, kCommandCrcByte);
   return finish(f, tau.status == QuantStatus::kSaturated, out);
 }
@@ -257,13 +285,14 @@ DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out,
   const DecodeResult r = check_node_frame(f, kCommand, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kCommandCrcByte)) return DecodeResult::kBadCrc;
-  const int32_t tau = get_i16(&f.data[kCommandTorqueByte]);
-  const uint8_t b = f.data[kCommandAliveByte];
-  if (tau < kMotorTorqueMinCounts || (b & kCommandFlagReserved)) return DecodeResult::kBadField;
+  const int32_t tau = static_cast<int32_t>(get(f.data, kCommandTorque));
+  if (tau < kMotorTorqueMinCounts || (f.data[kCommandAliveByte] & kCommandFlagReserved)) {
+    return DecodeResult::kBadField;
+  }
   out->motor_torque_nm = counts_to_motor_torque(tau);
-  out->cycle = f.data[kCommandCycleByte];
-  out->alive = b & 0x0F;
-  out->torque_enable = (b & kCommandFlagTorqueEnable) != 0;
+  out->cycle = static_cast<uint8_t>(get(f.data, kCommandCycle));
+  out->alive = get(f.data, kCommandAlive);
+  out->torque_enable = get(f.data, kCommandTorqueEnable) != 0;
   return DecodeResult::kOk;
 }
 
@@ -283,19 +312,20 @@ EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out,
         (d.active_limits & ~kStatusActiveLimitsMask)) {
       return EncodeResult::kBadField;
     }
-    f.data[kStatusDriveStateByte] = static_cast<uint8_t>(d.state);
-    f.data[kStatusFaultCodeByte] = static_cast<uint8_t>(d.fault);
+    put(f.data, kStatusDriveState, static_cast<uint8_t>(d.state));
+    put(f.data, kStatusFaultCode, static_cast<uint8_t>(d.fault));
     f.data[kStatusReservedByte] = 0;
     f.data[kStatusActiveLimitsByte] = d.active_limits;
-    f.data[kStatusMissedCyclesByte] = sat_u8(d.missed_cycles, &sat);
-    f.data[kStatusRejectedFramesByte] = sat_u8(d.rejected_frames, &sat);
+    put(f.data, kStatusMissedCycles, saturated(kStatusMissedCycles, d.missed_cycles, &sat));
+    put(f.data, kStatusRejectedFrames, saturated(kStatusRejectedFrames, d.rejected_frames, &sat));
   } else {
     const StatusTiming& t = in.timing;
-    put_u16(&f.data[kStatusWakeP99Byte], sat_u16(t.wake_latency_p99_us, &sat));
-    put_u16(&f.data[kStatusWakeMaxByte], sat_u16(t.wake_latency_max_us, &sat));
-    put_u16(&f.data[kStatusComputeMaxByte], sat_u16(t.compute_max_us, &sat));
+    put(f.data, kStatusWakeP99, saturated(kStatusWakeP99, t.wake_latency_p99_us, &sat));
+    put(f.data, kStatusWakeMax, saturated(kStatusWakeMax, t.wake_latency_max_us, &sat));
+    put(f.data, kStatusComputeMax, saturated(kStatusComputeMax, t.compute_max_us, &sat));
   }
-  f.data[kStatusMuxByte] = static_cast<uint8_t>(in.alive | (page << kStatusMuxShift));
+  put(f.data, kStatusAlive, in.alive);
+  put(f.data, kStatusPage, page);
   seal(&f, kStatusCrcByte);
   return finish(f, sat, out);
 }
@@ -305,14 +335,14 @@ DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
   const DecodeResult r = check_node_frame(f, kStatus, node, fmt);
   if (r != DecodeResult::kOk) return r;
   if (!crc_ok(f, kStatusCrcByte)) return DecodeResult::kBadCrc;
-  const uint8_t page = static_cast<uint8_t>(f.data[kStatusMuxByte] >> kStatusMuxShift);
+  const uint8_t page = get(f.data, kStatusPage);
   if (page >= kStatusPageCount) return DecodeResult::kBadField;
   StatusMsg m;
   m.page = static_cast<StatusPage>(page);
-  m.alive = f.data[kStatusMuxByte] & 0x0F;
+  m.alive = get(f.data, kStatusAlive);
   if (m.page == StatusPage::kDrive) {
-    const uint8_t state = f.data[kStatusDriveStateByte];
-    const uint8_t fault = f.data[kStatusFaultCodeByte];
+    const uint8_t state = static_cast<uint8_t>(get(f.data, kStatusDriveState));
+    const uint8_t fault = static_cast<uint8_t>(get(f.data, kStatusFaultCode));
     const uint8_t limits = f.data[kStatusActiveLimitsByte];
     if (!is_valid_drive_state(state) || !is_valid_fault_code(fault) ||
         f.data[kStatusReservedByte] != 0 || (limits & ~kStatusActiveLimitsMask)) {
@@ -321,12 +351,12 @@ DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
     m.drive.state = static_cast<DriveState>(state);
     m.drive.fault = static_cast<FaultCode>(fault);
     m.drive.active_limits = limits;
-    m.drive.missed_cycles = f.data[kStatusMissedCyclesByte];
-    m.drive.rejected_frames = f.data[kStatusRejectedFramesByte];
+    m.drive.missed_cycles = static_cast<uint32_t>(get(f.data, kStatusMissedCycles));
+    m.drive.rejected_frames = static_cast<uint32_t>(get(f.data, kStatusRejectedFrames));
   } else {
-    m.timing.wake_latency_p99_us = get_u16(&f.data[kStatusWakeP99Byte]);
-    m.timing.wake_latency_max_us = get_u16(&f.data[kStatusWakeMaxByte]);
-    m.timing.compute_max_us = get_u16(&f.data[kStatusComputeMaxByte]);
+    m.timing.wake_latency_p99_us = static_cast<uint32_t>(get(f.data, kStatusWakeP99));
+    m.timing.wake_latency_max_us = static_cast<uint32_t>(get(f.data, kStatusWakeMax));
+    m.timing.compute_max_us = static_cast<uint32_t>(get(f.data, kStatusComputeMax));
   }
   *out = m;
   return DecodeResult::kOk;
@@ -338,30 +368,25 @@ EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out, BusForm
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (!is_valid_fault_code(static_cast<uint8_t>(in.fault))) return EncodeResult::kBadField;
   bool sat = false;
-  uint32_t detail = in.detail;
-  if (detail > kEmcyDetailMax) {
-    detail = kEmcyDetailMax;
-    sat = true;
-  }
   CanFrame f = begin(emcy_id(node), kEmcy, fmt);
-  put_u16(&f.data[kEmcyErrorCodeByte], in.error_code);
-  f.data[kEmcyErrorRegisterByte] = in.error_register;
-  f.data[kEmcyFaultCodeByte] = static_cast<uint8_t>(in.fault);
-  f.data[kEmcyCycleByte] = in.cycle;
-  put_u24(&f.data[kEmcyDetailByte], detail);
+  put(f.data, kEmcyErrorCode, in.error_code);
+  put(f.data, kEmcyErrorRegister, in.error_register);
+  put(f.data, kEmcyFaultCode, static_cast<uint8_t>(in.fault));
+  put(f.data, kEmcyCycle, in.cycle);
+  put(f.data, kEmcyDetail, saturated(kEmcyDetail, in.detail, &sat));
   return finish(f, sat, out);
 }
 
 DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out, BusFormat fmt) noexcept {
   const DecodeResult r = check_node_frame(f, kEmcy, node, fmt);
   if (r != DecodeResult::kOk) return r;
-  const uint8_t fault = f.data[kEmcyFaultCodeByte];
+  const uint8_t fault = static_cast<uint8_t>(get(f.data, kEmcyFaultCode));
   if (!is_valid_fault_code(fault)) return DecodeResult::kBadField;
-  out->error_code = get_u16(&f.data[kEmcyErrorCodeByte]);
-  out->error_register = f.data[kEmcyErrorRegisterByte];
+  out->error_code = static_cast<uint16_t>(get(f.data, kEmcyErrorCode));
+  out->error_register = static_cast<uint8_t>(get(f.data, kEmcyErrorRegister));
   out->fault = static_cast<FaultCode>(fault);
-  out->cycle = f.data[kEmcyCycleByte];
-  out->detail = get_u24(&f.data[kEmcyDetailByte]);
+  out->cycle = static_cast<uint8_t>(get(f.data, kEmcyCycle));
+  out->detail = static_cast<uint32_t>(get(f.data, kEmcyDetail));
   return DecodeResult::kOk;
 }
 
@@ -372,7 +397,7 @@ EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* ou
   if (!is_valid_node(node)) return EncodeResult::kBadNode;
   if (!is_valid_nmt_state(static_cast<uint8_t>(in.state))) return EncodeResult::kBadField;
   CanFrame f = begin(heartbeat_id(node), kHeartbeat, fmt);
-  f.data[kHeartbeatStateByte] = static_cast<uint8_t>(in.state);
+  put(f.data, kHeartbeatState, static_cast<uint8_t>(in.state));
   return finish(f, false, out);
 }
 
@@ -380,7 +405,7 @@ DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out
                               BusFormat fmt) noexcept {
   const DecodeResult r = check_node_frame(f, kHeartbeat, node, fmt);
   if (r != DecodeResult::kOk) return r;
-  const uint8_t state = f.data[kHeartbeatStateByte];
+  const uint8_t state = static_cast<uint8_t>(get(f.data, kHeartbeatState));
   if (!is_valid_nmt_state(state)) return DecodeResult::kBadField;
   out->state = static_cast<NmtState>(state);
   return DecodeResult::kOk;

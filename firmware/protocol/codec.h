@@ -20,7 +20,7 @@
 
 #include "firmware/ports/can_frame.h"
 #include "firmware/protocol/enums.h"
-#include "firmware/protocol/wire_table.h"
+#include "firmware/protocol/wire_format.h"
 
 namespace mrm {
 
@@ -74,7 +74,7 @@ struct SyncMsg {
 
 // The cycle byte of SENSOR, COMMAND and EMCY for a SYNC counter.
 constexpr uint8_t cycle_byte(uint32_t sync_counter) noexcept {
-  return static_cast<uint8_t>(sync_counter & 0xFF);
+  return static_cast<uint8_t>(sync_counter & wire::kCycleByteMask);
 }
 
 struct SensorMsg {

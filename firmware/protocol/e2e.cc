@@ -52,7 +52,7 @@ AliveResult AliveCounterCheck::check(uint8_t counter) noexcept {
     last_ = counter;
     return AliveResult::kFirst;
   }
-  const uint8_t delta = static_cast<uint8_t>((counter - last_) & 0x0F);
+  const uint8_t delta = static_cast<uint8_t>((counter - last_) & wire::kAliveMax);
   if (delta == 0) return AliveResult::kRepeated;  // keep the reference
   if (delta <= max_delta_) {
     last_ = counter;
@@ -63,7 +63,7 @@ AliveResult AliveCounterCheck::check(uint8_t counter) noexcept {
   // Out of sequence. A restarted sender continues from here, a replayed or
   // injected old frame does not: move the reference only when the next frame
   // follows this one, so a single stray frame never costs a genuine one.
-  if (have_candidate_ && static_cast<uint8_t>((counter - candidate_) & 0x0F) == 1) {
+  if (have_candidate_ && static_cast<uint8_t>((counter - candidate_) & wire::kAliveMax) == 1) {
     last_ = counter;
     have_candidate_ = false;
     return AliveResult::kOk;

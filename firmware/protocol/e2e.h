@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/protocol/wire_format.h"
+
 namespace mrm {
 
 // CRC-8H2F register update without init or final xor, for chaining.
@@ -50,7 +52,7 @@ constexpr bool refuses(AliveResult r) noexcept {
 class AliveCounterCheck {
  public:
   static constexpr uint8_t kDefaultMaxDelta = 3;  // up to 2 consecutive lost frames
-  static constexpr uint8_t kMaxMaxDelta = 7;
+  static constexpr uint8_t kMaxMaxDelta = (wire::kAliveMax + 1) / 2 - 1;
 
   explicit constexpr AliveCounterCheck(uint8_t max_delta = kDefaultMaxDelta) noexcept
       : max_delta_(max_delta < 1 ? 1 : (max_delta > kMaxMaxDelta ? kMaxMaxDelta : max_delta)) {}
@@ -79,12 +81,15 @@ class AliveCounterCheck {
   bool synced_ = false;
 };
 
+// The counter's arithmetic is modulo kAliveMax + 1 by masking.
+static_assert((wire::kAliveMax & (wire::kAliveMax + 1)) == 0, "alive counter range 0..2^n-1");
+
 // The sender side: 0,1,..,15,0,...
 class AliveCounter {
  public:
   uint8_t next() noexcept {
     const uint8_t v = value_;
-    value_ = static_cast<uint8_t>((value_ + 1) & 0x0F);
+    value_ = static_cast<uint8_t>((value_ + 1) & wire::kAliveMax);
     return v;
   }
   void reset() noexcept { value_ = 0; }

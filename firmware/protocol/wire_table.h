@@ -254,6 +254,34 @@ constexpr uint8_t mask_of(const char* msg, const char* sig) {
   return static_cast<uint8_t>(((1u << s.bits) - 1u) << (s.start_bit % 8));
 }
 
+// Where the codec reads and writes a signal. A field of whole bytes (little
+// endian), with its sign and largest valid raw value (where an unsigned
+// count saturates); a signal that is not whole bytes fails the compile.
+struct ByteField {
+  uint8_t byte;  // the first
+  uint8_t bytes;
+  bool is_signed;
+  uint32_t max_raw;
+};
+uint8_t field_not_whole_bytes(const char* msg, const char* sig);
+constexpr ByteField byte_field(const char* msg, const char* sig) {
+  const Signal& s = signal(msg, sig);
+  if (s.bits % 8 != 0) return {field_not_whole_bytes(msg, sig), 0, false, 0};
+  return {byte_of(msg, sig), static_cast<uint8_t>(s.bits / 8), s.is_signed,
+          static_cast<uint32_t>(s.max_raw)};
+}
+// A field inside one byte: the byte, the place of its lowest bit, its mask.
+struct BitField {
+  uint8_t byte;
+  uint8_t shift;
+  uint8_t mask;
+};
+constexpr BitField bit_field(const char* msg, const char* sig) {
+  const Signal& s = signal(msg, sig);
+  return {static_cast<uint8_t>(s.start_bit / 8), static_cast<uint8_t>(s.start_bit % 8),
+          mask_of(msg, sig)};
+}
+
 // The table is well formed: every signal inside its frame's DLC, no two
 // signals of the same page on the same bit, every raw range inside its width.
 constexpr bool pages_meet(int8_t a, int8_t b) { return a < 0 || b < 0 || a == b; }
