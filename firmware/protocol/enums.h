@@ -49,10 +49,14 @@ constexpr uint8_t kDriveStateMax =
     static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_VALUE)));
 constexpr uint8_t kFaultCodeMax =
     static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_FAULT_CODES(MRM_WIRE_VALUE)));
+constexpr uint8_t kStatusPageMax =
+    static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_STATUS_PAGES(MRM_WIRE_VALUE)));
 #define MRM_WIRE_ONE(e, v, ...) +1
 static_assert(kDriveStateMax + 1 == 0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_ONE),
               "drive states are 0..max");
 static_assert(kFaultCodeMax + 1 == 0 MRM_WIRE_FAULT_CODES(MRM_WIRE_ONE), "fault codes are 0..max");
+static_assert(kStatusPageMax + 1 == 0 MRM_WIRE_STATUS_PAGES(MRM_WIRE_ONE),
+              "status pages are 0..max");
 #undef MRM_WIRE_ONE
 #undef MRM_WIRE_VALUE
 

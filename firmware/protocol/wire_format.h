@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/protocol/enums.h"
 #include "firmware/protocol/wire_table.h"
 #include "firmware/protocol/wire_values.h"
 
@@ -156,6 +157,34 @@ MRM_WIRE_ERROR_REGISTER_BITS(MRM_WIRE_ERR_REG_BIT)
 
 // ---- HEARTBEAT 0x700+N, DLC 1 ----------------------------------------------
 constexpr uint8_t kHeartbeatStateByte = byte_of("HEARTBEAT", "NmtState");
+
+// ---- Facts stated twice that must agree -----------------------------------------
+// One alive counter and one cycle byte for every frame that has them (the
+// codec and E2E use kAliveMax and kCycleByteMask for all).
+static_assert(signal("COMMAND", "AliveCounter").max_raw == kAliveMax &&
+                  signal("STATUS", "AliveCounter").max_raw == kAliveMax,
+              "every alive counter has SENSOR's range");
+static_assert(signal("COMMAND", "Cycle").max_raw == kCycleByteMask &&
+                  signal("EMCY", "Cycle").max_raw == kCycleByteMask,
+              "every cycle field is the SYNC counter's low byte");
+// The STATUS limit bits are the ActiveLimit values (wire_values.h).
+static_assert(
+    mask_of("STATUS", "TorqueLimitActive") == static_cast<uint8_t>(ActiveLimit::kTorque) &&
+        mask_of("STATUS", "VelocityLimitActive") == static_cast<uint8_t>(ActiveLimit::kVelocity) &&
+        mask_of("STATUS", "PositionLimitActive") == static_cast<uint8_t>(ActiveLimit::kPosition),
+    "STATUS limit bits != MRM_WIRE_ACTIVE_LIMITS");
+#define MRM_WIRE_LIMIT_BIT(e, v, ...) | (v)
+static_assert(kStatusActiveLimitsMask == (0 MRM_WIRE_ACTIVE_LIMITS(MRM_WIRE_LIMIT_BIT)),
+              "an ActiveLimit without its STATUS signal");
+#undef MRM_WIRE_LIMIT_BIT
+// The enumerations fill the fields that carry them.
+static_assert(signal("NMT", "Command").bits == 8 * sizeof(NmtCommand) &&
+                  signal("HEARTBEAT", "NmtState").bits == 8 * sizeof(NmtState) &&
+                  signal("STATUS", "DriveState").bits == 8 * sizeof(DriveState) &&
+                  signal("STATUS", "FaultCode").bits == 8 * sizeof(FaultCode) &&
+                  signal("EMCY", "FaultCode").bits == 8 * sizeof(FaultCode) &&
+                  signal("EMCY", "ErrorCode").bits == 8 * sizeof(EmcyCode),
+              "an enumeration wider or narrower than its field");
 
 }  // namespace wire
 }  // namespace mrm

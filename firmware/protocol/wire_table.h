@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/protocol/enums.h"
+
 namespace mrm {
 namespace wire {
 
@@ -80,7 +82,8 @@ struct Message {
   uint8_t signal_count;
 };
 
-// Raw-range shorthands.
+// Raw-range shorthands. The enumerated signals' ranges are their value
+// tables' (enums.h: kDriveStateMax, kFaultCodeMax, kStatusPageMax).
 constexpr int64_t umax(int bits) { return (int64_t{1} << bits) - 1; }
 constexpr int64_t smax(int bits) { return (int64_t{1} << (bits - 1)) - 1; }
 
@@ -127,10 +130,11 @@ inline constexpr Signal kCommandSignals[] = {
    "CRC-8H2F over the CAN id (2 bytes LE) and bytes 0..3."},
 };
 inline constexpr Signal kStatusSignals[] = {
-  {"Page", 52, 4, false, 1, 0, 1, "", kMultiplexer, false, Values::kStatusPage,
+  {"Page", 52, 4, false, 1, 0, kStatusPageMax, "", kMultiplexer, false, Values::kStatusPage,
    "Multiplexer: which page this frame carries; pages alternate."},
-  {"DriveState", 0, 8, false, 1, 0, 5, "", 0, false, Values::kDriveState, "Drive state."},
-  {"FaultCode", 8, 8, false, 1, 0, 11, "", 0, false, Values::kFaultCode,
+  {"DriveState", 0, 8, false, 1, 0, kDriveStateMax, "", 0, false, Values::kDriveState,
+   "Drive state."},
+  {"FaultCode", 8, 8, false, 1, 0, kFaultCodeMax, "", 0, false, Values::kFaultCode,
    "Latched fault; cleared by NMT reset node."},
   {"TorqueLimitActive", 24, 1, false, 1, 0, 1, "", 0, false, Values::kNone,
    "The command is at its torque limit."},
@@ -159,7 +163,7 @@ inline constexpr Signal kEmcySignals[] = {
   {"ErrorRegister", 16, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "CiA 301 error register: bit0 generic, bit1 current, bit2 voltage, bit3 temperature, bit4 "
    "communication, bit5 device profile, bit7 manufacturer."},
-  {"FaultCode", 24, 8, false, 1, 0, 11, "", kEveryPage, false, Values::kFaultCode,
+  {"FaultCode", 24, 8, false, 1, 0, kFaultCodeMax, "", kEveryPage, false, Values::kFaultCode,
    "Project fault code."},
   {"Cycle", 32, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "SYNC Counter & 0xFF at the fault."},
