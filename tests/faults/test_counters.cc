@@ -12,11 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "bench_config/config_loader.h"
+#include "firmware/module/joint_module.h"
 #include "firmware/module/module_counters.h"
+#include "firmware/protocol/e2e.h"
+#include "firmware/protocol/wire_format.h"
 #include "firmware/util/counter_line.h"
 #include "master/master_loops.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_bus_counters.h"
+#include "sim_bus/sim_endpoint.h"
+#include "tests/faults/capture_port.h"
 
 namespace mrm {
 namespace {
@@ -309,6 +315,90 @@ TEST(CounterTables, InProcessAnomalies) {
   EXPECT_EQ(a.at("sim"), want_sim);
   EXPECT_EQ(a.at("master"),
             (Values{{"lockstep_timeouts", 0}, {"sync_tx_failures", 0}, {"nmt_tx_failures", 0}}));
+}
+
+// A row's causes (kCause rows after it) add up to it, and each was seen.
+template <typename Counters>
+void expect_causes_add_up(const Counters& c) {
+  const char* parent = nullptr;
+  uint64_t parent_value = 0, sum = 0;
+  for_each_counter(c, [&](const CounterInfo& k, uint64_t v) {
+    if (k.kind == CounterKind::kCause) {
+      EXPECT_GE(v, 1u) << k.name << ": no frame refused for this cause";
+      sum += v;
+      return;
+    }
+    if (parent != nullptr && sum > 0) {
+      EXPECT_EQ(parent_value, sum) << parent;
+    }
+    parent = k.name;
+    parent_value = v;
+    sum = 0;
+  });
+}
+
+// One frame refused for each cause: the wrong CRC, length, alive counter,
+// field and id, each counted under its cause and in the rejections.
+TEST(CounterTables, JointModuleRejectionsAddUp) {
+  sim::BenchConfig bench;
+  std::string error;
+  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
+      << error;
+  const module::JointModuleConfig cfg = sim::joint_module_config(
+      bench, bench.situations.at("delighting"), 0, control::ControllerKind::kAdrc);
+  test::CapturePort port;
+  module::JointModule m(cfg, &port);
+  m.boot();
+  CanFrame f;
+  ASSERT_EQ(encode_sync(SyncMsg{1}, &f), EncodeResult::kOk);
+  m.hrt_handle_frame(f);
+  SensorMsg s;
+  s.cycle = cycle_byte(1);
+  ASSERT_EQ(encode_sensor(cfg.node, s, &f), EncodeResult::kOk);
+  m.hrt_handle_frame(f);  // the cycle's sample
+  CanFrame bad = f;
+  bad.data[wire::kSensorCrcByte] ^= 0x5A;
+  m.hrt_handle_frame(bad);
+  bad = f;
+  bad.len = 7;
+  m.hrt_handle_frame(bad);
+  m.hrt_handle_frame(f);  // the same alive counter again
+  bad = f;
+  bad.data[wire::kSensorAliveByte] |= wire::kSensorFlagReserved;
+  bad.data[wire::kSensorCrcByte] = e2e_crc(bad.id, bad.data, wire::kSensorCrcByte);
+  m.hrt_handle_frame(bad);
+  bad = f;
+  bad.id = 0x123;
+  m.hrt_handle_frame(bad);
+  const module::ModuleCounters& c = m.counters();
+  EXPECT_EQ(c.rejected_frames, 5u);
+  expect_causes_add_up(c);
+}
+
+TEST(CounterTables, EndpointRejectionsAddUp) {
+  sim::SimEndpoint e(2, 10);
+  e.sync_frame(1);
+  CommandMsg cmd;
+  cmd.cycle = cycle_byte(1);
+  CanFrame f;
+  ASSERT_EQ(encode_command(1, cmd, &f), EncodeResult::kOk);
+  e.on_frame(f);
+  CanFrame bad = f;
+  bad.data[wire::kCommandCrcByte] ^= 0x5A;
+  e.on_frame(bad);
+  bad = f;
+  bad.len = 4;
+  e.on_frame(bad);
+  e.on_frame(f);  // the same alive counter again
+  bad = f;
+  bad.data[wire::kCommandAliveByte] |= wire::kCommandFlagReserved;
+  bad.data[wire::kCommandCrcByte] = e2e_crc(bad.id, bad.data, wire::kCommandCrcByte);
+  e.on_frame(bad);
+  ASSERT_EQ(encode_command(2, cmd, &bad), EncodeResult::kOk);
+  bad.id = command_id(3);  // a node the bench has not
+  e.on_frame(bad);
+  EXPECT_EQ(e.counters().rejected, 5u);
+  expect_causes_add_up(e.counters());
 }
 
 // The printout's parentheses: opened by the first cause, closed by the next
