@@ -14,4 +14,4 @@ add_library(mrm_sim_bus STATIC
   simulated_modules.cc
 )
 target_include_directories(mrm_sim_bus PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_sim_bus PUBLIC mrm_arm_config mrm_control mrm_module mrm_protocol Eigen3::Eigen)
+target_link_libraries(mrm_sim_bus PUBLIC mrm_master mrm_arm_config mrm_control mrm_module mrm_protocol Eigen3::Eigen)

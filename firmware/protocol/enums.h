@@ -49,12 +49,26 @@ constexpr uint8_t kDriveStateMax =
     static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_VALUE)));
 constexpr uint8_t kFaultCodeMax =
     static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_FAULT_CODES(MRM_WIRE_VALUE)));
+constexpr uint8_t kStatusPageMax =
+    static_cast<uint8_t>(detail::max_of(0 MRM_WIRE_STATUS_PAGES(MRM_WIRE_VALUE)));
 #define MRM_WIRE_ONE(e, v, ...) +1
 static_assert(kDriveStateMax + 1 == 0 MRM_WIRE_DRIVE_STATES(MRM_WIRE_ONE),
               "drive states are 0..max");
 static_assert(kFaultCodeMax + 1 == 0 MRM_WIRE_FAULT_CODES(MRM_WIRE_ONE), "fault codes are 0..max");
+static_assert(kStatusPageMax + 1 == 0 MRM_WIRE_STATUS_PAGES(MRM_WIRE_ONE),
+              "status pages are 0..max");
 #undef MRM_WIRE_ONE
 #undef MRM_WIRE_VALUE
+
+// Every EMCY code is some fault's (emcy_code_for): the project sends no other.
+#define MRM_WIRE_FAULT_EMCY(e, v, name, emcy, ...) || code == EmcyCode::emcy
+constexpr bool is_fault_emcy_code(EmcyCode code) {
+  return false MRM_WIRE_FAULT_CODES(MRM_WIRE_FAULT_EMCY);
+}
+#undef MRM_WIRE_FAULT_EMCY
+#define MRM_WIRE_EMCY_SENT(e, ...) &&is_fault_emcy_code(EmcyCode::e)
+static_assert(true MRM_WIRE_EMCY_CODES(MRM_WIRE_EMCY_SENT), "an EMCY code no fault sends");
+#undef MRM_WIRE_EMCY_SENT
 
 // The EMCY error code and CANopen error register a fault is reported with.
 EmcyCode emcy_code_for(FaultCode fault) noexcept;

@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/protocol/enums.h"
+
 namespace mrm {
 namespace wire {
 
@@ -80,7 +82,8 @@ struct Message {
   uint8_t signal_count;
 };
 
-// Raw-range shorthands.
+// Raw-range shorthands. The enumerated signals' ranges are their value
+// tables' (enums.h: kDriveStateMax, kFaultCodeMax, kStatusPageMax).
 constexpr int64_t umax(int bits) { return (int64_t{1} << bits) - 1; }
 constexpr int64_t smax(int bits) { return (int64_t{1} << (bits - 1)) - 1; }
 
@@ -127,10 +130,11 @@ inline constexpr Signal kCommandSignals[] = {
    "CRC-8H2F over the CAN id (2 bytes LE) and bytes 0..3."},
 };
 inline constexpr Signal kStatusSignals[] = {
-  {"Page", 52, 4, false, 1, 0, 1, "", kMultiplexer, false, Values::kStatusPage,
+  {"Page", 52, 4, false, 1, 0, kStatusPageMax, "", kMultiplexer, false, Values::kStatusPage,
    "Multiplexer: which page this frame carries; pages alternate."},
-  {"DriveState", 0, 8, false, 1, 0, 5, "", 0, false, Values::kDriveState, "Drive state."},
-  {"FaultCode", 8, 8, false, 1, 0, 11, "", 0, false, Values::kFaultCode,
+  {"DriveState", 0, 8, false, 1, 0, kDriveStateMax, "", 0, false, Values::kDriveState,
+   "Drive state."},
+  {"FaultCode", 8, 8, false, 1, 0, kFaultCodeMax, "", 0, false, Values::kFaultCode,
    "Latched fault; cleared by NMT reset node."},
   {"TorqueLimitActive", 24, 1, false, 1, 0, 1, "", 0, false, Values::kNone,
    "The command is at its torque limit."},
@@ -159,7 +163,7 @@ inline constexpr Signal kEmcySignals[] = {
   {"ErrorRegister", 16, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "CiA 301 error register: bit0 generic, bit1 current, bit2 voltage, bit3 temperature, bit4 "
    "communication, bit5 device profile, bit7 manufacturer."},
-  {"FaultCode", 24, 8, false, 1, 0, 11, "", kEveryPage, false, Values::kFaultCode,
+  {"FaultCode", 24, 8, false, 1, 0, kFaultCodeMax, "", kEveryPage, false, Values::kFaultCode,
    "Project fault code."},
   {"Cycle", 32, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
    "SYNC Counter & 0xFF at the fault."},
@@ -252,6 +256,34 @@ constexpr uint8_t mask_of(const char* msg, const char* sig) {
   const Signal& s = signal(msg, sig);
   if (s.start_bit / 8 != (s.start_bit + s.bits - 1) / 8) return field_spans_bytes(msg, sig);
   return static_cast<uint8_t>(((1u << s.bits) - 1u) << (s.start_bit % 8));
+}
+
+// Where the codec reads and writes a signal. A field of whole bytes (little
+// endian), with its sign and largest valid raw value (where an unsigned
+// count saturates); a signal that is not whole bytes fails the compile.
+struct ByteField {
+  uint8_t byte;  // the first
+  uint8_t bytes;
+  bool is_signed;
+  uint32_t max_raw;
+};
+uint8_t field_not_whole_bytes(const char* msg, const char* sig);
+constexpr ByteField byte_field(const char* msg, const char* sig) {
+  const Signal& s = signal(msg, sig);
+  if (s.bits % 8 != 0) return {field_not_whole_bytes(msg, sig), 0, false, 0};
+  return {byte_of(msg, sig), static_cast<uint8_t>(s.bits / 8), s.is_signed,
+          static_cast<uint32_t>(s.max_raw)};
+}
+// A field inside one byte: the byte, the place of its lowest bit, its mask.
+struct BitField {
+  uint8_t byte;
+  uint8_t shift;
+  uint8_t mask;
+};
+constexpr BitField bit_field(const char* msg, const char* sig) {
+  const Signal& s = signal(msg, sig);
+  return {static_cast<uint8_t>(s.start_bit / 8), static_cast<uint8_t>(s.start_bit % 8),
+          mask_of(msg, sig)};
 }
 
 // The table is well formed: every signal inside its frame's DLC, no two

@@ -199,8 +199,8 @@ bool real_time_setup(const RunArgs& a) {
 }
 
 // How the run ended, on stderr and in --stats; the exit status.
-int report(const RunArgs& a, const BusMaster& master, const MasterStats& stats,
-           const LoopOptions& lo, LoopEnd end, const std::string& ifaces, mrm::Clock* clock) {
+int report(const RunArgs& a, const BusMaster& master, MasterStats stats, const LoopOptions& lo,
+           LoopEnd end, const std::string& ifaces, mrm::Clock* clock) {
   int rc = 0;
   const char* end_name = end == LoopEnd::kDone      ? "done"
                          : end == LoopEnd::kStopped ? "stopped"
@@ -218,6 +218,7 @@ int report(const RunArgs& a, const BusMaster& master, const MasterStats& stats,
     rc = 6;
   }
   if (!a.quiet) print_node_table(master, clock->hrt_now_ns(), stderr);
+  stats.nmt_tx_failures = master.nmt_tx_failures();
   std::fprintf(stderr,
                "mrm-master: %s after %llu SYNC (tx failures %llu), lock-step timeouts %llu, "
                "frames %llu\n",
