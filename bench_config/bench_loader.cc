@@ -61,7 +61,7 @@ sim::Contacts read_contacts(MapReader& m) {
 // An optional enum setting read by hand: one of its declared names.
 template <typename Enum>
 Enum choice(MapReader& m, const std::string& key) {
-  const control::ParamChoices c = param_choices(Enum{});
+  const EnumNames c = enum_names(Enum{});
   const std::string v = m.str(key);
   std::string list;
   for (size_t i = 0; i < c.count; ++i) {

@@ -5,42 +5,6 @@
 
 namespace mrm::master {
 
-const char* to_string(Policy p) noexcept {
-  switch (p) {
-    case Policy::kPreopAll:
-      return "preop-all";
-    case Policy::kStopAll:
-      return "stop-all";
-    case Policy::kIgnore:
-      return "ignore";
-  }
-  return "unknown";
-}
-
-bool parse_policy(const char* s, Policy* out) noexcept {
-  for (Policy p : {Policy::kPreopAll, Policy::kStopAll, Policy::kIgnore}) {
-    if (std::strcmp(s, to_string(p)) == 0) {
-      *out = p;
-      return true;
-    }
-  }
-  return false;
-}
-
-const char* to_string(Phase p) noexcept {
-  switch (p) {
-    case Phase::kWaitBoot:
-      return "wait-boot";
-    case Phase::kStarting:
-      return "starting";
-    case Phase::kRunning:
-      return "running";
-    case Phase::kHalted:
-      return "halted";
-  }
-  return "unknown";
-}
-
 BusMaster::BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept
     : opt_(options), port_(port), events_(events) {}
 

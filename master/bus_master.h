@@ -21,6 +21,8 @@
 // I/O but port->hrt_send().
 #pragma once
 
+#include "firmware/control/param_table.h"
+
 #include <cstdint>
 
 #include "firmware/ports/can_port.h"
@@ -31,9 +33,14 @@ namespace mrm::master {
 
 constexpr int kMaxNodes = 63;
 
-enum class Policy : uint8_t { kPreopAll, kStopAll, kIgnore };
-const char* to_string(Policy p) noexcept;
-bool parse_policy(const char* s, Policy* out) noexcept;
+// clang-format off
+#define MRM_MASTER_POLICIES(C) \
+  C(kPreopAll, "preop-all")    \
+  C(kStopAll, "stop-all")      \
+  C(kIgnore, "ignore")
+// clang-format on
+MRM_PARAM_ENUM(Policy, MRM_MASTER_POLICIES)
+inline bool parse_policy(const char* s, Policy* out) noexcept { return parse_enum(s, out); }
 
 struct MasterOptions {
   int nodes = 2;                             // node ids 1..nodes
@@ -63,8 +70,14 @@ struct NodeState {
   uint64_t heartbeats = 0, commands = 0, emcys = 0, bad_frames = 0;
 };
 
-enum class Phase : uint8_t { kWaitBoot, kStarting, kRunning, kHalted };
-const char* to_string(Phase p) noexcept;
+// clang-format off
+#define MRM_MASTER_PHASES(C) \
+  C(kWaitBoot, "wait-boot")  \
+  C(kStarting, "starting")   \
+  C(kRunning, "running")     \
+  C(kHalted, "halted")
+// clang-format on
+MRM_PARAM_ENUM(Phase, MRM_MASTER_PHASES)
 
 struct MasterEvent {
   enum Kind : uint8_t {

@@ -6,32 +6,6 @@
 
 namespace mrm::trace {
 
-const char* to_string(FrameIssue i) noexcept {
-  switch (i) {
-    case FrameIssue::kNone:
-      return "ok";
-    case FrameIssue::kUnknownId:
-      return "unknown id";
-    case FrameIssue::kWrongLength:
-      return "wrong length";
-    case FrameIssue::kBadCrc:
-      return "bad CRC";
-    case FrameIssue::kBadField:
-      return "bad field";
-    case FrameIssue::kAliveStale:
-      return "alive counter stale";
-    case FrameIssue::kAliveLost:
-      return "alive counter: frames lost";
-    case FrameIssue::kAliveSequence:
-      return "alive counter out of sequence";
-    case FrameIssue::kDbcMismatch:
-      return "DBC disagrees";
-    case FrameIssue::kErrorFrame:
-      return "error frame";
-  }
-  return "?";
-}
-
 // Appends printf-style into a fixed buffer; a null buffer writes nothing, so
 // --quiet pays for no formatting.
 class FrameDecoder::Text {

@@ -5,6 +5,8 @@
 // per id and read with dbc::extract_raw; text goes into a caller's buffer.
 #pragma once
 
+#include "firmware/control/param_table.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -16,20 +18,20 @@
 
 namespace mrm::trace {
 
-// What went wrong with a frame, beyond being well formed on the wire.
-enum class FrameIssue : uint8_t {
-  kNone = 0,
-  kUnknownId,    // classify() does not know the id (or extended/FD/remote)
-  kWrongLength,  // the codec's exact DLC differs
-  kBadCrc,
-  kBadField,       // the codec rejected a field (enum range, reserved bits)
-  kAliveStale,     // counter repeated
-  kAliveLost,      // counter jumped 2..3: frames missing in between
-  kAliveSequence,  // counter jumped further or went backwards
-  kDbcMismatch,    // the DBC decodes another value (or lacks the message)
-  kErrorFrame,
-};
-const char* to_string(FrameIssue i) noexcept;
+// What went wrong with a frame, beyond being well formed on the wire, and its
+// text in the decoder's output.
+#define MRM_FRAME_ISSUES(C)                                                                     \
+  C(kNone, "ok")                                                                                \
+  C(kUnknownId, "unknown id")     /* classify() does not know it (or extended/FD/remote) */     \
+  C(kWrongLength, "wrong length") /* the codec's exact DLC differs */                           \
+  C(kBadCrc, "bad CRC")                                                                         \
+  C(kBadField, "bad field")             /* the codec rejected a field (enum range, reserved) */ \
+  C(kAliveStale, "alive counter stale") /* counter repeated */                                  \
+  C(kAliveLost, "alive counter: frames lost")        /* jumped 2..3 */                          \
+  C(kAliveSequence, "alive counter out of sequence") /* jumped further or went back */          \
+  C(kDbcMismatch, "DBC disagrees") /* the DBC decodes another value (or lacks it) */            \
+  C(kErrorFrame, "error frame")
+MRM_PARAM_ENUM(FrameIssue, MRM_FRAME_ISSUES)
 
 struct DecodeStats {
   uint64_t frames = 0;

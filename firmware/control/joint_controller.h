@@ -2,6 +2,8 @@
 // joint's measurement and desired trajectory, never another joint's state.
 #pragma once
 
+#include "firmware/control/param_table.h"
+
 #include <cmath>
 #include <cstdint>
 
@@ -82,9 +84,16 @@ class JointController {
   virtual void hrt_coast(uint32_t periods) noexcept = 0;
 };
 
-enum class ControllerKind : uint8_t { kAdrc = 0, kBaselineSgn, kBaselineSat };
-const char* to_string(ControllerKind k) noexcept;
+// clang-format off
+#define MRM_CONTROLLER_KINDS(C)   \
+  C(kAdrc, "adrc")                \
+  C(kBaselineSgn, "baseline-sgn") \
+  C(kBaselineSat, "baseline-sat")
+// clang-format on
+MRM_PARAM_ENUM(ControllerKind, MRM_CONTROLLER_KINDS)
 // Parses "adrc", "baseline-sgn", "baseline-sat"; false when unknown.
-bool parse_controller_kind(const char* text, ControllerKind* out) noexcept;
+inline bool parse_controller_kind(const char* text, ControllerKind* out) noexcept {
+  return parse_enum(text, out);
+}
 
 }  // namespace mrm::control

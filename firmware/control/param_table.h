@@ -14,13 +14,12 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "firmware/util/named_enum.h"
+
 namespace mrm::control {
 
 // The names of an enum setting's choices, in enumerator order (index = value).
-struct ParamChoices {
-  const char* const* names = nullptr;  // nullptr: a number, not a choice
-  size_t count = 0;
-};
+using ParamChoices = ::mrm::EnumNames;
 
 template <typename Struct>
 struct ParamInfo {
@@ -69,22 +68,8 @@ void set_param(typename MemberOf<M>::Struct& s, double v) noexcept {
 
 }  // namespace mrm::control
 
-// Declares `enum class Enum : unsigned char` from LIST(C) entries
-// C(enumerator, "name") and `ParamChoices param_choices(Enum)` (found by
-// argument-dependent lookup) with the names, and `to_string(Enum)`.
-#define MRM_PARAM_ENUM_VALUE(e, text) e,
-#define MRM_PARAM_ENUM_NAME(e, text) text,
-#define MRM_PARAM_ENUM(Enum, LIST)                                                     \
-  enum class Enum : unsigned char { LIST(MRM_PARAM_ENUM_VALUE) };                      \
-  inline constexpr const char* const k##Enum##Names[] = {LIST(MRM_PARAM_ENUM_NAME)};   \
-  constexpr ::mrm::control::ParamChoices param_choices(Enum) noexcept {                \
-    return {k##Enum##Names, sizeof(k##Enum##Names) / sizeof(k##Enum##Names[0])};       \
-  }                                                                                    \
-  constexpr const char* to_string(Enum e) noexcept {                                   \
-    return static_cast<size_t>(e) < sizeof(k##Enum##Names) / sizeof(k##Enum##Names[0]) \
-               ? k##Enum##Names[static_cast<size_t>(e)]                                \
-               : "?";                                                                  \
-  }
+// An enum setting is an MRM_NAMED_ENUM (firmware/util/named_enum.h).
+#define MRM_PARAM_ENUM MRM_NAMED_ENUM
 
 // Expands one X(name, default, min, max, unit, doc) entry into a member.
 #define MRM_PARAM_MEMBER(name, def, lo, hi, unit, doc) double name = def;
@@ -101,15 +86,15 @@ void set_param(typename MemberOf<M>::Struct& s, double v) noexcept {
       &::mrm::control::set_param<&T::name>,          \
       doc,                                           \
       {}},
-#define MRM_PARAM_ENUM_INFO(name, Enum, def, doc)        \
-  {#name,                                                \
-   "1",                                                  \
-   0.0,                                                  \
-   static_cast<double>(param_choices(Enum{}).count - 1), \
-   &::mrm::control::get_param<&T::name>,                 \
-   &::mrm::control::set_param<&T::name>,                 \
-   doc,                                                  \
-   param_choices(Enum{})},
+#define MRM_PARAM_ENUM_INFO(name, Enum, def, doc)     \
+  {#name,                                             \
+   "1",                                               \
+   0.0,                                               \
+   static_cast<double>(enum_names(Enum{}).count - 1), \
+   &::mrm::control::get_param<&T::name>,              \
+   &::mrm::control::set_param<&T::name>,              \
+   doc,                                               \
+   enum_names(Enum{})},
 // Defines `const ParamInfo<Struct>* fn(size_t* count) noexcept`, returning the
 // table of the X-macro list LIST (one row per entry, in declaration order).
 #define MRM_DEFINE_PARAM_TABLE(fn, Struct, LIST)                        \

@@ -16,6 +16,8 @@
 // the CRC and every check are the same.
 #pragma once
 
+#include "firmware/util/named_enum.h"
+
 #include <cstdint>
 
 #include "firmware/ports/can_frame.h"
@@ -24,28 +26,39 @@
 
 namespace mrm {
 
-enum class EncodeResult : uint8_t {
-  kOk = 0,
-  kSaturated,  // written; at least one value was clipped to its range
-  kNotFinite,  // not written: NaN or inf
-  kBadNode,    // not written: node outside 1..63
-  kBadField,   // not written: enum/counter/flag out of range
-};
+// kSaturated: written, at least one value clipped to its range. Not written:
+// kNotFinite (NaN or inf), kBadNode (outside 1..63), kBadField (an enum,
+// counter or flag out of range).
+// clang-format off
+#define MRM_ENCODE_RESULTS(C) \
+  C(kOk, "ok")                \
+  C(kSaturated, "saturated")  \
+  C(kNotFinite, "not_finite") \
+  C(kBadNode, "bad_node")     \
+  C(kBadField, "bad_field")
+// clang-format on
+MRM_NAMED_ENUM(EncodeResult, MRM_ENCODE_RESULTS)
 
 // True when *out holds a frame that may be sent.
 constexpr bool written(EncodeResult r) noexcept {
   return r == EncodeResult::kOk || r == EncodeResult::kSaturated;
 }
 
-enum class DecodeResult : uint8_t {
-  kOk = 0,
-  kWrongFormat,  // extended id, remote, error frame, or not the bus's format (FD+BRS / classic)
-  kWrongId,      // not this message type
-  kWrongNode,    // this message type, another node (or expected node invalid)
-  kWrongLength,  // DLC differs from the protocol's
-  kBadCrc,
-  kBadField,  // enum out of range, reserved bits set, reserved raw value
-};
+// kWrongFormat: extended id, remote, error frame, or not the bus's format
+// (FD+BRS / classic); kWrongId: not this message type; kWrongNode: this type,
+// another node (or the expected node invalid); kWrongLength: DLC differs from
+// the protocol's; kBadField: enum out of range, reserved bits or raw value.
+// clang-format off
+#define MRM_DECODE_RESULTS(C)     \
+  C(kOk, "ok")                    \
+  C(kWrongFormat, "wrong_format") \
+  C(kWrongId, "wrong_id")         \
+  C(kWrongNode, "wrong_node")     \
+  C(kWrongLength, "wrong_length") \
+  C(kBadCrc, "bad_crc")           \
+  C(kBadField, "bad_field")
+// clang-format on
+MRM_NAMED_ENUM(DecodeResult, MRM_DECODE_RESULTS)
 
 // HARD-REAL-TIME. A receiver's (the joint's, the simulated board's) count of one
 // frame the decoder refused (r != kOk), by its reason: CRC, length, else a field.
@@ -55,9 +68,6 @@ inline void count_refused(DecodeResult r, uint64_t* bad_crc, uint64_t* bad_lengt
       : r == DecodeResult::kWrongLength ? bad_length
                                         : bad_field);
 }
-
-const char* to_string(EncodeResult r) noexcept;
-const char* to_string(DecodeResult r) noexcept;
 
 // ---- Messages (physical units in the names) --------------------------------
 
@@ -131,17 +141,18 @@ struct HeartbeatMsg {
 
 // ---- Ids --------------------------------------------------------------------
 
-enum class MessageType : uint8_t {
-  kUnknown = 0,
-  kNmt,
-  kSync,
-  kEmcy,
-  kSensor,
-  kCommand,
-  kStatus,
-  kHeartbeat,
-};
-const char* to_string(MessageType t) noexcept;
+// clang-format off
+#define MRM_MESSAGE_TYPES(C) \
+  C(kUnknown, "unknown")     \
+  C(kNmt, "nmt")             \
+  C(kSync, "sync")           \
+  C(kEmcy, "emcy")           \
+  C(kSensor, "sensor")       \
+  C(kCommand, "command")     \
+  C(kStatus, "status")       \
+  C(kHeartbeat, "heartbeat")
+// clang-format on
+MRM_NAMED_ENUM(MessageType, MRM_MESSAGE_TYPES)
 
 struct FrameKind {
   MessageType type = MessageType::kUnknown;

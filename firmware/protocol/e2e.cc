@@ -73,22 +73,4 @@ AliveResult AliveCounterCheck::check(uint8_t counter) noexcept {
   return AliveResult::kWrongSequence;
 }
 
-const char* to_string(AliveResult r) noexcept {
-  switch (r) {
-    case AliveResult::kFirst:
-      return "first";
-    case AliveResult::kOk:
-      return "ok";
-    case AliveResult::kOkLost:
-      return "ok_lost";
-    case AliveResult::kRepeated:
-      return "repeated";
-    case AliveResult::kWrongSequence:
-      return "wrong_sequence";
-    case AliveResult::kInvalid:
-      return "invalid";
-  }
-  return "unknown";
-}
-
 }  // namespace mrm

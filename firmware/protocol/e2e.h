@@ -5,6 +5,8 @@
 // Timeouts are the receiver's job (the joint controller's supervision).
 #pragma once
 
+#include "firmware/util/named_enum.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -21,16 +23,21 @@ uint8_t crc8h2f(const uint8_t* data, size_t n) noexcept;
 // The E2E CRC of a frame: CRC-8H2F over [id & 0xFF, id >> 8, payload[0..n)].
 uint8_t e2e_crc(uint32_t can_id, const uint8_t* payload, size_t n) noexcept;
 
-enum class AliveResult : uint8_t {
-  kFirst = 0,      // first counter after construction/reset: accepted, now synchronised
-  kOk,             // advanced by exactly 1
-  kOkLost,         // advanced by 2..max_delta: accepted, lost() frames missing in between
-  kRepeated,       // same counter again: stale or repeated frame, rejected
-  kWrongSequence,  // jumped by more than max_delta (or went backwards): rejected, re-anchored
-  kInvalid,        // counter > 15: rejected, state unchanged
-};
-
-const char* to_string(AliveResult r) noexcept;
+// kFirst: the first counter after construction/reset, accepted, now in step;
+// kOk: advanced by exactly 1; kOkLost: by 2..max_delta, accepted, lost()
+// frames missing; kRepeated: the same counter again, rejected;
+// kWrongSequence: jumped further or went backwards, rejected, re-anchored;
+// kInvalid: counter > 15, rejected, state unchanged.
+// clang-format off
+#define MRM_ALIVE_RESULTS(C)          \
+  C(kFirst, "first")                  \
+  C(kOk, "ok")                        \
+  C(kOkLost, "ok_lost")               \
+  C(kRepeated, "repeated")            \
+  C(kWrongSequence, "wrong_sequence") \
+  C(kInvalid, "invalid")
+// clang-format on
+MRM_NAMED_ENUM(AliveResult, MRM_ALIVE_RESULTS)
 
 // Whether the check refuses the frame (stale, out of sequence, invalid counter).
 constexpr bool refuses(AliveResult r) noexcept {

@@ -89,7 +89,7 @@ TEST(ParamTable, EnumSettingsAreChoicesByName) {
   for (double bad : {-1.0, 1e9, std::nan("")}) {
     vs->set(p, bad);
     EXPECT_GT(vs->get(p), vs->max) << bad;
-    EXPECT_STREQ(to_string(p.velocity_source), "?");
+    EXPECT_STREQ(to_string(p.velocity_source), "unknown");
   }
 }
 
