@@ -7,6 +7,8 @@
 #include <tuple>
 #include <vector>
 
+#include "firmware/util/named_enum.h"
+
 namespace mrm::lab {
 
 namespace {
@@ -15,20 +17,9 @@ using nlohmann::json;
 
 // VOID: compared against a baseline-sgn run that faulted (its figures are
 // those of a stopped joint): neither PASS nor FAIL, and not acceptance.
-enum class Verdict { kPass, kFail, kVoid, kKnown };
-const char* name(Verdict v) {
-  switch (v) {
-    case Verdict::kPass:
-      return "PASS";
-    case Verdict::kFail:
-      return "FAIL";
-    case Verdict::kVoid:
-      return "VOID";
-    case Verdict::kKnown:
-      return "KNOWN";
-  }
-  return "?";
-}
+#define MRM_VERDICTS(C) C(kPass, "PASS") C(kFail, "FAIL") C(kVoid, "VOID") C(kKnown, "KNOWN")
+MRM_NAMED_ENUM(Verdict, MRM_VERDICTS)
+const char* name(Verdict v) { return to_string(v); }
 
 // bench situation joint criterion -> reason. Blank lines and lines starting
 // with # are skipped; the reason follows a # on the line.

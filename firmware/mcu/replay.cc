@@ -50,24 +50,6 @@ CapturePort g_port;
 
 }  // namespace
 
-const char* to_string(ConfigError e) noexcept {
-  switch (e) {
-    case ConfigError::kNone:
-      return "ok";
-    case ConfigError::kControlCount:
-      return "controller parameter count differs from the firmware's table";
-    case ConfigError::kSafetyCount:
-      return "safety parameter count differs from the firmware's table";
-    case ConfigError::kKind:
-      return "unknown controller kind";
-    case ConfigError::kTrajectory:
-      return "too many trajectory terms";
-    case ConfigError::kParams:
-      return "controller parameters fail the firmware's check";
-  }
-  return "?";
-}
-
 ConfigError make_config(const ReplayConfig& c, module::JointModuleConfig* out,
                         control::ParamCheck* check) noexcept {
   size_t n = 0;

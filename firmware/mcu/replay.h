@@ -19,6 +19,7 @@
 
 #include "firmware/control/joint_params_check.h"
 #include "firmware/module/joint_module.h"
+#include "firmware/util/named_enum.h"
 
 namespace mrm::mcu {
 
@@ -47,15 +48,16 @@ struct ReplayRun {
 };
 
 // Why a configuration table cannot become a JointModuleConfig.
-enum class ConfigError : uint8_t {
-  kNone,
-  kControlCount,
-  kSafetyCount,
-  kKind,
-  kTrajectory,
-  kParams
-};
-const char* to_string(ConfigError e) noexcept;
+// clang-format off
+#define MRM_REPLAY_CONFIG_ERRORS(C)                                                           \
+  C(kNone, "ok")                                                                              \
+  C(kControlCount, "controller parameter count differs from the firmware's table")           \
+  C(kSafetyCount, "safety parameter count differs from the firmware's table")                \
+  C(kKind, "unknown controller kind")                                                         \
+  C(kTrajectory, "too many trajectory terms")                                                 \
+  C(kParams, "controller parameters fail the firmware's check")
+// clang-format on
+MRM_NAMED_ENUM(ConfigError, MRM_REPLAY_CONFIG_ERRORS)
 
 // Fills *out from c and checks it with the firmware's parameter check
 // (control::check_joint_control); *check gets that check's result.
