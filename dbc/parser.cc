@@ -1,109 +1,31 @@
+// parse() and parse_file() of dbc.h: BU_, BO_ with its SG_, CM_, VAL_ and
+// BA_ statements on TokenReader; every other statement skipped.
 #include "dbc/dbc.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <utility>
+
+#include "dbc/tokens.h"
 
 namespace mrm {
 namespace dbc {
 namespace {
 
-enum class Tok : uint8_t { kIdent, kNumber, kString, kPunct, kEnd };
+using detail::is_digit;
+using detail::Tok;
+using detail::Token;
 
-struct Token {
-  Tok kind = Tok::kEnd;
-  std::string text;  // string tokens: unescaped contents
-  int line = 0;
-  int col = 0;  // 0-based column of the first character
-};
-
-bool is_ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool is_ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
-// Splits the text into tokens. A sign belongs to a number only when a digit or
-// '.' follows it, so "@1-" lexes as '@' 1 '-' and "[-5|5]" keeps -5 whole.
-bool lex(std::string_view s, std::vector<Token>* out, ParseError* err) {
-  int line = 1;
-  size_t line_start = 0;
-  size_t i = 0;
-  auto at = [&](size_t k) { return k < s.size() ? s[k] : '\0'; };
-  while (i < s.size()) {
-    const char c = s[i];
-    if (c == '\n') {
-      ++line;
-      line_start = ++i;
-      continue;
-    }
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      ++i;
-      continue;
-    }
-    Token t;
-    t.line = line;
-    t.col = static_cast<int>(i - line_start);
-    if (c == '"') {
-      ++i;
-      while (i < s.size() && s[i] != '"') {
-        if (s[i] == '\\' && i + 1 < s.size()) ++i;
-        if (s[i] == '\n') {
-          ++line;
-          line_start = i + 1;
-        }
-        t.text += s[i++];
-      }
-      if (i >= s.size()) {
-        *err = {t.line, "unterminated string"};
-        return false;
-      }
-      ++i;
-      t.kind = Tok::kString;
-    } else if (is_ident_start(c)) {
-      while (i < s.size() && is_ident_char(s[i])) t.text += s[i++];
-      t.kind = Tok::kIdent;
-    } else if (is_digit(c) ||
-               ((c == '-' || c == '+' || c == '.') &&
-                (is_digit(at(i + 1)) || (at(i + 1) == '.' && is_digit(at(i + 2)))))) {
-      t.text += s[i++];
-      while (i < s.size()) {
-        const char d = s[i];
-        if (is_digit(d) || d == '.' || d == 'x' || d == 'X' ||
-            (std::isxdigit(static_cast<unsigned char>(d)) && t.text.size() > 1 &&
-             (t.text[1] == 'x' || t.text[1] == 'X'))) {
-          t.text += s[i++];
-        } else if ((d == 'e' || d == 'E') &&
-                   (is_digit(at(i + 1)) ||
-                    ((at(i + 1) == '-' || at(i + 1) == '+') && is_digit(at(i + 2))))) {
-          t.text += s[i++];
-          t.text += s[i++];
-        } else {
-          break;
-        }
-      }
-      t.kind = Tok::kNumber;
-    } else {
-      t.text = std::string(1, c);
-      t.kind = Tok::kPunct;
-      ++i;
-    }
-    out->push_back(std::move(t));
-  }
-  Token end;
-  end.line = line;
-  out->push_back(end);
-  return true;
-}
-
-class Parser {
+// Statement by statement into a Database; VAL_, CM_ and BA_ may name a message
+// before its BO_, so they wait in pending_ until the end (resolve()).
+class Parser : private detail::TokenReader {
  public:
-  explicit Parser(std::vector<Token> toks) : t_(std::move(toks)) {}
+  Parser(std::vector<Token> toks, ParseError* err) : TokenReader(std::move(toks), err) {}
 
-  bool run(Database* db, ParseError* err) {
+  bool run(Database* db) {
     db_ = db;
-    err_ = err;
     while (peek().kind != Tok::kEnd) {
       if (!statement()) return false;
     }
@@ -120,75 +42,6 @@ class Parser {
     std::string text;
     std::string attribute;
   };
-
-  const Token& peek(size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
-  const Token& next() {
-    const Token& t = t_[pos_];
-    if (pos_ + 1 < t_.size()) ++pos_;
-    return t;
-  }
-
-  bool fail(int line, const std::string& msg) {
-    *err_ = {line, msg};
-    return false;
-  }
-  bool fail_at(const Token& t, const std::string& what) {
-    return fail(t.line, "expected " + what +
-                            (t.kind == Tok::kEnd ? " at end of file" : ", got '" + t.text + "'"));
-  }
-
-  bool expect_punct(char c) {
-    const Token& t = next();
-    if (t.kind != Tok::kPunct || t.text[0] != c) return fail_at(t, std::string("'") + c + "'");
-    return true;
-  }
-  bool expect_ident(std::string* out) {
-    const Token& t = next();
-    if (t.kind != Tok::kIdent) return fail_at(t, "a name");
-    *out = t.text;
-    return true;
-  }
-  bool expect_string(std::string* out) {
-    const Token& t = next();
-    if (t.kind != Tok::kString) return fail_at(t, "a string");
-    *out = t.text;
-    return true;
-  }
-  bool expect_double(double* out) {
-    const Token& t = next();
-    if (t.kind != Tok::kNumber) return fail_at(t, "a number");
-    char* end = nullptr;
-    *out = std::strtod(t.text.c_str(), &end);
-    if (end == t.text.c_str() || *end != '\0') return fail_at(t, "a number");
-    return true;
-  }
-  bool expect_int(int64_t* out) {
-    const Token& t = next();
-    if (t.kind != Tok::kNumber) return fail_at(t, "an integer");
-    char* end = nullptr;
-    *out = static_cast<int64_t>(std::strtoll(t.text.c_str(), &end, 0));
-    if (end == t.text.c_str() || *end != '\0') return fail_at(t, "an integer");
-    return true;
-  }
-  bool expect_uint(uint64_t* out) {
-    const Token& t = next();
-    if (t.kind != Tok::kNumber || t.text[0] == '-') return fail_at(t, "an unsigned integer");
-    char* end = nullptr;
-    *out = std::strtoull(t.text.c_str(), &end, 0);
-    if (end == t.text.c_str() || *end != '\0') return fail_at(t, "an unsigned integer");
-    return true;
-  }
-  bool is_punct(const Token& t, char c) const { return t.kind == Tok::kPunct && t.text[0] == c; }
-
-  bool skip_to_semicolon(int from_line) {
-    while (peek().kind != Tok::kEnd) {
-      if (is_punct(next(), ';')) return true;
-    }
-    return fail(from_line, "statement not terminated by ';'");
-  }
-  void skip_line(int line) {
-    while (peek().kind != Tok::kEnd && peek().line == line) next();
-  }
 
   static void split_id(uint64_t raw, uint32_t* id, bool* extended) {
     *extended = (raw & 0x80000000u) != 0;
@@ -240,7 +93,7 @@ class Parser {
     while (peek().kind == Tok::kIdent && peek().text == "SG_") {
       Signal s;
       if (!signal(&s, m.dlc)) return false;
-      if (m.signal(s.name)) return fail(t_[pos_ - 1].line, "duplicate signal " + s.name);
+      if (m.signal(s.name)) return fail(last_line(), "duplicate signal " + s.name);
       m.signals.push_back(std::move(s));
     }
     bool has_mux = false, has_muxed = false;
@@ -299,7 +152,7 @@ class Parser {
       return false;
     }
     // Receivers: names separated by ',' up to the end of the line.
-    const int line = t_[pos_ - 1].line;
+    const int line = last_line();
     while (peek().kind == Tok::kIdent && peek().line == line) {
       s->receivers.push_back(next().text);
       if (is_punct(peek(), ',') && peek().line == line) next();
@@ -398,55 +251,17 @@ class Parser {
     return true;
   }
 
-  std::vector<Token> t_;
-  size_t pos_ = 0;
   Database* db_ = nullptr;
-  ParseError* err_ = nullptr;
   std::vector<Pending> pending_;
 };
 
 }  // namespace
 
-const Signal* Message::signal(std::string_view n) const {
-  for (const Signal& s : signals) {
-    if (s.name == n) return &s;
-  }
-  return nullptr;
-}
-
-const Signal* Message::multiplexer() const {
-  for (const Signal& s : signals) {
-    if (s.is_multiplexer) return &s;
-  }
-  return nullptr;
-}
-
-uint32_t Message::cycle_time_ms() const {
-  auto it = attributes.find("GenMsgCycleTime");
-  return it == attributes.end()
-             ? 0
-             : static_cast<uint32_t>(std::strtoul(it->second.c_str(), nullptr, 10));
-}
-
-const Message* Database::message(uint32_t id, bool extended) const {
-  for (const Message& m : messages) {
-    if (m.id == id && m.extended == extended) return &m;
-  }
-  return nullptr;
-}
-
-const Message* Database::message(std::string_view name) const {
-  for (const Message& m : messages) {
-    if (m.name == name) return &m;
-  }
-  return nullptr;
-}
-
 ParseResult parse(std::string_view text) {
   ParseResult r;
   std::vector<Token> toks;
   ParseError err;
-  if (!lex(text, &toks, &err) || !Parser(std::move(toks)).run(&r.db, &err)) r.error = err;
+  if (!detail::lex(text, &toks, &err) || !Parser(std::move(toks), &err).run(&r.db)) r.error = err;
   return r;
 }
 
@@ -460,61 +275,6 @@ ParseResult parse_file(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse(ss.str());
-}
-
-std::optional<int64_t> extract_raw(const Signal& s, const uint8_t* data, size_t len) {
-  if (s.length < 1 || s.length > 64) return std::nullopt;
-  uint64_t raw = 0;
-  if (s.byte_order == ByteOrder::kLittleEndian) {
-    // Intel: start_bit is the LSB; bits go up through the bytes.
-    for (uint32_t i = 0; i < s.length; ++i) {
-      const uint32_t bit = s.start_bit + i;
-      if (bit / 8 >= len) return std::nullopt;
-      raw |= static_cast<uint64_t>((data[bit / 8] >> (bit % 8)) & 1u) << i;
-    }
-  } else {
-    // Motorola: start_bit is the MSB; within a byte go down, then to the next
-    // byte's bit 7 (DBC "sawtooth" numbering).
-    uint32_t bit = s.start_bit;
-    for (uint32_t i = 0; i < s.length; ++i) {
-      if (bit / 8 >= len) return std::nullopt;
-      raw = (raw << 1) | ((data[bit / 8] >> (bit % 8)) & 1u);
-      bit = (bit % 8 == 0) ? bit + 15 : bit - 1;
-    }
-  }
-  if (s.is_signed && s.length < 64 && (raw >> (s.length - 1)) & 1u) {
-    raw |= ~((uint64_t{1} << s.length) - 1);
-  }
-  return static_cast<int64_t>(raw);
-}
-
-std::vector<SignalValue> decode(const Message& m, const uint8_t* data, size_t len) {
-  std::vector<SignalValue> out;
-  std::optional<int64_t> mux;
-  if (const Signal* ms = m.multiplexer()) mux = extract_raw(*ms, data, len);
-  for (const Signal& s : m.signals) {
-    if (s.multiplexer_value && (!mux || *mux != static_cast<int64_t>(*s.multiplexer_value))) {
-      continue;
-    }
-    const std::optional<int64_t> raw = extract_raw(s, data, len);
-    if (!raw) continue;
-    SignalValue v;
-    v.signal = &s;
-    v.raw = *raw;
-    v.physical = (s.is_signed ? static_cast<double>(*raw)
-                              : static_cast<double>(static_cast<uint64_t>(*raw))) *
-                     s.factor +
-                 s.offset;
-    out.push_back(v);
-  }
-  return out;
-}
-
-const SignalValue* find(const std::vector<SignalValue>& values, std::string_view name) {
-  for (const SignalValue& v : values) {
-    if (v.signal && v.signal->name == name) return &v;
-  }
-  return nullptr;
 }
 
 }  // namespace dbc
