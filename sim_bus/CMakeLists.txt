@@ -9,7 +9,11 @@ add_library(mrm_sim_bus STATIC
   metrics_report.cc
   modules_only.cc
   plant.cc
+  plant_friction.cc
+  plant_integrators.cc
   plant_params.cc
+  plant_rigid.cc
+  plant_spring.cc
   sim_endpoint.cc
   simulated_modules.cc
 )

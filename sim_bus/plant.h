@@ -30,26 +30,17 @@
 // JointAxis) the general path, arm_terms (CRBA + RNEA with the rotors as
 // bodies), gives M(q) with R(q) and the rotors' velocity products. The
 // human-contact torque is evaluated once per distinct time of a substep.
+//
+// Where it is: plant.cc (setup, state, the sensor at a period's end),
+// plant_integrators.cc (RK4, ROS2), plant_rigid.cc and plant_spring.cc (the two
+// sensor models' f), plant_friction.cc, cholesky.h (the solves), plant_math.h.
 #pragma once
 
 #include "sim_bus/chain_dynamics.h"
+#include "sim_bus/plant_math.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::sim {
-
-// The plant's elementary functions: plain IEEE arithmetic (Cody-Waite
-// reduction and fdlibm's kernel polynomials), so the same inputs give the same
-// bits on every machine, at about a third of libm's cost. Accurate to about 1
-// ulp (tanh: to 1 ulp of 1 near zero as well, via expm1). Arguments outside the
-// plant's range (|x| > 700 for exp, |x| > 100 for sin/cos) go to libm.
-// The kernels are the firmware's (firmware/control/elementary.h).
-namespace plant_math {
-double exp(double x);
-double expm1(double x);
-double tanh(double x);
-void sincos(double x, double* s, double* c);
-double sin(double x);
-}  // namespace plant_math
 
 struct PlantState {
   VecN q, qd;          // link angles and velocities

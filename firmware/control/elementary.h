@@ -4,7 +4,7 @@
 // newlib (and glibc's FMA and non-FMA variants on x86-64) round differently in
 // the last bit: with these, the host build and the Cortex-M7 build of the law
 // compute the same bits (firmware/mcu/README.md shows it in an emulator).
-// The plant's own functions (sim_bus/plant.h, plant_math) use these kernels.
+// The plant's own functions (sim_bus/plant_math.h) use these kernels.
 //
 // Accuracy against glibc (tests/control/elementary_test.cc measures it):
 // exp, expm1, log, sin, cos about 1 ulp; pow(x, y) = exp(y log x), whose
