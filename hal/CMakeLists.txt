@@ -3,6 +3,9 @@ add_library(mrm_hal STATIC
   can_error.cc
   monotonic_clock.cc
   socketcan_port.cc
+  socketcan_receive.cc
+  socketcan_send.cc
+  socketcan_state.cc
   rt_setup.cc
   sync_clock.cc
 )
