@@ -1,0 +1,146 @@
+"""One member's bench data from the description, refused (FamilyError) when
+it is not physically feasible; generate() makes every member's file."""
+import os
+
+from family.description import (FamilyError, friction_profiles, instance, load, module_types,
+                                need, num, only, tau_max_nm)
+from family.render import render
+
+# RK4 is stable on a real negative eigenvalue lambda for |lambda| dt <= 2.785.
+RK4_REAL_LIMIT = 2.785
+SPRING_MIN_SUBSTEPS = 100  # bench_2joint.yaml: the spring sensor needs >= 100
+
+
+def gravity_motor_nm(joints, g):
+    """Static gravity torque at each motor, arm stretched horizontally."""
+    out = []
+    for i in range(len(joints)):
+        arm, link_side = 0.0, 0.0
+        for k in range(i, len(joints)):
+            link_side += joints[k]["link_mass_kg"] * (arm + joints[k]["link_com_m"])
+            arm += joints[k]["link_length_m"]
+        out.append(g * link_side / joints[i]["gear_ratio"])
+    return out
+
+
+def stiction_step(j, period_s, substeps):
+    """|lambda| dt of the friction's stiction zone on the rotor alone (no link
+    inertia: an upper bound), where sgn(v) is tanh(v / stiction_v)."""
+    f = j["true_friction"]
+    slope = f["bf_nms_per_rad"] + (f["fc_nm"] + f["fs_nm"]) / f["stiction_v_rad_s"]
+    inertia = j["rotor_inertia_kgm2"] * j["gear_ratio"] ** 2
+    return j["gear_ratio"] * slope / inertia * period_s / substeps
+
+
+def build_member(m, ctx, index):
+    where = f"{ctx['fpath']}: members[{index}]"
+    if not isinstance(m, dict):
+        raise FamilyError(f"{where}: expected a map")
+    only(m, ["name", "about", "modules", "mass_scale", "friction", "disturbance", "sensor"], where)
+    name = need(m, "name", where)
+    where = f"{ctx['fpath']}: members[{index}] ({name})"
+    mods = need(m, "modules", where)
+    if not isinstance(mods, list) or not 2 <= len(mods) <= 7:
+        raise FamilyError(f"{where}.modules: expected a list of 2 to 7 modules")
+    if len(mods) > len(ctx["traj_of"]):
+        raise FamilyError(f"{where}.modules: trajectory_of_joint/_scale cover "
+                          f"{len(ctx['traj_of'])} joints")
+    mass_scale = num(m.get("mass_scale", 1.0), f"{where}.mass_scale")
+    if not 0.6 - 1e-9 <= mass_scale <= 1.6 + 1e-9:
+        raise FamilyError(f"{where}.mass_scale: {mass_scale}: the family spans 0.6 to 1.6")
+    fric = m.get("friction", "bench")
+    fric = fric if isinstance(fric, list) else [fric] * len(mods)
+    if len(fric) != len(mods):
+        raise FamilyError(f"{where}.friction: {len(fric)} profiles for {len(mods)} modules")
+    disturbance = m.get("disturbance", "A")
+    if disturbance not in ("A", "B"):
+        raise FamilyError(f"{where}.disturbance: '{disturbance}' is not A or B")
+    sensor = m.get("sensor", "rigid")
+    if sensor not in ctx["substeps"]:
+        raise FamilyError(f"{where}.sensor: '{sensor}' is not one of {', '.join(ctx['substeps'])}")
+    substeps = ctx["substeps"][sensor]
+    joints = []
+    for i, spec in enumerate(mods):
+        j = instance(spec, ctx["types"], f"{where}.modules[{i}]")
+        j["link_mass_kg"] *= mass_scale
+        j["link_inertia_kgm2"] *= mass_scale
+        if fric[i] not in ctx["friction"]:
+            raise FamilyError(f"{where}.friction: '{fric[i]}' is not a friction profile "
+                              f"({', '.join(ctx['friction'])})")
+        j["friction_profile"] = fric[i]
+        j["true_friction"] = ctx["friction"][fric[i]](j["controller"])
+        # B: the human-contact torque enters the motor equation; 1/gamma is
+        # the link-equivalent scale (Table 2's link torque through the gear).
+        j["disturbance_gain"] = 1.0 if disturbance == "A" else 1.0 / j["gear_ratio"]
+        j["trajectory_of_joint"] = ctx["traj_of"][i]
+        j["trajectory_scale"] = ctx["traj_scale"][i]
+        joints.append(j)
+    gravity = gravity_motor_nm(joints, ctx["gravity"])
+    limit = ctx["gravity_frac"] * ctx["tau_max"]
+    for i, gm in enumerate(gravity):
+        if gm > limit:
+            raise FamilyError(
+                f"{where}: joint {i + 1}: static gravity torque {gm * joints[i]['gear_ratio']:.3g} "
+                f"Nm at the link = {gm:.3g} Nm at the motor, arm stretched horizontally, exceeds "
+                f"{ctx['gravity_frac']:g} x tau_max {ctx['tau_max']:g} Nm = {limit:.3g} Nm: "
+                "shorten or lighten the outer links")
+    if sensor == "spring" and substeps < SPRING_MIN_SUBSTEPS:
+        raise FamilyError(f"{ctx['fpath']}: substeps_per_cycle.spring: {substeps} < "
+                          f"{SPRING_MIN_SUBSTEPS}")
+    for i, j in enumerate(joints):
+        step = stiction_step(j, ctx["period"], substeps)
+        if step > RK4_REAL_LIMIT:
+            raise FamilyError(f"{where}: joint {i + 1}: RK4 step too long for the stiction zone: "
+                              f"|lambda| dt = {step:.2f} > {RK4_REAL_LIMIT}: raise "
+                              f"substeps_per_cycle.{sensor}")
+    return {"name": name, "about": m.get("about", ""), "joints": joints, "sensor": sensor,
+            "substeps": substeps, "disturbance": disturbance, "mass_scale": mass_scale,
+            "gravity": gravity, "gravity_limit": limit}
+
+
+def generate(fpath):
+    """{file name: text} of every member."""
+    desc = load(fpath)
+    if not isinstance(desc, dict):
+        raise FamilyError(f"{fpath}: expected a map")
+    only(desc, ["template", "conditions_file", "situations_file", "gravity_limit_frac",
+                "substeps_per_cycle", "trajectory_of_joint", "trajectory_scale", "modules",
+                "friction", "members"], fpath)
+    fdir = os.path.dirname(os.path.abspath(fpath))
+    # Relative paths: from the description's folder, which is also where the
+    # bench files go (config_loader resolves a bench's files from its folder).
+    tpath = os.path.join(fdir, need(desc, "template", fpath))
+    template = load(tpath)
+    cpath = os.path.join(fdir, need(desc, "conditions_file", fpath))
+    conditions = load(cpath)
+    if not os.path.exists(os.path.join(fdir, need(desc, "situations_file", fpath))):
+        raise FamilyError(f"{fpath}: situations_file: {desc['situations_file']}: no such file")
+    substeps = need(desc, "substeps_per_cycle", fpath)
+    only(substeps, ["rigid", "spring"], f"{fpath}: substeps_per_cycle")
+    ctx = {
+        "fpath": fpath,
+        "template": template,
+        "template_rel": desc["template"],
+        "conditions_rel": desc["conditions_file"],
+        "situations_rel": desc["situations_file"],
+        "tau_max": tau_max_nm(conditions, cpath),
+        "gravity_frac": num(need(desc, "gravity_limit_frac", fpath), "gravity_limit_frac"),
+        "gravity": num(need(need(template, "plant", tpath), "gravity_m_s2", f"{tpath}: plant"),
+                       "gravity_m_s2"),
+        "period": num(need(need(template, "bench", tpath), "period_s", f"{tpath}: bench"),
+                      "period_s"),
+        "substeps": {k: int(num(v, f"substeps_per_cycle.{k}")) for k, v in substeps.items()},
+        "traj_of": [int(num(v, "trajectory_of_joint")) for v in need(desc, "trajectory_of_joint",
+                                                                     fpath)],
+        "traj_scale": [num(v, "trajectory_scale") for v in need(desc, "trajectory_scale", fpath)],
+        "types": module_types(desc, template, fpath, tpath),
+        "friction": friction_profiles(desc, template, fpath, tpath),
+    }
+    out = {}
+    for i, m in enumerate(need(desc, "members", fpath)):
+        member = build_member(m, ctx, i)
+        file = member["name"] + ".yaml"
+        if file in out or file == os.path.basename(fpath):
+            raise FamilyError(f"{fpath}: members[{i}].name: '{member['name']}' is used twice")
+        out[file] = render(member, ctx)
+    return out
