@@ -1,0 +1,25 @@
+"""The matrix's rows: each a fault the kernel (or mrm-sim, or cangen) makes."""
+
+# name: (netem/tc setup, extra action). kind "netem": args for one root netem.
+ROWS = {
+    "clean_1": ("clean", ""),
+    "loss_1pct": ("netem", "loss 1%"),
+    "loss_2pct": ("netem", "loss 2%"),
+    "loss_5pct": ("netem", "loss 5%"),
+    "burst_ge": ("netem", "loss gemodel 1% 30% 100% 0%"),
+    "clean_2": ("clean", ""),
+    "delay_2ms_jitter_1ms": ("netem", "delay 2ms 1ms"),
+    "duplicate_5pct": ("netem", "duplicate 5%"),
+    "reorder_25pct": ("netem", "delay 1ms reorder 25% 50%"),
+    "sensor1_lost_10": ("window", "0x181 300 10"),  # joint 1's SENSOR dropped for SYNC 300..309
+    # Joint 1's sensor frozen with a valid alive counter for SYNC 300..399
+    # (mrm-sim's injection: netem cannot rewrite a payload and its CRC), then NMT recovery.
+    "sensor1_frozen": ("sim", "--inject-joint 1 --inject-kind frozen --inject-from 300 --inject-cycles 100"),
+    # One SENSOR frame of joint 1 with its position 0.05 rad off and a valid CRC
+    # (corrupted before the CRC, or a collision): only plausibility can see it.
+    "sensor1_payload": ("sim", "--inject-joint 1 --inject-kind payload --inject-from 300 --inject-cycles 1"),
+    # cangen: random payloads every 5 ms on joint 1's COMMAND id, then its SENSOR id.
+    "babble_cmd1": ("babble", "-I 201 -L 5 -D r -g 5"),
+    "babble_sensor1": ("babble", "-I 181 -L 8 -D r -g 5"),
+    "clean_3": ("clean", ""),
+}
