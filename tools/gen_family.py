@@ -33,7 +33,7 @@ from family.render import generated_files
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    default = os.path.normpath(os.path.join(here, "..", "..", "config", "family", "family.yaml"))
+    default = os.path.normpath(os.path.join(here, "..", "config", "family", "family.yaml"))
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog="\n\n".join(__doc__.split("\n\n")[2:]))

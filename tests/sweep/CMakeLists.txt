@@ -10,7 +10,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME family.generator_refuses
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generator_refuses.sh ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(family.generated family.generator_refuses PROPERTIES TIMEOUT 60)
+  # The documented command, without --family, finds config/family/family.yaml itself.
+  add_test(NAME family.generated_default_path
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/gen_family.py --check)
+  set_tests_properties(family.generated family.generator_refuses family.generated_default_path
+                       PROPERTIES TIMEOUT 60)
 endif()
 # The criteria on hand-made summaries: PASS, each kind of FAIL, VOID, bad input.
 add_test(NAME sweep.check_criteria
