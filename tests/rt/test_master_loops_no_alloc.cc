@@ -90,7 +90,11 @@ Outcome RunMaster(bool realtime, uint32_t silent_from) {
   LoopOptions lo;
   lo.period_ns = 1'000'000;
   lo.boot_timeout_ns = 5'000'000'000;
-  lo.lockstep_timeout_ns = 20'000'000;
+  // Lock-step: a cycle closes on its COMMANDs. Where every node answers, a
+  // timeout would mean a lost frame, not a slow player thread, so the wait is
+  // long enough that a loaded machine's stall never reaches it; the silent
+  // node's cycles wait it out until the node is lost.
+  lo.lockstep_timeout_ns = silent_from == kNever ? 5'000'000'000 : 20'000'000;
   lo.cycles = kCycles;
   auto events = std::make_unique<EventRing>();
   auto master = std::make_unique<BusMaster>(mo, link->a(), events.get());
