@@ -1,13 +1,10 @@
-# Deployment: the bus master's state machine (no CAN), the systemd units
-# (systemd-analyze verify), the Debian package installed into a scratch root
-# running one arm on vcan0, and the master's policies on vcan0.
+# Deployment: the systemd units (systemd-analyze verify), the Debian package
+# installed into a scratch root running one arm on vcan0, the master's
+# policies on vcan0 and the packages' lintian. The master's state machine
+# without CAN: tests/master.
 if(NOT TARGET mrm_master)
   return()
 endif()
-include(GoogleTest)
-add_executable(test_bus_master test_bus_master.cc)
-target_link_libraries(test_bus_master PRIVATE mrm_master GTest::gtest_main)
-gtest_discover_tests(test_bus_master TEST_PREFIX "deploy." DISCOVERY_TIMEOUT 30)
 
 set(_d ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME deploy.systemd_verify COMMAND bash ${_d}/systemd_verify.sh ${PROJECT_BINARY_DIR})

@@ -1,7 +1,6 @@
 # Unit tests of hal/: need no CAN in the kernel (the SocketCAN part checks the errno-97
 # message there, or real frames where AF_CAN works).
 add_executable(test_hal
-  multi_can_port_test.cc
   can_error_test.cc
   inproc_bus_test.cc
   monotonic_clock_test.cc
@@ -9,7 +8,10 @@ add_executable(test_hal
   socketcan_open_test.cc
   sync_clock_test.cc
 )
-target_link_libraries(test_hal PRIVATE mrm_arm_ports mrm_hal mrm_test_inproc_bus GTest::gtest_main)
+# hal_unit also runs the cases of tests/arm_ports (arm_ports_test_cases): one
+# binary under the one ctest name that the tsan preset and scripts select.
+target_link_libraries(test_hal PRIVATE mrm_hal mrm_test_inproc_bus arm_ports_test_cases
+                      GTest::gtest_main)
 add_test(NAME hal_unit COMMAND test_hal)
 
 # SocketCAN against a real interface (MRM_CAN_IFACE, default vcan0). Plain: skips where

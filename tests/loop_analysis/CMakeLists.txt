@@ -6,9 +6,3 @@ target_link_libraries(loop_analysis_tests PRIVATE mrm_loop_analysis mrm_bench_co
 target_compile_definitions(loop_analysis_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(loop_analysis_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(loop_analysis_tests TEST_PREFIX "loop_analysis." DISCOVERY_TIMEOUT 30)
-
-# The command on bad input and on gains the loader refuses.
-add_test(NAME loop_analysis.cli
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mrm-loop-analysis>
-                 ${PROJECT_SOURCE_DIR})
-set_tests_properties(loop_analysis.cli PROPERTIES TIMEOUT 120)

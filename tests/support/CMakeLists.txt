@@ -15,3 +15,18 @@ target_link_libraries(mrm_test_alloc_interposer PUBLIC Threads::Threads ${CMAKE_
 add_library(mrm_test_inproc_bus STATIC inproc_bus.cc)
 target_include_directories(mrm_test_inproc_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_test_inproc_bus PUBLIC mrm_hal Threads::Threads)
+
+# A real-time property test (tests/runtime/no_alloc, tests/sim_bus/no_alloc):
+# the code on a hard-real-time path allocates nothing, takes no mutex and
+# writes nothing from its thread. Each test is its own binary: it links the
+# allocation interposer (allocator, operator new/delete and
+# pthread_mutex_lock, counted per thread).
+function(mrm_rt_test target source)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE mrm_runtime mrm_hal mrm_sim_bus mrm_bench_config
+                        mrm_test_alloc_interposer GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  include(GoogleTest)
+  gtest_discover_tests(${target} TEST_PREFIX "rt." DISCOVERY_TIMEOUT 30 ${ARGN})
+endfunction()

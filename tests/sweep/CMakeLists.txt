@@ -1,21 +1,6 @@
-# The module family (config/family) and mrm-lab sweep / check.
-find_package(Python3 COMPONENTS Interpreter QUIET)
+# mrm-lab sweep / check (sweep/) on the module family (config/family; its
+# generator's tests: tests/tools/gen_family).
 set(_lab $<TARGET_FILE:mrm-lab>)
-if(Python3_Interpreter_FOUND)
-  # The committed bench files are what family.yaml generates (and no stale ones).
-  add_test(NAME family.generated
-           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/gen_family.py
-                   --family ${PROJECT_SOURCE_DIR}/config/family/family.yaml --check)
-  # The generator refuses an infeasible member and a bad key, naming them.
-  add_test(NAME family.generator_refuses
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generator_refuses.sh ${Python3_EXECUTABLE}
-                   ${PROJECT_SOURCE_DIR})
-  # The documented command, without --family, finds config/family/family.yaml itself.
-  add_test(NAME family.generated_default_path
-           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/gen_family.py --check)
-  set_tests_properties(family.generated family.generator_refuses family.generated_default_path
-                       PROPERTIES TIMEOUT 60)
-endif()
 # The criteria on hand-made summaries: PASS, each kind of FAIL, VOID, bad input.
 add_test(NAME sweep.check_criteria
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_criteria.sh ${_lab}

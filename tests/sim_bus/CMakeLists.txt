@@ -1,0 +1,32 @@
+# Unit tests of the simulated bench (sim_bus/).
+include(GoogleTest)
+
+# The simulated plant: physics against independent closed forms (energy,
+# sensor torque, gravity, spring -> rigid, n = 6 mass matrix), arms with
+# alternating axes against Lagrange's equations of their energy, the elementary
+# functions and disturbance lookup against references, and the substep
+# convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
+add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc)
+target_link_libraries(plant_physics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+set_target_properties(plant_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(plant_physics_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
+
+add_executable(plant_substep_convergence_test substep_convergence_test.cc)
+target_link_libraries(plant_substep_convergence_test PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(plant_substep_convergence_test PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(plant_substep_convergence_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(plant_substep_convergence_test TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300 LABELS slow)
+
+# The bench metrics (sim_bus/metrics) on synthetic signals.
+add_executable(metrics_tests oscillation_test.cc)
+target_link_libraries(metrics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+gtest_discover_tests(metrics_tests PROPERTIES TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+
+# mrm-sim --modules-only (sim_bus/modules_only.h) waits for the master. Its
+# ctest names are faults.driver.*: the tsan preset selects them by name.
+add_executable(sim_master_wait_tests sim_master_wait_test.cc)
+target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)

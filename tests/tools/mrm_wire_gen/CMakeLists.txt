@@ -1,0 +1,5 @@
+# config/mrm.dbc and PROTOCOL.md's tables are generated from the wire table
+# (tools/mrm_wire_gen); the check fails when a committed file differs.
+add_test(NAME protocol.wire_generated
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wire_generated_test.sh $<TARGET_FILE:mrm-wire-gen>
+                 ${PROJECT_SOURCE_DIR})
