@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench_config/bench_loader.h"
+#include "tests/support/temp_dir.h"
 #include "trace/analyze.h"
 #include "trace/frame_decoder.h"
 #include "trace/synth.h"
@@ -29,7 +30,8 @@ struct Fixture {
     s.bench = &bench;
     s.situation = &bench.situations.at("fusion");
     s.duration_s = 20.0;
-    const std::string path = "/tmp/bench_trace_" + std::to_string(getpid()) + ".log";
+    const std::string path =
+        mrm::test::TempDir() + "/bench_trace_" + std::to_string(getpid()) + ".log";
     if (!mrm::trace::synth_trace(s, path, &error) || !mrm::trace::read_input(path, &text, &error)) {
       std::abort();
     }

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "bench_config/bench_loader.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -38,8 +39,8 @@ void Put(const std::string& path, const char* data, size_t n) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  char tmpl[] = "/tmp/mrm_fuzz_config.XXXXXX";
-  if (!mkdtemp(tmpl)) std::abort();
+  std::string tmpl = mrm::test::TempDir() + "/mrm_fuzz_config.XXXXXX";
+  if (!mkdtemp(tmpl.data())) std::abort();
   g_dir = tmpl;
   // The shipped bench, with the file names the fuzzed bench text would use.
   std::string bench = Slurp(MRM_SOURCE_DIR "/config/bench_2joint.yaml");

@@ -17,7 +17,7 @@ loops=$((secs * 1000))
 # -i 1000: 1 ms period; -l: periods; -q: summary only; no -p (no real-time
 # priority: neither the VM nor the joints here have one), one thread.
 run_ct() { cyclictest -t1 -i 1000 -l "$loops" -q -m 2>&1 | sed -n 's/.*Min: *\([0-9]*\).*Avg: *\([0-9]*\).*Max: *\([0-9]*\).*/\1 \2 \3/p'; }
-tmp=$(mktemp -d /tmp/periodic.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/periodic.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg); $loops periods of 1 ms in each place"
 run_ct >"$tmp/host" &

@@ -8,7 +8,7 @@ set -uo pipefail
 with_vcan=$1 trace=$2 joint=$3 data=$4
 command -v canplayer >/dev/null || { echo "SKIP: canplayer not installed (can-utils)"; exit 77; }
 sit=delighting
-tmp=$(mktemp -d /tmp/trace_joint.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/trace_joint.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 # Only what the bench master and the sensor boards send: the recorded joints'
 # own COMMAND / STATUS / heartbeat frames would be indistinguishable from the
@@ -56,10 +56,10 @@ want=$(grep -c ' 080#' "$tmp/inputs.log"); got=$(grep -c ' 080#' "$tmp/live.log"
 if [[ $want -ne $got ]] || grep -q DROPCOUNT "$tmp/live.log" || grep -qE 'rx_overflow=[1-9]' "$tmp/joint1.out"; then
   echo "FAIL: frames were lost: candump has $got of $want SYNC frames, $(grep -c DROPCOUNT "$tmp/live.log") DROPCOUNT lines;"
   echo "      joint: $(grep -oE 'rx_overflow=[0-9]+|stale=[0-9]+' "$tmp/joint1.out" | tr '\n' ' '); load: $(cut -d' ' -f1-3 /proc/loadavg)"
-  cp "$tmp/live.log" /tmp/trace_joint_replay_failed.log; echo "kept /tmp/trace_joint_replay_failed.log"
+  cp "$tmp/live.log" "${TMPDIR:-/tmp}/trace_joint_replay_failed.log"; echo "kept ${TMPDIR:-/tmp}/trace_joint_replay_failed.log"
   exit 1
 fi
 "$trace" resim "$tmp/live.log" --situation "$sit" --controller adrc --joint 1 --joint-stats "$tmp/joint1.json"
 rc=$?
-[[ $rc -eq 0 ]] || { echo "FAIL: the live joint's frames or counters differ from resim"; cp "$tmp/live.log" /tmp/trace_joint_replay_failed.log; cp "$tmp/joint1.json" /tmp/trace_joint_replay_failed.json; echo "kept /tmp/trace_joint_replay_failed.log and .json"; }
+[[ $rc -eq 0 ]] || { echo "FAIL: the live joint's frames or counters differ from resim"; cp "$tmp/live.log" "${TMPDIR:-/tmp}/trace_joint_replay_failed.log"; cp "$tmp/joint1.json" "${TMPDIR:-/tmp}/trace_joint_replay_failed.json"; echo "kept ${TMPDIR:-/tmp}/trace_joint_replay_failed.log and .json"; }
 exit $rc

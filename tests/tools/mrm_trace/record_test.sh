@@ -7,7 +7,7 @@ set -uo pipefail
 with_vcan=$1 trace=$2 data=$3
 here=$(cd "$(dirname "$0")" && pwd)
 command -v canplayer >/dev/null || { echo "SKIP: canplayer not installed (can-utils)"; exit 77; }
-tmp=$(mktemp -d /tmp/trace_record.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/trace_record.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 head -n 300 "$data/sadness_adrc.log" > "$tmp/in.log"
 want=$(( $(wc -l < "$tmp/in.log") + 3 ))
