@@ -38,7 +38,7 @@ plant:
                                   # implicit in the friction's stiff slope (sim_bus/plant.h), stable in the
                                   # stiction zone at any step; RK4 needs >= 5 steps there (|lambda| dt = 2.2 < 2.78)
   substeps_per_cycle: 2           # integrator steps per control period (1e-3 s); halving changes no metric
-                                  # beyond its floor, nor does RK4 at 10 (tests/plant). The spring sensor
+                                  # beyond its floor, nor does RK4 at 10 (tests/sim_bus). The spring sensor
                                   # needs rk4 at >= 100.
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
                                   # B at disturbance_gain 1.0 puts Table 2's torque undivided in the motor

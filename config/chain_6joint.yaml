@@ -43,7 +43,7 @@ plant:
   spring_damping_ratio: 0.07
   integrator: rosenbrock2          # ROS2 (sim_bus/plant.h), linearly implicit in the friction's stiff slope
   substeps_per_cycle: 3           # integrator steps per control period; halving changes no metric beyond its
-                                  # floor, nor does RK4 at 20 (tests/plant); 2 is not converged on this chain
+                                  # floor, nor does RK4 at 20 (tests/sim_bus); 2 is not converged on this chain
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
 
 sensors:

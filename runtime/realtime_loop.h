@@ -18,7 +18,7 @@
 // reach STATUS page 1 through JointModule::hrt_set_timing().
 //
 // HARD-REAL-TIME: run() and everything it calls allocate nothing, take no
-// lock and touch no file (tests/rt/test_loop_no_alloc.cc proves it). Other
+// lock and touch no file (tests/runtime/no_alloc/loop_no_alloc_test.cc proves it). Other
 // threads talk to it through atomics and a lock-free ring only.
 #pragma once
 

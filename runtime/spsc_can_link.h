@@ -1,5 +1,5 @@
 // A lock-free in-process CAN link for tests and benchmarks of the real-time
-// loop (tests/rt, tools/mrm_loop_latency; never in mrm-joint itself): two ports
+// loop (tests/*/no_alloc, tools/mrm_loop_latency; never in mrm-joint itself): two ports
 // joined by two single-producer/single-consumer rings (one per direction).
 // Unlike tests/support/inproc_bus.h (mutex + condvar), nothing here locks, allocates or
 // makes a system call, so a test can prove that the loop itself does none.

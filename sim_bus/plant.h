@@ -21,7 +21,7 @@
 // the exact one. A here is the friction part of the Jacobian, d qdd / d qd =
 // -M^-1 diag(gamma_i max(0, f_i'(v_i))): the stiff, dissipative part. The
 // physics (friction, dynamics, sensor) is the same function f as RK4's; only
-// the integration differs, checked against RK4 by tests/plant.
+// the integration differs, checked against RK4 by tests/sim_bus.
 //
 // The inner loop works on plain arrays (no Eigen temporaries, no heap). With
 // all axes parallel (the planar chain) the rotor inertia matrix R is constant

@@ -6,7 +6,7 @@
 // compute the same bits (firmware/mcu/README.md shows it in an emulator).
 // The plant's own functions (sim_bus/plant_math.h) use these kernels.
 //
-// Accuracy against glibc (tests/control/elementary_test.cc measures it):
+// Accuracy against glibc (tests/firmware/control/elementary_test.cc measures it):
 // exp, expm1, log, sin, cos about 1 ulp; pow(x, y) = exp(y log x), whose
 // error grows with |y log x| (at most 17 ulp measured over the law's range:
 // bases 1e-9..10, exponents -1.5..1).

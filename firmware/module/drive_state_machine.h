@@ -2,7 +2,7 @@
 // latched fault, as one small state machine. Every transition is a method;
 // nothing else writes the three states. The joint module decides when to call
 // them (frames, cycles, supervision) and sends what they announce (heartbeat,
-// EMCY). Each transition is tested in tests/faults/test_state_machines.cc.
+// EMCY). Each transition is tested in tests/firmware/module/state_machines_test.cc.
 //
 //   boot() ------------------> BootUp
 //   enter_pre_operational() -> PreOperational / ReadyToSwitchOn, fault cleared

@@ -12,7 +12,7 @@
 //
 // The caller decides whether a fault may latch now (operational, no fault
 // latched yet); the supervision only counts and names it. Transitions are
-// tested one by one in tests/faults/test_state_machines.cc.
+// tested one by one in tests/firmware/module/state_machines_test.cc.
 //
 // HARD-REAL-TIME: every method (no heap, no locks, no I/O).
 #pragma once

@@ -3,7 +3,7 @@
 // range, unit and meaning. wire_format.h takes the codec's constants from this
 // table (at compile time), `mrm-wire-gen` (tools/mrm_wire_gen) writes the DBC
 // (config/mrm.dbc) and PROTOCOL.md's frame tables from it, and
-// tests/protocol/wire_generated_test.sh fails when a committed file differs
+// tests/tools/mrm_wire_gen/wire_generated_test.sh fails when a committed file differs
 // from what the table generates. To add a signal: add its row here, use it in
 // the codec (codec.h/.cc) and its test, run `mrm-wire-gen --write` (docs/adding-a-signal.md).
 //

@@ -2,7 +2,7 @@
 // carries, with its wire value, its name and what it means. enums.h makes the
 // C++ enums of them, enums.cc their names and range checks, and
 // `mrm-wire-gen` the DBC's VAL_ tables and PROTOCOL.md's value columns
-// (tests/protocol/wire_generated_test.sh keeps the committed files in step).
+// (tests/tools/mrm_wire_gen/wire_generated_test.sh keeps the committed files in step).
 //
 // Numbers are wire values: append, never renumber. Names are snake_case with
 // no spaces (they are the DBC's VAL_ descriptions and the tools' log words).

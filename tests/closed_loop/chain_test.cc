@@ -54,7 +54,7 @@ TEST(SixJointChain, AlternatingAxesEveryJointTracksEverySituation) {
   sim::BenchConfig b = chain_6joint();
   ASSERT_EQ(b.plant.n, 6);
   for (int i = 1; i < 6; ++i) b.plant.joints[i].axis = sim::JointAxis::kPerpendicular;
-  // ROS2's convergence is shown on the parallel chain (tests/plant); the
+  // ROS2's convergence is shown on the parallel chain (tests/sim_bus); the
   // general path keeps the integrator the chain had before, RK4 at 10.
   b.plant.integrator = sim::PlantParams::Integrator::kRk4;
   b.plant.substeps_per_cycle = 10;

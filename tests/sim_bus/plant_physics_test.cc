@@ -219,7 +219,7 @@ TEST(PlantPhysics, StiffSpringTendsToRigid) {
 // 2). Not as accurate per step as RK4 where RK4 is stable: measured 2026-12-15,
 // max |q| gap 5.9e-5 rad (2 joints) and 8.8e-4 rad (6) at 2 steps, against 4.8e-9 and
 // 3.8e-8 for RK4 at 10 (printed). The bench's criterion is the closed loop's metrics
-// (test_substep_convergence.cc), which this open-loop drift does not move.
+// (substep_convergence_test.cc), which this open-loop drift does not move.
 double ros2_gap(int n, int steps, PlantParams::Integrator integrator) {
   PlantParams p = bench_params();
   p.n = n;

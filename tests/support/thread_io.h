@@ -1,6 +1,6 @@
 // The calling thread's write system calls so far, from the kernel's own
 // per-task I/O accounting (/proc/thread-self/io, `syscw`); -1 when the kernel
-// does not provide it. The no-I/O tests (tests/rt) take it before and after a
+// does not provide it. The no-I/O tests (tests/*/no_alloc) take it before and after a
 // region: a difference of 0 says the thread wrote nothing.
 #ifndef MRM_TESTS_SUPPORT_THREAD_IO_H_
 #define MRM_TESTS_SUPPORT_THREAD_IO_H_

@@ -1,7 +1,7 @@
 // The joint's two small state machines, one transition at a time: the NMT /
 // drive state with its latched fault (firmware/module/drive_state_machine.h)
 // and the sensor supervision (firmware/module/sensor_supervision.h). The
-// module-level behaviour they make up is tested in test_joint_module.cc.
+// module-level behaviour they make up is tested in joint_module_test.cc.
 #include <gtest/gtest.h>
 
 #include "firmware/module/drive_state_machine.h"

@@ -3,7 +3,7 @@
                          [--fast-ms F] [--jitter-ms J] [--pause-after P --pause-ms X]
 
 Turns a bench trace of `mrm-trace synth` into the recording that
-tests/trace/joint_replay_test.sh makes when the live joint lags behind the
+tests/tools/mrm_trace/joint_replay_test.sh makes when the live joint lags behind the
 player: canplayer sends the bench master's and joint N's sensor board's frames
 (NMT, SYNC, SENSOR N) one every G ms, and joint N handles its input frames in
 order, each S ms of work for the first K of them and F ms after that; every
