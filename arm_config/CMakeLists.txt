@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_arm_config: the arm's deployment configuration (arm_config.h), its
 # strict YAML loader, and where a program finds its file. Links no simulator:
 # mrm-joint and mrm-master deploy with it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm as deployed: its period, bus plan, joints (each module's rotor and
 // gear, its controller per condition) and the tasks it runs (a trajectory per
 // joint). What mrm-joint and mrm-master need and nothing of a simulated

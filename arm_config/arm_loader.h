@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loads the arm's part of a configuration file (config/*.yaml) into
 // arm::ArmConfig: the file names its conditions file (Table 1) and
 // situations file (Table 2). Every key is required (but joints[].axis and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "arm_config/config_search.h"
 
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where the programs find their bench file when --config is not given. The
 // search order (documented in docs/install.md and in each --help):
 //   1. --config FILE (the caller never asks us then),

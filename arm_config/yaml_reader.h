@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading a configuration file strictly: every key required unless asked for
 // as optional, unknown keys are errors, numbers range-checked against their
 // declaration table, and every error names the file, the key path and the

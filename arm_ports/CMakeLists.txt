@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_arm_ports: the arm's bus(es) as one port (mrm-master, mrm-sim): hal/'s
 # sockets routed by the bench's bus plan.
 add_library(mrm_arm_ports STATIC arm_ports.cc multi_can_port.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "arm_ports/arm_ports.h"
 
 #include <sstream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm's bus(es) as one CanPort, for the programs that talk to every bus
 // (mrm-master, mrm-sim): one SocketCanPort per interface and, for a bench
 // with several buses (bench file bus.buses), a MultiCanPort that sends each

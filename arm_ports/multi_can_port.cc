@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "arm_ports/multi_can_port.h"
 
 #include <poll.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Several CAN buses of one arm as one CanPort, for the programs that talk to
 // every bus (mrm-master, mrm-sim --modules-only; bench file bus.buses):
 //   send     a frame of a node (SENSOR, COMMAND, STATUS, EMCY, heartbeat of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 #mrm_bench_config : a bench file(config/*.yaml) loaded and validated: the
 # arm's part by arm_config, the simulated plant and contacts here, and the
 # gains against the module family's margins (loop_analysis).

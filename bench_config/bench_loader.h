@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Loads a bench (config/*.yaml) into sim::BenchConfig: the arm's part through
 // arm_config's loader, the simulated plant, sensors, amplifier and each
 // situation's contacts through its extension, and every joint's gains

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A joint's gains checked before they are deployed: the firmware's own rules,
 // then the linearised loop's margins on every arm the module can be built
 // into (carried inertia 0..60 Im gamma^2, friction estimates off by 30 %:

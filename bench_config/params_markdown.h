@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every parameter a bench file sets, as Markdown tables from the declaration
 // tables (docs and `mrm-lab params`).
 #pragma once

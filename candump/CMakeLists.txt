@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_candump: can-utils log lines (candump -l / -L, canplayer input) to and
 # from mrm::CanFrame. For tools and tests (allocates); tests in tests/candump.
 add_library(mrm_candump STATIC candump.cc)

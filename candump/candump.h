@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm_candump: read and write can-utils log lines, the format of `candump -l`
 // / `candump -L` and the input of `canplayer`:
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lookups of dbc.h's model.
 #include "dbc/dbc.h"
 

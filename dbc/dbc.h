@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A small DBC reader for the project's tools and tests (not for the control
 // path: it allocates). Parses BU_, BO_, SG_ (with M / mN multiplexing), VAL_,
 // CM_ and BA_ "..." BO_ attributes; skips every other statement. Follows the

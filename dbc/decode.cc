@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Signals out of a frame's bytes: DBC bit numbering, sign extension, scaling,
 // multiplexing.
 #include "dbc/dbc.h"

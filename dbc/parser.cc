@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // parse() and parse_file() of dbc.h: BU_, BO_ with its SG_, CM_, VAL_ and
 // BA_ statements on TokenReader; every other statement skipped.
 #include "dbc/dbc.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DBC reader's tokens (for dbc/*.cc only): lex() splits the text, and
 // TokenReader walks the tokens with the checks every statement needs, each
 // failure an "expected ..." ParseError at the token's line.

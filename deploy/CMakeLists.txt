@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Installation and the Debian packages.
 #   cmake --build build --target mrm-package -> build/mrm-arm_<version>_<arch>.deb
 #                                               and build/mrm-bench_<version>_<arch>.deb

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The per-joint firmware: knows nothing of Linux. No heap, no exceptions, no OS
 # calls on the control path; fixed-size Eigen. ports/ and util/ are headers.
 add_subdirectory(control)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hal/: the only code that touches the OS. Firmware sees it through firmware/ports/.
 add_library(mrm_hal STATIC
   can_error.cc

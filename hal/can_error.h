@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCAN error frames (<linux/can/error.h>) as the HAL maps them to mrm::CanBusState.
 // Shared by SocketCanPort (decodes what the kernel reports) and InprocBus (builds what a
 // controller would report), so fault handling tested on the in-process bus sees the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm::Clock on CLOCK_MONOTONIC: the clock of real-time mode (a joint process on a real or
 // virtual bus, loop paced by absolute deadlines).
 #pragma once

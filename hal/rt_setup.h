@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Real-time setup of a joint process, called once before the control loop starts: lock
 // memory, run the calling thread SCHED_FIFO on one CPU, pre-fault its stack. Nothing here
 // throws; each step says in `message` what failed, the errno, and how to grant what was

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the SocketCanPort's files (hal/socketcan_*.cc) share; not for other code.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCanPort at setup time: open() with its checks and socket options, the
 // filters, the socket's lifetime.
 #include "hal/socketcan_port.h"

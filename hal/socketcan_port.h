@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linux SocketCAN backend of mrm::CanPort: one CAN_RAW socket bound to one interface
 // (vcan0, can0, ...). This is the only code in the project that speaks to a CAN socket.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCanPort's receive path: one recvmmsg per wake-up, bounded by
 // SO_RCVTIMEO and ppoll; each message decoded with its timestamp and drops.
 #include "hal/socketcan_port.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCanPort's send path.
 #include "hal/socketcan_port.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What SocketCanPort tells any thread: the bus state its error frames give,
 // and its counters (lock-free atomics).
 #include "hal/socketcan_port.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm::Clock driven by the simulator's SYNC frames, for lock-step simulation (as ArduPilot
 // SITL or PX4 lockstep do): simulated time stands still between two SYNCs, so a slow host,
 // a debugger or UML's timer jitter cannot make the controller miss a deadline.

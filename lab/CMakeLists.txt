@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_lab: a bench run over the bus (mrm-sim, mrm-joint and mrm-master as
 # processes on vcan), its checks, and the selection of benches and situations.
 add_library(mrm_lab STATIC bus_run.cc bus_run_files.cc child_process.cc bus_processes.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "lab/bus_check.h"
 
 #include <cstdio>

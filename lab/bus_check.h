@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-lab --bus: which interfaces a bench runs on, and whether its traffic
 // fits them. `--bus vcan0,vcan1` names one interface per bus of the bench
 // (bench file bus.buses, in order; a bench without buses is one bus); the

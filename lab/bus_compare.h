@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus run against the in-process run of the same bench (a fraction of a
 // second): the two CSVs must be equal, cycle for cycle.
 #pragma once

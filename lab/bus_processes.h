@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The processes of a bus run, in the order they start: a recorder per bus,
 // the modules (mrm-sim --modules-only: they must hear SYNC 0), every joint
 // (they boot pre-operational), then the master: it waits for every joint's

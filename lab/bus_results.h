@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a bus run leaves, read back into the run's result: the CSV with the
 // joints' own ESO estimate, the simulator's metrics, every process's counters
 // (anything a clean lock-step run never has is an anomaly, warned) and the

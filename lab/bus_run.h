@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-lab's bus path: the whole bench as real processes on a CAN interface.
 // Starts mrm-sim (--modules-only), one mrm-joint per joint and mrm-master
 // (lock-step) on the bench's interface(s), records each bus, waits for the run,

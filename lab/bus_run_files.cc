@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "lab/bus_run_files.h"
 
 #include <cstdlib>

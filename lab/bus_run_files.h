@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where a bus run's files go: a work folder in the output folder, holding every
 // process's log and stats, the joints' telemetry and one recording per bus,
 // kept when the run warned of anything (the evidence).

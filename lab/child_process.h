@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The child processes of a bus run: started in their own process group (a
 // stop reaches the child and nothing else) and ended with mrm-lab, even when
 // mrm-lab is killed outright; waited for with a timeout; stopped politely,

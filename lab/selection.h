@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What `--situation` and `--controller` select, shared by `mrm-lab run` and
 // `mrm-lab sweep`: the situations in the paper's order, "all" expanded.
 #pragma once

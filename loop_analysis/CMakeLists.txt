@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The linearised closed loop of one joint (analysis, validation, docs): not on
 # the real-time path.
 add_library(mrm_loop_analysis STATIC closed_loop_model.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "loop_analysis/closed_loop_model.h"
 
 #include <Eigen/Eigenvalues>

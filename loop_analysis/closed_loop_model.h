@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The linearised discrete-time closed loop of ONE joint: the ADRC law of
 // firmware/control/adrc_controller.cc (velocity filter, TSM in its linear
 // zone, robust terms inside their boundary layers, split torque feedback,

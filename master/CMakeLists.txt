@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_master: the arm's bus master (SYNC, NMT manager, heartbeat consumer,
 # EMCY watch, status view) and its loops; tools/mrm_master is the program.
 add_library(mrm_master STATIC bus_master.cc master_loops.cc status_view.cc)

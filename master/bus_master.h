@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The NMT manager, heartbeat consumer and EMCY watch of mrm-master: the bus
 // master's state of one arm, without I/O of its own but the CAN port it
 // sends NMT commands through. Fed every frame of the bus (hrt_on_frame) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the bus master counts, declared once (firmware/util/counter_table.h):
 // the fields of MasterStats (master_loops.h), mrm-master's JSON stats, and the
 // "master" anomaly counters of every run's metrics.json (an in-process run is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The two clocks of mrm-master's SYNC:
 //   hrt_run_lockstep_master  SYNC k+1 once every (not lost) node's COMMAND for k
 //       is on the bus, or lockstep_timeout_ns has passed (counted): the

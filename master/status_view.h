@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The status table of an arm's nodes (`mrm-master status`, and the master's
 // exit summary): per node its NMT state (heartbeat), drive state, fault and
 // counters (STATUS page 0), timing (page 1), frames seen and the last EMCY.

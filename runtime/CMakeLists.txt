@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # runtime/: what runs a joint module on a host, between the firmware and the
 # CAN port: the fixed-rate real-time loop and its lock-free CAN link, the
 # lock-step driver, the transmit buffer, the loop's latency statistics and the

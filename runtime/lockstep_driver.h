@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Drives a JointModule in lock-step with the simulator: the joint's clock is
 // the SYNC frame. A cycle runs when its valid sensor frame arrives, or on held
 // data once safety.sensor_deadline_s has passed since the SYNC; no SYNC for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Timing statistics of the real-time loop, cyclictest style: wake-up latency
 // (now - deadline after clock_nanosleep TIMER_ABSTIME) in a histogram of 1 µs
 // buckets with an overflow count, and min/max/mean of each stage (read,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real-time mode of mrm-joint: a fixed-rate loop on the joint's own clock
 // (CLOCK_MONOTONIC in production), with absolute deadlines
 // (clock_nanosleep TIMER_ABSTIME, next += period) like cyclictest and

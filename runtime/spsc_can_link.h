@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A lock-free in-process CAN link for tests and benchmarks of the real-time
 // loop (tests/*/no_alloc, tools/mrm_loop_latency; never in mrm-joint itself): two ports
 // joined by two single-producer/single-consumer rings (one per direction).

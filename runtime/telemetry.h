@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Telemetry of one joint process: the loop pushes one sample per cycle into a
 // lock-free ring (never waits); a logger thread writes them as CSV, so no file
 // I/O ever happens on the real-time path. Dropped samples are counted.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A CanPort that only queues: the joint module "sends" into it while the loop
 // computes, and the loop's write stage flushes the queue to the bus. So every
 // frame of a cycle leaves in one place, and the stages can be timed apart.

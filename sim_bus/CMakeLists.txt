@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated bench: plant, sensors, human-contact disturbances, metrics and
 # the in-process lock-step runner. Stands in for the QPIDe board and amplifier.
 add_library(mrm_sim_bus STATIC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A whole bench as loaded from config/: the arm (arm_config.h: bus, joints,
 // controllers, safety, the situations' tasks) plus what only a simulation
 // has: the plant, its sensors, the simulated amplifier, and each situation's

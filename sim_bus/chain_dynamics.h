@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rigid-body dynamics of the chain for any n <= kMaxJoints, gravity -y: the
 // mass matrix M(q), the Coriolis/centrifugal bias C(q, qd) qd and gravity G(q).
 // chain_terms: the planar closed form for parallel axes (the plant's fast

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plant's symmetric positive-definite solves, A x = b by Cholesky on the
 // lower triangle of a square array (row stride kStride: room for the spring
 // model's 2 kMaxJoints). Inline: the plant's inner loop calls them for every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the time series of a run: t, then per joint j q, q_des, qdot,
 // qdot_des, tau, tau_f, x3, dist. Written to "<path>.tmp" and renamed on
 // close(), so a failed or interrupted run never leaves a half-written file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What one control cycle of the bench looked like, per joint: the TRUE states
 // of the simulated plant (metrics are computed on these), the desired values,
 // the applied torque and what the controller reported. Produced by the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A CanPort that hands every sent frame straight to a receiver function in
 // the same thread: how the in-process runner connects a joint module's
 // firmware to the simulated amplifier without a bus. No queue, no lock.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Human-contact ("emotional pHRI") disturbance profiles of the paper's Table 2
 // (docs/control-law.md): handshakes (smooth 1-2 Hz oscillation with ramps), taps
 // (30 ms half-sine pulses) and beating (a pulse train with seeded amplitudes).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded random frame loss for the in-process runner: what netem's `loss P%`
 // does to the bus bench (tools/fault-matrix), in a process and in seconds,
 // so that a loss rate can be measured over many seeds and long windows.

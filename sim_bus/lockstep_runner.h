@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs one situation with one controller kind on the whole bench inside one
 // process, in lock-step: every joint's controller steps once per cycle on its
 // own joint's sensor reading only (decentralized), then the plant advances.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The metrics of control-law.md, made reproducible: on the true simulated
 // states from t >= settle_s, per joint.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // metrics.json and the printed table of a set of runs: one place, so mrm-lab
 // (in-process and over a bus) and mrm-sim write the same thing.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-sim --modules-only: the simulated modules (sensor boards and
 // amplifiers) without the master's role. The arm's clock is someone else's
 // SYNC (mrm-master, in lock-step or real time): on SYNC c the sensor boards

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plant: its setup (the kind of model, the constant rotor terms), the state,
 // and what every period ends with: the sensor torque at the new state.
 #include "sim_bus/plant.h"

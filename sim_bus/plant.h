@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated manipulator: links (chain_dynamics), a rotor behind a
 // reduction per joint with the rotor coupling (IDC), true Stribeck friction at
 // the rotor, and a joint torque sensor that is either rigid (the paper's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The true friction at the rotor (Stribeck, viscous, position ripple).
 #include "sim_bus/plant.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The steps of Plant::advance: RK4 (any model) and ROS2 (the rigid sensor).
 #include "sim_bus/plant.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plant's elementary functions: plain IEEE arithmetic (Cody-Waite
 // reduction and fdlibm's kernel polynomials), so the same inputs give the same
 // bits on every machine, at about a third of libm's cost. Accurate to about 1

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Parameters of the simulated manipulator (docs/control-law.md, "A plant to
 // simulate"): an n-joint serial chain of revolute joints, each joint a module
 // with a rotor behind a reduction and a joint torque sensor. Joint 1 turns

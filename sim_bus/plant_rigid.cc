@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rigid sensor (theta = q): the state's terms and the motion they give,
 // with the sensor torque from the rotor's spin equation.
 #include "sim_bus/plant.h"

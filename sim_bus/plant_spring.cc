@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The spring sensor: the 2n system in [q; theta] and the spring's torque.
 #include "sim_bus/plant.h"
 

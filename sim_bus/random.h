@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Deterministic random numbers: the same seed gives the same bits on every
 // platform and library (std::normal_distribution is implementation-defined).
 #pragma once

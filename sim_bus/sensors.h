@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint module's sensors as the QPIDe board delivers them: an encoder with
 // a finite resolution and a joint torque sensor with bias and white noise.
 #pragma once

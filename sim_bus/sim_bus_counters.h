@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What mrm-sim counts of its bus beside the amplifiers' view
 // (sim_endpoint.h), declared once (firmware/util/counter_table.h): its stats
 // and printout, and the "sim" anomaly counters of every run's metrics.json

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim_bus/sim_endpoint.h"
 
 #include "firmware/protocol/quantize.h"

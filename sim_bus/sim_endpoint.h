@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated modules' face on the bus: the SYNC producer, the sensor board
 // (SENSOR frames) and the linear power amplifier (COMMAND frames). It checks
 // every command frame (id, length, CRC, alive counter, cycle echo), counts

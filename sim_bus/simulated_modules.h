@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated joint modules: what stands in for the lab's QPIDe board and
 // linear power amplifier. It owns the plant, the sensors, the human-contact
 // disturbance and the reference trajectories (for the metrics only: each

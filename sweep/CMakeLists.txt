@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_sweep: many benches in parallel, the summary, its picture and the
 # family's acceptance criteria.
 add_library(mrm_sweep STATIC sweep.cc sweep_summary.cc sweep_check.cc sweep_plot.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-lab sweep: situations x controllers over a set of bench files, in
 // parallel over the cores, metrics only (CSV with --series). Writes
 // DIR/summary.json, DIR/sweep.md and DIR/sweep.png and prints one table;

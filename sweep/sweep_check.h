@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The module family's acceptance criteria ("modular robustness": the same
 // controller and the same conditions.yaml gains on every arm a user can
 // assemble), evaluated on a sweep's summary.json, per (bench, situation,

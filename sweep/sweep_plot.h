@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sweep's picture, DIR/sweep.png, drawn by gnuplot from a summary: per
 // situation, grouped bars (one group per bench, one bar per joint) of ADRC's
 // quiet max|ev| with criterion (d)'s bound as a line; then a heat map of the

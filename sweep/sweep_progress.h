@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sweep's progress: on a terminal one status line (done/total, elapsed,
 // ETA, what each worker runs and how far it is), redrawn by draw(); elsewhere
 // (a log, ctest) one line per finished run. Workers report from their own

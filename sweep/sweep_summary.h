@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sweep's results as one JSON document (DIR/summary.json) and the two
 // renderings of it: the printed table and DIR/sweep.md. The table and the
 // check (sweep_check.h) read the same JSON, so they cannot disagree.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The test components, each a folder with a CMakeLists.txt. tests/<X> holds
 # the unit tests of library folder <X> (tests/tools/<program>: a program's own
 # tests); the others are suites that cut across layers. A listed folder that

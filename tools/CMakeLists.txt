@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The programs, one folder each, named after the program; the scripts beside
 # them. Programs link libraries, never another program's sources.
 foreach(_program mrm_joint mrm_master mrm_sim mrm_lab mrm_trace mrm_loop_analysis

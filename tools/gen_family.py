@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the module family's bench files from its one description.
 
     python3 tools/gen_family.py [--family config/family/family.yaml] [--out DIR] [--check]

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Figures and report.md from an mrm-lab results folder.
 
 For every situation it draws, like the paper's figures 4-19: position

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main command of the README: installs what is missing, builds, and runs
 # the paper's three emotional-pHRI situations
 #   1. in one process with every controller (full 120 s each, the fast path),

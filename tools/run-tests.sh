@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The test command of the README: installs what is missing, builds with
 # warnings as errors, and runs every test, the hardware-in-the-loop ones on a
 # real vcan0 (natively, or inside user-mode Linux: tools/with-vcan).

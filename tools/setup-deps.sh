@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs, from Debian's packages, whatever this project needs and the
 # machine lacks; does nothing when everything is there. Debian 12 (bookworm).
 #   tools/setup-deps.sh           build + test + bench dependencies

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # shellcheck shell=bash
 # shellcheck disable=SC2154 # the variables named below are tools/with-vcan's
 # tools/with-vcan's User-mode Linux path, sourced by it once the native path is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_trace: decode, analyse, plan the bus load of, inject into and
 # re-simulate candump traces; tools/mrm_trace is the program.
 add_library(mrm_trace STATIC analyze.cc busload.cc frame_decoder.cc inject_plan.cc resim.cc synth.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A bench trace (SYNC / SENSOR / COMMAND frames) turned back into the time
 // series and metrics of mrm-lab. Unlike mrm-lab, which sees the simulator's
 // TRUE states, a trace holds what the bus carried: the MEASURED encoder

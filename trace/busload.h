@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bits on the wire and bus load, worst-case bit stuffing (the canbusload
 // convention, can-facts.md): classic 55 + 10n bits (11-bit id) or 80 + 10n
 // (29-bit id), inter-frame space included. CAN FD is split into the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Decodes one logged frame through the protocol codec (names, units, E2E
 // status) and cross-checks it against config/mrm.dbc: the same frame decoded
 // through mrm_dbc must give the same value for every signal. Used by

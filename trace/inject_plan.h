@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace inject's plan: which frame goes on the bus at which SYNC.
 //
 // One injection per line, `#` comments and blank lines skipped:

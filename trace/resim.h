@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Offline re-run of one joint's firmware over a recorded trace: a regression
 // check of a firmware change against a recorded run. module::JointModule with
 // sim::joint_module_config is fed the recorded frames mrm-joint would have

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A bench trace without a bus: the in-process lock-step bench
 // (sim_bus/lockstep_runner.cc's loop: the same JointModule firmware, the same
 // SimEndpoint and codec) with every frame it exchanges written as a candump

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads a candump log (a file or "-" for stdin) into memory in one go and
 // walks its lines through mrm_candump's parse_line, reusing one Entry: no
 // allocation per line (the interface name fits the string's small buffer),

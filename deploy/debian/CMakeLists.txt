@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Debian packages, one per install component of ../CMakeLists.txt, with
 # what Debian asks of a package: a copyright file (DEP-5), changelog.Debian.gz,
 # a manual page per program, an extended description, and lintian overrides

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # One manual page, PROGRAM.1.gz, from the built program's --help (help2man,
 # then gzip -9n). Fails, and leaves no page, when --help exits nonzero, prints
 # nothing, or does not begin "PROGRAM: what it does" (the page's NAME line,

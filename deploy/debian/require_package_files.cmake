@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run by cpack before it stages the packages (CPACK_INSTALL_SCRIPTS; never by
 # `cmake --install`): the manual pages and changelog.Debian.gz that
 # `cmake --install` skips when absent (OPTIONAL) must be there, and each page

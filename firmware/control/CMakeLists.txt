@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_control: the control law (ADRC, baselines, friction, TSM, ESO) and its
 # parameter tables.
 add_library(mrm_control STATIC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The merged per-joint law of docs/control-law.md (steps 1-8): joint-torque
 // feedback, model and robust friction compensation with uncertainty
 // decomposition, the nonsingular terminal sliding mode and the linear ESO.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The "existing method" to compare against (docs/control-law.md, Baseline): the
 // same torque-feedback robust friction controller without ESO and without TSM,
 //   tau = tau_f/gamma + f_hat + J (qdd_d - 2 lambda edot - lambda^2 e)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Holds one joint's controller of any kind without the heap: storage for each
 // kind lives inside, one is active. Lets the firmware pick the law at start-up
 // on an MCU where there is no operator new.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware's elementary functions: plain IEEE double arithmetic (Cody-Waite
 // reduction, fdlibm's kernel polynomials and log), no libm. The control law
 // calls these instead of std::exp / std::sin / std::pow because glibc and

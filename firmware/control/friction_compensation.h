@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Robust friction compensation with uncertainty decomposition (the paper's
 // (3)-(6) and (13)-(19), with the errata of docs/control-law.md). Each term is a
 // free function or a small fixed-size class so that tests can call it alone.

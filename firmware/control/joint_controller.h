@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What one joint's controller sees and produces. Decentralized: only its own
 // joint's measurement and desired trajectory, never another joint's state.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every parameter of one joint's controller, declared once (see param_table.h).
 // Values are MOTOR SIDE (torques in Nm at the rotor, before the gear) unless the
 // name says link; angles are link angles in rad. Defaults are the law's

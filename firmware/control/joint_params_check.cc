@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/control/joint_params_check.h"
 
 namespace mrm::control {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The checks a joint's controller parameters must pass before the law runs
 // with them: each value in its declared range (joint_params.h), then the
 // cross-parameter rules of the law (docs/control-law.md). In the firmware so

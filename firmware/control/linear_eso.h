@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Third-order linear extended state observer (the paper's (30)-(33), Gao's
 // bandwidth parametrisation L = [3 w0, 3 w0^2, w0^3]), forward-Euler in time.
 // Deviations (docs/control-law.md): all three corrections are +L_j (x1 - x1_hat)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scalar helpers of the control law. Header-only, constexpr where possible.
 // HARD-REAL-TIME: everything here runs inside the control step.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A parameter is declared once, in an X-macro list, with its unit, range and
 // documentation. The struct, the loader (arm_config/arm_loader), the
 // validation, the telemetry header and the generated docs (`mrm-lab params`)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/control/robust_friction_law.h"
 
 #include "firmware/control/math.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Steps 4, 5 and 7 of docs/control-law.md as one object, because the ADRC law
 // (on s) and the baseline (on r) share them term for term: the friction
 // feed-forward on the desired velocity, the robust terms on the sliding

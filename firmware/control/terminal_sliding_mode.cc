@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/control/terminal_sliding_mode.h"
 
 #include <cmath>

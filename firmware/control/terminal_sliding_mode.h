@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Nonsingular terminal sliding mode term of the merged law (docs/control-law.md,
 // step 2). Deviation from the paper's (25)-(28): the paper's
 // s = e2 + beta e1^(q/p - 1) is a typo for s = e2 + beta sig(e1)^(q/p), and its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Joint-torque feedback split in two paths (a deviation from the paper's
 // tau_f / gamma fed back whole; docs/loop-analysis.md):
 //   tau_fb = alpha tau_s/gamma + (1 - alpha) LP(tau_s/gamma).

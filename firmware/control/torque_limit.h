@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The motor torque limit and the report of which limit is active. The clip
 // itself is math.h's clip(); this names the rule in one place.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Desired joint trajectories of the paper's section IV: sums of sines.
 // Erratum: "(3/10) sin(pi/20) t" means 0.3 sin(pi t / 20).
 // HARD-REAL-TIME (evaluate): closed-form, no state.

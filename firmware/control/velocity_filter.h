@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Backward difference of the encoder angle through a first-order low-pass
 // (docs/control-law.md: "a velocity v: backward difference through a 100-200 Hz
 // low-pass"). Discretised exactly for a held input: alpha = 1 - exp(-2 pi fc h).

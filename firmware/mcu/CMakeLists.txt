@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Cortex-M7 images (MRM_MCU=ON, the `mcu` preset; README.md here):
 #   mrm-mcu-replay.elf   the golden traces through the firmware, every COMMAND
 #                        compared (needs MRM_MCU_VECTORS, written by the host's

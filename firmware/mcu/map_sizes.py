@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Flash and RAM of a linked image by origin, from its GNU ld map file.
 
   firmware/mcu/map_sizes.py IMAGE.map

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Included by the top-level CMakeLists.txt when MRM_MCU=ON (with
 # toolchain-cortex-m7.cmake): the firmware libraries exactly as the host
 # builds them (firmware/CMakeLists.txt), with the images of firmware/mcu.

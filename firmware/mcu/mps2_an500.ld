@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* QEMU's mps2-an500 (Cortex-M7): ZBT SSRAM1 at 0 holds the code and the
    vector table (the "flash" of a real part), SSRAM2/3 at 0x20000000 the data
    and the stack. No heap: nothing here for one, and malloc/new fail the link

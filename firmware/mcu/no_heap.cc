@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // No heap on the MCU. The link wraps every allocation entry point (malloc,
 // calloc, realloc, free, their reentrant forms, memalign, operator new in all
 // its forms: CMakeLists.txt, MRM_MCU_NO_HEAP_FLAGS) to a __wrap_ symbol that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Must NOT link (ctest mcu.no_heap): the MCU link has no heap, so a malloc or
 // a new anywhere is an undefined __wrap_ symbol. The results escape through
 // volatiles so that the compiler cannot elide either allocation.

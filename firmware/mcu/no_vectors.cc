@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The replay table without traces: the image for the firmware's size figures
 // (the same code as the replay image, none of the recorded frames).
 #include "firmware/mcu/replay_vectors.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replay of one joint's recorded frames through the joint module firmware,
 // the same code on the host (tools/mrm_mcu_vectors checks a trace with it before
 // writing the MCU's table) and on the Cortex-M7 (replay_main.cc in QEMU).

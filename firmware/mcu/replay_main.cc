@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Cortex-M7 replay image (QEMU mps2-an500, semihosting): every recorded
 // joint of the golden traces (replay_vectors.h) through the joint module
 // firmware, every COMMAND compared bit for bit (replay.h). Exit 0 only when

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ARM semihosting (BKPT 0xAB): output, command line and exit through the
 // debugger, here QEMU's -semihosting. Test images only; the firmware itself
 // does no I/O.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Worst stack depth of the control path from GCC's -fcallgraph-info=su files.
 
   firmware/mcu/stack_depth.py BUILD_DIR --root REGEX ... [--indirect 'CALLER=>TARGET' ...]

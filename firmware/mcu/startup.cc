@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reset and fault handlers of the test images: FPU on, .data copied, .bss
 // zeroed, static constructors run, then mcu_main(); its return value is the
 // semihosting exit status. No newlib crt0 (-nostartfiles).

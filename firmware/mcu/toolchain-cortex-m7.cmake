@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # CMake toolchain file: ARM Cortex-M7 with the double-precision FPU, Debian's
 # gcc-arm-none-eabi + libnewlib-arm-none-eabi (+ libstdc++-arm-none-eabi-*).
 # Used by the `mcu` preset (CMakePresets.json) with MRM_MCU=ON, which builds

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The joint module firmware: state machine, supervision, law, frames.
 add_library(mrm_module STATIC joint_module.cc safety_params.cc)
 target_include_directories(mrm_module PUBLIC ${PROJECT_SOURCE_DIR})

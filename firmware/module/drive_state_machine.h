@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint's NMT state (CiA 301) and drive state (CiA 402-like), with the
 // latched fault, as one small state machine. Every transition is a method;
 // nothing else writes the three states. The joint module decides when to call

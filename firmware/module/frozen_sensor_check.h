@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A sensor frozen with a valid alive counter: its frames pass every E2E check
 // while the reading no longer changes. The joint torque's raw reading
 // bit-identical in N valid samples in a row (safety.frozen_sensor_cycles; 0 =

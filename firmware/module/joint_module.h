@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One joint module's firmware: NMT / drive state machine
 // (drive_state_machine.h), sensor-frame supervision (E2E, freshness:
 // sensor_supervision.h; limits), the control law, and the frames it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a joint module counts, declared once (firmware/util/counter_table.h):
 // the fields of ModuleCounters, mrm-joint's JSON stats and printout, and the
 // joint's anomaly counters in every run's metrics.json all come from these

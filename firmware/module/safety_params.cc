@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/module/safety_params.h"
 
 namespace mrm::module {

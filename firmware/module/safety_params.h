@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint module's supervision parameters, declared once (param_table.h):
 // loaded from the bench file's `safety` section, listed by `mrm-lab params`.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sensor supervision of one joint: the cycles in a row without a fresh
 // valid sample, and the fault they latch when they reach N
 // (safety.sensor_fault_cycles). What counts toward N:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A CAN frame as the firmware sees it: plain data, no OS types.
 // Classic CAN (len <= 8) and CAN FD (len <= 64, kFlagFd) share one struct so
 // one code path serves both; the HAL maps it to struct can_frame/canfd_frame.

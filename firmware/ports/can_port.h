@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The narrow CAN interface the firmware talks through. Implemented by
 // hal/socketcan_port (Linux SocketCAN) and tests/support/inproc_bus (unit tests only);
 // one day by a joint MCU's CAN peripheral driver.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware's only notion of time. hal/ provides a CLOCK_MONOTONIC clock
 // (real-time mode) and a clock driven by the simulator's SYNC frames
 // (lock-step mode), so the same loop runs against wall time or simulated time.

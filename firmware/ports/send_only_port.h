@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A CanPort the joint module only sends through: the module hears its frames
 // from its driver (hrt_handle_frame), never from the port. Subclasses implement
 // send(); the rest answers "nothing received, nothing filtered, error

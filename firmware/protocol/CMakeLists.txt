@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm_protocol: the wire protocol (frames, E2E, quantization), shared by the
 # firmware, the simulator and the tools. MCU-portable: built without
 # exceptions and RTTI so a throw or typeid on this path fails to compile.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Encode/decode of every frame on the joint bus. Layout: wire_format.h;
 // description: PROTOCOL.md; machine-readable: config/mrm.dbc.
 //

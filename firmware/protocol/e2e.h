@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // End-to-end protection: CRC-8H2F over (data ID, payload) and a 4-bit alive
 // counter, after AUTOSAR E2E Profile 2. The data ID is the frame's 11-bit CAN
 // id as 2 bytes little endian, so a frame that arrives under another id (a

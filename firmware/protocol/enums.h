@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Enumerations carried on the wire, with names for tools and logs. Their values
 // and names are declared once, in wire_values.h; the to_string names are the
 // VAL_ descriptions in config/mrm.dbc (generated from the same table).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quantization between physical values and wire counts.
 //
 // The in-process simulator calls these same functions, so a run over the bus

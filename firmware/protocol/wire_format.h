@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The codec's constants of the joint bus: every COB-ID, DLC, byte position,
 // LSB and range, taken at compile time from the one table of frames and
 // signals (wire_table.h) and the value tables (wire_values.h). The codec, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The frames of the joint bus and their signals, declared once: COB-ID, DLC,
 // sender, period, and for each signal its bit position, width, sign, scale,
 // range, unit and meaning. wire_format.h takes the codec's constants from this

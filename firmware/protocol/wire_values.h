@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The value tables of the wire, declared once: every enumeration a frame
 // carries, with its wire value, its name and what it means. enums.h makes the
 // C++ enums of them, enums.cc their names and range checks, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A process's printout of its counters: " label=value" for every printed row
 // (counter_table.h), the causes of a rejection count in parentheses after
 // it: " rejected=3 (crc=1 len=2)". A fixed buffer, no heap; a line longer

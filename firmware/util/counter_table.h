@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counters declared once, as a table: X(name, label, kind, "meaning") per
 // row. The table makes its struct's uint64_t fields (MRM_COUNTER_FIELD) and
 // a for_each_counter(const Struct&, f) beside it (MRM_COUNTER_VISIT) that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An enum declared with its names once: MRM_NAMED_ENUM(Enum, LIST), LIST(C)
 // listing C(enumerator, "name"), declares `enum class Enum : unsigned char`,
 // `enum_names(Enum)` (found by argument-dependent lookup) and
@@ -35,10 +36,10 @@ bool parse_enum(const char* text, Enum* out) noexcept {
 #define MRM_NAMED_ENUM(Enum, LIST)                                                     \
   enum class Enum : unsigned char { LIST(MRM_NAMED_ENUM_VALUE) };                      \
   inline constexpr const char* const k##Enum##Names[] = {LIST(MRM_NAMED_ENUM_NAME)};   \
-  constexpr ::mrm::EnumNames enum_names(Enum) noexcept {                               \
+  [[maybe_unused]] constexpr ::mrm::EnumNames enum_names(Enum) noexcept {              \
     return {k##Enum##Names, sizeof(k##Enum##Names) / sizeof(k##Enum##Names[0])};       \
   }                                                                                    \
-  constexpr const char* to_string(Enum e) noexcept {                                   \
+  [[maybe_unused]] constexpr const char* to_string(Enum e) noexcept {                  \
     return static_cast<size_t>(e) < sizeof(k##Enum##Names) / sizeof(k##Enum##Names[0]) \
                ? k##Enum##Names[static_cast<size_t>(e)]                                \
                : "unknown";                                                            \

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Lock-free single-producer / single-consumer ring of trivially copyable
 // items: the real-time loop pushes telemetry, a logger thread pops it. When
 // the ring is full the sample is dropped and counted, never waited for.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The tree is the architecture: the deployed programs link no simulator, and
 # the build's own graph has no folder cycle, no arrow into a program, every
 # library named after its folder, and the README's folder map matches the tree.

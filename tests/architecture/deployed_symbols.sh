@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The deployed programs link what they deploy: no simulator, loop-analysis,
 # bench-loader, trace or lab object in mrm-joint or mrm-master.
 #   deployed_symbols.sh BINARY...

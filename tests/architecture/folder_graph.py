@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The tree is the architecture, checked on the build's own graph.
 
 Configures the source tree into a scratch folder with `cmake --graphviz`,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # arm_config: the deployed programs' loader against the bench's on the shipped
 # files, its own refusals, and the bench-only key list against the plant's tables.
 add_executable(arm_config_tests arm_loader_test.cc)

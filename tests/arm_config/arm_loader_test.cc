@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The arm's loader (what mrm-joint and mrm-master run) reads the same arm as
 // the bench's loader from every shipped file, refuses what it owns, and skips
 // exactly the keys that the bench reads.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // MultiCanPort (arm_ports/multi_can_port.h) over two in-process buses: node frames
 // go to their node's bus, SYNC and NMT to every bus; a SYNC is taken once,
 // when every bus has carried it; disagreeing copies are counted.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Micro-benchmarks (Google Benchmark), not ctests: ./build/bench_control,
 # ./build/bench_codec, ./build/bench_trace. What each measures: the top of its
 # source.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Encode + decode of one sensor frame (the per-cycle hot path of a joint).
 // Run: ./build/bench_codec
 #include <benchmark/benchmark.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Micro-benchmarks: one joint's control step (ADRC, both baselines), one
 // joint-module cycle (SYNC and SENSOR decoded, the law, COMMAND encoded), one
 // plant cycle of the shipped benches of 2, 3, 6 and 7 joints with RK4 and with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Rates of mrm-trace's parse + decode and analyze (target: >= 1 M frames/s).
 //   ./build/bench_trace          (items_per_second = frames/s)
 // The input is a 20 s in-process bench trace (~100 000 frames) in memory.

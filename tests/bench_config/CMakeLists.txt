@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The bench loader (bench_config/): a config file with a missing, unknown or
 # out-of-range key fails to load with a message naming the file and the key.
 add_executable(bench_config_tests config_errors_test.cc)

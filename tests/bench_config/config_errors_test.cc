@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A config file with a missing, unknown or out-of-range key fails to load with
 // a message that names the file and the key; nothing runs half-configured.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of candump (mrm_candump): no CAN needed. Their ctest names are
 # trace_io.*.
 include(GoogleTest)

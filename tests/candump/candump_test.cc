@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm_candump against the syntax can-utils writes (lib.c sprint_canframe,
 // candump.c log mode) and the malformed lines a truncated or hand-edited log has.
 #include "candump/candump.h"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Closed-loop, reproducibility and n-joint tests of the control core on the
 # simulated bench (in-process, through the wire codec).
 add_executable(closed_loop_tests closed_loop_test.cc reproducibility_test.cc chain_test.cc)

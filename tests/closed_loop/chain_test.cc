@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The code is not specialised to two joints: the 6-joint chain of
 // config/chain_6joint.yaml runs through the same runner, every joint tracks,
 // with parallel axes as configured and with alternating axes.

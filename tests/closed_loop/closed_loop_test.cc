@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closed-loop tests in lock-step (in-process, through the wire codec), default
 // bench and sensors, disturbance mode A, full 120 s situations: the ADRC law
 // against the baseline with sgn, as the issue "Control core" asks.

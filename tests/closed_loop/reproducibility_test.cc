@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs are bit-for-bit reproducible with the same seed, and the seed matters.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of the DBC parser (dbc/) on small inline databases. Their ctest
 # names are protocol.* (ctest -R protocol: the wire's tests and its parser's).
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DBC parser on small inline databases: syntax, errors with line numbers,
 // Intel/Motorola, signed/unsigned, multiplexing.
 #include "dbc/dbc.h"

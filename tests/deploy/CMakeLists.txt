@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Deployment: the systemd units (systemd-analyze verify), the Debian package
 # installed into a scratch root running one arm on vcan0, the master's
 # policies on vcan0 and the packages' lintian. The master's state machine

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Debian packages, installed into a scratch root, run one arm on vcan0:
 #   1. cpack builds mrm-arm and mrm-bench from BUILD (after the manual pages
 #      and the changelog); dpkg -x unpacks both into ROOT;

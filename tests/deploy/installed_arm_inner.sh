@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs INSIDE tools/with-vcan (called by installed_arm.sh): the installed
 # programs as the units start them (lock-step instead of --realtime: UML's
 # 100 Hz timer cannot pace a 1 kHz loop), on vcan0 instead of can0.

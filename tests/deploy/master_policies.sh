@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # mrm-master's policies on vcan0 (build tree programs, lock-step):
 #   never_boots  joint 2 never starts: the master names it and exits 4
 #                after --boot-timeout, sending no SYNC;

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs INSIDE tools/with-vcan (called by master_policies.sh): the three cases,
 # one after the other, each with fresh processes; exit codes and logs in
 # OUT/<case>/.

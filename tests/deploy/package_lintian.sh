@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Debian packages pass Debian's own check and are split as
 # deploy/README.md says:
 #   1. `cmake --build BUILD --target mrm-package` builds them (the documented

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The installed units are valid: `cmake --install` into a scratch root
 # (DESTDIR), then `systemd-analyze verify --root` on the arm target, the
 # master and a joint instance, so every ExecStart path, dependency and

@@ -1,7 +1,10 @@
+# SPDX-License-Identifier: Apache-2.0
 add_test(NAME format.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 # A lint, not a timing claim: one clang-format per file takes 30 s on an idle
 # 2-core machine and was seen past 120 s beside a loaded build.
 set_tests_properties(format.clang_format PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# Every source file, build file and script names its license (LICENSE) by SPDX tag.
+add_test(NAME format.spdx_headers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.sh ${PROJECT_SOURCE_DIR})
 # The hard-real-time naming convention at the loops' call sites (docs/hard-real-time.md).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)

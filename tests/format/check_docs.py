@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The documents' own rules, checked.
 
   check_docs.py links SOURCE_DIR        every relative link of the tracked Markdown files

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The C++ sources follow the repository's .clang-format (Google, 100 columns).
 # Lists every file clang-format would change; fails if there is one.
 set -uo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The hard-real-time naming convention, checked at the call sites.
 
 Every function a hard-real-time loop may call carries the prefix `hrt_`

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The hrt_ checker still fails on a violation: run on a fixture holding one,
 # it must exit 1 (not 0, not a usage error), name the bad callee and only it
 # (the fixture's allowed calls let through).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets (clang only; README.md here): the frame codec + E2E
 # checks, the candump log parser, the DBC parser and the bench loader. Built
 # in the `asan` preset (MRM_FUZZ=ON), where everything already carries

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: a can-utils log through candump's parser. Asserts
 // that every error names a line of the text, and that each parsed entry
 // written back with format_line() parses to the same frame and timestamp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: one CAN frame (and a run of alive counters) through the
 // wire codec and the E2E checks. Beyond "no crash, no UB", it asserts what
 // codec.h promises:

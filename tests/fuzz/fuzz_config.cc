@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: YAML text through the bench loader (bench_config/). A
 // bench is three files (bench -> conditions, situations); the first input
 // byte picks which one gets the fuzzed text, the other two are the shipped

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: DBC text through dbc's parser, then every parsed
 // message's signals decoded from a payload of every length 0..64. Asserts
 // that a signal reported as extracted lies inside the payload (extract_raw's

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # One bounded libFuzzer run (ctest fuzz.<name>): fuzz TARGET for SECONDS from
 # the seed corpus SEEDS; what it finds goes to WORK, never into the repository.
 #   run_fuzz.sh TARGET SEEDS WORK SECONDS [libFuzzer flags...]

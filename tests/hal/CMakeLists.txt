@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of hal/: need no CAN in the kernel (the SocketCAN part checks the errno-97
 # message there, or real frames where AF_CAN works).
 add_executable(test_hal

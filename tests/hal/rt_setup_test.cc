@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // rt_setup() either succeeds or explains itself; which one depends on the privileges the
 // test runs with (root in UML: success; an unprivileged CI container: the EPERM advice).
 #include "hal/rt_setup.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCanPort::open() on whatever kernel runs the tests: without AF_CAN it must fail
 // with the errno-97 message that points at tools/with-vcan; with AF_CAN it must report a
 // missing interface clearly, and where vcan0 is up it must carry a frame.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SocketCanPort against a real CAN interface: MRM_CAN_IFACE, or vcan0. Skips (with the
 // reason) where the kernel has no CAN or the interface is missing; ctest runs it again
 // inside user-mode Linux through tools/with-vcan, where vcan0 exists.

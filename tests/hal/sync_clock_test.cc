@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "hal/sync_clock.h"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # HIL tests (label "hil"): the real processes (mrm-sim, mrm-joint, mrm-lab
 # --bus) and can-utils on vcan0 through tools/with-vcan (natively where the
 # kernel has vcan, inside User-mode Linux here). What each proves and how long

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # HIL: the bus run (mrm-sim + one mrm-joint process per joint on vcan0, in
 # lock-step, through `mrm-lab run --bus vcan0` inside tools/with-vcan) gives
 # the same CSV, byte for byte, and the same metrics values as the in-process

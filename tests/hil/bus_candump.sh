@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # HIL, can-utils interop: `candump -l` records the bench's traffic on vcan0
 # during a bus run; every frame in that log must parse (mrm_candump) and decode
 # through config/mrm.dbc with the DBC's DLC (check_log_against_dbc), and the

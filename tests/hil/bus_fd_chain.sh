@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # HIL, CAN FD: the 6-joint chain (config/chain_6joint.yaml, bus.format fd) on
 # one CAN FD vcan bus (mrm-sim --modules-only, six mrm-joint, mrm-master in
 # lock-step through `mrm-lab run --bus vcan0`) gives the in-process CSV byte

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # HIL: bad frames injected (mrm-trace inject, at fixed SYNC counters) while the
 # bench runs on vcan0 are rejected and counted by the right receiver, and both
 # joints keep tracking.

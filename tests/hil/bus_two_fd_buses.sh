@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # HIL, several buses: the 12-joint chain (config/chain_12joint.yaml: joints
 # 1-6 on one CAN FD bus, 7-12 on another) on vcan0 and vcan1 (`mrm-lab run
 # --bus vcan0,vcan1`: mrm-sim and mrm-master on both buses, each mrm-joint on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // check_log_against_dbc: reads a `candump -l` / `-L` log (mrm_candump) and
 // decodes every frame through a DBC (mrm_dbc), so a recording of the bench
 // proves that what is on the wire is what config/mrm.dbc says.

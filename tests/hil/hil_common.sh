@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Shared by the HIL scripts (sourced). Paths: BUILD (binaries), SRC (repo root).
 set -u -o pipefail
 

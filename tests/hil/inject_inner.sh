@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs INSIDE tools/with-vcan (called by bus_inject.sh): the bench as separate
 # processes (two mrm-joint, then mrm-sim) and mrm-trace inject sending bad
 # frames at fixed SYNC counters while the run is going. Leaves stats and logs in OUT.

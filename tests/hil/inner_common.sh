@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the scripts that run INSIDE tools/with-vcan (tests/hil/*_inner.sh,
 # tests/deploy/*_inner.sh): every process a script starts goes into `pids`,
 # and on exit (or `cleanup` between cases) each gets SIGTERM and is waited

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs INSIDE tools/with-vcan (called by bus_candump.sh): candump -l records
 # vcan0 while `mrm-lab run --bus vcan0` runs the bench.
 # Usage: interop_inner.sh BUILD CFG DURATION_S OUT

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The VM's periodic wake-up against the host's, without any of this project's
 # code: a 1 kHz periodic thread (cyclictest, rt-tests) on the host and inside
 # user-mode Linux (tools/with-vcan's VM), the same minute, and its worst

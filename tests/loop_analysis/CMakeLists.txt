@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The linearised loop (loop_analysis) against the firmware law, and the
 # shipped gains' stability margins over the module family.
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The linearised loop of loop_analysis against the firmware itself, and
 // the stability margins of the shipped gains over every arm the modules can
 // build (docs/loop-analysis.md).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The bus master's state machine (master/), no CAN: a capture port
 # (tests/support) records what it sends. Its ctest names are deploy.*, beside
 # the master's tests on vcan0 (tests/deploy).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-master's state machine (master/bus_master.h) without a bus:
 // frames as the joint modules send them, NMT as the master sends it.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The firmware on the Cortex-M7 (firmware/mcu/README.md), label mcu: the
 # cross build, the golden traces of every controller replayed in QEMU
 # (mps2-an500), an altered frame that must fail, and a link that must fail

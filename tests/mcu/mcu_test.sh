@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # mcu_test.sh replay  SRC MCU_BUILD VECTORS_TOOL RUNS   (RUNS: S:C:TRACE,S:C:TRACE,...)
 # mcu_test.sh altered SRC MCU_BUILD
 # mcu_test.sh no-heap SRC MCU_BUILD

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of runtime/. Plain unit tests in every build; the `tsan` preset
 # (docs/sanitizers.md) runs them under ThreadSanitizer.
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus-off a CAN port reports reaches the joint module through both of
 // mrm-joint's drivers (lock-step and real-time), on tests/support/inproc_bus (vcan has
 // no bus-off): fault bus_off while bus-off, EMCY 0x8140 "bus off recovered"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real-time loop's sensor supervision counts periods of the joint's own
 // clock: the fault latches in the N-th period after the last fresh sample,
 // whatever the SYNC pattern in between. Deterministic: a scripted clock (each

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Producer and consumer on two threads, as in the programs: every item
 // arrives once, in order, and what the logger threads write is what was
 // pushed. Sizes are chosen so the rings fill up and wrap many times.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of the simulated bench (sim_bus/).
 include(GoogleTest)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Arms with alternating joint axes (plant_params.h, JointAxis) against an
 // independent computation: the kinetic and potential energy from rotation
 // matrices (Eigen's AngleAxis, nothing from chain_dynamics), its polarization

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The oscillation metric (osc_rms_rad_s: the largest 1 s-window RMS of the
 // velocity error above 5 Hz) on synthetic velocity errors fed through the
 // accumulator as the runner would: a 10 Hz burst must come out as its RMS

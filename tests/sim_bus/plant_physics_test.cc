@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated plant against independent computations: energy of the
 // conservative chain, the rigid sensor torque of one joint in closed form,
 // static gravity of the 2-joint bench, the stiff spring tending to the rigid

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-sim --modules-only waits for the master: longer for its first SYNC (the
 // master starts after every joint is up) than between two SYNCs (the master
 // is gone). A bus that never carries a frame and a clock that moves only

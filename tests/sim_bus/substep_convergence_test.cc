@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // docs/control-law.md's accuracy criterion for the plant: "RK4 or better, with
 // substeps small enough that halving them changes no metric of the ADRC runs
 // by more than 1 %". Runs the ADRC controller of config/bench_2joint.yaml

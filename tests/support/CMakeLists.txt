@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Shared test support. Defined before the other test folders (see
 # tests/CMakeLists.txt), which link it.
 #

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The interposer behind alloc_interposer.h. It must be linked as an object
 // (mrm_test_alloc_interposer is an OBJECT library): from a static archive the
 // linker would take libc's malloc and never pull this file in.

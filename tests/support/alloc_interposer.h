@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One allocation interposer for every no-allocation test.
 //
 // Linking the OBJECT library mrm_test_alloc_interposer into a test binary

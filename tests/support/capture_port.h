@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A CanPort that records what the module sends, for in-process tests of the
 // joint module's state machine. Test-only (std::vector).
 #pragma once

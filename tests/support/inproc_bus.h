@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An in-process CAN bus for UNIT TESTS ONLY. Not real-time: it takes a mutex and waits on a
 // condition variable, which is acceptable in a test and forbidden in the control loop on
 // target. Firmware links SocketCanPort there; tests link this to run several "joint

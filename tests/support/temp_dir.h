@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The directory for temporary files of the binaries without GoogleTest
 // (benchmarks, fuzz targets): $TMPDIR, else /tmp, as mktemp(1) picks it.
 // GoogleTest binaries use temp_path.h (::testing::TempDir() reads TMPDIR).

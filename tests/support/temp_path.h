@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A temporary file path that belongs to the running test alone.
 //
 // ctest runs tests in parallel (-j2), and each gtest case is its own ctest

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The calling thread's write system calls so far, from the kernel's own
 // per-task I/O accounting (/proc/thread-self/io, `syscw`); -1 when the kernel
 // does not provide it. The no-I/O tests (tests/*/no_alloc) take it before and after a

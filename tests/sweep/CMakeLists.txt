@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-lab sweep / check (sweep/) on the module family (config/family; its
 # generator's tests: tests/tools/gen_family).
 set(_lab $<TARGET_FILE:mrm-lab>)

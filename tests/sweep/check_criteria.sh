@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # check_criteria.sh MRM_LAB MAKE_SUMMARY
 # mrm-lab check on hand-made summaries: all PASS exits 0; each broken
 # criterion FAILs with its line and exits 1; a faulted baseline gives VOID

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # jobs_agree.sh MRM_LAB SOURCE_DIR
 # The sweep runs in threads: with --jobs 2 every figure must equal --jobs 1's
 # bit for bit (nothing shared between runs). 8 s of sadness on every family

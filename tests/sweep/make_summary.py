@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """make_summary.py OUT CASE: a minimal summary.json as mrm-lab sweep writes it
 (two benches, one situation, adrc and baseline-sgn) with one criterion of
 the module family's broken by CASE: ok | osc | ratio | max_e | reference | void | no_sgn."""

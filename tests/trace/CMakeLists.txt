@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of trace/. The program's tests on traces: tests/tools/mrm_trace.
 include(GoogleTest)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace busload's planning (trace/busload.h): the FD frame
 // times worked out by hand from the bit counts, a bench's buses against its
 // load limit, and the minimum a joint-cycle's FD frames are compared with.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace inject's plan (trace/inject_plan.h): what it accepts,
 // what it refuses and where, and the frames it derives.
 #include "trace/inject_plan.h"

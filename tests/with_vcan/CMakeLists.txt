@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of tools/with-vcan: runs a command where vcan0 is up, natively or inside
 # User-mode Linux (see tools/with-vcan.md). Label "hil"; each case boots UML once
 # (about 2-3 s) on a kernel without CAN.

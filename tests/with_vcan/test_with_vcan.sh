@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Tests of tools/with-vcan (run by ctest, label "hil").
 # Usage: test_with_vcan.sh PATH/TO/with-vcan CASE
 # Exit 0 = pass, 1 = fail, 77 = skipped (what the case needs is not installed).

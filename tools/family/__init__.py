@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The module family's generator in parts (tools/gen_family.py runs it).
 
 description: the description's YAML and what it declares (module types,

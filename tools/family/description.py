@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The family's description (config/family/family.yaml) read: its YAML, the
 checks every key takes, the module types and friction profiles it declares."""
 import yaml

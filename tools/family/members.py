@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One member's bench data from the description, refused (FamilyError) when
 it is not physically feasible; generate() makes every member's file."""
 import os

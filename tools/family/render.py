@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A member's bench file: the template's sections with the member's values,
 the joints, a header that says where it came from; and the files in a folder
 that this generator wrote (by that header's first line)."""

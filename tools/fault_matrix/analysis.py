@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One row's figures from its evidence: tracking from the CSV, losses and
 times to the safe state from the trace, every process's counters."""
 import json

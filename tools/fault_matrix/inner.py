@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Inside user-mode Linux: each row's faults set up (tc, cangen, NMT at SYNC
 counters), the bench run by mrm-lab, its evidence kept under OUT/<row>/."""
 import json

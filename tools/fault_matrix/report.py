@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The matrix's table (one line per row and joint, then every nonzero
 counter) and its plot of tracking against loss rate."""
 import shutil

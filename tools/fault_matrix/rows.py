@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The matrix's rows: each a fault the kernel (or mrm-sim, or cangen) makes."""
 
 # name: (netem/tc setup, extra action). kind "netem": args for one root netem.

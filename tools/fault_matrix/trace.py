@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The bus recording (candump format) read: frames, their CRC, and per SYNC
 cycle which joint's SENSOR and COMMAND arrived."""
 import re

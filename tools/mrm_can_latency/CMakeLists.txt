@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-can-latency: the CAN latency benchmark behind tools/can-latency (which
 # runs it through tools/with-vcan). Not a ctest: timings are machine-dependent.
 add_executable(mrm-can-latency main.cc raw_can.cc)

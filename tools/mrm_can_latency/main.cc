@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-can-latency (run it as tools/can-latency): what a real mrm-joint process
 // adds to the bus's own round trip, measured in one run on one interface.
 //   (i)  floor: a bare two-process raw-socket ping-pong (8-byte frames, a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/mrm_can_latency/raw_can.h"
 
 #include <linux/can.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A blocking CAN_RAW socket for the latency benchmark: one write() and one
 // read() per frame, nothing else on the path, so the floor it measures is the
 // kernel's and the scheduler's, not a library's. Both measurements (the bare

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-joint: one joint module's controller as a process on a CAN bus.
 //   mrm-joint --joint 1 --can vcan0 --situation delighting [--controller adrc]
 //   mrm-joint --joint 1 --realtime --rt-priority 80 --cpu 1 --mlockall ...

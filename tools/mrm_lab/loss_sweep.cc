@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/mrm_lab/loss_sweep.h"
 
 #include <CLI/CLI.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-lab loss: the in-process bench under seeded random frame loss
 // (sim_bus/frame_loss.h), one run per seed, against the clean run. Prints,
 // per seed and joint, the frames lost and the tracking over a window (max |e|

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-lab: runs the emotional-pHRI situations with the joint controllers.
 //   mrm-lab run --situation all --controller all --out results/
 //   mrm-lab params            (the controller parameter table, with units)

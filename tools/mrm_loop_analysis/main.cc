@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-loop-analysis: the linearised closed loop of each joint of a bench
 // (closed_loop_model.h) as the link inertia the joint carries grows, for the
 // law the firmware runs and for the whole-torque-feedback law it replaced.

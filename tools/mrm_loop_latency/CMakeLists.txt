@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-loop-latency (wrapper: tools/loop-latency): the real-time loop's wake-up
 # latency next to cyclictest's (rt-tests), same run.
 add_executable(mrm-loop-latency main.cc cyclictest_histogram.cc master_round.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reads cyclictest's histogram output (-h US, -q): lines "BUCKET COUNT" per
 // microsecond (one count column per thread; the first is used), then
 // "# Total:", "# Min Latencies:", "# Avg Latencies:", "# Max Latencies:",

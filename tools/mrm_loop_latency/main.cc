@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-loop-latency (wrapper: tools/loop-latency): the wake-up latency of
 // mrm-joint's real-time loop next to cyclictest's on this machine's kernel,
 // in the same run, one after the other (alternating --rounds times, each

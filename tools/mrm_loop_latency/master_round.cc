@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/mrm_loop_latency/master_round.h"
 
 #include <atomic>

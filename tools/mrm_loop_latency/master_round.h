@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // tools/loop-latency --master: one round of mrm-master's real-time SYNC loop
 // (master/master_loops.h) on a lock-free in-process link, set up as
 // `mrm-master run --realtime --rt-priority P --cpu C --mlockall` sets it up;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-master run: the bench file gives the nodes (1..joints), the period and
 // the timeouts; the master boots and starts the nodes and produces SYNC on
 // this thread (lock-step or real time) until the run's cycles or a stop,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The subcommands of mrm-master, one file each (main.cc only parses the
 // command line). Return value: the process exit status (main.cc lists them).
 #pragma once

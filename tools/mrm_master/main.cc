@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-master: the CANopen-style bus master of one arm (bus_master.h).
 //   mrm-master run --can can0 [--config F] [--realtime] ...   the master
 //   mrm-master status --can can0 [--seconds S] [--watch | --until-running N]  the nodes' table

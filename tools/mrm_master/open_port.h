@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CAN interface of `mrm-master status` and `nmt` (run opens the bench's
 // buses through arm_ports instead).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `mrm-master run --stats FILE`: the run's counters, every node's state and,
 // in real time, the SYNC loop's timing, as JSON (tools/mrm_lab reads it).
 #pragma once

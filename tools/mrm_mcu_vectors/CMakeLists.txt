@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-mcu-vectors: the golden traces as a C++ table for the Cortex-M7 replay
 # image (firmware/mcu), checked on the host with the same replay code first.
 add_executable(mrm-mcu-vectors main.cc write_vectors.cc)

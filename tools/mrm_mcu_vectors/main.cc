@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-mcu-vectors: writes the golden traces as the Cortex-M7 replay image's
 // table (firmware/mcu/README.md), after replaying every joint of every trace
 // through the firmware on the host with the same code the image runs

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/mrm_mcu_vectors/write_vectors.h"
 
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The golden traces as the replay image's table (firmware/mcu/replay_vectors.h):
 // per trace and joint the joint module's configuration (parameter tables in
 // the firmware's order, doubles as exact hex literals), the frames the joint

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-sim: the simulated joint modules (sensor board + amplifier, the QPIDe
 // board and linear power amplifier of the paper's bench) as a process on a
 // CAN bus. Each cycle it sends SYNC and every joint's SENSOR frame, takes the

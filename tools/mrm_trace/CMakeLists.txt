@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-trace: record / replay / decode / analyze / resim / busload of candump logs.
 add_executable(mrm-trace main.cc cmd_decode.cc cmd_bench.cc cmd_can.cc cmd_busload.cc
                          cmd_inject.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace analyze / resim: a trace against the bench it was recorded on.
 #include <algorithm>
 #include <chrono>

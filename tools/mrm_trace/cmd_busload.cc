@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace busload: load of a trace, and the joints a bus carries.
 #include <algorithm>
 #include <cstdio>

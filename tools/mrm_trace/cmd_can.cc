@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace record / replay: a CAN interface to and from a candump log.
 #include <time.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace decode: every frame through the codec and the DBC.
 #include <chrono>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace inject: send a plan's frames on a CAN interface at given SYNC
 // counters (trace/inject_plan.h), for fault tests that must land at
 // the same cycles on any host.

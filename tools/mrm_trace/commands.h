@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The subcommands of mrm-trace, one function each (main.cc only parses the
 // command line). Return value: the process exit status.
 #pragma once

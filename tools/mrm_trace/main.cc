@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-trace: record, replay, decode and analyze candump logs of the joint bus.
 //   mrm-trace record --can vcan0 --out run.log --duration 3
 //   mrm-trace decode run.log

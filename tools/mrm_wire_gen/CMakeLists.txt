@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-wire-gen: the DBC and PROTOCOL.md's tables from the one wire table.
 find_package(fmt REQUIRED)
 add_executable(mrm-wire-gen main.cc dbc_writer.cc protocol_tables.cc value_tables.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the DBCs of the joint bus from the wire table: config/mrm.dbc
 // (classic CAN) and config/mrm_fd.dbc (the same frames as CAN FD with BRS,
 // lengths fd_dlc, Vector's VFrameFormat / CANFD_BRS attributes).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // mrm-wire-gen: writes the files that describe the wire from the one table
 // (firmware/protocol/wire_table.h, wire_values.h): config/mrm.dbc and the
 // generated tables of firmware/protocol/PROTOCOL.md. `--check` is what the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes PROTOCOL.md's generated tables from the wire table: the frame
 // overview, one signal table per frame, and the fault codes with their EMCY.
 // PROTOCOL.md marks each block `<!-- wire-table: KEY -->` ... `<!-- /wire-table -->`.

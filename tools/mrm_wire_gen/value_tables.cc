@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/mrm_wire_gen/value_tables.h"
 
 #include "firmware/protocol/wire_values.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The value tables of wire_values.h as data, for the generators (not for the
 // real-time path): each signal's Values tag -> its (value, name, meaning) rows.
 #pragma once

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of the per-joint control law (firmware/control), each term against
 # hand-computed values, and a no-allocation proof of the control step.
 include(GoogleTest)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // AdrcController, BaselineController and ControllerSlot: limits, saturation
 // report, NaN handling, and the merged law's torque (docs/control-law.md step 6)
 // computed by hand, term by term, with explicit formulas in the test.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware's elementary functions (firmware/control/elementary.h) against
 // glibc, and the edges where they must not call libm: the law's bits must not
 // depend on the target's libm (firmware/mcu checks host == Cortex-M7).

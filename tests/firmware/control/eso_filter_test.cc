@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // linear_eso.h and velocity_filter.h. The ESO observes a double integrator
 // x1'' = u_e + h(t), simulated exactly (closed-form within fine substeps),
 // driven by a known u_e held over each control period.

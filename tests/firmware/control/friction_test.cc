@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // friction_compensation.h: the friction feed-forward and its regressor, the
 // two robust terms, and the adaptive integral with projection, dead zone and
 // anti-windup, against hand-computed values.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // math.h: sat, sgn, clip, sig_pow, all_finite against literal values.
 #include "firmware/control/math.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Proves that a control step allocates nothing. The binary links the
 // allocation interposer (tests/support/alloc_interposer.h): the C allocator
 // (malloc, free, calloc, realloc, aligned_alloc, posix_memalign, memalign) and

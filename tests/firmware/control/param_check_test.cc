@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware's parameter check (firmware/control/joint_params_check.h): the
 // one the joint module's configuration must pass, on the host (the config
 // loader adds the family margins) and on the MCU.

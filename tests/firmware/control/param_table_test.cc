@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // joint_params.h: the declaration table of every controller parameter.
 #include "firmware/control/joint_params.h"
 

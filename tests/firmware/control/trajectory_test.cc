@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // trajectory.h: the paper's section IV trajectory
 // q1d = 0.3 sin(pi t / 20) + pi/18 sin(pi t / 10), by hand and by finite
 // differences.

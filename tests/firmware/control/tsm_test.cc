@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // terminal_sliding_mode.h: the nonsingular TSM term (docs/control-law.md step 2)
 // and the sliding surface, against hand-computed values.
 #include "firmware/control/terminal_sliding_mode.h"

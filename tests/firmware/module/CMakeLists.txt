@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Unit tests of the joint module (firmware/module): its state machines and
 # safety faults in process, against a capture port, and the counter tables
 # against their consumers (ctest faults.module.*).

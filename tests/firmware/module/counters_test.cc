@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The counter tables (firmware/util/counter_table.h) against their consumers:
 // every row visited once with its own field's value, the processes' JSON keys
 // and printouts exactly what tests and scripts read (the hand-written listings

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // FrozenSensorCheck (firmware/module/frozen_sensor_check.h), transition by
 // transition, and the joint module's use of it: a sensor frozen with a valid
 // alive counter latches kSensorFrozen; a joint standing still with a noisy

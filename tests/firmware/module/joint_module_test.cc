@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint module's state machine and supervision, in process, against a
 // capture port: boot, NMT, sensor supervision (missing / invalid for N
 // cycles), EMCY content, latching and reset, NaN handling, limits reported

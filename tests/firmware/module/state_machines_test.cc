@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint's two small state machines, one transition at a time: the NMT /
 // drive state with its latched fault (firmware/module/drive_state_machine.h)
 // and the sensor supervision (firmware/module/sensor_supervision.h). The

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Protocol tests: codec, E2E, quantization, and the agreement between
 # config/mrm.dbc (generated from firmware/protocol/wire_table.h) and the codec.
 include(GoogleTest)

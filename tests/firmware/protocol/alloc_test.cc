@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control-path API is noexcept and never touches the heap. This binary
 // links the allocation interposer (tests/support/alloc_interposer.h) and
 // counts every allocator and operator new/delete call around the calls.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Codec unit tests: round trips at the range limits, saturation, NaN/inf
 // rejection, every id / DLC / format check, CRC and field validation.
 #include "firmware/protocol/codec.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // config/mrm.dbc and the codec must describe the same wire: frames encoded by
 // the codec are decoded through the DBC and compared signal by signal, and the
 // DBC's ids, DLCs, bit positions, factors, ranges, cycle times and value tables

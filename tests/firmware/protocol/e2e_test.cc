@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CRC-8H2F and alive counter supervision.
 #include "firmware/protocol/e2e.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CAN FD format of the wire (BusFormat::kFd): every encoder writes the
 // classic bytes in an FD frame with BRS of the table's fd_dlc; every decoder
 // takes exactly that format on an FD bus and refuses the other one; and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quantization: rounding rule, saturation, NaN/inf, idempotence.
 #include "firmware/protocol/quantize.h"
 

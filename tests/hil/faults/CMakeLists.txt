@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Safety faults of the joint module with the real processes (mrm-sim,
 # mrm-joint) on vcan0 through tools/with-vcan (inside user-mode Linux on a
 # kernel without CAN), label hil; each case asserts states, frames (candump)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The claims about bus faults that the fault matrix can assert (ctest faults.matrix, label hil).
 
   fault_matrix_check.py --build DIR --out DIR --step run|claims|tracking

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Safety fault tests of the real processes on vcan0 (run under tools/with-vcan).
 
   hil_faults.py --build DIR --case CASE [--keep DIR]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-master's SYNC loops, both clocks, allocate nothing, take no mutex and
 # write nothing from their thread (mrm_rt_test: tests/support): a real 1 ms
 # loop in the real-time runs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Proves that mrm-master's SYNC loops (master/master_loops.h, both clocks:
 // hrt_run_realtime_master and hrt_run_lockstep_master) allocate nothing, take
 // no mutex and write nothing from their thread: the boot wait, the NMT start

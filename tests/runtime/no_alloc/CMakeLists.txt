@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-joint's real-time loop allocates nothing, takes no mutex and writes
 # nothing from its thread (mrm_rt_test: tests/support). A real 1 kHz loop: run
 # alone, not beside other tests competing for the two cores (its

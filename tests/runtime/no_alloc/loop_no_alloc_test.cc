@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Proves that mrm-joint's real-time loop (runtime/realtime_loop.h),
 // RUNNING — thousands of 1 ms cycles with CAN traffic both ways, NMT, held
 // and invalid samples, a sensor-timeout fault with its EMCY, a reset and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The simulated modules' cycle loop (mrm-sim --modules-only), once its run is
 # set up, allocates nothing, takes no mutex and writes nothing from its thread
 # (mrm_rt_test: tests/support): its answer to SYNC is timed by the joints'

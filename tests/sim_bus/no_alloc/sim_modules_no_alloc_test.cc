@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Proves that the simulated modules' cycle loop (sim_bus/modules_only.h,
 // hrt_run_modules_only: what `mrm-sim --modules-only` runs against mrm-master
 // and the joints on vcan) allocates nothing, takes no mutex and writes nothing

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # generator_refuses.sh PYTHON SOURCE_DIR
 # gen_family.py must refuse (exit 2, naming member and joint or key) a member
 # whose gravity load is beyond the motor, an unsupported axis and an unknown key.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # `mrm-lab params` prints every declared table whole (it once read each
 # table's size before fetching the table: no controller rows, a crash after).
 add_test(NAME lab.params_lists_every_table

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # mrm-loop-analysis on bad input and on gains the loader refuses.
 add_test(NAME loop_analysis.cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mrm-loop-analysis>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # mrm-loop-analysis on bad input and on gains the config loader refuses: it
 # must load those (showing where they fail is its purpose) and --check exits 1;
 # a bad --set or an unwritable --out exits 2 naming the flag, writing nothing.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of mrm-trace on the golden traces in tests/data (regenerate with
 # tests/data/regenerate.sh) and on vcan (label hil, through tools/with-vcan).
 set(_trace $<TARGET_FILE:mrm-trace>)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # busload_test.sh MRM_TRACE DATA_DIR: the numbers of PROTOCOL.md and can-facts.md.
 set -uo pipefail
 trace=$1 data=$2

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the trace tests: `expect NAME RC PATTERN -- CMD...` runs CMD,
 # wants exit RC and an output line matching PATTERN (grep -E); keeps the
 # output in $tmp/out; on a mismatch prints it and sets fail=1.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # fd_trace_test.sh MRM_TRACE SRC: the trace tools on a CAN FD bench. A trace
 # synthesized for config/chain_6joint.yaml (bus.format fd) holds only FD
 # frames with BRS (candump "##1"); the firmware re-run over it (resim, every

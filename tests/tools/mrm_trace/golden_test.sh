@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # golden_test.sh MRM_TRACE DATA_DIR SITUATION
 # (a) The golden trace of a situation: the firmware re-run over it must
 # reproduce every recorded COMMAND frame (resim exit 0), and analyze's metrics

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # joint_replay_test.sh WITH_VCAN MRM_TRACE MRM_JOINT DATA_DIR
 # (b) canplayer plays a golden trace's inputs (NMT, SYNC, SENSOR) into a real
 # mrm-joint on vcan0; candump records the bus; `mrm-trace resim` over that

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """make_lagging_trace.py IN OUT [--joint N] [--gap-ms G] [--slow-ms S] [--slow-frames K]
                          [--fast-ms F] [--jitter-ms J] [--pause-after P --pause-ms X]
 

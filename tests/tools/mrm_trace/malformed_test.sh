@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # malformed_test.sh MRM_TRACE DATA_DIR
 # (c) Malformed lines stop with the line number and exit 2; a truncated file
 # too; unknown ids and wrong lengths are counted and listed, exit 1.

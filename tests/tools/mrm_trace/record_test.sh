@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # record_test.sh WITH_VCAN MRM_TRACE DATA_DIR
 # (d) `mrm-trace record` writes a log that canplayer replays frame for frame and
 # python-can's CanutilsLogReader reads (skipped with a message when python3-can

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # resim_driver_test.sh MRM_TRACE SRC
 # resim's driver model against recordings generated here from the current
 # firmware (nothing depends on the law's numbers):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # config/mrm.dbc and PROTOCOL.md's tables are generated from the wire table
 # (tools/mrm_wire_gen); the check fails when a committed file differs.
 add_test(NAME protocol.wire_generated

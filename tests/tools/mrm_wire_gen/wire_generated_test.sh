@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The committed config/mrm.dbc, config/mrm_fd.dbc and PROTOCOL.md's wire tables are what the one
 # wire table (firmware/protocol/wire_table.h, wire_values.h) generates; and the
 # check really fails, naming file and line, when either is edited by hand.
