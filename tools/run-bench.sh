@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
     --bus-duration) bus_duration="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --no-bus) bus=0; shift ;;
-    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '3,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run-bench: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
