@@ -4,6 +4,7 @@
 # exceptions and RTTI so a throw or typeid on this path fails to compile.
 add_library(mrm_protocol STATIC
   codec.cc
+  codec_status.cc
   e2e.cc
   enums.cc
   quantize.cc
