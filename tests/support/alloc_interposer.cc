@@ -47,6 +47,19 @@ AllocCounts AllocScope::counts() const noexcept {
   return c;
 }
 
+AllocCounts CountADeliberateNew() noexcept {
+  AllocCounts c;
+  {
+    AllocScope armed;
+    g_alloc_sink = new int(1);
+    delete static_cast<int*>(g_alloc_sink);
+    armed.Disarm();
+    c = armed.counts();
+  }
+  g_alloc_sink = nullptr;
+  return c;
+}
+
 }  // namespace mrm::test
 
 extern "C" {

@@ -37,6 +37,10 @@ class AllocScope {
   AllocCounts counts() const noexcept;
 };
 
+// What an armed scope counts around one new and one delete: a test binary's
+// proof that its zero counts can fail (the interposer is linked and counts).
+AllocCounts CountADeliberateNew() noexcept;
+
 // Store allocations here to keep the compiler from eliding new/delete pairs.
 extern void* volatile g_alloc_sink;
 

@@ -47,15 +47,7 @@ static_assert(std::is_trivially_destructible_v<AliveCounterCheck>);
 
 // The interposer is linked and counts: a deliberate allocation is seen.
 TEST(AllocationFree, InterposerCountsADeliberateNew) {
-  test::AllocCounts n;
-  {
-    test::AllocScope armed;
-    test::g_alloc_sink = new int(1);
-    delete static_cast<int*>(test::g_alloc_sink);
-    armed.Disarm();
-    n = armed.counts();
-  }
-  test::g_alloc_sink = nullptr;
+  const test::AllocCounts n = test::CountADeliberateNew();
   EXPECT_EQ(n.new_delete, 2);  // new + delete
 }
 

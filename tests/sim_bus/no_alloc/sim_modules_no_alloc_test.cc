@@ -136,14 +136,7 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
 // The zero counts below can fail: the interposer of this binary counts an
 // allocation on an armed thread.
 TEST(SimModulesNoAlloc, TheInterposerCountsAnAllocation) {
-  test::AllocCounts counts;
-  {
-    test::AllocScope armed;
-    test::g_alloc_sink = new int(1);
-    delete static_cast<int*>(test::g_alloc_sink);
-    armed.Disarm();
-    counts = armed.counts();
-  }
+  const test::AllocCounts counts = test::CountADeliberateNew();
   EXPECT_GE(counts.new_delete, 2);
 }
 
