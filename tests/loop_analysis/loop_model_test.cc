@@ -9,6 +9,7 @@
 #include "bench_config/bench_loader.h"
 #include "firmware/control/adrc_controller.h"
 #include "loop_analysis/closed_loop_model.h"
+#include "tests/support/shipped_bench.h"
 
 namespace mrm::analysis {
 namespace {
@@ -119,9 +120,7 @@ TEST(LoopModel, DetectsAModelThatDiffersFromTheFirmware) {
 
 control::JointControlParams ShippedCondition(const std::string& name, int joint) {
   sim::BenchConfig bench;
-  std::string error;
-  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
+  EXPECT_TRUE(test::LoadShippedBench(&bench));
   return bench.control.at(name).at(joint);
 }
 

@@ -20,6 +20,7 @@
 #include "runtime/realtime_loop.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/inproc_bus.h"
+#include "tests/support/shipped_bench.h"
 
 namespace mrm::runtime {
 namespace {
@@ -55,11 +56,8 @@ struct LoopRun {
 LoopRun RunLoop(const std::function<void(int64_t, CanPort*, ScriptedClock*)>& after,
                 uint64_t periods) {
   sim::BenchConfig bench;
-  std::string error;
-  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
-  module::JointModuleConfig cfg = sim::joint_module_config(bench, bench.situations.at("delighting"),
-                                                           0, control::ControllerKind::kAdrc);
+  EXPECT_TRUE(test::LoadShippedBench(&bench));
+  module::JointModuleConfig cfg = test::ShippedJoint1(bench);
   cfg.safety.sensor_fault_cycles = kN;
   InprocBus bus;
   auto jp = bus.attach({1024, true});

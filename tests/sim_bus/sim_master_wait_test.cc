@@ -16,6 +16,7 @@
 #include "sim_bus/modules_only.h"
 #include "sim_bus/sim_endpoint.h"
 #include "sim_bus/simulated_modules.h"
+#include "tests/support/shipped_bench.h"
 
 namespace mrm::sim {
 namespace {
@@ -55,9 +56,7 @@ class SilentBus final : public CanPort {
 
 TEST(SimMasterWait, TheFirstSyncHasItsOwnWait) {
   BenchConfig bench;
-  std::string error;
-  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
+  ASSERT_TRUE(test::LoadShippedBench(&bench));
   const Situation& sit = bench.situations.at("delighting");
   SimulatedModules plant(bench, sit, sit.seed);
   SimEndpoint endpoint(plant.joints(), bench.amplifier_watchdog_cycles);

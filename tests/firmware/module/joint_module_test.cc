@@ -12,6 +12,7 @@
 #include "firmware/protocol/codec.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/capture_port.h"
+#include "tests/support/shipped_bench.h"
 
 namespace mrm::module {
 namespace {
@@ -20,11 +21,8 @@ using test::CapturePort;
 
 JointModuleConfig BenchJoint1() {
   sim::BenchConfig bench;
-  std::string error;
-  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
-  return sim::joint_module_config(bench, bench.situations.at("delighting"), 0,
-                                  control::ControllerKind::kAdrc);
+  EXPECT_TRUE(test::LoadShippedBench(&bench));
+  return test::ShippedJoint1(bench);
 }
 
 class JointModuleTest : public ::testing::Test {

@@ -34,6 +34,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/shipped_bench.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
 
@@ -148,11 +149,9 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
 
 TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   sim::BenchConfig bench;
+  ASSERT_TRUE(test::LoadShippedBench(&bench));
+  module::JointModuleConfig cfg = test::ShippedJoint1(bench);
   std::string error;
-  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
-  module::JointModuleConfig cfg = sim::joint_module_config(bench, bench.situations.at("delighting"),
-                                                           0, control::ControllerKind::kAdrc);
   // 300 ms of held (or skipped) periods before the fault: a stall of the
   // loop thread must not add one. Measured: cyclictest's worst wake-up on
   // this 2-core host at load 8.6 was 154 ms (tests/hil/platform_periodic_wakeup.sh),

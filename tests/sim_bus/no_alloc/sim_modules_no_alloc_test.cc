@@ -31,6 +31,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/modules_only.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/shipped_bench.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
 
@@ -94,9 +95,8 @@ struct Outcome {
 // is armed around hrt_run_modules_only() only.
 Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at = kNever) {
   BenchConfig bench;
+  EXPECT_TRUE(test::LoadShippedBench(&bench));
   std::string error;
-  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
   const Situation& sit = bench.situations.at("delighting");
   SimulatedModules plant(bench, sit, sit.seed);
   const int n = plant.joints();
