@@ -23,6 +23,7 @@
 #include "sim_bus/sim_bus_counters.h"
 #include "sim_bus/sim_endpoint.h"
 #include "tests/support/capture_port.h"
+#include "tests/support/shipped_bench.h"
 
 namespace mrm {
 namespace {
@@ -58,6 +59,10 @@ master::MasterStats master_stats(uint64_t v) {
 }
 #undef MRM_TEST_DISTINCT
 
+// The rows of the tables no consumer lists by row.
+constexpr CounterInfo kEndpointRows[] = {MRM_ENDPOINT_COUNTERS(MRM_COUNTER_ROW)};
+constexpr CounterInfo kSimBusRows[] = {MRM_SIM_BUS_COUNTERS(MRM_COUNTER_ROW)};
+
 // What the processes do with a visit: JSON key = name, one value each.
 template <typename Visit>
 Values collect(Visit visit, int* duplicates) {
@@ -67,6 +72,23 @@ Values collect(Visit visit, int* duplicates) {
     if (!m.emplace(k.name, v).second) ++*duplicates;
   });
   return m;
+}
+
+// The same, where each key must come once.
+template <typename Visit>
+Values collect_once(Visit visit) {
+  int dup = 0;
+  Values m = collect(visit, &dup);
+  EXPECT_EQ(dup, 0);
+  return m;
+}
+
+// The printout of a visit (CounterLine, as the processes print).
+template <typename Visit>
+std::string printout(Visit visit) {
+  CounterLine line;
+  visit([&](const CounterInfo& k, uint64_t v) { line.add(k, v); });
+  return line.c_str();
 }
 
 std::set<std::string> keys(const Values& m) {
@@ -93,28 +115,9 @@ void expect_rows_are_fields(const Counters& c, const CounterInfo (&rows)[N], uin
 TEST(CounterTables, EveryRowIsItsOwnField) {
   expect_rows_are_fields(module_counters(100), module::kModuleCounterRows, 100);
   expect_rows_are_fields(can_counters(200), kCanCounterRows, 200);
-  const sim::EndpointCounters e = endpoint_counters(300);
-  size_t n = 0;
-  for_each_counter(e, [&](const CounterInfo& k, uint64_t v) {
-    EXPECT_EQ(v, 300 + n) << k.name;
-    ++n;
-  });
-  EXPECT_EQ(n * sizeof(uint64_t), sizeof(sim::EndpointCounters));
-  const sim::SimBusCounters b = sim_bus_counters(400);
-  n = 0;
-  for_each_counter(b, [&](const CounterInfo& k, uint64_t v) {
-    EXPECT_EQ(v, 400 + n) << k.name;
-    ++n;
-  });
-  EXPECT_EQ(n * sizeof(uint64_t), sizeof(sim::SimBusCounters));
-  const master::MasterStats s = master_stats(500);
-  n = 0;
-  for_each_counter(s, [&](const CounterInfo& k, uint64_t v) {
-    EXPECT_STREQ(k.name, master::kMasterCounterRows[n].name);
-    EXPECT_EQ(v, 500 + n) << k.name;
-    ++n;
-  });
-  EXPECT_EQ(n, std::size(master::kMasterCounterRows));
+  expect_rows_are_fields(endpoint_counters(300), kEndpointRows, 300);
+  expect_rows_are_fields(sim_bus_counters(400), kSimBusRows, 400);
+  expect_rows_are_fields(master_stats(500), master::kMasterCounterRows, 500);
 }
 
 TEST(CounterTables, ValueAndRowByName) {
@@ -133,9 +136,7 @@ TEST(CounterTables, ValueAndRowByName) {
 TEST(CounterTables, JointStatsJson) {
   const module::ModuleCounters c = module_counters(1);
   const CanCounters p = can_counters(1000);
-  int dup = 0;
-  const Values got = collect([&](auto f) { module::for_each_joint_counter(c, p, f); }, &dup);
-  EXPECT_EQ(dup, 0);
+  const Values got = collect_once([&](auto f) { module::for_each_joint_counter(c, p, f); });
   const Values want = {{"cycles", c.cycles},
                        {"held_cycles", c.held_cycles},
                        {"rejected_frames", c.rejected_frames},
@@ -164,8 +165,6 @@ TEST(CounterTables, JointStatsJson) {
 TEST(CounterTables, JointPrintout) {
   const module::ModuleCounters c = module_counters(1);
   const CanCounters p = can_counters(1000);
-  CounterLine line;
-  module::for_each_joint_counter(c, p, [&](const CounterInfo& k, uint64_t v) { line.add(k, v); });
   char want[1024];
   std::snprintf(want, sizeof want,
                 " cycles=%llu held=%llu rejected=%llu (crc=%llu "
@@ -182,16 +181,14 @@ TEST(CounterTables, JointPrintout) {
                 (unsigned long long)p.bus_off, (unsigned long long)c.stale_syncs,
                 (unsigned long long)c.sync_restarts, (unsigned long long)c.late_syncs,
                 (unsigned long long)c.missed_periods);
-  EXPECT_STREQ(line.c_str(), want);
+  EXPECT_EQ(printout([&](auto f) { module::for_each_joint_counter(c, p, f); }), want);
 }
 
 // mrm-sim --stats and its last line: the amplifiers' counters, then the bus's.
 TEST(CounterTables, SimStatsJsonAndPrintout) {
   const sim::EndpointCounters c = endpoint_counters(1);
   const sim::SimBusCounters b = sim_bus_counters(100);
-  int dup = 0;
-  const Values got = collect([&](auto f) { sim::for_each_sim_counter(c, b, f); }, &dup);
-  EXPECT_EQ(dup, 0);
+  const Values got = collect_once([&](auto f) { sim::for_each_sim_counter(c, b, f); });
   const Values want = {{"commands_ok", c.commands_ok},
                        {"rejected", c.rejected},
                        {"bad_crc", c.bad_crc},
@@ -213,8 +210,6 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                        {"sync_overflows", b.sync_overflows}};
   EXPECT_EQ(got, want);
 
-  CounterLine line;
-  sim::for_each_sim_counter(c, b, [&](const CounterInfo& k, uint64_t v) { line.add(k, v); });
   char text[1024];
   std::snprintf(text, sizeof text,
                 " commands ok=%llu rejected=%llu (crc=%llu len=%llu "
@@ -229,14 +224,12 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                 (unsigned long long)b.lockstep_timeouts, (unsigned long long)b.realtime_overruns,
                 (unsigned long long)b.tx_fail, (unsigned long long)b.rx_overflow,
                 (unsigned long long)b.bus_off);
-  EXPECT_STREQ(line.c_str(), text);
+  EXPECT_EQ(printout([&](auto f) { sim::for_each_sim_counter(c, b, f); }), text);
 }
 
 TEST(CounterTables, MasterStatsJson) {
   const master::MasterStats s = master_stats(1);
-  int dup = 0;
-  const Values got = collect([&](auto f) { master::for_each_counter(s, f); }, &dup);
-  EXPECT_EQ(dup, 0);
+  const Values got = collect_once([&](auto f) { master::for_each_counter(s, f); });
   const Values want = {{"syncs", s.syncs},
                        {"sync_tx_failures", s.sync_tx_failures},
                        {"nmt_tx_failures", s.nmt_tx_failures},
@@ -337,15 +330,32 @@ void expect_causes_add_up(const Counters& c) {
   });
 }
 
+// The refusals of one valid frame `f` (sent first) that a sender of its kind
+// can get wrong: the CRC, a short length, the same alive counter again, a
+// reserved flag under a fresh CRC. `handle` takes each frame in turn.
+template <typename Handle>
+void send_bad_copies(const CanFrame& f, Handle handle, uint8_t short_len, size_t crc_byte,
+                     size_t alive_byte, uint8_t reserved_flag) {
+  handle(f);
+  CanFrame bad = f;
+  bad.data[crc_byte] ^= 0x5A;
+  handle(bad);
+  bad = f;
+  bad.len = short_len;
+  handle(bad);
+  handle(f);  // the same alive counter again
+  bad = f;
+  bad.data[alive_byte] |= reserved_flag;
+  bad.data[crc_byte] = e2e_crc(bad.id, bad.data, crc_byte);
+  handle(bad);
+}
+
 // One frame refused for each cause: the wrong CRC, length, alive counter,
 // field and id, each counted under its cause and in the rejections.
 TEST(CounterTables, JointModuleRejectionsAddUp) {
   sim::BenchConfig bench;
-  std::string error;
-  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
-  const module::JointModuleConfig cfg = sim::joint_module_config(
-      bench, bench.situations.at("delighting"), 0, control::ControllerKind::kAdrc);
+  ASSERT_TRUE(test::LoadShippedBench(&bench));
+  const module::JointModuleConfig cfg = test::ShippedJoint1(bench);
   test::CapturePort port;
   module::JointModule m(cfg, &port);
   m.boot();
@@ -355,19 +365,11 @@ TEST(CounterTables, JointModuleRejectionsAddUp) {
   SensorMsg s;
   s.cycle = cycle_byte(1);
   ASSERT_EQ(encode_sensor(cfg.node, s, &f), EncodeResult::kOk);
-  m.hrt_handle_frame(f);  // the cycle's sample
+  // The first is the cycle's sample.
+  send_bad_copies(
+      f, [&](const CanFrame& g) { m.hrt_handle_frame(g); }, 7, wire::kSensorCrcByte,
+      wire::kSensorAliveByte, wire::kSensorFlagReserved);
   CanFrame bad = f;
-  bad.data[wire::kSensorCrcByte] ^= 0x5A;
-  m.hrt_handle_frame(bad);
-  bad = f;
-  bad.len = 7;
-  m.hrt_handle_frame(bad);
-  m.hrt_handle_frame(f);  // the same alive counter again
-  bad = f;
-  bad.data[wire::kSensorAliveByte] |= wire::kSensorFlagReserved;
-  bad.data[wire::kSensorCrcByte] = e2e_crc(bad.id, bad.data, wire::kSensorCrcByte);
-  m.hrt_handle_frame(bad);
-  bad = f;
   bad.id = 0x123;
   m.hrt_handle_frame(bad);
   const module::ModuleCounters& c = m.counters();
@@ -382,18 +384,10 @@ TEST(CounterTables, EndpointRejectionsAddUp) {
   cmd.cycle = cycle_byte(1);
   CanFrame f;
   ASSERT_EQ(encode_command(1, cmd, &f), EncodeResult::kOk);
-  e.hrt_on_frame(f);
-  CanFrame bad = f;
-  bad.data[wire::kCommandCrcByte] ^= 0x5A;
-  e.hrt_on_frame(bad);
-  bad = f;
-  bad.len = 4;
-  e.hrt_on_frame(bad);
-  e.hrt_on_frame(f);  // the same alive counter again
-  bad = f;
-  bad.data[wire::kCommandAliveByte] |= wire::kCommandFlagReserved;
-  bad.data[wire::kCommandCrcByte] = e2e_crc(bad.id, bad.data, wire::kCommandCrcByte);
-  e.hrt_on_frame(bad);
+  send_bad_copies(
+      f, [&](const CanFrame& g) { e.hrt_on_frame(g); }, 4, wire::kCommandCrcByte,
+      wire::kCommandAliveByte, wire::kCommandFlagReserved);
+  CanFrame bad;
   ASSERT_EQ(encode_command(2, cmd, &bad), EncodeResult::kOk);
   bad.id = command_id(3);  // a node the bench has not
   e.hrt_on_frame(bad);
