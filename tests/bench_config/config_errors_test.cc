@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -49,6 +50,12 @@ std::string load_with(const std::string& file, const std::string& from, const st
   return ok ? "" : error;
 }
 
+// Each part stands in the message, and the message is shown when one does not.
+void ExpectMentions(const std::string& message, std::initializer_list<const char*> parts) {
+  for (const char* part : parts)
+    EXPECT_NE(message.find(part), std::string::npos) << part << " not in: " << message;
+}
+
 TEST(ConfigErrors, TheShippedFilesLoad) {
   sim::BenchConfig b;
   std::string error;
@@ -59,35 +66,29 @@ TEST(ConfigErrors, TheShippedFilesLoad) {
 
 TEST(ConfigErrors, MissingKeyNamesFileAndKey) {
   const std::string e = load_with("bench_2joint.yaml", "    link_com_m: 0.14\n", "");
-  EXPECT_NE(e.find("bench_2joint.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("link_com_m"), std::string::npos) << e;
-  EXPECT_NE(e.find("joints[0]"), std::string::npos) << e;
+  ExpectMentions(e, {"bench_2joint.yaml", "link_com_m", "joints[0]"});
 }
 
 TEST(ConfigErrors, UnknownKeyNamesFileAndKey) {
   const std::string e = load_with("conditions.yaml", "  rho_f_nm: 3.0e-3\n",
                                   "  rho_f_nm: 3.0e-3\n  rho_typo_nm: 1\n");
-  EXPECT_NE(e.find("conditions.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("rho_typo_nm"), std::string::npos) << e;
+  ExpectMentions(e, {"conditions.yaml", "rho_typo_nm"});
 }
 
 TEST(ConfigErrors, OutOfRangeNamesKeyRangeAndUnit) {
   const std::string e = load_with("bench_2joint.yaml", "link_mass_kg: 2.0", "link_mass_kg: -2.0");
-  EXPECT_NE(e.find("joints[0].link_mass_kg"), std::string::npos) << e;
-  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
-  EXPECT_NE(e.find("kg"), std::string::npos) << e;
+  ExpectMentions(e, {"joints[0].link_mass_kg", "out of range", "kg"});
 }
 
 TEST(ConfigErrors, MissingControllerParameterNamesItsUnit) {
   const std::string e = load_with("conditions.yaml", "  eso_omega0_rad_s: 400.0", "");
-  EXPECT_NE(e.find("eso_omega0_rad_s"), std::string::npos) << e;
-  EXPECT_NE(e.find("rad/s"), std::string::npos) << e;
+  ExpectMentions(e, {"eso_omega0_rad_s", "rad/s"});
 }
 
 TEST(ConfigErrors, DisturbanceAboveTable2BoundIsRejected) {
   const std::string e = load_with("situations.yaml", "{start_s: 20, end_s: 28, amplitude_nm: 0.3",
                                   "{start_s: 20, end_s: 28, amplitude_nm: 0.9");
-  EXPECT_NE(e.find("situations.delighting.handshakes[0].amplitude_nm"), std::string::npos) << e;
+  ExpectMentions(e, {"situations.delighting.handshakes[0].amplitude_nm"});
 }
 
 // "[a*]pi[/b]": each part is a whole finite number. An empty factor once read
@@ -101,14 +102,14 @@ TEST(ConfigErrors, PiExpressionsAreReadWholeOrRejected) {
                                     std::string("amplitude_rad: '") + bad + "'");
     EXPECT_NE(e.find("cannot read '" + std::string(bad) + "' as a number"), std::string::npos)
         << bad << ": " << e;
-    EXPECT_NE(e.find("situations.yaml"), std::string::npos) << e;
+    ExpectMentions(e, {"situations.yaml"});
   }
 }
 
 TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
   const std::string e =
       load_with("conditions.yaml", "eso_omega0_rad_s: 400.0", "eso_omega0_rad_s: 1200.0");
-  EXPECT_NE(e.find("eso_omega0_rad_s * period_s"), std::string::npos) << e;
+  ExpectMentions(e, {"eso_omega0_rad_s * period_s"});
 }
 
 // Design for the family: a gain set that the loop analysis shows unstable for
@@ -116,22 +117,19 @@ TEST(ConfigErrors, CrossCheckObserverBandwidthAgainstSampleRate) {
 TEST(ConfigErrors, GainsUnstableOnSomeArmOfTheFamilyAreRejected) {
   const std::string e =
       load_with("conditions.yaml", "torque_fb_direct_share: 0.7", "torque_fb_direct_share: 1.0");
-  EXPECT_NE(e.find("conditions.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("on an arm this module can be part of"), std::string::npos) << e;
-  EXPECT_NE(e.find("x Im gamma^2"), std::string::npos) << e;
+  ExpectMentions(e, {"conditions.yaml", "on an arm this module can be part of", "x Im gamma^2"});
 }
 
 TEST(ConfigErrors, SyntaxErrorGivesLine) {
   const std::string e = load_with("situations.yaml", "situations:", "situations: [");
-  EXPECT_NE(e.find("situations.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("line"), std::string::npos) << e;
+  ExpectMentions(e, {"situations.yaml", "line"});
 }
 
 TEST(ConfigErrors, MissingFileIsNamed) {
   sim::BenchConfig b;
   std::string error;
   EXPECT_FALSE(config::load_bench("/nonexistent/bench.yaml", &b, &error));
-  EXPECT_NE(error.find("/nonexistent/bench.yaml"), std::string::npos) << error;
+  ExpectMentions(error, {"/nonexistent/bench.yaml"});
 }
 
 // joints[].axis: parallel | perpendicular (default parallel); joint 1 has no
@@ -150,17 +148,15 @@ TEST(ConfigErrors, BadAxisNamesKeyAndChoices) {
 TEST(ConfigErrors, EnumSettingNamesItsChoices) {
   const std::string e =
       load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: dampng");
-  EXPECT_NE(e.find("safety.fallback_mode"), std::string::npos) << e;
-  EXPECT_NE(e.find("'dampng' is not one of zero_torque, damping"), std::string::npos) << e;
-  EXPECT_NE(e.find("line 21"), std::string::npos) << e;
+  ExpectMentions(
+      e, {"safety.fallback_mode", "'dampng' is not one of zero_torque, damping", "line 21"});
   EXPECT_EQ(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 1"), "");
   EXPECT_NE(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 2")
                 .find("'2' is not one of"),
             std::string::npos);
   const std::string v = load_with("conditions.yaml", "velocity_source: filtered_difference",
                                   "velocity_source: [eso_x2]");
-  EXPECT_NE(v.find("velocity_source"), std::string::npos) << v;
-  EXPECT_NE(v.find("expected one of filtered_difference, eso_x2"), std::string::npos) << v;
+  ExpectMentions(v, {"velocity_source", "expected one of filtered_difference, eso_x2"});
 }
 
 TEST(ConfigErrors, FirstJointCannotBePerpendicular) {

@@ -65,6 +65,13 @@ struct Arm {
   BusMaster master;
 };
 
+// The defaults but the policy on a fault EMCY.
+MasterOptions OnFault(Policy p) {
+  MasterOptions o;
+  o.on_fault = p;
+  return o;
+}
+
 TEST(BusMaster, StartsEveryNodeInOrderOnceItAnsweredASync) {
   Arm a;
   a.master.hrt_on_frame(heartbeat(2, NmtState::kBootUp), 0);
@@ -142,9 +149,7 @@ TEST(BusMaster, InLockStepOnlyTheNodeThatOwesTheCommandIsLost) {
 }
 
 TEST(BusMaster, AFaultEmcyStopsEveryNodeUnderStopAll) {
-  MasterOptions o;
-  o.on_fault = Policy::kStopAll;
-  Arm a(o);
+  Arm a(OnFault(Policy::kStopAll));
   a.start(0);
   a.port.clear();
   a.master.hrt_on_frame(emcy(1, FaultCode::kNone), kMs);  // an error reset is no fault
@@ -159,9 +164,7 @@ TEST(BusMaster, AFaultEmcyStopsEveryNodeUnderStopAll) {
 }
 
 TEST(BusMaster, IgnoreLogsTheFaultAndKeepsRunning) {
-  MasterOptions o;
-  o.on_fault = Policy::kIgnore;
-  Arm a(o);
+  Arm a(OnFault(Policy::kIgnore));
   a.start(0);
   a.port.clear();
   a.master.hrt_on_frame(emcy(1, FaultCode::kSensorTimeout), kMs);

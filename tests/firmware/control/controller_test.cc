@@ -304,12 +304,18 @@ TEST(ControllerSlot, NamesRoundTrip) {
   EXPECT_EQ(unchanged, ControllerKind::kBaselineSat);
 }
 
+// The slot's controller, reset at rest: at zero, no motion, no load.
+JointController& AtRest(ControllerSlot* slot) {
+  JointController& c = slot->get();
+  c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
+  return c;
+}
+
 TEST(Controllers, SaturateAndReportDirection) {
   const JointControlParams p;
   for (ControllerKind kind : kKinds) {
     ControllerSlot slot(p, kind);
-    JointController& c = slot.get();
-    c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
+    JointController& c = AtRest(&slot);
     // 100 Nm on the link reflects 1 Nm to the motor: beyond tau_max = 0.5.
     ControlOutput o = c.hrt_step({0.0, 100.0}, {0.0, 0.0, 0.0});
     ExpectFiniteOutput(o, p.tau_max_nm);
@@ -350,8 +356,7 @@ TEST(Controllers, NanMeasurementNeverReachesTheWire) {
   for (ControllerKind kind : kKinds) {
     for (int i = 0; i < 6; ++i) {
       ControllerSlot slot(p, kind);
-      JointController& c = slot.get();
-      c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
+      JointController& c = AtRest(&slot);
       c.hrt_step({1e-5, 0.1}, {0.0, 0.0, 0.0});
       const ControlOutput o =
           (i < 3) ? c.hrt_step(bad_m[i], {0.0, 0.0, 0.0}) : c.hrt_step({2e-5, 0.1}, bad_r[i - 3]);
@@ -376,8 +381,7 @@ TEST(Controllers, RecoverAfterOneNanEncoderSample) {
   const JointControlParams p;
   for (ControllerKind kind : kKinds) {
     ControllerSlot slot(p, kind);
-    JointController& c = slot.get();
-    c.reset({0.0, 0.0}, {0.0, 0.0, 0.0});
+    JointController& c = AtRest(&slot);
     c.hrt_step({1e-5, 0.1}, {0.0, 0.0, 0.0});
     EXPECT_FALSE(c.hrt_step({kNan, 0.1}, {0.0, 0.0, 0.0}).finite);
     ControlOutput o;
