@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <utility>
 
 namespace mrm::candump {
 namespace {
@@ -113,23 +114,36 @@ TEST(Candump, SkippedLines) {
   }
 }
 
+// Each line is refused with a message that names the problem (the part given).
+template <size_t N>
+void ExpectEachRefusedFor(const std::pair<const char*, const char*> (&lines)[N]) {
+  for (const auto& [line, problem] : lines) {
+    EXPECT_NE(parse_bad(line).message.find(problem), std::string::npos) << line;
+  }
+}
+
 TEST(Candump, MalformedLinesNameTheProblem) {
-  EXPECT_NE(parse_bad("vcan0 123#11").message.find("'('"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001").message.find("')'"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.0001) vcan0 123#11").message.find("decimals"), std::string::npos);
-  EXPECT_NE(parse_bad("(1x.000001) vcan0 123#11").message.find("timestamp"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001)vcan0 123#11").message.find("space"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0 123#11 X").message.find("'X'"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0 123#11 R junk").message.find("unexpected"),
-            std::string::npos);
+  const std::pair<const char*, const char*> kLines[] = {
+      {"vcan0 123#11", "'('"},
+      {"(1.000001", "')'"},
+      {"(1.0001) vcan0 123#11", "decimals"},
+      {"(1x.000001) vcan0 123#11", "timestamp"},
+      {"(1.000001)vcan0 123#11", "space"},
+      {"(1.000001) vcan0 123#11 X", "'X'"},
+      {"(1.000001) vcan0 123#11 R junk", "unexpected"},
+  };
+  ExpectEachRefusedFor(kLines);
 }
 
 TEST(Candump, TruncatedLines) {
-  EXPECT_NE(parse_bad("(1.000001)").message.find("truncated"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0").message.find("truncated"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0 123#1").message.find("truncated byte"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0 123").message.find("'#'"), std::string::npos);
-  EXPECT_NE(parse_bad("(1.000001) vcan0 123##").message.find("nibble"), std::string::npos);
+  const std::pair<const char*, const char*> kLines[] = {
+      {"(1.000001)", "truncated"},
+      {"(1.000001) vcan0", "truncated"},
+      {"(1.000001) vcan0 123#1", "truncated byte"},
+      {"(1.000001) vcan0 123", "'#'"},
+      {"(1.000001) vcan0 123##", "nibble"},
+  };
+  ExpectEachRefusedFor(kLines);
 }
 
 // Found by tests/fuzz (fuzz_candump): seconds whose nanoseconds overflow

@@ -4,48 +4,13 @@
 #include <memory>
 #include <thread>
 
-#include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "master/master_loops.h"
+#include "master/node_player.h"
 #include "runtime/spsc_can_link.h"
 
 namespace mrm::latency {
-
-namespace {
-
-// The joints' side of the bus, answering like JointModule does.
-void play_joints(CanPort* port, int nodes, const std::atomic<bool>* stop) {
-  CanFrame f;
-  for (int n = 1; n <= nodes; ++n) {
-    encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kPreOperational}, &f);
-    port->hrt_send(f);
-  }
-  uint8_t alive = 0;
-  while (!stop->load(std::memory_order_relaxed)) {
-    RxFrame rx;
-    if (port->hrt_receive(&rx, 1'000'000) != CanRxResult::kFrame) continue;
-    const FrameKind k = classify(rx.frame.id);
-    SyncMsg sync;
-    NmtMsg nmt;
-    if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync) == DecodeResult::kOk) {
-      alive = static_cast<uint8_t>((alive + 1) & 0xF);
-      for (int n = 1; n <= nodes; ++n) {
-        CommandMsg c;
-        c.cycle = cycle_byte(sync.counter);
-        c.alive = alive;
-        encode_command(static_cast<uint8_t>(n), c, &f);
-        port->hrt_send(f);
-      }
-    } else if (k.type == MessageType::kNmt && decode_nmt(rx.frame, &nmt) == DecodeResult::kOk &&
-               nmt.command == NmtCommand::kStart) {
-      encode_heartbeat(nmt.node, HeartbeatMsg{NmtState::kOperational}, &f);
-      port->hrt_send(f);
-    }
-  }
-}
-
-}  // namespace
 
 MasterRound run_master_round(int seconds, int period_us, int priority, int cpu, int player_cpu,
                              int nodes) {
@@ -66,7 +31,9 @@ MasterRound run_master_round(int seconds, int period_us, int priority, int cpu, 
   std::thread player([&] {
     if (player_cpu >= 0) pin_to_cpu(player_cpu);
     set_fifo_priority(priority > 1 ? priority - 1 : 1);
-    play_joints(link->b(), nodes, &stop_player);
+    master::NodePlayerOptions po;
+    po.nodes = nodes;
+    master::play_nodes(link->b(), po, &stop_player);
   });
   std::thread rt([&] {
     RtOptions o;

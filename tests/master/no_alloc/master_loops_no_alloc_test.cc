@@ -15,9 +15,9 @@
 #include <memory>
 #include <thread>
 
-#include "firmware/protocol/codec.h"
 #include "hal/monotonic_clock.h"
 #include "master/master_loops.h"
+#include "master/node_player.h"
 #include "runtime/spsc_can_link.h"
 #include "tests/support/alloc_interposer.h"
 #include "tests/support/thread_io.h"
@@ -28,45 +28,6 @@ namespace {
 constexpr int kNodes = 2;
 constexpr uint64_t kCycles = 3000;
 constexpr uint32_t kNever = ~0u;
-
-// The nodes' side: a boot-up heartbeat, each node's COMMAND for every SYNC,
-// an operational heartbeat on NMT start. From SYNC silent_from on, node 2
-// sends nothing.
-void PlayNodes(CanPort* port, uint32_t silent_from, const std::atomic<bool>* stop) {
-  CanFrame f;
-  for (int n = 1; n <= kNodes; ++n) {
-    encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kPreOperational}, &f);
-    port->hrt_send(f);
-  }
-  uint8_t alive = 0;
-  bool node2_silent = false;
-  while (!stop->load(std::memory_order_relaxed)) {
-    RxFrame rx;
-    if (port->hrt_receive(&rx, 1'000'000) != CanRxResult::kFrame) continue;
-    const FrameKind k = classify(rx.frame.id);
-    SyncMsg sync;
-    NmtMsg nmt;
-    if (k.type == MessageType::kSync && decode_sync(rx.frame, &sync) == DecodeResult::kOk) {
-      node2_silent = sync.counter >= silent_from;
-      alive = static_cast<uint8_t>((alive + 1) & 0xF);
-      for (int n = 1; n <= kNodes; ++n) {
-        if (n == 2 && node2_silent) continue;
-        CommandMsg c;
-        c.cycle = cycle_byte(sync.counter);
-        c.alive = alive;
-        encode_command(static_cast<uint8_t>(n), c, &f);
-        port->hrt_send(f);
-      }
-    } else if (k.type == MessageType::kNmt && decode_nmt(rx.frame, &nmt) == DecodeResult::kOk &&
-               nmt.command == NmtCommand::kStart) {
-      for (int n = 1; n <= kNodes; ++n) {
-        if ((nmt.node != 0 && nmt.node != n) || (n == 2 && node2_silent)) continue;
-        encode_heartbeat(static_cast<uint8_t>(n), HeartbeatMsg{NmtState::kOperational}, &f);
-        port->hrt_send(f);
-      }
-    }
-  }
-}
 
 struct Outcome {
   test::AllocCounts counts;
@@ -100,7 +61,11 @@ Outcome RunMaster(bool realtime, uint32_t silent_from) {
   auto master = std::make_unique<BusMaster>(mo, link->a(), events.get());
   std::atomic<bool> stop_nodes{false};
   const std::atomic<bool> stop_loop{false};
-  std::thread nodes(PlayNodes, link->b(), silent_from, &stop_nodes);
+  NodePlayerOptions po;
+  po.nodes = kNodes;
+  po.silent_node = 2;
+  po.silent_from = silent_from;
+  std::thread nodes(play_nodes, link->b(), po, &stop_nodes);
   Outcome out;
   std::thread loop([&] {
     const long long w0 = test::ThreadSyscw();
