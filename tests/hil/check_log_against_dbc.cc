@@ -20,6 +20,7 @@
 #include "candump/candump.h"
 #include "dbc/dbc.h"
 #include "firmware/protocol/codec.h"
+#include "tests/support/decode_result.h"
 
 namespace {
 
@@ -52,26 +53,16 @@ mrm::DecodeResult codec_check(const mrm::CanFrame& f, mrm::BusFormat fmt) {
       mrm::SyncMsg m;
       return mrm::decode_sync(f, &m, fmt);
     }
-    case mrm::MessageType::kSensor: {
-      mrm::SensorMsg m;
-      return mrm::decode_sensor(f, k.node, &m, fmt);
-    }
-    case mrm::MessageType::kCommand: {
-      mrm::CommandMsg m;
-      return mrm::decode_command(f, k.node, &m, fmt);
-    }
-    case mrm::MessageType::kStatus: {
-      mrm::StatusMsg m;
-      return mrm::decode_status(f, k.node, &m, fmt);
-    }
-    case mrm::MessageType::kEmcy: {
-      mrm::EmcyMsg m;
-      return mrm::decode_emcy(f, k.node, &m, fmt);
-    }
-    case mrm::MessageType::kHeartbeat: {
-      mrm::HeartbeatMsg m;
-      return mrm::decode_heartbeat(f, k.node, &m, fmt);
-    }
+    case mrm::MessageType::kSensor:
+      return mrm::test::decode_result<mrm::SensorMsg, mrm::decode_sensor>(f, k.node, fmt);
+    case mrm::MessageType::kCommand:
+      return mrm::test::decode_result<mrm::CommandMsg, mrm::decode_command>(f, k.node, fmt);
+    case mrm::MessageType::kStatus:
+      return mrm::test::decode_result<mrm::StatusMsg, mrm::decode_status>(f, k.node, fmt);
+    case mrm::MessageType::kEmcy:
+      return mrm::test::decode_result<mrm::EmcyMsg, mrm::decode_emcy>(f, k.node, fmt);
+    case mrm::MessageType::kHeartbeat:
+      return mrm::test::decode_result<mrm::HeartbeatMsg, mrm::decode_heartbeat>(f, k.node, fmt);
     default:
       return mrm::DecodeResult::kWrongId;
   }

@@ -14,6 +14,7 @@
 #include "firmware/protocol/e2e.h"
 #include "firmware/protocol/quantize.h"
 #include "firmware/protocol/wire_format.h"
+#include "tests/support/decode_result.h"
 
 namespace mrm {
 namespace {
@@ -574,34 +575,19 @@ std::vector<DecoderCase> decoder_cases() {
        }},
       {"sensor", kSensorBase, true, kSensorDlc,
        enc([](CanFrame* f) { return encode_sensor(1, SensorMsg{}, f); }),
-       [](const CanFrame& f, uint8_t n) {
-         SensorMsg m;
-         return decode_sensor(f, n, &m);
-       }},
+       test::decode_result_classic<SensorMsg, decode_sensor>},
       {"command", kCommandBase, true, kCommandDlc,
        enc([](CanFrame* f) { return encode_command(1, CommandMsg{}, f); }),
-       [](const CanFrame& f, uint8_t n) {
-         CommandMsg m;
-         return decode_command(f, n, &m);
-       }},
+       test::decode_result_classic<CommandMsg, decode_command>},
       {"status", kStatusBase, true, kStatusDlc,
        enc([](CanFrame* f) { return encode_status(1, StatusMsg{}, f); }),
-       [](const CanFrame& f, uint8_t n) {
-         StatusMsg m;
-         return decode_status(f, n, &m);
-       }},
+       test::decode_result_classic<StatusMsg, decode_status>},
       {"emcy", kEmcyBase, true, kEmcyDlc,
        enc([](CanFrame* f) { return encode_emcy(1, EmcyMsg{}, f); }),
-       [](const CanFrame& f, uint8_t n) {
-         EmcyMsg m;
-         return decode_emcy(f, n, &m);
-       }},
+       test::decode_result_classic<EmcyMsg, decode_emcy>},
       {"heartbeat", kHeartbeatBase, true, kHeartbeatDlc,
        enc([](CanFrame* f) { return encode_heartbeat(1, HeartbeatMsg{}, f); }),
-       [](const CanFrame& f, uint8_t n) {
-         HeartbeatMsg m;
-         return decode_heartbeat(f, n, &m);
-       }},
+       test::decode_result_classic<HeartbeatMsg, decode_heartbeat>},
   };
 }
 

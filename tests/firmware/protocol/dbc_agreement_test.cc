@@ -265,107 +265,115 @@ struct Lcg {
   double uniform(double lo, double hi) { return lo + (hi - lo) * (next() / 2147483648.0); }
 };
 
+// `in` encoded for the node into *f and decoded back into *out, both in full.
+template <typename Msg, typename Encode, typename Decode>
+void round_trip(uint8_t node, const Msg& in, Encode encode, Decode decode, CanFrame* f, Msg* out) {
+  ASSERT_TRUE(written(encode(node, in, f, kClassic)));
+  ASSERT_EQ(decode(*f, node, out, kClassic), DecodeResult::kOk);
+}
+
+// Case i = 0 .. cases-1 of every node's message of this kind; a fatal failure
+// ends the run as in a plain loop.
+template <typename Case>
+void for_each_node_and_case(const char* kind, int cases, Case one) {
+  for (int n = 1; n <= kDbcNodes; ++n) {
+    const Message& m = msg(jname(kind, n));
+    for (int i = 0; i < cases; ++i) {
+      one(static_cast<uint8_t>(n), m, i);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+}
+
 TEST(DbcAgreement, SensorFrames) {
   const double pmax = kPositionMaxCounts * kPositionLsbRad;
   const double tmax = kJointTorqueMaxCounts * kJointTorqueLsbNm;
   Lcg rng;
-  for (int n = 1; n <= kDbcNodes; ++n) {
-    const Message& m = msg(jname("SENSOR", n));
-    for (int i = 0; i < 64; ++i) {
-      SensorMsg in;
-      const double edge_p[] = {0.0, pmax, -pmax, 70.0, -70.0};
-      const double edge_t[] = {0.0, tmax, -tmax, 40.0, -40.0};
-      in.position_rad = i < 5 ? edge_p[i] : rng.uniform(-66, 66);
-      in.joint_torque_nm = i < 5 ? edge_t[i] : rng.uniform(-33, 33);
-      in.cycle = static_cast<uint8_t>(i < 2 ? i * 255 : rng.next());
-      in.alive = static_cast<uint8_t>(i % 16);
-      in.encoder_fault = i & 1;
-      in.torque_sensor_fault = i & 2;
-      in.amp_watchdog = i & 4;
-      CanFrame f;
-      ASSERT_TRUE(written(encode_sensor(static_cast<uint8_t>(n), in, &f)));
-      SensorMsg out;
-      ASSERT_EQ(decode_sensor(f, static_cast<uint8_t>(n), &out), DecodeResult::kOk);
-      agree(m, f,
-            {{"Position", {out.position_rad, kPositionLsbRad / 2}},
-             {"JointTorque", {out.joint_torque_nm, kJointTorqueLsbNm / 2}},
-             {"Cycle", exact(out.cycle)},
-             {"AliveCounter", exact(out.alive)},
-             {"EncoderFault", exact(out.encoder_fault)},
-             {"TorqueSensorFault", exact(out.torque_sensor_fault)},
-             {"AmpWatchdog", exact(out.amp_watchdog)},
-             {"Crc", exact(f.data[kSensorCrcByte])}});
-      // The DBC's physical value is exactly counts * LSB, as the codec's.
-      EXPECT_EQ(dbc::find(dbc::decode(m, f.data, f.len), "Position")->physical, out.position_rad);
-    }
-  }
+  for_each_node_and_case("SENSOR", 64, [&](uint8_t node, const Message& m, int i) {
+    SensorMsg in;
+    const double edge_p[] = {0.0, pmax, -pmax, 70.0, -70.0};
+    const double edge_t[] = {0.0, tmax, -tmax, 40.0, -40.0};
+    in.position_rad = i < 5 ? edge_p[i] : rng.uniform(-66, 66);
+    in.joint_torque_nm = i < 5 ? edge_t[i] : rng.uniform(-33, 33);
+    in.cycle = static_cast<uint8_t>(i < 2 ? i * 255 : rng.next());
+    in.alive = static_cast<uint8_t>(i % 16);
+    in.encoder_fault = i & 1;
+    in.torque_sensor_fault = i & 2;
+    in.amp_watchdog = i & 4;
+    CanFrame f;
+    SensorMsg out;
+    ASSERT_NO_FATAL_FAILURE(round_trip(node, in, encode_sensor, decode_sensor, &f, &out));
+    agree(m, f,
+          {{"Position", {out.position_rad, kPositionLsbRad / 2}},
+           {"JointTorque", {out.joint_torque_nm, kJointTorqueLsbNm / 2}},
+           {"Cycle", exact(out.cycle)},
+           {"AliveCounter", exact(out.alive)},
+           {"EncoderFault", exact(out.encoder_fault)},
+           {"TorqueSensorFault", exact(out.torque_sensor_fault)},
+           {"AmpWatchdog", exact(out.amp_watchdog)},
+           {"Crc", exact(f.data[kSensorCrcByte])}});
+    // The DBC's physical value is exactly counts * LSB, as the codec's.
+    EXPECT_EQ(dbc::find(dbc::decode(m, f.data, f.len), "Position")->physical, out.position_rad);
+  });
 }
 
 TEST(DbcAgreement, CommandFrames) {
   const double tmax = kMotorTorqueMaxCounts * kMotorTorqueLsbNm;
   Lcg rng;
-  for (int n = 1; n <= kDbcNodes; ++n) {
-    const Message& m = msg(jname("COMMAND", n));
-    for (int i = 0; i < 64; ++i) {
-      CommandMsg in;
-      const double edge[] = {0.0, tmax, -tmax, 1.0, -1.0};
-      in.motor_torque_nm = i < 5 ? edge[i] : rng.uniform(-0.7, 0.7);
-      in.cycle = static_cast<uint8_t>(rng.next());
-      in.alive = static_cast<uint8_t>(15 - i % 16);
-      in.torque_enable = i & 1;
-      CanFrame f;
-      ASSERT_TRUE(written(encode_command(static_cast<uint8_t>(n), in, &f)));
-      CommandMsg out;
-      ASSERT_EQ(decode_command(f, static_cast<uint8_t>(n), &out), DecodeResult::kOk);
-      agree(m, f,
-            {{"MotorTorque", {out.motor_torque_nm, kMotorTorqueLsbNm / 2}},
-             {"Cycle", exact(out.cycle)},
-             {"AliveCounter", exact(out.alive)},
-             {"TorqueEnable", exact(out.torque_enable)},
-             {"Crc", exact(f.data[kCommandCrcByte])}});
-    }
-  }
+  for_each_node_and_case("COMMAND", 64, [&](uint8_t node, const Message& m, int i) {
+    CommandMsg in;
+    const double edge[] = {0.0, tmax, -tmax, 1.0, -1.0};
+    in.motor_torque_nm = i < 5 ? edge[i] : rng.uniform(-0.7, 0.7);
+    in.cycle = static_cast<uint8_t>(rng.next());
+    in.alive = static_cast<uint8_t>(15 - i % 16);
+    in.torque_enable = i & 1;
+    CanFrame f;
+    CommandMsg out;
+    ASSERT_NO_FATAL_FAILURE(round_trip(node, in, encode_command, decode_command, &f, &out));
+    agree(m, f,
+          {{"MotorTorque", {out.motor_torque_nm, kMotorTorqueLsbNm / 2}},
+           {"Cycle", exact(out.cycle)},
+           {"AliveCounter", exact(out.alive)},
+           {"TorqueEnable", exact(out.torque_enable)},
+           {"Crc", exact(f.data[kCommandCrcByte])}});
+  });
 }
 
 TEST(DbcAgreement, StatusFramesBothPages) {
   Lcg rng;
-  for (int n = 1; n <= kDbcNodes; ++n) {
-    const Message& m = msg(jname("STATUS", n));
-    for (int i = 0; i < 32; ++i) {
-      StatusMsg in;
-      in.alive = static_cast<uint8_t>(i % 16);
-      in.page = (i & 1) ? StatusPage::kTiming : StatusPage::kDrive;
-      in.drive.state = static_cast<DriveState>(rng.next() % (kDriveStateMax + 1));
-      in.drive.fault = static_cast<FaultCode>(rng.next() % (kFaultCodeMax + 1));
-      in.drive.active_limits = static_cast<uint8_t>(rng.next() & kStatusActiveLimitsMask);
-      in.drive.missed_cycles = i == 0 ? 1000 : rng.next() % 256;
-      in.drive.rejected_frames = rng.next() % 300;
-      in.timing.wake_latency_p99_us = i == 1 ? 100000 : rng.next() % 65536;
-      in.timing.wake_latency_max_us = rng.next() % 70000;
-      in.timing.compute_max_us = rng.next() % 65536;
-      CanFrame f;
-      ASSERT_TRUE(written(encode_status(static_cast<uint8_t>(n), in, &f)));
-      StatusMsg out;
-      ASSERT_EQ(decode_status(f, static_cast<uint8_t>(n), &out), DecodeResult::kOk);
-      Expected want = {{"Page", exact(static_cast<double>(out.page))},
-                       {"AliveCounter", exact(out.alive)},
-                       {"Crc", exact(f.data[kStatusCrcByte])}};
-      if (out.page == StatusPage::kDrive) {
-        want["DriveState"] = exact(static_cast<double>(out.drive.state));
-        want["FaultCode"] = exact(static_cast<double>(out.drive.fault));
-        want["TorqueLimitActive"] = exact((out.drive.active_limits & 1) != 0);
-        want["VelocityLimitActive"] = exact((out.drive.active_limits & 2) != 0);
-        want["PositionLimitActive"] = exact((out.drive.active_limits & 4) != 0);
-        want["MissedCycles"] = exact(out.drive.missed_cycles);
-        want["RejectedFrames"] = exact(out.drive.rejected_frames);
-      } else {
-        want["WakeLatencyP99"] = exact(out.timing.wake_latency_p99_us);
-        want["WakeLatencyMax"] = exact(out.timing.wake_latency_max_us);
-        want["ComputeMax"] = exact(out.timing.compute_max_us);
-      }
-      agree(m, f, want);
+  for_each_node_and_case("STATUS", 32, [&](uint8_t node, const Message& m, int i) {
+    StatusMsg in;
+    in.alive = static_cast<uint8_t>(i % 16);
+    in.page = (i & 1) ? StatusPage::kTiming : StatusPage::kDrive;
+    in.drive.state = static_cast<DriveState>(rng.next() % (kDriveStateMax + 1));
+    in.drive.fault = static_cast<FaultCode>(rng.next() % (kFaultCodeMax + 1));
+    in.drive.active_limits = static_cast<uint8_t>(rng.next() & kStatusActiveLimitsMask);
+    in.drive.missed_cycles = i == 0 ? 1000 : rng.next() % 256;
+    in.drive.rejected_frames = rng.next() % 300;
+    in.timing.wake_latency_p99_us = i == 1 ? 100000 : rng.next() % 65536;
+    in.timing.wake_latency_max_us = rng.next() % 70000;
+    in.timing.compute_max_us = rng.next() % 65536;
+    CanFrame f;
+    StatusMsg out;
+    ASSERT_NO_FATAL_FAILURE(round_trip(node, in, encode_status, decode_status, &f, &out));
+    Expected want = {{"Page", exact(static_cast<double>(out.page))},
+                     {"AliveCounter", exact(out.alive)},
+                     {"Crc", exact(f.data[kStatusCrcByte])}};
+    if (out.page == StatusPage::kDrive) {
+      want["DriveState"] = exact(static_cast<double>(out.drive.state));
+      want["FaultCode"] = exact(static_cast<double>(out.drive.fault));
+      want["TorqueLimitActive"] = exact((out.drive.active_limits & 1) != 0);
+      want["VelocityLimitActive"] = exact((out.drive.active_limits & 2) != 0);
+      want["PositionLimitActive"] = exact((out.drive.active_limits & 4) != 0);
+      want["MissedCycles"] = exact(out.drive.missed_cycles);
+      want["RejectedFrames"] = exact(out.drive.rejected_frames);
+    } else {
+      want["WakeLatencyP99"] = exact(out.timing.wake_latency_p99_us);
+      want["WakeLatencyMax"] = exact(out.timing.wake_latency_max_us);
+      want["ComputeMax"] = exact(out.timing.compute_max_us);
     }
-  }
+    agree(m, f, want);
+  });
 }
 
 TEST(DbcAgreement, EmcyHeartbeatNmtSyncFrames) {
@@ -380,9 +388,8 @@ TEST(DbcAgreement, EmcyHeartbeatNmtSyncFrames) {
       in.cycle = static_cast<uint8_t>(rng.next());
       in.detail = i == 0 ? kEmcyDetailMax : rng.next() % (kEmcyDetailMax + 1);
       CanFrame f;
-      ASSERT_TRUE(written(encode_emcy(node, in, &f)));
       EmcyMsg out;
-      ASSERT_EQ(decode_emcy(f, node, &out), DecodeResult::kOk);
+      ASSERT_NO_FATAL_FAILURE(round_trip(node, in, encode_emcy, decode_emcy, &f, &out));
       agree(msg(jname("EMCY", n)), f,
             {{"ErrorCode", exact(out.error_code)},
              {"ErrorRegister", exact(out.error_register)},

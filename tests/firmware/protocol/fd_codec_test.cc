@@ -13,6 +13,7 @@
 #include "dbc/dbc.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
+#include "tests/support/decode_result.h"
 
 namespace mrm {
 namespace {
@@ -67,32 +68,27 @@ std::vector<Kind> kinds() {
       {"sensor", kSensorDlc, kSensorFdDlc,
        [s](BusFormat f, CanFrame* o) { return encode_sensor(3, s, o, f); },
        [](const CanFrame& x, BusFormat f) {
-         SensorMsg m;
-         return decode_sensor(x, 3, &m, f);
+         return test::decode_result<SensorMsg, decode_sensor>(x, 3, f);
        }},
       {"command", kCommandDlc, kCommandFdDlc,
        [c](BusFormat f, CanFrame* o) { return encode_command(3, c, o, f); },
        [](const CanFrame& x, BusFormat f) {
-         CommandMsg m;
-         return decode_command(x, 3, &m, f);
+         return test::decode_result<CommandMsg, decode_command>(x, 3, f);
        }},
       {"status", kStatusDlc, kStatusFdDlc,
        [st](BusFormat f, CanFrame* o) { return encode_status(3, st, o, f); },
        [](const CanFrame& x, BusFormat f) {
-         StatusMsg m;
-         return decode_status(x, 3, &m, f);
+         return test::decode_result<StatusMsg, decode_status>(x, 3, f);
        }},
       {"emcy", kEmcyDlc, kEmcyFdDlc,
        [e](BusFormat f, CanFrame* o) { return encode_emcy(3, e, o, f); },
        [](const CanFrame& x, BusFormat f) {
-         EmcyMsg m;
-         return decode_emcy(x, 3, &m, f);
+         return test::decode_result<EmcyMsg, decode_emcy>(x, 3, f);
        }},
       {"heartbeat", kHeartbeatDlc, kHeartbeatFdDlc,
        [](BusFormat f, CanFrame* o) { return encode_heartbeat(3, {NmtState::kOperational}, o, f); },
        [](const CanFrame& x, BusFormat f) {
-         HeartbeatMsg m;
-         return decode_heartbeat(x, 3, &m, f);
+         return test::decode_result<HeartbeatMsg, decode_heartbeat>(x, 3, f);
        }},
   };
 }
