@@ -107,14 +107,20 @@ TEST(SensorSupervision, FaultOnTheNthHeldPeriodNotBefore) {
   EXPECT_EQ(s.streak(), 3u);
 }
 
-TEST(SensorSupervision, AFreshSampleEndsTheStreak) {
+// Two held periods of three, then `restart`: the count starts again, so two
+// more held periods are no fault yet.
+void ExpectTheStreakRestartedBy(void (SensorSupervision::*restart)()) {
   SensorSupervision s(3);
   s.on_held_period();
   s.on_held_period();
-  s.on_fresh_cycle();
+  (s.*restart)();
   EXPECT_EQ(s.streak(), 0u);
   EXPECT_EQ(s.on_held_period(), FaultCode::kNone);
   EXPECT_EQ(s.on_held_period(), FaultCode::kNone);
+}
+
+TEST(SensorSupervision, AFreshSampleEndsTheStreak) {
+  ExpectTheStreakRestartedBy(&SensorSupervision::on_fresh_cycle);
 }
 
 TEST(SensorSupervision, AnInvalidFrameInTheCycleMakesItSensorInvalid) {
@@ -148,12 +154,7 @@ TEST(SensorSupervision, ASkippedStreakThatLookedOnceIsTheSensors) {
 }
 
 TEST(SensorSupervision, PreOperationalRestartsTheCount) {
-  SensorSupervision s(3);
-  s.on_held_period();
-  s.on_held_period();
-  s.on_pre_operational();
-  EXPECT_EQ(s.streak(), 0u);
-  EXPECT_EQ(s.on_held_period(), FaultCode::kNone);
+  ExpectTheStreakRestartedBy(&SensorSupervision::on_pre_operational);
 }
 
 }  // namespace
