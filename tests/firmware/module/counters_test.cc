@@ -97,11 +97,9 @@ std::set<std::string> keys(const Values& m) {
   return s;
 }
 
-// Each struct is its table: one uint64_t per row, visited in the rows' order
-// with the row's own field.
+// The rows visited in their order, each with the row's own field.
 template <typename Counters, size_t N>
-void expect_rows_are_fields(const Counters& c, const CounterInfo (&rows)[N], uint64_t first) {
-  static_assert(sizeof(Counters) == N * sizeof(uint64_t), "a field that is no row");
+void expect_rows_visited(const Counters& c, const CounterInfo (&rows)[N], uint64_t first) {
   size_t i = 0;
   for_each_counter(c, [&](const CounterInfo& k, uint64_t v) {
     ASSERT_LT(i, N);
@@ -112,12 +110,21 @@ void expect_rows_are_fields(const Counters& c, const CounterInfo (&rows)[N], uin
   EXPECT_EQ(i, N);
 }
 
+// Each struct is its table: one uint64_t per row, visited in the rows' order
+// with the row's own field.
+template <typename Counters, size_t N>
+void expect_rows_are_fields(const Counters& c, const CounterInfo (&rows)[N], uint64_t first) {
+  static_assert(sizeof(Counters) == N * sizeof(uint64_t), "a field that is no row");
+  expect_rows_visited(c, rows, first);
+}
+
 TEST(CounterTables, EveryRowIsItsOwnField) {
   expect_rows_are_fields(module_counters(100), module::kModuleCounterRows, 100);
   expect_rows_are_fields(can_counters(200), kCanCounterRows, 200);
   expect_rows_are_fields(endpoint_counters(300), kEndpointRows, 300);
   expect_rows_are_fields(sim_bus_counters(400), kSimBusRows, 400);
-  expect_rows_are_fields(master_stats(500), master::kMasterCounterRows, 500);
+  // MasterStats holds the loop's timing besides its rows.
+  expect_rows_visited(master_stats(500), master::kMasterCounterRows, 500);
 }
 
 TEST(CounterTables, ValueAndRowByName) {
