@@ -32,6 +32,7 @@
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/modules_only.h"
 #include "tests/support/alloc_interposer.h"
+#include "tests/support/shipped_bench.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
 
@@ -95,9 +96,8 @@ struct Outcome {
 // is armed around hrt_run_modules_only() only.
 Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at = kNever) {
   BenchConfig bench;
+  EXPECT_TRUE(test::LoadShippedBench(&bench));
   std::string error;
-  EXPECT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/bench_2joint.yaml", &bench, &error))
-      << error;
   const Situation& sit = bench.situations.at("delighting");
   SimulatedModules plant(bench, sit, sit.seed);
   const int n = plant.joints();
@@ -137,14 +137,7 @@ Outcome RunModules(bool reserve, uint32_t repeat_at = kNever, uint32_t skip_at =
 // The zero counts below can fail: the interposer of this binary counts an
 // allocation on an armed thread.
 TEST(SimModulesNoAlloc, TheInterposerCountsAnAllocation) {
-  test::AllocCounts counts;
-  {
-    test::AllocScope armed;
-    test::g_alloc_sink = new int(1);
-    delete static_cast<int*>(test::g_alloc_sink);
-    armed.Disarm();
-    counts = armed.counts();
-  }
+  const test::AllocCounts counts = test::CountADeliberateNew();
   EXPECT_GE(counts.new_delete, 2);
 }
 
