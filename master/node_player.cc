@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "master/node_player.h"
 
 #include "firmware/protocol/codec.h"

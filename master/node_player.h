@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joints' side of the bus for a master's loop run without joints (the
 // no-allocation test, mrm-loop-latency): what a JointModule answers, and no
 // more. Runs on its own thread until *stop.

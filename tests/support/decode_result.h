@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a decoder makes of a frame, the decoded message dropped: for the tests
 // and checks that ask only whether a frame of a node's type is accepted.
 #ifndef MRM_TESTS_SUPPORT_DECODE_RESULT_H_

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shipped two-joint bench (config/bench_2joint.yaml) that many tests run
 // against, and the module config of its first joint as they use it. The
 // test's target defines MRM_SOURCE_DIR and links mrm_bench_config.
