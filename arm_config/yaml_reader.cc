@@ -74,12 +74,16 @@ const YAML::Node MapReader::get(const std::string& key) {
 
 double MapReader::num(const std::string& key, double lo, double hi, const char* unit) {
   const double v = number(file_, key_path(key), get(key));
-  if (v < lo || v > hi) {
-    std::ostringstream os;
-    os << v << " is out of range [" << lo << ", " << hi << "] " << unit << where(node_[key]);
-    fail(file_, key_path(key), os.str());
-  }
+  require_range(key, v, lo, hi, unit);
   return v;
+}
+
+void MapReader::require_range(const std::string& key, double v, double lo, double hi,
+                              const char* unit) const {
+  if (v >= lo && v <= hi) return;
+  std::ostringstream os;
+  os << v << " is out of range [" << lo << ", " << hi << "] " << unit << where(node_[key]);
+  fail(file_, key_path(key), os.str());
 }
 
 std::string MapReader::str(const std::string& key) {

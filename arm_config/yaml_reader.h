@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "firmware/control/param_table.h"
+#include "firmware/util/named_enum.h"
 
 namespace mrm::config {
 
@@ -43,6 +44,10 @@ class MapReader {
   const YAML::Node get(const std::string& key);
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
   double num(const std::string& key, double lo, double hi, const char* unit);
+  // An error naming `key` and its line unless lo <= v <= hi: for a bound one
+  // key sets for another (end_s after start_s), checked after both are read.
+  void require_range(const std::string& key, double v, double lo, double hi,
+                     const char* unit) const;
   std::string str(const std::string& key);
   // A key another reader owns (the bench's, read by the arm's loader): not
   // read here and not unknown.
@@ -116,6 +121,19 @@ template <typename T>
 void read_table(MapReader m, const control::ParamInfo<T>* (*table_of)(size_t*) noexcept, T* out) {
   read_entries(m, table_of, out);
   m.done();
+}
+
+// One of an MRM_NAMED_ENUM's names, as the enum (a setting read by hand:
+// optional ones such as joints[].axis).
+template <typename Enum>
+Enum read_enum(MapReader& m, const std::string& key) {
+  const std::string v = m.str(key);
+  Enum e{};
+  if (parse_enum(v.c_str(), &e)) return e;
+  const EnumNames c = enum_names(Enum{});
+  std::string list;
+  for (size_t i = 0; i < c.count; ++i) list += (i ? ", " : "") + std::string(c.names[i]);
+  fail(m.file(), m.key_path(key), "'" + v + "' is not one of " + list);
 }
 
 // A value read through a table that must be a whole number (a count, an index).

@@ -27,56 +27,34 @@ std::vector<T> read_list(MapReader& m, const char* key, ReadOne read_one) {
   return out;
 }
 
-// A value its table allows that a bound set by another key does not.
-void within(MapReader& m, const char* key, double v, double lo, double hi, const char* unit) {
-  if (v < lo || v > hi) {
-    std::ostringstream os;
-    os << v << " is out of range [" << lo << ", " << hi << "] " << unit;
-    fail(m.file(), m.key_path(key), os.str());
-  }
-}
-
 sim::Contacts read_contacts(MapReader& m) {
   sim::Contacts c;
   const double bound = m.num("disturbance_bound_nm", 0, 100, "Nm");
   c.handshakes = read_list<sim::HandshakeSpec>(m, "handshakes", [&](MapReader& h) {
     sim::HandshakeSpec x;
     read_entries(h, sim::handshake_param_table, &x);
-    within(h, "end_s", x.end_s, x.start_s, 1e5, "s");
-    within(h, "amplitude_nm", x.amplitude_nm, 0, bound, "Nm (Table 2 bound)");
-    within(h, "ramp_s", x.ramp_s, 1e-3, 0.5 * (x.end_s - x.start_s) + 1e-3, "s");
-    within(h, "freq_max_hz", x.freq_max_hz, x.freq_min_hz, 100, "Hz");
+    h.require_range("end_s", x.end_s, x.start_s, 1e5, "s");
+    h.require_range("amplitude_nm", x.amplitude_nm, 0, bound, "Nm (Table 2 bound)");
+    h.require_range("ramp_s", x.ramp_s, 1e-3, 0.5 * (x.end_s - x.start_s) + 1e-3, "s");
+    h.require_range("freq_max_hz", x.freq_max_hz, x.freq_min_hz, 100, "Hz");
     return x;
   });
   c.pulses = read_list<sim::PulseTrainSpec>(m, "pulses", [&](MapReader& h) {
     sim::PulseTrainSpec x;
     read_entries(h, sim::pulse_train_param_table, &x);
-    within(h, "end_s", x.end_s, x.start_s, 1e5, "s");
-    within(h, "width_s", x.width_s, 1e-4, x.interval_s, "s");
-    within(h, "amplitude_nm", x.amplitude_nm, 0, bound, "Nm (Table 2 bound)");
+    h.require_range("end_s", x.end_s, x.start_s, 1e5, "s");
+    h.require_range("width_s", x.width_s, 1e-4, x.interval_s, "s");
+    h.require_range("amplitude_nm", x.amplitude_nm, 0, bound, "Nm (Table 2 bound)");
     return x;
   });
   return c;
-}
-
-// An optional enum setting read by hand: one of its declared names.
-template <typename Enum>
-Enum choice(MapReader& m, const std::string& key) {
-  const EnumNames c = enum_names(Enum{});
-  const std::string v = m.str(key);
-  std::string list;
-  for (size_t i = 0; i < c.count; ++i) {
-    if (v == c.names[i]) return static_cast<Enum>(i);
-    list += (i ? ", " : "") + std::string(c.names[i]);
-  }
-  fail(m.file(), m.key_path(key), "'" + v + "' is not one of " + list);
 }
 
 void read_plant(MapReader plant, sim::PlantParams* p) {
   read_entries(plant, sim::plant_param_table, p);
   p->substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
   // Optional (default rk4): the integrator of sim_bus/plant.h.
-  p->integrator = plant.has("integrator") ? choice<sim::Integrator>(plant, "integrator")
+  p->integrator = plant.has("integrator") ? read_enum<sim::Integrator>(plant, "integrator")
                                           : sim::Integrator::kRk4;
   if (p->integrator == sim::PlantParams::Integrator::kRosenbrock2 &&
       p->sensor_model == sim::SensorModel::kSpring) {
@@ -108,7 +86,7 @@ class BenchExtension : public ArmFileExtension {
     b_->plant.n = static_cast<int>(i + 1);
     // Optional (default parallel): relative to the previous joint's axis.
     if (j.has("axis")) {
-      pj.axis = choice<sim::JointAxis>(j, "axis");
+      pj.axis = read_enum<sim::JointAxis>(j, "axis");
       if (i == 0 && pj.axis != sim::JointAxis::kParallel) {
         fail(j.file(), jp + ".axis",
              "joint 1 turns about the base's horizontal axis: only 'parallel' (there is no "
