@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(protocol_tests
   codec_test.cc
   e2e_test.cc
+  e2e_frames_test.cc
   quantize_test.cc
   dbc_agreement_test.cc
   fd_codec_test.cc
