@@ -21,6 +21,7 @@ add_test(NAME hal_unit COMMAND test_hal)
 add_executable(test_socketcan socketcan_test.cc)
 target_link_libraries(test_socketcan PRIVATE mrm_hal GTest::gtest_main)
 add_test(NAME hal_socketcan COMMAND test_socketcan)
+mrm_require_with_vcan("hal_socketcan_vcan")
 add_test(NAME hal_socketcan_vcan
   COMMAND ${PROJECT_SOURCE_DIR}/tools/with-vcan -- $<TARGET_FILE:test_socketcan>)
 set_tests_properties(hal_socketcan_vcan PROPERTIES LABELS hil TIMEOUT 120)

@@ -4,6 +4,7 @@
 # kernel has vcan, inside User-mode Linux here). What each proves and how long
 # it takes: README.md. Each script runs its in-process reference natively and
 # only the bus part under with-vcan.
+mrm_require_with_vcan("tests/hil")
 add_executable(check_log_against_dbc check_log_against_dbc.cc)
 target_link_libraries(check_log_against_dbc PRIVATE mrm_candump mrm_dbc mrm_protocol)
 

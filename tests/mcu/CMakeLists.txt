@@ -5,6 +5,7 @@
 # on malloc/new. Skipped (exit 77) with a message where Debian's
 # gcc-arm-none-eabi, libnewlib-arm-none-eabi, libstdc++-arm-none-eabi-newlib
 # or qemu-system-arm are missing (tools/setup-deps.sh installs them).
+mrm_require_programs("tests/mcu" arm-none-eabi-g++=gcc-arm-none-eabi qemu-system-arm=qemu-system-arm)
 set(_mcu_dir ${PROJECT_BINARY_DIR}/mcu)
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/mcu_test.sh)
 set(_runs)

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Shared test support. Defined before the other test folders (see
 # tests/CMakeLists.txt), which link it.
+include(${CMAKE_CURRENT_SOURCE_DIR}/require_deps.cmake)
 #
 # The allocation interposer (alloc_interposer.h): an OBJECT library, so its
 # malloc/operator new definitions always land in the executable (a static
@@ -31,3 +32,8 @@ function(mrm_rt_test target source)
   include(GoogleTest)
   gtest_discover_tests(${target} TEST_PREFIX "rt." DISCOVERY_TIMEOUT 30 ${ARGN})
 endfunction()
+
+# tools/run-tests.sh's check that no test skipped or went unrun.
+add_test(NAME support.check_no_skips
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_skips_test.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_no_skips.py)

@@ -2,6 +2,7 @@
 # Tests of tools/with-vcan: runs a command where vcan0 is up, natively or inside
 # User-mode Linux (see tools/with-vcan.md). Label "hil"; each case boots UML once
 # (about 2-3 s) on a kernel without CAN.
+mrm_require_with_vcan("tests/with_vcan")
 set(_with_vcan ${CMAKE_SOURCE_DIR}/tools/with-vcan)
 set(_with_vcan_test ${CMAKE_CURRENT_SOURCE_DIR}/test_with_vcan.sh)
 set(_with_vcan_cases

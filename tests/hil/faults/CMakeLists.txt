@@ -3,10 +3,8 @@
 # mrm-joint) on vcan0 through tools/with-vcan (inside user-mode Linux on a
 # kernel without CAN), label hil; each case asserts states, frames (candump)
 # and times. In process: tests/firmware/module.
-find_package(Python3 COMPONENTS Interpreter QUIET)
-if(NOT Python3_Interpreter_FOUND)
-  return()
-endif()
+mrm_require_python("tests/hil/faults")
+mrm_require_with_vcan("tests/hil/faults")
 
 # The processes on vcan0. Each case boots UML once where the kernel has no CAN.
 set(_faults_cases

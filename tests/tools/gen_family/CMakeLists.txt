@@ -1,9 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # tools/gen_family.py, the module family's generator (config/family).
-find_package(Python3 COMPONENTS Interpreter QUIET)
-if(NOT Python3_Interpreter_FOUND)
-  return()
-endif()
+mrm_require_python("tests/tools/gen_family")
 # The committed bench files are what family.yaml generates (and no stale ones).
 add_test(NAME family.generated
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/gen_family.py

@@ -15,6 +15,7 @@ add_test(NAME trace.resim_driver
 set_tests_properties(trace.resim_driver PROPERTIES TIMEOUT 60)
 add_test(NAME trace.busload
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/busload_test.sh ${_trace} ${_data})
+mrm_require_with_vcan("trace.record_readers, trace.joint_replay")
 add_test(NAME trace.record_readers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_test.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
                  ${_trace} ${_data})

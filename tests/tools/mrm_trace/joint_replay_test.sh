@@ -45,7 +45,7 @@ exit 0
 INNER
 "$with_vcan" --timeout 170 -- bash "$tmp/inner.sh"
 rc=$?
-[[ $rc -eq 77 || $rc -eq 2 ]] && { echo "SKIP: no vcan (with-vcan exit $rc)"; exit 77; }
+[[ $rc -eq 2 ]] && { echo "FAIL: with-vcan is missing a dependency (exit 2; tools/setup-deps.sh)"; exit 1; }
 [[ $rc -eq 0 ]] || { echo "FAIL: inner script exit $rc"; cat "$tmp"/joint*.out; exit 1; }
 cat "$tmp"/joint*.out
 # Frames lost on the way (candump's or the joint's socket overflowed) would

@@ -36,7 +36,7 @@ exit 0
 INNER
 "$with_vcan" --timeout 150 -- bash "$tmp/inner.sh"
 rc=$?
-[[ $rc -eq 77 || $rc -eq 2 ]] && { echo "SKIP: no vcan (with-vcan exit $rc)"; exit 77; }
+[[ $rc -eq 2 ]] && { echo "FAIL: with-vcan is missing a dependency (exit 2; tools/setup-deps.sh)"; exit 1; }
 [[ $rc -eq 0 ]] || { echo "FAIL: inner script exit $rc"; cat "$tmp"/*.err 2>/dev/null; exit 1; }
 frames() { awk '{print $3}' "$1"; }
 fail=0
