@@ -157,6 +157,8 @@ TEST(InprocBus, ReceiveWakesWhenAnotherThreadSends) {
   auto a = bus.attach();
   auto b = bus.attach();
   std::thread sender([&] {
+    // Not a synchronisation: the receiver is most likely blocked by then, so
+    // the wake-up is what is measured (sent earlier, the test still holds).
     std::this_thread::sleep_for(milliseconds(20));
     a->hrt_send(frame(0x42));
   });

@@ -29,7 +29,7 @@ TEST(MonotonicClock, IsClockMonotonic) {
 TEST(MonotonicClock, SleepUntilReachesTheDeadline) {
   MonotonicClock clock;
   const int64_t deadline = clock.hrt_now_ns() + 20 * kMs;
-  clock.hrt_sleep_until(deadline);
+  clock.hrt_sleep_until(deadline);  // the call under test
   EXPECT_GE(clock.hrt_now_ns(), deadline);
 }
 
@@ -40,7 +40,7 @@ TEST(MonotonicClock, SleepUntilIsAbsoluteNotRelative) {
   // a relative one (60 ms from the call) near t0 + 100 ms.
   while (clock.hrt_now_ns() < t0 + 40 * kMs) {
   }
-  clock.hrt_sleep_until(t0 + 60 * kMs);
+  clock.hrt_sleep_until(t0 + 60 * kMs);  // the call under test
   const int64_t end = clock.hrt_now_ns();
   EXPECT_GE(end, t0 + 60 * kMs);
   EXPECT_LT(end, t0 + 95 * kMs) << "slept relative to the call, not to the deadline";
@@ -49,7 +49,7 @@ TEST(MonotonicClock, SleepUntilIsAbsoluteNotRelative) {
 TEST(MonotonicClock, DeadlineInThePastReturnsAtOnce) {
   MonotonicClock clock;
   const int64_t t0 = clock.hrt_now_ns();
-  clock.hrt_sleep_until(t0 - 1000 * kMs);
+  clock.hrt_sleep_until(t0 - 1000 * kMs);  // the calls under test
   clock.hrt_sleep_until(0);
   clock.hrt_sleep_until(-5);
   EXPECT_LT(clock.hrt_now_ns() - t0, 20 * kMs);
@@ -69,7 +69,7 @@ TEST(MonotonicClock, SignalsDoNotCutTheSleepShort) {
 
   MonotonicClock clock;
   const int64_t deadline = clock.hrt_now_ns() + 40 * kMs;
-  clock.hrt_sleep_until(deadline);
+  clock.hrt_sleep_until(deadline);  // the call under test
   const int64_t end = clock.hrt_now_ns();
 
   itimerval off{};

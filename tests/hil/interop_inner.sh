@@ -6,15 +6,18 @@
 set -u -o pipefail
 BUILD=$1 CFG=$2 DUR=$3 OUT=$4
 cd "$OUT" || exit 2
+source "$(dirname "$0")/inner_common.sh"
 # -l writes candump-<date>.log in the working directory: the log format
 # canplayer reads, with absolute timestamps. In UML on a busy host candump can
 # be descheduled long enough to overflow the default socket buffer (~50 of
 # 15000 frames lost in a first try): -r gives it 4 MiB, -d logs any drop as a
 # DROPCOUNT line so a loss is never silent.
+before=$(can_receivers)
 candump -d -r 4194304 -l vcan0 >/dev/null 2>&1 &
 dump=$!
 trap 'kill -TERM $dump 2>/dev/null; wait $dump 2>/dev/null' EXIT
-sleep 0.3  # candump has bound its socket before the first frame
+# candump has bound its socket before the first frame.
+wait_for_receiver "$before" 30 || exit 1
 "$BUILD/mrm-lab" run --config "$CFG" --situation delighting --controller adrc \
   --duration "$DUR" --bus vcan0 --quiet --out "$OUT/run" >"$OUT/run.txt" 2>&1
 rc=$?
@@ -27,6 +30,6 @@ for i in $(seq 60); do
   size=$(stat -c %s "$log" 2>/dev/null || echo 0)
   [ "$size" = "$last" ] && break
   last=$size
-  sleep 1
+  sleep 1  # poll: the log's size, until it stops growing (candump has drained its socket)
 done
 exit $rc

@@ -29,6 +29,9 @@ module::JointModuleConfig Joint1(sim::BenchConfig* bench) {
                                   control::ControllerKind::kAdrc);
 }
 
+// The stimulus's own timing, not a synchronisation: the loop under test runs
+// on its real-time clock, and the script spaces its cycles and holds the
+// bus-off for that long in the same time.
 void Pause(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
 
 // The bench master and sensor board: a few cycles, NMT start, then bus-off

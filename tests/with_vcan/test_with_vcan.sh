@@ -77,7 +77,7 @@ pid=$!
 i=0
 while [ ! -s "$dump" ] && [ $i -lt 100 ]; do
   cansend vcan0 123#DEADBEEF || exit 10
-  sleep 0.1
+  sleep 0.1  # poll: resend until candump's dump holds the frame
   i=$((i + 1))
 done
 wait $pid || exit 11
@@ -90,16 +90,32 @@ INNER
   vcan_echo_netem)
     # netem acts on vcan traffic only with vcan's echo=1 (--vcan-echo): with
     # loss 100 % none of 5 frames arrive; with the default echo=0 all do.
+    # "received 0" means something only if candump was listening: it is
+    # started and in the kernel's receive list before the 5 frames, and a
+    # marker sent after the qdisc is gone must reach it before it stops.
     need_uml
     command -v tc >/dev/null && command -v candump >/dev/null ||
       fail "tc/candump not found: install iproute2 can-utils (tools/setup-deps.sh)"
     cat >"$T/inner.sh" <<'INNER'
+receivers() { cat /proc/net/can/rcvlist_* 2>/dev/null | grep -c ' raw$'; }
 tc qdisc add dev vcan0 root netem loss 100% || exit 20
-candump -n 5 -T 2000 vcan0 >"$1" 2>&1 &
+before=$(receivers)
+stdbuf -oL candump vcan0 >"$1" 2>&1 &
 pid=$!
-sleep 0.3
+i=0
+until [ "$(receivers)" -gt "$before" ]; do
+  i=$((i + 1)); [ $i -le 200 ] || exit 22
+  sleep 0.05  # poll: the kernel's receive list, until candump's socket is in it
+done
 for i in 1 2 3 4 5; do cansend vcan0 123#0$i || exit 21; done
-wait $pid
+tc qdisc del dev vcan0 root || exit 23
+cansend vcan0 7FE#E0 || exit 24
+i=0
+until grep -q ' 7FE ' "$1"; do
+  i=$((i + 1)); [ $i -le 200 ] || exit 25
+  sleep 0.05  # poll: candump's dump, until the marker is in it
+done
+kill -INT $pid; wait $pid
 echo "received $(grep -c ' 123 ' "$1")"
 INNER
     run -- --vcan-echo -- bash "$T/inner.sh" "$T/dump"
@@ -129,15 +145,20 @@ INNER
     ;;
   timeout)
     start=$SECONDS
-    run -- --timeout 6 -- sleep 120
+    run -- --timeout 6 -- sleep 120  # the command: outlives the timeout
     expect_rc 124
     expect_err_has "timed out"
     ((SECONDS - start < 30)) || fail "took $((SECONDS - start)) s"
     ;;
   concurrent_uml)
     need_uml
+    # Each VM says it is up (a file on the shared host fs) and waits for the
+    # other's: both have vcan0 at the same time, not one after the other.
     for n in 1 2; do
-      "$WV" --force-uml -- sh -c "sleep 1; ip link show vcan0 >/dev/null && echo run$n" >"$T/out$n" 2>"$T/err$n" &
+      o=$((3 - n))
+      "$WV" --force-uml -- sh -c "touch $T/up$n; i=0
+        while [ ! -e $T/up$o ] && [ \$i -lt 1200 ]; do i=\$((i + 1)); sleep 0.05; done  # poll: the other VM's file
+        [ -e $T/up$o ] && ip link show vcan0 >/dev/null && echo run$n" >"$T/out$n" 2>"$T/err$n" &
     done
     ok=1
     for n in 1 2; do wait -n || ok=0; done

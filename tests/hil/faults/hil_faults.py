@@ -18,6 +18,19 @@ PERIOD_S = 0.001
 FAILS = []
 
 
+def can_receivers():
+    """Raw CAN sockets bound in this kernel (/proc/net/can's receive lists):
+    a new one is a candump (or a joint) that will see every frame from now on."""
+    n = 0
+    for name in ("rcvlist_all", "rcvlist_fil", "rcvlist_inv", "rcvlist_sff", "rcvlist_eff"):
+        try:
+            with open(f"/proc/net/can/{name}") as f:
+                n += sum(1 for line in f if line.rstrip().endswith(" raw"))
+        except FileNotFoundError:
+            pass
+    return n
+
+
 def check(cond, what):
     print(("  ok   " if cond else "  FAIL ") + what, flush=True)
     if not cond:
@@ -48,10 +61,17 @@ class Bench:
         # tasks, and real-time ones busy the VM's one CPU every period; the
         # observer must not be the one that waits.
         fifo = ["chrt", "-f", "10"] if shutil.which("chrt") else []
+        bound_before = can_receivers()
         self.candump = subprocess.Popen(fifo + stdbuf + ["candump", "-d", "-r", "4194304", "-L",
                                                          "vcan0"],
                                         stdout=os.fdopen(fd, "w"), stderr=subprocess.DEVNULL)
-        time.sleep(0.3)
+        # Nothing goes on the bus before candump's socket is bound.
+        t0 = time.time()
+        while can_receivers() <= bound_before and self.candump.poll() is None:
+            if time.time() - t0 > 30:
+                break
+            time.sleep(0.02)  # poll: the kernel's receive list, until candump is in it
+        check(can_receivers() > bound_before, "candump bound its socket on vcan0")
 
     def path(self, name):
         return os.path.join(self.work, name)
@@ -113,7 +133,7 @@ class Bench:
                 tail = tail[-64:] + f.read()
                 logged = mark in tail
                 if not logged:
-                    time.sleep(0.2)
+                    time.sleep(0.2)  # poll: candump's log, until the end marker is in it
         self.candump.send_signal(signal.SIGINT)
         self.candump.wait(5)
         self.keep_candump_log()
@@ -149,7 +169,7 @@ class Bench:
         while time.time() - t0 < timeout:
             if pred(self.frames(drop_check=False)):
                 return True
-            time.sleep(0.3)
+            time.sleep(0.3)  # poll: candump's log, until the event is in it
         return False
 
     def wait_said(self, name, text, timeout):
@@ -162,8 +182,14 @@ class Bench:
                     return True
             if self.procs[name].poll() is not None:
                 return False
-            time.sleep(0.1)
+            time.sleep(0.1)  # poll: the process's stderr, until it says the line
         return False
+
+    def joints_up(self, joints):
+        """Waits until each joint says it is up (socket bound, boot-up sent): the
+        simulator starts only then."""
+        for n in joints:
+            check(self.wait_said(f"j{n}", f"mrm-joint {n}: up on", 30), f"joint {n} is up")
 
     def stats(self, name):
         with open(self.path(name + ".json")) as f:
@@ -186,7 +212,7 @@ class Bench:
         while time.time() - t0 < timeout:
             if self.count(fid) >= n:
                 return True
-            time.sleep(0.2)
+            time.sleep(0.2)  # poll: candump's log, until it holds n frames
         return False
 
 
@@ -237,14 +263,21 @@ def run_then_kill_sim(b, joint_mode, emcy_wait_s):
     time a loaded host may overrun), then stops everything."""
     for n in (1, 2):
         b.joint(n, joint_mode)
-    time.sleep(1.0)
+    b.joints_up((1, 2))
     b.sim(joint_mode)
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("sim", signal.SIGKILL)
     b.wait("sim")
     for n in (1, 2):
         b.wait_frames(0x080 + n, 1, emcy_wait_s)
-    time.sleep(0.2)
+
+    # The cases check the joints' COMMANDs after their EMCY: stop once the
+    # log holds one for each joint (in bus order).
+    def command_after_emcy(fr, n):
+        em = next((k for k, (t, i, d) in enumerate(fr) if i == 0x080 + n), None)
+        return em is not None and any(i == 0x200 + n for (t, i, d) in fr[em + 1:])
+
+    b.wait_log(lambda fr: all(command_after_emcy(fr, n) for n in (1, 2)), 60)
     b.stop_all()
 
 
@@ -356,7 +389,7 @@ def joint_kill_restart(b):
     long per cycle for the dead joint, so the watchdog (5 cycles) trips fast."""
     for n in (1, 2):
         b.joint(n)
-    time.sleep(1.0)
+    b.joints_up((1, 2))
     b.sim("--lockstep", duration=120)
     check(b.wait_frames(0x080, 500, 60), "the simulator ran 500 cycles")
     b.signal("j2", signal.SIGKILL)
@@ -433,12 +466,19 @@ def inject(b, kind, cycles, n_fault=3):
     no fault; N -> sensor_invalid fault, EMCY 0x8200."""
     for n in (1, 2):
         b.joint(n)
-    time.sleep(1.0)
+    b.joints_up((1, 2))
     b.sim("--inject-joint", "1", "--inject-from", "2000", "--inject-cycles", str(cycles),
           "--inject-kind", kind, duration=2.4)
     rc = b.wait("sim", timeout=120)
     check(rc == 0, f"the simulator finished 2400 cycles (rc {rc})")
-    time.sleep(0.3)
+    # Lock-step: the simulator's last cycle waited for both joints' answers;
+    # stop the joints once the log holds them (in bus order).
+    def answered_last_sync(fr):
+        last = max((k for k, (t, i, d) in enumerate(fr) if i == 0x080), default=None)
+        return last is not None and all(any(i == 0x200 + n for (t, i, d) in fr[last + 1:])
+                                        for n in (1, 2))
+
+    check(b.wait_log(answered_last_sync, 60), "both joints answered the last SYNC")
     b.stop_all()
     s1, s2 = b.stats("j1"), b.stats("j2")
     field = "bad_crc" if kind == "crc" else "stale"

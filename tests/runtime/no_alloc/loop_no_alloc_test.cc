@@ -137,7 +137,7 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
     if (k == s.start_at || k == s.restart_at) send_nmt(NmtCommand::kStart);
     if (k == s.reset_at) send_nmt(NmtCommand::kResetNode);
     next += period;
-    clock->hrt_sleep_until(next);
+    clock->hrt_sleep_until(next);  // the bench's pace: one cycle a period
     RxFrame rx;
     while (port->hrt_receive(&rx, 0) == CanRxResult::kFrame) {
       if (classify(rx.frame.id).type == MessageType::kEmcy) ++*emcy_frames;
@@ -184,7 +184,7 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   std::thread reporter([&] {
     while (!armed_loop_done.load()) {
       loop->request_snapshot();
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // a rate: 10 requests a second
       LoopStats s;
       while (loop->take_snapshot(&s)) ++snapshots;
     }
