@@ -20,7 +20,7 @@ gtest_discover_tests(plant_substep_convergence_test TEST_PREFIX "plant." DISCOVE
                      PROPERTIES TIMEOUT 300 LABELS slow)
 
 # The bench metrics (sim_bus/metrics) on synthetic signals.
-add_executable(metrics_tests oscillation_test.cc)
+add_executable(metrics_tests oscillation_test.cc metric_definitions_test.cc)
 target_link_libraries(metrics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(metrics_tests PROPERTIES TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 

@@ -46,9 +46,13 @@ TEST(Oscillation, TenHertzBurstOnASlowSignalGivesItsRms) {
 
 TEST(Oscillation, PureSlowSignalGivesAboutZero) {
   const JointMetrics m = run(slow);
-  // 0.05 rad/s at 0.05 Hz: the filter leaves (0.05/5)^2 = 1e-4 of it.
-  EXPECT_LT(m.osc_rms_rad_s, 1e-5);
-  EXPECT_GE(m.osc_rms_rad_s, 0.0);
+  // 0.05 rad/s at 0.05 Hz: the filter leaves (0.05/5)^2 = 1e-4 of it, a
+  // 20 s sine whose worst 1 s window is centred on a peak: RMS = amplitude *
+  // sqrt(1/2 + sin(w) / (2 w)), w = 2 pi 0.05 Hz * 1 s. Measured 4.979e-6
+  // against 4.979e-6 (the gain's warping is below 1e-4 here).
+  const double w = 2 * M_PI * 0.05;
+  const double want = 0.05 * 1e-4 * std::sqrt(0.5 + std::sin(w) / (2 * w));
+  EXPECT_NEAR(m.osc_rms_rad_s, want, 0.01 * want);
 }
 
 TEST(Oscillation, OnlyFromSettleTime) {
