@@ -140,9 +140,16 @@ std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const F
       slope_at[i].push_back(b + (fc + fs * e) * dsigma - 2.0 * fs * ftau * w * e * sigma);
     }
   }
-  std::vector<LoopPoint> grid;
-  for (double ratio = 0.0; ratio <= r.max_inertia_ratio * 1.0000001;
+  // Carried inertias 0, 0.05, then steps of x1.25, and the range's end
+  // itself: the steps alone stop at 50.5 of 60 (tests/loop_analysis).
+  std::vector<double> ratios;
+  for (double ratio = 0.0; ratio < r.max_inertia_ratio * (1.0 - 1e-9);
        ratio = (ratio < 0.05) ? 0.05 : ratio * 1.25) {
+    ratios.push_back(ratio);
+  }
+  ratios.push_back(r.max_inertia_ratio);
+  std::vector<LoopPoint> grid;
+  for (double ratio : ratios) {
     for (size_t i = 0; i < std::size(velocities); ++i) {
       const auto [lo, hi] = std::minmax_element(slope_at[i].begin(), slope_at[i].end());
       for (double c : {*lo, 0.5 * (*lo + *hi), *hi}) grid.push_back({ratio, c, velocities[i]});

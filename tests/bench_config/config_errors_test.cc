@@ -121,6 +121,14 @@ TEST(ConfigErrors, GainsUnstableOnSomeArmOfTheFamilyAreRejected) {
   ExpectMentions(e, {"conditions.yaml", "on an arm this module can be part of", "x Im gamma^2"});
 }
 
+// And the second refusal: every mode decays but one is damped less than
+// 0.05 on some arm (direct share 0.85: 0.027).
+TEST(ConfigErrors, GainsTooLightlyDampedOnSomeArmOfTheFamilyAreRejected) {
+  const std::string e =
+      load_with("conditions.yaml", "torque_fb_direct_share: 0.7", "torque_fb_direct_share: 0.85");
+  ExpectMentions(e, {"conditions.yaml", "too lightly damped", "< 0.05", "x Im gamma^2"});
+}
+
 TEST(ConfigErrors, SyntaxErrorGivesLine) {
   const std::string e = load_with("situations.yaml", "situations:", "situations: [");
   ExpectMentions(e, {"situations.yaml", "line"});

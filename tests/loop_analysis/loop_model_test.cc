@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "bench_config/bench_loader.h"
+#include "bench_config/family_check.h"
 #include "firmware/control/adrc_controller.h"
+#include "firmware/control/friction_compensation.h"
 #include "loop_analysis/closed_loop_model.h"
 #include "tests/support/shipped_bench.h"
 
@@ -159,5 +163,105 @@ TEST(LoopModel, WholeTorqueFeedbackIsUnstableOnHeavierArms) {
   EXPECT_LT(first_unstable, 20.0);
 }
 
+// The grid the family check runs on covers what it claims: carried inertia
+// from 0 to the range's end itself (60 Im gamma^2), no step wider than
+// x1.25, and at every inertia the same velocities and friction slopes.
+TEST(FamilyGrid, CoversZeroToTheRangesEndInSteps) {
+  const control::JointControlParams p = ShippedCondition("one", 0);
+  for (double end : {60.0, 10.0}) {
+    std::vector<double> ratios;
+    const std::vector<LoopPoint> grid = family_grid(p, FamilyRange{end, 0.3});
+    for (const LoopPoint& at : grid) ratios.push_back(at.carried_inertia_ratio);
+    std::sort(ratios.begin(), ratios.end());
+    ratios.erase(std::unique(ratios.begin(), ratios.end()), ratios.end());
+    EXPECT_EQ(ratios.front(), 0.0);
+    EXPECT_EQ(ratios.back(), end);
+    for (size_t i = 2; i < ratios.size(); ++i) {
+      EXPECT_LE(ratios[i], ratios[i - 1] * 1.25 * (1 + 1e-12)) << "after " << ratios[i - 1];
+    }
+    EXPECT_LE(ratios[1], 0.05);
+    EXPECT_EQ(grid.size() % ratios.size(), 0u);
+  }
+}
+
+// The friction slopes of the grid are the extremes over the 16 corners of
+// the module's estimates off by +-30 %, and their midpoint: the slope here
+// is the firmware's own friction model (friction_feedforward at v = w)
+// differentiated numerically, not the grid's closed form.
+TEST(FamilyGrid, FrictionSlopesSpanTheSixteenCornersOfTheEstimates) {
+  const control::JointControlParams p = ShippedCondition("one", 0);
+  const double err = 0.3, v_eps = p.friction_v_eps_rad_s;
+  std::vector<double> velocities;
+  const std::vector<LoopPoint> grid = family_grid(p, FamilyRange{60.0, err});
+  for (const LoopPoint& at : grid) {
+    if (at.carried_inertia_ratio == 0.0) velocities.push_back(at.velocity_rad_s);
+  }
+  std::sort(velocities.begin(), velocities.end());
+  velocities.erase(std::unique(velocities.begin(), velocities.end()), velocities.end());
+  // Both sides of the stiction zone and fast motion.
+  ASSERT_EQ(velocities.front(), 0.0);
+  EXPECT_LT(velocities[1], v_eps);
+  EXPECT_GE(velocities.back(), 1.0);
+  for (double w : velocities) {
+    double lo = 1e300, hi = -1e300;
+    for (int corner = 0; corner < 16; ++corner) {
+      const auto k = [&](int bit) { return (corner >> bit & 1) ? 1.0 + err : 1.0 - err; };
+      const control::FrictionEstimate est{k(0) * p.bf_hat_nms_per_rad, k(1) * p.fc_hat_nm,
+                                          k(2) * p.fs_hat_nm, k(3) * p.ftau_hat_s2_per_rad2};
+      const double d = 1e-3 * v_eps;
+      const auto f = [&](double v) {
+        return control::friction_feedforward(est, v, v, v_eps).f_hat;
+      };
+      const double slope = (f(w + d) - f(w - d)) / (2 * d);
+      lo = std::min(lo, slope);
+      hi = std::max(hi, slope);
+    }
+    std::vector<double> c;
+    for (const LoopPoint& at : grid) {
+      if (at.carried_inertia_ratio == 60.0 && at.velocity_rad_s == w)
+        c.push_back(at.friction_slope_nms);
+    }
+    std::sort(c.begin(), c.end());
+    ASSERT_EQ(c.size(), 3u) << "w " << w;
+    const double tol = 1e-4 * std::max(1.0, std::fabs(hi));  // the difference quotient's error
+    EXPECT_NEAR(c[0], lo, tol) << "w " << w;
+    EXPECT_NEAR(c[1], 0.5 * (lo + hi), tol) << "w " << w;
+    EXPECT_NEAR(c[2], hi, tol) << "w " << w;
+  }
+}
+
+// The guard's second refusal, at the damping bound: a direct share of 0.85
+// keeps every mode decaying (spectral radius 0.99935) but leaves one damped
+// 0.027 < 0.05, and is refused for that; 0.8 (0.057) passes. Both sides of
+// the bound, through the function the loader calls.
+TEST(MarginGuard, RefusesGainsTooLightlyDampedAndOnlyThose) {
+  control::JointControlParams p = ShippedCondition("one", 0);
+  p.torque_fb_direct_share = 0.85;
+  const WorstCase light = worst_case(p, FamilyRange{}, LawVariant::kFirmware);
+  ASSERT_LE(light.spectral_radius, kMaxSpectralRadius) << "stable: not the first refusal";
+  ASSERT_LT(light.min_damping, kMinDamping);
+  const std::string e = config::validate_joint_control(p);
+  EXPECT_NE(e.find("too lightly damped"), std::string::npos) << e;
+  EXPECT_NE(e.find("< 0.05"), std::string::npos) << e;
+  EXPECT_EQ(config::validate_joint_control(p, false), "") << "the firmware's own rules pass it";
+  p.torque_fb_direct_share = 0.8;
+  const WorstCase ok = worst_case(p, FamilyRange{}, LawVariant::kFirmware);
+  EXPECT_GE(ok.min_damping, kMinDamping);
+  EXPECT_LT(ok.min_damping, 0.06) << "near the bound";
+  EXPECT_EQ(config::validate_joint_control(p), "");
+}
+
+// The end of the range matters: with the 3 Hz low-pass the loop keeps 0.05
+// of damping up to 50 Im gamma^2 and loses it on the heaviest arms; the
+// check over 0..60 refuses it.
+TEST(MarginGuard, TheHeaviestArmsOfTheRangeAreChecked) {
+  control::JointControlParams p = ShippedCondition("one", 0);
+  p.torque_fb_lowpass_hz = 3.0;
+  EXPECT_GE(worst_case(p, FamilyRange{50.0, 0.3}, LawVariant::kFirmware).min_damping, kMinDamping);
+  const WorstCase wc = worst_case(p, FamilyRange{}, LawVariant::kFirmware);
+  EXPECT_LT(wc.min_damping, kMinDamping);
+  EXPECT_GT(wc.at_damping.carried_inertia_ratio, 50.0);
+  EXPECT_NE(config::validate_joint_control(p).find("too lightly damped"), std::string::npos);
+}
 }  // namespace
 }  // namespace mrm::analysis
