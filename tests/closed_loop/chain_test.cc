@@ -27,8 +27,13 @@ void every_joint_tracks(const sim::BenchConfig& b) {
     for (const sim::JointMetrics& m : r.joints) {
       SCOPED_TRACE(std::string(s) + " joint " + std::to_string(m.joint));
       EXPECT_TRUE(std::isfinite(m.rms_vel_err_rad_s));
-      EXPECT_LT(m.max_abs_pos_err_rad, 0.03);
-      EXPECT_LT(m.saturation_fraction, 0.01);
+      // Measured worst max |e| 3.7e-4 rad (sadness, joint 2, alternating
+      // axes; 2.5e-4..3.7e-4 over the worst eight), the family's worst over
+      // 120 s 9.3e-4; seeded, so a rerun gives the same figures: the bound
+      // is room for a changed law, 30x tighter than the 0.03 it was.
+      EXPECT_LT(m.max_abs_pos_err_rad, 1e-3);
+      // Measured 0 on every joint: no more than one cycle in a thousand.
+      EXPECT_LT(m.saturation_fraction, 1e-3);
     }
     for (const module::ModuleCounters& c : r.modules) EXPECT_EQ(c.faults, 0u);
   }

@@ -432,6 +432,8 @@ struct LoopResult {
   double max_abs_e_after_1s[2] = {0.0, 0.0};
   bool all_finite = true;
   double max_abs_tau = 0.0;
+  double max_abs_command = 0.0;  // before the torque limit
+  int saturated_steps = 0;
 };
 
 LoopResult RunClosedLoop(ControllerKind kind, double duration) {
@@ -473,6 +475,8 @@ LoopResult RunClosedLoop(ControllerKind kind, double duration) {
       const ControlOutput o = c[i]->hrt_step({plant.state().q[i], plant.sensor_torque()[i]}, r);
       res.all_finite = res.all_finite && o.finite && std::isfinite(o.tau_applied_nm);
       res.max_abs_tau = std::fmax(res.max_abs_tau, std::fabs(o.tau_applied_nm));
+      res.max_abs_command = std::fmax(res.max_abs_command, std::fabs(o.tau_command_nm));
+      res.saturated_steps += o.saturation_dir != 0;
       tau[i] = o.tau_applied_nm;
       if (t >= 1.0) {
         res.max_abs_e_after_1s[i] =
@@ -489,11 +493,23 @@ TEST(ClosedLoop, AllKindsFiniteAndWithinTorqueLimit) {
     const LoopResult r = RunClosedLoop(kind, 3.0);
     EXPECT_TRUE(r.all_finite) << to_string(kind);
     EXPECT_LE(r.max_abs_tau, 0.5) << to_string(kind);
+    // The applied torque is clipped to the limit by construction; the law's
+    // own command must stay well inside it on this benign run: measured
+    // 0.170 (adrc), 0.180 (baseline-sgn), 0.177 Nm (baseline-sat), never
+    // clipped. Deterministic (no noise, no contact): the bounds leave room
+    // for a changed law, not for one that saturates or tracks 3x worse.
+    EXPECT_EQ(r.saturated_steps, 0) << to_string(kind);
+    EXPECT_LT(r.max_abs_command, 0.2) << to_string(kind);
+    // Measured max |e| after 1 s: adrc 3.9e-6 / 1.2e-6 rad, baselines
+    // 6.9e-4 / 2.2e-4 (sgn) and 4.9e-4 / 1.5e-4 (sat).
+    const double e_bound = kind == ControllerKind::kAdrc ? 1e-5 : 2e-3;
     for (int i = 0; i < 2; ++i) {
-      EXPECT_LT(r.max_abs_e_after_1s[i], 2e-2) << to_string(kind) << " joint " << i;
+      EXPECT_LT(r.max_abs_e_after_1s[i], e_bound) << to_string(kind) << " joint " << i;
     }
-    std::printf("%-13s max|e| after 1 s: %.3g %.3g rad, max|tau| %.3g Nm\n", to_string(kind),
-                r.max_abs_e_after_1s[0], r.max_abs_e_after_1s[1], r.max_abs_tau);
+    std::printf(
+        "%-13s max|e| after 1 s: %.3g %.3g rad, max|tau| %.3g Nm, command %.4g Nm, %d saturated\n",
+        to_string(kind), r.max_abs_e_after_1s[0], r.max_abs_e_after_1s[1], r.max_abs_tau,
+        r.max_abs_command, r.saturated_steps);
   }
 }
 

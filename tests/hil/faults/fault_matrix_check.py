@@ -9,8 +9,10 @@ loss_1pct, sensor1_lost_10, clean_2 (ctest fixture faults.matrix.run); then
 each step asserts from its rows.json (the recorded trace and every process's
 counters). claims (faults.matrix.claims):
   - the clean run's noise: both clean runs fault nothing, and their tracking
-    differs by less than the 2x the claim allows (the lock-step bench is
-    deterministic: equal unless a host stall held a cycle past the guard);
+    is bit-identical when neither run holds a cycle that no lost or refused
+    frame explains (the lock-step bench is deterministic); only a host stall
+    held past the guard (such a hold, printed) lets them differ, then by
+    less than the 2x the claim allows;
   - 1 % random frame loss: frames were lost, no joint faults;
   - sustained loss of joint 1's SENSOR for 10 cycles (> N): one fault, the
     amplifier hears torque off within N+1 cycles of the first lost frame
@@ -69,19 +71,29 @@ def main():
     n = 3  # config/bench_2joint.yaml safety.sensor_fault_cycles
     n_frozen = 50  # config/bench_2joint.yaml safety.frozen_sensor_cycles (its default)
     c1, c2, loss, sus = (rows[k] for k in ("clean_1", "clean_2", "loss_1pct", "sensor1_lost_10"))
+    def unexplained_holds(c):
+        return {j: max(0, x["held"] - x["lost_sensor"] - x["rejected"])
+                for j, x in sorted(c["joints"].items())}
+
     for c in (c1, c2, loss):
         # The noise, printed not asserted: holds no lost or refused frame
         # explains (a host stall past the guard); a stall is no bench fault.
         print(f"  info {c['name']}: unexplained holds " + ", ".join(
-            f"joint {j} {max(0, x['held'] - x['lost_sensor'] - x['rejected'])}"
-            for j, x in sorted(c["joints"].items())) + f", longest SYNC->SENSOR {c['lat_sensor_max_s']:.3f} s")
+            f"joint {j} {h}" for j, h in unexplained_holds(c).items())
+            + f", longest SYNC->SENSOR {c['lat_sensor_max_s']:.3f} s")
+    stalled = any(unexplained_holds(c1).values()) or any(unexplained_holds(c2).values())
     for j in ("1", "2"):
         for c in (c1, c2):
             check(c["joints"][j]["faults"] == 0, f"{c['name']} joint {j}: no fault")
         for k in ("max_e", "rms_e"):
             a1, a2 = c1["tracking"][j][k], c2["tracking"][j][k]
-            check(a2 < 2 * a1 and a1 < 2 * a2,
-                  f"clean noise joint {j} {k}: clean_2/clean_1 = {a2 / a1:.3f} (within 2x)")
+            if not stalled:
+                check(a2 == a1, f"clean runs joint {j} {k}: {a1!r} and {a2!r} (bit-identical: "
+                                "no unexplained hold in either)")
+            else:
+                check(a2 < 2 * a1 and a1 < 2 * a2,
+                      f"clean noise joint {j} {k}: clean_2/clean_1 = {a2 / a1:.3f} (within 2x: "
+                      "a host stall held a cycle)")
         lj = loss["joints"][j]
         if a.step == "claims":
             check(lj["faults"] == 0, f"1 % loss joint {j}: faults {lj['faults']} (0)")
