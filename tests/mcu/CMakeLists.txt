@@ -20,7 +20,13 @@ add_test(NAME mcu.replay
                  ${_runs_arg})
 add_test(NAME mcu.altered_frame COMMAND ${_script} altered ${PROJECT_SOURCE_DIR} ${_mcu_dir})
 add_test(NAME mcu.no_heap COMMAND ${_script} no-heap ${PROJECT_SOURCE_DIR} ${_mcu_dir})
+# The README's figures as claims: stack, flash, RAM and instructions a cycle
+# under the budgets of check_budgets.py.
+mrm_require_python("mcu.budgets")
+add_test(NAME mcu.budgets
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_budgets.py ${PROJECT_SOURCE_DIR}
+                 ${_mcu_dir})
 set_tests_properties(mcu.replay PROPERTIES FIXTURES_SETUP mcu_image)
-set_tests_properties(mcu.altered_frame mcu.no_heap PROPERTIES FIXTURES_REQUIRED mcu_image)
-set_tests_properties(mcu.replay mcu.altered_frame mcu.no_heap PROPERTIES
+set_tests_properties(mcu.altered_frame mcu.no_heap mcu.budgets PROPERTIES FIXTURES_REQUIRED mcu_image)
+set_tests_properties(mcu.replay mcu.altered_frame mcu.no_heap mcu.budgets PROPERTIES
                      LABELS mcu SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK mcu_build)
