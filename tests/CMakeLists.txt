@@ -30,6 +30,7 @@ set(_components
   # The suites across layers.
   architecture
   closed_loop
+  dynamics_reference
   hil
   hil/faults
   fuzz

@@ -26,6 +26,9 @@ packages=(
   # the Debian packages (dpkg-shlibdeps), their manual pages (help2man), their
   # check (lintian) and their units' check (systemd-analyze verify)
   dpkg-dev help2man lintian systemd
+  # independent references of the tests: Orocos KDL for the plant's rigid-body
+  # terms (tests/dynamics_reference), numpy for the second control law
+  liborocos-kdl-dev python3-numpy
 )
 
 missing=()
