@@ -43,6 +43,7 @@ set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 # The folders, bottom up: each depends only on folders listed before it.
 set(_layers
   firmware       # the control core, protocol and module state machine (no OS)
+  cli            # the programs' argument layer: ranges, paths, choices, exit 2
   hal            # SocketCAN, clocks, real-time setup: the only code that touches the OS
   runtime        # a joint module's fixed-rate loop on a host
   master         # the bus master: SYNC, NMT, heartbeats, EMCY

@@ -8,6 +8,7 @@ add_library(mrm_hal STATIC
   socketcan_send.cc
   socketcan_state.cc
   rt_setup.cc
+  stop_signals.cc
   sync_clock.cc
 )
 target_include_directories(mrm_hal PUBLIC ${PROJECT_SOURCE_DIR})

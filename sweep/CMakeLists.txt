@@ -4,4 +4,4 @@
 add_library(mrm_sweep STATIC sweep.cc sweep_summary.cc sweep_check.cc sweep_plot.cc
                              sweep_progress.cc)
 target_include_directories(mrm_sweep PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_sweep PUBLIC mrm_lab mrm_bench_config CLI11::CLI11 Threads::Threads)
+target_link_libraries(mrm_sweep PUBLIC mrm_lab mrm_bench_config mrm_cli Threads::Threads)

@@ -15,6 +15,8 @@
 #include <thread>
 
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/ranges.h"
 #include "lab/selection.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep_plot.h"
@@ -29,10 +31,9 @@ namespace {
 
 // The criteria's options, the same on `sweep --check` and `check`.
 void add_check_options(CLI::App* app, CheckOptions* c) {
-  app->add_option("--osc-bound", c->osc_bound_rad_s,
-                  "(a): largest ADRC osc_quiet_rms_rad_s allowed, rad/s")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  cli::add_number(app, "--osc-bound", &c->osc_bound_rad_s, {0, 100, "rad/s", true},
+                  "(a): largest ADRC osc_quiet_rms_rad_s allowed")
+      ->capture_default_str();
   app->add_option("--known-failures", c->known_failures,
                   "file of known failures ('bench situation joint criterion  # reason'), "
                   "reported KNOWN; a listed one that passes fails the check")
@@ -63,13 +64,14 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
       ->capture_default_str();
   s->add_option("--controller", o->controller, "adrc | baseline-sgn | baseline-sat | all")
       ->capture_default_str();
-  s->add_option("--duration", o->duration_s,
-                "simulated seconds per run (default: the situation's, 120 s)")
-      ->check(CLI::PositiveNumber);
+  cli::add_number(s, "--duration", &o->duration_s, cli::kRunSeconds,
+                  "simulated seconds per run (default: the situation's, 120 s)");
   s->add_option("--seed", o->seed, "seed for every run (default: each situation's)");
-  s->add_option("--jobs", o->jobs, "runs in parallel (default: the number of cores)")
-      ->check(CLI::Range(1, 256));
-  s->add_option("--out", o->out_dir, "output folder")->capture_default_str();
+  cli::add_number(s, "--jobs", &o->jobs, {1, 256, "runs"},
+                  "runs in parallel (default: the number of cores)");
+  s->add_option("--out", o->out_dir, "output folder")
+      ->capture_default_str()
+      ->check(cli::output_folder());
   s->add_flag("--series", o->series,
               "also write each run's CSV time series to DIR/series/<bench>/ (slower)");
   s->add_flag("--quiet", o->quiet, "no progress display");

@@ -3,13 +3,16 @@
 //   mrm-joint --joint 1 --can vcan0 --situation delighting [--controller adrc]
 //   mrm-joint --joint 1 --realtime --rt-priority 80 --cpu 1 --mlockall ...
 // It reads only its own joint's frames (decentralized), answers every SYNC
-// with a torque command, reports STATUS/heartbeat/EMCY, and on SIGINT/SIGTERM
-// prints its counters and exits. --lockstep (default): the SYNC frame is the
+// with a torque command, reports STATUS/heartbeat/EMCY, and on SIGHUP, SIGINT
+// or SIGTERM sends its torque-off frame, prints its counters, writes --stats and
+// exits 128 + the signal (hal/stop_signals.h). --lockstep (default): the SYNC frame is the
 // clock. --realtime: a fixed-rate loop on CLOCK_MONOTONIC (realtime_loop.h);
 // SIGUSR1 prints its timing statistics.
+// Exit: 0, 1 telemetry or stats not written, 2 bad input, 3 CAN, 5 real-time
+// setup failed with --require-rt, 128 + signal when a signal stopped it.
 //
 // Threads: the control loop runs on the main thread (the one rt_setup()
-// prepares); a signal thread (sigwait: SIGINT/SIGTERM stop, SIGUSR1 report,
+// prepares); a signal thread (sigwait: SIGHUP/SIGINT/SIGTERM stop, SIGUSR1 report,
 // rate-limited overrun warnings) and the telemetry writer are started before
 // rt_setup(), so they inherit neither SCHED_FIFO nor the CPU pinning.
 #include <pthread.h>
@@ -29,19 +32,23 @@
 
 #include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
+#include "cli/args.h"
+#include "cli/parse.h"
+#include "cli/ranges.h"
 #include "firmware/protocol/wire_format.h"
 #include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "hal/socketcan_port.h"
+#include "hal/stop_signals.h"
 #include "runtime/lockstep_driver.h"
 #include "runtime/realtime_loop.h"
 #include "runtime/telemetry.h"
 
 namespace {
-std::atomic<bool> g_stop{false};
+std::atomic<bool>& g_stop = mrm::stop_flag();
 
-// SIGINT/SIGTERM stop the loop, SIGUSR1 prints the loop's statistics (a
+// SIGHUP/SIGINT/SIGTERM stop the loop, SIGUSR1 prints the loop's statistics (a
 // snapshot through the loop's lock-free ring), SIGUSR2 ends this thread.
 // Overruns are reported at most once a second (ros2_control style).
 void signal_thread(const sigset_t* set, mrm::runtime::RealtimeLoop* loop, int joint) {
@@ -52,7 +59,7 @@ void signal_thread(const sigset_t* set, mrm::runtime::RealtimeLoop* loop, int jo
     const timespec one_second{1, 0};
     const int sig = sigtimedwait(set, nullptr, &one_second);
     if (sig == SIGUSR2) return;
-    if (sig == SIGINT || sig == SIGTERM) g_stop.store(true);
+    if (mrm::is_stop_signal(sig)) mrm::note_stop_signal(sig);
     if (sig == SIGUSR1) {
       if (!loop) {
         std::fprintf(stderr, "%s: SIGUSR1: timing statistics exist in --realtime mode only\n", who);
@@ -144,33 +151,36 @@ int main(int argc, char** argv) {
   int rt_priority = 0, cpu = -1;
   size_t prefault_kib = 0;
   bool mlock = false, require_rt = false;
-  app.add_option("--joint", joint, "joint number N (1-based); its CAN node id is N")
-      ->required()
-      ->check(CLI::Range(1, 63));
+  mrm::cli::add_number(&app, "--joint", &joint, mrm::cli::kNodeId,
+                       "joint number N (1-based); its CAN node id is N")
+      ->required();
   app.add_option("--can", iface, "CAN interface (vcan0, can0)")->capture_default_str();
   app.add_option("--config", config, "bench file (YAML)")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
+      ->check(mrm::cli::input_file(false));
   app.add_option("--situation", situation,
                  "situation whose control condition and trajectory this joint runs")
       ->capture_default_str();
-  app.add_option("--controller", controller, "adrc | baseline-sgn | baseline-sat")
+  mrm::cli::add_choice(&app, "--controller", &controller, {"adrc", "baseline-sgn", "baseline-sat"},
+                       "the joint's control law")
       ->capture_default_str();
   auto* ls = app.add_flag("--lockstep", lockstep, "clock from the simulator's SYNC (default)");
   app.add_flag("--realtime", realtime,
                "fixed-rate loop on CLOCK_MONOTONIC (see tools/loop-latency)")
       ->excludes(ls);
   app.add_flag("--auto-start", auto_start, "go operational without waiting for NMT start");
-  app.add_option("--log", log_path,
-                 "write per-cycle telemetry CSV here (through a lock-free ring)");
-  app.add_option("--stats", stats_path, "write the counters as JSON here on exit");
-  app.add_option("--rt-priority", rt_priority, "run the loop SCHED_FIFO at this priority (1..99)")
-      ->check(CLI::Range(1, 99));
-  app.add_option("--cpu", cpu, "pin the loop thread to this CPU")->check(CLI::NonNegativeNumber);
+  app.add_option("--log", log_path, "write per-cycle telemetry CSV here (through a lock-free ring)")
+      ->check(mrm::cli::output_file());
+  app.add_option("--stats", stats_path, "write the counters as JSON here on exit")
+      ->check(mrm::cli::output_file());
+  mrm::cli::add_number(&app, "--rt-priority", &rt_priority, mrm::cli::kRtPriority,
+                       "run the loop SCHED_FIFO at this priority");
+  mrm::cli::add_number(&app, "--cpu", &cpu, mrm::cli::kCpu, "pin the loop thread to this CPU");
   app.add_flag("--mlockall", mlock, "lock all memory (mlockall MCL_CURRENT|MCL_FUTURE)");
-  app.add_option("--prefault-kib", prefault_kib, "pre-fault this much of the loop's stack (KiB)");
+  mrm::cli::add_number(&app, "--prefault-kib", &prefault_kib, mrm::cli::kPrefaultKib,
+                       "pre-fault this much of the loop's stack");
   app.add_flag("--require-rt", require_rt, "exit (status 5) if any real-time setup step fails");
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
 
   mrm::arm::ArmConfig bench;
   std::string load_error;
@@ -218,7 +228,8 @@ int main(int argc, char** argv) {
   // takes the signals with sigtimedwait, the loop is never interrupted.
   sigset_t sigs;
   sigemptyset(&sigs);
-  for (int sig : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaddset(&sigs, sig);
+  mrm::add_stop_signals(&sigs);
+  for (int sig : {SIGUSR1, SIGUSR2}) sigaddset(&sigs, sig);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   mrm::runtime::TelemetryLogger telemetry;
@@ -306,5 +317,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-joint: cannot write %s\n", stats_path.c_str());
     rc = 1;
   }
+  if (rc == 0 && mrm::stop_signal() != 0) rc = mrm::stop_exit_status();
   return rc;
 }

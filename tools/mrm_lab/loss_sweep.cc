@@ -10,6 +10,8 @@
 
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/ranges.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::lab {
@@ -22,28 +24,29 @@ CLI::App* add_loss_command(CLI::App* app, LossOptions* o) {
       "against the clean run (experiments; the bus's own is tools/fault-matrix).");
   l->add_option("--config", o->config, "bench file (YAML)")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
+      ->check(cli::input_file(false));
   l->add_option("--situation", o->situation, "situation of the config")->capture_default_str();
-  l->add_option("--controller", o->controller, "adrc | baseline-sgn | baseline-sat")
+  cli::add_choice(l, "--controller", &o->controller, {"adrc", "baseline-sgn", "baseline-sat"},
+                  "the joints' control law")
       ->capture_default_str();
-  l->add_option("--duration", o->duration_s, "simulated seconds per run")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  l->add_option("--rate", o->rate, "probability that a frame of a chosen kind is lost")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+  cli::add_number(l, "--duration", &o->duration_s, cli::kRunSeconds, "simulated seconds per run")
+      ->capture_default_str();
+  cli::add_number(l, "--rate", &o->rate, {0, 1, "", false, "a probability"},
+                  "probability that a frame of a chosen kind is lost")
+      ->capture_default_str();
   l->add_option("--kinds", o->kinds, "the frames that may be lost: sync, sensor, command")
       ->capture_default_str();
   l->add_option("--first-seed", o->first_seed, "loss seed of the first run")->capture_default_str();
-  l->add_option("--seeds", o->seeds, "runs (loss seeds first-seed ...)")
-      ->capture_default_str()
-      ->check(CLI::Range(uint64_t{1}, uint64_t{100000}));
-  l->add_option("--from-cycle", o->from_cycle, "first SYNC counter whose frames may be lost")
+  cli::add_number(l, "--seeds", &o->seeds, {1, 100000, "runs"}, "runs (loss seeds first-seed ...)")
       ->capture_default_str();
-  l->add_option("--window-from", o->window_from_s, "tracking window start [s]")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  l->add_option("--window-to", o->window_to_s, "tracking window end [s] (default: the run's end)");
+  cli::add_number(l, "--from-cycle", &o->from_cycle, {0, 4294967295.0, "cycles"},
+                  "first SYNC counter whose frames may be lost")
+      ->capture_default_str();
+  cli::add_number(l, "--window-from", &o->window_from_s, {0, cli::kRunSeconds.max, "s"},
+                  "tracking window start")
+      ->capture_default_str();
+  cli::add_number(l, "--window-to", &o->window_to_s, {0, cli::kRunSeconds.max, "s", true},
+                  "tracking window end (default: the run's end)");
   l->add_option("--plant-seed", o->plant_seed, "sensor noise seed (default: the situation's)");
   l->add_flag("!--no-per-seed", o->per_seed, "print the spread only, not every seed's row");
   return l;

@@ -4,6 +4,8 @@
 //   mrm-lab params            (the controller parameter table, with units)
 //   mrm-lab sweep --family config/family --check   (many benches; sweep/sweep.h)
 //   mrm-lab loss --rate 0.01 --seeds 50   (random frame loss in-process; loss_sweep.h)
+// Exit: 0 done, 1 a run failed, 2 bad input, 128 + signal when SIGHUP, SIGINT
+// or SIGTERM stopped it (every process it started is stopped first).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +20,10 @@
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
 #include "bench_config/params_markdown.h"
+#include "cli/args.h"
+#include "cli/parse.h"
+#include "cli/ranges.h"
+#include "hal/stop_signals.h"
 #include "lab/bus_check.h"
 #include "lab/bus_run.h"
 #include "lab/selection.h"
@@ -27,8 +33,7 @@
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-void on_signal(int) { g_interrupted.store(true); }
+std::atomic<bool>& g_interrupted = mrm::stop_flag();
 
 std::string own_dir() {
   std::error_code ec;
@@ -62,15 +67,15 @@ int main(int argc, char** argv) {
   run->add_option("--config", config,
                   "bench file (YAML); it names its conditions and situations files")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
-  run->add_option("--duration", duration,
-                  "simulated seconds per run (default: the situation's, 120 s)")
-      ->check(CLI::PositiveNumber);
+      ->check(mrm::cli::input_file(false));
+  mrm::cli::add_number(run, "--duration", &duration, mrm::cli::kRunSeconds,
+                       "simulated seconds per run (default: the situation's, 120 s)");
   run->add_option("--seed", seed,
                   "seed of sensor noise and disturbances (default: the situation's)");
   run->add_option("--out", out_dir,
                   "output folder for <situation>_<controller>.csv and metrics.json")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(mrm::cli::output_folder());
   run->add_option("--bus", bus,
                   "inproc (in one process, the default) or the CAN interface(s) of the "
                   "bench's bus(es), e.g. vcan0, or vcan0,vcan1 for a bench with two "
@@ -80,7 +85,7 @@ int main(int argc, char** argv) {
                   "with --bus: a bench whose traffic is above its bus.load_limit on a bus "
                   "(mrm-trace busload --config) is refused, or run with a warning")
       ->capture_default_str()
-      ->check(CLI::IsMember({"refuse", "warn"}));
+      ->check(mrm::cli::one_of({"refuse", "warn"}));
   run->add_option("--sim-args", sim_args,
                   "with --bus: more arguments for mrm-sim, one string split at spaces (its "
                   "fault injection, e.g. \"--inject-joint 1 --inject-kind frozen --inject-from "
@@ -96,7 +101,7 @@ int main(int argc, char** argv) {
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   mrm::lab::LossOptions loss;
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
   if (sweep_cmds.check->parsed()) return mrm::lab::run_check(sweep);
@@ -153,8 +158,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
     return 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  mrm::install_stop_handlers();
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
@@ -203,8 +207,9 @@ int main(int argc, char** argv) {
         r.ok = mrm::lab::run_on_bus(b, &r, &r.error);
       }
       if (g_interrupted.load()) {
-        std::fprintf(stderr, "\nmrm-lab: interrupted; every process it started is stopped\n");
-        return 130;
+        std::fprintf(stderr, "\nmrm-lab: stopped by %s; every process it started is stopped\n",
+                     mrm::stop_signal_name());
+        return mrm::stop_exit_status();
       }
       if (tty) std::fprintf(stderr, "\r%60s\r", "");
       if (!r.ok) {

@@ -18,6 +18,8 @@
 
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/parse.h"
 #include "loop_analysis/closed_loop_model.h"
 
 namespace {
@@ -92,33 +94,35 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--config", config, "bench file (YAML)")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
+      ->check(mrm::cli::input_file(false));
   app.add_option("--condition", condition, "a condition of the conditions file, or all")
       ->capture_default_str();
-  app.add_option("--joint", joint, "1-based joint (0: every joint)")->capture_default_str();
-  app.add_option("--max-ratio", max_ratio, "largest carried inertia M / (Im gamma^2)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--friction-error", friction_error,
-                 "relative error of the friction estimates the grid spans")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.9));
-  app.add_option("--before-omega0", before_omega0,
-                 "ESO bandwidth of the replaced law, for the comparison [rad/s]")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  mrm::cli::add_number(&app, "--joint", &joint, {0, 63, "", false, "0: every joint"},
+                       "1-based joint (0: every joint)")
+      ->capture_default_str();
+  mrm::cli::add_number(&app, "--max-ratio", &max_ratio, {0, 1000, "", true},
+                       "largest carried inertia M / (Im gamma^2)")
+      ->capture_default_str();
+  mrm::cli::add_number(&app, "--friction-error", &friction_error, {0, 0.9, ""},
+                       "relative error of the friction estimates the grid spans")
+      ->capture_default_str();
+  mrm::cli::add_number(&app, "--before-omega0", &before_omega0, {0, 1e5, "rad/s", true},
+                       "ESO bandwidth of the replaced law, for the comparison")
+      ->capture_default_str();
   app.add_flag("--table", table, "print spectral radius and least damping per inertia ratio");
-  app.add_option("--out", out, "with --table: also write the table to this file (gnuplot data)");
+  app.add_option("--out", out, "with --table: also write the table to this file (gnuplot data)")
+      ->check(mrm::cli::output_file());
   app.add_option("--eigen-out", eigen_out,
                  "with --table: write every eigenvalue modulus per inertia ratio at the "
-                 "Stribeck dip (the least damped friction point) to this file, both laws");
+                 "Stribeck dip (the least damped friction point) to this file, both laws")
+      ->check(mrm::cli::output_file());
   app.add_flag("--check", check,
                "exit 1 unless the firmware law keeps the margins (spectral radius <= 0.9999, "
                "damping >= 0.05) over the whole range");
   app.add_option("--set", overrides,
                  "KEY=VALUE: override a controller parameter of every joint and condition "
                  "(what-if; see mrm-lab params)");
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
 
   mrm::sim::BenchConfig bench;
   std::string error;

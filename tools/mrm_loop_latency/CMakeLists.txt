@@ -3,5 +3,5 @@
 # latency next to cyclictest's (rt-tests), same run.
 add_executable(mrm-loop-latency main.cc cyclictest_histogram.cc master_round.cc)
 target_link_libraries(mrm-loop-latency PRIVATE mrm_master mrm_runtime mrm_hal mrm_sim_bus mrm_bench_config
-                      CLI11::CLI11 Threads::Threads)
+                      mrm_cli Threads::Threads)
 set_target_properties(mrm-loop-latency PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -40,6 +40,9 @@
 
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/parse.h"
+#include "cli/ranges.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
 #include "runtime/realtime_loop.h"
@@ -138,29 +141,28 @@ int main(int argc, char** argv) {
   int rounds = 10;
   bool no_traffic = false, master = false, arm_started = true;
   std::string cyclictest = "cyclictest", config = mrm::config::default_bench_config();
-  app.add_option("--seconds", seconds,
-                 "length of each of the two runs (in whole seconds a round: seconds / rounds, "
-                 "rounded down)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--priority", priority, "SCHED_FIFO priority of both")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 99));
-  app.add_option("--cpu", cpu, "CPU both run on (default: the last one)");
-  app.add_option("--period-us", period_us, "period of both")
-      ->capture_default_str()
-      ->check(CLI::Range(100, 100000));
-  app.add_option("--rounds", rounds,
-                 "alternate cyclictest and the loop this many times "
-                 "(seconds / rounds each), so a drifting host load hits both")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+  using mrm::cli::add_number;
+  add_number(&app, "--seconds", &seconds, {1, 86400, "s"},
+             "length of each of the two runs (in whole seconds a round: seconds / rounds, "
+             "rounded down)")
+      ->capture_default_str();
+  add_number(&app, "--priority", &priority, mrm::cli::kRtPriority, "SCHED_FIFO priority of both")
+      ->capture_default_str();
+  add_number(&app, "--cpu", &cpu, mrm::cli::kCpu, "CPU both run on (default: the last one)");
+  add_number(&app, "--period-us", &period_us, {100, 100000, "us"}, "period of both")
+      ->capture_default_str();
+  add_number(&app, "--rounds", &rounds, {1, 100, "rounds"},
+             "alternate cyclictest and the loop this many times "
+             "(seconds / rounds each), so a drifting host load hits both")
+      ->capture_default_str();
   app.add_flag("--no-traffic", no_traffic, "the loop runs without a simulator thread");
   app.add_flag("--master", master,
                "measure mrm-master's real-time SYNC loop (the bench's joints played on the link)");
   app.add_option("--cyclictest", cyclictest, "cyclictest executable")->capture_default_str();
-  app.add_option("--config", config, "bench file (the joint's parameters)")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--config", config, "bench file (the joint's parameters)")
+      ->capture_default_str()
+      ->check(mrm::cli::input_file(false));
+  MRM_CLI_PARSE(app, argc, argv);
   const int ncpu = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
   if (cpu < 0) cpu = ncpu - 1;
   const int sim_cpu = ncpu > 1 ? (cpu == 0 ? 1 : 0) : -1;

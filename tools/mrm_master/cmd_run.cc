@@ -19,6 +19,7 @@
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
 #include "hal/rt_setup.h"
+#include "hal/stop_signals.h"
 #include "master/bus_master.h"
 #include "master/master_loops.h"
 #include "master/status_view.h"
@@ -29,7 +30,7 @@ namespace mrm::master {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
+std::atomic<bool>& g_stop = mrm::stop_flag();
 
 // The bench file: --config, else the search order (arm_config/config_search.h).
 bool load_config(const RunArgs& a, mrm::arm::ArmConfig* bench, std::string* config) {
@@ -92,14 +93,14 @@ bool loop_options(const RunArgs& a, const mrm::arm::ArmConfig& bench, const std:
   lo->boot_timeout_ns = static_cast<int64_t>(a.boot_timeout * 1e9);
   lo->lockstep_timeout_ns = static_cast<int64_t>(bench.lockstep_timeout_s * 1e9);
   double run_s = a.duration;
-  if (run_s <= 0 && !a.situation.empty()) {
+  if (!a.situation.empty()) {  // checked with --duration too: a wrong name is never ignored
     const auto it = bench.situations.find(a.situation);
     if (it == bench.situations.end()) {
       std::fprintf(stderr, "mrm-master: --situation %s: not a situation of %s\n",
                    a.situation.c_str(), config.c_str());
       return false;
     }
-    run_s = it->second.duration_s;
+    if (run_s <= 0) run_s = it->second.duration_s;
   }
   lo->cycles = run_s > 0 ? static_cast<uint64_t>(std::llround(run_s / bench.period_s)) : 0;
   return true;
@@ -148,20 +149,20 @@ void logger(EventRing* ring, const std::atomic<bool>* done) {
   }
 }
 
-// The threads beside the loop: SIGINT / SIGTERM go to the signal thread only
+// The threads beside the loop: SIGHUP / SIGINT / SIGTERM go to the signal thread only
 // (the loop never sees one) and set g_stop; the logger prints the events.
 // Start before any other thread, so that every thread inherits the mask.
 class BesideTheLoop {
  public:
   explicit BesideTheLoop(EventRing* events) {
     sigemptyset(&sigs_);
-    for (int sig : {SIGINT, SIGTERM}) sigaddset(&sigs_, sig);
+    mrm::add_stop_signals(&sigs_);
     pthread_sigmask(SIG_BLOCK, &sigs_, nullptr);
     signals_ = std::thread([this] {
       while (!done_.load()) {
         const timespec tick{0, 100'000'000};
         const int sig = sigtimedwait(&sigs_, nullptr, &tick);
-        if (sig == SIGINT || sig == SIGTERM) g_stop.store(true);
+        if (mrm::is_stop_signal(sig)) mrm::note_stop_signal(sig);
       }
     });
     log_ = std::thread(logger, events, &done_);
@@ -268,7 +269,8 @@ int cmd_run(const RunArgs& a) {
   // Leaving (done, stopped or halted): every node pre-operational, amplifiers off.
   if (end != LoopEnd::kBootTimeout) master.hrt_send_nmt_all(mrm::NmtCommand::kEnterPreOperational);
   beside.finish();
-  return report(a, master, stats, lo, end, ifaces, &clock);
+  const int rc = report(a, master, stats, lo, end, ifaces, &clock);
+  return rc == 0 && mrm::stop_signal() != 0 ? mrm::stop_exit_status() : rc;
 }
 
 }  // namespace mrm::master

@@ -7,6 +7,7 @@
 
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
+#include "hal/stop_signals.h"
 #include "master/bus_master.h"
 #include "master/status_view.h"
 #include "tools/mrm_master/commands.h"
@@ -16,8 +17,7 @@ namespace mrm::master {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+std::atomic<bool>& g_stop = mrm::stop_flag();
 
 // Nodes the view shows running: NMT operational, the drive enabled, no fault.
 int running_nodes(const BusMaster& view) {
@@ -37,8 +37,7 @@ int running_nodes(const BusMaster& view) {
 int cmd_status(const StatusArgs& a) {
   auto port = open_port(a.iface, a.fd);
   if (!port) return 3;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  mrm::install_stop_handlers();
   MasterOptions mo;
   mo.nodes = 0;  // an observer: every node that speaks is shown
   mo.format = a.fd ? mrm::wire::BusFormat::kFd : mrm::wire::BusFormat::kClassic;
@@ -61,6 +60,7 @@ int cmd_status(const StatusArgs& a) {
     }
   }
   if (!a.watch) print_node_table(view, clock.hrt_now_ns(), stdout);
+  if (mrm::stop_signal() != 0) return mrm::stop_exit_status();
   if (a.until_running > 0 && running_nodes(view) < a.until_running) {
     std::fprintf(stderr, "mrm-master status: %d of %d node(s) running on %s within %.1f s\n",
                  running_nodes(view), a.until_running, a.iface.c_str(), a.seconds);

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/parse.h"
 #include "firmware/control/joint_params_check.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
@@ -54,10 +56,14 @@ int run(int argc, char** argv) {
   CLI::App app{"The golden traces as the Cortex-M7 replay image's table (firmware/mcu)"};
   std::string config = MRM_DEFAULT_CONFIG, out;
   std::vector<std::string> runs;
-  app.add_option("--config", config, "bench file the traces were made with")->capture_default_str();
-  app.add_option("--out", out, "C++ source to write (via OUT.tmp)")->required();
+  app.add_option("--config", config, "bench file the traces were made with")
+      ->capture_default_str()
+      ->check(mrm::cli::input_file(false));
+  app.add_option("--out", out, "C++ source to write (via OUT.tmp)")
+      ->required()
+      ->check(mrm::cli::output_file());
   app.add_option("--run", runs, "SITUATION:CONTROLLER:TRACE, one per golden trace")->required();
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
 
   std::vector<JointVectors> table;
   for (const std::string& spec : runs) {

@@ -7,13 +7,15 @@
 // miss), in real time on the wall clock. Writes the same CSV and metrics.json
 // as mrm-lab. --modules-only: no master role at all; the SYNC comes from
 // mrm-master and the NMT is its business (modules_only.h).
+// Exit: 0 done, 1 an output not written, 2 bad input, 3 CAN, 4 a joint or the
+// master never came (no metrics.json then), 128 + signal when stopped by one
+// (SIGHUP, SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -21,10 +23,15 @@
 #include "arm_config/config_search.h"
 #include "arm_ports/arm_ports.h"
 #include "bench_config/bench_loader.h"
+#include "cli/args.h"
+#include "cli/parse.h"
+#include "cli/paths.h"
+#include "cli/ranges.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
 #include "hal/socketcan_port.h"
+#include "hal/stop_signals.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
@@ -34,8 +41,11 @@
 #include "sim_bus/simulated_modules.h"
 
 namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+std::atomic<bool>& g_stop = mrm::stop_flag();
+
+// How long one receive may block while waiting for the joints: a stop signal
+// is seen within this (the receive itself retries EINTR).
+constexpr int64_t kWaitSliceNs = 100'000'000;
 
 // Frames taken from the queue once a cycle's window has closed, at most: a
 // cycle's own answers are n COMMAND frames; the bound keeps a flood from
@@ -54,6 +64,27 @@ bool send_all(mrm::CanPort* port, const mrm::CanFrame& f) {
 }
 }  // namespace
 
+// The checks that need more than one flag, or the bench: "" when the run can
+// do what it was asked (an injection that cannot happen is refused, not run).
+std::string injection_problem(const CLI::App& app, int inject_joint, uint32_t inject_from,
+                              uint64_t cycles, int joints) {
+  const bool joint = app.count("--inject-joint") > 0;
+  const bool window =
+      app.count("--inject-from") + app.count("--inject-cycles") + app.count("--inject-kind") > 0;
+  if (!joint && window) return "--inject-from/--inject-cycles/--inject-kind need --inject-joint";
+  if (!joint) return "";
+  if (app.count("--inject-cycles") == 0) return "--inject-joint needs --inject-cycles";
+  if (inject_joint > joints) {
+    return "--inject-joint " + std::to_string(inject_joint) + ": the bench has " +
+           std::to_string(joints) + " joints";
+  }
+  if (inject_from >= cycles) {
+    return "--inject-from " + std::to_string(inject_from) + ": the run has only " +
+           std::to_string(cycles) + " cycles";
+  }
+  return "";
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"mrm-sim: the simulated joint modules of the bench on a CAN bus."};
   std::string iface = "vcan0", config = mrm::config::default_bench_config(),
@@ -64,12 +95,14 @@ int main(int argc, char** argv) {
   uint64_t seed = 0;
   int inject_joint = 0;
   uint32_t inject_from = 0, inject_cycles = 0;
+  using mrm::cli::add_number;
+  using mrm::cli::kWaitSeconds;
   std::string inject_kind = "crc";
   app.add_option("--can", iface, "CAN interface, or one per bus of the bench: vcan0,vcan1")
       ->capture_default_str();
   app.add_option("--config", config, "bench file (YAML)")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
+      ->check(mrm::cli::input_file(false));
   app.add_option("--situation", situation, "situation to run")->capture_default_str();
   app.add_option("--controller", controller, "label of the joints' controller (for the output)")
       ->capture_default_str();
@@ -81,34 +114,45 @@ int main(int argc, char** argv) {
                "mrm-master")
       ->excludes(ls)
       ->excludes(rt);
-  app.add_option("--wait-master", wait_master_s,
-                 "--modules-only: end (exit 4) after this long without a SYNC")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--wait-first-sync", wait_first_sync_s,
-                 "--modules-only: end (exit 4) when the first SYNC has not come this long "
-                 "after the modules are ready (default: --wait-master's; mrm-lab, which starts "
-                 "the joints and the master afterwards, gives its own start-up budget)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--duration", duration, "simulated seconds (default: the situation's)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--seed", seed, "seed (default: the situation's)");
-  app.add_option("--out", out_dir, "output folder")->capture_default_str();
-  app.add_option("--csv-name", csv_name,
-                 "time-series file name (default <situation>_<controller>.csv)");
-  app.add_option("--stats", stats_path, "write the amplifier/bus counters as JSON here");
-  app.add_option("--wait-joints", wait_joints_s, "seconds to wait for every joint's heartbeat")
+  add_number(&app, "--wait-master", &wait_master_s, kWaitSeconds,
+             "--modules-only: end (exit 4) after this long without a SYNC")
       ->capture_default_str();
-  app.add_option("--inject-joint", inject_joint,
-                 "fault injection: corrupt this joint's sensor frames");
-  app.add_option("--inject-from", inject_from, "fault injection: first cycle");
-  app.add_option("--inject-cycles", inject_cycles, "fault injection: number of cycles");
-  app.add_option("--inject-kind", inject_kind,
-                 "fault injection: crc | stale | drop | frozen (the last reading again, "
-                 "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)")
-      ->check(CLI::IsMember({"crc", "stale", "drop", "frozen", "payload"}));
+  add_number(&app, "--wait-first-sync", &wait_first_sync_s, kWaitSeconds,
+             "--modules-only: end (exit 4) when the first SYNC has not come this long "
+             "after the modules are ready (default: --wait-master's; mrm-lab, which starts "
+             "the joints and the master afterwards, gives its own start-up budget)");
+  add_number(&app, "--duration", &duration, mrm::cli::kRunSeconds,
+             "simulated seconds (default: the situation's)");
+  app.add_option("--seed", seed, "seed (default: the situation's)");
+  app.add_option("--out", out_dir, "output folder")
+      ->capture_default_str()
+      ->check(mrm::cli::output_folder());
+  app.add_option("--csv-name", csv_name,
+                 "time-series file name in --out (default <situation>_<controller>.csv)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.empty() || v.find('/') != std::string::npos ? "'" + v + "' is not a file name"
+                   : v == "metrics.json" ? "'" + v + "' is the metrics' own file"
+                                         : std::string();
+          },
+          "NAME"));
+  app.add_option("--stats", stats_path, "write the amplifier/bus counters as JSON here")
+      ->check(mrm::cli::output_file());
+  add_number(&app, "--wait-joints", &wait_joints_s, kWaitSeconds,
+             "seconds to wait for every joint's heartbeat")
+      ->capture_default_str();
+  add_number(&app, "--inject-joint", &inject_joint, mrm::cli::kNodeId,
+             "fault injection: corrupt this joint's sensor frames (needs --inject-cycles)");
+  add_number(&app, "--inject-from", &inject_from, {0, 4294967295.0, "cycles"},
+             "fault injection: first cycle (inside the run)");
+  add_number(&app, "--inject-cycles", &inject_cycles, {1, 4294967295.0, "cycles"},
+             "fault injection: number of cycles");
+  mrm::cli::add_choice(&app, "--inject-kind", &inject_kind,
+                       {"crc", "stale", "drop", "frozen", "payload"},
+                       "fault injection: crc | stale | drop | frozen (the last reading again, "
+                       "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)");
   app.add_flag("--quiet", quiet, "no progress display");
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
   if (wait_first_sync_s <= 0) wait_first_sync_s = wait_master_s;
 
   mrm::sim::BenchConfig bench;
@@ -121,6 +165,27 @@ int main(int argc, char** argv) {
   const mrm::sim::Situation& sit = *situation_cfg;
   seed = seed ? seed : sit.seed;
   const double run_s = duration > 0 ? duration : sit.duration_s;
+  const std::string csv_path =
+      out_dir + "/" + (csv_name.empty() ? situation + "_" + controller + ".csv" : csv_name);
+  {
+    const uint64_t run_cycles = static_cast<uint64_t>(std::llround(run_s / bench.period_s));
+    const std::string p = injection_problem(app, inject_joint, inject_from, run_cycles, bench.n());
+    if (!p.empty()) {
+      std::fprintf(stderr, "mrm-sim: %s\n", p.c_str());
+      return 2;
+    }
+    if (run_cycles == 0) {
+      std::fprintf(stderr, "mrm-sim: --duration %g s: shorter than one control period (%g s)\n",
+                   run_s, bench.period_s);
+      return 2;
+    }
+    const std::string out_problem = mrm::cli::output_file_problem(csv_path);
+    if (!out_problem.empty()) {
+      std::fprintf(stderr, "mrm-sim: --out/--csv-name: '%s' %s\n", csv_path.c_str(),
+                   out_problem.c_str());
+      return 2;
+    }
+  }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
@@ -139,8 +204,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   mrm::CanPort* const port = arm.port;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  mrm::install_stop_handlers();
   const auto wall0 = std::chrono::steady_clock::now();
   mrm::sim::SimulatedModules plant(bench, sit, seed);
   const int n = plant.joints();
@@ -172,7 +236,8 @@ int main(int argc, char** argv) {
       const int64_t left = until - clock.hrt_now_ns();
       if (left <= 0) break;
       mrm::RxFrame rx;
-      if (port->hrt_receive(&rx, left) != mrm::CanRxResult::kFrame) continue;
+      if (port->hrt_receive(&rx, std::min(left, kWaitSliceNs)) != mrm::CanRxResult::kFrame)
+        continue;
       const mrm::FrameKind k = mrm::classify(rx.frame.id);
       if (k.type == mrm::MessageType::kHeartbeat && k.node >= 1 && k.node <= n &&
           !seen[k.node - 1]) {
@@ -180,7 +245,7 @@ int main(int argc, char** argv) {
         ++count;
       }
     }
-    if (count < n) {
+    if (count < n && !g_stop.load()) {
       for (int i = 0; i < n; ++i) {
         if (!seen[i])
           std::fprintf(stderr, "mrm-sim: joint %d did not send a heartbeat within %.1f s on %s\n",
@@ -191,8 +256,6 @@ int main(int argc, char** argv) {
   }
 
   mrm::sim::CsvWriter csv;
-  const std::string csv_path =
-      out_dir + "/" + (csv_name.empty() ? situation + "_" + controller + ".csv" : csv_name);
   if (!csv.open(csv_path, n, &error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 2;
@@ -279,7 +342,11 @@ int main(int argc, char** argv) {
     mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f, bench.bus.format);
     send_all(port, f);
   }
-  if (!csv.close(&error)) {
+  // A run in which no cycle ran (stopped first, no master) writes neither the
+  // CSV nor metrics.json: all-zero errors would read as a perfect run and
+  // replace the last real one.
+  const bool ran = k > 0;
+  if (ran && !csv.close(&error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 1;
   }
@@ -301,7 +368,7 @@ int main(int argc, char** argv) {
   mrm::lab::RunContext ctx;
   ctx.bus = iface.empty() ? arm.interfaces[0] : iface;
   ctx.bench = &bench;
-  if (!mrm::lab::write_metrics_json(out_dir + "/metrics.json", {r}, ctx, &error)) {
+  if (ran && !mrm::lab::write_metrics_json(out_dir + "/metrics.json", {r}, ctx, &error)) {
     std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
     return 1;
   }
@@ -315,12 +382,15 @@ int main(int argc, char** argv) {
       endpoint.counters(), bus, [&line](const mrm::CounterInfo& c, uint64_t v) { line.add(c, v); });
   std::fprintf(stderr, "mrm-sim: %llu cycles in %.1f s wall;%s\n", (unsigned long long)k, r.wall_s,
                line.c_str());
+  int rc = 0;
   if (!stats_path.empty()) {
     nlohmann::json j = {{"cycles", k}, {"wall_s", r.wall_s}};
     mrm::sim::for_each_sim_counter(endpoint.counters(), bus,
                                    [&j](const mrm::CounterInfo& c, uint64_t v) { j[c.name] = v; });
-    std::ofstream f(stats_path);
-    f << j.dump(2) << "\n";
+    if (!mrm::cli::write_atomically(stats_path, j.dump(2) + "\n", &error)) {
+      std::fprintf(stderr, "mrm-sim: --stats: %s\n", error.c_str());
+      rc = 1;
+    }
   }
   if (master_silent && syncs_taken == 0) {
     std::fprintf(stderr, "mrm-sim: no first SYNC %.1f s after the modules were ready: no master\n",
@@ -333,8 +403,13 @@ int main(int argc, char** argv) {
     return 4;
   }
   if (g_stop.load()) {
-    std::fprintf(stderr, "mrm-sim: interrupted after %llu cycles\n", (unsigned long long)k);
-    return 130;
+    std::fprintf(stderr, "mrm-sim: stopped by %s after %llu cycles%s\n", mrm::stop_signal_name(),
+                 (unsigned long long)k, ran ? "" : "; no CSV, no metrics.json");
+    return mrm::stop_exit_status();
   }
-  return 0;
+  if (!ran) {
+    std::fprintf(stderr, "mrm-sim: no cycle ran; no CSV, no metrics.json\n");
+    return 1;
+  }
+  return rc;
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "hal/socketcan_port.h"
+#include "hal/stop_signals.h"
 #include "tools/mrm_trace/commands.h"
 #include "trace/trace_input.h"
 
@@ -22,8 +23,7 @@ namespace mrm::trace {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+std::atomic<bool>& g_stop = stop_flag();
 
 int64_t now_ns(clockid_t c) {
   timespec ts;
@@ -55,8 +55,7 @@ int run_record(const RecordArgs& a) {
                  std::strerror(errno));
     return 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_handlers();
   const int64_t t_end =
       a.duration_s > 0 ? now_ns(CLOCK_MONOTONIC) + static_cast<int64_t>(a.duration_s * 1e9) : 0;
   candump::Entry e;
@@ -112,7 +111,7 @@ int run_record(const RecordArgs& a) {
   std::fprintf(stderr, "mrm-trace record: %llu frames to %s (%llu dropped by the kernel)\n",
                static_cast<unsigned long long>(frames), a.out.c_str(),
                static_cast<unsigned long long>(c.rx_overflow));
-  return failed ? 3 : 0;
+  return failed ? 3 : stop_signal() ? stop_exit_status() : 0;
 }
 
 int run_replay(const ReplayArgs& a) {
@@ -148,8 +147,7 @@ int run_replay(const ReplayArgs& a) {
     }
     return (ports[tx] = std::move(p)).get();
   };
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_handlers();
   bool first = true, failed = false;
   int64_t log0 = 0, wall0 = 0;
   uint64_t sent = 0, skipped = 0, dropped = 0;
@@ -210,7 +208,7 @@ int run_replay(const ReplayArgs& a) {
   std::fprintf(stderr, "mrm-trace replay: %llu frames sent, %llu skipped, %llu dropped\n",
                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(skipped),
                static_cast<unsigned long long>(dropped));
-  return dropped ? 1 : 0;
+  return dropped ? 1 : stop_signal() ? stop_exit_status() : 0;
 }
 
 }  // namespace mrm::trace

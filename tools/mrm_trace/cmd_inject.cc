@@ -16,6 +16,7 @@
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/socketcan_port.h"
+#include "hal/stop_signals.h"
 #include "tools/mrm_trace/commands.h"
 #include "trace/inject_plan.h"
 #include "trace/trace_input.h"
@@ -24,8 +25,7 @@ namespace mrm::trace {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+std::atomic<bool>& g_stop = stop_flag();
 
 bool send_retry(SocketCanPort* p, const CanFrame& f) {
   for (int i = 0; i < 2000; ++i) {  // a full queue is transient
@@ -88,8 +88,7 @@ int run_inject(const InjectArgs& a) {
     std::fprintf(stderr, "mrm-trace inject: %s: cannot set the receive filters\n", a.iface.c_str());
     return 3;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  install_stop_handlers();
   // The line a caller waits for before it starts the bench.
   std::fprintf(stderr, "mrm-trace inject: listening on %s: %zu injections, SYNC %u to %u\n",
                a.iface.c_str(), plan.size(), plan.front().sync, plan.back().sync);
@@ -155,7 +154,8 @@ int run_inject(const InjectArgs& a) {
                "(%llu frames dropped by the kernel)\n",
                sent, plan.size(), failures, plan.size() - next,
                static_cast<unsigned long long>(port->counters().rx_overflow));
-  return sent == plan.size() ? 0 : 1;
+  if (sent == plan.size()) return 0;
+  return stop_signal() ? stop_exit_status() : 1;
 }
 
 }  // namespace mrm::trace

@@ -5,9 +5,14 @@
 //   mrm-trace analyze run.log --situation delighting
 //   mrm-trace resim run.log --situation delighting --controller adrc
 //   mrm-trace busload --joints 3 --rate 1000
+// Exit: 0 done, 1 the check of the subcommand failed (its --help says), 2 bad
+// input, 3 CAN, 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.
 #include <CLI/CLI.hpp>
 
 #include "arm_config/config_search.h"
+#include "cli/args.h"
+#include "cli/parse.h"
+#include "cli/ranges.h"
 #include "tools/mrm_trace/commands.h"
 
 namespace {
@@ -16,12 +21,13 @@ void add_bench(CLI::App* c, mrm::trace::BenchArgs* b, bool with_controller) {
   b->config = mrm::config::default_bench_config();
   c->add_option("--config", b->config, "bench file (YAML) the trace was recorded with")
       ->capture_default_str()
-      ->check(CLI::ExistingFile);
+      ->check(mrm::cli::input_file(false));
   c->add_option("--situation", b->situation,
                 "situation of the run (delighting, sadness, fusion, ...)")
       ->required();
   if (with_controller) {
-    c->add_option("--controller", b->controller, "adrc | baseline-sgn | baseline-sat")
+    mrm::cli::add_choice(c, "--controller", &b->controller,
+                         {"adrc", "baseline-sgn", "baseline-sat"}, "the joints' control law")
         ->capture_default_str();
   }
   c->add_option("--seed", b->seed, "seed of the run (default: the situation's)");
@@ -31,6 +37,9 @@ void add_bench(CLI::App* c, mrm::trace::BenchArgs* b, bool with_controller) {
 
 int main(int argc, char** argv) {
   using namespace mrm::trace;
+  using mrm::cli::add_number;
+  using mrm::cli::input_file;
+  using mrm::cli::output_file;
   CLI::App app{
       "mrm-trace: record, replay, decode and analyze candump logs of the joint bus "
       "(firmware/protocol/PROTOCOL.md, config/mrm.dbc)."};
@@ -42,26 +51,18 @@ int main(int argc, char** argv) {
                                         "(`(sec.usec) iface id#data`, FD `##`), written "
                                         "atomically (FILE.tmp, then renamed).");
   record->add_option("--can", rec.iface, "CAN interface (vcan0, can0)")->required();
-  record->add_option("--out", rec.out, "log file to write")->required();
-  record->add_option("--duration", rec.duration_s, "seconds to record (default: until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  // Checked as text: CLI11 reads "-1" into an unsigned as 2^64 - 1 (no limit).
-  record
-      ->add_option("--count", rec.count,
-                   "stop after this many frames (like candump -n; default 0: no limit)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
-                       ? std::string()
-                       : "'" + v + "' is not a whole number >= 0";
-          },
-          "N"));
+  record->add_option("--out", rec.out, "log file to write")->required()->check(output_file());
+  // A log grows by ~40 bytes a frame, ~300 kB/s on a 2-joint bench at 1 kHz.
+  add_number(record, "--duration", &rec.duration_s, {0, 86400, "s", true, "a day"},
+             "seconds to record (default: until Ctrl-C)");
+  add_number(record, "--count", &rec.count, {1, 1e12, "frames"},
+             "stop after this many frames (like candump -n; default: no limit)");
 
   ReplayArgs rep;
   CLI::App* replay = app.add_subcommand("replay",
                                         "Send a log's frames on a CAN interface, with the "
                                         "original timing or as fast as possible.");
-  replay->add_option("file", rep.file, "candump log")->required()->check(CLI::ExistingFile);
+  replay->add_option("file", rep.file, "candump log")->required()->check(input_file(false));
   replay->add_option("--can", rep.iface, "interface to send on (default: the one in the log)");
   replay->add_option("--map", rep.maps,
                      "TX=LOG as canplayer: frames logged on LOG go out on TX "
@@ -76,12 +77,13 @@ int main(int argc, char** argv) {
       "injection at the same cycles on any host. Exit 0 when every line was sent.");
   inject->add_option("plan", inj.plan, "plan file (trace/inject_plan.h)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(input_file(false));
   inject->add_option("--can", inj.iface, "CAN interface (vcan0, can0)")->required();
-  inject->add_option("--log", inj.log, "write each sent injection here: NAME id#data sync N");
-  inject->add_option("--timeout", inj.timeout_s, "give up after this many seconds without SYNC")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  inject->add_option("--log", inj.log, "write each sent injection here: NAME id#data sync N")
+      ->check(output_file());
+  add_number(inject, "--timeout", &inj.timeout_s, mrm::cli::kWaitSeconds,
+             "give up after this many seconds without SYNC")
+      ->capture_default_str();
 
   DecodeArgs dec;
   dec.dbc = mrm::config::default_dbc();
@@ -90,8 +92,12 @@ int main(int argc, char** argv) {
       "Print every frame decoded through the protocol codec (names, units, CRC, alive "
       "counter) and cross-checked against the DBC. Exit 1 if a frame has an unknown id, "
       "wrong length, bad CRC/field or the DBC disagrees; 2 on a malformed line.");
-  decode->add_option("file", dec.file, "candump log, or - for stdin")->required();
-  decode->add_option("--dbc", dec.dbc, "DBC to cross-check against")->capture_default_str();
+  decode->add_option("file", dec.file, "candump log, or - for stdin")
+      ->required()
+      ->check(input_file(true));
+  decode->add_option("--dbc", dec.dbc, "DBC to cross-check against")
+      ->capture_default_str()
+      ->check(input_file(false));
   decode->add_flag("--no-dbc", dec.no_dbc, "skip the DBC cross-check");
   decode->add_flag("--quiet", dec.quiet, "no per-frame output (summary on stderr)");
   decode->add_flag("--stats", dec.stats, "print the decode rate (frames/s) on stderr");
@@ -102,16 +108,21 @@ int main(int argc, char** argv) {
       "Turn a bench trace (SYNC/SENSOR/COMMAND) into per-cycle time series (measured q, "
       "tau_f, commanded tau) and tracking metrics against the situation's desired "
       "trajectory. The states are MEASURED (from the bus), not true.");
-  analyze->add_option("file", an.file, "candump log, or - for stdin")->required();
+  analyze->add_option("file", an.file, "candump log, or - for stdin")
+      ->required()
+      ->check(input_file(true));
   add_bench(analyze, &an.bench, false);
-  analyze->add_option("--settle", an.settle_s, "metrics from t >= this [s] (mrm-lab: 5)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  analyze->add_option("--csv", an.csv, "write the time series here (t,q1,q_des1,qdot1,...)");
-  analyze->add_option("--json", an.json, "write the metrics here");
-  analyze->add_option("--expect", an.expect,
-                      "check the metrics against thresholds in this JSON "
-                      "(fails when worse, or more than better_factor better)");
+  add_number(analyze, "--settle", &an.settle_s, {0, mrm::cli::kRunSeconds.max, "s"},
+             "metrics from t >= this (mrm-lab: 5)")
+      ->capture_default_str();
+  analyze->add_option("--csv", an.csv, "write the time series here (t,q1,q_des1,qdot1,...)")
+      ->check(output_file());
+  analyze->add_option("--json", an.json, "write the metrics here")->check(output_file());
+  analyze
+      ->add_option("--expect", an.expect,
+                   "check the metrics against thresholds in this JSON "
+                   "(fails when worse, or more than better_factor better)")
+      ->check(input_file(false));
   analyze->add_flag("--stats", an.stats, "print the analysis rate (frames/s) on stderr");
   analyze->add_option("--expect-key", an.expect_key, "entry of runs{} in the --expect file");
 
@@ -121,70 +132,77 @@ int main(int argc, char** argv) {
       "Re-run a joint's firmware over the recorded SYNC/NMT/SENSOR frames and compare its "
       "COMMAND, EMCY and STATUS frames with the recorded ones; prints the module's counters. "
       "Exit 0 identical, 1 different.");
-  resimc->add_option("file", rs.file, "candump log, or - for stdin")->required();
+  resimc->add_option("file", rs.file, "candump log, or - for stdin")
+      ->required()
+      ->check(input_file(true));
   add_bench(resimc, &rs.bench, true);
-  resimc->add_option("--joint", rs.joint, "joint N (default: every joint of the bench)")
-      ->check(CLI::Range(1, 63));
+  add_number(resimc, "--joint", &rs.joint, mrm::cli::kNodeId,
+             "joint N (default: every joint of the bench)");
   resimc->add_flag("--no-driver-model", rs.no_timestamps,
                    "do not take the driver's sensor-deadline / SYNC-timeout actions from the log");
   resimc
       ->add_option("--joint-stats", rs.joint_stats,
                    "the recorded joint's mrm-joint --stats JSON: its held, late, rejected and "
                    "fault counts must equal resim's (needs --joint)")
-      ->check(CLI::ExistingFile);
+      ->check(input_file(false));
 
   SynthArgs sy;
   CLI::App* synth = app.add_subcommand(
       "synth",
       "Write the trace of an in-process bench run (the lock-step runner's firmware, "
       "endpoint and codec; synthetic timestamps): deterministic golden data.");
-  synth->add_option("--out", sy.out, "log file to write")->required();
+  synth->add_option("--out", sy.out, "log file to write")->required()->check(output_file());
   add_bench(synth, &sy.bench, true);
-  synth->add_option("--duration", sy.duration_s, "simulated seconds")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  synth
-      ->add_option("--late-sensor", sy.late_sensor_cycles,
-                   "cycle K's SENSOR frames come after the joints' sensor deadline: they run K "
-                   "on held data first, as mrm-joint's lock-step driver does (repeatable)")
-      ->check(CLI::NonNegativeNumber);
+  // ~40 bytes a frame, (1 + 2 joints) frames a cycle: an hour of 12 joints is 3.6 GB.
+  add_number(synth, "--duration", &sy.duration_s, mrm::cli::kRunSeconds, "simulated seconds")
+      ->capture_default_str();
+  add_number(synth, "--late-sensor", &sy.late_sensor_cycles, {0, 4294967295.0, "cycles"},
+             "cycle K's SENSOR frames come after the joints' sensor deadline: they run K "
+             "on held data first, as mrm-joint's lock-step driver does (repeatable)");
   synth
       ->add_option("--end", sy.end,
                    "what follows the last cycle: none | exit (each joint's amplifier-off as its "
                    "process stops, 0.5 s later) | sync-timeout (each joint's SYNC-timeout "
                    "reaction after sync_timeout_s, then the exit)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "exit", "sync-timeout"}));
+      ->check(mrm::cli::one_of({"none", "exit", "sync-timeout"}));
 
   BusloadArgs bl;
   CLI::App* busload = app.add_subcommand(
       "busload",
       "Bits on the wire and bus load (worst-case stuffing as canbusload) of a trace, or "
       "of a configuration, and the most joints a bus carries at a rate and load limit.");
-  auto* bl_file = busload->add_option("file", bl.file, "candump log (omit: configuration only)");
-  busload
-      ->add_option("--config", bl.config,
-                   "plan this bench's buses (its bus: section): load per bus, classic and FD, "
-                   "at its rate and bit rates; exit 1 when a bus is above its load limit")
-      ->check(CLI::ExistingFile)
-      ->excludes(bl_file);
-  busload->add_option("--bitrate", bl.bitrate, "nominal / arbitration bit rate [bit/s]")
-      ->capture_default_str();
-  busload->add_option("--fd-data-bitrate", bl.fd_data_bitrate, "CAN FD data-phase bit rate [bit/s]")
-      ->capture_default_str();
-  busload->add_option("--joints", bl.joints, "joints to show")->check(CLI::Range(1, 63));
-  busload->add_option("--rate", bl.rate_hz, "control rate [Hz]")
+  auto* bl_file = busload->add_option("file", bl.file, "candump log (omit: configuration only)")
+                      ->check(input_file(true));
+  auto* bl_config =
+      busload
+          ->add_option("--config", bl.config,
+                       "plan this bench's buses (its bus: section): load per bus, classic and "
+                       "FD, at its rate and bit rates; exit 1 when a bus is above its load limit")
+          ->check(input_file(false))
+          ->excludes(bl_file);
+  // With --config the bench gives the rates: a flag for them would be ignored.
+  for (CLI::Option* o :
+       {add_number(busload, "--bitrate", &bl.bitrate, mrm::cli::kBitRate,
+                   "nominal / arbitration bit rate"),
+        add_number(busload, "--fd-data-bitrate", &bl.fd_data_bitrate, mrm::cli::kFdDataBitRate,
+                   "CAN FD data-phase bit rate"),
+        add_number(busload, "--rate", &bl.rate_hz, {1, 100e3, "Hz"}, "control rate"),
+        add_number(busload, "--status-rate", &bl.status_hz, {0, 1000, "Hz"},
+                   "STATUS + heartbeat rate per joint"),
+        add_number(busload, "--limit", &bl.limit, {0, 1, "", true, "a fraction of the bus"},
+                   "load limit")}) {
+    o->capture_default_str()->excludes(bl_config);
+  }
+  add_number(busload, "--joints", &bl.joints, mrm::cli::kNodeId, "joints to show")
+      ->excludes(bl_config);
+  // The shortest window holds a frame (~50 us at 1 Mbit/s) many times over.
+  add_number(busload, "--window", &bl.window_s, {1e-3, 3600, "s"},
+             "window of the peak load of a trace")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  busload->add_option("--status-rate", bl.status_hz, "STATUS + heartbeat rate per joint [Hz]")
-      ->capture_default_str();
-  busload->add_option("--limit", bl.limit, "load limit (fraction)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  busload->add_option("--window", bl.window_s, "window of the peak load of a trace [s]")
-      ->capture_default_str();
+      ->excludes(bl_config);
 
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
   if (record->parsed()) return run_record(rec);
   if (replay->parsed()) return run_replay(rep);
   if (inject->parsed()) return run_inject(inj);

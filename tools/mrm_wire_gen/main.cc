@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "cli/args.h"
+#include "cli/parse.h"
 #include "tools/mrm_wire_gen/dbc_writer.h"
 #include "tools/mrm_wire_gen/protocol_tables.h"
 
@@ -64,7 +66,7 @@ int main(int argc, char** argv) {
   g->add_flag("--dbc-fd", dbc_fd, "print the CAN FD DBC on stdout");
   g->add_option("--protocol", protocol,
                 "print this PROTOCOL.md with its wire-table blocks regenerated")
-      ->check(CLI::ExistingFile);
+      ->check(mrm::cli::input_file(false));
   g->add_option(
        "--write", write_root,
        "rewrite SRC/config/mrm.dbc, SRC/config/mrm_fd.dbc and SRC/firmware/protocol/PROTOCOL.md")
@@ -72,7 +74,7 @@ int main(int argc, char** argv) {
   g->add_option("--check", check_root, "exit 1 if those files differ from what the table generates")
       ->check(CLI::ExistingDirectory);
   g->require_option(1);
-  CLI11_PARSE(app, argc, argv);
+  MRM_CLI_PARSE(app, argc, argv);
 
   if (dbc || dbc_fd) {
     std::fputs(

@@ -24,7 +24,7 @@ expect bad_set_key 2 "--set nope=1: expected KEY=VALUE" --set nope=1
 expect bad_set_value 2 "--set eso_omega0_rad_s=abc" --set eso_omega0_rad_s=abc
 expect set_out_of_range 2 "--set eso_omega0_rad_s=1e9" --set eso_omega0_rad_s=1e9
 expect bad_joint 2 "--joint 9: .* has joints 1..2" --joint 9
-expect bad_out 2 "--out $tmp/no/x.dat: cannot write" --table --out "$tmp/no/x.dat"
+expect bad_out 2 "--out: '$tmp/no/x.dat' cannot be written" --table --out "$tmp/no/x.dat"
 expect table_written 0 "M/Jm" --condition one --joint 1 --table --out "$tmp/t.dat"
 [[ -s "$tmp/t.dat" && ! -e "$tmp/t.dat.tmp" ]] && echo "ok   table_file" || { echo "FAIL table_file"; fail=1; }
 exit $fail
