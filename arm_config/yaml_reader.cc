@@ -2,6 +2,7 @@
 #include "arm_config/yaml_reader.h"
 
 #include <cstdlib>
+#include <map>
 
 namespace mrm::config {
 
@@ -50,9 +51,38 @@ double number(const std::string& file, const std::string& key, const YAML::Node&
   return a * M_PI / b;
 }
 
+namespace {
+
+// yaml-cpp keeps a repeated key's first value and says nothing: a second
+// `period_s:` further down a file would be silently ignored. Refused here,
+// with both lines, in every map of the document.
+void refuse_duplicate_keys(const std::string& path, const YAML::Node& n) {
+  if (n.IsSequence()) {
+    for (const YAML::Node& item : n) refuse_duplicate_keys(path, item);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar()) {
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), line);
+      if (!fresh) {
+        throw LoadError{path + ": line " + std::to_string(line) + ": duplicate key '" +
+                        kv.first.Scalar() + "' (first at line " + std::to_string(it->second) + ")"};
+      }
+    }
+    refuse_duplicate_keys(path, kv.second);
+  }
+}
+
+}  // namespace
+
 YAML::Node load_file(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    YAML::Node doc = YAML::LoadFile(path);
+    refuse_duplicate_keys(path, doc);
+    return doc;
   } catch (const YAML::BadFile&) {
     throw LoadError{path + ": cannot open file"};
   } catch (const YAML::Exception& e) {

@@ -133,6 +133,15 @@ TEST(ArmLoader, RefusesAFractionalIndex) {
       << e;
 }
 
+// yaml-cpp would keep a repeated key's first value: the loader refuses the
+// file, naming it and both lines.
+TEST(ArmLoader, RefusesADuplicateKey) {
+  const std::string e =
+      load_arm_edited("link_mass_kg: 2.0", "link_mass_kg: 2.0\n    link_mass_kg: 3.0");
+  EXPECT_NE(e.find("bench_2joint.yaml: line "), std::string::npos) << e;
+  EXPECT_NE(e.find(": duplicate key 'link_mass_kg' (first at line "), std::string::npos) << e;
+}
+
 TEST(ArmLoader, LoadsTheUneditedFile) { EXPECT_EQ("", load_arm_edited("name:", "name:")); }
 
 // The names the arm's loader skips are the ones the bench's tables declare:
