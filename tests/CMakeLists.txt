@@ -23,7 +23,10 @@ set(_components
   trace
   sweep
   tools/gen_family
+  tools/mrm_joint
   tools/mrm_lab
+  tools/mrm_master
+  tools/mrm_sim
   tools/mrm_loop_analysis
   tools/mrm_trace
   tools/mrm_wire_gen
