@@ -53,6 +53,7 @@ set(_layers
   bench_config   # the bench's configuration: the arm's, plus the plant (sim_bus)
   dbc            # DBC parser
   candump        # can-utils log lines
+  mcap           # the MCAP file format (writer)
   trace          # decode, analyse, re-simulate traces
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel

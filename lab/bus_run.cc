@@ -66,9 +66,16 @@ bool collect(const BusRunSpec& spec, const BusRunFiles& files, int sim_status,
 }
 
 // The work folder goes when nothing was warned; else it stays, the evidence.
-void report(const BusRunFiles& files, sim::RunResult* result) {
+// The bus recordings stay either way, beside the CSV (<tag>_bus.log, ...):
+// the run's own record, for mrm-trace (decode, export --mcap).
+void report(const BusRunSpec& spec, const BusRunFiles& files, sim::RunResult* result) {
   std::error_code ec;
   if (result->warnings.empty()) {
+    for (size_t b = 0; b < files.bus_logs.size(); ++b) {
+      const std::string kept = spec.out_dir + "/" + files.tag + "_bus" +
+                               (b ? std::to_string(b + 1) : std::string()) + ".log";
+      if (fs::exists(files.bus_logs[b])) fs::rename(files.bus_logs[b], kept, ec);
+    }
     fs::remove_all(files.work, ec);
   } else {
     result->warnings.push_back("kept " + files.work);
@@ -87,7 +94,7 @@ bool run_on_bus_unguarded(const BusRunSpec& spec, sim::RunResult* result, std::s
     return false;
   }
   compare_with_in_process(spec, files, result);
-  report(files, result);
+  report(spec, files, result);
   return true;
 }
 

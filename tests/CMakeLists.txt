@@ -20,6 +20,7 @@ set(_components
   bench_config
   dbc
   candump
+  mcap
   trace
   sweep
   tools/gen_family

@@ -7,7 +7,8 @@
 #      no CAN): mrm-master (lock-step SYNC, NMT), mrm-sim --modules-only and
 #      one mrm-joint process per joint,
 #      the three situations side by side, each checked bit for bit against 1.,
-#   3. and writes the report (figures + metrics table).
+#   3. and writes the report (figures + metrics table); each bus trace is kept
+#      beside its run's metrics, also as MCAP (mrm-trace export --mcap).
 #   tools/run-bench.sh [--bus-duration S] [--out DIR] [--no-bus]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +20,7 @@ while [ $# -gt 0 ]; do
     --bus-duration) bus_duration="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --no-bus) bus=0; shift ;;
-    -h|--help) sed -n '3,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '3,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run-bench: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -65,6 +66,17 @@ if [ "$bus" = 1 ]; then
       fi
     else
       echo "   $s: no metrics.json" >&2
+      fail=1
+    fi
+    # The bus trace as MCAP (Foxglove Studio) beside the run's report, read
+    # back by the format's reference reader (tests/npm/check_mcap.js).
+    t="$out/bus/$s/${s}_adrc_bus.log"
+    if build/mrm-trace export --mcap "$out/bus/$s/${s}_adrc.mcap" "$t" >/dev/null &&
+      build/mrm-trace decode "$t" >"$out/bus/$s/decode.txt" &&
+      node tests/npm/check_mcap.js "$out/bus/$s/${s}_adrc.mcap" "$t" "$out/bus/$s/decode.txt"; then
+      rm -f "$out/bus/$s/decode.txt"
+    else
+      echo "   $s: the MCAP export of $t failed" >&2
       fail=1
     fi
   done

@@ -26,7 +26,23 @@ packages=(
   # the Debian packages (dpkg-shlibdeps), their manual pages (help2man), their
   # check (lintian) and their units' check (systemd-analyze verify)
   dpkg-dev help2man lintian systemd
+  # live telemetry and logs for Foxglove (bridge/, mcap/): WebSocket server, CRC32, node for the npm clients
+  libwebsockets-dev zlib1g-dev nodejs
 )
+
+# The npm packages the Foxglove tests read MCAP and talk to the bridge with
+# (tests/npm/package-lock.json), installed into tests/npm/node_modules.
+npm_deps() {
+  local dir
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tests/npm"
+  if [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then return 0; fi
+  if ! command -v npm >/dev/null 2>&1; then
+    ${sudo_cmd[@]+"${sudo_cmd[@]}"} apt-get install -y -qq --no-install-recommends npm
+  fi
+  echo "setup-deps: npm ci in $dir"
+  (cd "$dir" && npm ci --no-audit --no-fund --silent)
+}
+sudo_cmd=()
 
 missing=()
 for p in "${packages[@]}"; do
@@ -36,10 +52,10 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup-deps: all ${#packages[@]} packages present"
+  npm_deps
   exit 0
 fi
 echo "setup-deps: installing ${missing[*]}"
-sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then
   if command -v sudo >/dev/null 2>&1; then
     sudo_cmd=(sudo)
@@ -51,3 +67,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq || echo "setup-deps: apt-get update failed; trying the cached lists" >&2
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_deps

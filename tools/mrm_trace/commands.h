@@ -37,6 +37,12 @@ struct DecodeArgs {
 };
 int run_decode(const DecodeArgs& a);
 
+struct ExportArgs {
+  std::string file, mcap, dbc;
+  bool no_dbc = false;
+};
+int run_export(const ExportArgs& a);
+
 struct BenchArgs {  // the bench a trace was recorded on
   std::string config, situation, controller = "adrc";
   uint64_t seed = 0;

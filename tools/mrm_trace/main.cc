@@ -2,6 +2,7 @@
 // mrm-trace: record, replay, decode and analyze candump logs of the joint bus.
 //   mrm-trace record --can vcan0 --out run.log --duration 3
 //   mrm-trace decode run.log
+//   mrm-trace export --mcap run.mcap run.log
 //   mrm-trace analyze run.log --situation delighting
 //   mrm-trace resim run.log --situation delighting --controller adrc
 //   mrm-trace busload --joints 3 --rate 1000
@@ -96,6 +97,18 @@ int main(int argc, char** argv) {
   decode->add_flag("--quiet", dec.quiet, "no per-frame output (summary on stderr)");
   decode->add_flag("--stats", dec.stats, "print the decode rate (frames/s) on stderr");
 
+  ExportArgs ex;
+  ex.dbc = mrm::config::default_dbc();
+  CLI::App* exportc = app.add_subcommand(
+      "export",
+      "Write a trace as an MCAP file (Foxglove Studio, the MCAP readers): every frame raw on "
+      "/can/frames, every frame the codec accepts decoded on its JSON-schema channel "
+      "(/joint<N>/sensor, ...). Exit 2 on a malformed line or no frames.");
+  exportc->add_option("file", ex.file, "candump log, or - for stdin")->required();
+  exportc->add_option("--mcap", ex.mcap, "MCAP file to write (OUT.tmp, then renamed)")->required();
+  exportc->add_option("--dbc", ex.dbc, "DBC to cross-check against")->capture_default_str();
+  exportc->add_flag("--no-dbc", ex.no_dbc, "skip the DBC cross-check");
+
   AnalyzeArgs an;
   CLI::App* analyze = app.add_subcommand(
       "analyze",
@@ -189,6 +202,7 @@ int main(int argc, char** argv) {
   if (replay->parsed()) return run_replay(rep);
   if (inject->parsed()) return run_inject(inj);
   if (decode->parsed()) return run_decode(dec);
+  if (exportc->parsed()) return run_export(ex);
   if (analyze->parsed()) {
     if (!an.expect.empty() && an.expect_key.empty()) {
       std::fprintf(stderr, "mrm-trace analyze: --expect needs --expect-key\n");

@@ -26,3 +26,5 @@ set_tests_properties(trace.record_readers trace.joint_replay PROPERTIES
 add_test(NAME trace.fd_trace
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fd_trace_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
 set_tests_properties(trace.fd_trace PROPERTIES TIMEOUT 120)
+add_test(NAME trace.export_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_bad_input_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
