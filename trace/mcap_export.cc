@@ -10,7 +10,8 @@
 namespace mrm::trace {
 
 McapExportResult export_mcap(std::string_view log_text, const std::string& out_path,
-                             const dbc::Database* db, const std::string& source_name) {
+                             const dbc::Database* db, const std::string& source_name,
+                             ShadowJoints* shadow) {
   McapExportResult r;
   mcap::Writer w;
   if (!w.open(out_path, mcap::WriterOptions{}, &r.error)) {
@@ -24,11 +25,30 @@ McapExportResult export_mcap(std::string_view log_text, const std::string& out_p
   const uint16_t raw_channel = w.add_channel(raw_schema, kRawTopic, "json");
   FrameDecoder dec(db);
   std::string json;
+  std::vector<ShadowJoints::Message> shadow_out;
+  uint16_t shadow_schema = 0;
+  std::map<uint8_t, uint16_t> shadow_channels;
   r.walk = walk(log_text, [&](const candump::Entry& e, std::string_view) {
     const FrameVerdict v = dec.decode(e.frame, nullptr, 0);
     const auto t = static_cast<uint64_t>(e.timestamp_ns() < 0 ? 0 : e.timestamp_ns());
     const std::string raw = raw_frame_json(e.frame, e.iface, v);
     w.add_message(raw_channel, t, t, raw.data(), raw.size());
+    if (shadow) {
+      shadow_out.clear();
+      shadow->feed(e.frame, &shadow_out);
+      for (const ShadowJoints::Message& m : shadow_out) {
+        if (shadow_schema == 0) {
+          shadow_schema = w.add_schema(kShadowSchemaName, "jsonschema", ShadowJoints::schema());
+        }
+        uint16_t& cid = shadow_channels[m.node];
+        if (cid == 0) {
+          cid = w.add_channel(shadow_schema, "/joint" + std::to_string(m.node) + "/" + kShadowKind,
+                              "json");
+        }
+        w.add_message(cid, t, t, m.json.data(), m.json.size());
+        ++r.shadow;
+      }
+    }
     const int kind = wire_json(e.frame, v, &json);
     if (kind < 0) {
       ++r.refused[to_string(v.issue)];
@@ -54,6 +74,11 @@ McapExportResult export_mcap(std::string_view log_text, const std::string& out_p
   mcap::KeyValues md = {{"source", source_name},
                         {"frames", std::to_string(r.walk.frames)},
                         {"decoded", std::to_string(r.decoded)}};
+  if (shadow) {
+    r.shadow_in_step = shadow->in_step();
+    md.emplace_back("shadow", std::to_string(r.shadow));
+    md.emplace_back("shadow in step", std::to_string(r.shadow_in_step));
+  }
   for (const auto& [why, n] : r.refused) md.emplace_back("refused: " + why, std::to_string(n));
   w.add_metadata("mrm.export", md);
   r.messages = w.message_count();

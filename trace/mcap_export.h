@@ -13,6 +13,7 @@
 
 #include "dbc/dbc.h"
 #include "trace/frame_decoder.h"
+#include "trace/shadow_joints.h"
 #include "trace/trace_input.h"
 
 namespace mrm::trace {
@@ -24,13 +25,16 @@ struct McapExportResult {
   bool output_error = false;  // the error is the output file's (it names it)
   WalkResult walk;
   uint64_t decoded = 0;                     // messages on the decoded channels
+  uint64_t shadow = 0, shadow_in_step = 0;  // messages on the shadow channels
   std::map<std::string, uint64_t> refused;  // frames not decoded, by reason
   uint64_t messages = 0;                    // in the file: frames + decoded
   DecodeStats stats;
 };
 
-// db: cross-check every frame against this DBC (null: none).
+// db: cross-check every frame against this DBC (null: none). shadow: also
+// the joints' inner signals on /joint<N>/shadow (null: none).
 McapExportResult export_mcap(std::string_view log_text, const std::string& out_path,
-                             const dbc::Database* db, const std::string& source_name);
+                             const dbc::Database* db, const std::string& source_name,
+                             ShadowJoints* shadow = nullptr);
 
 }  // namespace mrm::trace

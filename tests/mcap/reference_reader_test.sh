@@ -6,7 +6,8 @@
 # statistics, one raw message per frame line, every message valid against its
 # schema, the decoded channels equal to `mrm-trace decode`. The traces: the
 # golden 2-joint classic ones, a 6-joint CAN FD chain, and one with an EMCY
-# fault, an unknown id and a wrong length (refused, counted, still raw).
+# fault, an unknown id and a wrong length (refused, counted, still raw); with
+# --situation, the shadow firmware's channels, every message in step.
 set -uo pipefail
 trace=$1 src=$2
 npm_dir=$src/tests/npm
@@ -16,13 +17,14 @@ fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-check() {  # check NAME LOG [export args...]
-  local name=$1 log=$2; shift 2
+check() {  # check NAME LOG [export args...] (--situation: every shadow message in step)
+  local name=$1 log=$2 in_step=; shift 2
+  [[ " $* " == *" --situation "* ]] && in_step=--shadow-in-step
   if ! "$trace" export --mcap "$tmp/$name.mcap" "$log" "$@" > "$tmp/$name.export" 2>&1; then
     echo "FAIL $name: export:"; cat "$tmp/$name.export"; fail=1; return
   fi
   "$trace" decode "$log" > "$tmp/$name.decode" 2>&1
-  if node "$npm_dir/check_mcap.js" "$tmp/$name.mcap" "$log" "$tmp/$name.decode"; then
+  if node "$npm_dir/check_mcap.js" "$tmp/$name.mcap" "$log" "$tmp/$name.decode" $in_step; then
     echo "ok   $name: $(cat "$tmp/$name.export")"
   else
     echo "FAIL $name"; fail=1
@@ -34,6 +36,8 @@ done
 "$trace" synth --config "$src/config/chain_6joint.yaml" --situation delighting --duration 0.5 \
   --end sync-timeout --out "$tmp/chain6.log" || fail=1
 check chain6_fd "$tmp/chain6.log"
+check chain6_fd_shadow "$tmp/chain6.log" --config "$src/config/chain_6joint.yaml" --situation delighting
+check delighting_shadow "$src/tests/data/delighting_adrc.log" --situation delighting
 if ! grep -q ' 08[1-6]##' "$tmp/chain6.log"; then
   echo "FAIL chain6_fd: no EMCY frame in the sync-timeout trace"; fail=1
 fi

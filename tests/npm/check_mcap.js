@@ -1,21 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 // Validates an MCAP file with the format's reference TypeScript reader
 // (@mcap/core) and a JSON Schema validator (ajv):
-//   node check_mcap.js FILE.mcap TRACE.log DECODE.txt
+//   node check_mcap.js FILE.mcap TRACE.log DECODE.txt [--shadow-in-step]
 // - the summary's CRC (McapIndexedReader), every chunk's CRC (both readers),
 //   the data section's CRC (Data End, recomputed over the file's bytes);
 // - the summary's statistics equal what the stream holds, channel by channel;
 // - /can/frames has one message per frame line of the trace, in order, with
 //   the line's id and data; every message parses against its channel's schema;
 // - every decoded channel equals `mrm-trace decode`'s output (DECODE.txt):
-//   the same frames, in order, with the same values.
+//   the same frames, in order, with the same values;
+// - /joint<N>/shadow (export --situation): one message per COMMAND of the
+//   joint, and with --shadow-in-step every one in step with the joint.
 // Prints one summary line; exit 1 on the first failure.
 "use strict";
 const fs = require("fs");
 const {McapIndexedReader, McapStreamReader} = require("@mcap/core");
 const {crc32} = require("@foxglove/crc");
 const Ajv = require("ajv");
-const {expectedByTopic, compare} = require("./decode_text");
+const {checkTopics, candumpFrames} = require("./decode_text");
 
 function fail(msg) {
   console.error(`check_mcap: ${msg}`);
@@ -23,7 +25,7 @@ function fail(msg) {
 }
 
 async function main() {
-  const [file, tracePath, decodePath] = process.argv.slice(2);
+  const [file, tracePath, decodePath, flag] = process.argv.slice(2);
   if (!decodePath) fail("usage: node check_mcap.js FILE.mcap TRACE.log DECODE.txt");
   const bytes = fs.readFileSync(file);
   const readable = {
@@ -82,45 +84,48 @@ async function main() {
   }
 
   // The raw channel against the trace's own lines.
-  const lines = fs.readFileSync(tracePath, "utf8").split("\n");
-  const frameLines = lines.map((l) => /^\s*\((\d+)\.(\d+)\)\s+(\S+)\s+([0-9A-Fa-f]+)#(#?)([0-9A-Fa-f.]*|R\d?)/.exec(l))
-                          .filter((m) => m);
+  const frameLines = candumpFrames(fs.readFileSync(tracePath, "utf8"));
   const raw = byTopic.get("/can/frames") ?? [];
   if (raw.length !== frameLines.length) {
     fail(`/can/frames: ${raw.length} messages, the trace has ${frameLines.length} frame lines`);
   }
-  frameLines.forEach((m, i) => {
+  frameLines.forEach((f, i) => {
     const r = raw[i].msg;
-    let data = m[6].replace(/\./g, "").toUpperCase();
-    if (m[5] === "#") data = data.slice(1);  // the FD flags nibble
-    if (data.startsWith("R")) data = "";
-    const ns = BigInt(m[1]) * 1000000000n + BigInt(m[2].padEnd(9, "0"));
-    if (r.iface !== m[3] || r.id !== parseInt(m[4], 16) || r.data !== data || raw[i].logTime !== ns) {
-      fail(`/can/frames message ${i}: ${JSON.stringify(r)} at ${raw[i].logTime}, trace line: ${m[0]}`);
+    if (r.iface !== f.iface || r.id !== f.id || r.data !== f.data || raw[i].logTime !== f.ns) {
+      fail(`/can/frames message ${i}: ${JSON.stringify(r)} at ${raw[i].logTime}, trace: ${f.line}`);
     }
   });
 
   // Every decoded channel against mrm-trace decode.
-  const {byTopic: want, refused} = expectedByTopic(fs.readFileSync(decodePath, "utf8"));
-  let decoded = 0;
-  for (const [topic, list] of want) {
-    const got = byTopic.get(topic) ?? [];
-    if (got.length !== list.length) fail(`${topic}: ${got.length} messages, decode has ${list.length}`);
-    list.forEach((fields, i) => {
-      const d = compare(got[i].msg, fields);
-      if (d) fail(`${topic} message ${i}: ${d}`);
-    });
-    decoded += list.length;
+  const decodedByTopic = new Map();
+  let shadow = 0, inStep = 0;
+  for (const [topic, list] of byTopic) {
+    const sh = /^\/joint(\d+)\/shadow$/.exec(topic);
+    if (sh) {
+      const commands = byTopic.get(`/joint${sh[1]}/command`) ?? [];
+      if (list.length > commands.length) fail(`${topic}: ${list.length} messages, more than COMMANDs`);
+      shadow += list.length;
+      inStep += list.filter((x) => x.msg.in_step).length;
+    } else if (topic !== "/can/frames") {
+      decodedByTopic.set(topic, list.map((x) => x.msg));
+    }
   }
-  for (const topic of byTopic.keys()) {
-    if (topic !== "/can/frames" && !want.has(topic)) fail(`${topic}: not in decode's output`);
+  if (flag === "--shadow-in-step" && (shadow === 0 || inStep !== shadow)) {
+    fail(`shadow: ${inStep} of ${shadow} messages in step with the joints`);
   }
-  if (total !== frameLines.length + decoded) {
-    fail(`${total} messages != ${frameLines.length} frames + ${decoded} decoded`);
+  let decoded, refused;
+  try {
+    ({decoded, refused} = checkTopics(decodedByTopic, fs.readFileSync(decodePath, "utf8")));
+  } catch (e) {
+    fail(e.message);
+  }
+  if (total !== frameLines.length + decoded + shadow) {
+    fail(`${total} messages != ${frameLines.length} frames + ${decoded} decoded + ${shadow} shadow`);
   }
   console.log(`check_mcap: ${file}: CRCs ok (summary, data, ${indexed.chunkIndexes.length} ` +
               `chunks); ${total} messages on ${indexed.channelsById.size} channels = ` +
-              `${frameLines.length} frames + ${decoded} decoded (${refused} refused), all valid ` +
+              `${frameLines.length} frames + ${decoded} decoded (${refused} refused) + ${shadow} shadow ` +
+              `(${inStep} in step), all valid ` +
               `against their schemas and equal to mrm-trace decode`);
 }
 

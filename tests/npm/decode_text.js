@@ -93,4 +93,43 @@ function compare(msg, fields) {
   return null;
 }
 
-module.exports = {expectedByTopic, compare};
+// got: Map topic -> [decoded JSON message, ...] (every topic but /can/frames
+// and /bridge/status); decodeText: decode's output. Throws at the first
+// difference; returns {decoded, refused} counts.
+function checkTopics(got, decodeText) {
+  const {byTopic: want, refused} = expectedByTopic(decodeText);
+  let decoded = 0;
+  for (const [topic, list] of want) {
+    const msgs = got.get(topic) ?? [];
+    if (msgs.length !== list.length) {
+      throw new Error(`${topic}: ${msgs.length} messages, decode has ${list.length}`);
+    }
+    list.forEach((fields, i) => {
+      const d = compare(msgs[i], fields);
+      if (d) throw new Error(`${topic} message ${i}: ${d}`);
+    });
+    decoded += list.length;
+  }
+  for (const [topic, msgs] of got) {
+    if (!want.has(topic) && msgs.length) throw new Error(`${topic}: not in decode's output`);
+  }
+  return {decoded, refused};
+}
+
+// The frame lines of a candump log: [{iface, id, data (hex, upper), ns (BigInt)}].
+function candumpFrames(text) {
+  const re = /^\s*\((\d+)\.(\d+)\)\s+(\S+)\s+([0-9A-Fa-f]+)#(#?)([0-9A-Fa-f.]*|R\d?)/;
+  const out = [];
+  for (const line of text.split("\n")) {
+    const m = re.exec(line);
+    if (!m) continue;
+    let data = m[6].replace(/\./g, "").toUpperCase();
+    if (m[5] === "#") data = data.slice(1);  // the FD flags nibble
+    if (data.startsWith("R")) data = "";
+    out.push({iface: m[3], id: parseInt(m[4], 16), data, line,
+              ns: BigInt(m[1]) * 1000000000n + BigInt(m[2].padEnd(9, "0"))});
+  }
+  return out;
+}
+
+module.exports = {expectedByTopic, compare, checkTopics, candumpFrames};

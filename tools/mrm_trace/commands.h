@@ -37,16 +37,17 @@ struct DecodeArgs {
 };
 int run_decode(const DecodeArgs& a);
 
-struct ExportArgs {
-  std::string file, mcap, dbc;
-  bool no_dbc = false;
-};
-int run_export(const ExportArgs& a);
-
 struct BenchArgs {  // the bench a trace was recorded on
   std::string config, situation, controller = "adrc";
   uint64_t seed = 0;
 };
+
+struct ExportArgs {
+  std::string file, mcap, dbc;
+  bool no_dbc = false;
+  BenchArgs bench;  // with a situation: the shadow channels too
+};
+int run_export(const ExportArgs& a);
 
 struct AnalyzeArgs {
   std::string file;

@@ -108,6 +108,17 @@ int main(int argc, char** argv) {
   exportc->add_option("--mcap", ex.mcap, "MCAP file to write (OUT.tmp, then renamed)")->required();
   exportc->add_option("--dbc", ex.dbc, "DBC to cross-check against")->capture_default_str();
   exportc->add_flag("--no-dbc", ex.no_dbc, "skip the DBC cross-check");
+  ex.bench.config = mrm::config::default_bench_config();
+  exportc
+      ->add_option("--config", ex.bench.config,
+                   "bench file the trace was recorded with (for --situation)")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  exportc->add_option("--situation", ex.bench.situation,
+                      "re-run each joint's firmware on the frames: its tracking error, ESO "
+                      "states (disturbance estimate), ... on /joint<N>/shadow");
+  exportc->add_option("--controller", ex.bench.controller, "adrc | baseline-sgn | baseline-sat")
+      ->capture_default_str();
 
   AnalyzeArgs an;
   CLI::App* analyze = app.add_subcommand(
