@@ -55,6 +55,7 @@ set(_layers
   candump        # can-utils log lines
   mcap           # the MCAP file format (writer)
   trace          # decode, analyse, re-simulate traces
+  bridge         # the live Foxglove bridge (WebSocket)
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
   tools          # the programs and scripts

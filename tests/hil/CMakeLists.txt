@@ -40,3 +40,8 @@ set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 700)
 add_test(NAME hil.fd_two_buses12
          COMMAND bash ${_hil}/bus_two_fd_buses.sh ${_bin} ${PROJECT_SOURCE_DIR} 1)
 set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 800)
+# The live Foxglove bridge on the 6-joint FD chain, its npm client on every
+# channel (about as long as hil.fd_chain6).
+add_test(NAME hil.bridge_chain6
+         COMMAND bash ${_hil}/bus_bridge.sh ${_bin} ${PROJECT_SOURCE_DIR} 2)
+set_tests_properties(hil.bridge_chain6 PROPERTIES LABELS hil TIMEOUT 700)

@@ -19,3 +19,12 @@ wait_for_line() {  # FILE TEXT SECONDS
   echo "no '$2' in $1 within $3 s" >&2
   return 1
 }
+# Waits until FILE has stopped growing for 1 s (a logger such as candump has
+# drained its socket), for 60 s at most.
+wait_log_drained() {  # FILE
+  local prev=-1 size tries=0
+  while size=$(stat -c %s "$1" 2>/dev/null || echo 0); [[ $size != "$prev" ]] && ((tries++ < 60)); do
+    prev=$size
+    sleep 1
+  done
+}
