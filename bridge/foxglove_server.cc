@@ -201,19 +201,35 @@ void FoxgloveServer::on_text(Client* c, const std::string& text) {
   }
 }
 
+// The queue in one write: each message framed here as RFC 6455 frames it (a
+// server's frames are unmasked: FIN + opcode, the length in 7, 16 or 64 bits)
+// and the batch sent raw, so a burst costs one system call, not one per
+// message (on user-mode Linux a system call is most of a message's cost).
 int FoxgloveServer::write_some(Client* c) {
-  for (int n = 0; n < 64 && !c->out.empty(); ++n) {
-    if (lws_send_pipe_choked(c->wsi)) break;
-    Client::Out& o = c->out.front();
-    const size_t len = o.bytes.size() - LWS_PRE;
-    auto* p = reinterpret_cast<unsigned char*>(&o.bytes[LWS_PRE]);
-    if (lws_write(c->wsi, p, len, o.binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT) <
-        static_cast<int>(len)) {
-      return -1;
+  constexpr size_t kBatchBytes = 256u << 10;
+  if (!c->out.empty() && !lws_send_pipe_choked(c->wsi)) {
+    std::string batch(LWS_PRE, '\0');
+    while (!c->out.empty() && batch.size() < kBatchBytes) {
+      Client::Out& o = c->out.front();
+      const uint64_t len = o.bytes.size() - LWS_PRE;
+      batch.push_back(static_cast<char>(o.binary ? 0x82 : 0x81));
+      if (len < 126) {
+        batch.push_back(static_cast<char>(len));
+      } else if (len <= 0xFFFF) {
+        batch.push_back(static_cast<char>(126));
+        for (int i = 1; i >= 0; --i) batch.push_back(static_cast<char>((len >> (8 * i)) & 0xFF));
+      } else {
+        batch.push_back(static_cast<char>(127));
+        for (int i = 7; i >= 0; --i) batch.push_back(static_cast<char>((len >> (8 * i)) & 0xFF));
+      }
+      batch.append(o.bytes, LWS_PRE, std::string::npos);
+      if (o.binary && o.bytes[LWS_PRE] == static_cast<char>(kOpMessageData)) ++counters_.sent;
+      c->queued -= o.bytes.size();
+      c->out.pop_front();
     }
-    if (o.binary && o.bytes[LWS_PRE] == static_cast<char>(kOpMessageData)) ++counters_.sent;
-    c->queued -= o.bytes.size();
-    c->out.pop_front();
+    const size_t n = batch.size() - LWS_PRE;
+    auto* p = reinterpret_cast<unsigned char*>(&batch[LWS_PRE]);
+    if (lws_write(c->wsi, p, n, LWS_WRITE_RAW) < static_cast<int>(n)) return -1;
   }
   if (c->out.empty() && c->closing) {
     lws_close_reason(c->wsi, LWS_CLOSE_STATUS_POLICY_VIOLATION,
