@@ -9,4 +9,4 @@ find_package(nlohmann_json REQUIRED)
 add_library(mrm_bridge STATIC bus_bridge.cc foxglove_server.cc)
 target_include_directories(mrm_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_bridge PUBLIC mrm_trace mrm_arm_ports mrm_arm_config mrm_hal
-                                 PRIVATE PkgConfig::LWS nlohmann_json::nlohmann_json Threads::Threads)
+                                 PRIVATE mrm_mcap PkgConfig::LWS nlohmann_json::nlohmann_json Threads::Threads)

@@ -8,6 +8,7 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
+#include "mcap/mcap_writer.h"
 #include "trace/wire_json.h"
 
 namespace mrm::bridge {
@@ -47,6 +48,8 @@ constexpr char kStatusSchema[] =
     R"("closed_clients",)"
     R"("bus_quiet","quiet_for_s","joints"],"additionalProperties":false})";
 }  // namespace
+
+BusBridge::BusBridge() = default;
 
 BusBridge::~BusBridge() {
   stop_reader_ = true;
@@ -89,6 +92,17 @@ bool BusBridge::start(const BridgeSpec& spec, std::string* error) {
     for (int node = 1; node <= spec.arm->n(); ++node) {
       shadow_channel_[node] = add("/joint" + std::to_string(node) + "/" + trace::kShadowKind,
                                   trace::kShadowSchemaName, trace::ShadowJoints::schema());
+    }
+  }
+  if (!spec.mcap_path.empty()) {
+    mcap_ = std::make_unique<mcap::Writer>();
+    if (!mcap_->open(spec.mcap_path, mcap::WriterOptions{}, error)) return false;
+    std::map<std::string, uint16_t> schema_ids;
+    mcap_channel_.assign(channels.size() + 1, 0);
+    for (const ChannelInfo& ch : channels) {
+      uint16_t& sid = schema_ids[ch.schema_name];
+      if (sid == 0) sid = mcap_->add_schema(ch.schema_name, "jsonschema", ch.schema);
+      mcap_channel_[ch.id] = mcap_->add_channel(sid, ch.topic, "json");
     }
   }
   last_seen_ns_.assign(64, 0);
@@ -161,14 +175,13 @@ void BusBridge::handle(const Pending& p) {
   last_frame_ns_ = now;
   const trace::FrameVerdict v = decoder_.decode(p.rx.frame, nullptr, 0);
   const auto t = static_cast<uint64_t>(p.rx.timestamp_ns > 0 ? p.rx.timestamp_ns : realtime_ns());
-  if (server_.subscribed(raw_channel_)) {
-    server_.publish(raw_channel_, t,
-                    trace::raw_frame_json(p.rx.frame, ports_.interfaces[p.bus], v));
+  if (mcap_ || server_.subscribed(raw_channel_)) {
+    emit(raw_channel_, t, trace::raw_frame_json(p.rx.frame, ports_.interfaces[p.bus], v));
   }
   if (shadow_) {
     shadow_out_.clear();
     shadow_->feed(p.rx.frame, &shadow_out_);
-    for (const auto& m : shadow_out_) server_.publish(shadow_channel_[m.node], t, m.json);
+    for (const auto& m : shadow_out_) emit(shadow_channel_[m.node], t, m.json);
   }
   std::string json;
   const int kind = trace::wire_json(p.rx.frame, v, &json);
@@ -183,7 +196,12 @@ void BusBridge::handle(const Pending& p) {
   }
   ++counters_.decoded;
   last_seen_ns_[v.kind.node] = now;
-  server_.publish(it->second, t, json);
+  emit(it->second, t, json);
+}
+
+void BusBridge::emit(uint32_t channel, uint64_t t, const std::string& json) {
+  server_.publish(channel, t, json);
+  if (mcap_) mcap_->add_message(mcap_channel_[channel], t, t, json.data(), json.size());
 }
 
 BridgeCounters BusBridge::counters() const {
@@ -249,7 +267,7 @@ void BusBridge::publish_status(int64_t now) {
     silent_[node] = silent;
   }
   const std::string j = status_json();
-  server_.publish(status_channel_, static_cast<uint64_t>(realtime_ns()), j);
+  emit(status_channel_, static_cast<uint64_t>(realtime_ns()), j);
   server_.time(static_cast<uint64_t>(realtime_ns()));
 }
 
@@ -259,6 +277,13 @@ void BusBridge::run(const std::atomic<bool>* stop) {
   stop_reader_ = true;
   if (reader_.joinable()) reader_.join();
   drain();
+}
+
+bool BusBridge::close_recording(std::string* error) {
+  if (!mcap_) return true;
+  const bool ok = mcap_->close(error);
+  mcap_.reset();
+  return ok;
 }
 
 }  // namespace mrm::bridge

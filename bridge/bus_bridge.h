@@ -26,6 +26,10 @@
 #include "trace/frame_decoder.h"
 #include "trace/shadow_joints.h"
 
+namespace mrm::mcap {
+class Writer;
+}
+
 namespace mrm::bridge {
 
 struct BridgeSpec {
@@ -39,6 +43,9 @@ struct BridgeSpec {
   // (trace/shadow_joints.h), its tracking error and ESO on /joint<N>/shadow.
   const arm::Situation* situation = nullptr;
   control::ControllerKind controller = control::ControllerKind::kAdrc;
+  // Record every message the bridge publishes (to every channel, whether
+  // subscribed or not) into this MCAP file ("" = none), as the export does.
+  std::string mcap_path;
 };
 
 struct BridgeCounters {
@@ -50,12 +57,14 @@ class BusBridge {
  public:
   static constexpr size_t kQueueFrames = 1u << 16;
 
-  BusBridge() = default;
+  BusBridge();
   ~BusBridge();
   bool start(const BridgeSpec& spec, std::string* error);
   int port() const { return server_.port(); }
   // Serves until *stop is set (a signal handler may set it).
   void run(const std::atomic<bool>* stop);
+  // After run(): closes the recording (renames it into place).
+  bool close_recording(std::string* error);
 
   BridgeCounters counters() const;
   const ServerCounters& server_counters() const { return server_.counters(); }
@@ -72,6 +81,7 @@ class BusBridge {
   void drain();
   void handle(const Pending& p);
   void publish_status(int64_t now_ns);
+  void emit(uint32_t channel, uint64_t t, const std::string& json);  // to clients and recording
 
   BridgeSpec spec_;
   config::ArmPorts ports_;
@@ -89,7 +99,9 @@ class BusBridge {
   std::unique_ptr<trace::ShadowJoints> shadow_;
   std::vector<uint32_t> shadow_channel_;  // per node
   std::vector<trace::ShadowJoints::Message> shadow_out_;
-  std::vector<int64_t> last_seen_ns_;  // per node 0..63, steady clock
+  std::unique_ptr<mcap::Writer> mcap_;
+  std::vector<uint16_t> mcap_channel_;  // per bridge channel id
+  std::vector<int64_t> last_seen_ns_;   // per node 0..63, steady clock
   std::vector<bool> silent_;
   int64_t last_frame_ns_ = 0, started_ns_ = 0, next_status_ns_ = 0;
   bool quiet_ = false;

@@ -14,7 +14,8 @@ ip link set lo up 2>/dev/null  # UML's loopback, for the WebSocket
 candump -d -r 4194304 -l vcan0 >/dev/null 2>&1 &
 dump=$!
 pids+=($dump)
-"$BUILD/mrm-bridge" --config "$CFG" --situation delighting --can vcan0 --port 0 --stats "$OUT/bridge.json" \
+"$BUILD/mrm-bridge" --config "$CFG" --situation delighting --can vcan0 --port 0 \
+  --stats "$OUT/bridge.json" --mcap "$OUT/bridge.mcap" \
   >"$OUT/bridge.txt" 2>"$OUT/bridge.err" &
 bridge=$!
 pids+=($bridge)

@@ -9,7 +9,8 @@
 # against its advertised schema and equal to `mrm-trace decode` of candump's
 # log of the same bus, the shadow firmware's channels (tracking error, ESO) in
 # step with the joints; the bad clients are refused and counted; the status
-# channel says the bus went quiet. Prints the bridge's CPU as a ratio to the
+# channel says the bus went quiet; the bridge's own MCAP recording (--mcap)
+# passes @mcap/core and equals the bus too. Prints the bridge's CPU as a ratio to the
 # bench processes' in the same run.
 # Usage: bus_bridge.sh BUILD SRC DURATION_S
 BUILD=$1 SRC=$2 DUR=$3
@@ -37,6 +38,11 @@ grep -q DROPCOUNT "${logs[0]}" && die "candump dropped frames; the counts cannot
   die "mrm-trace decode found bad frames: $(tail -n 3 "$HIL_TMP/decode.txt")"
 node "$SRC/tests/npm/check_bridge.js" "$HIL_TMP/client.json" "${logs[0]}" "$HIL_TMP/decode.txt" ||
   die "the client's messages differ from the bus's"
+
+# What the bridge recorded (--mcap): read by @mcap/core, the same frames and
+# values as candump's log (at the bridge's socket's receive times).
+node "$SRC/tests/npm/check_mcap.js" "$HIL_TMP/bridge.mcap" "${logs[0]}" "$HIL_TMP/decode.txt" \
+  --shadow-in-step --time-tolerance-ns 1000000 || die "the bridge's recording differs from the bus"
 
 # The bad clients were counted; the status said the bus went quiet, every joint silent.
 jq -e '.refused_clients >= 1 and .client_errors >= 20 and .closed_clients == 1 and .bus_quiet and

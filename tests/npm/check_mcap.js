@@ -2,6 +2,7 @@
 // Validates an MCAP file with the format's reference TypeScript reader
 // (@mcap/core) and a JSON Schema validator (ajv):
 //   node check_mcap.js FILE.mcap TRACE.log DECODE.txt [--shadow-in-step]
+//                      [--time-tolerance-ns N]
 // - the summary's CRC (McapIndexedReader), every chunk's CRC (both readers),
 //   the data section's CRC (Data End, recomputed over the file's bytes);
 // - the summary's statistics equal what the stream holds, channel by channel;
@@ -10,7 +11,11 @@
 // - every decoded channel equals `mrm-trace decode`'s output (DECODE.txt):
 //   the same frames, in order, with the same values;
 // - /joint<N>/shadow (export --situation): one message per COMMAND of the
-//   joint, and with --shadow-in-step every one in step with the joint.
+//   joint, and with --shadow-in-step every one in step with the joint;
+// - /bridge/status (a file the live bridge recorded) is only schema-checked.
+// A file of the export has the trace's own times; one the bridge recorded has
+// its socket's receive times, which differ from candump's by up to
+// --time-tolerance-ns (default 0).
 // Prints one summary line; exit 1 on the first failure.
 "use strict";
 const fs = require("fs");
@@ -25,8 +30,11 @@ function fail(msg) {
 }
 
 async function main() {
-  const [file, tracePath, decodePath, flag] = process.argv.slice(2);
-  if (!decodePath) fail("usage: node check_mcap.js FILE.mcap TRACE.log DECODE.txt");
+  const [file, tracePath, decodePath, ...flags] = process.argv.slice(2);
+  if (!decodePath) fail("usage: node check_mcap.js FILE.mcap TRACE.log DECODE.txt [flags]");
+  const wantInStep = flags.includes("--shadow-in-step");
+  const tolAt = flags.indexOf("--time-tolerance-ns");
+  const tolerance = BigInt(tolAt >= 0 ? flags[tolAt + 1] : 0);
   const bytes = fs.readFileSync(file);
   const readable = {
     size: async () => BigInt(bytes.length),
@@ -91,7 +99,8 @@ async function main() {
   }
   frameLines.forEach((f, i) => {
     const r = raw[i].msg;
-    if (r.iface !== f.iface || r.id !== f.id || r.data !== f.data || raw[i].logTime !== f.ns) {
+    const dt = raw[i].logTime > f.ns ? raw[i].logTime - f.ns : f.ns - raw[i].logTime;
+    if (r.iface !== f.iface || r.id !== f.id || r.data !== f.data || dt > tolerance) {
       fail(`/can/frames message ${i}: ${JSON.stringify(r)} at ${raw[i].logTime}, trace: ${f.line}`);
     }
   });
@@ -99,7 +108,9 @@ async function main() {
   // Every decoded channel against mrm-trace decode.
   const decodedByTopic = new Map();
   let shadow = 0, inStep = 0;
+  const status = (byTopic.get("/bridge/status") ?? []).length;
   for (const [topic, list] of byTopic) {
+    if (topic === "/bridge/status") continue;
     const sh = /^\/joint(\d+)\/shadow$/.exec(topic);
     if (sh) {
       const commands = byTopic.get(`/joint${sh[1]}/command`) ?? [];
@@ -110,7 +121,7 @@ async function main() {
       decodedByTopic.set(topic, list.map((x) => x.msg));
     }
   }
-  if (flag === "--shadow-in-step" && (shadow === 0 || inStep !== shadow)) {
+  if (wantInStep && (shadow === 0 || inStep !== shadow)) {
     fail(`shadow: ${inStep} of ${shadow} messages in step with the joints`);
   }
   let decoded, refused;
@@ -119,8 +130,9 @@ async function main() {
   } catch (e) {
     fail(e.message);
   }
-  if (total !== frameLines.length + decoded + shadow) {
-    fail(`${total} messages != ${frameLines.length} frames + ${decoded} decoded + ${shadow} shadow`);
+  if (total !== frameLines.length + decoded + shadow + status) {
+    fail(`${total} messages != ${frameLines.length} frames + ${decoded} decoded + ${shadow} ` +
+         `shadow + ${status} status`);
   }
   console.log(`check_mcap: ${file}: CRCs ok (summary, data, ${indexed.chunkIndexes.length} ` +
               `chunks); ${total} messages on ${indexed.channelsById.size} channels = ` +

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "stop after this many seconds (default: on a signal)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--stats", stats, "write the counters here as JSON when stopping");
+  app.add_option("--mcap", spec.mcap_path,
+                 "record every message of every channel into this MCAP file (FILE.tmp until "
+                 "stopped, then renamed)");
   std::string situation, controller = "adrc";
   app.add_option("--situation", situation,
                  "re-run each joint's firmware on the frames (as mrm-joint runs it for this "
@@ -103,6 +106,11 @@ int main(int argc, char** argv) {
   }
   bridge.run(&g_stop);
   if (timer.joinable()) timer.join();
+  int rc = 0;
+  if (!bridge.close_recording(&error)) {
+    std::fprintf(stderr, "mrm-bridge: %s\n", error.c_str());
+    rc = 1;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -130,5 +138,5 @@ int main(int argc, char** argv) {
     j["wall_s"] = wall;
     std::ofstream(stats) << j.dump(2) << "\n";
   }
-  return 0;
+  return rc;
 }
