@@ -54,7 +54,9 @@ set(_layers
   bench_config   # the bench's configuration: the arm's, plus the plant (sim_bus)
   dbc            # DBC parser
   candump        # can-utils log lines
+  mcap           # the MCAP file format (writer)
   trace          # decode, analyse, re-simulate traces
+  bridge         # the live Foxglove bridge (WebSocket)
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
   tools          # the programs and scripts

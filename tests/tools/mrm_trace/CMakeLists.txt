@@ -33,3 +33,5 @@ add_test(NAME trace.bad_input
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh ${_trace}
                  ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt ${PROJECT_SOURCE_DIR})
 set_tests_properties(trace.bad_input PROPERTIES TIMEOUT 300)
+add_test(NAME trace.export_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_bad_input_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
