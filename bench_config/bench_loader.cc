@@ -56,12 +56,6 @@ void read_plant(MapReader plant, sim::PlantParams* p) {
   // Optional (default rk4): the integrator of sim_bus/plant.h.
   p->integrator = plant.has("integrator") ? read_enum<sim::Integrator>(plant, "integrator")
                                           : sim::Integrator::kRk4;
-  if (p->integrator == sim::PlantParams::Integrator::kRosenbrock2 &&
-      p->sensor_model == sim::SensorModel::kSpring) {
-    fail(plant.file(), "plant.integrator",
-         "rosenbrock2 is for the rigid sensor only (the spring's stiffness is not in its "
-         "matrix); use rk4");
-  }
   plant.done();
 }
 

@@ -68,7 +68,7 @@ std::string joint_control_params_markdown() {
           control::joint_control_param_table);
   section(os, "Joint module supervision (bench `safety`)", module::safety_param_table);
   section(os, "Simulated plant (bench `plant`)", sim::plant_param_table,
-          "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2, rigid sensor only; "
+          "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2; "
           "default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
           "period).");
   section(os, "Simulated sensors (bench `sensors`)", sim::sensor_param_table);

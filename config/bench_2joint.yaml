@@ -34,12 +34,12 @@ plant:
   sensor_model: rigid             # rigid (paper's Assumption 1) | spring (stiff-spring torque sensor)
   spring_stiffness_nm_per_rad: 1.0e4
   spring_damping_ratio: 0.07
-  integrator: rosenbrock2          # optional, default rk4. rosenbrock2 (rigid sensor only): ROS2, linearly
+  integrator: rosenbrock2          # optional, default rk4. rosenbrock2: ROS2, linearly
                                   # implicit in the friction's stiff slope (sim_bus/plant.h), stable in the
                                   # stiction zone at any step; RK4 needs >= 5 steps there (|lambda| dt = 2.2 < 2.78)
   substeps_per_cycle: 2           # integrator steps per control period (1e-3 s); halving changes no metric
                                   # beyond its floor, nor does RK4 at 10 (tests/sim_bus). The spring sensor
-                                  # needs rk4 at >= 100.
+                                  # takes rosenbrock2 at 4 (implicit in the spring too).
   disturbance_mode: A             # A: link-side torque the sensor sees | B: unmeasured, in the motor equation
                                   # B at disturbance_gain 1.0 puts Table 2's torque undivided in the motor
                                   # equation (sadness: 2.2 Nm against the motor's 0.5 Nm limit: beyond the

@@ -11,9 +11,7 @@ Plant::Plant(const PlantParams& p, Dynamics dynamics)
     : p_(p), n_(p.n), general_(dynamics == Dynamics::kGeneral || !all_axes_parallel(p)) {
   const int n = n_;
   mode_b_ = p.disturbance_mode == DisturbanceMode::kB;
-  // The spring's stiffness is not in ROS2's matrix: the spring model always takes RK4.
-  rosenbrock_ = p.integrator == PlantParams::Integrator::kRosenbrock2 &&
-                p.sensor_model != SensorModel::kSpring;
+  rosenbrock_ = p.integrator == PlantParams::Integrator::kRosenbrock2;
   if (p.sensor_model == SensorModel::kSpring) {
     kind_ = Kind::kSpring;
   } else {
@@ -51,15 +49,18 @@ Plant::Plant(const PlantParams& p, Dynamics dynamics)
       }
     }
   }
-  if (kind_ == Kind::kRigid2) {
+  if (n == 2 && !general_) {
     const JointPlantParams& a = p.joints[0];
     const JointPlantParams& b = p.joints[1];
     const double m2lc2sq = b.link_mass_kg * b.link_com_m * b.link_com_m;
+    // The spring model adds its rotor terms in [q; theta] itself (plant_spring.cc).
+    const bool rigid = kind_ == Kind::kRigid2;
     k1_ = b.link_mass_kg * a.link_length_m * b.link_com_m;
     k0_ = a.link_inertia_kgm2 + a.link_mass_kg * a.link_com_m * a.link_com_m + b.link_inertia_kgm2 +
-          b.link_mass_kg * a.link_length_m * a.link_length_m + m2lc2sq + rotor_[0][0];
-    k2_ = b.link_inertia_kgm2 + m2lc2sq + rotor_[0][1];
-    k3_ = b.link_inertia_kgm2 + m2lc2sq + rotor_[1][1];
+          b.link_mass_kg * a.link_length_m * a.link_length_m + m2lc2sq +
+          (rigid ? rotor_[0][0] : 0.0);
+    k2_ = b.link_inertia_kgm2 + m2lc2sq + (rigid ? rotor_[0][1] : 0.0);
+    k3_ = b.link_inertia_kgm2 + m2lc2sq + (rigid ? rotor_[1][1] : 0.0);
     g1_ = p.gravity_m_s2 * (a.link_mass_kg * a.link_com_m + b.link_mass_kg * a.link_length_m);
     g2_ = p.gravity_m_s2 * b.link_mass_kg * b.link_com_m;
   }
@@ -109,10 +110,16 @@ void Plant::resample_sensor(const VecN& tau, const VecN& dist) {
 
 void Plant::finish_advance(const double* tau, const double* dist_end) {
   double dx[kMaxDim];
-  if (rosenbrock_) {  // a rigid kind: keep the terms for the next step, which starts here
+  if (rosenbrock_ &&
+      kind_ != Kind::kSpring) {  // keep the terms for the next step, which starts here
     rigid_terms(x_, true, &start_terms_);
     start_terms_valid_ = true;
     rigid_motion(start_terms_, x_, tau, dist_end, dx, tau_sensor_.data());
+  } else if (kind_ == Kind::kSpring) {  // the spring's torque is the state's alone
+    const int n = n_;
+    for (int i = 0; i < n; ++i) {
+      tau_sensor_[i] = spring_torque(i, x_);
+    }
   } else {
     derivative(x_, tau, dist_end, dx, tau_sensor_.data());
   }

@@ -9,7 +9,7 @@
 // Lagrange's equations. The sensor torque of joint i is the torque the sensor
 // passes from the gear output to link i: gamma (tau - f - d_B) - Im gamma
 // ds_i/dt (rigid; the rotor's spin equation) or the spring's k, d terms. RK4,
-// or (rigid sensor) the Rosenbrock-W method ROS2 (PlantParams::integrator),
+// or the Rosenbrock-W method ROS2 (PlantParams::integrator),
 // with the motor torque held over the control period (zero-order hold of the
 // amplifier).
 //
@@ -20,7 +20,8 @@
 // (I - gamma dt A) k1 = f(t, y), (I - gamma dt A) k2 = f(t + dt, y + dt k1) - 2 k1,
 // y += dt (3/2 k1 + 1/2 k2)) is second order for any matrix A and L-stable for
 // the exact one. A here is the friction part of the Jacobian, d qdd / d qd =
-// -M^-1 diag(gamma_i max(0, f_i'(v_i))): the stiff, dissipative part. The
+// -M^-1 diag(gamma_i max(0, f_i'(v_i))): the stiff, dissipative part (with the
+// spring sensor also the spring, linear in the deflection: plant_spring.cc). The
 // physics (friction, dynamics, sensor) is the same function f as RK4's; only
 // the integration differs, checked against RK4 by tests/sim_bus.
 //
@@ -99,6 +100,9 @@ class Plant {
   // The RigidTerms at x (rigid kinds): the 2-joint closed form or chain_terms /
   // arm_terms, and the friction.
   void rigid_terms(const double* x, bool with_slope, RigidTerms* t) const;
+  // The planar 2-joint closed form: M (lower) and bias at q, qd, with the
+  // constants k0_..g2_ (the rotors' R in them for kRigid2, links only for the spring).
+  void link_terms2(const double* q, const double* qd, ArmTerms* t) const;
   // The rigid kinds' dx = f(x) from the terms at x. force (not null): the
   // generalized force r = M qdd instead of the accelerations. The ROS2 step
   // solves with its own matrix (M + gamma dt D), so dx's velocity rows are left
@@ -108,6 +112,19 @@ class Plant {
                     double* dx, double* tau_sensor, double* force = nullptr) const;
   void derivative_spring(const double* x, const double* tau, const double* dist, double* dx,
                          double* tau_sensor) const;
+  // The spring model's M [qdd; thetadd] = rhs at x (M's lower triangle, row
+  // stride 2 kMaxJoints), its spring torques ts and, when slope is not null,
+  // each rotor friction's gear times max(0, df/dv).
+  void spring_system(const double* x, const double* tau, const double* dist,
+                     double (*m)[2 * kMaxJoints], double* rhs, double* ts, double* slope) const;
+  // Joint i's spring torque at x (spring model): k (theta - q) + c (thetad - qd).
+  double spring_torque(int i, const double* x) const {
+    const int n = n_;
+    return p_.spring_stiffness_nm_per_rad * (x[2 * n + i] - x[i]) +
+           spring_damping_[i] * (x[3 * n + i] - x[n + i]);
+  }
+  // One ROS2 step of the spring model (plant_spring.cc).
+  void rosenbrock2_spring_step(const double* tau, const double* d0, const double* d1, double dt);
   void finish_advance(const double* tau, const double* dist_end);
   void publish();  // x_ -> s_
 
@@ -128,8 +145,8 @@ class Plant {
   // in link coordinates (rigid) or the constant part of the [q; theta] mass
   // matrix (spring; row stride 2 kMaxJoints). Parallel axes only: 0 when general_.
   double rotor_[2 * kMaxJoints][2 * kMaxJoints];
-  // Closed-form 2-joint terms: M = [k0 + 2 k1 c2, k2 + k1 c2; k2 + k1 c2, k3],
-  // gravity g1 c1 + g2 c12 (joint 1) and g2 c12 (joint 2).
+  // Closed-form 2-joint terms (planar): M = [k0 + 2 k1 c2, k2 + k1 c2; k2 + k1 c2, k3],
+  // gravity g1 c1 + g2 c12 (joint 1) and g2 c12 (joint 2); R in k0, k2, k3 when rigid.
   double k0_ = 0.0, k1_ = 0.0, k2_ = 0.0, k3_ = 0.0, g1_ = 0.0, g2_ = 0.0;
 };
 
@@ -149,7 +166,11 @@ void Plant::advance(const VecN& tau, double h, double t0, const Disturbance& dis
     const double t_end = (step + 1 == steps) ? t0 + h : t + dt;
     for (int i = 0; i < n; ++i) d1[i] = disturbance(t_end, i);
     if (rosenbrock_) {
-      rosenbrock2_step(u, d0, d1, dt);
+      if (kind_ == Kind::kSpring) {
+        rosenbrock2_spring_step(u, d0, d1, dt);
+      } else {
+        rosenbrock2_step(u, d0, d1, dt);
+      }
     } else {
       for (int i = 0; i < n; ++i) dm[i] = disturbance(t + 0.5 * dt, i);
       rk4_step(u, d0, dm, d1, dt);

@@ -90,8 +90,8 @@ MRM_PARAM_ENUM(DisturbanceMode,
                MRM_DISTURBANCE_MODES)  // A: link side, sensed; B: motor eq., unsensed
 // How the plant steps (plant.h): kRk4, classic Runge-Kutta; kRosenbrock2, the
 // two-stage Rosenbrock-W method ROS2, linearly implicit in the friction's stiff
-// velocity slope, so that far fewer steps stay stable in the stiction zone (rigid
-// sensor only: the spring's stiffness is not in its matrix).
+// velocity slope (and with the spring sensor in the spring), so that far fewer
+// steps stay stable in the stiction zone and across the spring's mode.
 MRM_PARAM_ENUM(Integrator, MRM_INTEGRATORS)
 
 struct SensorParams {

@@ -14,12 +14,15 @@ template: ../bench_2joint.yaml      # bench, safety, plant and sensors sections 
 conditions_file: ../conditions.yaml # every member uses the same Table 1 gains ...
 situations_file: ../situations.yaml # ... and the same Table 2 situations
 gravity_limit_frac: 0.6
-substeps_per_cycle:                 # RK4 steps per 1 ms control period
-  rigid: 10                         # as config/chain_6joint.yaml: the stiction zone at +30 % friction
-                                    # stays stable even on the rotor alone (the generator checks it)
-  spring: 100                       # the spring sensor needs >= 100 (bench_2joint.yaml): slow. One
-                                    # spring member, 2 joints: a 3-joint one alone cost a third of
-                                    # the whole sweep (380 of 1150 run-seconds, measured)
+substeps_per_cycle:                 # integrator steps per 1 ms control period
+  rigid: 10                         # RK4: the stiction zone at +30 % friction stays stable even on
+                                    # the rotor alone (the generator checks it)
+  spring: 4                         # ROS2, implicit in the spring and the rotor friction: 4 steps
+                                    # agree with RK4 at 1000 over 2e3-5e4 Nm/rad, damping 0.02-0.2
+                                    # (tests/sim_bus/spring_rosenbrock_test.cc; RK4 took 100)
+integrator:                         # plant.integrator of each sensor's members
+  rigid: rk4
+  spring: rosenbrock2
 # Which of a situation's two trajectories each joint follows, and its scale,
 # by position in the chain (as config/chain_6joint.yaml: outer joints move less).
 trajectory_of_joint: [1, 2, 1, 2, 1, 2, 1]

@@ -34,7 +34,8 @@ plant:
   sensor_model: spring
   spring_stiffness_nm_per_rad: 1.0e4
   spring_damping_ratio: 0.07
-  substeps_per_cycle: 100
+  integrator: rosenbrock2
+  substeps_per_cycle: 4
   disturbance_mode: A
 
 sensors:

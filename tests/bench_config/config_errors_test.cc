@@ -182,8 +182,7 @@ TEST(ConfigErrors, AxisIsOptionalAndRead) {
   EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kPerpendicular);
 }
 
-// plant.integrator: rk4 | rosenbrock2 (optional, default rk4); rosenbrock2 only with
-// the rigid sensor.
+// plant.integrator: rk4 | rosenbrock2 (optional, default rk4), with either sensor.
 TEST(ConfigErrors, IntegratorIsOptionalReadAndChecked) {
   sim::BenchConfig b;
   const std::string line = "  integrator: rosenbrock2 ";
@@ -197,10 +196,11 @@ TEST(ConfigErrors, IntegratorIsOptionalReadAndChecked) {
   EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: 'euler' is not one of rk4, rosenbrock2"),
             std::string::npos)
       << e;
-  e = load_with("bench_2joint.yaml", "sensor_model: rigid ", "sensor_model: spring ");
-  EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: rosenbrock2 is for the rigid sensor"),
-            std::string::npos)
-      << e;
+  // Either sensor takes either integrator (the spring's ROS2 is implicit in the spring).
+  EXPECT_EQ(load_with("bench_2joint.yaml", "sensor_model: rigid ", "sensor_model: spring ", &b),
+            "");
+  EXPECT_EQ(b.plant.integrator, sim::PlantParams::Integrator::kRosenbrock2);
+  EXPECT_EQ(b.plant.sensor_model, sim::SensorModel::kSpring);
 }
 
 }  // namespace

@@ -31,3 +31,11 @@ target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config
 target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)
+
+# The spring sensor's ROS2 step against RK4 at a fine step (spring_rosenbrock_test.cc).
+add_executable(plant_spring_tests spring_rosenbrock_test.cc)
+target_link_libraries(plant_spring_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(plant_spring_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(plant_spring_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(plant_spring_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300)

@@ -9,7 +9,10 @@ from family.render import render
 
 # RK4 is stable on a real negative eigenvalue lambda for |lambda| dt <= 2.785.
 RK4_REAL_LIMIT = 2.785
-SPRING_MIN_SUBSTEPS = 100  # bench_2joint.yaml: the spring sensor needs >= 100
+# The spring sensor under ROS2: tests/sim_bus/spring_rosenbrock_test.cc holds 4
+# steps a period to RK4 at a fine step over 2e3-5e4 Nm/rad, damping 0.02-0.2.
+SPRING_MIN_SUBSTEPS = 4
+INTEGRATORS = ("rk4", "rosenbrock2")
 
 
 def gravity_motor_nm(joints, g):
@@ -60,6 +63,7 @@ def build_member(m, ctx, index):
     if sensor not in ctx["substeps"]:
         raise FamilyError(f"{where}.sensor: '{sensor}' is not one of {', '.join(ctx['substeps'])}")
     substeps = ctx["substeps"][sensor]
+    integrator = ctx["integrator"][sensor]
     joints = []
     for i, spec in enumerate(mods):
         j = instance(spec, ctx["types"], f"{where}.modules[{i}]")
@@ -85,17 +89,18 @@ def build_member(m, ctx, index):
                 f"Nm at the link = {gm:.3g} Nm at the motor, arm stretched horizontally, exceeds "
                 f"{ctx['gravity_frac']:g} x tau_max {ctx['tau_max']:g} Nm = {limit:.3g} Nm: "
                 "shorten or lighten the outer links")
-    if sensor == "spring" and substeps < SPRING_MIN_SUBSTEPS:
-        raise FamilyError(f"{ctx['fpath']}: substeps_per_cycle.spring: {substeps} < "
-                          f"{SPRING_MIN_SUBSTEPS}")
+    if sensor == "spring" and (integrator != "rosenbrock2" or substeps < SPRING_MIN_SUBSTEPS):
+        raise FamilyError(f"{ctx['fpath']}: the spring sensor needs integrator.spring: "
+                          f"rosenbrock2 and substeps_per_cycle.spring >= {SPRING_MIN_SUBSTEPS} "
+                          f"(has {integrator}, {substeps})")
     for i, j in enumerate(joints):
         step = stiction_step(j, ctx["period"], substeps)
-        if step > RK4_REAL_LIMIT:
+        if integrator == "rk4" and step > RK4_REAL_LIMIT:
             raise FamilyError(f"{where}: joint {i + 1}: RK4 step too long for the stiction zone: "
                               f"|lambda| dt = {step:.2f} > {RK4_REAL_LIMIT}: raise "
                               f"substeps_per_cycle.{sensor}")
     return {"name": name, "about": m.get("about", ""), "joints": joints, "sensor": sensor,
-            "substeps": substeps, "disturbance": disturbance, "mass_scale": mass_scale,
+            "substeps": substeps, "integrator": integrator, "disturbance": disturbance, "mass_scale": mass_scale,
             "gravity": gravity, "gravity_limit": limit}
 
 
@@ -105,7 +110,7 @@ def generate(fpath):
     if not isinstance(desc, dict):
         raise FamilyError(f"{fpath}: expected a map")
     only(desc, ["template", "conditions_file", "situations_file", "gravity_limit_frac",
-                "substeps_per_cycle", "trajectory_of_joint", "trajectory_scale", "modules",
+                "substeps_per_cycle", "integrator", "trajectory_of_joint", "trajectory_scale", "modules",
                 "friction", "members"], fpath)
     fdir = os.path.dirname(os.path.abspath(fpath))
     # Relative paths: from the description's folder, which is also where the
@@ -118,6 +123,12 @@ def generate(fpath):
         raise FamilyError(f"{fpath}: situations_file: {desc['situations_file']}: no such file")
     substeps = need(desc, "substeps_per_cycle", fpath)
     only(substeps, ["rigid", "spring"], f"{fpath}: substeps_per_cycle")
+    integrators = need(desc, "integrator", fpath)
+    only(integrators, list(substeps), f"{fpath}: integrator")
+    for k in substeps:
+        if need(integrators, k, f"{fpath}: integrator") not in INTEGRATORS:
+            raise FamilyError(f"{fpath}: integrator.{k}: '{integrators[k]}' is not one of "
+                              f"{', '.join(INTEGRATORS)}")
     ctx = {
         "fpath": fpath,
         "template": template,
@@ -131,6 +142,7 @@ def generate(fpath):
         "period": num(need(need(template, "bench", tpath), "period_s", f"{tpath}: bench"),
                       "period_s"),
         "substeps": {k: int(num(v, f"substeps_per_cycle.{k}")) for k, v in substeps.items()},
+        "integrator": {k: integrators[k] for k in substeps},
         "traj_of": [int(num(v, "trajectory_of_joint")) for v in need(desc, "trajectory_of_joint",
                                                                      fpath)],
         "traj_scale": [num(v, "trajectory_scale") for v in need(desc, "trajectory_scale", fpath)],

@@ -53,10 +53,12 @@ def render(member, ctx):
     for name, values in overrides.items():
         merged = dict(need(t, name, ctx["template_rel"]), **values)
         if name == "plant":
-            # The family's substeps_per_cycle and the stiction-step check (members.py) are
-            # RK4's: its members keep the loader's default integrator (rk4) whatever
-            # the template steps with.
-            merged.pop("integrator", None)
+            # The family's own integrator per sensor (family.yaml), whatever the
+            # template steps with; rk4 is the loader's default and left out.
+            if member["integrator"] == "rk4":
+                merged.pop("integrator", None)
+            else:
+                merged["integrator"] = member["integrator"]
         section(lines, name, merged)
         lines.append("")
     lines.append("joints:")

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # generator_refuses.sh PYTHON SOURCE_DIR
 # gen_family.py must refuse (exit 2, naming member and joint or key) a member
-# whose gravity load is beyond the motor, an unsupported axis and an unknown key.
+# whose gravity load is beyond the motor, an unsupported axis, an unknown key and
+# the spring sensor under RK4.
 set -uo pipefail
 py=$1 src=$2
 tmp=$(mktemp -d)
@@ -44,4 +45,12 @@ members:
     frictoin: high
 YAML
 expect unknown_key "members\[0\].frictoin: unknown key"
+# The spring sensor under RK4 (it needed 100 steps a period): refused.
+sed -e '/^members:/q' -e 's/^  spring: rosenbrock2$/  spring: rk4/' "$desc" > "$tmp/config/family/family.yaml"
+cat >> "$tmp/config/family/family.yaml" <<'YAML'
+  - name: sprung
+    modules: [base, outer]
+    sensor: spring
+YAML
+expect spring_rk4 "the spring sensor needs integrator.spring: rosenbrock2"
 exit $fail
