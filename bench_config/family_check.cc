@@ -1,41 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "bench_config/family_check.h"
 
-#include <cstring>
-#include <mutex>
 #include <sstream>
-#include <utility>
-#include <vector>
 
 #include "arm_config/arm_loader.h"
+#include "bench_config/margin_cache.h"
 #include "loop_analysis/closed_loop_model.h"
 
 namespace mrm::config {
-
-namespace {
-
-// The analysis costs ~10 ms per gain set; a bench repeats the same set for
-// every joint of a module type, so each distinct set is analysed once. Benches
-// may be loaded from several threads (mrm-lab sweep): the cache is locked.
-analysis::WorstCase cached_worst_case(const control::JointControlParams& p) {
-  static std::mutex mutex;
-  static std::vector<std::pair<control::JointControlParams, analysis::WorstCase>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  for (const auto& [key, wc] : cache) {
-    if (std::memcmp(&key, &p, sizeof p) == 0) return wc;
-  }
-  cache.emplace_back(
-      p, analysis::worst_case(p, analysis::FamilyRange{}, analysis::LawVariant::kFirmware));
-  return cache.back().second;
-}
-
-}  // namespace
 
 std::string validate_joint_control(const control::JointControlParams& p, bool family_margins) {
   const std::string firmware = check_controller_params(p);
   if (!firmware.empty() || !family_margins) return firmware;
   std::ostringstream os;
-  const analysis::WorstCase wc = cached_worst_case(p);
+  // Once per distinct gain set, in the process and on disk (margin_cache.h).
+  const analysis::WorstCase wc =
+      cached_worst_case(p, analysis::FamilyRange{}, analysis::LawVariant::kFirmware);
   if (wc.spectral_radius > analysis::kMaxSpectralRadius) {
     os << "gains unstable on an arm this module can be part of: spectral radius "
        << wc.spectral_radius << " > " << analysis::kMaxSpectralRadius << " at a carried inertia of "
