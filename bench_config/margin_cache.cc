@@ -132,12 +132,26 @@ std::string margin_cache_key(const control::JointControlParams& p, const analysi
   h.add_value(kMarginCacheVersion);
   h.add_value(sizeof(analysis::WorstCase));
   h.add_value(sizeof(analysis::LoopPoint));
-  h.add_value(p.period_s);  // spectrum()'s continuous equivalent
+  h.add_value(analysis::kLoopStates);
+  // Every gain by its table (no padding bytes), the range, the law.
+  size_t count = 0;
+  const control::ParamInfo<control::JointControlParams>* table =
+      control::joint_control_param_table(&count);
+  for (size_t i = 0; i < count; ++i) {
+    h.add(table[i].name, std::strlen(table[i].name) + 1);
+    h.add_value(table[i].get(p));
+  }
+  h.add_value(r);
+  h.add_value(static_cast<int>(law));
+  // The code: the whole grid, and the loop's matrix at a probe point every
+  // kProbeStride of it (every velocity, inertia ratio band and slope choice
+  // gets some), so that a change of the loop model changes the key.
   const std::vector<analysis::LoopPoint> grid = analysis::family_grid(p, r);
   h.add_value(grid.size());
-  for (const analysis::LoopPoint& at : grid) {
-    h.add_value(at);
-    const analysis::LoopMatrix a = analysis::loop_matrix(p, at, law);
+  for (const analysis::LoopPoint& at : grid) h.add_value(at);
+  constexpr size_t kProbeStride = 97;
+  for (size_t i = 0; i < grid.size(); i += kProbeStride) {
+    const analysis::LoopMatrix a = analysis::loop_matrix(p, grid[i], law);
     h.add(a.data(), sizeof(double) * static_cast<size_t>(a.size()));
   }
   return h.hex();

@@ -2,14 +2,14 @@
 // The family-margin analysis (loop_analysis: worst_case) remembered: in the
 // process for each distinct gain set, range and law (a bench repeats a module
 // type's gains on every joint of that type, a sweep loads the same benches on
-// many threads), and on disk across processes, under a SHA-256 of everything
-// the result depends on: the period, every grid point and the closed-loop
-// matrix at it (so a change of the gains, of the range, of the law or of the
-// loop model's code changes the key), the sizes of the result's types and a
-// version of the reduction from matrices to WorstCase (kMarginCacheVersion:
-// raise it when spectrum() or worst_case() change what they make of the
-// matrices). Computing the key costs the loop matrices alone, ~1 % of the
-// analysis (the eigenvalues are the rest).
+// many threads), and on disk across processes, under a SHA-256 of what the
+// result depends on: every gain (by its table, so a new parameter joins the
+// key), the family range, the law, every point of the analysis grid and the
+// closed-loop matrix at probe points spread over it (a change of the loop
+// model's code changes them), the sizes of the result's types and a version of
+// the reduction from matrices to WorstCase (kMarginCacheVersion: raise it when
+// spectrum() or worst_case() change what they make of the matrices). The key
+// costs ~1 % of the analysis.
 //
 // The folder: MRM_MARGIN_CACHE_DIR, else $XDG_CACHE_HOME/mrm-adrc/margins, else
 // $HOME/.cache/mrm-adrc/margins; MRM_MARGIN_CACHE_DIR=off keeps it in memory
