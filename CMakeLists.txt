@@ -35,6 +35,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(fmt REQUIRED)
 
 enable_testing()
 # `cmake --install` and the package install what is built (deploy/); they do

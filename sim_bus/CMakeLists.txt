@@ -15,8 +15,11 @@ add_library(mrm_sim_bus STATIC
   plant_params.cc
   plant_rigid.cc
   plant_spring.cc
+  shortest_double.cc
   sim_endpoint.cc
   simulated_modules.cc
 )
 target_include_directories(mrm_sim_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_sim_bus PUBLIC mrm_master mrm_arm_config mrm_control mrm_module mrm_protocol Eigen3::Eigen)
+# Dragonbox (libfmt) for the time series' numbers (shortest_double.h).
+target_link_libraries(mrm_sim_bus PRIVATE fmt::fmt)

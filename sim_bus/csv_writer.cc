@@ -2,10 +2,11 @@
 #include "sim_bus/csv_writer.h"
 
 #include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cstring>
 #include <vector>
+
+#include "sim_bus/shortest_double.h"
 
 namespace mrm::sim {
 
@@ -43,9 +44,10 @@ bool CsvWriter::open(const std::string& path, int joints, std::string* error) {
 }
 
 char* CsvWriter::format_row(const CycleRecord& r, char* out) {
-  // Shortest round-trip representation: exact, and the fastest formatter.
+  // Shortest round-trip representation: exact; std::to_chars's text, written
+  // at half its cost (shortest_double.h).
   auto put = [&out](double v, char sep) {
-    out = std::to_chars(out, out + 32, v).ptr;
+    out = write_shortest(out, v);
     *out++ = sep;
   };
   put(r.t, ',');

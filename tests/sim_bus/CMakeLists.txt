@@ -39,3 +39,8 @@ target_compile_definitions(plant_spring_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_
 set_target_properties(plant_spring_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(plant_spring_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300)
+
+# The time series' number formatting against std::to_chars (shortest_double_test.cc).
+add_executable(shortest_double_tests shortest_double_test.cc)
+target_link_libraries(shortest_double_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+gtest_discover_tests(shortest_double_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
