@@ -12,19 +12,59 @@ namespace mrm::sim {
 
 namespace {
 
+constexpr uint64_t kPow10[20] = {1ULL,
+                                 10ULL,
+                                 100ULL,
+                                 1000ULL,
+                                 10000ULL,
+                                 100000ULL,
+                                 1000000ULL,
+                                 10000000ULL,
+                                 100000000ULL,
+                                 1000000000ULL,
+                                 10000000000ULL,
+                                 100000000000ULL,
+                                 1000000000000ULL,
+                                 10000000000000ULL,
+                                 100000000000000ULL,
+                                 1000000000000000ULL,
+                                 10000000000000000ULL,
+                                 100000000000000000ULL,
+                                 1000000000000000000ULL,
+                                 10000000000000000000ULL};
+
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// Decimal digits of v >= 1: floor(log10 2^bits) from the bit length, then one compare.
 int digit_count(uint64_t v) {
-  int n = 1;
-  while (v >= 10) {
-    v /= 10;
-    ++n;
-  }
-  return n;
+  const int t = (64 - __builtin_clzll(v)) * 1233 >> 12;
+  return t + (v >= kPow10[t] ? 1 : 0);
 }
 
-// The n decimal digits of v at out.
+// The 4 digits of v < 10^4 at out, from the pairs table.
+void put4(char* out, uint32_t v) {
+  const uint32_t hi = v / 100;
+  std::memcpy(out, kPairs + 2 * hi, 2);
+  std::memcpy(out + 2, kPairs + 2 * (v - 100 * hi), 2);
+}
+
+// Exactly n digits of v (v < 10^n, leading zeros written): 8 at a time in
+// 32-bit arithmetic from the end, then the rest one by one.
 void put_digits(char* out, uint64_t v, int n) {
-  for (int i = n - 1; i >= 0; --i) {
-    out[i] = static_cast<char>('0' + v % 10);
+  char* p = out + n;
+  for (; n >= 8; n -= 8) {
+    const uint64_t q = v / 100000000;
+    const auto r = static_cast<uint32_t>(v - 100000000 * q);
+    p -= 8;
+    put4(p, r / 10000);
+    put4(p + 4, r % 10000);
+    v = q;
+  }
+  for (; n > 0; --n) {
+    *--p = static_cast<char>('0' + v % 10);
     v /= 10;
   }
 }
@@ -35,6 +75,10 @@ char* write_shortest(char* out, double v) noexcept {
   const double a = std::fabs(v);
   // Zero, inf, nan, subnormals and |v| >= 2^53 (where a fixed form's digits
   // beyond the shortest could be the exact integer's): the library's own.
+  if (v == 0.0 && !std::signbit(v)) {  // the most frequent value of a series' contact column
+    *out = '0';
+    return out + 1;
+  }
   if (!(a >= 2.2250738585072014e-308 && a < 9007199254740992.0)) {
     return std::to_chars(out, out + 32, v).ptr;
   }
@@ -55,11 +99,9 @@ char* write_shortest(char* out, double v) noexcept {
     }
     if (n > -e) {  // the point inside the digits
       const int whole = n + e;
-      char digits[20];
-      put_digits(digits, sig, n);
-      std::memcpy(out, digits, static_cast<size_t>(whole));
+      put_digits(out, sig / kPow10[-e], whole);
       out[whole] = '.';
-      std::memcpy(out + whole + 1, digits + whole, static_cast<size_t>(n - whole));
+      put_digits(out + whole + 1, sig % kPow10[-e], -e);
       return out + n + 1;
     }
     out[0] = '0';
@@ -69,12 +111,11 @@ char* write_shortest(char* out, double v) noexcept {
     put_digits(out + 2 + zeros, sig, n);
     return out + 2 - e;
   }
-  char digits[20];
-  put_digits(digits, sig, n);
-  *out++ = digits[0];
+  put_digits(out, sig / kPow10[n - 1], 1);
+  ++out;
   if (n > 1) {
     *out++ = '.';
-    std::memcpy(out, digits + 1, static_cast<size_t>(n - 1));
+    put_digits(out, sig % kPow10[n - 1], n - 1);
     out += n - 1;
   }
   *out++ = 'e';
