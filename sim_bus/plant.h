@@ -102,7 +102,20 @@ class Plant {
   void rigid_terms(const double* x, bool with_slope, RigidTerms* t) const;
   // The planar 2-joint closed form: M (lower) and bias at q, qd, with the
   // constants k0_..g2_ (the rotors' R in them for kRigid2, links only for the spring).
-  void link_terms2(const double* q, const double* qd, ArmTerms* t) const;
+  // Inline: the rigid bench calls it three times a cycle.
+  void link_terms2(const double* q, const double* qd, ArmTerms* t) const {
+    double s1, c1, s2, c2;
+    plant_math::sincos(q[0], &s1, &c1);
+    plant_math::sincos(q[1], &s2, &c2);
+    const double c12 = c1 * c2 - s1 * s2;
+    const double v1 = qd[0], v2 = qd[1];
+    const double hs = k1_ * s2;
+    t->mass[0][0] = k0_ + 2.0 * k1_ * c2;
+    t->mass[1][0] = k2_ + k1_ * c2;
+    t->mass[1][1] = k3_;
+    t->bias[0] = -hs * (2.0 * v1 * v2 + v2 * v2) + g1_ * c1 + g2_ * c12;
+    t->bias[1] = hs * v1 * v1 + g2_ * c12;
+  }
   // The rigid kinds' dx = f(x) from the terms at x. force (not null): the
   // generalized force r = M qdd instead of the accelerations. The ROS2 step
   // solves with its own matrix (M + gamma dt D), so dx's velocity rows are left
