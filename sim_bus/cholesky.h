@@ -15,8 +15,8 @@ constexpr int kStride = 2 * kMaxJoints;
 
 // The Cholesky loops are written once, for an order N fixed at compile time
 // (N > 0, so that the compiler unrolls them: a 6-joint chain factors ~7 times a
-// cycle) or given at run time (N = 0). Each sum runs in the same order either
-// way, so the bits do not depend on which one ran.
+// cycle, the 2-joint bench's ROS2 twice) or given at run time (N = 0). Each sum runs in the same
+// order either way, so the bits do not depend on which one ran.
 
 // Factors a symmetric positive-definite A in place: the lower triangle becomes L, A = L L^T.
 template <int N>
@@ -62,6 +62,8 @@ inline void substitute_loops(const double (*a)[kStride], double* b, int order) {
 
 inline void factor(double (*a)[kStride], int n) {
   switch (n) {
+    case 2:
+      return factor_loops<2>(a, n);
     case 3:
       return factor_loops<3>(a, n);
     case 4:
@@ -79,6 +81,8 @@ inline void factor(double (*a)[kStride], int n) {
 
 inline void substitute(const double (*a)[kStride], double* b, int n) {
   switch (n) {
+    case 2:
+      return substitute_loops<2>(a, b, n);
     case 3:
       return substitute_loops<3>(a, b, n);
     case 4:
