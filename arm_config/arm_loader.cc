@@ -182,7 +182,7 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
       read_control_keys(file, "common", common, &p, &origin);
       read_control_keys(file, "conditions." + name, kv.second, &p, &origin);
       for (size_t i = 0; i < count; ++i) {
-        if (!origin.count(table[i].name)) {
+        if (!origin.count(table[i].name) && !control::joint_control_param_optional(table[i].name)) {
           fail(file, "conditions." + name,
                std::string("missing controller parameter '") + table[i].name + "' (" +
                    table[i].unit + ", " + table[i].doc + ") for joint " + std::to_string(j + 1));

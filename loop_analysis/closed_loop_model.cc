@@ -16,6 +16,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+}  // namespace
+
 // Effective gain of the robust terms inside their boundary layers:
 // u_u + Y u_pv = -K s with K = rho_f/eps_f + sum_n rho_n Y_n^2 / eps_n, the
 // firmware's own regressor Y at the operating point (v = w).
@@ -28,7 +30,16 @@ double robust_gain(const control::JointControlParams& p, double w) {
   return k;
 }
 
-}  // namespace
+double law_command(const control::JointControlParams& p, double w, double e, double edot,
+                   double tau_fb, double x3) {
+  // The TSM's slope at e = 0 (its linear zone), from the firmware's own term.
+  const double l1 = control::tsm_term(0.0, p.tsm_q / p.tsm_p, p.tsm_delta_rad).g_prime;
+  const double s = edot + p.eta_per_s * e + p.beta * l1 * e;
+  const double a_d = -p.eta_per_s * edot - p.beta * l1 * edot - p.k_per_s * s - e;
+  const double f_hat = p.bf_hat_nms_per_rad * edot;
+  const double j = p.rotor_inertia_kgm2 * p.gear_ratio;
+  return tau_fb + f_hat + j * (a_d - x3) - robust_gain(p, w) * s;
+}
 
 LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, LawVariant law,
                      const LoopVector& x, double* tau_out) {
@@ -53,24 +64,16 @@ LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, 
   const double alpha_f = control::first_order_lowpass_gain(p.velocity_filter_hz, h);
   const double v_f = x[kVelFilt] + alpha_f * ((q - x[kQPrev]) / h - x[kVelFilt]);
   const double v = (p.velocity_source == mrm::control::VelocitySource::kEsoX2) ? x2 : v_f;
-  // The TSM's slope at e = 0 (its linear zone), from the firmware's own term.
-  const double l1 = control::tsm_term(0.0, p.tsm_q / p.tsm_p, p.tsm_delta_rad).g_prime;
-  const double e = q, edot = v;
-  const double s = edot + p.eta_per_s * e + p.beta * l1 * e;
-  const double a_d = -p.eta_per_s * edot - p.beta * l1 * edot - p.k_per_s * s - e;
-  const double f_hat = p.bf_hat_nms_per_rad * v;
   const double lp_a = control::first_order_lowpass_gain(p.torque_fb_lowpass_hz, h);
   const double lp = x[kTorqueLp] + lp_a * (tau_sensed - x[kTorqueLp]);
   const double alpha = whole ? 1.0 : p.torque_fb_direct_share;
   const double tau_fb = alpha * tau_sensed + (1.0 - alpha) * lp;
-  const double tau = tau_fb + f_hat + j * (a_d - x3) - robust_gain(p, at.velocity_rad_s) * s;
+  const double f_hat = p.bf_hat_nms_per_rad * v;
+  const double tau = law_command(p, at.velocity_rad_s, q, v, tau_fb, x3);
   // ESO after the command (no ramp: the loop is past its start).
   const double w0 = p.eso_omega0_rad_s;
-  const double innov = q - x1;
-  const double u_e = b0 * (tau - tau_sensed - f_hat);
-  n[kX1] = x1 + h * (x2 + 3.0 * w0 * innov);
-  n[kX2] = x2 + h * (x3 + u_e + 3.0 * w0 * w0 * innov);
-  n[kX3] = x3 + h * (w0 * w0 * w0 * innov);
+  const double eso[3] = {x1, x2, x3};
+  eso_next(eso, q - x1, b0 * (tau - tau_sensed - f_hat), w0, h, &n[kX1]);
   n[kQPrev] = q;
   n[kVelFilt] = v_f;
   n[kTorqueLp] = lp;
@@ -97,14 +100,18 @@ LoopMatrix loop_matrix(const control::JointControlParams& p, const LoopPoint& at
 }
 
 Spectrum spectrum(const control::JointControlParams& p, const LoopPoint& at, LawVariant law) {
+  return spectrum_of(loop_matrix(p, at, law), p.period_s);
+}
+
+Spectrum spectrum_of(const Eigen::MatrixXd& a, double h) {
   Spectrum out;
-  Eigen::EigenSolver<LoopMatrix> es(loop_matrix(p, at, law), false);
-  for (int i = 0; i < kLoopStates; ++i) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
+  for (int i = 0; i < a.rows(); ++i) {
     const std::complex<double> z = es.eigenvalues()[i];
     out.eigenvalues.push_back(z);
     out.spectral_radius = std::max(out.spectral_radius, std::abs(z));
     if (std::abs(z.imag()) < 1e-12 || std::abs(z) < 0.3) continue;
-    const std::complex<double> sc = std::log(z) / p.period_s;
+    const std::complex<double> sc = std::log(z) / h;
     const double wn = std::abs(sc);
     const double zeta = -sc.real() / wn;
     if (zeta < out.min_damping) {
@@ -152,20 +159,7 @@ std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const F
 }
 
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law) {
-  WorstCase out;
-  for (const LoopPoint& at : family_grid(p, r)) {
-    const Spectrum s = spectrum(p, at, law);
-    if (s.spectral_radius > out.spectral_radius) {
-      out.spectral_radius = s.spectral_radius;
-      out.at_radius = at;
-    }
-    if (s.min_damping < out.min_damping) {
-      out.min_damping = s.min_damping;
-      out.min_damping_hz = s.min_damping_hz;
-      out.at_damping = at;
-    }
-  }
-  return out;
+  return worst_over(family_grid(p, r), [&](const LoopPoint& at) { return spectrum(p, at, law); });
 }
 
 }  // namespace mrm::analysis

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
 
@@ -66,6 +67,26 @@ struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;
 };
 Spectrum spectrum(const control::JointControlParams& p, const LoopPoint& at, LawVariant law);
+// The same of any one-period map A (period h).
+Spectrum spectrum_of(const Eigen::MatrixXd& a, double h);
+
+// The law's command (adrc_controller.cc steps 2-6, linear zone) from the
+// errors (the operating point's desired motion subtracted), the torque
+// feedback and x3.
+double law_command(const control::JointControlParams& p, double w, double e, double edot,
+                   double tau_fb, double x3);
+
+// The ESO's step (linear_eso.h) on its states x[0..2]: innovation and known input.
+inline void eso_next(const double x[3], double innov, double u_e, double w0, double h,
+                     double out[3]) {
+  out[0] = x[0] + h * (x[1] + 3.0 * w0 * innov);
+  out[1] = x[1] + h * (x[2] + u_e + 3.0 * w0 * w0 * innov);
+  out[2] = x[2] + h * (w0 * w0 * w0 * innov);
+}
+
+// Effective gain of the robust terms inside their boundary layers at the
+// desired velocity w: u_u + Y u_pv = -K s, K = rho_f/eps_f + sum rho_n Y_n^2/eps_n.
+double robust_gain(const control::JointControlParams& p, double w);
 
 // The range an arm built from this module may put it in: the carried inertia
 // from 0 to max_inertia_ratio x Jm; friction slopes from the Stribeck dip to
@@ -77,12 +98,32 @@ struct FamilyRange {
 };
 std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const FamilyRange& r);
 
-struct WorstCase {
+// The worst spectrum over a set of points (a family grid).
+template <typename Point>
+struct WorstOf {
   double spectral_radius = 0.0;
-  LoopPoint at_radius;
+  Point at_radius;
   double min_damping = 1.0, min_damping_hz = 0.0;
-  LoopPoint at_damping;
+  Point at_damping;
 };
+template <typename Point, typename SpectrumAt>
+WorstOf<Point> worst_over(const std::vector<Point>& grid, SpectrumAt spectrum_at) {
+  WorstOf<Point> out;
+  for (const Point& at : grid) {
+    const Spectrum s = spectrum_at(at);
+    if (s.spectral_radius > out.spectral_radius) {
+      out.spectral_radius = s.spectral_radius;
+      out.at_radius = at;
+    }
+    if (s.min_damping < out.min_damping) {
+      out.min_damping = s.min_damping;
+      out.min_damping_hz = s.min_damping_hz;
+      out.at_damping = at;
+    }
+  }
+  return out;
+}
+using WorstCase = WorstOf<LoopPoint>;
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law);
 
 // The stability margins a gain set must keep over the whole family

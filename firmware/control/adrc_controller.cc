@@ -13,11 +13,14 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
       friction_(p) {
   vel_.configure(p.velocity_filter_hz, p.period_s);
   torque_fb_.configure(p.torque_fb_direct_share, p.torque_fb_lowpass_hz, p.period_s);
+  elastic_.configure(p);
 }
 
 void AdrcController::reset(const JointMeasurement& m, const JointReference& r) noexcept {
-  eso_.reset(m.q_rad, r.qd, 0.0);
-  vel_.reset(m.q_rad, r.qd);
+  elastic_.reset(m);
+  const JointPositions at = elastic_.hrt_update(m, true);
+  eso_.reset(at.rotor, r.qd, 0.0);
+  vel_.reset(at.position, r.qd);
   friction_.reset();
   elapsed_s_ = 0.0;
   tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
@@ -52,9 +55,13 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   eso_.correct_last_input(-b0_ * (tau_sensed - tau_sensed_prev_), h);
   tau_sensed_prev_ = tau_sensed;
   // 1. Errors. The velocity comes from the filtered difference or the ESO.
-  const double v_filtered = vel_.update(m.q_rad);
+  // An elastic module (elastic_sensing.h): the ESO observes the rotor, the
+  // errors are taken on the rotor less its low-passed deflection; rigid: q.
+  const bool starting = elapsed_s_ < p_.torque_fb_start_s;
+  const JointPositions at = elastic_.hrt_update(m, starting);
+  const double v_filtered = vel_.update(at.position);
   const double v = (p_.velocity_source == VelocitySource::kEsoX2) ? eso_.x2() : v_filtered;
-  const double e = m.q_rad - r.q;
+  const double e = at.position - r.q;
   const double edot = v - r.qd;
   // 2. Nonsingular TSM: s = e2 + beta g.
   const TsmTerm tsm = tsm_.hrt_term(e);
@@ -66,7 +73,7 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   const RobustFrictionLaw::Terms f = friction_.hrt_terms(v, r.qd, s);
   // 6. Command: torque feedback (split, torque_feedback.h) + friction +
   // inertia (a_d - x3) + robust + adaptive.
-  const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
+  const double tau_fb = torque_fb_.update(tau_sensed, starting);
   const double tau_c = tau_fb + f.ff.f_hat + inertia_ * (a_d - eso_.x3()) + f.u_u + f.adaptive;
   // Never put a NaN on the wire: report it, command nothing, keep states.
   if (!std::isfinite(tau_c)) return non_finite_output();
@@ -79,7 +86,7 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
   u_e_prev_ = b0_ * (tau_a - tau_sensed - f.ff.f_hat);
-  eso_.update(m.q_rad, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
+  eso_.update(at.rotor, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
   elapsed_s_ += h;
 
   ControlOutput out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f.ff.f_hat);

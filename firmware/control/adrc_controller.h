@@ -7,6 +7,7 @@
 // single consistent law instead. See firmware/DEVIATIONS.md, term by term.
 #pragma once
 
+#include "firmware/control/elastic_sensing.h"
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
@@ -36,6 +37,7 @@ class AdrcController final : public JointController {
   LinearEso eso_;
   VelocityFilter vel_;
   TorqueFeedback torque_fb_;
+  ElasticSensing elastic_;  // rotor and position from the module's declaration
   double elapsed_s_ = 0.0;
   double tau_sensed_prev_ = 0.0;  // tau_s / gamma the ESO assumed for the last interval [Nm]
   double u_e_prev_ = 0.0;         // the ESO's known input of the last step [rad/s^2]

@@ -13,6 +13,10 @@ namespace mrm::control {
 struct JointMeasurement {
   double q_rad = 0.0;          // encoder, link angle
   double tau_sensor_nm = 0.0;  // joint torque sensor, link side
+  // clang-format off
+  double theta_rad = 0.0;  // motor encoder / gear ratio (link-equivalent rotor angle), when the module has one
+  bool has_theta = false;
+  // clang-format on
 };
 
 struct JointReference {
@@ -61,7 +65,7 @@ inline ControlOutput command_output(double tau_command_nm, double tau_applied_nm
 // A NaN/inf input must not reach any controller state (one bad sample would
 // poison the filters for good): every law checks this first.
 inline bool inputs_finite(const JointMeasurement& m, const JointReference& r) noexcept {
-  const double in[5] = {m.q_rad, m.tau_sensor_nm, r.q, r.qd, r.qdd};
+  const double in[6] = {m.q_rad, m.tau_sensor_nm, m.theta_rad, r.q, r.qd, r.qdd};
   for (double x : in) {
     if (!std::isfinite(x)) return false;
   }

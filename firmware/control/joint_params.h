@@ -17,7 +17,27 @@ namespace mrm::control {
   C(kEsoX2,              "eso_x2")
 // clang-format on
 MRM_PARAM_ENUM(VelocitySource, MRM_VELOCITY_SOURCES)
+// Which position sensors a module has: the encoder on the link (after the
+// torque sensor), the motor encoder (before the gear), or both.
+// clang-format off
+#define MRM_POSITION_SENSORS(C) \
+  C(kLink,  "link")             \
+  C(kMotor, "motor")            \
+  C(kBoth,  "both")
+// clang-format on
+MRM_PARAM_ENUM(PositionSensors, MRM_POSITION_SENSORS)
 }  // namespace mrm::control
+
+// The module's declaration of its torque sensor and position sensors
+// (docs/control-law.md, the elastic joint). Optional in a config file: absent
+// is the rigid sensor of the paper's Assumption 1 with a link encoder, and
+// the law is then exactly the rigid one.
+// clang-format off
+#define MRM_JOINT_MODULE_DECLARATION(X, E)                                                        \
+  X(torque_sensor_stiffness_nm_per_rad, 0.0, 0.0, 1e7, "Nm/rad", "torque sensor stiffness Ks, link side; 0 = rigid (Assumption 1)") \
+  X(torque_sensor_damping_ratio,        0.0, 0.0, 10.0, "1",     "torque sensor damping ratio, Ds = 2 zeta sqrt(Ks Im gamma^2) (with Ks > 0)") \
+  E(position_sensors, PositionSensors, kLink, "position sensors of the module: link encoder, motor encoder (before the gear), or both")
+// clang-format on
 
 // clang-format off
 #define MRM_JOINT_CONTROL_PARAMS(X, E)                                                            \
@@ -51,7 +71,8 @@ MRM_PARAM_ENUM(VelocitySource, MRM_VELOCITY_SOURCES)
   X(adapt_bound_frac,       0.5,    0.0,   1.0,  "1",          "projection: |theta_n| <= frac * nominal_n") \
   X(tau_max_nm,             0.5,    1e-4,  100., "Nm",         "motor torque limit") \
   X(baseline_rho_h_nm,      10e-3,  0.0,   1.0,  "Nm",         "baseline switching gain rho_h") \
-  X(baseline_eps_h_rad_s,   0.01,   1e-6,  10.0, "rad/s",      "baseline sat boundary (sat variant only)")
+  X(baseline_eps_h_rad_s,   0.01,   1e-6,  10.0, "rad/s",      "baseline sat boundary (sat variant only)") \
+  MRM_JOINT_MODULE_DECLARATION(X, E)
 // clang-format on
 
 namespace mrm::control {
@@ -62,5 +83,13 @@ struct JointControlParams {
 
 // The declaration table: name, unit, range, member, doc of every parameter.
 const ParamInfo<JointControlParams>* joint_control_param_table(size_t* count) noexcept;
+
+// True for a key of MRM_JOINT_MODULE_DECLARATION: a config file may leave it out.
+bool joint_control_param_optional(const char* name) noexcept;
+
+// The module declares an elastic torque sensor (the law's elastic path).
+inline bool is_elastic(const JointControlParams& p) noexcept {
+  return p.torque_sensor_stiffness_nm_per_rad > 0.0;
+}
 
 }  // namespace mrm::control

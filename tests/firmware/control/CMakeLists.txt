@@ -13,6 +13,7 @@ add_executable(control_tests
   param_table_test.cc
   elementary_test.cc
   param_check_test.cc
+  elastic_sensing_test.cc
 )
 target_link_libraries(control_tests PRIVATE mrm_control mrm_sim_bus GTest::gtest_main)
 set_target_properties(control_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
