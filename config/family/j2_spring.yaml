@@ -65,6 +65,9 @@ joints:
       fc_hat_nm: 0.03
       fs_hat_nm: 0.04
       ftau_hat_s2_per_rad2: 20.0
+      torque_sensor_stiffness_nm_per_rad: 1.0e4
+      torque_sensor_damping_ratio: 0.07
+      position_sensors: link
   - link_mass_kg: 1.2   # module outer
     link_length_m: 0.25
     link_com_m: 0.12
@@ -87,3 +90,6 @@ joints:
       fc_hat_nm: 0.03
       fs_hat_nm: 0.04
       ftau_hat_s2_per_rad2: 20.0
+      torque_sensor_stiffness_nm_per_rad: 1.0e4
+      torque_sensor_damping_ratio: 0.07
+      position_sensors: link

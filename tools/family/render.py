@@ -72,6 +72,12 @@ def render(member, ctx):
         lines.append("    controller:                   # the module's own estimates (Table 1)")
         for k in CONTROLLER_KEYS:
             lines.append(f"      {k}: {fmt(j['controller'][k])}")
+        if member["sensor"] == "spring":  # the module declares its sensor (docs/control-law.md)
+            plant = need(t, "plant", ctx["template_rel"])
+            lines.append("      torque_sensor_stiffness_nm_per_rad: "
+                         + fmt(plant["spring_stiffness_nm_per_rad"]))
+            lines.append(f"      torque_sensor_damping_ratio: {fmt(plant['spring_damping_ratio'])}")
+            lines.append("      position_sensors: link")
     return "\n".join(lines) + "\n"
 
 
