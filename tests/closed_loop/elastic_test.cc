@@ -21,7 +21,8 @@ sim::BenchConfig Load(const char* path) {
   return b;
 }
 
-sim::RunResult Run(const sim::BenchConfig& b, const char* situation, control::ControllerKind k) {
+sim::RunResult RunSituation(const sim::BenchConfig& b, const char* situation,
+                            control::ControllerKind k) {
   sim::RunSpec spec;
   spec.bench = &b;
   spec.situation = &b.situations.at(situation);
@@ -46,13 +47,14 @@ TEST(ElasticJoint, SpringMemberPassesTheFamilyCriteriaEverySituation) {
   // (d) compares with the rigid bench's largest ADRC quiet max|ev| per joint.
   std::map<int, double> reference;
   for (const char* s : {"delighting", "sadness", "fusion"}) {
-    for (const sim::JointMetrics& m : Run(rigid, s, control::ControllerKind::kAdrc).joints) {
+    for (const sim::JointMetrics& m :
+         RunSituation(rigid, s, control::ControllerKind::kAdrc).joints) {
       reference[m.joint] = std::max(reference[m.joint], m.max_abs_vel_err_quiet_rad_s);
     }
   }
   for (const char* s : {"delighting", "sadness", "fusion"}) {
-    const sim::RunResult a = Run(spring, s, control::ControllerKind::kAdrc);
-    const sim::RunResult b = Run(spring, s, control::ControllerKind::kBaselineSgn);
+    const sim::RunResult a = RunSituation(spring, s, control::ControllerKind::kAdrc);
+    const sim::RunResult b = RunSituation(spring, s, control::ControllerKind::kBaselineSgn);
     ASSERT_TRUE(a.ok) << a.error;
     EXPECT_EQ(Faults(a), 0u) << s;
     const bool comparable = b.ok && Faults(b) == 0;  // else (b), (c) are VOID
