@@ -50,8 +50,18 @@ sim::Contacts read_contacts(MapReader& m) {
   return c;
 }
 
+// The friction drift's keys, each optional (its default: no drift).
+void read_friction_drift(MapReader& plant, sim::FrictionDrift* d) {
+  size_t n = 0;
+  const control::ParamInfo<sim::FrictionDrift>* t = sim::friction_drift_param_table(&n);
+  for (size_t i = 0; i < n; ++i) {
+    if (plant.has(t[i].name)) read_entry(plant, t[i], d);
+  }
+}
+
 void read_plant(MapReader plant, sim::PlantParams* p) {
   read_entries(plant, sim::plant_param_table, p);
+  read_friction_drift(plant, &p->friction_drift);
   p->substeps_per_cycle = static_cast<int>(plant.num("substeps_per_cycle", 1, 10000, "1"));
   // Optional (default rk4): the integrator of sim_bus/plant.h.
   p->integrator = plant.has("integrator") ? read_enum<sim::Integrator>(plant, "integrator")

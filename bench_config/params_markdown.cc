@@ -71,6 +71,10 @@ std::string joint_control_params_markdown() {
           "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2, rigid sensor only; "
           "default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
           "period).");
+  section(os, "Friction drift of the simulated plant (bench `plant`, each key optional)",
+          sim::friction_drift_param_table,
+          "Every joint's whole true friction times a scale, linear in time from start to end "
+          "over the ramp, then held; the defaults are no drift. The controller is not told.");
   section(os, "Simulated sensors (bench `sensors`)", sim::sensor_param_table);
   section(os, "Each simulated joint (bench `joints[]`)", sim::joint_plant_param_table,
           "Also in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "

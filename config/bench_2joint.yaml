@@ -2,7 +2,9 @@
 # two modules with parallel axes in a vertical plane (gravity acts, joint 2
 # sees the rotor coupling of joint 1's motion). A joint's `axis` may turn it
 # 90 degrees from the previous one (alternating axes: a spatial arm, see
-# joints[0].axis). Every key is required except `axis` and `plant.integrator`; units
+# joints[0].axis). Every key is required except `axis`, `plant.integrator` and the
+# friction drift (`plant.friction_scale_start`, `friction_scale_end`, `friction_ramp_s`:
+# the true friction times a scale ramped over the run; default none); units
 # are in the key names. The controller's model estimates (Table 1) are under
 # each joint's `controller`; the gains of Table 1's conditions are in
 # conditions.yaml; the situations of Table 2 in situations.yaml.

@@ -63,6 +63,7 @@ Plant::Plant(const PlantParams& p, Dynamics dynamics)
     g1_ = p.gravity_m_s2 * (a.link_mass_kg * a.link_com_m + b.link_mass_kg * a.link_length_m);
     g2_ = p.gravity_m_s2 * b.link_mass_kg * b.link_com_m;
   }
+  drift_friction(0.0);
   VecN zero = VecN::Zero(n);
   reset(zero, zero);
 }

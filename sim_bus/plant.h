@@ -71,6 +71,8 @@ class Plant {
   static double friction(const TrueFriction& f, double v, double q);
   // The same friction and *slope = df/dv (the velocity terms' derivative).
   static double friction(const TrueFriction& f, double v, double q, double* slope);
+  // Sets every joint's friction scale to the drift's at time t (plant_friction.cc).
+  void drift_friction(double t);
 
  private:
   static constexpr int kMaxDim = 4 * kMaxJoints;  // [q, qd, theta, thetad]
@@ -138,6 +140,7 @@ void Plant::advance(const VecN& tau, double h, double t0, const Disturbance& dis
   const int n = n_;
   const int steps = p_.substeps_per_cycle;
   const double dt = h / steps;
+  drift_friction(t0);
   double u[kMaxJoints], d0[kMaxJoints], dm[kMaxJoints], d1[kMaxJoints];
   for (int i = 0; i < n; ++i) {
     u[i] = tau[i];

@@ -42,6 +42,17 @@
   X(spring_damping_ratio,        0.07, 0.0, 10.0,  "1",      "torque sensor damping ratio (sensor_model spring)") \
   E(disturbance_mode, DisturbanceMode, kA,     "where contact acts: A link side, sensed; B in the motor equation, unsensed")
 
+// How the true friction drifts over a run (all optional; the defaults, 1 and
+// 1, are the plant as it was, bit for bit): every joint's whole friction
+// (viscous, Coulomb, Stribeck, ripple) times a scale that goes linearly from
+// friction_scale_start at t = 0 to friction_scale_end at t = friction_ramp_s
+// and stays there. Harmonic-drive friction moves by ~2x between a cold and a
+// warm joint; the controller is never told (it keeps its estimates).
+#define MRM_FRICTION_DRIFT_PARAMS(X, E)                                                           \
+  X(friction_scale_start, 1.0,   0.05, 20.0, "1", "optional: true friction times this at t = 0")   \
+  X(friction_scale_end,   1.0,   0.05, 20.0, "1", "optional: ... times this from t = friction_ramp_s on (linear in between)") \
+  X(friction_ramp_s,      120.0, 1e-3, 1e6,  "s", "optional: how long the scale takes from start to end")
+
 // The choices of the enum settings (the file's names), and the optional ones
 // read by hand: axis (per joint) and integrator.
 #define MRM_SENSOR_MODELS(C) C(kRigid, "rigid") C(kSpring, "spring")
@@ -61,6 +72,17 @@ constexpr int kMaxJoints = 16;  // arm::kMaxJoints (checked in bench_config.h)
 
 struct TrueFriction {  // motor side, evaluated at the link-equivalent rotor velocity
   MRM_PARAM_MEMBERS(MRM_TRUE_FRICTION_PARAMS)
+  double scale = 1.0;  // the drift's factor now (FrictionDrift): not a file key
+};
+
+struct FrictionDrift {
+  MRM_PARAM_MEMBERS(MRM_FRICTION_DRIFT_PARAMS)
+  // The scale at time t [s] of the run.
+  double scale_at(double t) const noexcept {
+    if (t >= friction_ramp_s) return friction_scale_end;
+    return friction_scale_start +
+           (friction_scale_end - friction_scale_start) * (t / friction_ramp_s);
+  }
 };
 
 // Joint i's axis relative to joint i-1's, in link i-1's frame (x along the
@@ -105,6 +127,7 @@ struct PlantParams {
   using Integrator = sim::Integrator;
   Integrator integrator = Integrator::kRk4;
   int substeps_per_cycle = 10;  // integrator steps per control period
+  FrictionDrift friction_drift;
   SensorParams sensors;
 };
 
@@ -112,6 +135,7 @@ struct PlantParams {
 const control::ParamInfo<TrueFriction>* true_friction_param_table(size_t* count) noexcept;
 const control::ParamInfo<JointPlantParams>* joint_plant_param_table(size_t* count) noexcept;
 const control::ParamInfo<PlantParams>* plant_param_table(size_t* count) noexcept;
+const control::ParamInfo<FrictionDrift>* friction_drift_param_table(size_t* count) noexcept;
 const control::ParamInfo<SensorParams>* sensor_param_table(size_t* count) noexcept;
 
 }  // namespace mrm::sim

@@ -7,7 +7,7 @@ include(GoogleTest)
 # alternating axes against Lagrange's equations of their energy, the elementary
 # functions and disturbance lookup against references, and the substep
 # convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
-add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc)
+add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc friction_drift_test.cc)
 target_link_libraries(plant_physics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 set_target_properties(plant_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(plant_physics_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
