@@ -20,6 +20,12 @@ common:
   adapt_gain: 1.0e-4
   adapt_deadzone_rad_s: 2.0e-4
   adapt_bound_frac: 0.5
+  friction_scale_gain_per_s: 0.2 # ADRC's friction-scale observer (control-law.md step 9): 5 s
+  friction_scale_min: 0.4        # its projection: covers true friction 0.5x-1.6x the estimates
+  friction_scale_max: 1.8
+  friction_scale_floor_nm: 0.03  # the step is normalised by f_model^2 + this^2
+  friction_scale_band: 0.2       # scale 1 applied while the estimate is within 0.2 of 1
+  stribeck_velocity: measured    # desired | measured: the Stribeck term's velocity (step 4')
   tau_max_nm: 0.5
   baseline_rho_h_nm: 10.0e-3
   baseline_eps_h_rad_s: 0.01

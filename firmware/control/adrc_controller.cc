@@ -12,6 +12,8 @@ AdrcController::AdrcController(const JointControlParams& p) noexcept
       tsm_(p.tsm_q / p.tsm_p, p.tsm_delta_rad),
       friction_(p) {
   vel_.configure(p.velocity_filter_hz, p.period_s);
+  fscale_.configure(p.friction_scale_gain_per_s, p.friction_scale_min, p.friction_scale_max,
+                    p.friction_scale_floor_nm, p.friction_scale_band);
   torque_fb_.configure(p.torque_fb_direct_share, p.torque_fb_lowpass_hz, p.period_s);
 }
 
@@ -19,6 +21,7 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
   eso_.reset(m.q_rad, r.qd, 0.0);
   vel_.reset(m.q_rad, r.qd);
   friction_.reset();
+  fscale_.reset();
   elapsed_s_ = 0.0;
   tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
   torque_fb_.reset(tau_sensed_prev_);
@@ -64,10 +67,20 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
       r.qdd - p_.eta_per_s * edot - p_.beta * tsm.g_prime * edot - p_.k_per_s * s - e;
   // 4-5. Friction feed-forward on the desired velocity, robust terms on s.
   const RobustFrictionLaw::Terms f = friction_.hrt_terms(v, r.qd, s);
+  // 4'. The feed-forward times the friction-scale observer's factor lambda
+  // (step 9). With the Stribeck term at v, its slope is compensated for the
+  // part lambda - 1 the estimates lack, so the loop sees the estimates' own
+  // Stribeck dip whatever the scale (docs/loop-analysis.md); at lambda = 1
+  // the feed-forward is f_hat exactly.
+  const double f_model = (p_.stribeck_velocity == StribeckVelocity::kMeasured)
+                             ? friction_.hrt_model_measured(v, r.qd)
+                             : f.ff.f_hat;
+  const double lambda = fscale_.applied();
+  const double f_ff = lambda * f.ff.f_hat + (lambda - 1.0) * (f_model - f.ff.f_hat);
   // 6. Command: torque feedback (split, torque_feedback.h) + friction +
   // inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);
-  const double tau_c = tau_fb + f.ff.f_hat + inertia_ * (a_d - eso_.x3()) + f.u_u + f.adaptive;
+  const double tau_c = tau_fb + f_ff + inertia_ * (a_d - eso_.x3()) + f.u_u + f.adaptive;
   // Never put a NaN on the wire: report it, command nothing, keep states.
   if (!std::isfinite(tau_c)) return non_finite_output();
   // 7. The torque limit, the adaptation with projection and anti-windup.
@@ -78,11 +91,13 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
   const double ramp = (p_.eso_ramp_s > 0.0 && elapsed_s_ < p_.eso_ramp_s)
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
-  u_e_prev_ = b0_ * (tau_a - tau_sensed - f.ff.f_hat);
+  u_e_prev_ = b0_ * (tau_a - tau_sensed - f_ff);
   eso_.update(m.q_rad, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
+  // 9. The friction scale from what the ESO lumps, once its bandwidth is whole.
+  if (elapsed_s_ >= p_.eso_ramp_s) fscale_.update(eso_.x3(), b0_, f_model, h);
   elapsed_s_ += h;
 
-  ControlOutput out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f.ff.f_hat);
+  ControlOutput out = command_output(tau_c, tau_a, limited.active_dir, e, edot, s, v, f_ff);
   out.x1 = eso_.x1();
   out.x2 = eso_.x2();
   out.x3 = eso_.x3();

@@ -7,6 +7,7 @@
 // single consistent law instead. See firmware/DEVIATIONS.md, term by term.
 #pragma once
 
+#include "firmware/control/friction_scale_observer.h"
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
@@ -26,6 +27,7 @@ class AdrcController final : public JointController {
 
   const LinearEso& eso() const noexcept { return eso_; }
   const AdaptiveFrictionIntegral& adaptation() const noexcept { return friction_.adaptation(); }
+  const FrictionScaleObserver& friction_scale() const noexcept { return fscale_; }
 
  private:
   JointControlParams p_;
@@ -33,6 +35,7 @@ class AdrcController final : public JointController {
   double b0_;       // 1 / J
   TerminalSlidingMode tsm_;  // r = q / p, delta
   RobustFrictionLaw friction_;
+  FrictionScaleObserver fscale_;
   LinearEso eso_;
   VelocityFilter vel_;
   TorqueFeedback torque_fb_;

@@ -17,6 +17,11 @@ FrictionFeedforward friction_feedforward(const FrictionEstimate& est, double v, 
   return out;
 }
 
+double friction_model_measured(const FrictionEstimate& est, double v, double w,
+                               double v_eps) noexcept {
+  return est.bf * v + (est.fc + est.fs * elementary::exp(-est.ftau * v * v)) * sat(w / v_eps);
+}
+
 double saturated_robust_term(double s, double rho_f, double eps_f) noexcept {
   return -rho_f * sat(s / eps_f);
 }

@@ -35,6 +35,15 @@ FrictionFeedforward friction_feedforward(const FrictionEstimate& est, double v, 
 
 // u_u = -rho_f sat(s / eps_f): bounds the unmodelled friction f_q (paper (13),
 // on s instead of r: a deliberate deviation, the Lyapunov argument closes on s).
+// The same model friction with its Stribeck term at the measured velocity v
+// (the sign still sat(w / v_eps)): b v + (fc + fs e^(-ftau v^2)) sat(w/v_eps).
+// Its slope in v is the model's own, Stribeck dip included, so that the
+// feed-forward cancels the dip's negative damping (docs/loop-analysis.md,
+// "Friction that drifts"); a sign on v would chatter at reversals, e^(-ftau v^2)
+// is flat there.
+double friction_model_measured(const FrictionEstimate& est, double v, double w,
+                               double v_eps) noexcept;
+
 double saturated_robust_term(double s, double rho_f, double eps_f) noexcept;
 
 // u_pv, the 4-vector of per-parameter robust terms (paper (18)-(19)):

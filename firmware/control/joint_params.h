@@ -17,6 +17,12 @@ namespace mrm::control {
   C(kEsoX2,              "eso_x2")
 // clang-format on
 MRM_PARAM_ENUM(VelocitySource, MRM_VELOCITY_SOURCES)
+// clang-format off
+#define MRM_STRIBECK_VELOCITIES(C)                    \
+  C(kDesired,  "desired")                             \
+  C(kMeasured, "measured")
+// clang-format on
+MRM_PARAM_ENUM(StribeckVelocity, MRM_STRIBECK_VELOCITIES)
 }  // namespace mrm::control
 
 // clang-format off
@@ -49,6 +55,12 @@ MRM_PARAM_ENUM(VelocitySource, MRM_VELOCITY_SOURCES)
   X(adapt_gain,             1e-4,   0.0,   1.0,  "1",          "adaptation gain K (K = adapt_gain * I)") \
   X(adapt_deadzone_rad_s,   2e-4,   0.0,   1.0,  "rad/s",      "no adaptation while |s| is below this") \
   X(adapt_bound_frac,       0.5,    0.0,   1.0,  "1",          "projection: |theta_n| <= frac * nominal_n") \
+  X(friction_scale_gain_per_s, 0.0, 0.0,  100.0, "1/s",        "ADRC: rate of the friction-scale observer (0: off, scale 1)") \
+  X(friction_scale_min,     0.4,    0.0,   1.0,  "1",          "ADRC: the friction scale's projection, lower end") \
+  X(friction_scale_max,     1.8,    1.0,   10.0, "1",          "ADRC: the friction scale's projection, upper end") \
+  X(friction_scale_floor_nm, 0.01,  1e-6,  1.0,  "Nm",         "ADRC: the observer's step is normalised by f_model^2 + this^2") \
+  X(friction_scale_band,    0.12,   0.0,   0.5,  "1",          "ADRC: the law applies scale 1 while the estimate is within this of 1, the estimate beyond twice this") \
+  E(stribeck_velocity,      StribeckVelocity, kDesired, "ADRC: the Stribeck term of the feed-forward at the desired or the measured velocity (its sign always at the desired)") \
   X(tau_max_nm,             0.5,    1e-4,  100., "Nm",         "motor torque limit") \
   X(baseline_rho_h_nm,      10e-3,  0.0,   1.0,  "Nm",         "baseline switching gain rho_h") \
   X(baseline_eps_h_rad_s,   0.01,   1e-6,  10.0, "rad/s",      "baseline sat boundary (sat variant only)")

@@ -27,6 +27,11 @@ class RobustFrictionLaw {
   // HARD-REAL-TIME. Steps 4-5 at measured velocity v, desired velocity w, on
   // the sliding variable s.
   Terms hrt_terms(double v, double w, double s) const noexcept;
+  // HARD-REAL-TIME. The model friction with its Stribeck term at v
+  // (friction_model_measured).
+  double hrt_model_measured(double v, double w) const noexcept {
+    return friction_model_measured(est_, v, w, gains_.v_eps);
+  }
   // HARD-REAL-TIME. The torque limit on the command tau_c, then step 7 on the
   // terms of this period (an update that would push further into the limit
   // is skipped).

@@ -7,6 +7,7 @@ add_executable(control_tests
   math_test.cc
   tsm_test.cc
   friction_test.cc
+  friction_scale_test.cc
   eso_filter_test.cc
   trajectory_test.cc
   controller_test.cc
