@@ -8,6 +8,7 @@
 #pragma once
 
 #include "firmware/control/elastic_sensing.h"
+#include "firmware/control/friction_scale_observer.h"
 #include "firmware/control/joint_controller.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/linear_eso.h"
@@ -27,6 +28,7 @@ class AdrcController final : public JointController {
 
   const LinearEso& eso() const noexcept { return eso_; }
   const AdaptiveFrictionIntegral& adaptation() const noexcept { return friction_.adaptation(); }
+  const FrictionScaleObserver& friction_scale() const noexcept { return fscale_; }
 
  private:
   JointControlParams p_;
@@ -34,6 +36,7 @@ class AdrcController final : public JointController {
   double b0_;       // 1 / J
   TerminalSlidingMode tsm_;  // r = q / p, delta
   RobustFrictionLaw friction_;
+  FrictionScaleObserver fscale_;
   LinearEso eso_;
   VelocityFilter vel_;
   TorqueFeedback torque_fb_;
