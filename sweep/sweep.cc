@@ -17,6 +17,7 @@
 #include "bench_config/bench_loader.h"
 #include "lab/selection.h"
 #include "sim_bus/metrics_report.h"
+#include "sweep/known_failures.h"
 #include "sweep/sweep_plot.h"
 #include "sweep/sweep_progress.h"
 #include "sweep/sweep_summary.h"
@@ -34,8 +35,9 @@ void add_check_options(CLI::App* app, CheckOptions* c) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app->add_option("--known-failures", c->known_failures,
-                  "file of known failures ('bench situation joint criterion  # reason'), "
-                  "reported KNOWN; a listed one that passes fails the check")
+                  "file of known failures ('bench situation joint criterion baseline "
+                  "figure<=ceiling  # reason', baselines' only), reported KNOWN under their "
+                  "ceilings; a listed one that passes fails the check")
       ->check(CLI::ExistingFile);
 }
 
@@ -204,6 +206,13 @@ int run_sweep(const SweepOptions& o) {
                  "not both\n",
                  o.controller.c_str());
     return 2;
+  }
+  if (o.check) {  // a refused known failure before the runs, not after them
+    KnownFailures known;
+    if (!load_known_failures(o.check_options.known_failures, &known, &error)) {
+      std::fprintf(stderr, "mrm-lab sweep: %s\n", error.c_str());
+      return 2;
+    }
   }
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);

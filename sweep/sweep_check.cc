@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sweep/sweep_check.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <tuple>
 #include <vector>
 
 #include "firmware/util/named_enum.h"
+#include "sweep/known_failures.h"
 
 namespace mrm::lab {
 
@@ -16,47 +19,37 @@ namespace {
 
 using nlohmann::json;
 
-// VOID: compared against a baseline-sgn run that faulted (its figures are
-// those of a stopped joint): neither PASS nor FAIL, and not acceptance.
+// VOID: baseline-sgn faulted and no other baseline ran without a fault, so
+// there is nothing to compare with: it fails. (A comparison made against
+// another baseline because baseline-sgn faulted gets its own PASS/FAIL/KNOWN.)
 #define MRM_VERDICTS(C) C(kPass, "PASS") C(kFail, "FAIL") C(kVoid, "VOID") C(kKnown, "KNOWN")
 MRM_NAMED_ENUM(Verdict, MRM_VERDICTS)
 const char* name(Verdict v) { return to_string(v); }
 
-// bench situation joint criterion -> reason. Blank lines and lines starting
-// with # are skipped; the reason follows a # on the line.
-using KnownKey = std::tuple<std::string, std::string, int, std::string>;
-bool load_known(const std::string& path, std::map<KnownKey, std::string>* out, std::string* error) {
-  if (path.empty()) return true;
-  std::ifstream in(path);
-  if (!in) {
-    *error = "--known-failures " + path + ": cannot read";
-    return false;
-  }
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const size_t hash = line.find('#');
-    const std::string reason = hash == std::string::npos ? "" : line.substr(hash + 1);
-    const std::string body = line.substr(0, hash);
-    if (body.find_first_not_of(" \t") == std::string::npos) continue;
-    char bench[128], sit[64], crit[16];
-    int joint = 0;
-    char extra = 0;
-    if (std::sscanf(body.c_str(), "%127s %63s %d %15s %c", bench, sit, &joint, crit, &extra) != 4 ||
-        joint < 0) {
-      *error = path + ":" + std::to_string(n) +
-               ": expected 'bench situation joint criterion  # reason', e.g. "
-               "'j2_spring delighting 1 (a)  # why'";
-      return false;
+bool healthy(const json& run) {
+  return run.at("ok").get<bool>() && !run.at("joints").empty() &&
+         run.at("faults").get<uint64_t>() == 0;
+}
+
+// The comparison's baseline: baseline-sgn unless it faulted, else the other
+// non-ADRC run without a fault that tracks best (smallest max|e| over its
+// joints); null when there is none.
+const json* comparison_baseline(const std::map<std::string, const json*>& ctl) {
+  const json* sgn = ctl.at("baseline-sgn");
+  if (healthy(*sgn)) return sgn;
+  const json* best = nullptr;
+  double best_e = 0;
+  for (const auto& [controller, run] : ctl) {
+    if (controller == "adrc" || controller == "baseline-sgn" || !healthy(*run)) continue;
+    double e = 0;
+    for (const json& j : run->at("joints"))
+      e = std::max(e, j.at("max_abs_pos_err_rad").get<double>());
+    if (!best || e < best_e) {
+      best = run;
+      best_e = e;
     }
-    if (reason.find_first_not_of(" \t") == std::string::npos) {
-      *error = path + ":" + std::to_string(n) + ": a known failure needs its reason after #";
-      return false;
-    }
-    (*out)[{bench, sit, joint, crit}] = reason;
   }
-  return true;
+  return best;
 }
 
 struct Line {
@@ -67,6 +60,8 @@ struct Line {
   double value, bound;
   bool at_most;  // value <= bound passes (else value >= bound)
   std::string note;
+  std::string baseline;  // the comparison's (empty: ADRC's own criterion or none)
+  bool voided;           // a comparison where baseline-sgn faulted
 };
 
 std::string same_file_key(const std::string& p) {
@@ -147,46 +142,60 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
         if (r->at("ok").get<bool>() && !r->at("joints").empty()) continue;
         lines.push_back({Verdict::kFail, key.first, key.second, 0, "run",
                          r->at("controller").get<std::string>() + " did not run", 0, 0, true,
-                         r->at("error").get<std::string>()});
+                         r->at("error").get<std::string>(), "", false});
         ran = false;
       }
       if (!ran) continue;
       const json& ja = a->second->at("joints");
-      const json& jb = b->second->at("joints");
-      const uint64_t faults_a = a->second->at("faults"), faults_b = b->second->at("faults");
+      const uint64_t faults_a = a->second->at("faults");
       if (faults_a) {
         lines.push_back({Verdict::kFail, key.first, key.second, 0, "run", "adrc joint faults",
-                         static_cast<double>(faults_a), 0, true, "the ADRC run faulted"});
+                         static_cast<double>(faults_a), 0, true, "the ADRC run faulted", "",
+                         false});
       }
       const std::string warn = a->second->at("warnings").empty() ? "" : "adrc run has warnings";
-      const std::string voidednote = faults_b ? "baseline-sgn faulted: not comparable" : "";
-      for (size_t i = 0; i < ja.size() && i < jb.size(); ++i) {
-        const json &x = ja[i], &y = jb[i];
+      // The comparison's baseline: baseline-sgn, or where it faulted (VOID) the
+      // best other baseline that did not; none: VOID without a comparison.
+      const bool voided = b->second->at("faults").get<uint64_t>() != 0;
+      const json* cmp = comparison_baseline(ctl);
+      const std::string cmp_name = cmp ? cmp->at("controller").get<std::string>() : "";
+      const std::string cmp_short =
+          cmp_name.rfind("baseline-", 0) == 0 ? cmp_name.substr(9) : cmp_name;
+      const std::string void_note =
+          !voided ? ""
+          : cmp   ? "VOID against baseline-sgn (faulted): compared with " + cmp_name
+                  : "VOID: baseline-sgn faulted and no other baseline ran without a fault: "
+                    "nothing compared (run --controller all)";
+      const json* jc = cmp ? &cmp->at("joints") : nullptr;
+      for (size_t i = 0; i < ja.size(); ++i) {
+        const json& x = ja[i];
+        const json* y = jc && i < jc->size() ? &(*jc)[i] : nullptr;
         const int joint = x.at("joint");
-        auto add = [&](const char* crit, const char* figure, double value, double bound,
+        auto add = [&](const char* crit, const std::string& figure, double value, double bound,
                        bool at_most, std::string note, bool against_baseline) {
           Verdict v = (at_most ? value <= bound : value >= bound) ? Verdict::kPass : Verdict::kFail;
-          if (against_baseline && faults_b) {
-            v = Verdict::kVoid;
-            note = voidednote;
-          }
-          lines.push_back(
-              {v, key.first, key.second, joint, crit, figure, value, bound, at_most, note});
+          if (against_baseline && !y) v = Verdict::kVoid;
+          if (against_baseline && voided) note += (note.empty() ? "" : "; ") + void_note;
+          lines.push_back({v, key.first, key.second, joint, crit, figure, value, bound, at_most,
+                           note, against_baseline ? cmp_name : "", against_baseline && voided});
         };
-        const double quiet_a = x.at("max_abs_vel_err_quiet_rad_s"),
-                     quiet_b = y.at("max_abs_vel_err_quiet_rad_s");
-        const double tv_a = x.at("torque_tv_nm_s"), tv_b = y.at("torque_tv_nm_s");
+        const double quiet_a = x.at("max_abs_vel_err_quiet_rad_s");
+        const double tv_a = x.at("torque_tv_nm_s");
+        const double quiet_b = y ? y->at("max_abs_vel_err_quiet_rad_s").get<double>() : 0.0;
+        const double tv_b = y ? y->at("torque_tv_nm_s").get<double>() : 0.0;
+        const double max_e_b = y ? y->at("max_abs_pos_err_rad").get<double>() : 0.0;
         char quiet_osc[96];
         std::snprintf(quiet_osc, sizeof quiet_osc, "whole run %.3e (window from %.2f s)",
                       x.at("osc_rms_rad_s").get<double>(), x.at("osc_window_s").get<double>());
         add("(a)", "adrc osc_rms clear of events", x.at("osc_quiet_rms_rad_s"), o.osc_bound_rad_s,
             true, std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn), false);
-        add("(b1)", "sgn/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
+        const std::string vs = y ? cmp_short : "none";
+        add("(b1)", vs + "/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
             false, "", true);
-        add("(b2)", "sgn/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
+        add("(b2)", vs + "/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
             true);
-        add("(c)", "adrc max|e| rad (<= sgn)", x.at("max_abs_pos_err_rad"),
-            y.at("max_abs_pos_err_rad"), true, "", true);
+        add("(c)", "adrc max|e| rad (<= " + vs + ")", x.at("max_abs_pos_err_rad"), max_e_b, true,
+            "", true);
         char ref_note[128];
         std::snprintf(ref_note, sizeof ref_note, "%gx %s's %.3e", o.reference_factor, ref.c_str(),
                       ref_quiet);
@@ -194,46 +203,77 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
             ref_note, false);
       }
     }
-    std::map<KnownKey, std::string> known;
-    if (!load_known(o.known_failures, &known, error)) return false;
+    KnownFailures known;
+    if (!load_known_failures(o.known_failures, &known, error)) return false;
+    // Where ADRC fails its own criteria (a fault: the whole run; (a), (d): the
+    // joint) a comparison's failure is not a baseline's: no KNOWN line excuses it.
+    std::set<std::tuple<std::string, std::string, int>> adrc_failed;
+    for (const Line& l : lines) {
+      if (l.verdict == Verdict::kFail && l.baseline.empty()) {
+        adrc_failed.insert({l.bench, l.situation, l.joint});
+      }
+    }
     std::map<KnownKey, bool> listed_seen;
+    char buf[512];
     for (Line& l : lines) {
       const auto it = known.find({l.bench, l.situation, l.joint, l.criterion});
       if (it == known.end()) continue;
       listed_seen[it->first] = true;
-      if (l.verdict == Verdict::kFail) {
-        l.verdict = Verdict::kKnown;
-        l.note += (l.note.empty() ? "known:" : "; known:") + it->second;
-      } else if (l.verdict == Verdict::kPass) {
+      const KnownFailure& k = it->second;
+      const std::string where = o.known_failures + ":" + std::to_string(k.line);
+      if (l.verdict == Verdict::kPass) {
         l.verdict = Verdict::kFail;
-        l.note += "; listed as a known failure but passes: remove it from " + o.known_failures;
+        l.note += "; listed as a known failure but passes: remove " + where;
         ++out->stale;
+      } else if (l.verdict == Verdict::kFail &&
+                 (adrc_failed.count({l.bench, l.situation, 0}) ||
+                  adrc_failed.count({l.bench, l.situation, l.joint}))) {
+        l.note += "; " + where +
+                  " lists it, but ADRC fails its own criteria here: not a "
+                  "baseline's failure";
+      } else if (l.verdict == Verdict::kFail && k.baseline != l.baseline) {
+        l.note += "; " + where + " lists it against " + k.baseline + ", compared with " +
+                  l.baseline + ": not that known failure";
+      } else if (l.verdict == Verdict::kFail && excess(l) > k.ceiling) {
+        std::snprintf(buf, sizeof buf,
+                      "; known failure beyond its ceiling: excess %.3g > %.3g (%s, listed at %.3g)",
+                      excess(l), k.ceiling, where.c_str(), k.figure);
+        l.note += buf;
+      } else if (l.verdict == Verdict::kFail) {
+        l.verdict = Verdict::kKnown;
+        std::snprintf(buf, sizeof buf, "known (%.3g<=%.3g, listed at %.3g):", excess(l), k.ceiling,
+                      k.figure);
+        l.note += (l.note.empty() ? "" : "; ") + std::string(buf) + k.reason;
       }
     }
-    for (const auto& [k, reason] : known) {
+    for (const auto& [k, listed] : known) {
       if (listed_seen.count(k)) continue;
       lines.push_back({Verdict::kFail, std::get<0>(k), std::get<1>(k), std::get<2>(k),
                        std::get<3>(k), "known failure not in the sweep", 0, 0, true,
-                       "listed in " + o.known_failures + " but not run: remove it or run it"});
+                       o.known_failures + ":" + std::to_string(listed.line) +
+                           " lists it but it was not run: remove it or run it",
+                       listed.baseline, false});
       ++out->stale;
     }
-    out->pass = out->fail = out->voided = out->known = 0;
+    out->pass = out->fail = out->voided = out->void_compared = out->known = 0;
     std::map<std::string, int> fails_by;  // criterion -> count
     for (const Line& l : lines) {
+      if (l.voided) ++out->voided;
+      if (l.voided && l.verdict != Verdict::kVoid) ++out->void_compared;
       if (l.verdict == Verdict::kPass) ++out->pass;
-      if (l.verdict == Verdict::kVoid) ++out->voided;
       if (l.verdict == Verdict::kKnown) ++out->known;
-      if (l.verdict == Verdict::kFail) {
+      if (l.verdict == Verdict::kFail || l.verdict == Verdict::kVoid) {
         ++out->fail;
-        fails_by[l.criterion]++;
+        fails_by[l.criterion + (l.verdict == Verdict::kVoid ? " VOID" : "")]++;
       }
     }
-    char buf[256];
     out->report = render(lines);
     std::snprintf(buf, sizeof buf,
-                  "check: %d PASS, %d FAIL, %d VOID, %d KNOWN (reference %s, osc bound %.3g "
-                  "rad/s)\n",
-                  out->pass, out->fail, out->voided, out->known, ref.c_str(), o.osc_bound_rad_s);
+                  "check: %d PASS, %d FAIL, %d KNOWN, %d VOID (baseline-sgn faulted: %d compared "
+                  "with another baseline, %d without a comparison, FAIL) (reference %s, osc "
+                  "bound %.3g rad/s)\n",
+                  out->pass, out->fail, out->known, out->voided, out->void_compared,
+                  out->voided - out->void_compared, ref.c_str(), o.osc_bound_rad_s);
     out->report += buf;
     for (const auto& [crit, n] : fails_by) {
       std::snprintf(buf, sizeof buf, "  %s: %d FAIL\n", crit.c_str(), n);

@@ -10,13 +10,18 @@
 //   (c) ADRC max|e| <= baseline-sgn max|e|;
 //   (d) ADRC quiet max|ev| <= reference_factor x the reference bench's largest
 //       ADRC quiet max|ev| (over its joints) in the same situation.
-// An ADRC run with a joint-module fault FAILs; a comparison (b, c) with a
-// baseline-sgn run that faulted is VOID: it shows nothing either way, so it
-// is not acceptance either.
+// An ADRC run with a joint-module fault FAILs. Where baseline-sgn faulted its
+// figures are those of a stopped joint: the comparison (b, c) is VOID and is
+// made instead against the best other baseline that did not fault (the one
+// with the smallest max|e|: baseline-sat); a VOID with no such baseline FAILs
+// (nothing compared is not acceptance).
 //
-// Known failures (config/family/known_failures.txt): a FAIL that is listed
-// there, with its reason, is reported KNOWN and does not fail the check; a
-// listed line that now PASSes fails it ("stale"), so the list stays exact.
+// Known failures (config/family/known_failures.txt, known_failures.h): a FAIL
+// listed there, with its figure, ceiling and reason, is reported KNOWN and
+// does not fail the check while its figure stays under the ceiling; above it,
+// or listed against another baseline than the one compared, it FAILs; a listed
+// line that now PASSes fails it too ("stale"), so the list stays exact. Only
+// a baseline's failure can be listed (the loader refuses one excusing ADRC).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -29,17 +34,16 @@ struct CheckOptions {
   double ratio_min = 3.0;         // the (b); also the closed-loop test's bound
   double reference_factor = 2.0;  // the (d)
   std::string reference;          // a bench path; empty: the summary's reference bench
-  std::string known_failures;     // a file of "bench situation joint criterion  # reason"
+  std::string known_failures;     // a file of known failures (known_failures.h)
 };
 
 struct CheckOutcome {
-  int pass = 0, fail = 0;
-  int voided = 0;      // compared against a faulted baseline-sgn run: not shown either way
-  int known = 0;       // FAILs listed as known failures
-  int stale = 0;       // listed known failures that now pass (counted in fail)
-  std::string report;  // one line per criterion and (bench, situation, joint), then totals
-  // VOID lines are reported (and counted) but do not fail: ADRC's own criteria
-  // (a) and (d) still hold it to account on those runs.
+  int pass = 0, fail = 0;  // fail: every FAIL line, VOID ones without a comparison included
+  int voided = 0;          // comparisons where baseline-sgn faulted
+  int void_compared = 0;   // of those, made against another baseline that did not fault
+  int known = 0;           // FAILs listed as known failures, under their ceilings
+  int stale = 0;           // listed known failures that now pass or did not run (in fail)
+  std::string report;      // one line per criterion and (bench, situation, joint), then totals
   bool accepted() const { return fail == 0; }
 };
 
@@ -49,7 +53,7 @@ bool check_summary(const nlohmann::json& summary, const CheckOptions& options, C
                    std::string* error);
 
 // Loads a summary.json and checks it: prints the report to stdout and
-// returns 0 (all PASS), 1 (a FAIL or VOID) or 2 (cannot check: message on stderr).
+// returns 0 (no FAIL), 1 (a FAIL) or 2 (cannot check: message on stderr).
 int check_summary_file(const std::string& path, const CheckOptions& options);
 
 }  // namespace mrm::lab

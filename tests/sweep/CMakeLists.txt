@@ -2,10 +2,11 @@
 # mrm-lab sweep / check (sweep/) on the module family (config/family; its
 # generator's tests: tests/tools/gen_family).
 set(_lab $<TARGET_FILE:mrm-lab>)
-# The criteria on hand-made summaries: PASS, each kind of FAIL, VOID, bad input.
+# The criteria on hand-made summaries: PASS, each kind of FAIL, VOID, known failures
+# (ceilings, baselines only), bad input.
 add_test(NAME sweep.check_criteria
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_criteria.sh ${_lab}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/make_summary.py)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/make_summary.py ${PROJECT_SOURCE_DIR})
 # Threads share nothing: --jobs 1 and --jobs 2 give the same figures, bit for bit;
 # every family bench loads and runs.
 add_test(NAME sweep.jobs_agree

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# check_criteria.sh MRM_LAB MAKE_SUMMARY
+# check_criteria.sh MRM_LAB MAKE_SUMMARY SOURCE_DIR
 # mrm-lab check on hand-made summaries: all PASS exits 0; each broken
-# criterion FAILs with its line and exits 1; a faulted baseline gives VOID
-# (reported, exit 0: ADRC's own criteria still apply); a listed known failure
-# is KNOWN (exit 0), a listed one that passes fails (exit 1); what cannot be
-# checked exits 2 with a message naming it.
+# criterion FAILs with its line and exits 1; where baseline-sgn faulted the
+# comparison is made against baseline-sat, and with no baseline to compare a
+# VOID fails (exit 1); the totals print the VOID and KNOWN counts. A listed
+# known failure is KNOWN under its ceiling (exit 0) and FAILs above it, when
+# listed against another baseline, or when it passes (exit 1); a line that
+# would excuse ADRC is refused at load (exit 2), before a sweep runs; what
+# cannot be checked exits 2 with a message naming it.
 set -uo pipefail
-lab=$1 make=$2
+lab=$1 make=$2 src=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -22,19 +25,65 @@ expect() {  # expect CASE RC PATTERN [check args...]
     echo "ok   $c"
   fi
 }
-expect ok 0 "check: 10 PASS, 0 FAIL, 0 VOID"
+counts() {  # counts PASS FAIL KNOWN VOID COMPARED UNCOMPARED: the totals line
+  echo "check: $1 PASS, $2 FAIL, $3 KNOWN, $4 VOID \(baseline-sgn faulted: $5 compared with another baseline, $6 without a comparison, FAIL\)"
+}
+expect ok 0 "$(counts 10 0 0 0 0 0)"
 expect osc 1 "FAIL arm +sadness +1 \(a\) adrc osc_rms clear of events"
 expect osc 0 "0 FAIL" --osc-bound 6e-3
 expect ratio 1 "FAIL arm +sadness +1 \(b1\) sgn/adrc quiet"
+expect tv 1 "FAIL arm +sadness +1 \(b2\) sgn/adrc torque TV"
 expect max_e 1 "FAIL arm +sadness +1 \(c\) adrc max\|e\|"
 expect reference 1 "FAIL arm +sadness +1 \(d\) adrc quiet max\|ev\|.*2x ref's"
-expect void 0 "VOID arm +sadness +1 \(b1\).*baseline-sgn faulted"
-printf 'arm sadness 1 (b1)  # a reason\narm sadness 1 (d)  # the same cause\n' > "$tmp/known.txt"
-expect ratio 0 "KNOWN arm +sadness +1 \(b1\).*known: a reason" --known-failures "$tmp/known.txt"
-expect ok 1 "FAIL arm +sadness +1 \(b1\).*listed as a known failure but passes" \
-  --known-failures "$tmp/known.txt"
-printf 'arm sadness 1 (b1)\n' > "$tmp/noreason.txt"
-expect ratio 2 "noreason.txt:1: a known failure needs its reason" --known-failures "$tmp/noreason.txt"
+# baseline-sgn faulted: against baseline-sat when it did not fault, else VOID, a failure.
+expect void 1 "VOID arm +sadness +1 \(b1\).*nothing compared"
+expect void 1 "$(counts 7 3 0 3 0 3)"
+expect void_sat_fault 1 "VOID arm +sadness +1 \(c\).*nothing compared"
+expect void_sat 0 "PASS arm +sadness +1 \(b1\) sat/adrc quiet.*compared with baseline-sat"
+expect void_sat 0 "$(counts 10 0 0 3 3 0)"
+expect void_sat_tv 1 "FAIL arm +sadness +1 \(b2\) sat/adrc torque TV"
+# Known failures: a baseline's (b2), with its figure (the excess) and a ceiling.
+k=$tmp/known.txt
+printf 'arm sadness 1 (b2) baseline-sgn 1.5<=1.6  # a reason\n' > "$k"
+expect tv 0 "KNOWN arm +sadness +1 \(b2\).*known \(1.5<=1.6, listed at 1.5\):.*a reason" \
+  --known-failures "$k"
+expect tv 0 "$(counts 9 0 1 0 0 0)" --known-failures "$k"
+expect ok 1 "FAIL arm +sadness +1 \(b2\).*listed as a known failure but passes" --known-failures "$k"
+expect tv_reference 1 "FAIL arm +sadness +1 \(b2\).*ADRC fails its own criteria here" \
+  --known-failures "$k"
+expect void_sat_tv 1 "FAIL arm +sadness +1 \(b2\).*against baseline-sgn, compared with baseline-sat" \
+  --known-failures "$k"
+printf 'arm sadness 1 (b2) baseline-sat 1.5<=1.6  # a reason\n' > "$k"
+expect void_sat_tv 0 "$(counts 9 0 1 3 3 0)" --known-failures "$k"
+printf 'arm sadness 1 (b2) baseline-sgn 1.2<=1.3  # grew\n' > "$k"
+expect tv 1 "FAIL arm +sadness +1 \(b2\).*beyond its ceiling: excess 1.5 > 1.3" --known-failures "$k"
+printf 'other sadness 1 (b2) baseline-sgn 1.2<=1.3  # gone\n' > "$k"
+expect ok 1 "FAIL other +sadness +1 \(b2\) known failure not in the sweep" --known-failures "$k"
+# Refused at load (exit 2): a line that would excuse ADRC, or is malformed.
+refused() {  # refused LINE PATTERN
+  printf '# a comment\n\n%s\n' "$1" > "$k"
+  expect ratio 2 "known.txt:3: $2" --known-failures "$k"
+}
+refused 'arm sadness 0 run baseline-sgn 2<=3  # x' "a run that faults .* is ADRC's"
+refused 'arm sadness 1 (a) baseline-sgn 2<=3  # x' "\(a\) is ADRC's own oscillation"
+refused 'arm sadness 1 (b1) baseline-sgn 2<=3  # x' "\(b1\) fails only when"
+refused 'arm sadness 1 (c) baseline-sgn 2<=3  # x' "\(c\) fails only when the baseline tracks better"
+refused 'arm sadness 1 (d) baseline-sgn 2<=3  # x' "\(d\) is ADRC's own"
+refused 'arm sadness 1 (b2) adrc 2<=3  # x' "names adrc: a known failure is only ever a baseline's"
+refused 'arm sadness 1 (b2) pid 2<=3  # x' "'pid' is not a controller"
+refused 'arm sadness 1 (e) baseline-sgn 2<=3  # x' "'\(e\)' is not a criterion"
+refused 'arm sadness 1 (b2) baseline-sgn 2<=1.5  # x' "figure<=ceiling"
+refused 'arm sadness 1 (b2) baseline-sgn 0.9<=1.5  # x' "figure<=ceiling"
+refused 'arm sadness 1 (b2)  # the old format' "expected 'bench situation joint criterion baseline"
+refused 'arm sadness 1 (b2) baseline-sgn 2<=3' "a known failure needs its reason"
+printf 'arm sadness 1 (b2) baseline-sgn 2<=3  # x\narm sadness 1 (b2) baseline-sgn 2<=3  # y\n' > "$k"
+expect ratio 2 "known.txt:2: listed twice \(first on line 1\)" --known-failures "$k"
+# sweep --check refuses it before any run.
+printf 'j2_mode_b sadness 1 (d) baseline-sgn 2<=3  # x\n' > "$k"
+out=$("$lab" sweep --configs "$src/config/family/j2_mode_b.yaml" --duration 0.05 --check --quiet \
+  --known-failures "$k" --out "$tmp/sweep" 2>&1); rc=$?
+[[ $rc -eq 2 ]] && grep -q "known.txt:1: (d) is ADRC's own" <<<"$out" && [[ ! -e $tmp/sweep ]] \
+  && echo "ok   sweep refuses first" || { echo "FAIL sweep refuses first: exit $rc: $out"; fail=1; }
 expect no_sgn 2 "arm/sadness: the criteria compare adrc with baseline-sgn"
 expect ok 2 "--reference nowhere.yaml: not a bench of the sweep" --reference nowhere.yaml
 echo '{"benches": 3}' > "$tmp/bad.json"

@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """make_summary.py OUT CASE: a minimal summary.json as mrm-lab sweep writes it
 (two benches, one situation, adrc and baseline-sgn) with one criterion of
-the module family's broken by CASE: ok | osc | ratio | max_e | reference | void | no_sgn."""
+the module family's broken by CASE: ok | osc | ratio | tv | max_e | reference | tv_reference ((b2) and (d)) | no_sgn, or
+baseline-sgn faulted: void (no other baseline) | void_sat (baseline-sat ran, no fault) |
+void_sat_fault (baseline-sat faulted too) | void_sat_tv (baseline-sat's torque TV low)."""
 import json
 import sys
 
@@ -28,6 +30,10 @@ def main():
         a["osc"] = 5e-3
     if case == "ratio":
         a["quiet"] = 2e-2  # sgn/adrc = 1.5 (and (d): 2e-2 > 2 x 4e-3)
+    if case in ("tv", "tv_reference"):
+        a["tv"] = 5.0  # sgn/adrc = 2: (b2) alone fails, excess 1.5
+    if case == "tv_reference":
+        a["quiet"] = 9e-3  # and (d), ADRC's own
     if case == "max_e":
         a["max_e"] = 5e-3
     if case == "reference":
@@ -40,9 +46,15 @@ def main():
              run("ref", "baseline-sgn", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)]),
              run("arm", "adrc", [joint(1, a["quiet"], a["tv"], a["max_e"], a["osc"])]),
          ]}
+    void = case.startswith("void")
     if case != "no_sgn":
         s["runs"].append(run("arm", "baseline-sgn", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)],
-                             faults=1 if case == "void" else 0))
+                             faults=1 if void else 0))
+    if void and case != "void":
+        tv = 1.6 if case == "void_sat_tv" else 10.0  # sat/adrc torque TV 2 (excess 1.5) or 12.5
+        s["controllers"].append("baseline-sat")
+        s["runs"].append(run("arm", "baseline-sat", [joint(1, 2e-2, tv, 8e-4, 1e-2)],
+                             faults=1 if case == "void_sat_fault" else 0))
     with open(out, "w", encoding="utf-8") as f:
         json.dump(s, f)
 
