@@ -60,6 +60,10 @@ friction:
     scale: 1.3
   low:                              # 30 % below
     scale: 0.7
+  x0_5:                             # half the estimates (a warm joint against cold estimates)
+    scale: 0.5
+  x1_6:                             # 60 % above (a cold joint against warm estimates)
+    scale: 1.6
 
 # Members. Defaults: mass_scale 1 (every link's mass and inertia), friction
 # bench (or one profile per joint), disturbance A (a link torque the sensor
@@ -76,6 +80,14 @@ members:
     modules: [base, outer]
     mass_scale: 0.6
     friction: low
+  - name: j2_fric_x0_5
+    about: the 2-joint bench, true friction half the estimates
+    modules: [base, outer]
+    friction: x0_5
+  - name: j2_fric_x1_6
+    about: the 2-joint bench, true friction 1.6 times the estimates
+    modules: [base, outer]
+    friction: x1_6
   - name: j2_mode_b
     about: the 2-joint bench under disturbance mode B at the link-equivalent scale
     modules: [base, outer]

@@ -109,9 +109,9 @@ def friction_profiles(desc, template, fpath, tpath):
             out[name] = lambda ctl, values=values: dict(values, **kept)
         else:
             s = num(p["scale"], f"{where}.scale")
-            if not 0.7 - 1e-9 <= s <= 1.3 + 1e-9:
-                raise FamilyError(f"{where}.scale: {s}: the family's true friction is at most "
-                                  "30 % off the estimates (0.7 to 1.3)")
+            if not 0.5 - 1e-9 <= s <= 1.6 + 1e-9:
+                raise FamilyError(f"{where}.scale: {s}: the family's true friction spans 0.5 "
+                                  "to 1.6 times the estimates (a harmonic drive, cold to warm)")
             out[name] = lambda ctl, s=s: dict({k: s * ctl[e] for k, e in FRICTION_OF_ESTIMATE},
                                               **kept)
     return out

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # generator_refuses.sh PYTHON SOURCE_DIR
 # gen_family.py must refuse (exit 2, naming member and joint or key) a member
-# whose gravity load is beyond the motor, an unsupported axis and an unknown key.
+# whose gravity load is beyond the motor, an unsupported axis, an unknown key and a
+# friction profile outside 0.5-1.6x the estimates.
 set -uo pipefail
 py=$1 src=$2
 tmp=$(mktemp -d)
@@ -44,4 +45,6 @@ members:
     frictoin: high
 YAML
 expect unknown_key "members\[0\].frictoin: unknown key"
+sed -e 's/^    scale: 1.6$/    scale: 1.7/' "$desc" > "$tmp/config/family/family.yaml"
+expect friction_range "friction.x1_6.scale: 1.7: the family's true friction spans 0.5 to 1.6"
 exit $fail
