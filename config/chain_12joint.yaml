@@ -5,8 +5,16 @@
 # bus at 1 kHz (mrm-trace busload --config: 12 joints on one CAN FD bus load
 # it 134.7 %): it runs on two CAN FD buses, joints 1-6 on the first, 7-12 on the
 # second, on one SYNC clock. Joints 1-4 follow their trajectories at 0.2-0.4 of
-# the 6-joint chain's amplitude: they carry up to twelve links' inertia with
-# the same 0.5 Nm motors (at full amplitude joint 1 loses track). `axis:
+# the 6-joint chain's amplitude (1, 1, 0.6, 0.6), and not for the motors: at full
+# amplitude every motor needs at most 0.095 Nm, 0.19x its 0.5 Nm tau_max (joint 1,
+# sadness: 0.073 Nm of friction and dynamics, the dynamics at most 0.0023 Nm, plus
+# the taps' 0.022 Nm at the motor), so none saturates and the largest factor on
+# joints 1-4's full amplitudes each motor carries is 1 (computed: `build/mrm-lab
+# torque-need --config config/chain_12joint.yaml --scale 1=1,2=1,3=0.6,4=0.6
+# --largest`; ctest sim_bus.TorqueNeed.*). The limit is the law's: at full
+# amplitude ADRC's joint 1 (carrying 34 Im gamma^2, stretched) oscillates from the
+# start (+-0.29 Nm within 0.3 s) and faults in delighting and fusion (max|e| 7.5
+# and 5.5 rad; sadness holds). `axis:
 # perpendicular` on a joint would turn it 90 degrees from the previous one (an arm with
 # alternating axes; see joints[0].axis). Every key is required except `axis`; units
 # are in the key names. The controller's model estimates (Table 1) are under

@@ -17,6 +17,7 @@ add_library(mrm_sim_bus STATIC
   plant_spring.cc
   sim_endpoint.cc
   simulated_modules.cc
+  torque_need.cc
 )
 target_include_directories(mrm_sim_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_sim_bus PUBLIC mrm_master mrm_arm_config mrm_control mrm_module mrm_protocol Eigen3::Eigen)

@@ -31,3 +31,11 @@ target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config
 target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)
+
+# The motors' need for a bench's trajectories (sim_bus/torque_need.h): the
+# inverse dynamics against the plant open loop, the 12-joint chain within
+# tau_max, the largest amplitude factor at its bound.
+add_executable(torque_need_tests torque_need_test.cc)
+target_link_libraries(torque_need_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(torque_need_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(torque_need_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)

@@ -4,6 +4,7 @@
 //   mrm-lab params            (the controller parameter table, with units)
 //   mrm-lab sweep --family config/family --check   (many benches; sweep/sweep.h)
 //   mrm-lab loss --rate 0.01 --seeds 50   (random frame loss in-process; loss_sweep.h)
+//   mrm-lab torque-need --config F        (the motors' need for the trajectories)
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -24,6 +25,7 @@
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
 #include "tools/mrm_lab/loss_sweep.h"
+#include "tools/mrm_lab/torque_need_cmd.h"
 
 namespace {
 
@@ -96,8 +98,11 @@ int main(int argc, char** argv) {
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   mrm::lab::LossOptions loss;
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
+  mrm::lab::TorqueNeedOptions need;
+  CLI::App* need_cmd = mrm::lab::add_torque_need_command(&app, &need);
   CLI11_PARSE(app, argc, argv);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
+  if (need_cmd->parsed()) return mrm::lab::run_torque_need(need);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
   if (sweep_cmds.check->parsed()) return mrm::lab::run_check(sweep);
 
