@@ -83,6 +83,9 @@ RunResult run_lockstep(const RunSpec& spec) {
     endpoint.hrt_close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.hrt_apply(tau, x3, &rec);
+    for (int i = 0; i < n && res.first_fault_s < 0; ++i) {
+      if (joints[i]->counters().faults) res.first_fault_s = rec.t;
+    }
     metrics.add(rec);
     if (spec.on_record) spec.on_record(rec);
     if (!spec.csv_path.empty()) csv.hrt_write(rec);

@@ -45,6 +45,7 @@ struct RunResult {
   double realtime_factor = 0.0;  // simulated seconds per wall second, output included
   uint64_t cycles = 0;
   uint64_t seed = 0;
+  double first_fault_s = -1;  // the cycle's time when a joint module first faulted (< 0: none)
   bool ok = true;
   std::string error;
   // Anything that makes the run less than faithful (a fault, a held cycle, a

@@ -17,6 +17,7 @@
 #include "bench_config/bench_loader.h"
 #include "lab/selection.h"
 #include "sim_bus/metrics_report.h"
+#include "sweep/before_fault.h"
 #include "sweep/known_failures.h"
 #include "sweep/sweep_plot.h"
 #include "sweep/sweep_progress.h"
@@ -141,6 +142,74 @@ double run_weight(const sim::BenchConfig& b, double duration) {
   return duration * n * (1.0 + 0.3 * b.plant.substeps_per_cycle * state * std::max(1.0, n / 3));
 }
 
+// Runs every run, in parallel threads, longest (by weight) first so the
+// last to finish are short and the cores stay busy.
+void execute(const std::vector<SweepBench>& benches, const SweepOptions& o, int max_jobs,
+             const std::vector<double>& weight, std::vector<SweepRun>* runs_out) {
+  std::vector<SweepRun>& runs = *runs_out;
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return weight[a] > weight[b]; });
+  double total_weight = 0;
+  for (double w : weight) total_weight += w;
+  const int jobs = std::max(1, std::min<int>(max_jobs, static_cast<int>(runs.size())));
+
+  // Threads, not processes: run_lockstep keeps all its state in the run
+  // (plant, modules, endpoint, metrics); the firmware and sim_bus have no
+  // mutable globals (constant tables only), and the one in the config loader
+  // (its loop-analysis cache) is used only while loading, above, before any
+  // thread starts; the benches are only read from here on. tests/sweep checks
+  // that --jobs 1 and 2 agree bit for bit.
+  SweepProgress progress(runs.size(), total_weight, jobs, isatty(fileno(stderr)) != 0, o.quiet);
+  std::atomic<size_t> next{0};
+  std::mutex done_mu;
+  std::condition_variable done_cv;
+  std::vector<std::thread> pool;
+  for (int w = 0; w < jobs; ++w) {
+    pool.emplace_back([&, w] {
+      for (;;) {
+        const size_t i = next.fetch_add(1);
+        if (i >= order.size()) break;
+        SweepRun& run = runs[order[i]];
+        const SweepBench& b = benches[run.bench];
+        const std::string label =
+            b.name + "/" + run.situation + "/" + control::to_string(run.controller);
+        progress.start(w, label, weight[order[i]]);
+        sim::RunSpec spec;
+        spec.bench = &b.config;
+        spec.situation = &b.config.situations.at(run.situation);
+        spec.controller = run.controller;
+        spec.seed = o.seed ? o.seed : spec.situation->seed;
+        spec.duration_s = run.duration_s > 0 ? run.duration_s : o.duration_s;
+        if (o.series && run.duration_s <= 0) {  // a window's rerun writes none
+          spec.csv_path = (fs::path(o.out_dir) / "series" / b.name /
+                           (run.situation + "_" + control::to_string(run.controller) + ".csv"))
+                              .string();
+        }
+        spec.progress = [&progress, w](double t, double d) { progress.update(w, t / d); };
+        spec.progress_every = 1000;
+        run.result = sim::run_lockstep(spec);
+        char line[256];
+        std::snprintf(line, sizeof line, "%s: %.0f s simulated in %.2f s wall (x%.0f)%s",
+                      label.c_str(), run.result.simulated_s, run.result.wall_s,
+                      run.result.realtime_factor, run.result.ok ? "" : " FAILED");
+        progress.finish(w, line);
+        done_cv.notify_all();
+      }
+    });
+  }
+  {
+    std::unique_lock<std::mutex> lock(done_mu);
+    while (!progress.done()) {
+      done_cv.wait_for(lock, std::chrono::milliseconds(250));
+      progress.draw();
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  progress.clear();
+}
+
 }  // namespace
 
 int run_check(const SweepOptions& o) { return check_summary_file(o.summary, o.check_options); }
@@ -239,12 +308,6 @@ int run_sweep(const SweepOptions& o) {
       }
     }
   }
-  std::vector<size_t> order(runs.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return weight[a] > weight[b]; });
-  double total_weight = 0;
-  for (double w : weight) total_weight += w;
   const int jobs = std::max(
       1, std::min<int>(o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
                        static_cast<int>(runs.size())));
@@ -252,61 +315,18 @@ int run_sweep(const SweepOptions& o) {
     for (const SweepBench& b : benches)
       fs::create_directories(fs::path(o.out_dir) / "series" / b.name, ec);
   }
-
-  // Threads, not processes: run_lockstep keeps all its state in the run
-  // (plant, modules, endpoint, metrics); the firmware and sim_bus have no
-  // mutable globals (constant tables only), and the one in the config loader
-  // (its loop-analysis cache) is used only while loading, above, before any
-  // thread starts; the benches are only read from here on. tests/sweep checks
-  // that --jobs 1 and 2 agree bit for bit.
-  SweepProgress progress(runs.size(), total_weight, jobs, isatty(fileno(stderr)) != 0, o.quiet);
-  std::atomic<size_t> next{0};
-  std::mutex done_mu;
-  std::condition_variable done_cv;
-  std::vector<std::thread> pool;
-  for (int w = 0; w < jobs; ++w) {
-    pool.emplace_back([&, w] {
-      for (;;) {
-        const size_t i = next.fetch_add(1);
-        if (i >= order.size()) break;
-        SweepRun& run = runs[order[i]];
-        const SweepBench& b = benches[run.bench];
-        const std::string label =
-            b.name + "/" + run.situation + "/" + control::to_string(run.controller);
-        progress.start(w, label, weight[order[i]]);
-        sim::RunSpec spec;
-        spec.bench = &b.config;
-        spec.situation = &b.config.situations.at(run.situation);
-        spec.controller = run.controller;
-        spec.seed = o.seed ? o.seed : spec.situation->seed;
-        spec.duration_s = o.duration_s;
-        if (o.series) {
-          spec.csv_path = (fs::path(o.out_dir) / "series" / b.name /
-                           (run.situation + "_" + control::to_string(run.controller) + ".csv"))
-                              .string();
-        }
-        spec.progress = [&progress, w](double t, double d) { progress.update(w, t / d); };
-        spec.progress_every = 1000;
-        run.result = sim::run_lockstep(spec);
-        char line[256];
-        std::snprintf(line, sizeof line, "%s: %.0f s simulated in %.2f s wall (x%.0f)%s",
-                      label.c_str(), run.result.simulated_s, run.result.wall_s,
-                      run.result.realtime_factor, run.result.ok ? "" : " FAILED");
-        progress.finish(w, line);
-        done_cv.notify_all();
-      }
-    });
-  }
-  {
-    std::unique_lock<std::mutex> lock(done_mu);
-    while (!progress.done()) {
-      done_cv.wait_for(lock, std::chrono::milliseconds(250));
-      progress.draw();
+  execute(benches, o, jobs, weight, &runs);
+  // Where every baseline faulted, ADRC and the one that ran longest again,
+  // over the window before its fault (before_fault.h): --check compares them.
+  std::vector<SweepRun> windows;
+  if (o.check) {
+    windows = before_fault_runs(runs, 2.0 * sim::MetricsOptions{}.settle_s);
+    std::vector<double> window_weight;
+    for (const SweepRun& w : windows) {
+      window_weight.push_back(run_weight(benches[w.bench].config, w.duration_s));
     }
+    if (!windows.empty()) execute(benches, o, jobs, window_weight, &windows);
   }
-  for (std::thread& t : pool) t.join();
-  progress.clear();
-
   SweepMeta meta;
   meta.situations = sits;
   meta.controllers = ctls;
@@ -315,7 +335,7 @@ int run_sweep(const SweepOptions& o) {
   meta.jobs = jobs;
   meta.settle_s = sim::MetricsOptions{}.settle_s;
   meta.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  const nlohmann::json summary = sweep_summary(benches, runs, meta);
+  const nlohmann::json summary = sweep_summary(benches, runs, meta, windows);
   const fs::path out(o.out_dir);
   if (!write_file_atomic((out / "summary.json").string(), summary.dump(2) + "\n", &error) ||
       !write_file_atomic((out / "sweep.md").string(), sweep_markdown(summary), &error)) {
@@ -325,12 +345,14 @@ int run_sweep(const SweepOptions& o) {
   const bool plotted = write_sweep_plot(summary, o.out_dir, &error);
   std::fputs(sweep_table(summary).c_str(), stdout);
   int failed = 0;
-  for (const SweepRun& r : runs) {
-    const std::string label =
-        benches[r.bench].name + "/" + r.situation + "/" + control::to_string(r.controller);
-    if (!r.result.ok) {
-      std::fprintf(stderr, "mrm-lab sweep: %s: %s\n", label.c_str(), r.result.error.c_str());
-      ++failed;
+  for (const std::vector<SweepRun>* list : {&runs, &windows}) {
+    for (const SweepRun& r : *list) {
+      const std::string label =
+          benches[r.bench].name + "/" + r.situation + "/" + control::to_string(r.controller);
+      if (!r.result.ok) {
+        std::fprintf(stderr, "mrm-lab sweep: %s: %s\n", label.c_str(), r.result.error.c_str());
+        ++failed;
+      }
     }
   }
   for (const nlohmann::json& r : summary.at("runs")) {

@@ -26,6 +26,8 @@ using nlohmann::json;
 MRM_NAMED_ENUM(Verdict, MRM_VERDICTS)
 const char* name(Verdict v) { return to_string(v); }
 
+using Runs = std::map<std::string, const json*>;  // controller -> run
+
 bool healthy(const json& run) {
   return run.at("ok").get<bool>() && !run.at("joints").empty() &&
          run.at("faults").get<uint64_t>() == 0;
@@ -34,7 +36,7 @@ bool healthy(const json& run) {
 // The comparison's baseline: baseline-sgn unless it faulted, else the other
 // non-ADRC run without a fault that tracks best (smallest max|e| over its
 // joints); null when there is none.
-const json* comparison_baseline(const std::map<std::string, const json*>& ctl) {
+const json* comparison_baseline(const Runs& ctl) {
   const json* sgn = ctl.at("baseline-sgn");
   if (healthy(*sgn)) return sgn;
   const json* best = nullptr;
@@ -110,13 +112,20 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
       return false;
     }
     // (bench, situation) -> controller -> run
-    std::map<std::pair<std::string, std::string>, std::map<std::string, const json*>> runs;
+    std::map<std::pair<std::string, std::string>, Runs> runs;
     std::vector<std::pair<std::string, std::string>> order;  // the summary's order
     for (const json& r : s.at("runs")) {
       const std::pair<std::string, std::string> key{r.at("bench").get<std::string>(),
                                                     r.at("situation").get<std::string>()};
       if (!runs.count(key)) order.push_back(key);
       runs[key][r.at("controller")] = &r;
+    }
+    // The reruns before a baseline's fault (before_fault.h), the same way.
+    std::map<std::pair<std::string, std::string>, Runs> windows;
+    static const json kNone = json::array();
+    for (const json& r : s.contains("before_fault") ? s.at("before_fault") : kNone) {
+      windows[{r.at("bench").get<std::string>(), r.at("situation").get<std::string>()}]
+             [r.at("controller")] = &r;
     }
     std::vector<Line> lines;
     for (const auto& key : order) {
@@ -158,17 +167,33 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
       // best other baseline that did not; none: VOID without a comparison.
       const bool voided = b->second->at("faults").get<uint64_t>() != 0;
       const json* cmp = comparison_baseline(ctl);
+      const json* adrc_cmp = a->second;  // the ADRC run the comparison takes its figures from
+      std::string over = "";
+      if (!cmp) {  // every baseline faulted: before the fault, where the sweep reran it
+        const auto w = windows.find(key);
+        for (const auto& [controller, run] : w == windows.end() ? Runs{} : w->second) {
+          if (controller == "adrc" || !healthy(*run) || !w->second.count("adrc")) continue;
+          cmp = run;
+          adrc_cmp = w->second.at("adrc");
+          char buf[160];
+          std::snprintf(buf, sizeof buf, " before its fault, both over 0-%.3f s",
+                        run->at("window_s").get<double>());
+          over = buf;
+        }
+      }
       const std::string cmp_name = cmp ? cmp->at("controller").get<std::string>() : "";
       const std::string cmp_short =
           cmp_name.rfind("baseline-", 0) == 0 ? cmp_name.substr(9) : cmp_name;
       const std::string void_note =
           !voided ? ""
-          : cmp   ? "VOID against baseline-sgn (faulted): compared with " + cmp_name
-                  : "VOID: baseline-sgn faulted and no other baseline ran without a fault: "
-                    "nothing compared (run --controller all)";
+          : cmp   ? "VOID against baseline-sgn (faulted): compared with " + cmp_name + over
+                  : "VOID: baseline-sgn faulted and no other baseline ran without a fault "
+                    "or long enough before it: nothing compared (run --controller all)";
       const json* jc = cmp ? &cmp->at("joints") : nullptr;
+      const json& jac = adrc_cmp->at("joints");
       for (size_t i = 0; i < ja.size(); ++i) {
         const json& x = ja[i];
+        const json& xc = i < jac.size() ? jac[i] : x;  // ADRC's figures in the comparison
         const json* y = jc && i < jc->size() ? &(*jc)[i] : nullptr;
         const int joint = x.at("joint");
         auto add = [&](const char* crit, const std::string& figure, double value, double bound,
@@ -180,7 +205,8 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
                            note, against_baseline ? cmp_name : "", against_baseline && voided});
         };
         const double quiet_a = x.at("max_abs_vel_err_quiet_rad_s");
-        const double tv_a = x.at("torque_tv_nm_s");
+        const double quiet_ac = xc.at("max_abs_vel_err_quiet_rad_s");
+        const double tv_a = xc.at("torque_tv_nm_s");
         const double quiet_b = y ? y->at("max_abs_vel_err_quiet_rad_s").get<double>() : 0.0;
         const double tv_b = y ? y->at("torque_tv_nm_s").get<double>() : 0.0;
         const double max_e_b = y ? y->at("max_abs_pos_err_rad").get<double>() : 0.0;
@@ -190,11 +216,11 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
         add("(a)", "adrc osc_rms clear of events", x.at("osc_quiet_rms_rad_s"), o.osc_bound_rad_s,
             true, std::string(quiet_osc) + (warn.empty() ? "" : "; " + warn), false);
         const std::string vs = y ? cmp_short : "none";
-        add("(b1)", vs + "/adrc quiet max|ev|", quiet_a > 0 ? quiet_b / quiet_a : 0.0, o.ratio_min,
-            false, "", true);
+        add("(b1)", vs + "/adrc quiet max|ev|", quiet_ac > 0 ? quiet_b / quiet_ac : 0.0,
+            o.ratio_min, false, "", true);
         add("(b2)", vs + "/adrc torque TV", tv_a > 0 ? tv_b / tv_a : 0.0, o.ratio_min, false, "",
             true);
-        add("(c)", "adrc max|e| rad (<= " + vs + ")", x.at("max_abs_pos_err_rad"), max_e_b, true,
+        add("(c)", "adrc max|e| rad (<= " + vs + ")", xc.at("max_abs_pos_err_rad"), max_e_b, true,
             "", true);
         char ref_note[128];
         std::snprintf(ref_note, sizeof ref_note, "%gx %s's %.3e", o.reference_factor, ref.c_str(),

@@ -13,8 +13,11 @@
 // An ADRC run with a joint-module fault FAILs. Where baseline-sgn faulted its
 // figures are those of a stopped joint: the comparison (b, c) is VOID and is
 // made instead against the best other baseline that did not fault (the one
-// with the smallest max|e|: baseline-sat); a VOID with no such baseline FAILs
-// (nothing compared is not acceptance).
+// with the smallest max|e|: baseline-sat); where every baseline faulted, over
+// the window before the fault, ADRC's and the longest-running baseline's
+// reruns in the summary's before_fault (before_fault.h); a VOID with neither
+// FAILs (nothing compared is not acceptance). ADRC's own criteria (a), (d)
+// always take its whole run.
 //
 // Known failures (config/family/known_failures.txt, known_failures.h): a FAIL
 // listed there, with its figure, ceiling and reason, is reported KNOWN and

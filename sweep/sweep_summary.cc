@@ -120,10 +120,37 @@ std::vector<std::vector<std::string>> table_rows(const json& s) {
   return rows;
 }
 
+// One run's figures and facts (a window's rerun: with window_s).
+json run_json(const SweepBench& b, const SweepRun& r) {
+  const sim::Situation& sit = b.config.situations.at(r.situation);
+  json joints = json::array();
+  for (const sim::JointMetrics& m : r.result.joints) joints.push_back(joint_metrics_json(m));
+  uint64_t faults = 0;
+  for (const module::ModuleCounters& c : r.result.modules) faults += c.faults;
+  json j = {
+      {"bench", b.name},
+      {"situation", r.situation},
+      {"controller", control::to_string(r.controller)},
+      {"condition", sit.condition},
+      {"seed", r.result.seed},
+      {"simulated_s", r.result.simulated_s},
+      {"wall_s", r.result.wall_s},
+      {"realtime_factor", r.result.realtime_factor},
+      {"ok", r.result.ok},
+      {"error", r.result.error},
+      {"faults", faults},  // joint-module faults: a faulted run's figures are not the law's
+      {"first_fault_s", r.result.first_fault_s < 0 ? json(nullptr) : json(r.result.first_fault_s)},
+      {"warnings", run_warnings(r.result)},
+      {"joints", joints},
+  };
+  if (r.duration_s > 0) j["window_s"] = r.duration_s;
+  return j;
+}
+
 }  // namespace
 
 json sweep_summary(const std::vector<SweepBench>& benches, const std::vector<SweepRun>& runs,
-                   const SweepMeta& meta) {
+                   const SweepMeta& meta, const std::vector<SweepRun>& before_fault) {
   json out;
   out["tool"] = "mrm-lab sweep";
   out["situations"] = meta.situations;
@@ -141,29 +168,14 @@ json sweep_summary(const std::vector<SweepBench>& benches, const std::vector<Swe
   std::map<std::pair<std::string, std::string>, std::map<std::string, json>> by_case;
   for (const SweepRun& r : runs) {
     const SweepBench& b = benches[r.bench];
-    const sim::Situation& sit = b.config.situations.at(r.situation);
-    json joints = json::array();
-    for (const sim::JointMetrics& m : r.result.joints) joints.push_back(joint_metrics_json(m));
-    uint64_t faults = 0;
-    for (const module::ModuleCounters& c : r.result.modules) faults += c.faults;
-    rl.push_back({
-        {"bench", b.name},
-        {"situation", r.situation},
-        {"controller", control::to_string(r.controller)},
-        {"condition", sit.condition},
-        {"seed", r.result.seed},
-        {"simulated_s", r.result.simulated_s},
-        {"wall_s", r.result.wall_s},
-        {"realtime_factor", r.result.realtime_factor},
-        {"ok", r.result.ok},
-        {"error", r.result.error},
-        {"faults", faults},  // joint-module faults: a faulted run's figures are not the law's
-        {"warnings", run_warnings(r.result)},
-        {"joints", joints},
-    });
+    rl.push_back(run_json(b, r));
+    const json& joints = rl.back().at("joints");
     by_case[{b.name, r.situation}][control::to_string(r.controller)] = joints;
   }
   out["runs"] = rl;
+  json wl = json::array();
+  for (const SweepRun& r : before_fault) wl.push_back(run_json(benches[r.bench], r));
+  out["before_fault"] = wl;
   json ratios = json::array();
   for (const auto& [key, ctl] : by_case) {
     const auto a = ctl.find("adrc"), s = ctl.find("baseline-sgn");

@@ -24,6 +24,7 @@ struct SweepRun {
   size_t bench = 0;  // index into the bench list
   std::string situation;
   control::ControllerKind controller = control::ControllerKind::kAdrc;
+  double duration_s = -1;  // > 0: a rerun over the window before a baseline's fault
   sim::RunResult result;
 };
 
@@ -38,9 +39,12 @@ struct SweepMeta {
 
 // Every figure of every run, the bench facts (path, joints, period,
 // disturbance mode and gains, sensor model, substeps), the seeds, and per
-// (bench, situation, joint) the baseline-sgn/ADRC ratios where both ran.
+// (bench, situation, joint) the baseline-sgn/ADRC ratios where both ran;
+// before_fault: the reruns over the windows before a baseline's fault
+// (before_fault.h), apart from the runs.
 nlohmann::json sweep_summary(const std::vector<SweepBench>& benches,
-                             const std::vector<SweepRun>& runs, const SweepMeta& meta);
+                             const std::vector<SweepRun>& runs, const SweepMeta& meta,
+                             const std::vector<SweepRun>& before_fault = {});
 
 // One row per bench, situation, controller and joint; the ratio columns on
 // the ADRC rows. From a summary as sweep_summary() builds it.

@@ -3,7 +3,8 @@
 # check_criteria.sh MRM_LAB MAKE_SUMMARY SOURCE_DIR
 # mrm-lab check on hand-made summaries: all PASS exits 0; each broken
 # criterion FAILs with its line and exits 1; where baseline-sgn faulted the
-# comparison is made against baseline-sat, and with no baseline to compare a
+# comparison is made against baseline-sat, where both did over the window
+# before the fault (the sweep's reruns), and with no baseline to compare a
 # VOID fails (exit 1); the totals print the VOID and KNOWN counts. A listed
 # known failure is KNOWN under its ceiling (exit 0) and FAILs above it, when
 # listed against another baseline, or when it passes (exit 1); a line that
@@ -42,6 +43,10 @@ expect void_sat_fault 1 "VOID arm +sadness +1 \(c\).*nothing compared"
 expect void_sat 0 "PASS arm +sadness +1 \(b1\) sat/adrc quiet.*compared with baseline-sat"
 expect void_sat 0 "$(counts 10 0 0 3 3 0)"
 expect void_sat_tv 1 "FAIL arm +sadness +1 \(b2\) sat/adrc torque TV"
+# Both faulted: compared over the window before the fault, where the sweep reran them.
+expect void_before 0 "PASS arm +sadness +1 \(c\).*compared with baseline-sgn before its fault, both over 0-29.990 s"
+expect void_before 0 "$(counts 10 0 0 3 3 0)"
+expect void_before_tv 1 "FAIL arm +sadness +1 \(b2\) sgn/adrc torque TV +2.000e\+00"
 # Known failures: a baseline's (b2), with its figure (the excess) and a ceiling.
 k=$tmp/known.txt
 printf 'arm sadness 1 (b2) baseline-sgn 1.5<=1.6  # a reason\n' > "$k"

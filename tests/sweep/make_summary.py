@@ -4,7 +4,9 @@
 (two benches, one situation, adrc and baseline-sgn) with one criterion of
 the module family's broken by CASE: ok | osc | ratio | tv | max_e | reference | tv_reference ((b2) and (d)) | no_sgn, or
 baseline-sgn faulted: void (no other baseline) | void_sat (baseline-sat ran, no fault) |
-void_sat_fault (baseline-sat faulted too) | void_sat_tv (baseline-sat's torque TV low)."""
+void_sat_fault (baseline-sat faulted too) | void_sat_tv (baseline-sat's torque TV low) |
+void_before (both faulted; the sweep's reruns before the fault: ADRC and baseline-sgn) |
+void_before_tv (the same, baseline-sgn's TV low over the window)."""
 import json
 import sys
 
@@ -50,7 +52,13 @@ def main():
     if case != "no_sgn":
         s["runs"].append(run("arm", "baseline-sgn", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)],
                              faults=1 if void else 0))
-    if void and case != "void":
+    if case.startswith("void_before"):
+        s["runs"].append(run("arm", "baseline-sat", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)], faults=1))
+        tv = 1.6 if case == "void_before_tv" else 10.0
+        s["before_fault"] = [dict(run("arm", "adrc", [joint(1, 4e-3, 0.8, 3e-4, 1e-3)]), window_s=29.99),
+                             dict(run("arm", "baseline-sgn", [joint(1, 2e-2, tv, 8e-4, 1e-2)]),
+                                  window_s=29.99)]
+    elif void and case != "void":
         tv = 1.6 if case == "void_sat_tv" else 10.0  # sat/adrc torque TV 2 (excess 1.5) or 12.5
         s["controllers"].append("baseline-sat")
         s["runs"].append(run("arm", "baseline-sat", [joint(1, 2e-2, tv, 8e-4, 1e-2)],
