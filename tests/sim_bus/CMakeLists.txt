@@ -44,3 +44,11 @@ gtest_discover_tests(plant_spring_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 3
 add_executable(shortest_double_tests shortest_double_test.cc)
 target_link_libraries(shortest_double_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(shortest_double_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
+
+# The motors' need for a bench's trajectories (sim_bus/torque_need.h): the
+# inverse dynamics against the plant open loop, the 12-joint chain within
+# tau_max, the largest amplitude factor at its bound.
+add_executable(torque_need_tests torque_need_test.cc)
+target_link_libraries(torque_need_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(torque_need_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(torque_need_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)
