@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -157,8 +158,14 @@ TEST(ConfigErrors, BadAxisNamesKeyAndChoices) {
 TEST(ConfigErrors, EnumSettingNamesItsChoices) {
   const std::string e =
       load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: dampng");
+  // The line the key stands on in the shipped file, counted, not written down.
+  const std::string text = slurp(fs::path(MRM_SOURCE_DIR) / "config" / "bench_2joint.yaml");
+  const size_t at = text.find("fallback_mode: zero_torque");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line =
+      "line " + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
   ExpectMentions(
-      e, {"safety.fallback_mode", "'dampng' is not one of zero_torque, damping", "line 21"});
+      e, {"safety.fallback_mode", "'dampng' is not one of zero_torque, damping", line.c_str()});
   EXPECT_EQ(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 1"), "");
   EXPECT_NE(load_with("bench_2joint.yaml", "fallback_mode: zero_torque", "fallback_mode: 2")
                 .find("'2' is not one of"),
