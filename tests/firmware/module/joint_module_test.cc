@@ -546,6 +546,41 @@ TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
   EXPECT_FALSE(LastCommand().torque_enable);
 }
 
+// The sensor board's torque-sensor flag latches its own fault, like the
+// encoder's (a mutant that ignored it survived the suite).
+TEST_F(JointModuleTest, TorqueSensorFaultFlagLatchesItsFault) {
+  Operational();
+  Cycle(0.0);
+  SensorMsg bad;
+  bad.cycle = cycle_byte(k_ + 1);
+  bad.alive = alive_.next();
+  bad.torque_sensor_fault = true;
+  CanFrame f;
+  ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
+  Sync(k_ + 1);
+  m_->hrt_handle_frame(f);
+  m_->hrt_run_cycle();
+  EXPECT_EQ(m_->fault(), FaultCode::kTorqueSensorFault);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  const auto emcy = port_.of(MessageType::kEmcy);
+  ASSERT_FALSE(emcy.empty());
+  EmcyMsg e;
+  ASSERT_EQ(decode_emcy(emcy.back(), cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.fault, FaultCode::kTorqueSensorFault);
+}
+
+// STATUS (and the heartbeat with it) every status_every_cycles cycles,
+// exactly: any 10 N consecutive cycles hold 10 of each.
+TEST_F(JointModuleTest, StatusAndHeartbeatEveryStatusPeriodExactly) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.status_every_cycles = 5;
+  Make(cfg);
+  Operational();
+  for (int i = 0; i < 50; ++i) Cycle(0.0);
+  EXPECT_EQ(port_.of(MessageType::kStatus).size(), 10u);
+  EXPECT_EQ(port_.of(MessageType::kHeartbeat).size(), 10u);
+}
+
 // --auto-start: operational on the first valid sample, once.
 TEST_F(JointModuleTest, AutoStartGoesOperationalOnTheFirstSample) {
   JointModuleConfig cfg = BenchJoint1();
