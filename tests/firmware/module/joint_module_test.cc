@@ -72,6 +72,19 @@ class JointModuleTest : public ::testing::Test {
     ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
     port_.clear();
   }
+  // One cycle whose sample carries the sensor board's fault flags.
+  void FlaggedCycle(bool encoder_fault, bool torque_sensor_fault) {
+    SensorMsg bad;
+    bad.cycle = cycle_byte(k_ + 1);
+    bad.alive = alive_.next();
+    bad.encoder_fault = encoder_fault;
+    bad.torque_sensor_fault = torque_sensor_fault;
+    CanFrame f;
+    ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
+    Sync(k_ + 1);
+    m_->hrt_handle_frame(f);
+    m_->hrt_run_cycle();
+  }
   CommandMsg LastCommand() {
     const auto cmds = port_.of(MessageType::kCommand);
     EXPECT_FALSE(cmds.empty());
@@ -533,15 +546,7 @@ TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
   Make(cfg);
   m_->boot();
   Cycle(0.0);
-  SensorMsg bad;
-  bad.cycle = cycle_byte(k_ + 1);
-  bad.alive = alive_.next();
-  bad.encoder_fault = true;
-  CanFrame f;
-  ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
-  Sync(k_ + 1);
-  m_->hrt_handle_frame(f);
-  m_->hrt_run_cycle();
+  FlaggedCycle(true, false);
   ASSERT_EQ(m_->fault(), FaultCode::kEncoderFault);
   EXPECT_FALSE(LastCommand().torque_enable);
 }
@@ -551,15 +556,7 @@ TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
 TEST_F(JointModuleTest, TorqueSensorFaultFlagLatchesItsFault) {
   Operational();
   Cycle(0.0);
-  SensorMsg bad;
-  bad.cycle = cycle_byte(k_ + 1);
-  bad.alive = alive_.next();
-  bad.torque_sensor_fault = true;
-  CanFrame f;
-  ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
-  Sync(k_ + 1);
-  m_->hrt_handle_frame(f);
-  m_->hrt_run_cycle();
+  FlaggedCycle(false, true);
   EXPECT_EQ(m_->fault(), FaultCode::kTorqueSensorFault);
   EXPECT_FALSE(LastCommand().torque_enable);
   const auto emcy = port_.of(MessageType::kEmcy);
