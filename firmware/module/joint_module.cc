@@ -101,6 +101,11 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
     case NmtCommand::kResetCommunication:
       if (state_.faulted()) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
       have_sync_counter_ = false;                            // a reset forgets the master's count
+      // And its sample: operation restarts from a sample taken after the
+      // reset, never from one before it (with it, an NMT start right after
+      // the reset re-enabled the amplifier with the pre-fault command on a
+      // held cycle: tests/fuzz fuzz_module).
+      have_sample_ = false;
       state_.reset();
       send_heartbeat();
       enter_preop();

@@ -578,6 +578,30 @@ TEST_F(JointModuleTest, StatusAndHeartbeatEveryStatusPeriodExactly) {
   EXPECT_EQ(port_.of(MessageType::kHeartbeat).size(), 10u);
 }
 
+// After an NMT reset the joint starts again only from a sample taken after
+// it: an NMT start that comes first waits, and the cycle still open from
+// before the reset commands nothing (found by tests/fuzz fuzz_module: the
+// held cycle re-sent the pre-fault command, enabled).
+TEST_F(JointModuleTest, AfterAResetOperationWaitsForAFreshSample) {
+  Operational();
+  for (int i = 1; i <= 20; ++i) Cycle(1e-3 * i);
+  for (int i = 0; i <= cfg_.safety.sensor_fault_cycles && m_->fault() == FaultCode::kNone; ++i) {
+    Cycle(0.0, /*sample=*/false);
+  }
+  ASSERT_NE(m_->fault(), FaultCode::kNone);
+  Sync(k_ + 1);  // a cycle open, no sample yet
+  Nmt(NmtCommand::kResetNode);
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational) << "started from a pre-reset sample";
+  port_.clear();
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->hrt_run_cycle();
+  EXPECT_FALSE(LastCommand().torque_enable);
+  Cycle(0.02);  // the first sample after the reset starts the pending start
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
 // --auto-start: operational on the first valid sample, once.
 TEST_F(JointModuleTest, AutoStartGoesOperationalOnTheFirstSample) {
   JointModuleConfig cfg = BenchJoint1();
