@@ -72,6 +72,19 @@ class JointModuleTest : public ::testing::Test {
     ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
     port_.clear();
   }
+  // One cycle whose sample carries the sensor board's fault flags.
+  void FlaggedCycle(bool encoder_fault, bool torque_sensor_fault) {
+    SensorMsg bad;
+    bad.cycle = cycle_byte(k_ + 1);
+    bad.alive = alive_.next();
+    bad.encoder_fault = encoder_fault;
+    bad.torque_sensor_fault = torque_sensor_fault;
+    CanFrame f;
+    ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
+    Sync(k_ + 1);
+    m_->hrt_handle_frame(f);
+    m_->hrt_run_cycle();
+  }
   CommandMsg LastCommand() {
     const auto cmds = port_.of(MessageType::kCommand);
     EXPECT_FALSE(cmds.empty());
@@ -533,17 +546,60 @@ TEST_F(JointModuleTest, FaultBeforeOperationNeverEnablesTheAmplifier) {
   Make(cfg);
   m_->boot();
   Cycle(0.0);
-  SensorMsg bad;
-  bad.cycle = cycle_byte(k_ + 1);
-  bad.alive = alive_.next();
-  bad.encoder_fault = true;
-  CanFrame f;
-  ASSERT_TRUE(written(encode_sensor(cfg_.node, bad, &f)));
-  Sync(k_ + 1);
-  m_->hrt_handle_frame(f);
-  m_->hrt_run_cycle();
+  FlaggedCycle(true, false);
   ASSERT_EQ(m_->fault(), FaultCode::kEncoderFault);
   EXPECT_FALSE(LastCommand().torque_enable);
+}
+
+// The sensor board's torque-sensor flag latches its own fault, like the
+// encoder's (a mutant that ignored it survived the suite).
+TEST_F(JointModuleTest, TorqueSensorFaultFlagLatchesItsFault) {
+  Operational();
+  Cycle(0.0);
+  FlaggedCycle(false, true);
+  EXPECT_EQ(m_->fault(), FaultCode::kTorqueSensorFault);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  const auto emcy = port_.of(MessageType::kEmcy);
+  ASSERT_FALSE(emcy.empty());
+  EmcyMsg e;
+  ASSERT_EQ(decode_emcy(emcy.back(), cfg_.node, &e), DecodeResult::kOk);
+  EXPECT_EQ(e.fault, FaultCode::kTorqueSensorFault);
+}
+
+// STATUS (and the heartbeat with it) every status_every_cycles cycles,
+// exactly: any 10 N consecutive cycles hold 10 of each.
+TEST_F(JointModuleTest, StatusAndHeartbeatEveryStatusPeriodExactly) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.safety.status_every_cycles = 5;
+  Make(cfg);
+  Operational();
+  for (int i = 0; i < 50; ++i) Cycle(0.0);
+  EXPECT_EQ(port_.of(MessageType::kStatus).size(), 10u);
+  EXPECT_EQ(port_.of(MessageType::kHeartbeat).size(), 10u);
+}
+
+// After an NMT reset the joint starts again only from a sample taken after
+// it: an NMT start that comes first waits, and the cycle still open from
+// before the reset commands nothing (found by tests/fuzz fuzz_module: the
+// held cycle re-sent the pre-fault command, enabled).
+TEST_F(JointModuleTest, AfterAResetOperationWaitsForAFreshSample) {
+  Operational();
+  for (int i = 1; i <= 20; ++i) Cycle(1e-3 * i);
+  for (int i = 0; i <= cfg_.safety.sensor_fault_cycles && m_->fault() == FaultCode::kNone; ++i) {
+    Cycle(0.0, /*sample=*/false);
+  }
+  ASSERT_NE(m_->fault(), FaultCode::kNone);
+  Sync(k_ + 1);  // a cycle open, no sample yet
+  Nmt(NmtCommand::kResetNode);
+  Nmt(NmtCommand::kStart);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational) << "started from a pre-reset sample";
+  port_.clear();
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->hrt_run_cycle();
+  EXPECT_FALSE(LastCommand().torque_enable);
+  Cycle(0.02);  // the first sample after the reset starts the pending start
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
 // --auto-start: operational on the first valid sample, once.
