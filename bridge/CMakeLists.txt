@@ -6,7 +6,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LWS REQUIRED IMPORTED_TARGET libwebsockets)
 find_package(nlohmann_json REQUIRED)
-add_library(mrm_bridge STATIC bus_bridge.cc foxglove_server.cc)
+add_library(mrm_bridge STATIC bus_bridge.cc foxglove_server.cc replay_source.cc)
 target_include_directories(mrm_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_bridge PUBLIC mrm_trace mrm_arm_ports mrm_arm_config mrm_hal
                                  PRIVATE mrm_mcap PkgConfig::LWS nlohmann_json::nlohmann_json Threads::Threads)

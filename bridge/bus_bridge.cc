@@ -61,7 +61,13 @@ bool BusBridge::start(const BridgeSpec& spec, std::string* error) {
   SocketCanOptions opt;
   opt.fd_frames = spec.arm->bus.format == wire::BusFormat::kFd;
   opt.rcvbuf_bytes = 4 << 20;  // a bridge descheduled for a while loses nothing
-  if (!config::open_arm_ports(*spec.arm, spec.can, opt, &ports_, error)) return false;
+  if (!spec.replay_path.empty()) {
+    if (!load_replay(error)) return false;
+  } else if (config::open_arm_ports(*spec.arm, spec.can, opt, &ports_, error)) {
+    ifaces_ = ports_.interfaces;
+  } else {
+    return false;
+  }
 
   std::vector<ChannelInfo> channels;
   auto add = [&](const std::string& topic, const std::string& schema_name,
@@ -114,7 +120,8 @@ bool BusBridge::start(const BridgeSpec& spec, std::string* error) {
           [this] { drain(); }, error)) {
     return false;
   }
-  reader_ = std::thread([this] { read_loop(); });
+  reader_ = spec.replay_path.empty() ? std::thread([this] { read_loop(); })
+                                     : std::thread([this] { replay_loop(); });
   return true;
 }
 
@@ -163,6 +170,13 @@ void BusBridge::drain() {
   }
   for (const Pending& p : got) handle(p);
   const int64_t now = steady_ns();
+  // A replay starts once its clients have subscribed and 0.5 s passed without
+  // a new subscription (a client subscribes channel by channel).
+  if (!replay_.empty() && !replay_go_ &&
+      server_.connected() - server_.idle_clients() >= static_cast<size_t>(spec_.replay_clients) &&
+      now - server_.last_subscribe_ns() >= 500'000'000) {
+    replay_go_ = true;
+  }
   if (now >= next_status_ns_) {
     next_status_ns_ = now + static_cast<int64_t>(spec_.status_period_s * 1e9);
     publish_status(now);
@@ -176,7 +190,7 @@ void BusBridge::handle(const Pending& p) {
   const trace::FrameVerdict v = decoder_.decode(p.rx.frame, nullptr, 0);
   const auto t = static_cast<uint64_t>(p.rx.timestamp_ns > 0 ? p.rx.timestamp_ns : realtime_ns());
   if (mcap_ || server_.subscribed(raw_channel_)) {
-    emit(raw_channel_, t, trace::raw_frame_json(p.rx.frame, ports_.interfaces[p.bus], v));
+    emit(raw_channel_, t, trace::raw_frame_json(p.rx.frame, ifaces_[p.bus], v));
   }
   if (shadow_) {
     shadow_out_.clear();

@@ -46,6 +46,13 @@ struct BridgeSpec {
   // Record every message the bridge publishes (to every channel, whether
   // subscribed or not) into this MCAP file ("" = none), as the export does.
   std::string mcap_path;
+  // Instead of the buses: the frames of this candump log, at its own times,
+  // once replay_clients clients have subscribed and 0.5 s passed without a new
+  // subscription (bridge/replay_source.cc): the
+  // same decoding and serving without a CAN interface, for tests and for the
+  // bridge's instruction count on any host.
+  std::string replay_path;
+  int replay_clients = 1;
 };
 
 struct BridgeCounters {
@@ -67,6 +74,8 @@ class BusBridge {
   bool close_recording(std::string* error);
 
   BridgeCounters counters() const;
+  bool replay_done() const { return replay_done_; }
+  size_t replay_frames() const { return replay_.size(); }
   const ServerCounters& server_counters() const { return server_.counters(); }
   // Every drop of a message the bridge should have delivered.
   uint64_t drops() const;
@@ -78,6 +87,8 @@ class BusBridge {
     uint8_t bus;
   };
   void read_loop();
+  bool load_replay(std::string* error);
+  void replay_loop();
   void drain();
   void handle(const Pending& p);
   void publish_status(int64_t now_ns);
@@ -91,6 +102,9 @@ class BusBridge {
   mutable std::mutex mu_;  // guards queue_ and queue_drops_
   std::vector<Pending> queue_;
   uint64_t queue_drops_ = 0;
+  std::vector<std::string> ifaces_;  // a Pending's bus -> its interface name
+  std::vector<Pending> replay_;      // the replayed log's frames
+  std::atomic<bool> replay_go_{false}, replay_done_{false};
 
   trace::FrameDecoder decoder_{nullptr};
   BridgeCounters counters_;

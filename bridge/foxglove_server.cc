@@ -3,6 +3,7 @@
 
 #include <libwebsockets.h>
 
+#include <chrono>
 #include <cstring>
 #include <deque>
 #include <nlohmann/json.hpp>
@@ -178,6 +179,9 @@ void FoxgloveServer::on_text(Client* c, const std::string& text) {
       } else {
         c->channel_of_sub[id] = ch;
         c->sub_of_channel[ch] = id;
+        last_subscribe_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::steady_clock::now().time_since_epoch())
+                                 .count();
       }
     }
   } else if (op == "unsubscribe") {

@@ -68,6 +68,7 @@ class FoxgloveServer {
   const ServerCounters& counters() const { return counters_; }
   size_t connected() const { return clients_.size(); }
   size_t idle_clients() const;  // connected with no subscription
+  int64_t last_subscribe_ns() const { return last_subscribe_ns_; }  // steady clock, 0: none
 
   // libwebsockets' callback lands here (not for callers).
   int on_event(lws* wsi, int reason, void* in, size_t len);
@@ -87,6 +88,7 @@ class FoxgloveServer {
   std::function<void()> on_wake_;
   std::map<lws*, std::unique_ptr<Client>> clients_;
   ServerCounters counters_;
+  int64_t last_subscribe_ns_ = 0;
 };
 
 }  // namespace mrm::bridge

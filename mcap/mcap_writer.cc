@@ -151,10 +151,20 @@ void Writer::add_message(uint16_t channel_id, uint64_t log_time_ns, uint64_t pub
   need_in_chunk(channel_id);
   Channel& c = channels_[channel_id - 1];
   chunk_index_[channel_id].emplace_back(log_time_ns, chunk_.size());
-  Out o;
-  o.u8(kMessage).u64(2 + 4 + 8 + 8 + size);
-  o.u16(channel_id).u32(c.sequence++).u64(log_time_ns).u64(publish_time_ns);
-  chunk_ += o.b;
+  if (chunk_.capacity() < opt_.chunk_size) chunk_.reserve(opt_.chunk_size + (64u << 10));
+  // The record's fixed part in one piece, then the data (a message is small
+  // and many: no per-byte appends here).
+  char head[1 + 8 + 2 + 4 + 8 + 8];
+  auto le = [&head](size_t at, uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) head[at + i] = static_cast<char>((v >> (8 * i)) & 0xFF);
+  };
+  head[0] = static_cast<char>(kMessage);
+  le(1, 2 + 4 + 8 + 8 + size, 8);
+  le(9, channel_id, 2);
+  le(11, c.sequence++, 4);
+  le(15, log_time_ns, 8);
+  le(23, publish_time_ns, 8);
+  chunk_.append(head, sizeof head);
   chunk_.append(static_cast<const char*>(data), size);
   if (!chunk_has_message_ || log_time_ns < chunk_start_) chunk_start_ = log_time_ns;
   if (!chunk_has_message_ || log_time_ns > chunk_end_) chunk_end_ = log_time_ns;
@@ -173,12 +183,14 @@ void Writer::flush_chunk() {
   ci.end_time = chunk_end_;
   ci.offset = offset_;
   ci.size = chunk_.size();
+  // The Chunk record's header, then its records straight from the buffer.
   Out c;
+  c.u8(kChunk).u64(8 + 8 + 8 + 4 + 4 + 8 + chunk_.size());
   c.u64(chunk_start_).u64(chunk_end_).u64(chunk_.size());
   c.u32(crc_of(crc_of(0, nullptr, 0), chunk_.data(), chunk_.size())).str("");
   c.u64(chunk_.size());
-  c.b += chunk_;
-  put(record(kChunk, c.b));
+  put(c.b);
+  put(chunk_);
   ci.length = offset_ - ci.offset;
   const uint64_t index_start = offset_;
   for (auto& [channel, entries] : chunk_index_) {  // std::map: channel id order

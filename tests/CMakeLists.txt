@@ -22,6 +22,7 @@ set(_components
   candump
   mcap
   trace
+  bridge
   sweep
   tools/gen_family
   tools/mrm_lab

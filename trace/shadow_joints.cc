@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "trace/shadow_joints.h"
 
-#include <cstdio>
 #include <cstring>
 
 #include "firmware/module/joint_module.h"
 #include "firmware/ports/send_only_port.h"
 #include "firmware/protocol/codec.h"
+#include "trace/wire_json.h"
 
 namespace mrm::trace {
 
@@ -85,14 +85,20 @@ void ShadowJoints::feed(const CanFrame& f, std::vector<Message>* out) {
   const bool same = c.command.len == f.len && std::memcmp(c.command.data, f.data, f.len) == 0;
   (same ? in_step_ : diverged_) += 1;
   const control::ControlOutput& o = c.out;
-  char b[640];
-  std::snprintf(b, sizeof b,
-                "{\"node\":%u,\"cycle\":%u,\"in_step\":%s,\"e\":%.17g,\"edot\":%.17g,"
-                "\"velocity\":%.17g,\"x1\":%.17g,\"x2\":%.17g,\"x3\":%.17g,\"s\":%.17g,"
-                "\"f_hat\":%.17g,\"tau_command\":%.17g,\"tau_applied\":%.17g,\"saturation\":%d}",
-                j->node, c.sync, same ? "true" : "false", o.e, o.edot, o.velocity, o.x1, o.x2, o.x3,
-                o.s, o.f_hat, o.tau_command_nm, o.tau_applied_nm, o.saturation_dir);
-  out->push_back({j->node, b});
+  std::string m = "{\"node\":" + std::to_string(j->node) + ",\"cycle\":" + std::to_string(c.sync) +
+                  ",\"in_step\":" + (same ? "true" : "false");
+  auto field = [&m](const char* name, double value) {
+    m += ",\"";
+    m += name;
+    m += "\":";
+    append_json_number(&m, value);
+  };
+  field("e", o.e), field("edot", o.edot), field("velocity", o.velocity);
+  field("x1", o.x1), field("x2", o.x2), field("x3", o.x3), field("s", o.s);
+  field("f_hat", o.f_hat), field("tau_command", o.tau_command_nm);
+  field("tau_applied", o.tau_applied_nm);
+  m += ",\"saturation\":" + std::to_string(o.saturation_dir) + "}";
+  out->push_back({j->node, std::move(m)});
 }
 
 const std::string& ShadowJoints::schema() {

@@ -2,6 +2,7 @@
 #include "trace/wire_json.h"
 
 #include <cctype>
+#include <charconv>
 #include <cinttypes>
 #include <cstdio>
 
@@ -23,9 +24,9 @@ std::string quoted(const std::string& s) {
 }
 
 std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  std::string s;
+  append_json_number(&s, v);
+  return s;
 }
 
 bool on_page(const wire::Signal& s, int8_t page) {
@@ -139,6 +140,18 @@ const wire::Message* message_of(MessageType t) {
 
 }  // namespace
 
+void append_json_number(std::string* out, double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  out->append(b, r.ptr);
+}
+
+void append_json_number(std::string* out, int64_t v) {
+  char b[24];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  out->append(b, r.ptr);
+}
+
 const std::vector<WireKind>& wire_kinds() {
   static const std::vector<WireKind> kinds = build_kinds();
   return kinds;
@@ -176,20 +189,18 @@ int wire_json(const CanFrame& f, const FrameVerdict& v, std::string* json) {
   std::string& o = *json;
   o = "{";
   if (m->per_node) o += "\"node\":" + std::to_string(v.kind.node) + ",";
-  char b[48];
   for (uint8_t i = 0; i < m->signal_count; ++i) {
     const wire::Signal& s = m->signals[i];
     if (!on_page(s, page)) continue;
     const int64_t raw = raw_of(s, f);
-    if (is_integer(s)) {
-      std::snprintf(b, sizeof b, "%" PRId64, raw);
-    } else {
-      std::snprintf(b, sizeof b, "%.17g", static_cast<double>(raw) * s.lsb);
-    }
     o += "\"";
     o += s.name;
     o += "\":";
-    o += b;
+    if (is_integer(s)) {
+      append_json_number(&o, raw);
+    } else {
+      append_json_number(&o, static_cast<double>(raw) * s.lsb);
+    }
     o += ",";
     if (const char* n = value_name(s.values, raw)) {
       o += "\"";

@@ -43,6 +43,12 @@ int wire_json(const CanFrame& f, const FrameVerdict& v, std::string* json);
 // and DBC findings are reported in the message, not refused).
 bool wire_accepts(const FrameVerdict& v);
 
+// Appends v as a JSON number: the shortest text that reads back as the same
+// double (std::to_chars), so a field equals the decoded value exactly. v must
+// be finite (the codec never yields NaN or inf).
+void append_json_number(std::string* out, double v);
+void append_json_number(std::string* out, int64_t v);
+
 // The raw frame channel: every frame as logged.
 inline constexpr const char* kRawTopic = "/can/frames";
 inline constexpr const char* kRawSchemaName = "mrm.CanFrame";

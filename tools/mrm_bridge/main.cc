@@ -51,6 +51,16 @@ int main(int argc, char** argv) {
   app.add_option("--mcap", spec.mcap_path,
                  "record every message of every channel into this MCAP file (FILE.tmp until "
                  "stopped, then renamed)");
+  app.add_option("--replay", spec.replay_path,
+                 "serve the frames of this candump log (at its times, as fast as served) instead "
+                 "of listening on a bus")
+      ->check(CLI::ExistingFile);
+  app.add_option(
+         "--replay-clients", spec.replay_clients,
+         "with --replay: start once this many clients have subscribed (and 0.5 s without a new "
+         "subscription)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   std::string situation, controller = "adrc";
   app.add_option("--situation", situation,
                  "re-run each joint's firmware on the frames (as mrm-joint runs it for this "
@@ -91,6 +101,10 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::printf("mrm-bridge: serving %s (%d joints) on ws://%s:%d\n", arm.name.c_str(), arm.n(),
               spec.host.empty() ? "0.0.0.0" : spec.host.c_str(), bridge.port());
+  if (!spec.replay_path.empty()) {
+    std::printf("mrm-bridge: replaying %s (%zu frames) once %d clients subscribed\n",
+                spec.replay_path.c_str(), bridge.replay_frames(), spec.replay_clients);
+  }
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
   std::thread timer;
