@@ -5,3 +5,6 @@ add_test(NAME bridge.replay_clients
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} 0.5)
 set_tests_properties(bridge.replay_clients PROPERTIES TIMEOUT 180)
+add_test(NAME bridge.bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})

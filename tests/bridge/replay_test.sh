@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # replay_test.sh BUILD SRC DURATION_S
 # The bridge without a bus (mrm-bridge --replay): a 6-joint CAN FD trace
-# (mrm-trace synth, ending in the joints' SYNC-timeout EMCY) served to
+# (mrm-trace synth, ending in the joints' SYNC-timeout EMCY, then a frame of
+# an unknown id and one of a wrong length: refused, counted) served to
 # @foxglove/ws-protocol's client on every channel while the misbehaving
 # clients try theirs, as hil.bridge_chain6 does on vcan: every frame
 # delivered (drop counter 0), every message valid against its schema and
@@ -27,7 +28,11 @@ cfg=$SRC/config/chain_6joint.yaml
 log=$tmp/chain6.log
 "$BUILD/mrm-trace" synth --config "$cfg" --situation delighting --duration "$DUR" \
   --end sync-timeout --out "$log" >/dev/null || die "synth"
-"$BUILD/mrm-trace" decode "$log" >"$tmp/decode.out" || die "decode"
+last=$(tail -n 1 "$log" | sed 's/^(\([0-9]*\)\..*/\1/')
+printf '(%s.900000) vcan0 123##1DEADBEEF\n(%s.900010) vcan0 181##10011\n' "$last" "$last" >>"$log"
+# Exit 1: decode lists the two refused frames.
+"$BUILD/mrm-trace" decode "$log" >"$tmp/decode.out"
+[[ $? == 1 ]] || die "decode"
 grep -c '^(' "$log" >"$tmp/client.json.frames"
 
 # shellcheck disable=SC2086  # MRM_BRIDGE_WRAP is a command line
@@ -52,7 +57,8 @@ cat "$tmp/bridge.txt" "$tmp/client.txt"
 node "$npm/check_bridge.js" "$tmp/client.json" "$log" "$tmp/decode.out" || die "the client's messages"
 node "$npm/check_mcap.js" "$tmp/bridge.mcap" "$log" "$tmp/decode.out" --shadow-in-step ||
   die "the bridge's recording"
-jq -e '.drops == 0 and .refused_clients >= 1 and .client_errors >= 20 and .closed_clients == 1' \
+jq -e '.drops == 0 and .refused_clients >= 1 and .client_errors >= 20 and .closed_clients == 1 and
+       .refused == {"unknown id": 1, "wrong length": 1}' \
   "$tmp/bridge.json" >/dev/null || die "the bridge's counters: $(cat "$tmp/bridge.json")"
 [[ -n ${MRM_BRIDGE_KEEP:-} ]] && cp "$tmp"/bridge.* "$MRM_BRIDGE_KEEP"/
 echo PASS

@@ -55,7 +55,7 @@ async function main() {
          JSON.stringify(s.statuses[0]));
   s = await session([SUB], [Buffer.from([0xff, 0x00, 0x13])]);
   report("binary junk", s.statuses.some((m) => /binary/.test(m.message)), JSON.stringify(s.statuses[0]));
-  s = await session([SUB], Array.from({length: 20}, (_, i) => `junk ${i}`), 20);
+  s = await session([SUB], Array.from({length: 20}, (_, i) => `junk ${i}`), Infinity);
   // The server closes it after 16 errors; the status errors it sent before
   // may be lost to the TCP reset of a close with the client's junk unread.
   report("keeps sending garbage", s.closed !== null,

@@ -8,7 +8,7 @@
 //   stamped apart);
 // - every decoded channel equals mrm-trace decode, frame by frame;
 // - the rates: per joint, SENSOR and COMMAND messages per SYNC as on the bus
-//   (candump's frames by id);
+//   (decode's accepted frames);
 // - /joint<N>/shadow (the bridge's --situation): every message in step with
 //   the joint (its firmware re-run gives the joint's own COMMAND);
 // - the last /bridge/status: drops 0 (printed), frames equal to the log's.
@@ -67,16 +67,16 @@ try {
 }
 
 // Rates: per joint, SENSOR and COMMAND messages per SYNC, the client's
-// against the bus's own (candump's frames by id).
-const onBus = (id) => frames.filter((f) => f.id === id).length;
+// against the bus's own (the frames mrm-trace decode accepted, by topic).
+const onBus = (topic) => counts.counts.get(topic) ?? 0;
 const syncs = (got.topics["/sync"] ?? []).length;
-if (syncs === 0 || syncs !== onBus(0x080)) fail(`${syncs} SYNC messages, ${onBus(0x080)} on the bus`);
+if (syncs === 0 || syncs !== onBus("/sync")) fail(`${syncs} SYNC messages, ${onBus("/sync")} on the bus`);
 const rates = [];
 for (const ch of got.advertised) {
   const m = /^\/joint(\d+)\/(sensor|command)$/.exec(ch.topic);
   if (!m) continue;
   const n = got.topics[ch.topic].length;
-  const bus = onBus((m[2] === "sensor" ? 0x180 : 0x200) + Number(m[1]));
+  const bus = onBus(ch.topic);
   rates.push(`${ch.topic} ${(n / syncs).toFixed(4)}`);
   if (n !== bus) fail(`${ch.topic}: ${n} messages (${(n / syncs).toFixed(4)} per SYNC), the bus ` +
                       `${bus} (${(bus / syncs).toFixed(4)})`);

@@ -95,7 +95,7 @@ function compare(msg, fields) {
 
 // got: Map topic -> [decoded JSON message, ...] (every topic but /can/frames
 // and /bridge/status); decodeText: decode's output. Throws at the first
-// difference; returns {decoded, refused} counts.
+// difference; returns {decoded, refused, counts: Map topic -> decode's frames}.
 function checkTopics(got, decodeText) {
   const {byTopic: want, refused} = expectedByTopic(decodeText);
   let decoded = 0;
@@ -113,7 +113,8 @@ function checkTopics(got, decodeText) {
   for (const [topic, msgs] of got) {
     if (!want.has(topic) && msgs.length) throw new Error(`${topic}: not in decode's output`);
   }
-  return {decoded, refused};
+  const counts = new Map([...want].map(([topic, list]) => [topic, list.length]));
+  return {decoded, refused, counts};
 }
 
 // The frame lines of a candump log: [{iface, id, data (hex, upper), ns (BigInt)}].
