@@ -7,7 +7,8 @@
 //   data, the same kernel receive time (within 1 ms; the two sockets are
 //   stamped apart);
 // - every decoded channel equals mrm-trace decode, frame by frame;
-// - the rates: per joint, SENSOR and COMMAND messages per SYNC as on the bus;
+// - the rates: per joint, SENSOR and COMMAND messages per SYNC as on the bus
+//   (decode's accepted frames);
 // - /joint<N>/shadow (the bridge's --situation): every message in step with
 //   the joint (its firmware re-run gives the joint's own COMMAND);
 // - the last /bridge/status: drops 0 (printed), frames equal to the log's.
@@ -65,15 +66,20 @@ try {
   fail(e.message);
 }
 
+// Rates: per joint, SENSOR and COMMAND messages per SYNC, the client's
+// against the bus's own (the frames mrm-trace decode accepted, by topic).
+const onBus = (topic) => counts.counts.get(topic) ?? 0;
 const syncs = (got.topics["/sync"] ?? []).length;
-if (syncs === 0) fail("no SYNC");
+if (syncs === 0 || syncs !== onBus("/sync")) fail(`${syncs} SYNC messages, ${onBus("/sync")} on the bus`);
 const rates = [];
 for (const ch of got.advertised) {
   const m = /^\/joint(\d+)\/(sensor|command)$/.exec(ch.topic);
   if (!m) continue;
   const n = got.topics[ch.topic].length;
+  const bus = onBus(ch.topic);
   rates.push(`${ch.topic} ${(n / syncs).toFixed(4)}`);
-  if (Math.abs(n - syncs) > 1) fail(`${ch.topic}: ${n} messages for ${syncs} SYNC`);
+  if (n !== bus) fail(`${ch.topic}: ${n} messages (${(n / syncs).toFixed(4)} per SYNC), the bus ` +
+                      `${bus} (${(bus / syncs).toFixed(4)})`);
 }
 
 const st = got.lastBridgeStatus;
