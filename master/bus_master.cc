@@ -6,6 +6,17 @@
 
 namespace mrm::master {
 
+namespace {
+// HARD-REAL-TIME. Same length and bytes (a bus duplicate, a replay).
+bool hrt_same_payload(const CanFrame& a, const CanFrame& b) noexcept {
+  if (a.len != b.len) return false;
+  for (uint8_t i = 0; i < a.len; ++i) {
+    if (a.data[i] != b.data[i]) return false;
+  }
+  return true;
+}
+}  // namespace
+
 BusMaster::BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept
     : opt_(options), port_(port), events_(events) {}
 
@@ -72,7 +83,20 @@ void BusMaster::hrt_on_frame(const CanFrame& f, int64_t now) noexcept {
       ++n.commands;
       n.answered = true;
       n.command_cycle = m.cycle;
-      if (m.cycle == cycle_byte(cycle_)) n.command_open = true;
+      if (m.cycle != cycle_byte(cycle_)) break;
+      n.command_open = true;
+      if (n.open_commands == 0) {
+        n.open_commands = 1;
+        n.open_command = f;
+      } else if (n.open_commands == 1 && hrt_same_payload(f, n.open_command)) {
+        // The same frame again: a bus duplicate, a replay; one sender.
+      } else if (++n.open_commands == 2) {  // a second, different answer to one SYNC
+        ++n.double_cycles;
+        if (++n.double_streak >= kDuplicateCycles && configured(k.node)) {
+          hrt_event(MasterEvent::kDuplicate, k.node, now, 0, 0, n.double_streak);
+          hrt_halt(MasterEvent::kDuplicate, opt_.on_fault, k.node, now);
+        }
+      }
       break;
     }
     case MessageType::kStatus: {
@@ -97,6 +121,7 @@ void BusMaster::hrt_on_frame(const CanFrame& f, int64_t now) noexcept {
       n.last_emcy = m;
       if (!configured(k.node)) break;
       hrt_event(MasterEvent::kEmcy, k.node, now, uint8_t(m.fault), m.error_code, m.detail);
+      if (m.fault == FaultCode::kSyncLost && m.detail == 0) hrt_blame_silent(k.node, now);
       // An EMCY 0x0000 is the "error reset" after a reset-node: no fault.
       if (m.fault != FaultCode::kNone) hrt_halt(MasterEvent::kEmcy, opt_.on_fault, k.node, now);
       break;
@@ -123,9 +148,32 @@ void BusMaster::hrt_halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t 
   hrt_event(MasterEvent::kPolicy, node, now, uint8_t(p));
 }
 
+bool BusMaster::hrt_blame_silent(uint8_t reporter, int64_t now) noexcept {
+  if (phase_ != Phase::kStarting && phase_ != Phase::kRunning) return false;
+  int silent = -1;
+  for (int i = 0; i < opt_.nodes; ++i) {
+    const NodeState& n = nodes_[i];
+    if (i + 1 == reporter || !n.seen || n.lost || !n.answered || n.command_open) continue;
+    if (silent < 0 || n.last_frame_ns < nodes_[silent].last_frame_ns) silent = i;
+  }
+  if (silent < 0) return false;  // every node answered: the reporter's own loss
+  NodeState& n = nodes_[silent];
+  n.lost = true;
+  const uint8_t id = static_cast<uint8_t>(silent + 1);
+  hrt_event(MasterEvent::kLost, id, now, 0, 0,
+            static_cast<uint32_t>((now - n.last_frame_ns) / 1'000'000));
+  hrt_halt(MasterEvent::kLost, opt_.on_lost, id, now);
+  return true;
+}
+
 void BusMaster::hrt_open_cycle(uint32_t cycle) noexcept {
   cycle_ = cycle;
-  for (int i = 0; i < opt_.nodes; ++i) nodes_[i].command_open = false;
+  for (int i = 0; i < opt_.nodes; ++i) {
+    NodeState& n = nodes_[i];
+    if (n.open_commands < 2) n.double_streak = 0;
+    n.open_commands = 0;
+    n.command_open = false;
+  }
 }
 
 bool BusMaster::hrt_all_commands() const noexcept {

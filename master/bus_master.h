@@ -14,6 +14,18 @@
 //              policy sends every node to pre-operational (the amplifiers
 //              hear torque off each cycle), or stops them (NMT stop), or
 //              only records it (ignore).
+// Two nodes with one id: the master counts each node's COMMANDs per SYNC;
+// two or more different answers to one SYNC in kDuplicateCycles cycles in a
+// row halt (the same frame again is a bus duplicate or a replay: two nodes
+// sending the same bits command the same, and the joints see each other:
+// firmware/module/joint_module.h)
+// the arm (the on-fault policy) naming the node (kDuplicate). The joints see
+// it too (firmware/module/joint_module.h: kDuplicateNode).
+// Blame: in lock-step the master's SYNC waits for a silent node's COMMAND,
+// so the other joints' SYNC watchdogs fire (EMCY sync_lost) before the silent
+// node's timeout: a sync_lost EMCY while a node has not answered the open
+// cycle halts the arm naming that node as lost (the longest silent first),
+// not the reporter.
 // Liveness is "any frame from the node": its cyclic COMMAND and its
 // heartbeat both count, so a slow lock-step cycle is not a lost node.
 // What happened goes out as MasterEvent records through a lock-free ring.
@@ -33,6 +45,8 @@
 namespace mrm::master {
 
 constexpr int kMaxNodes = 63;
+// Cycles in a row with two answers to one SYNC from one node: a duplicate id.
+constexpr uint32_t kDuplicateCycles = 3;
 
 // clang-format off
 #define MRM_MASTER_POLICIES(C) \
@@ -60,7 +74,11 @@ struct NodeState {
   int64_t last_frame_ns = 0;
   bool answered = false;  // a COMMAND since its last boot-up
   uint32_t command_cycle = 0;
-  bool command_open = false;  // a COMMAND for the master's open cycle
+  bool command_open = false;   // a COMMAND for the master's open cycle
+  uint32_t open_commands = 0;  // different COMMANDs for the open cycle (1 expected)
+  CanFrame open_command;       // the first of them
+  uint32_t double_streak = 0;  // cycles in a row with two or more
+  uint64_t double_cycles = 0;  // cycles with two or more, in all
   bool lost = false;
   bool start_sent = false;
   bool have_status = false;
@@ -91,6 +109,7 @@ struct MasterEvent {
     kEmcy,          // code, a = fault, detail
     kStartTimeout,  // no operational heartbeat within start_timeout
     kPolicy,        // a = Policy applied, node = cause node
+    kDuplicate,     // two COMMANDs per SYNC (detail = cycles in a row): a duplicate node id
   } kind;
   uint8_t node = 0;
   uint8_t a = 0;
@@ -132,6 +151,9 @@ class BusMaster {
                  uint32_t detail = 0) noexcept;
   void hrt_halt(MasterEvent::Kind why, Policy p, uint8_t node, int64_t now) noexcept;
   void hrt_send_nmt(NmtCommand c, uint8_t node) noexcept;
+  // A sync_lost EMCY from `reporter`: the node the lock-step SYNC waits for
+  // (silent longest) is the cause; lost and halted for. False: none.
+  bool hrt_blame_silent(uint8_t reporter, int64_t now) noexcept;
   bool configured(uint8_t node) const noexcept { return node >= 1 && node <= opt_.nodes; }
 
   MasterOptions opt_;

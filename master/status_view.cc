@@ -57,6 +57,12 @@ std::string describe(const MasterEvent& e) {
     case MasterEvent::kStartTimeout:
       std::snprintf(buf, sizeof buf, "node %u: not operational after its NMT start", e.node);
       break;
+    case MasterEvent::kDuplicate:
+      std::snprintf(buf, sizeof buf,
+                    "node %u: two COMMANDs per SYNC in %u cycles in a row: two nodes have id %u "
+                    "(cycle %u)",
+                    e.node, e.detail, e.node, e.cycle);
+      break;
     case MasterEvent::kPolicy:
       std::snprintf(buf, sizeof buf, "policy %s (cause: node %u, cycle %u)",
                     to_string(static_cast<Policy>(e.a)), e.node, e.cycle);

@@ -68,6 +68,17 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     count_refused(r, &c_.bad_crc, &c_.bad_length, &c_.bad_field);
     return;
   }
+  // Two controllers on one joint (a duplicate node id): a second valid
+  // command for the cycle that is not the same frame again (a bus duplicate,
+  // a replay: the alive check's business) refuses the joint's cycle.
+  const CommandMsg& t = taken_[i];
+  if (got_[i] && m.cycle == cycle_byte(cycle_) &&
+      (m.alive != t.alive || m.motor_torque_nm != t.motor_torque_nm ||
+       m.torque_enable != t.torque_enable)) {
+    if (!doubled_[i]) ++c_.doubled;
+    doubled_[i] = true;
+    return;
+  }
   if (refuses(command_alive_[i].check(m.alive))) {
     ++c_.rejected;
     ++c_.stale;
@@ -78,6 +89,7 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     return;
   }
   got_[i] = true;
+  taken_[i] = m;
   ++c_.commands_ok;
   tau_[i] = m.motor_torque_nm;
   enabled_[i] = m.torque_enable;
@@ -102,7 +114,8 @@ void SimEndpoint::hrt_close_cycle(double* tau_nm) noexcept {
         ++c_.watchdog_trips;
       }
     }
-    tau_nm[i] = (tripped_[i] || !enabled_[i]) ? 0.0 : tau_[i];
+    tau_nm[i] = (tripped_[i] || !enabled_[i] || doubled_[i]) ? 0.0 : tau_[i];
+    doubled_[i] = false;
   }
 }
 

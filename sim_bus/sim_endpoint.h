@@ -33,6 +33,8 @@ namespace mrm::sim {
     "refused: an unknown id, a node beyond the bench, a frame not in the bus format")        \
   X(late, "late", kAnomaly, "valid but answering another cycle")                             \
   X(missed, "missed", kAnomaly, "joint-cycles closed without a command")                     \
+  X(doubled, "doubled", kAnomaly,                                                            \
+    "joint-cycles with two different valid commands (two controllers, one id): torque off")  \
   X(watchdog_trips, "watchdog_trips", kAnomaly, "a joint's command watchdog tripped (torque zero)")
 
 struct EndpointCounters {
@@ -88,6 +90,9 @@ class SimEndpoint {
          last_torque_[kMaxJoints] = {};  // the last frame's reading
   AliveCounterCheck command_alive_[kMaxJoints];
   bool got_[kMaxJoints] = {};
+  // A second, different valid command for the open cycle: both refused.
+  bool doubled_[kMaxJoints] = {};
+  CommandMsg taken_[kMaxJoints] = {};  // the command the open cycle took
   bool tripped_[kMaxJoints] = {};
   double tau_[kMaxJoints] = {};
   bool enabled_[kMaxJoints] = {};

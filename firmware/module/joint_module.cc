@@ -81,9 +81,39 @@ void JointModule::hrt_handle_frame(const CanFrame& f) noexcept {
       ++counters_.rejected_frames;
       ++counters_.unknown_id;
       return;
-    default:
-      return;  // commands, status, EMCY, heartbeats of the bench: not for us
+    default:  // commands, status, EMCY, heartbeats of the bench: not for us, unless ours
+      if (kind.node == cfg_.node) on_own_id_frame(f, kind.type);
+      return;
   }
+}
+
+namespace {
+// The frame decodes as `node`'s message of type M (CRC, length, fields).
+template <typename M>
+bool decodes(DecodeResult (*decode)(const CanFrame&, uint8_t, M*, BusFormat), const CanFrame& f,
+             uint8_t node, BusFormat fmt) noexcept {
+  M m;
+  return decode(f, node, &m, fmt) == DecodeResult::kOk;
+}
+}  // namespace
+
+void JointModule::on_own_id_frame(const CanFrame& f, MessageType type) noexcept {
+  // Only a frame that decodes as this node's counts: a babbler's random
+  // payload on our COMMAND id fails its CRC (and is the receiver's business).
+  const uint8_t node = cfg_.node;
+  const BusFormat fmt = cfg_.format;
+  const bool valid = type == MessageType::kCommand  ? decodes(decode_command, f, node, fmt)
+                     : type == MessageType::kStatus ? decodes(decode_status, f, node, fmt)
+                     : type == MessageType::kEmcy   ? decodes(decode_emcy, f, node, fmt)
+                                                    : decodes(decode_heartbeat, f, node, fmt);
+  if (!valid) return;
+  ++counters_.foreign_frames;
+  if (own_id_frames_ > 0 && sync_cycle_ - own_id_frame_cycle_ > kDuplicateGapCycles) {
+    own_id_frames_ = 0;  // an old one: a replay or a forgery, long past
+  }
+  ++own_id_frames_;
+  own_id_frame_cycle_ = sync_cycle_;
+  if (own_id_frames_ >= kDuplicateFrames) enter_fault(FaultCode::kDuplicateNode, own_id_frames_);
 }
 
 void JointModule::on_nmt(const NmtMsg& m) noexcept {
@@ -101,6 +131,7 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
     case NmtCommand::kResetCommunication:
       if (state_.faulted()) send_emcy(FaultCode::kNone, 0);  // CANopen "error reset"
       have_sync_counter_ = false;                            // a reset forgets the master's count
+      own_id_frames_ = 0;
       state_.reset();
       send_heartbeat();
       enter_preop();
@@ -254,7 +285,8 @@ void JointModule::hrt_run_cycle() noexcept {
     // would be a constant push. It only ever replaces an enabled operation;
     // a joint that faulted before operation keeps its amplifier off.
     const bool damp = s.fallback_mode == FallbackMode::kDamping && fresh_ && state_.operational() &&
-                      state_.fault() != FaultCode::kEncoderFault;
+                      state_.fault() != FaultCode::kEncoderFault &&
+                      state_.fault() != FaultCode::kDuplicateNode;  // two controllers: none drives
     state_.fault_output(damp);
     send_command(
         damp ? control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm)

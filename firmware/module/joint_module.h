@@ -21,6 +21,18 @@
 // cycle opens again for its sample. The law steps at most once per cycle
 // index either way: a held run never steps it.
 //
+// Duplicate node id: the joint never hears its own frames (a CAN controller,
+// or a SocketCAN socket without CAN_RAW_RECV_OWN_MSGS, does not receive what
+// it sent), so a valid frame on one of its own transmit ids (COMMAND, STATUS,
+// EMCY, heartbeat) is another node's with the same id. kDuplicateFrames of
+// them, each within kDuplicateGapCycles of the last, latch kDuplicateNode in
+// any state (EMCY 0x8150, CAN-ID collision): the amplifier stays or goes off,
+// and a joint that faulted before operation is never started. Both nodes of
+// the pair see each other's COMMAND (sent every cycle, also pre-operational):
+// the fault latches within kDuplicateFrames cycles of both running, or of
+// kDuplicateFrames heartbeats before any SYNC. A single replayed or forged
+// frame (tests/hil/bus_inject.sh) is counted, not a fault.
+//
 // Drive state (CiA 402): a latched fault is kFaultReaction while the damping
 // fallback acts (amplifier on, damping torque), kFault while the torque is off.
 //
@@ -125,6 +137,8 @@ class JointModule {
   void on_sync(uint32_t cycle) noexcept;
   void open_cycle(uint32_t cycle) noexcept;
   void on_sensor(const CanFrame& f) noexcept;
+  // A frame on one of this node's own transmit ids (not one it sent).
+  void on_own_id_frame(const CanFrame& f, MessageType type) noexcept;
   // The sample of the open cycle becomes the joint's measurement (angle,
   // torque, velocity since the last one).
   void take_sample(const SensorMsg& m) noexcept;
@@ -165,6 +179,11 @@ class JointModule {
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
   uint32_t law_cycle_ = 0;     // SYNC cycle the law last stepped at (or was reset at)
   static constexpr uint32_t kMaxCoastPeriods = 64;
+  // Duplicate node id (see the top): frames on our ids, and when the last came.
+  static constexpr uint32_t kDuplicateFrames = 3;
+  static constexpr uint32_t kDuplicateGapCycles = 100;
+  uint32_t own_id_frames_ = 0;
+  uint32_t own_id_frame_cycle_ = 0;
   double velocity_ = 0.0;  // for limits and the damping fallback
   control::ControlOutput out_{};
   double tau_sent_ = 0.0;

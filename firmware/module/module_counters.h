@@ -22,6 +22,8 @@
   X(unknown_id, "unknown", kCause,                                                       \
     "refused: an id of no frame this node takes, or not the bus's format")               \
   X(late, "late", kAnomaly, "valid sensor frames for a cycle that is not open")          \
+  X(foreign_frames, "foreign", kAnomaly,                                                 \
+    "valid frames on this node's own transmit ids it did not send (a duplicate id)")     \
   X(commands_sent, "commands", kCount, "COMMAND frames sent")                            \
   X(tx_failures, "tx_fail", kAnomaly, "CanPort::hrt_send not kOk")                       \
   X(faults, nullptr, kAnomaly, "faults latched")                                         \

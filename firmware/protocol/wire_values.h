@@ -57,7 +57,10 @@
   X(kTorqueSensorFault, 10, "torque_sensor_fault", kSensor, 0x01,                                 \
     "the sensor frame's torque sensor fault flag")                                                \
   X(kSensorFrozen, 11, "sensor_frozen", kSensor, 0x01,                                            \
-    "torque reading bit-identical in N valid samples (frozen sensor); detail: N")
+    "torque reading bit-identical in N valid samples (frozen sensor); detail: N")                 \
+  X(kDuplicateNode, 12, "duplicate_node", kCanIdCollision, 0x11,                                  \
+    "valid frames on its own transmit ids it did not send: another node has its id; "             \
+    "detail: the frames counted")
 
 // Bits of STATUS page 0 byte 3.
 #define MRM_WIRE_ACTIVE_LIMITS(X)                                        \
@@ -81,6 +84,7 @@
   X(kCommunication, 0x8100, "communication", "communication")                            \
   X(kLifeguard, 0x8130, "lifeguard", "heartbeat / cyclic frame missing")                 \
   X(kBusOffRecovered, 0x8140, "bus_off_recovered", "recovered from bus-off")             \
+  X(kCanIdCollision, 0x8150, "can_id_collision", "CAN-ID collision")                     \
   X(kProtocol, 0x8200, "protocol_error", "protocol error")                               \
   X(kVelocityController, 0x8400, "velocity_controller", "velocity controller (CiA 402)") \
   X(kPositionController, 0x8500, "position_controller", "position controller (CiA 402)")

@@ -40,3 +40,9 @@ set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 700)
 add_test(NAME hil.fd_two_buses12
          COMMAND bash ${_hil}/bus_two_fd_buses.sh ${_bin} ${PROJECT_SOURCE_DIR} 1)
 set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 800)
+# Two joints with one node id: both latch duplicate_node, the master halts
+# naming node 1; and a killed joint is blamed, not its neighbour's SYNC
+# watchdog (about 60 s in UML).
+add_test(NAME hil.duplicate_id
+         COMMAND bash ${_hil}/bus_duplicate_id.sh ${_bin} ${PROJECT_SOURCE_DIR})
+set_tests_properties(hil.duplicate_id PROPERTIES LABELS hil TIMEOUT 500)

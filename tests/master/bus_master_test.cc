@@ -5,6 +5,7 @@
 
 #include "firmware/protocol/codec.h"
 #include "master/bus_master.h"
+#include "master/status_view.h"
 #include "tests/support/capture_port.h"
 
 namespace mrm::master {
@@ -214,6 +215,80 @@ TEST(BusMaster, EventsNameWhatHappened) {
       MasterEvent::kOperational,   MasterEvent::kStartSent, MasterEvent::kOperational,
       MasterEvent::kArmOperational};
   EXPECT_EQ(kinds, expected);
+}
+
+// Two nodes with id 1: each SYNC gets two different COMMANDs from node 1.
+// Three cycles in a row halt the arm naming node 1; the same frame twice (a
+// bus duplicate) is one answer, and a double answer now and then no halt.
+TEST(BusMaster, TwoDifferentAnswersToOneSyncInThreeCyclesAreADuplicateId) {
+  Arm a;
+  a.start(0);
+  for (uint32_t k = 1; k <= 3; ++k) {
+    EXPECT_EQ(a.master.phase(), Phase::kRunning) << k;
+    a.master.hrt_open_cycle(k);
+    a.master.hrt_on_frame(command(1, k), k * kMs);
+    a.master.hrt_on_frame(command(2, k), k * kMs);
+    CanFrame other;  // the other controller's: its own torque and alive count
+    ASSERT_TRUE(written(encode_command(1, CommandMsg{0.002, cycle_byte(k), 0, true}, &other)));
+    a.master.hrt_on_frame(other, k * kMs);
+  }
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_EQ(a.master.halt_node(), 1);
+  EXPECT_EQ(a.master.halt_reason(), MasterEvent::kDuplicate);
+  EXPECT_EQ(a.master.node(1).double_cycles, 3u);
+  EXPECT_EQ(a.master.node(2).double_cycles, 0u);
+  MasterEvent e;
+  std::string said;
+  while (a.events.hrt_pop(&e)) said += describe(e) + "\n";
+  EXPECT_NE(said.find("node 1: two COMMANDs per SYNC in 3 cycles in a row: two nodes have id 1"),
+            std::string::npos)
+      << said;
+}
+
+TEST(BusMaster, ABusDuplicateOrAnOccasionalDoubleIsNoDuplicateId) {
+  Arm a;
+  a.start(0);
+  for (uint32_t k = 1; k <= 40; ++k) {
+    a.master.hrt_open_cycle(k);
+    const CanFrame f = command(1, k);
+    a.master.hrt_on_frame(f, k * kMs);
+    a.master.hrt_on_frame(f, k * kMs);  // netem duplicate: the same frame
+    if (k % 2 == 0) {                   // a re-run after a late SYNC (real time), say
+      CanFrame again;
+      ASSERT_TRUE(written(encode_command(1, CommandMsg{0.001, cycle_byte(k), 0, true}, &again)));
+      a.master.hrt_on_frame(again, k * kMs);
+    }
+    a.master.hrt_on_frame(command(2, k), k * kMs);
+  }
+  EXPECT_EQ(a.master.phase(), Phase::kRunning);
+  EXPECT_EQ(a.master.node(1).double_cycles, 20u);
+}
+
+// Lock-step, the shipped timeouts: node 2 dies, the master's SYNC waits for
+// its COMMAND, and node 1's SYNC watchdog fires first (EMCY sync_lost). The
+// halt names node 2, lost, not the reporter; with every node answered the
+// EMCY is the reporter's own.
+TEST(BusMaster, ASyncLostEmcyBlamesTheNodeTheSyncWaitsFor) {
+  Arm a;
+  a.start(0);
+  a.master.hrt_open_cycle(1);
+  a.master.hrt_on_frame(command(1, 1), kMs);  // node 2 silent
+  CanFrame lost = emcy(1, FaultCode::kSyncLost);
+  a.master.hrt_on_frame(lost, 500 * kMs);
+  EXPECT_EQ(a.master.phase(), Phase::kHalted);
+  EXPECT_EQ(a.master.halt_node(), 2);
+  EXPECT_EQ(a.master.halt_reason(), MasterEvent::kLost);
+  EXPECT_TRUE(a.master.node(2).lost);
+  EXPECT_FALSE(a.master.node(1).lost);
+
+  Arm b;
+  b.start(0);
+  b.master.hrt_open_cycle(1);
+  b.master.hrt_on_frame(command(1, 1), kMs);
+  b.master.hrt_on_frame(command(2, 1), kMs);
+  b.master.hrt_on_frame(lost, 500 * kMs);
+  EXPECT_EQ(b.master.halt_node(), 1);
+  EXPECT_EQ(b.master.halt_reason(), MasterEvent::kEmcy);
 }
 
 TEST(BusMaster, PolicyNamesParse) {

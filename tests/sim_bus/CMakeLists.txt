@@ -31,3 +31,8 @@ target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config
 target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)
+
+# The simulated amplifier's refusal of two controllers on one joint.
+add_executable(endpoint_tests endpoint_doubled_test.cc)
+target_link_libraries(endpoint_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+gtest_discover_tests(endpoint_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)

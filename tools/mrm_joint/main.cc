@@ -180,6 +180,10 @@ int main(int argc, char** argv) {
   mrm::cli::add_number(&app, "--prefault-kib", &prefault_kib, mrm::cli::kPrefaultKib,
                        "pre-fault this much of the loop's stack");
   app.add_flag("--require-rt", require_rt, "exit (status 5) if any real-time setup step fails");
+  app.footer(
+      "Exit status: 0, 1 telemetry or stats not written, 2 bad input, 3 CAN, 5 real-time setup "
+      "failed with --require-rt, 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it (after "
+      "its torque-off frame and --stats).");
   MRM_CLI_PARSE(app, argc, argv);
 
   mrm::arm::ArmConfig bench;
@@ -209,6 +213,7 @@ int main(int argc, char** argv) {
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
   // kernel drops; drops that still happen are counted (SO_RXQ_OVFL).
   opts.rcvbuf_bytes = 4 << 20;
+  opts.receive_own_messages = false;  // what comes on our ids is another node's
   opts.fd_frames = bench.bus.format == mrm::wire::BusFormat::kFd;  // the bench's bus (bus.format)
   auto port = mrm::SocketCanPort::open(iface.c_str(), opts, &error);
   if (!port) {
@@ -216,11 +221,19 @@ int main(int argc, char** argv) {
     return 3;
   }
   // Decentralized: the kernel hands this process only NMT, SYNC and its own
-  // joint's SENSOR frames (every other frame would cost a wake-up per cycle).
+  // joint's SENSOR frames (every other frame would cost a wake-up per cycle),
+  // and any frame on its own transmit ids: with receive_own_messages off
+  // (the default) those are another node's, a duplicate node id
+  // (firmware/module/joint_module.h).
+  const uint32_t node = static_cast<uint32_t>(joint);
   const mrm::CanFilter filters[] = {{mrm::wire::kNmtId, 0x7FF, false},
                                     {mrm::wire::kSyncId, 0x7FF, false},
-                                    {mrm::sensor_id(static_cast<uint8_t>(joint)), 0x7FF, false}};
-  if (!port->set_filters(filters, 3)) {
+                                    {mrm::sensor_id(static_cast<uint8_t>(joint)), 0x7FF, false},
+                                    {mrm::wire::kCommandBase + node, 0x7FF, false},
+                                    {mrm::wire::kStatusBase + node, 0x7FF, false},
+                                    {mrm::wire::kEmcyBase + node, 0x7FF, false},
+                                    {mrm::wire::kHeartbeatBase + node, 0x7FF, false}};
+  if (!port->set_filters(filters, sizeof filters / sizeof filters[0])) {
     std::fprintf(stderr, "mrm-joint: cannot set CAN filters on %s\n", iface.c_str());
     return 3;
   }

@@ -215,8 +215,15 @@ int report(const RunArgs& a, const BusMaster& master, MasterStats stats, const L
     }
     rc = 4;
   } else if (master.phase() == Phase::kHalted) {
-    std::fprintf(stderr, "mrm-master: the arm was halted by a policy (cause: node %u)\n",
-                 master.halt_node());
+    const MasterEvent::Kind why = master.halt_reason();
+    std::fprintf(stderr, "mrm-master: the arm was halted by a policy (cause: node %u, %s)\n",
+                 master.halt_node(),
+                 why == MasterEvent::kLost           ? "lost"
+                 : why == MasterEvent::kRebooted     ? "rebooted"
+                 : why == MasterEvent::kEmcy         ? "its EMCY"
+                 : why == MasterEvent::kStartTimeout ? "not operational after its start"
+                 : why == MasterEvent::kDuplicate    ? "two nodes with its id"
+                                                     : "policy");
     rc = 6;
   }
   if (!a.quiet) print_node_table(master, clock->hrt_now_ns(), stderr);

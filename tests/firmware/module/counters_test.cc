@@ -154,6 +154,7 @@ TEST(CounterTables, JointStatsJson) {
                        {"bad_field", c.bad_field},
                        {"unknown_id", c.unknown_id},
                        {"late", c.late},
+                       {"foreign_frames", c.foreign_frames},
                        {"commands_sent", c.commands_sent},
                        {"tx_failures", c.tx_failures},
                        {"faults", c.faults},
@@ -176,19 +177,20 @@ TEST(CounterTables, JointPrintout) {
   char want[1024];
   std::snprintf(want, sizeof want,
                 " cycles=%llu held=%llu rejected=%llu (crc=%llu "
-                "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu commands=%llu tx_fail=%llu "
+                "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu foreign=%llu commands=%llu "
+                "tx_fail=%llu "
                 "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu stale_syncs=%llu "
                 "sync_restarts=%llu late_syncs=%llu missed_periods=%llu",
                 (unsigned long long)c.cycles, (unsigned long long)c.held_cycles,
                 (unsigned long long)c.rejected_frames, (unsigned long long)c.bad_crc,
                 (unsigned long long)c.bad_length, (unsigned long long)c.stale,
                 (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
-                (unsigned long long)c.late, (unsigned long long)c.commands_sent,
-                (unsigned long long)c.tx_failures, (unsigned long long)p.rx_overflow,
-                (unsigned long long)p.tx_queue_full, (unsigned long long)p.tx_errors,
-                (unsigned long long)p.bus_off, (unsigned long long)c.stale_syncs,
-                (unsigned long long)c.sync_restarts, (unsigned long long)c.late_syncs,
-                (unsigned long long)c.missed_periods);
+                (unsigned long long)c.late, (unsigned long long)c.foreign_frames,
+                (unsigned long long)c.commands_sent, (unsigned long long)c.tx_failures,
+                (unsigned long long)p.rx_overflow, (unsigned long long)p.tx_queue_full,
+                (unsigned long long)p.tx_errors, (unsigned long long)p.bus_off,
+                (unsigned long long)c.stale_syncs, (unsigned long long)c.sync_restarts,
+                (unsigned long long)c.late_syncs, (unsigned long long)c.missed_periods);
   EXPECT_EQ(printout([&](auto f) { module::for_each_joint_counter(c, p, f); }), want);
 }
 
@@ -206,6 +208,7 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                        {"unknown_id", c.unknown_id},
                        {"late", c.late},
                        {"missed", c.missed},
+                       {"doubled", c.doubled},
                        {"repeated_syncs", b.repeated_syncs},
                        {"lost_syncs", b.lost_syncs},
                        {"watchdog_trips", c.watchdog_trips},
@@ -218,20 +221,15 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                        {"sync_overflows", b.sync_overflows}};
   EXPECT_EQ(got, want);
 
-  char text[1024];
-  std::snprintf(text, sizeof text,
-                " commands ok=%llu rejected=%llu (crc=%llu len=%llu "
-                "stale=%llu field=%llu unknown=%llu) late=%llu missed=%llu watchdog_trips=%llu "
-                "lockstep_timeouts=%llu realtime_overruns=%llu tx_fail=%llu rx_overflow=%llu "
-                "bus_off=%llu",
-                (unsigned long long)c.commands_ok, (unsigned long long)c.rejected,
-                (unsigned long long)c.bad_crc, (unsigned long long)c.bad_length,
-                (unsigned long long)c.stale, (unsigned long long)c.bad_field,
-                (unsigned long long)c.unknown_id, (unsigned long long)c.late,
-                (unsigned long long)c.missed, (unsigned long long)c.watchdog_trips,
-                (unsigned long long)b.lockstep_timeouts, (unsigned long long)b.realtime_overruns,
-                (unsigned long long)b.tx_fail, (unsigned long long)b.rx_overflow,
-                (unsigned long long)b.bus_off);
+  const auto n = [](uint64_t v) { return std::to_string(v); };
+  const std::string text =
+      " commands ok=" + n(c.commands_ok) + " rejected=" + n(c.rejected) + " (crc=" + n(c.bad_crc) +
+      " len=" + n(c.bad_length) + " stale=" + n(c.stale) + " field=" + n(c.bad_field) +
+      " unknown=" + n(c.unknown_id) + ") late=" + n(c.late) + " missed=" + n(c.missed) +
+      " doubled=" + n(c.doubled) + " watchdog_trips=" + n(c.watchdog_trips) +
+      " lockstep_timeouts=" + n(b.lockstep_timeouts) +
+      " realtime_overruns=" + n(b.realtime_overruns) + " tx_fail=" + n(b.tx_fail) +
+      " rx_overflow=" + n(b.rx_overflow) + " bus_off=" + n(b.bus_off);
   EXPECT_EQ(printout([&](auto f) { sim::for_each_sim_counter(c, b, f); }), text);
 }
 
@@ -257,14 +255,15 @@ std::set<std::string> as_set(const std::vector<std::string>& v) {
 TEST(CounterTables, AnomalyNames) {
   const std::vector<std::string>& joint = sim::joint_anomaly_names();
   EXPECT_EQ(as_set(joint).size(), joint.size());
-  EXPECT_EQ(as_set(joint), (std::set<std::string>{
-                               "held_cycles", "late", "rejected_frames", "tx_failures", "faults",
-                               "rx_overflow", "tx_queue_full", "tx_errors", "bus_off",
-                               "stale_syncs", "sync_restarts", "late_syncs", "missed_periods"}));
+  EXPECT_EQ(as_set(joint),
+            (std::set<std::string>{"held_cycles", "late", "foreign_frames", "rejected_frames",
+                                   "tx_failures", "faults", "rx_overflow", "tx_queue_full",
+                                   "tx_errors", "bus_off", "stale_syncs", "sync_restarts",
+                                   "late_syncs", "missed_periods"}));
   const std::vector<std::string>& sim = sim::sim_anomaly_names();
   EXPECT_EQ(as_set(sim).size(), sim.size());
   EXPECT_EQ(as_set(sim),
-            (std::set<std::string>{"late", "rejected", "missed", "watchdog_trips",
+            (std::set<std::string>{"late", "rejected", "missed", "doubled", "watchdog_trips",
                                    "lockstep_timeouts", "tx_fail", "rx_overflow", "sync_mismatches",
                                    "sync_overflows", "repeated_syncs", "lost_syncs"}));
   EXPECT_EQ(as_set(sim::master_anomaly_names()),
@@ -294,6 +293,7 @@ TEST(CounterTables, InProcessAnomalies) {
   ASSERT_EQ(a.size(), 4u);
   const Values want1 = {{"held_cycles", c1.held_cycles},
                         {"late", c1.late},
+                        {"foreign_frames", c1.foreign_frames},
                         {"rejected_frames", c1.rejected_frames},
                         {"tx_failures", c1.tx_failures},
                         {"faults", c1.faults},
@@ -307,12 +307,13 @@ TEST(CounterTables, InProcessAnomalies) {
                         {"missed_periods", c1.missed_periods}};
   EXPECT_EQ(a.at("joint1"), want1);
   EXPECT_EQ(a.at("joint2").at("held_cycles"), c2.held_cycles);
-  const Values want_sim = {{"late", e.late},         {"rejected", e.rejected},
-                           {"missed", e.missed},     {"watchdog_trips", e.watchdog_trips},
-                           {"lockstep_timeouts", 0}, {"tx_fail", 0},
-                           {"rx_overflow", 0},       {"sync_mismatches", 0},
-                           {"sync_overflows", 0},    {"repeated_syncs", 0},
+  // clang-format off
+  const Values want_sim = {{"late", e.late}, {"rejected", e.rejected}, {"missed", e.missed},
+                           {"doubled", e.doubled}, {"watchdog_trips", e.watchdog_trips},
+                           {"lockstep_timeouts", 0}, {"tx_fail", 0}, {"rx_overflow", 0},
+                           {"sync_mismatches", 0}, {"sync_overflows", 0}, {"repeated_syncs", 0},
                            {"lost_syncs", 0}};
+  // clang-format on
   EXPECT_EQ(a.at("sim"), want_sim);
   EXPECT_EQ(a.at("master"),
             (Values{{"lockstep_timeouts", 0}, {"sync_tx_failures", 0}, {"nmt_tx_failures", 0}}));

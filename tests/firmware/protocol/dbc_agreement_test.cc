@@ -228,7 +228,8 @@ TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
                        FaultCode::kTimingOverrun,
                        FaultCode::kEncoderFault,
                        FaultCode::kTorqueSensorFault,
-                       FaultCode::kSensorFrozen};
+                       FaultCode::kSensorFrozen,
+                       FaultCode::kDuplicateNode};
   ASSERT_EQ(faults.size(), kFaultCodeMax + 1u);
   values_match(msg("NMT"), "Command",
                {NmtCommand::kStart, NmtCommand::kStop, NmtCommand::kEnterPreOperational,
@@ -243,11 +244,11 @@ TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
     values_match(t, "FaultCode", faults);
     const Message& e = msg(jname("EMCY", n));
     values_match(e, "FaultCode", faults);
-    values_match(
-        e, "ErrorCode",
-        {EmcyCode::kNoError, EmcyCode::kSoftware, EmcyCode::kSoftwareInternal, EmcyCode::kSensor,
-         EmcyCode::kCommunication, EmcyCode::kLifeguard, EmcyCode::kBusOffRecovered,
-         EmcyCode::kProtocol, EmcyCode::kVelocityController, EmcyCode::kPositionController});
+    values_match(e, "ErrorCode",
+                 {EmcyCode::kNoError, EmcyCode::kSoftware, EmcyCode::kSoftwareInternal,
+                  EmcyCode::kSensor, EmcyCode::kCommunication, EmcyCode::kLifeguard,
+                  EmcyCode::kBusOffRecovered, EmcyCode::kCanIdCollision, EmcyCode::kProtocol,
+                  EmcyCode::kVelocityController, EmcyCode::kPositionController});
     values_match(
         msg(jname("HEARTBEAT", n)), "NmtState",
         {NmtState::kBootUp, NmtState::kStopped, NmtState::kOperational, NmtState::kPreOperational});
