@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   mrm::lab::LossOptions loss;
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
+  app.footer(
+      "Exit status: 0 done, 1 a run or a check failed, 2 bad input, 128 + signal when SIGHUP, "
+      "SIGINT or SIGTERM stopped it (every process it started is stopped first).");
   MRM_CLI_PARSE(app, argc, argv);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);

@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
       ->required();
   add_number(nmt, "--node", &n.node, {0, 63, "", false, "0 = all"}, "node id 1..63, 0 = all");
   nmt->add_flag("--fd", n.fd, "send it as a CAN FD frame (bench bus.format fd)");
+  app.footer(
+      "Exit status: 0 done, 1 --stats not written, 2 bad input, 3 CAN, 4 a node never booted, 5 "
+      "real-time setup failed with --require-rt (status: fewer than N nodes running), 6 a policy "
+      "halted the arm, 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.");
   MRM_CLI_PARSE(app, argc, argv);
   if (run->parsed()) return cmd_run(a);
   if (status->parsed()) return cmd_status(s);

@@ -152,6 +152,9 @@ int main(int argc, char** argv) {
                        "fault injection: crc | stale | drop | frozen (the last reading again, "
                        "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)");
   app.add_flag("--quiet", quiet, "no progress display");
+  app.footer(
+      "Exit status: 0 done, 1 an output not written, 2 bad input, 3 CAN, 4 a joint or the master "
+      "never came (no metrics.json then), 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.");
   MRM_CLI_PARSE(app, argc, argv);
   if (wait_first_sync_s <= 0) wait_first_sync_s = wait_master_s;
 

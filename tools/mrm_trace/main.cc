@@ -202,6 +202,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->excludes(bl_config);
 
+  app.footer(
+      "Exit status: 0 done, 1 the subcommand's check failed (its --help says which), 2 bad input, "
+      "3 CAN, 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.");
   MRM_CLI_PARSE(app, argc, argv);
   if (record->parsed()) return run_record(rec);
   if (replay->parsed()) return run_replay(rep);
