@@ -28,6 +28,9 @@ set(_components
   tools/mrm_master
   tools/mrm_sim
   tools/mrm_loop_analysis
+  tools/mrm_loop_latency
+  tools/mrm_mcu_vectors
+  tools/mrm_can_latency
   tools/mrm_trace
   tools/mrm_wire_gen
   # The suites across layers.

@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/args.h"
+#include "cli/parse.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/e2e.h"
 #include "tools/mrm_can_latency/raw_can.h"
@@ -68,62 +71,37 @@ Summary summarize(std::vector<double> v) {
   return s;
 }
 
-void usage(FILE* out) {
-  std::fprintf(
-      out,
-      "Usage: tools/can-latency [--exchanges N] [--iface NAME] [--warmup N] [--gap-us US]\n"
-      "                         [--joint-bin PATH] [--config FILE] [--verbose]\n"
-      "\n"
-      "Measures, in one run on one CAN interface (default vcan0; tools/can-latency runs\n"
-      "through tools/with-vcan, i.e. inside User-mode Linux on a kernel without CAN):\n"
-      "  (i)  the floor: a two-process raw-socket ping-pong, 8-byte frames, blocking\n"
-      "       write then read: round trip p50 / p99 / max;\n"
-      "  (ii) SENSOR in to COMMAND out of a real mrm-joint process (this process sends\n"
-      "       SYNC, waits --gap-us so the joint is idle again, then sends SENSOR with\n"
-      "       valid E2E and waits for the COMMAND): p50 / p99 / max;\n"
-      "and the ratio (ii)/(i) at p50 (target <= 1.5). Each is timed with\n"
-      "CLOCK_MONOTONIC around write+read and with the kernel receive timestamps\n"
-      "(SO_TIMESTAMPNS) of both frames on a second, passive socket.\n"
-      "\n"
-      "  --exchanges N   measured exchanges per part (default 5000)\n"
-      "  --warmup N      exchanges before measuring, discarded (default 200)\n"
-      "  --gap-us US     SYNC to SENSOR gap in part (ii) (default 300)\n"
-      "  --iface NAME    CAN interface (default vcan0)\n"
-      "  --joint-bin P   mrm-joint to start (default: next to this binary)\n"
-      "  --config FILE   bench file passed to mrm-joint (default: its own)\n"
-      "  --verbose       show mrm-joint's output\n");
-}
-
-bool parse_args(int argc, char** argv, Options* o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      std::exit(0);
-    }
-    if (a == "--verbose") {
-      o->verbose = true;
-      continue;
-    }
-    if (i + 1 >= argc) return false;
-    const char* v = argv[++i];
-    if (a == "--exchanges") {
-      o->exchanges = std::atoi(v);
-    } else if (a == "--warmup") {
-      o->warmup = std::atoi(v);
-    } else if (a == "--gap-us") {
-      o->gap_us = std::atoi(v);
-    } else if (a == "--iface") {
-      o->iface = v;
-    } else if (a == "--joint-bin") {
-      o->joint_bin = v;
-    } else if (a == "--config") {
-      o->config = v;
-    } else {
-      return false;
-    }
-  }
-  return o->exchanges > 0 && o->warmup >= 0 && o->gap_us >= 0;
+// The command line (cli/): a mistake exits 2 naming the flag, the value and
+// the reason; kGoOn when the run goes ahead.
+int parse_args(int argc, char** argv, Options* o) {
+  CLI::App app{
+      "Measures, in one run on one CAN interface (default vcan0; tools/can-latency runs "
+      "through tools/with-vcan, i.e. inside User-mode Linux on a kernel without CAN): "
+      "(i) the floor: a two-process raw-socket ping-pong, 8-byte frames, blocking write then "
+      "read: round trip p50 / p99 / max; (ii) SENSOR in to COMMAND out of a real mrm-joint "
+      "process (this process sends SYNC, waits --gap-us so the joint is idle again, then sends "
+      "SENSOR with valid E2E and waits for the COMMAND): p50 / p99 / max; and the ratio "
+      "(ii)/(i) at p50 (target <= 1.5). Each is timed with CLOCK_MONOTONIC around write+read "
+      "and with the kernel receive timestamps (SO_TIMESTAMPNS) of both frames on a second, "
+      "passive socket."};
+  using mrm::cli::add_number;
+  // Every exchange's two samples are kept (16 bytes each): 1e7 is 160 MB.
+  add_number(&app, "--exchanges", &o->exchanges, {1, 1e7, "exchanges"},
+             "measured exchanges per part")
+      ->capture_default_str();
+  add_number(&app, "--warmup", &o->warmup, {0, 1e6, "exchanges"},
+             "exchanges before measuring, discarded")
+      ->capture_default_str();
+  add_number(&app, "--gap-us", &o->gap_us, {0, 1e6, "us"}, "SYNC to SENSOR gap in part (ii)")
+      ->capture_default_str();
+  app.add_option("--iface", o->iface, "CAN interface")->capture_default_str();
+  app.add_option("--joint-bin", o->joint_bin, "mrm-joint to start (default: next to this binary)")
+      ->check(mrm::cli::input_file(false));
+  app.add_option("--config", o->config, "bench file passed to mrm-joint (default: its own)")
+      ->check(mrm::cli::input_file(false));
+  app.add_flag("--verbose", o->verbose, "show mrm-joint's output");
+  app.footer("Exit status: 0 done, 1 the measurement failed, 2 bad input.");
+  return mrm::cli::parse(app, argc, argv);
 }
 
 // The kernel side of an exchange, read after it is timed: a second socket of
@@ -316,10 +294,7 @@ void row(const char* label, const Summary& s) {
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse_args(argc, argv, &o)) {
-    usage(stderr);
-    return 2;
-  }
+  if (const int rc = parse_args(argc, argv, &o); rc != mrm::cli::kGoOn) return rc;
   if (o.joint_bin.empty()) {
     std::error_code ec;
     const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
