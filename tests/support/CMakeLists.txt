@@ -31,3 +31,17 @@ function(mrm_rt_test target source)
   include(GoogleTest)
   gtest_discover_tests(${target} TEST_PREFIX "rt." DISCOVERY_TIMEOUT 30 ${ARGN})
 endfunction()
+
+# A program's bad-input table (tests/tools/<program>/bad_input.txt): every row
+# exits with its status and names the flag, the value and the reason
+# (bad_input_table.sh). NAME.bad_input, when the program is built here.
+function(mrm_bad_input_test name program)
+  if(NOT TARGET ${program})
+    return()
+  endif()
+  add_test(NAME ${name}.bad_input
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh
+                   $<TARGET_FILE:${program}> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name}.bad_input PROPERTIES TIMEOUT 300)
+endfunction()

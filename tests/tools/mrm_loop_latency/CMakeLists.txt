@@ -1,10 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
-# mrm-loop-latency on bad input: every row of bad_input.txt exits with its status and
-# names the flag, the value and the reason (tests/support/bad_input_table.sh).
-if(NOT TARGET mrm-loop-latency)
-  return()
-endif()
-add_test(NAME loop_latency.bad_input
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh $<TARGET_FILE:mrm-loop-latency>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt ${PROJECT_SOURCE_DIR})
-set_tests_properties(loop_latency.bad_input PROPERTIES TIMEOUT 120)
+# mrm-loop-latency on bad input: bad_input.txt (tests/support/CMakeLists.txt).
+mrm_bad_input_test(loop_latency mrm-loop-latency)

@@ -1,10 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
-# mrm-mcu-vectors on bad input: every row of bad_input.txt exits with its status and
-# names the flag, the value and the reason (tests/support/bad_input_table.sh).
-if(NOT TARGET mrm-mcu-vectors)
-  return()
-endif()
-add_test(NAME mcu_vectors.bad_input
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh $<TARGET_FILE:mrm-mcu-vectors>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt ${PROJECT_SOURCE_DIR})
-set_tests_properties(mcu_vectors.bad_input PROPERTIES TIMEOUT 120)
+# mrm-mcu-vectors on bad input: bad_input.txt (tests/support/CMakeLists.txt).
+mrm_bad_input_test(mcu_vectors mrm-mcu-vectors)

@@ -1,7 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
-# mrm-sim on bad input: every row of bad_input.txt exits with its status and
-# names the flag, the value and the reason (tests/support/bad_input_table.sh).
-add_test(NAME sim.bad_input
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh $<TARGET_FILE:mrm-sim>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt ${PROJECT_SOURCE_DIR})
-set_tests_properties(sim.bad_input PROPERTIES TIMEOUT 300)
+# mrm-sim on bad input: bad_input.txt (tests/support/CMakeLists.txt).
+mrm_bad_input_test(sim mrm-sim)

@@ -26,9 +26,5 @@ set_tests_properties(trace.record_readers trace.joint_replay PROPERTIES
 add_test(NAME trace.fd_trace
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fd_trace_test.sh ${_trace} ${PROJECT_SOURCE_DIR})
 set_tests_properties(trace.fd_trace PROPERTIES TIMEOUT 120)
-# Bad input: every row of bad_input.txt exits with its status and names the
-# flag, the value and the reason (tests/support/bad_input_table.sh).
-add_test(NAME trace.bad_input
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/bad_input_table.sh ${_trace}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt ${PROJECT_SOURCE_DIR})
-set_tests_properties(trace.bad_input PROPERTIES TIMEOUT 300)
+# Bad input: bad_input.txt (tests/support/CMakeLists.txt).
+mrm_bad_input_test(trace mrm-trace)
