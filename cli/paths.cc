@@ -3,9 +3,7 @@
 
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 namespace mrm::cli {
 
@@ -68,19 +66,6 @@ std::string input_file_problem(const std::string& path) {
   if (fs::is_directory(st)) return "is a folder, not a file";
   if (access(path.c_str(), R_OK) != 0) return "is not readable";
   return "";
-}
-
-bool write_atomically(const std::string& path, const std::string& text, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.close();
-    if (f.good() && std::rename(tmp.c_str(), path.c_str()) == 0) return true;
-  }
-  std::remove(tmp.c_str());
-  if (error) *error = "cannot write " + path;
-  return false;
 }
 
 }  // namespace mrm::cli

@@ -21,8 +21,4 @@ std::string output_folder_problem(const std::string& path);
 // and is readable.
 std::string input_file_problem(const std::string& path);
 
-// Writes `text` to path.tmp, then renames it over `path`: a reader never sees
-// half a file, and a failed write leaves the earlier file as it was.
-bool write_atomically(const std::string& path, const std::string& text, std::string* error);
-
 }  // namespace mrm::cli

@@ -390,7 +390,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = {{"cycles", k}, {"wall_s", r.wall_s}};
     mrm::sim::for_each_sim_counter(endpoint.counters(), bus,
                                    [&j](const mrm::CounterInfo& c, uint64_t v) { j[c.name] = v; });
-    if (!mrm::cli::write_atomically(stats_path, j.dump(2) + "\n", &error)) {
+    if (!mrm::lab::write_file_atomic(stats_path, j.dump(2) + "\n", &error)) {
       std::fprintf(stderr, "mrm-sim: --stats: %s\n", error.c_str());
       rc = 1;
     }
