@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
   std::string error;
   if (!mrm::config::load_bench(config, &bench, &error)) {
     std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
+    return 2;
+  }
+  if (duration > 0 && std::llround(duration / bench.period_s) == 0) {
+    // No cycle would run: all-zero metrics would read as a perfect run.
+    std::fprintf(stderr, "mrm-lab: --duration %g s: shorter than one control period (%g s)\n",
+                 duration, bench.period_s);
     return 2;
   }
   const std::vector<std::string> sits =

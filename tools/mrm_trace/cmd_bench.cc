@@ -332,6 +332,12 @@ int run_synth(const SynthArgs& a) {
   const sim::Situation* sit = nullptr;
   control::ControllerKind kind;
   if (!load("synth", a.bench, &bench, &sit, &kind)) return 2;
+  if (std::llround(a.duration_s / bench.period_s) == 0) {  // no cycle: an empty trace
+    std::fprintf(stderr,
+                 "mrm-trace synth: --duration %g s: shorter than one control period (%g s)\n",
+                 a.duration_s, bench.period_s);
+    return 2;
+  }
   SynthSpec spec;
   spec.bench = &bench;
   spec.situation = sit;
