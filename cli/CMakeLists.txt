@@ -6,6 +6,7 @@ add_library(mrm_cli STATIC
   args.cc
   paths.cc
   parse.cc
+  resources.cc
 )
 target_include_directories(mrm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrm_cli PUBLIC CLI11::CLI11)

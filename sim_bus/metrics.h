@@ -93,6 +93,11 @@ class MetricsAccumulator {
   // stalled mrm-sim inside user-mode Linux for over a second at cycle 37769 of every
   // 40 s bus run: the joints' sensor deadline fired (held cycle).
   void reserve(uint64_t cycles);
+  // What reserve(cycles) takes for `joints` joints at most (bytes): t, six
+  // doubles and a saturation flag a joint a cycle. Said before a run starts.
+  static constexpr uint64_t bytes_kept(uint64_t cycles, int joints) noexcept {
+    return cycles * (sizeof(double) + static_cast<uint64_t>(joints) * (6 * sizeof(double) + 1));
+  }
   // HARD-REAL-TIME: keeps r within the reserved room only, never grows; a record
   // past it is not kept but counted (dropped()).
   void hrt_add(const CycleRecord& r) noexcept;

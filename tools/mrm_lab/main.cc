@@ -24,10 +24,12 @@
 #include "cli/args.h"
 #include "cli/parse.h"
 #include "cli/ranges.h"
+#include "cli/resources.h"
 #include "hal/stop_signals.h"
 #include "lab/bus_check.h"
 #include "lab/bus_run.h"
 #include "lab/selection.h"
+#include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
 #include "tools/mrm_lab/loss_sweep.h"
@@ -126,6 +128,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-lab: --duration %g s: shorter than one control period (%g s)\n",
                  duration, bench.period_s);
     return 2;
+  }
+  {
+    // One run at a time holds its records: the longest one asked for.
+    double longest_s = duration;
+    for (const auto& kv : bench.situations) {
+      if (duration <= 0 && kv.second.duration_s > longest_s) longest_s = kv.second.duration_s;
+    }
+    const auto cycles = static_cast<uint64_t>(std::llround(longest_s / bench.period_s));
+    if (!mrm::cli::run_fits_in_memory(
+            "mrm-lab", longest_s,
+            static_cast<double>(mrm::sim::MetricsAccumulator::bytes_kept(cycles, bench.n()))))
+      return 2;
   }
   const std::vector<std::string> sits =
       mrm::lab::expand_all(situation, mrm::lab::situation_order(bench));

@@ -27,6 +27,7 @@
 #include "cli/parse.h"
 #include "cli/paths.h"
 #include "cli/ranges.h"
+#include "cli/resources.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
@@ -177,6 +178,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "mrm-sim: %s\n", p.c_str());
       return 2;
     }
+    if (!mrm::cli::run_fits_in_memory(
+            "mrm-sim", run_s,
+            static_cast<double>(mrm::sim::MetricsAccumulator::bytes_kept(run_cycles, bench.n()))))
+      return 2;
     if (run_cycles == 0) {
       std::fprintf(stderr, "mrm-sim: --duration %g s: shorter than one control period (%g s)\n",
                    run_s, bench.period_s);
