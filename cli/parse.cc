@@ -48,7 +48,13 @@ int parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: %s (--help for usage)\n", prog, e.what());
+    // "mrm-trace busload: --window: ...": the subcommand the mistake is in.
+    std::string where = prog;
+    for (const CLI::App* sub = &app; !sub->get_subcommands().empty();) {
+      sub = sub->get_subcommands().front();
+      where += " " + sub->get_name();
+    }
+    std::fprintf(stderr, "%s: %s (--help for usage)\n", where.c_str(), e.what());
     return kUsage;
   }
   return kGoOn;
