@@ -82,7 +82,10 @@ note "  no master: mrm-sim exit 4, no metrics.json, no CSV: $(tail -n 1 "$T/noma
 [ "$(cat "$T/interrupted/sim.rc")" = 130 ] ||
   die "SIGINT while waiting for heartbeats: mrm-sim exit $(cat "$T/interrupted/sim.rc"), not 130"
 ms=$(cat "$T/interrupted/stop_ms")
-((ms < 1000)) || die "SIGINT while waiting for heartbeats: mrm-sim took $ms ms to stop"
+# The wait blocks 100 ms at a time; the rest is process wake-ups inside
+# user-mode Linux (272 and 1012 ms measured). Before, the stop waited out
+# the whole --wait-joints (60 s here).
+((ms < 5000)) || die "SIGINT while waiting for heartbeats: mrm-sim took $ms ms to stop"
 [ ! -e "$T/interrupted/metrics.json" ] || die "interrupted: mrm-sim wrote a metrics.json"
 note "  SIGINT while mrm-sim waits for heartbeats: exit 130 after $ms ms, nothing written"
 note PASS
