@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -24,10 +25,12 @@
 #include "cli/args.h"
 #include "cli/parse.h"
 #include "cli/ranges.h"
+#include "cli/resources.h"
 #include "hal/stop_signals.h"
 #include "lab/bus_check.h"
 #include "lab/bus_run.h"
 #include "lab/selection.h"
+#include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
 #include "tools/mrm_lab/loss_sweep.h"
@@ -105,6 +108,9 @@ int main(int argc, char** argv) {
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
   mrm::lab::TorqueNeedOptions need;
   CLI::App* need_cmd = mrm::lab::add_torque_need_command(&app, &need);
+  app.footer(
+      "Exit status: 0 done, 1 a run or a check failed, 2 bad input, 128 + signal when SIGHUP, "
+      "SIGINT or SIGTERM stopped it (every process it started is stopped first).");
   MRM_CLI_PARSE(app, argc, argv);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (need_cmd->parsed()) return mrm::lab::run_torque_need(need);
@@ -121,6 +127,24 @@ int main(int argc, char** argv) {
   if (!mrm::config::load_bench(config, &bench, &error)) {
     std::fprintf(stderr, "mrm-lab: %s\n", error.c_str());
     return 2;
+  }
+  if (duration > 0 && std::llround(duration / bench.period_s) == 0) {
+    // No cycle would run: all-zero metrics would read as a perfect run.
+    std::fprintf(stderr, "mrm-lab: --duration %g s: shorter than one control period (%g s)\n",
+                 duration, bench.period_s);
+    return 2;
+  }
+  {
+    // One run at a time holds its records: the longest one asked for.
+    double longest_s = duration;
+    for (const auto& kv : bench.situations) {
+      if (duration <= 0 && kv.second.duration_s > longest_s) longest_s = kv.second.duration_s;
+    }
+    const auto cycles = static_cast<uint64_t>(std::llround(longest_s / bench.period_s));
+    if (!mrm::cli::run_fits_in_memory(
+            "mrm-lab", longest_s,
+            static_cast<double>(mrm::sim::MetricsAccumulator::bytes_kept(cycles, bench.n()))))
+      return 2;
   }
   const std::vector<std::string> sits =
       mrm::lab::expand_all(situation, mrm::lab::situation_order(bench));

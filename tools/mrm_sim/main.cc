@@ -27,6 +27,7 @@
 #include "cli/parse.h"
 #include "cli/paths.h"
 #include "cli/ranges.h"
+#include "cli/resources.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
@@ -152,6 +153,9 @@ int main(int argc, char** argv) {
                        "fault injection: crc | stale | drop | frozen (the last reading again, "
                        "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)");
   app.add_flag("--quiet", quiet, "no progress display");
+  app.footer(
+      "Exit status: 0 done, 1 an output not written, 2 bad input, 3 CAN, 4 a joint or the master "
+      "never came (no metrics.json then), 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.");
   MRM_CLI_PARSE(app, argc, argv);
   if (wait_first_sync_s <= 0) wait_first_sync_s = wait_master_s;
 
@@ -174,6 +178,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "mrm-sim: %s\n", p.c_str());
       return 2;
     }
+    if (!mrm::cli::run_fits_in_memory(
+            "mrm-sim", run_s,
+            static_cast<double>(mrm::sim::MetricsAccumulator::bytes_kept(run_cycles, bench.n()))))
+      return 2;
     if (run_cycles == 0) {
       std::fprintf(stderr, "mrm-sim: --duration %g s: shorter than one control period (%g s)\n",
                    run_s, bench.period_s);
@@ -387,7 +395,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = {{"cycles", k}, {"wall_s", r.wall_s}};
     mrm::sim::for_each_sim_counter(endpoint.counters(), bus,
                                    [&j](const mrm::CounterInfo& c, uint64_t v) { j[c.name] = v; });
-    if (!mrm::cli::write_atomically(stats_path, j.dump(2) + "\n", &error)) {
+    if (!mrm::lab::write_file_atomic(stats_path, j.dump(2) + "\n", &error)) {
       std::fprintf(stderr, "mrm-sim: --stats: %s\n", error.c_str());
       rc = 1;
     }
