@@ -72,6 +72,10 @@ RunResult run_lockstep(const RunSpec& spec) {
     for (int i = 0; i < n && !sync_lost; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
+      if (s.has_motor_encoder) {  // the motor encoder's frame first (wire_table.h, MOTOR)
+        endpoint.hrt_motor_frame(i, cycle, s.theta_rad, &f);
+        if (!loss.lose_sensor()) joints[i]->hrt_handle_frame(f);
+      }
       if (endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
           !loss.lose_sensor())
         joints[i]->hrt_handle_frame(f);

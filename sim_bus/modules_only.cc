@@ -94,6 +94,10 @@ ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* p
       for (int i = 0; i < n; ++i) {
         const SensorReading& s = plant->reading(i);
         CanFrame f;
+        if (s.has_motor_encoder) {  // the motor encoder's frame first (wire_table.h, MOTOR)
+          endpoint->hrt_motor_frame(i, sync.counter, s.theta_rad, &f);
+          if (!hrt_send_retry(port, clock, f)) ++run.tx_fail;
+        }
         if (endpoint->hrt_sensor_frame(i, sync.counter, s.encoder_rad, s.tau_sensor_nm, &f) &&
             !hrt_send_retry(port, clock, f))
           ++run.tx_fail;

@@ -46,6 +46,14 @@ bool SimEndpoint::hrt_sensor_frame(int i, uint32_t cycle, double position_rad, d
   return true;
 }
 
+void SimEndpoint::hrt_motor_frame(int i, uint32_t cycle, double theta_rad, CanFrame* out) noexcept {
+  MotorMsg m;
+  m.theta_rad = theta_rad;
+  m.cycle = cycle_byte(cycle);
+  m.alive = motor_alive_[i].next();
+  encode_motor(static_cast<uint8_t>(i + 1), m, out, fmt_);
+}
+
 void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
   const FrameKind k = classify(f.id);
   if (f.flags & CanFrame::kFlagError) return;

@@ -65,6 +65,9 @@ class SimEndpoint {
   void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
   CanFrame hrt_sync_frame(uint32_t cycle) noexcept;
   // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
+  // HARD-REAL-TIME. Joint i's MOTOR frame (a module with a motor encoder):
+  // the link-equivalent rotor angle, quantized by the frame. No fault injection.
+  void hrt_motor_frame(int i, uint32_t cycle, double theta_rad, CanFrame* out) noexcept;
   bool hrt_sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
                         CanFrame* out) noexcept;
   // Any frame from the bus; commands for the open cycle are kept.
@@ -82,7 +85,7 @@ class SimEndpoint {
   BusFormat fmt_;
   uint32_t cycle_ = 0;
   SensorFaultInjection inject_;
-  AliveCounter sensor_alive_[kMaxJoints];
+  AliveCounter sensor_alive_[kMaxJoints], motor_alive_[kMaxJoints];
   uint8_t last_alive_[kMaxJoints] = {};
   double last_position_[kMaxJoints] = {},
          last_torque_[kMaxJoints] = {};  // the last frame's reading

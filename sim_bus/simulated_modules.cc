@@ -26,7 +26,10 @@ SimulatedModules::SimulatedModules(const BenchConfig& bench, const Situation& si
   plant_.reset(q0, qd0);
   readings_.resize(n_);
   const std::vector<control::JointControlParams>& ctl = bench.control.at(situation.condition);
-  for (int i = 0; i < n_; ++i) tau_limit_.push_back(ctl[i].tau_max_nm);
+  for (int i = 0; i < n_; ++i) {
+    tau_limit_.push_back(ctl[i].tau_max_nm);
+    readings_[i].has_motor_encoder = ctl[i].position_sensors != control::PositionSensors::kLink;
+  }
   // The first torque sample: the plant under zero torque at t = 0.
   VecN zero = VecN::Zero(n_), d0(n_);
   for (int i = 0; i < n_; ++i) d0[i] = disturbance_at(0.0, i);
@@ -43,6 +46,7 @@ void SimulatedModules::sample() {
   for (int i = 0; i < n_; ++i) {
     readings_[i].encoder_rad = sensors_[i].encoder(s.q[i]);
     readings_[i].tau_sensor_nm = sensors_[i].torque(plant_.sensor_torque()[i]);
+    readings_[i].theta_rad = s.theta[i];  // = q on the rigid sensor
   }
 }
 

@@ -24,8 +24,10 @@
 namespace mrm::sim {
 
 struct SensorReading {
-  double encoder_rad = 0.0;    // quantized by the encoder
-  double tau_sensor_nm = 0.0;  // with bias and noise
+  double encoder_rad = 0.0;        // quantized by the encoder
+  double tau_sensor_nm = 0.0;      // with bias and noise
+  bool has_motor_encoder = false;  // the module declares one (position_sensors motor, both)
+  double theta_rad = 0.0;          // its angle / gear ratio (the MOTOR frame quantizes it)
 };
 
 class SimulatedModules {

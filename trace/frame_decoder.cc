@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "trace/frame_decoder.h"
 
+#include <utility>
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -145,6 +147,16 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
       }
       break;
     }
+    case MessageType::kMotor: {
+      MotorMsg m;
+      r = decode_motor(f, node, &m, format_of(f));
+      t.add("MOTOR j%u", node);
+      if (r == DecodeResult::kOk) {
+        t.add(" theta=%.6f rad cycle=%u crc=ok", m.theta_rad, m.cycle);
+        alive(&alive_motor_[node], m.alive, &v, &t);
+      }
+      break;
+    }
     case MessageType::kCommand: {
       CommandMsg m;
       r = decode_command(f, node, &m, format_of(f));
@@ -262,6 +274,19 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
         a("TorqueSensorFault", x.torque_sensor_fault);
         a("AmpWatchdog", x.amp_watchdog);
         a("Crc", f.data[7]);
+        break;
+      }
+      case MessageType::kMotor: {  // the motor encoder (MOTOR): angle, cycle, E2E
+        MotorMsg x;
+        if (decode_motor(f, node, &x, format_of(f)) == DecodeResult::kOk) {
+          for (const auto& [s, value] :
+               {std::pair<const char*, double>{"MotorPosition", x.theta_rad},
+                {"Cycle", x.cycle},
+                {"AliveCounter", x.alive},
+                {"Crc", f.data[5]}}) {
+            a(s, value);
+          }
+        }
         break;
       }
       case MessageType::kCommand: {

@@ -77,6 +77,9 @@ void JointModule::hrt_handle_frame(const CanFrame& f) noexcept {
     case MessageType::kSensor:
       if (kind.node == cfg_.node) on_sensor(f);
       return;  // other joints' sensor frames are not ours (decentralized)
+    case MessageType::kMotor:
+      if (kind.node == cfg_.node) on_motor(f);
+      return;
     case MessageType::kUnknown:
       ++counters_.rejected_frames;
       ++counters_.unknown_id;
@@ -120,6 +123,7 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     ++counters_.sync_restarts;
     if (state_.operational()) enter_fault(FaultCode::kSyncLost, 1);
     sensor_alive_.reset();
+    motor_alive_.reset();
     have_sample_ = false;  // no velocity across the restart
   } else if (synced_ && cycle <= sync_cycle_) {
     // Real-time mode: the joint's clock opened this cycle already
@@ -216,6 +220,10 @@ void JointModule::take_sample(const SensorMsg& m) noexcept {
   const uint32_t cycles_since = have_sample_ ? sync_cycle_ - sample_cycle_ : 1;
   prev_q_ = have_sample_ ? sample_.q_rad : m.position_rad;
   sample_ = {m.position_rad, m.joint_torque_nm};
+  if (have_motor_ && motor_cycle_ == sync_cycle_) {  // this cycle's motor encoder, if any
+    sample_.theta_rad = motor_theta_;
+    sample_.has_theta = true;
+  }
   sample_cycle_ = sync_cycle_;
   velocity_ = (m.position_rad - prev_q_) /
               (cfg_.control.period_s * static_cast<double>(cycles_since == 0 ? 1 : cycles_since));

@@ -125,6 +125,8 @@ class JointModule {
   void on_sync(uint32_t cycle) noexcept;
   void open_cycle(uint32_t cycle) noexcept;
   void on_sensor(const CanFrame& f) noexcept;
+  // The motor encoder's frame of the open cycle (joint_module_motor.cc).
+  void on_motor(const CanFrame& f) noexcept;
   // The sample of the open cycle becomes the joint's measurement (angle,
   // torque, velocity since the last one).
   void take_sample(const SensorMsg& m) noexcept;
@@ -140,7 +142,7 @@ class JointModule {
   JointModuleConfig cfg_;
   CanPort* port_;
   control::ControllerSlot slot_;
-  AliveCounterCheck sensor_alive_;
+  AliveCounterCheck sensor_alive_, motor_alive_;
   AliveCounter command_alive_, status_alive_;
   DriveStateMachine state_;        // NMT, drive state, latched fault
   SensorSupervision supervision_;  // cycles without a fresh valid sample
@@ -163,7 +165,10 @@ class JointModule {
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
-  uint32_t law_cycle_ = 0;     // SYNC cycle the law last stepped at (or was reset at)
+  bool have_motor_ = false;    // a valid motor encoder sample, of cycle motor_cycle_
+  double motor_theta_ = 0.0;
+  uint32_t motor_cycle_ = 0;
+  uint32_t law_cycle_ = 0;  // SYNC cycle the law last stepped at (or was reset at)
   static constexpr uint32_t kMaxCoastPeriods = 64;
   double velocity_ = 0.0;  // for limits and the damping fallback
   control::ControlOutput out_{};

@@ -5,6 +5,7 @@
 add_library(mrm_protocol STATIC
   codec.cc
   codec_status.cc
+  codec_motor.cc
   e2e.cc
   enums.cc
   quantize.cc

@@ -17,6 +17,7 @@ uint32_t command_id(uint8_t node) noexcept { return kCommandBase + node; }
 uint32_t status_id(uint8_t node) noexcept { return kStatusBase + node; }
 uint32_t emcy_id(uint8_t node) noexcept { return kEmcyBase + node; }
 uint32_t heartbeat_id(uint8_t node) noexcept { return kHeartbeatBase + node; }
+uint32_t motor_id(uint8_t node) noexcept { return kMotor.base_id + node; }
 
 FrameKind classify(uint32_t id) noexcept {
   FrameKind k;
@@ -32,11 +33,10 @@ FrameKind classify(uint32_t id) noexcept {
     uint32_t base;
     MessageType type;
   };
-  static constexpr Range kRanges[] = {{kEmcyBase, MessageType::kEmcy},
-                                      {kSensorBase, MessageType::kSensor},
-                                      {kCommandBase, MessageType::kCommand},
-                                      {kStatusBase, MessageType::kStatus},
-                                      {kHeartbeatBase, MessageType::kHeartbeat}};
+  static constexpr Range kRanges[] = {
+      {kEmcyBase, MessageType::kEmcy},           {kSensorBase, MessageType::kSensor},
+      {kCommandBase, MessageType::kCommand},     {kStatusBase, MessageType::kStatus},
+      {kHeartbeatBase, MessageType::kHeartbeat}, {kMotor.base_id, MessageType::kMotor}};
   for (const Range& r : kRanges) {
     if (id > r.base && id <= r.base + kMaxNode) {
       k.type = r.type;

@@ -98,6 +98,13 @@ struct SensorMsg {
   bool amp_watchdog = false;  // amplifier watchdog tripped
 };
 
+// The motor encoder of a module that has one (position_sensors motor, both).
+struct MotorMsg {
+  double theta_rad = 0.0;  // motor angle / gear ratio (link-equivalent)
+  uint8_t cycle = 0;       // SYNC counter & 0xFF this sample answers
+  uint8_t alive = 0;       // 0..15
+};
+
 struct CommandMsg {
   double motor_torque_nm = 0.0;
   uint8_t cycle = 0;  // SYNC counter & 0xFF it answers
@@ -151,7 +158,8 @@ struct HeartbeatMsg {
   C(kSensor, "sensor")       \
   C(kCommand, "command")     \
   C(kStatus, "status")       \
-  C(kHeartbeat, "heartbeat")
+  C(kHeartbeat, "heartbeat") \
+  C(kMotor, "motor")
 // clang-format on
 MRM_NAMED_ENUM(MessageType, MRM_MESSAGE_TYPES)
 
@@ -169,6 +177,7 @@ uint32_t command_id(uint8_t node) noexcept;
 uint32_t status_id(uint8_t node) noexcept;
 uint32_t emcy_id(uint8_t node) noexcept;
 uint32_t heartbeat_id(uint8_t node) noexcept;
+uint32_t motor_id(uint8_t node) noexcept;
 
 // ---- Encode / decode ---------------------------------------------------------
 
@@ -192,6 +201,8 @@ EncodeResult encode_sensor(uint8_t node, const SensorMsg& in, CanFrame* out,
                            BusFormat fmt = kClassic) noexcept;
 EncodeResult encode_command(uint8_t node, const CommandMsg& in, CanFrame* out,
                             BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_motor(uint8_t node, const MotorMsg& in, CanFrame* out,
+                          BusFormat fmt = kClassic) noexcept;
 EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out,
                            BusFormat fmt = kClassic) noexcept;
 EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out,
@@ -205,6 +216,8 @@ DecodeResult decode_sensor(const CanFrame& f, uint8_t node, SensorMsg* out,
                            BusFormat fmt = kClassic) noexcept;
 DecodeResult decode_command(const CanFrame& f, uint8_t node, CommandMsg* out,
                             BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_motor(const CanFrame& f, uint8_t node, MotorMsg* out,
+                          BusFormat fmt = kClassic) noexcept;
 DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
                            BusFormat fmt = kClassic) noexcept;
 DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out,

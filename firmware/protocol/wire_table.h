@@ -118,6 +118,17 @@ inline constexpr Signal kSensorSignals[] = {
   {"Crc", 56, 8, false, 1, 0, umax(8), "", kEveryPage, true, Values::kNone,
    "CRC-8H2F (poly 0x2F, init 0xFF, xorout 0xFF) over the CAN id (2 bytes LE) and bytes 0..6."},
 };
+inline constexpr Signal kMotorSignals[] = {
+  {"MotorPosition", 0, 24, true, 1e-6, -smax(24), smax(24), "rad", kEveryPage, true, Values::kNone,
+   "Motor encoder angle / gear ratio (link-equivalent rotor angle), 1e-6 rad; raw -8388608 is "
+   "reserved (invalid)."},
+  {"Cycle", 24, 8, false, 1, 0, umax(8), "", kEveryPage, true, Values::kNone,
+   "Low byte of the SYNC Counter this frame answers (SYNC Counter & 0xFF)."},
+  {"AliveCounter", 32, 4, false, 1, 0, 15, "", kEveryPage, true, Values::kNone,
+   "E2E alive counter 0..15, +1 per frame."},
+  {"Crc", 40, 8, false, 1, 0, umax(8), "", kEveryPage, true, Values::kNone,
+   "CRC-8H2F over the CAN id (2 bytes LE) and bytes 0..4."},
+};
 inline constexpr Signal kCommandSignals[] = {
   {"MotorTorque", 0, 16, true, 2e-5, -smax(16), smax(16), "Nm", kEveryPage, true, Values::kNone,
    "Motor-side torque command; raw -32768 reserved."},
@@ -191,6 +202,12 @@ inline constexpr Message kMessages[] = {
    "sensor board / simulated module -> joint controller",
    "sensor sample (TPDO1-style), answers SYNC Cycle. E2E protected.",
    kSensorSignals, count_of(kSensorSignals)},
+  {"MOTOR", 0x380, true, 6, 6, Sender::kModule, 1, true,
+   "sensor board / simulated module -> joint controller",
+   "motor encoder sample (TPDO3-style), only from a module with a motor encoder "
+   "(position_sensors motor or both); sent before the SENSOR frame of the same cycle. E2E "
+   "protected.",
+   kMotorSignals, count_of(kMotorSignals)},
   {"COMMAND", 0x200, true, 5, 5, Sender::kController, 1, true,
    "joint controller -> amplifier / simulated module",
    "motor torque command (RPDO1-style), answers SYNC Cycle. E2E protected.",

@@ -770,5 +770,33 @@ TEST_F(JointModuleTest, BusOffBeforeOperationIsCountedNotLatched) {
   EXPECT_EQ(m_->counters().bus_off, 1u);
 }
 
+// A module with a motor encoder: the MOTOR frame of the cycle, before its
+// SENSOR frame, reaches the law as the rotor angle (its ESO observes it);
+// without the frame the law reconstructs the rotor from q and the torque.
+TEST_F(JointModuleTest, MotorEncoderFrameReachesTheLaw) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.control.torque_sensor_stiffness_nm_per_rad = 1e4;
+  cfg.control.torque_sensor_damping_ratio = 0.07;
+  cfg.control.position_sensors = control::PositionSensors::kMotor;
+  Make(cfg);
+  Operational(0.1);
+  AliveCounter motor_alive;
+  for (int k = 0; k < 400; ++k) {
+    Sync(k_ + 1);
+    MotorMsg mo;
+    mo.theta_rad = 0.101;
+    mo.cycle = cycle_byte(k_);
+    mo.alive = motor_alive.next();
+    CanFrame f;
+    ASSERT_TRUE(written(encode_motor(cfg_.node, mo, &f)));
+    m_->hrt_handle_frame(f);
+    m_->hrt_handle_frame(SensorFrame(k_, 0.1));
+    m_->hrt_run_cycle();
+  }
+  EXPECT_NEAR(m_->last_output().x1, 0.101, 1e-4);
+  for (int k = 0; k < 400; ++k) Cycle(0.1);  // no MOTOR frames: q + tau_s / Ks
+  EXPECT_NEAR(m_->last_output().x1, 0.1, 1e-4);
+}
+
 }  // namespace
 }  // namespace mrm::module

@@ -100,7 +100,7 @@ void range(const Message& m, const char* name, double max_physical, double lsb) 
 TEST(DbcAgreement, ParsesAndListsEveryMessage) {
   const dbc::ParseResult r = dbc::parse_file(MRM_SOURCE_DIR "/config/mrm.dbc");
   ASSERT_TRUE(r.ok()) << r.error->line << ": " << r.error->message;
-  EXPECT_EQ(r.db.messages.size(), 2u + 5u * kDbcNodes);
+  EXPECT_EQ(r.db.messages.size(), 2u + 6u * kDbcNodes);
 }
 
 TEST(DbcAgreement, IdsDlcsAndCycleTimes) {
@@ -123,6 +123,7 @@ TEST(DbcAgreement, IdsDlcsAndCycleTimes) {
         {"STATUS", status_id(node), kStatusDlc, kStatusCycleMs},
         {"EMCY", emcy_id(node), kEmcyDlc, 0},
         {"HEARTBEAT", heartbeat_id(node), kHeartbeatDlc, kHeartbeatCycleMs},
+        {"MOTOR", 0x380u + node, 6, kControlCycleMs},
     };
     for (const auto& row : rows) {
       const Message& m = msg(jname(row.prefix, n));
@@ -155,6 +156,15 @@ TEST(DbcAgreement, BitLayoutsFactorsAndRanges) {
     layout(s, "TorqueSensorFault", kSensorAliveByte * 8 + 5, 1, false);
     layout(s, "AmpWatchdog", kSensorAliveByte * 8 + 6, 1, false);
     layout(s, "Crc", kSensorCrcByte * 8, 8, false);
+
+    // MOTOR, written out by hand (the motor encoder: 1e-6 rad, int24).
+    const Message& mo = msg(jname("MOTOR", n));
+    layout(mo, "MotorPosition", 0, 24, true, 1e-6);
+    range(mo, "MotorPosition", 8388607 * 1e-6, 1e-6);
+    EXPECT_EQ(mo.signal("MotorPosition")->unit, "rad");
+    layout(mo, "Cycle", 24, 8, false);
+    layout(mo, "AliveCounter", 32, 4, false);
+    layout(mo, "Crc", 40, 8, false);
 
     const Message& c = msg(jname("COMMAND", n));
     layout(c, "MotorTorque", kCommandTorqueByte * 8, 16, true, kMotorTorqueLsbNm);

@@ -187,6 +187,7 @@ TEST(FdDbc, IsTheClassicDbcInFdFrames) {
                              : k.type == MessageType::kStatus    ? "STATUS"
                              : k.type == MessageType::kEmcy      ? "EMCY"
                              : k.type == MessageType::kHeartbeat ? "HEARTBEAT"
+                             : k.type == MessageType::kMotor     ? "MOTOR"
                                                                  : "";
     bool found = false;
     for (const wire::Message& w : kMessages) {
