@@ -22,12 +22,13 @@ sim::BenchConfig Load(const char* path) {
 }
 
 sim::RunResult RunSituation(const sim::BenchConfig& b, const char* situation,
-                            control::ControllerKind k) {
+                            control::ControllerKind k, double duration_s = -1.0) {
   sim::RunSpec spec;
   spec.bench = &b;
   spec.situation = &b.situations.at(situation);
   spec.controller = k;
   spec.seed = spec.situation->seed;
+  spec.duration_s = duration_s;
   return sim::run_lockstep(spec);
 }
 
@@ -69,6 +70,29 @@ TEST(ElasticJoint, SpringMemberPassesTheFamilyCriteriaEverySituation) {
       EXPECT_GE(y.torque_tv_nm_s, 3.0 * x.torque_tv_nm_s);                            // (b2)
       EXPECT_LE(x.max_abs_pos_err_rad, y.max_abs_pos_err_rad);                        // (c)
     }
+  }
+}
+
+// The same member with motor encoders declared: the MOTOR frames reach the
+// law, which then measures the rotor instead of reconstructing it from the
+// noisy torque: no fault, and the torque varies several times less
+// (measured 0.13 against 0.8 Nm/s over 120 s; docs/loop-analysis.md).
+TEST(ElasticJoint, MotorEncodersSteadyTheTorque) {
+  sim::BenchConfig link = Load(MRM_SOURCE_DIR "/config/family/j2_spring.yaml");
+  sim::BenchConfig motor = link;
+  for (auto& joints : motor.control) {
+    for (control::JointControlParams& p : joints.second) {
+      p.position_sensors = control::PositionSensors::kMotor;
+    }
+  }
+  const sim::RunResult a = RunSituation(link, "sadness", control::ControllerKind::kAdrc, 40.0);
+  const sim::RunResult b = RunSituation(motor, "sadness", control::ControllerKind::kAdrc, 40.0);
+  ASSERT_TRUE(a.ok && b.ok) << a.error << b.error;
+  EXPECT_EQ(Faults(b), 0u);
+  for (size_t i = 0; i < b.joints.size(); ++i) {
+    SCOPED_TRACE("joint " + std::to_string(i + 1));
+    EXPECT_LT(3.0 * b.joints[i].torque_tv_nm_s, a.joints[i].torque_tv_nm_s);
+    EXPECT_LE(b.joints[i].osc_quiet_rms_rad_s, 2e-3);
   }
 }
 
