@@ -19,6 +19,7 @@
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
 #include "loop_analysis/closed_loop_model.h"
+#include "loop_analysis/elastic_loop_model.h"
 
 namespace {
 
@@ -74,6 +75,23 @@ bool finish_output(const char* flag, const std::string& path, std::ofstream* out
     return false;
   }
   return true;
+}
+
+// An elastic module (its declared torque sensor): the elastic loop's worst
+// case over the same range, the true sensor +-20 % off its declaration
+// (docs/loop-analysis.md, the elastic joint). Reported, not checked: the
+// margins are the rigid model's.
+void print_elastic(const mrm::control::JointControlParams& p, const FamilyRange& range) {
+  mrm::analysis::ElasticRange r;
+  r.family = range;
+  const auto wc = mrm::analysis::elastic_worst_case(p, r);
+  std::printf(
+      "          elastic (Ks %.3g Nm/rad, zeta %.3g, %s encoder): rho %.4f (M/Jm %.2f, Ks %.3g) "
+      "zeta %+.3f @%5.1f Hz (M/Jm %.2f, c %+.3f)\n",
+      p.torque_sensor_stiffness_nm_per_rad, p.torque_sensor_damping_ratio,
+      to_string(p.position_sensors), wc.spectral_radius, wc.at_radius.loop.carried_inertia_ratio,
+      wc.at_radius.stiffness_nm_per_rad, wc.min_damping, wc.min_damping_hz,
+      wc.at_damping.loop.carried_inertia_ratio, wc.at_damping.loop.friction_slope_nms);
 }
 
 }  // namespace
@@ -196,6 +214,7 @@ int main(int argc, char** argv) {
       std::printf("          least damped at M/Jm %.2f, c %+.3f Nm s/rad, w %.3f rad/s\n",
                   fw.at_damping.carried_inertia_ratio, fw.at_damping.friction_slope_nms,
                   fw.at_damping.velocity_rad_s);
+      if (mrm::control::is_elastic(p)) print_elastic(p, range);
       if (!table) continue;
       std::printf("  %8s  %10s %10s  %10s %10s\n", "M/Jm", "rho", "zeta", "rho_before",
                   "zeta_before");
