@@ -139,6 +139,8 @@ class JointModule {
   void on_sensor(const CanFrame& f) noexcept;
   // A frame on one of this node's own transmit ids (not one it sent).
   void on_own_id_frame(const CanFrame& f, MessageType type) noexcept;
+  // The motor encoder's frame of the open cycle (joint_module_motor.cc).
+  void on_motor(const CanFrame& f) noexcept;
   // The sample of the open cycle becomes the joint's measurement (angle,
   // torque, velocity since the last one).
   void take_sample(const SensorMsg& m) noexcept;
@@ -154,7 +156,7 @@ class JointModule {
   JointModuleConfig cfg_;
   CanPort* port_;
   control::ControllerSlot slot_;
-  AliveCounterCheck sensor_alive_;
+  AliveCounterCheck sensor_alive_, motor_alive_;
   AliveCounter command_alive_, status_alive_;
   DriveStateMachine state_;        // NMT, drive state, latched fault
   SensorSupervision supervision_;  // cycles without a fresh valid sample
@@ -177,7 +179,10 @@ class JointModule {
   control::JointMeasurement sample_{};
   double prev_q_ = 0.0;
   uint32_t sample_cycle_ = 0;  // SYNC cycle of the last valid sample
-  uint32_t law_cycle_ = 0;     // SYNC cycle the law last stepped at (or was reset at)
+  bool have_motor_ = false;    // a valid motor encoder sample, of cycle motor_cycle_
+  double motor_theta_ = 0.0;
+  uint32_t motor_cycle_ = 0;
+  uint32_t law_cycle_ = 0;  // SYNC cycle the law last stepped at (or was reset at)
   static constexpr uint32_t kMaxCoastPeriods = 64;
   // Duplicate node id (see the top): frames on our ids, and when the last came.
   static constexpr uint32_t kDuplicateFrames = 3;
