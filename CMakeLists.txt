@@ -34,6 +34,8 @@ find_package(benchmark REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(fmt REQUIRED)
 
 enable_testing()
 # `cmake --install` and the package install what is built (deploy/); they do
@@ -43,6 +45,7 @@ set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 # The folders, bottom up: each depends only on folders listed before it.
 set(_layers
   firmware       # the control core, protocol and module state machine (no OS)
+  cli            # the programs' argument layer: ranges, paths, choices, exit 2
   hal            # SocketCAN, clocks, real-time setup: the only code that touches the OS
   runtime        # a joint module's fixed-rate loop on a host
   master         # the bus master: SYNC, NMT, heartbeats, EMCY
@@ -53,7 +56,9 @@ set(_layers
   bench_config   # the bench's configuration: the arm's, plus the plant (sim_bus)
   dbc            # DBC parser
   candump        # can-utils log lines
+  mcap           # the MCAP file format (writer)
   trace          # decode, analyse, re-simulate traces
+  bridge         # the live Foxglove bridge (WebSocket)
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
   tools          # the programs and scripts

@@ -68,9 +68,13 @@ std::string joint_control_params_markdown() {
           control::joint_control_param_table);
   section(os, "Joint module supervision (bench `safety`)", module::safety_param_table);
   section(os, "Simulated plant (bench `plant`)", sim::plant_param_table,
-          "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2, rigid sensor only; "
+          "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2; "
           "default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "
           "period).");
+  section(os, "Friction drift of the simulated plant (bench `plant`, each key optional)",
+          sim::friction_drift_param_table,
+          "Every joint's whole true friction times a scale, linear in time from start to end "
+          "over the ramp, then held; the defaults are no drift. The controller is not told.");
   section(os, "Simulated sensors (bench `sensors`)", sim::sensor_param_table);
   section(os, "Each simulated joint (bench `joints[]`)", sim::joint_plant_param_table,
           "Also in `joints[]`: `axis` (parallel | perpendicular, optional, to the previous "

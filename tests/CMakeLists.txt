@@ -20,16 +20,21 @@ set(_components
   bench_config
   dbc
   candump
+  mcap
   trace
   sweep
   tools/gen_family
+  tools/mrm_joint
   tools/mrm_lab
+  tools/mrm_master
+  tools/mrm_sim
   tools/mrm_loop_analysis
   tools/mrm_trace
   tools/mrm_wire_gen
   # The suites across layers.
   architecture
   closed_loop
+  dynamics_reference
   hil
   hil/faults
   fuzz

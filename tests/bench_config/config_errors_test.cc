@@ -121,6 +121,14 @@ TEST(ConfigErrors, GainsUnstableOnSomeArmOfTheFamilyAreRejected) {
   ExpectMentions(e, {"conditions.yaml", "on an arm this module can be part of", "x Im gamma^2"});
 }
 
+// And the second refusal: every mode decays but one is damped less than
+// 0.05 on some arm (direct share 0.85: 0.027).
+TEST(ConfigErrors, GainsTooLightlyDampedOnSomeArmOfTheFamilyAreRejected) {
+  const std::string e =
+      load_with("conditions.yaml", "torque_fb_direct_share: 0.7", "torque_fb_direct_share: 0.85");
+  ExpectMentions(e, {"conditions.yaml", "too lightly damped", "< 0.05", "x Im gamma^2"});
+}
+
 TEST(ConfigErrors, SyntaxErrorGivesLine) {
   const std::string e = load_with("situations.yaml", "situations:", "situations: [");
   ExpectMentions(e, {"situations.yaml", "line"});
@@ -182,8 +190,7 @@ TEST(ConfigErrors, AxisIsOptionalAndRead) {
   EXPECT_EQ(b.plant.joints[1].axis, sim::JointAxis::kPerpendicular);
 }
 
-// plant.integrator: rk4 | rosenbrock2 (optional, default rk4); rosenbrock2 only with
-// the rigid sensor.
+// plant.integrator: rk4 | rosenbrock2 (optional, default rk4), with either sensor.
 TEST(ConfigErrors, IntegratorIsOptionalReadAndChecked) {
   sim::BenchConfig b;
   const std::string line = "  integrator: rosenbrock2 ";
@@ -197,10 +204,11 @@ TEST(ConfigErrors, IntegratorIsOptionalReadAndChecked) {
   EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: 'euler' is not one of rk4, rosenbrock2"),
             std::string::npos)
       << e;
-  e = load_with("bench_2joint.yaml", "sensor_model: rigid ", "sensor_model: spring ");
-  EXPECT_NE(e.find("bench_2joint.yaml: plant.integrator: rosenbrock2 is for the rigid sensor"),
-            std::string::npos)
-      << e;
+  // Either sensor takes either integrator (the spring's ROS2 is implicit in the spring).
+  EXPECT_EQ(load_with("bench_2joint.yaml", "sensor_model: rigid ", "sensor_model: spring ", &b),
+            "");
+  EXPECT_EQ(b.plant.integrator, sim::PlantParams::Integrator::kRosenbrock2);
+  EXPECT_EQ(b.plant.sensor_model, sim::SensorModel::kSpring);
 }
 
 }  // namespace

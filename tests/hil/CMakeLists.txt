@@ -4,6 +4,7 @@
 # kernel has vcan, inside User-mode Linux here). What each proves and how long
 # it takes: README.md. Each script runs its in-process reference natively and
 # only the bus part under with-vcan.
+mrm_require_with_vcan("tests/hil")
 add_executable(check_log_against_dbc check_log_against_dbc.cc)
 target_link_libraries(check_log_against_dbc PRIVATE mrm_candump mrm_dbc mrm_protocol)
 
@@ -40,3 +41,8 @@ set_tests_properties(hil.fd_chain6 PROPERTIES LABELS hil TIMEOUT 700)
 add_test(NAME hil.fd_two_buses12
          COMMAND bash ${_hil}/bus_two_fd_buses.sh ${_bin} ${PROJECT_SOURCE_DIR} 1)
 set_tests_properties(hil.fd_two_buses12 PROPERTIES LABELS hil TIMEOUT 800)
+# The live Foxglove bridge on the 6-joint FD chain, its npm client on every
+# channel (about as long as hil.fd_chain6).
+add_test(NAME hil.bridge_chain6
+         COMMAND bash ${_hil}/bus_bridge.sh ${_bin} ${PROJECT_SOURCE_DIR} 2)
+set_tests_properties(hil.bridge_chain6 PROPERTIES LABELS hil TIMEOUT 700)

@@ -7,7 +7,7 @@ include(GoogleTest)
 # alternating axes against Lagrange's equations of their energy, the elementary
 # functions and disturbance lookup against references, and the substep
 # convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
-add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc)
+add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc friction_drift_test.cc)
 target_link_libraries(plant_physics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 set_target_properties(plant_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(plant_physics_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
@@ -20,7 +20,7 @@ gtest_discover_tests(plant_substep_convergence_test TEST_PREFIX "plant." DISCOVE
                      PROPERTIES TIMEOUT 300 LABELS slow)
 
 # The bench metrics (sim_bus/metrics) on synthetic signals.
-add_executable(metrics_tests oscillation_test.cc)
+add_executable(metrics_tests oscillation_test.cc metric_definitions_test.cc)
 target_link_libraries(metrics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(metrics_tests PROPERTIES TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 
@@ -31,6 +31,19 @@ target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config
 target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)
+
+# The spring sensor's ROS2 step against RK4 at a fine step (spring_rosenbrock_test.cc).
+add_executable(plant_spring_tests spring_rosenbrock_test.cc)
+target_link_libraries(plant_spring_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(plant_spring_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(plant_spring_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(plant_spring_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300)
+
+# The time series' number formatting against std::to_chars (shortest_double_test.cc).
+add_executable(shortest_double_tests shortest_double_test.cc)
+target_link_libraries(shortest_double_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+gtest_discover_tests(shortest_double_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
 
 # The motors' need for a bench's trajectories (sim_bus/torque_need.h): the
 # inverse dynamics against the plant open loop, the 12-joint chain within

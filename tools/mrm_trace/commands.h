@@ -42,6 +42,13 @@ struct BenchArgs {  // the bench a trace was recorded on
   uint64_t seed = 0;
 };
 
+struct ExportArgs {
+  std::string file, mcap, dbc;
+  bool no_dbc = false;
+  BenchArgs bench;  // with a situation: the shadow channels too
+};
+int run_export(const ExportArgs& a);
+
 struct AnalyzeArgs {
   std::string file;
   BenchArgs bench;

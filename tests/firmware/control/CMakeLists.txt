@@ -7,12 +7,14 @@ add_executable(control_tests
   math_test.cc
   tsm_test.cc
   friction_test.cc
+  friction_scale_test.cc
   eso_filter_test.cc
   trajectory_test.cc
   controller_test.cc
   param_table_test.cc
   elementary_test.cc
   param_check_test.cc
+  elastic_sensing_test.cc
 )
 target_link_libraries(control_tests PRIVATE mrm_control mrm_sim_bus GTest::gtest_main)
 set_target_properties(control_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # generator_refuses.sh PYTHON SOURCE_DIR
 # gen_family.py must refuse (exit 2, naming member and joint or key) a member
-# whose gravity load is beyond the motor, an unsupported axis, an unknown key and a
-# friction profile outside 0.5-1.6x the estimates.
+# whose gravity load is beyond the motor, an unsupported axis, an unknown key, the
+# spring sensor under RK4 and a friction profile outside 0.5-1.6x the estimates.
 set -uo pipefail
 py=$1 src=$2
 tmp=$(mktemp -d)
@@ -45,6 +45,14 @@ members:
     frictoin: high
 YAML
 expect unknown_key "members\[0\].frictoin: unknown key"
+# The spring sensor under RK4 (it needed 100 steps a period): refused.
+sed -e '/^members:/q' -e 's/^  spring: rosenbrock2$/  spring: rk4/' "$desc" > "$tmp/config/family/family.yaml"
+cat >> "$tmp/config/family/family.yaml" <<'YAML'
+  - name: sprung
+    modules: [base, outer]
+    sensor: spring
+YAML
+expect spring_rk4 "the spring sensor needs integrator.spring: rosenbrock2"
 sed -e 's/^    scale: 1.6$/    scale: 1.7/' "$desc" > "$tmp/config/family/family.yaml"
 expect friction_range "friction.x1_6.scale: 1.7: the family's true friction spans 0.5 to 1.6"
 exit $fail
