@@ -12,9 +12,9 @@
 # joints 1-4's full amplitudes each motor carries is 1 (computed: `build/mrm-lab
 # torque-need --config config/chain_12joint.yaml --scale 1=1,2=1,3=0.6,4=0.6
 # --largest`; ctest sim_bus.TorqueNeed.*). The limit is the law's: at full
-# amplitude ADRC's joint 1 (carrying 34 Im gamma^2, stretched) oscillates from the
-# start (+-0.29 Nm within 0.3 s) and faults in delighting and fusion (max|e| 7.5
-# and 5.5 rad; sadness holds). `axis:
+# amplitude ADRC's joint 1 (carrying 34 Im gamma^2, stretched) faults in
+# delighting and fusion (max|e| 7.4 and 5.3 rad; sadness holds; measured, see
+# docs/family-results.md). `axis:
 # perpendicular` on a joint would turn it 90 degrees from the previous one (an arm with
 # alternating axes; see joints[0].axis). Every key is required except `axis`; units
 # are in the key names. The controller's model estimates (Table 1) are under
