@@ -94,6 +94,8 @@ class Plant {
   void rk4_step(const double* tau, const double* d0, const double* dm, const double* d1, double dt);
   // One ROS2 step of length dt from x_ (rigid kinds), the disturbance at its start and end.
   void rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt);
+  template <int N>
+  void rosenbrock2_step_n(const double* tau, const double* d0, const double* d1, double dt);
   // dx = f(x); when tau_sensor is not null also the sensor torque.
   void derivative(const double* x, const double* tau, const double* dist, double* dx,
                   double* tau_sensor) const;

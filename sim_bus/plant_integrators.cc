@@ -29,9 +29,17 @@ void Plant::rk4_step(const double* tau, const double* d0, const double* dm, cons
 // W k = F is k_v = (M + gamma dt D)^-1 M F_v, k_q = F_q + gamma dt k_v. M and D are
 // those of the step's start (a W-method keeps its order with any A).
 void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt) {
+  if (n_ == 2) return rosenbrock2_step_n<2>(tau, d0, d1, dt);
+  rosenbrock2_step_n<0>(tau, d0, d1, dt);
+}
+
+// N > 0: n known at compile time (its loops unrolled; the same operations in
+// the same order as N = 0, so the same bits).
+template <int N>
+void Plant::rosenbrock2_step_n(const double* tau, const double* d0, const double* d1, double dt) {
   constexpr double kGamma = 1.7071067811865475244;  // 1 + 1/sqrt(2)
-  const int n = n_;
-  const int dim = dim_;
+  const int n = N > 0 ? N : n_;
+  const int dim = 2 * n;  // dim_ of the rigid kinds
   double k1[kMaxDim], k2[kMaxDim], x[kMaxDim], f2[kMaxDim], w[kStride][kStride], b[kMaxJoints];
   if (!start_terms_valid_) rigid_terms(x_, true, &start_terms_);
   const RigidTerms& s0 = start_terms_;
