@@ -167,9 +167,14 @@ void arm_terms(const PlantParams& p, const double* q, const double* qd, const do
 // O(n^3) of summing every link's Jacobian product; relative coordinates keep
 // the sums as well conditioned as the products were. The bias is the same
 // Jacobian against each COM's acceleration at qdd = 0 plus gravity.
-void chain_terms(const PlantParams& p, const double* q, const double* qd,
-                 double (*mass)[kMaxJoints], double* bias) noexcept {
-  const int n = p.n;
+namespace {
+
+// N > 0: the chain's length known at compile time, so the loops unroll; the
+// same operations in the same order as N = 0 (the same bits).
+template <int N>
+void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
+                   double (*mass)[kMaxJoints], double* bias) noexcept {
+  const int n = N > 0 ? N : p.n;
   double px[kMaxJoints], py[kMaxJoints];  // joint positions
   double cx[kMaxJoints], cy[kMaxJoints];  // centres of mass
   double ax[kMaxJoints], ay[kMaxJoints];  // COM acceleration at qdd = 0, gravity added
@@ -209,6 +214,22 @@ void chain_terms(const PlantParams& p, const double* q, const double* qd,
       mass[i][l] = m;
       mass[l][i] = m;
     }
+  }
+}
+
+}  // namespace
+
+void chain_terms(const PlantParams& p, const double* q, const double* qd,
+                 double (*mass)[kMaxJoints], double* bias) noexcept {
+  switch (p.n) {
+    case 3:
+      return chain_terms_n<3>(p, q, qd, mass, bias);
+    case 6:
+      return chain_terms_n<6>(p, q, qd, mass, bias);
+    case 7:
+      return chain_terms_n<7>(p, q, qd, mass, bias);
+    default:
+      return chain_terms_n<0>(p, q, qd, mass, bias);
   }
 }
 
