@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "sim_bus/cholesky.h"
 #include "sim_bus/plant.h"
 
 namespace mrm::sim {
@@ -221,16 +222,8 @@ void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
 
 void chain_terms(const PlantParams& p, const double* q, const double* qd,
                  double (*mass)[kMaxJoints], double* bias) noexcept {
-  switch (p.n) {
-    case 3:
-      return chain_terms_n<3>(p, q, qd, mass, bias);
-    case 6:
-      return chain_terms_n<6>(p, q, qd, mass, bias);
-    case 7:
-      return chain_terms_n<7>(p, q, qd, mass, bias);
-    default:
-      return chain_terms_n<0>(p, q, qd, mass, bias);
-  }
+  cholesky::with_order(
+      p.n, [&](auto order) { chain_terms_n<decltype(order)::value>(p, q, qd, mass, bias); });
 }
 
 void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms* out) noexcept {

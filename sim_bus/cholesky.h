@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "sim_bus/plant_params.h"
 
@@ -60,42 +62,25 @@ inline void substitute_loops(const double (*a)[kStride], double* b, int order) {
   }
 }
 
+// Calls f(std::integral_constant<int, N>{}) with N = n for the orders the
+// plant unrolls (2 to 7), N = 0 (n at run time) for the others.
+template <typename F, int... N>
+inline void with_order_of(int n, F& f, std::integer_sequence<int, N...>) {
+  const bool unrolled = ((n == N && (f(std::integral_constant<int, N>{}), true)) || ...);
+  if (!unrolled) f(std::integral_constant<int, 0>{});
+}
+
+template <typename F>
+inline void with_order(int n, F&& f) {
+  with_order_of(n, f, std::integer_sequence<int, 2, 3, 4, 5, 6, 7>{});
+}
+
 inline void factor(double (*a)[kStride], int n) {
-  switch (n) {
-    case 2:
-      return factor_loops<2>(a, n);
-    case 3:
-      return factor_loops<3>(a, n);
-    case 4:
-      return factor_loops<4>(a, n);
-    case 5:
-      return factor_loops<5>(a, n);
-    case 6:
-      return factor_loops<6>(a, n);
-    case 7:
-      return factor_loops<7>(a, n);
-    default:
-      return factor_loops<0>(a, n);
-  }
+  with_order(n, [&](auto order) { factor_loops<decltype(order)::value>(a, n); });
 }
 
 inline void substitute(const double (*a)[kStride], double* b, int n) {
-  switch (n) {
-    case 2:
-      return substitute_loops<2>(a, b, n);
-    case 3:
-      return substitute_loops<3>(a, b, n);
-    case 4:
-      return substitute_loops<4>(a, b, n);
-    case 5:
-      return substitute_loops<5>(a, b, n);
-    case 6:
-      return substitute_loops<6>(a, b, n);
-    case 7:
-      return substitute_loops<7>(a, b, n);
-    default:
-      return substitute_loops<0>(a, b, n);
-  }
+  with_order(n, [&](auto order) { substitute_loops<decltype(order)::value>(a, b, n); });
 }
 
 // Solves A x = b in place for a symmetric positive-definite A (lower triangle

@@ -29,22 +29,8 @@ void Plant::rk4_step(const double* tau, const double* d0, const double* dm, cons
 // W k = F is k_v = (M + gamma dt D)^-1 M F_v, k_q = F_q + gamma dt k_v. M and D are
 // those of the step's start (a W-method keeps its order with any A).
 void Plant::rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt) {
-  switch (n_) {  // the orders cholesky.h unrolls
-    case 2:
-      return rosenbrock2_step_n<2>(tau, d0, d1, dt);
-    case 3:
-      return rosenbrock2_step_n<3>(tau, d0, d1, dt);
-    case 4:
-      return rosenbrock2_step_n<4>(tau, d0, d1, dt);
-    case 5:
-      return rosenbrock2_step_n<5>(tau, d0, d1, dt);
-    case 6:
-      return rosenbrock2_step_n<6>(tau, d0, d1, dt);
-    case 7:
-      return rosenbrock2_step_n<7>(tau, d0, d1, dt);
-    default:
-      return rosenbrock2_step_n<0>(tau, d0, d1, dt);
-  }
+  cholesky::with_order(
+      n_, [&](auto order) { rosenbrock2_step_n<decltype(order)::value>(tau, d0, d1, dt); });
 }
 
 // N > 0: n known at compile time (its loops unrolled; the same operations in

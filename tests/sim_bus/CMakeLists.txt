@@ -7,8 +7,11 @@ include(GoogleTest)
 # alternating axes against Lagrange's equations of their energy, the elementary
 # functions and disturbance lookup against references, and the substep
 # convergence of the ADRC runs' metrics (control-law.md's accuracy criterion).
-add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc)
-target_link_libraries(plant_physics_tests PRIVATE mrm_sim_bus GTest::gtest_main)
+# And the spring sensor's ROS2 step against RK4 at a fine step, on the shipped
+# spring member's plant (spring_rosenbrock_test.cc).
+add_executable(plant_physics_tests plant_physics_test.cc arm_axes_test.cc spring_rosenbrock_test.cc)
+target_link_libraries(plant_physics_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(plant_physics_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(plant_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(plant_physics_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30)
 
@@ -31,14 +34,6 @@ target_link_libraries(sim_master_wait_tests PRIVATE mrm_sim_bus mrm_bench_config
 target_compile_definitions(sim_master_wait_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sim_master_wait_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 gtest_discover_tests(sim_master_wait_tests TEST_PREFIX "faults.driver." DISCOVERY_TIMEOUT 30)
-
-# The spring sensor's ROS2 step against RK4 at a fine step (spring_rosenbrock_test.cc).
-add_executable(plant_spring_tests spring_rosenbrock_test.cc)
-target_link_libraries(plant_spring_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
-target_compile_definitions(plant_spring_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(plant_spring_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-gtest_discover_tests(plant_spring_tests TEST_PREFIX "plant." DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 300)
 
 # The time series' number formatting against std::to_chars (shortest_double_test.cc).
 add_executable(shortest_double_tests shortest_double_test.cc)
