@@ -140,6 +140,8 @@ class Plant {
   }
   // One ROS2 step of the spring model (plant_spring.cc).
   void rosenbrock2_spring_step(const double* tau, const double* d0, const double* d1, double dt);
+  template <int N>  // n = N known at compile time (N > 0), else n_
+  void rosenbrock2_spring_step_n(const double* tau, const double* d0, const double* d1, double dt);
   void finish_advance(const double* tau, const double* dist_end);
   void publish();  // x_ -> s_
 

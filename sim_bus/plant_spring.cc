@@ -95,9 +95,16 @@ void Plant::derivative_spring(const double* x, const double* tau, const double* 
 // damps 4 % a step; the spring's ringing is what the sensed torque shows.
 void Plant::rosenbrock2_spring_step(const double* tau, const double* d0, const double* d1,
                                     double dt) {
+  cholesky::with_order(
+      n_, [&](auto order) { rosenbrock2_spring_step_n<decltype(order)::value>(tau, d0, d1, dt); });
+}
+
+template <int N>
+void Plant::rosenbrock2_spring_step_n(const double* tau, const double* d0, const double* d1,
+                                      double dt) {
   constexpr double kGamma = 0.29289321881345247560;  // 1 - 1/sqrt(2): see above
-  const int n = n_;
-  const int dim = dim_;
+  const int n = N > 0 ? N : n_;
+  const int dim = 4 * n;  // dim_ of the spring model
   const double k = p_.spring_stiffness_nm_per_rad;
   const double gdt = kGamma * dt;
   double m[kStride][kStride], s[kStride][kStride], b[kStride], ts[kMaxJoints], slope[kMaxJoints];
