@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "sim_bus/cholesky.h"
 #include "sim_bus/plant.h"
 
 namespace mrm::sim {
@@ -167,9 +168,14 @@ void arm_terms(const PlantParams& p, const double* q, const double* qd, const do
 // O(n^3) of summing every link's Jacobian product; relative coordinates keep
 // the sums as well conditioned as the products were. The bias is the same
 // Jacobian against each COM's acceleration at qdd = 0 plus gravity.
-void chain_terms(const PlantParams& p, const double* q, const double* qd,
-                 double (*mass)[kMaxJoints], double* bias) noexcept {
-  const int n = p.n;
+namespace {
+
+// N > 0: the chain's length known at compile time, so the loops unroll; the
+// same operations in the same order as N = 0 (the same bits).
+template <int N>
+void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
+                   double (*mass)[kMaxJoints], double* bias) noexcept {
+  const int n = N > 0 ? N : p.n;
   double px[kMaxJoints], py[kMaxJoints];  // joint positions
   double cx[kMaxJoints], cy[kMaxJoints];  // centres of mass
   double ax[kMaxJoints], ay[kMaxJoints];  // COM acceleration at qdd = 0, gravity added
@@ -210,6 +216,14 @@ void chain_terms(const PlantParams& p, const double* q, const double* qd,
       mass[l][i] = m;
     }
   }
+}
+
+}  // namespace
+
+void chain_terms(const PlantParams& p, const double* q, const double* qd,
+                 double (*mass)[kMaxJoints], double* bias) noexcept {
+  cholesky::with_order(
+      p.n, [&](auto order) { chain_terms_n<decltype(order)::value>(p, q, qd, mass, bias); });
 }
 
 void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms* out) noexcept {

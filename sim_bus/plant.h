@@ -96,6 +96,8 @@ class Plant {
   void rk4_step(const double* tau, const double* d0, const double* dm, const double* d1, double dt);
   // One ROS2 step of length dt from x_ (rigid kinds), the disturbance at its start and end.
   void rosenbrock2_step(const double* tau, const double* d0, const double* d1, double dt);
+  template <int N>
+  void rosenbrock2_step_n(const double* tau, const double* d0, const double* d1, double dt);
   // dx = f(x); when tau_sensor is not null also the sensor torque.
   void derivative(const double* x, const double* tau, const double* dist, double* dx,
                   double* tau_sensor) const;
@@ -140,6 +142,8 @@ class Plant {
   }
   // One ROS2 step of the spring model (plant_spring.cc).
   void rosenbrock2_spring_step(const double* tau, const double* d0, const double* d1, double dt);
+  template <int N>  // n = N known at compile time (N > 0), else n_
+  void rosenbrock2_spring_step_n(const double* tau, const double* d0, const double* d1, double dt);
   void finish_advance(const double* tau, const double* dist_end);
   void publish();  // x_ -> s_
 
