@@ -25,6 +25,7 @@ common:
   friction_scale_max: 1.8
   friction_scale_floor_nm: 0.03  # the step is normalised by f_model^2 + this^2
   friction_scale_band: 0.2       # scale 1 applied while the estimate is within 0.2 of 1
+  friction_scale_dip_exponent: 1.5  # the model dip fs sqrt(2 ftau) e^-1/2 scales lambda^1.5 (loop-analysis.md)
   stribeck_velocity: measured    # desired | measured: the Stribeck term's velocity (step 4')
   tau_max_nm: 0.5
   baseline_rho_h_nm: 10.0e-3

@@ -58,7 +58,16 @@ LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, 
   const double e = q, edot = v;
   const double s = edot + p.eta_per_s * e + p.beta * l1 * e;
   const double a_d = -p.eta_per_s * edot - p.beta * l1 * edot - p.k_per_s * s - e;
-  const double f_hat = p.bf_hat_nms_per_rad * v;
+  // The feed-forward's slope in v: lambda b_f, and with the Stribeck term at v
+  // (step 4') its model slope for the part lambda - 1 (0 at lambda = 1).
+  const double lam = at.friction_scale;
+  double ff_slope = lam * p.bf_hat_nms_per_rad;
+  if (p.stribeck_velocity == control::StribeckVelocity::kMeasured) {
+    const double w = at.velocity_rad_s, ftau = p.ftau_hat_s2_per_rad2;
+    ff_slope += (std::pow(lam, p.friction_scale_dip_exponent) - 1.0) * -2.0 * p.fs_hat_nm * ftau *
+                w * std::exp(-ftau * w * w) * control::sat(w / p.friction_v_eps_rad_s);
+  }
+  const double f_hat = ff_slope * v;
   const double lp_a = control::first_order_lowpass_gain(p.torque_fb_lowpass_hz, h);
   const double lp = x[kTorqueLp] + lp_a * (tau_sensed - x[kTorqueLp]);
   const double alpha = whole ? 1.0 : p.torque_fb_direct_share;
@@ -152,8 +161,13 @@ std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const F
 }
 
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law) {
+  return worst_case_over(p, family_grid(p, r), law);
+}
+
+WorstCase worst_case_over(const control::JointControlParams& p, const std::vector<LoopPoint>& grid,
+                          LawVariant law) {
   WorstCase out;
-  for (const LoopPoint& at : family_grid(p, r)) {
+  for (const LoopPoint& at : grid) {
     const Spectrum s = spectrum(p, at, law);
     if (s.spectral_radius > out.spectral_radius) {
       out.spectral_radius = s.spectral_radius;

@@ -26,6 +26,7 @@ struct LoopPoint {
   double carried_inertia_ratio = 1.0;  // M / (Im gamma^2)
   double friction_slope_nms = 0.013;   // d friction / d velocity, motor side [Nm s/rad]
   double velocity_rad_s = 0.1;         // desired velocity w (sets the regressor Y)
+  double friction_scale = 1.0;         // the law's applied friction scale (control-law.md step 9)
 };
 
 // Which law: the one the firmware runs, or the paper's structure as this
@@ -84,6 +85,9 @@ struct WorstCase {
   LoopPoint at_damping;
 };
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law);
+// The same over any set of points.
+WorstCase worst_case_over(const control::JointControlParams& p, const std::vector<LoopPoint>& grid,
+                          LawVariant law);
 
 // The stability margins a gain set must keep over the whole family
 // (docs/loop-analysis.md): every mode decays, and no oscillatory mode is

@@ -76,7 +76,8 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
                              ? friction_.hrt_model_measured(v, r.qd)
                              : f.ff.f_hat;
   const double lambda = fscale_.applied();
-  const double f_ff = lambda * f.ff.f_hat + (lambda - 1.0) * (f_model - f.ff.f_hat);
+  const double dip = elementary::pow(lambda, p_.friction_scale_dip_exponent) - 1.0;
+  const double f_ff = lambda * f.ff.f_hat + dip * (f_model - f.ff.f_hat);
   // 6. Command: torque feedback (split, torque_feedback.h) + friction +
   // inertia (a_d - x3) + robust + adaptive.
   const double tau_fb = torque_fb_.update(tau_sensed, elapsed_s_ < p_.torque_fb_start_s);

@@ -36,11 +36,12 @@ class FrictionScaleObserver {
   // The factor the law applies: 1 while the estimate is within `band` of 1
   // (what the estimates vouch for and the loop analysis covers), the
   // estimate itself beyond 2 band, blended in between (continuous).
-  double applied() const noexcept {
-    const double d = scale_ - 1.0, a = (d < 0.0) ? -d : d;
-    if (a <= band_) return 1.0;
-    if (a >= 2.0 * band_) return scale_;
-    return 1.0 + d * (a - band_) / band_;
+  double applied() const noexcept { return applied_of(scale_, band_); }
+  static double applied_of(double scale, double band) noexcept {
+    const double d = scale - 1.0, a = (d < 0.0) ? -d : d;
+    if (a <= band) return 1.0;
+    if (a >= 2.0 * band) return scale;
+    return 1.0 + d * (a - band) / band;
   }
   double lower() const noexcept { return lo_; }
   double upper() const noexcept { return hi_; }

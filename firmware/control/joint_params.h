@@ -60,6 +60,7 @@ MRM_PARAM_ENUM(StribeckVelocity, MRM_STRIBECK_VELOCITIES)
   X(friction_scale_max,     1.8,    1.0,   10.0, "1",          "ADRC: the friction scale's projection, upper end") \
   X(friction_scale_floor_nm, 0.01,  1e-6,  1.0,  "Nm",         "ADRC: the observer's step is normalised by f_model^2 + this^2") \
   X(friction_scale_band,    0.12,   0.0,   0.5,  "1",          "ADRC: the law applies scale 1 while the estimate is within this of 1, the estimate beyond twice this") \
+  X(friction_scale_dip_exponent, 1.0, 0.0, 3.0, "1",          "ADRC: with the Stribeck term at v, its slope is compensated for lambda^this - 1") \
   E(stribeck_velocity,      StribeckVelocity, kDesired, "ADRC: the Stribeck term of the feed-forward at the desired or the measured velocity (its sign always at the desired)") \
   X(tau_max_nm,             0.5,    1e-4,  100., "Nm",         "motor torque limit") \
   X(baseline_rho_h_nm,      10e-3,  0.0,   1.0,  "Nm",         "baseline switching gain rho_h") \

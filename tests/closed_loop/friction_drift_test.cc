@@ -89,14 +89,16 @@ TEST_P(FrictionDrift, HalfTheEstimatedFrictionKeepsTheBenchQuality) {
 }
 
 // 1.6x the estimates: before, a limit cycle at the Stribeck dip (quiet
-// max|edot| 0.13-0.20 rad/s, 40-60x the bench's). Now max|e| within 2x; the
-// quiet velocity error within 2.2x (measured 1.2-2.0x): the 1.5x is
-// not reached at the reversal exits of joint 2 (docs/loop-analysis.md).
+// max|edot| 0.016-0.20 rad/s, 10-70x the bench's). Now max|e| within 2x
+// (measured 1.1-1.4x); the quiet velocity error within 2.2x (measured
+// 1.2-2.1x): the 1.5x is not reached on joint 2, where a lightly
+// damped ~45 Hz mode rings at the dip (docs/loop-analysis.md).
 TEST_P(FrictionDrift, HighFrictionHasNoLimitCycle) {
   expect_within(Friction::kHigh, GetParam(), 2.0, 2.2);
 }
 
-// The bench's friction ramped 0.5x -> 1.6x over the run, and back.
+// The bench's friction ramped 0.5x -> 1.6x over the run, and back (measured:
+// quiet max|edot| 1.0-1.8x, max|e| 0.9-1.94x the nominal's).
 TEST_P(FrictionDrift, FrictionRampedOverTheRunKeepsTheBenchQuality) {
   expect_within(Friction::kRampUp, GetParam(), 2.0, 2.2);
   expect_within(Friction::kRampDown, GetParam(), 2.0, 2.2);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "bench_config/bench_loader.h"
 #include "firmware/control/adrc_controller.h"
@@ -53,14 +54,16 @@ control::JointControlParams TestParams() {
 // the two runs is the kick's response; returns its largest distance from the
 // model's, relative to the response's peak.
 constexpr int kKickStep = 300;  // after the start transient
-double FirmwareVsModel(const LoopPoint& at, double* peak_error) {
-  const control::JointControlParams p = TestParams();
+double FirmwareVsModel(const LoopPoint& at, double* peak_error,
+                       const control::JointControlParams& p = TestParams()) {
   const double jm = p.rotor_inertia_kgm2 * p.gear_ratio * p.gear_ratio;
   const double w = at.velocity_rad_s, h = p.period_s;
   // f0: the law's own feed-forward at w, so that e = 0 is an equilibrium.
   const double sigma = std::clamp(w / p.friction_v_eps_rad_s, -1.0, 1.0);
-  const double f0 = p.bf_hat_nms_per_rad * w +
-                    (p.fc_hat_nm + p.fs_hat_nm * std::exp(-p.ftau_hat_s2_per_rad2 * w * w)) * sigma;
+  const double f0 =
+      at.friction_scale *
+      (p.bf_hat_nms_per_rad * w +
+       (p.fc_hat_nm + p.fs_hat_nm * std::exp(-p.ftau_hat_s2_per_rad2 * w * w)) * sigma);
   const double kick = 1e-5;  // rad/s: keeps |e| << tsm_delta (the TSM's linear zone)
   double e_run[2][kKickStep + 400];
   for (int run = 0; run < 2; ++run) {
@@ -101,6 +104,35 @@ TEST(LoopModel, MatchesTheFirmwareLaw) {
         const double rel = FirmwareVsModel({ratio, c, w}, &peak);
         EXPECT_GT(peak, 1e-9) << "the kick must move the joint";
         EXPECT_LT(rel, 5e-4) << "M/Jm " << ratio << " c " << c << " w " << w;
+      }
+    }
+  }
+}
+
+// With the friction-scale observer pinned at a scale (its projection set to
+// one point) and the Stribeck term at the measured velocity (step 4'), the
+// model's feed-forward slope lambda b_f + (lambda^n - 1) c_stribeck is the
+// firmware's.
+TEST(LoopModel, MatchesTheFirmwareLawWithAFrictionScale) {
+  control::JointControlParams p = TestParams();
+  p.stribeck_velocity = control::StribeckVelocity::kMeasured;
+  p.friction_scale_dip_exponent = 1.5;
+  p.friction_scale_band = 0.2;
+  // Each scale with the Stribeck dip of a true friction that scale x the estimates.
+  for (const auto& [lambda, dip] : {std::pair{0.5, -0.05}, std::pair{1.6, -0.3}}) {
+    p.friction_scale_gain_per_s = 1.0;
+    p.friction_scale_min = p.friction_scale_max = lambda;
+    for (double ratio : {0.0, 1.25, 10.0}) {
+      for (double c : {dip, 0.013}) {
+        LoopPoint at{ratio, c, 0.13};
+        at.friction_scale = lambda;
+        double peak = 0.0;
+        const double rel = FirmwareVsModel(at, &peak, p);
+        EXPECT_GT(peak, 1e-9);
+        EXPECT_LT(rel, 5e-4) << "lambda " << lambda << " M/Jm " << ratio << " c " << c;
+        // And the term is seen: the model at scale 1 does not match this firmware.
+        at.friction_scale = 1.0;
+        EXPECT_GT(FirmwareVsModel(at, &peak, p), 1e-3) << "lambda " << lambda;
       }
     }
   }

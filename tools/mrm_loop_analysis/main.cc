@@ -19,6 +19,7 @@
 #include "arm_config/config_search.h"
 #include "bench_config/bench_loader.h"
 #include "loop_analysis/closed_loop_model.h"
+#include "loop_analysis/friction_drift.h"
 
 namespace {
 
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
   std::string config = mrm::config::default_bench_config(), condition = "all", out, eigen_out;
   int joint = 0;
   double max_ratio = 60.0, friction_error = 0.3, before_omega0 = 200.0;
-  bool table = false, check = false;
+  bool table = false, check = false, drift = false;
   std::vector<std::string> overrides;
   app.add_option("--config", config, "bench file (YAML)")
       ->capture_default_str()
@@ -112,6 +113,10 @@ int main(int argc, char** argv) {
   app.add_option("--eigen-out", eigen_out,
                  "with --table: write every eigenvalue modulus per inertia ratio at the "
                  "Stribeck dip (the least damped friction point) to this file, both laws");
+  app.add_flag("--drift", drift,
+               "over the friction drift range instead: true friction 0.5x-1.6x the estimates, "
+               "the law's friction-scale estimate converged or 0.1 behind (docs/loop-analysis.md, "
+               "\"Friction that drifts\"), with the friction-scale observer and without it");
   app.add_flag("--check", check,
                "exit 1 unless the firmware law keeps the margins (spectral radius <= 0.9999, "
                "damping >= 0.05) over the whole range");
@@ -179,6 +184,25 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < joints.size(); ++i) {
       if (joint != 0 && static_cast<int>(i + 1) != joint) continue;
       const auto& p = joints[i];
+      if (drift) {
+        const mrm::analysis::DriftRange dr{0.5, 1.6, 0.1, max_ratio};
+        const auto with = mrm::analysis::drift_worst_case(p, dr);
+        auto off = p;
+        off.friction_scale_gain_per_s = 0.0;
+        const auto without = mrm::analysis::drift_worst_case(off, dr);
+        const bool keeps = with.spectral_radius <= mrm::analysis::kMaxSpectralRadius &&
+                           with.min_damping >= mrm::analysis::kMinDamping;
+        ok = ok && keeps;
+        std::printf(
+            "%-9s %5zu  drift: rho %.4f zeta %.3f @%4.1f Hz (M/Jm %.2f, c %+.3f, w %.3f, "
+            "lambda %.2f)  observer off: rho %.4f zeta %+.3f @%4.1f Hz (c %+.3f)  %s\n",
+            name.c_str(), i + 1, with.spectral_radius, with.min_damping, with.min_damping_hz,
+            with.at_damping.carried_inertia_ratio, with.at_damping.friction_slope_nms,
+            with.at_damping.velocity_rad_s, with.at_damping.friction_scale, without.spectral_radius,
+            without.min_damping, without.min_damping_hz, without.at_damping.friction_slope_nms,
+            keeps ? "keeps the margins" : "VIOLATES the margins");
+        continue;
+      }
       const auto fw = mrm::analysis::worst_case(p, range, LawVariant::kFirmware);
       const auto old = mrm::analysis::worst_case(before(p, before_omega0), range,
                                                  LawVariant::kWholeTorqueFeedback);
