@@ -30,13 +30,25 @@ double robust_gain(const control::JointControlParams& p, double w) {
   return k;
 }
 
+// The feed-forward's slope in v: lambda b_f, and with the Stribeck term at v
+// (step 4') its model slope for the part lambda^k - 1 (0 at lambda = 1).
+double feedforward_slope(const control::JointControlParams& p, double w, double lambda) {
+  double slope = lambda * p.bf_hat_nms_per_rad;
+  if (p.stribeck_velocity == control::StribeckVelocity::kMeasured) {
+    const double ftau = p.ftau_hat_s2_per_rad2;
+    slope += (std::pow(lambda, p.friction_scale_dip_exponent) - 1.0) * -2.0 * p.fs_hat_nm * ftau *
+             w * std::exp(-ftau * w * w) * control::sat(w / p.friction_v_eps_rad_s);
+  }
+  return slope;
+}
+
 double law_command(const control::JointControlParams& p, double w, double e, double edot,
-                   double tau_fb, double x3) {
+                   double tau_fb, double x3, double lambda) {
   // The TSM's slope at e = 0 (its linear zone), from the firmware's own term.
   const double l1 = control::tsm_term(0.0, p.tsm_q / p.tsm_p, p.tsm_delta_rad).g_prime;
   const double s = edot + p.eta_per_s * e + p.beta * l1 * e;
   const double a_d = -p.eta_per_s * edot - p.beta * l1 * edot - p.k_per_s * s - e;
-  const double f_hat = p.bf_hat_nms_per_rad * edot;
+  const double f_hat = feedforward_slope(p, w, lambda) * edot;
   const double j = p.rotor_inertia_kgm2 * p.gear_ratio;
   return tau_fb + f_hat + j * (a_d - x3) - robust_gain(p, w) * s;
 }
@@ -68,8 +80,8 @@ LoopVector loop_step(const control::JointControlParams& p, const LoopPoint& at, 
   const double lp = x[kTorqueLp] + lp_a * (tau_sensed - x[kTorqueLp]);
   const double alpha = whole ? 1.0 : p.torque_fb_direct_share;
   const double tau_fb = alpha * tau_sensed + (1.0 - alpha) * lp;
-  const double f_hat = p.bf_hat_nms_per_rad * v;
-  const double tau = law_command(p, at.velocity_rad_s, q, v, tau_fb, x3);
+  const double f_hat = feedforward_slope(p, at.velocity_rad_s, at.friction_scale) * v;
+  const double tau = law_command(p, at.velocity_rad_s, q, v, tau_fb, x3, at.friction_scale);
   // ESO after the command (no ramp: the loop is past its start).
   const double w0 = p.eso_omega0_rad_s;
   const double eso[3] = {x1, x2, x3};
@@ -166,7 +178,12 @@ std::vector<LoopPoint> family_grid(const control::JointControlParams& p, const F
 }
 
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law) {
-  return worst_over(family_grid(p, r), [&](const LoopPoint& at) { return spectrum(p, at, law); });
+  return worst_case_over(p, family_grid(p, r), law);
+}
+
+WorstCase worst_case_over(const control::JointControlParams& p, const std::vector<LoopPoint>& grid,
+                          LawVariant law) {
+  return worst_over(grid, [&](const LoopPoint& at) { return spectrum(p, at, law); });
 }
 
 }  // namespace mrm::analysis

@@ -27,6 +27,7 @@ struct LoopPoint {
   double carried_inertia_ratio = 1.0;  // M / (Im gamma^2)
   double friction_slope_nms = 0.013;   // d friction / d velocity, motor side [Nm s/rad]
   double velocity_rad_s = 0.1;         // desired velocity w (sets the regressor Y)
+  double friction_scale = 1.0;         // the law's applied friction scale (control-law.md step 9)
 };
 
 // Which law: the one the firmware runs, or the paper's structure as this
@@ -72,9 +73,11 @@ Spectrum spectrum_of(const Eigen::MatrixXd& a, double h);
 
 // The law's command (adrc_controller.cc steps 2-6, linear zone) from the
 // errors (the operating point's desired motion subtracted), the torque
-// feedback and x3.
+// feedback and x3; lambda is the law's applied friction scale (step 9).
 double law_command(const control::JointControlParams& p, double w, double e, double edot,
-                   double tau_fb, double x3);
+                   double tau_fb, double x3, double lambda = 1.0);
+// The friction feed-forward's slope in the velocity at desired velocity w.
+double feedforward_slope(const control::JointControlParams& p, double w, double lambda);
 
 // The ESO's step (linear_eso.h) on its states x[0..2]: innovation and known input.
 inline void eso_next(const double x[3], double innov, double u_e, double w0, double h,
@@ -125,6 +128,9 @@ WorstOf<Point> worst_over(const std::vector<Point>& grid, SpectrumAt spectrum_at
 }
 using WorstCase = WorstOf<LoopPoint>;
 WorstCase worst_case(const control::JointControlParams& p, const FamilyRange& r, LawVariant law);
+// The same over any set of points.
+WorstCase worst_case_over(const control::JointControlParams& p, const std::vector<LoopPoint>& grid,
+                          LawVariant law);
 
 // The stability margins a gain set must keep over the whole family
 // (docs/loop-analysis.md): every mode decays, and no oscillatory mode is
