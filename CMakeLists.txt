@@ -54,6 +54,7 @@ set(_layers
   dbc            # DBC parser
   candump        # can-utils log lines
   trace          # decode, analyse, re-simulate traces
+  identify       # a module identified from its trace; its gains tuned
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
   tools          # the programs and scripts

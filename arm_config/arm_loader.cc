@@ -215,7 +215,12 @@ void read_joint(const std::string& path, size_t i, MapReader& j, const arm::ArmC
     for (const std::string& k : bench_only_keys().joint) j.skip(k);
   }
   read_entries(j, arm::arm_joint_param_table, out);
-  read_control_keys(path, jp + ".controller", j.get("controller"), cp, o);
+  if (ext && ext->controller_estimates_optional() && !j.has("controller")) {
+    for (const char* key : {"bf_hat_nms_per_rad", "fc_hat_nm", "fs_hat_nm", "ftau_hat_s2_per_rad2"})
+      (*o)[key] = path + " " + jp + ": no controller section (default)";
+  } else {
+    read_control_keys(path, jp + ".controller", j.get("controller"), cp, o);
+  }
   j.done();
 }
 

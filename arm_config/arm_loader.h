@@ -35,6 +35,9 @@ class ArmFileExtension {
   virtual void read_situation(const std::string& name, MapReader& situation) = 0;
   // A further check of one joint's controller: "" when it passes.
   virtual std::string check_controller(const control::JointControlParams& p) = 0;
+  // A joint without a `controller:` section takes the table's defaults for
+  // its model estimates (a bench about to be identified).
+  virtual bool controller_estimates_optional() const { return false; }
 };
 
 // The keys of a bench file that only the bench reads, by section.

@@ -68,8 +68,9 @@ void read_plant(MapReader plant, sim::PlantParams* p) {
 // What a bench file holds beyond the arm.
 class BenchExtension : public ArmFileExtension {
  public:
-  BenchExtension(sim::BenchConfig* bench, bool family_margins)
-      : b_(bench), family_margins_(family_margins) {}
+  BenchExtension(sim::BenchConfig* bench, bool family_margins, bool estimates_optional)
+      : b_(bench), family_margins_(family_margins), estimates_optional_(estimates_optional) {}
+  bool controller_estimates_optional() const override { return estimates_optional_; }
 
   void read_bench(MapReader& bench) override {
     b_->amplifier_watchdog_cycles =
@@ -114,7 +115,7 @@ class BenchExtension : public ArmFileExtension {
 
  private:
   sim::BenchConfig* b_;
-  bool family_margins_;
+  bool family_margins_, estimates_optional_;
 };
 
 }  // namespace
@@ -122,7 +123,7 @@ class BenchExtension : public ArmFileExtension {
 bool load_bench(const std::string& path, sim::BenchConfig* out, std::string* error,
                 const LoadOptions& options) {
   sim::BenchConfig b;
-  BenchExtension ext(&b, options.family_margins);
+  BenchExtension ext(&b, options.family_margins, options.estimates_optional);
   if (!load_arm(path, &b, error, &ext)) return false;
   *out = std::move(b);
   return true;

@@ -18,6 +18,9 @@ struct LoadOptions {
   // built into (docs/loop-analysis.md). Off only for mrm-loop-analysis, which
   // must load such gains to show where they fail.
   bool family_margins = true;
+  // A joint may lack its `controller:` section (the model estimates take
+  // their defaults): for the identification run, which uses none of them.
+  bool estimates_optional = false;
 };
 
 // On failure returns false and sets *error to "<file>: <key path>: <what>".

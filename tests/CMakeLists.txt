@@ -21,6 +21,7 @@ set(_components
   dbc
   candump
   trace
+  identify
   sweep
   tools/gen_family
   tools/mrm_lab

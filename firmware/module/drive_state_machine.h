@@ -8,6 +8,7 @@
 //   boot() ------------------> BootUp
 //   enter_pre_operational() -> PreOperational / ReadyToSwitchOn, fault cleared
 //   start()    PreOperational|Stopped, no fault -> Operational / OperationEnabled
+//   enter_identification()  PreOperational, no fault -> Operational / Identification
 //   stop()     no fault                         -> Stopped / SwitchOnDisabled
 //   latch(f)   no fault yet -> fault f, drive Fault (the first cause stays)
 //   fault_output(damping)   while a fault is latched: FaultReaction when the
@@ -47,6 +48,14 @@ class DriveStateMachine {
     if (!may_start()) return false;
     nmt_ = NmtState::kOperational;
     drive_ = DriveState::kOperationEnabled;
+    return true;
+  }
+  bool identifying() const noexcept { return drive_ == DriveState::kIdentification; }
+  // Returns false (and changes nothing) outside pre-operational or faulted.
+  bool enter_identification() noexcept {
+    if (nmt_ != NmtState::kPreOperational || faulted()) return false;
+    nmt_ = NmtState::kOperational;
+    drive_ = DriveState::kIdentification;
     return true;
   }
   bool stop() noexcept {

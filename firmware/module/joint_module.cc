@@ -12,7 +12,10 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
       port_(port),
       slot_(cfg.control, cfg.kind),
       supervision_(static_cast<uint32_t>(cfg.safety.sensor_fault_cycles)),
-      frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {}
+      frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {
+  identification_.configure(cfg.identification, cfg.control, cfg.identification_turn,
+                            cfg.identification_turns);
+}
 
 void JointModule::boot() noexcept {
   state_.boot();
@@ -90,6 +93,9 @@ void JointModule::on_nmt(const NmtMsg& m) noexcept {
   switch (m.command) {
     case NmtCommand::kStart:
       if (state_.may_start()) start_operation();
+      break;
+    case NmtCommand::kEnterIdentification:
+      start_identification();  // refused outside pre-operational
       break;
     case NmtCommand::kStop:
       if (state_.stop()) send_heartbeat();
@@ -260,6 +266,11 @@ void JointModule::hrt_run_cycle() noexcept {
         damp ? control::clip(-s.fallback_damping_nms_per_rad * velocity_, s.fallback_torque_cap_nm)
              : 0.0,
         damp);
+  } else if (state_.identifying()) {
+    if (fresh_)
+      hrt_run_identification();
+    else
+      send_command(tau_sent_, true);  // held, as the law's
   } else if (state_.operational() && !fresh_) {
     // Below N: hold the last valid command. Stepping the law on a repeated
     // angle would read as a velocity dip, then a jump on the next sample.

@@ -34,6 +34,7 @@
 #include "firmware/control/trajectory.h"
 #include "firmware/module/drive_state_machine.h"
 #include "firmware/module/frozen_sensor_check.h"
+#include "firmware/module/identification_mode.h"
 #include "firmware/module/module_counters.h"
 #include "firmware/module/safety_params.h"
 #include "firmware/module/sensor_supervision.h"
@@ -52,6 +53,10 @@ struct JointModuleConfig {
   SafetyParams safety;
   bool auto_start = false;  // go operational without waiting for NMT start
   wire::BusFormat format = wire::BusFormat::kClassic;  // the bench's bus (classic / FD with BRS)
+  // Identification mode (identification_mode.h): its limits, and this joint's
+  // turn (0-based) among the arm's joints in the shared excitation plan.
+  IdentificationParams identification;
+  uint8_t identification_turn = 0, identification_turns = 1;
 };
 
 class JointModule {
@@ -131,6 +136,8 @@ class JointModule {
   void enter_fault(FaultCode code, uint32_t detail) noexcept;
   void enter_preop() noexcept;
   void start_operation() noexcept;
+  void start_identification() noexcept;
+  void hrt_run_identification() noexcept;
   void send_command(double tau_nm, bool enable) noexcept;
   void send_heartbeat() noexcept;
   void send_status() noexcept;
@@ -140,6 +147,7 @@ class JointModule {
   JointModuleConfig cfg_;
   CanPort* port_;
   control::ControllerSlot slot_;
+  IdentificationMode identification_;
   AliveCounterCheck sensor_alive_;
   AliveCounter command_alive_, status_alive_;
   DriveStateMachine state_;        // NMT, drive state, latched fault

@@ -15,7 +15,9 @@
   X(kStop, 2, "stop", "-> stopped")                                           \
   X(kEnterPreOperational, 128, "enter_pre_operational", "-> pre-operational") \
   X(kResetNode, 129, "reset_node", "reboot the node; clears a latched fault") \
-  X(kResetCommunication, 130, "reset_communication", "-> boot-up")
+  X(kResetCommunication, 130, "reset_communication", "-> boot-up")            \
+  X(kEnterIdentification, 144, "enter_identification",                        \
+    "pre-operational -> identification (firmware/module/identification_mode.h)")
 
 #define MRM_WIRE_NMT_STATES(X)                                   \
   X(kBootUp, 0, "boot_up", "sent once after (re)boot")           \
@@ -32,7 +34,9 @@
   X(kOperationEnabled, 3, "operation_enabled", "NMT operational, torque applied")    \
   X(kFaultReaction, 4, "fault_reaction",                                             \
     "a latched fault's damping fallback drives the amplifier")                       \
-  X(kFault, 5, "fault", "torque off, latched until NMT reset node")
+  X(kFault, 5, "fault", "torque off, latched until NMT reset node")                  \
+  X(kIdentification, 6, "identification",                                            \
+    "NMT operational, the identification excitation drives the amplifier")
 
 // Project fault codes (STATUS page 0 byte 1, EMCY byte 3), with the CANopen
 // EMCY error code (an MRM_WIRE_EMCY_CODES enumerator) and error register bits

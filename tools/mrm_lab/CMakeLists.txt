@@ -1,4 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
-add_executable(mrm-lab main.cc loss_sweep.cc)
-target_link_libraries(mrm-lab PRIVATE mrm_sweep mrm_lab mrm_bench_config CLI11::CLI11)
+add_executable(mrm-lab main.cc loss_sweep.cc identify_cmd.cc tune_cmd.cc)
+target_link_libraries(mrm-lab PRIVATE mrm_sweep mrm_lab mrm_identify mrm_bench_config CLI11::CLI11)
 set_target_properties(mrm-lab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

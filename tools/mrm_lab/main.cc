@@ -23,7 +23,9 @@
 #include "lab/selection.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
+#include "tools/mrm_lab/identify_cmd.h"
 #include "tools/mrm_lab/loss_sweep.h"
+#include "tools/mrm_lab/tune_cmd.h"
 
 namespace {
 
@@ -96,7 +98,13 @@ int main(int argc, char** argv) {
   const mrm::lab::SweepCommands sweep_cmds = mrm::lab::add_sweep_commands(&app, &sweep);
   mrm::lab::LossOptions loss;
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
+  mrm::lab::IdentifyOptions identify;
+  CLI::App* identify_cmd = mrm::lab::add_identify_command(&app, &identify);
+  mrm::lab::TuneOptions tune;
+  CLI::App* tune_cmd = mrm::lab::add_tune_command(&app, &tune);
   CLI11_PARSE(app, argc, argv);
+  if (identify_cmd->parsed()) return mrm::lab::run_identify(identify);
+  if (tune_cmd->parsed()) return mrm::lab::run_tune(tune);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
   if (sweep_cmds.check->parsed()) return mrm::lab::run_check(sweep);

@@ -69,6 +69,11 @@ struct SynthArgs {
 };
 int run_synth(const SynthArgs& a);
 
+struct IdentifyArgs {
+  std::string file, config, out = "identified";
+};
+int run_identify(const IdentifyArgs& a);
+
 struct BusloadArgs {
   std::string file;    // "" = configuration only
   std::string config;  // a bench file: plan its buses (bus: section)

@@ -27,6 +27,12 @@ void add_bench(CLI::App* c, mrm::trace::BenchArgs* b, bool with_controller) {
   c->add_option("--seed", b->seed, "seed of the run (default: the situation's)");
 }
 
+constexpr const char* kIdentifyAbout =
+    "Identify each module from an identification trace (mrm-lab identify): friction bf, fc, "
+    "fs, f_tau and the stiction velocity, the torque sensor's bias, the motor-side inertia by "
+    "posture, with 95 % intervals; writes DIR/controller.yaml (the joints' controller: "
+    "sections) and DIR/report.md with the Stribeck curves.";
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,7 +190,16 @@ int main(int argc, char** argv) {
   busload->add_option("--window", bl.window_s, "window of the peak load of a trace [s]")
       ->capture_default_str();
 
+  IdentifyArgs ida;
+  ida.config = mrm::config::default_bench_config();
+  CLI::App* identify = app.add_subcommand("identify", kIdentifyAbout);
+  identify->add_option("file", ida.file, "candump log")->required()->check(CLI::ExistingFile);
+  identify->add_option("--config", ida.config, "bench file: the joints' gear ratios and period")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  identify->add_option("--out", ida.out, "output directory")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (identify->parsed()) return run_identify(ida);
   if (record->parsed()) return run_record(rec);
   if (replay->parsed()) return run_replay(rep);
   if (inject->parsed()) return run_inject(inj);

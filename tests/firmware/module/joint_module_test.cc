@@ -72,6 +72,13 @@ class JointModuleTest : public ::testing::Test {
     ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
     port_.clear();
   }
+  // A joint of `cfg` booted at angle q and told to enter identification.
+  void Identify(const JointModuleConfig& cfg, double q) {
+    Make(cfg);
+    m_->boot();
+    Cycle(q);
+    Nmt(NmtCommand::kEnterIdentification);
+  }
   CommandMsg LastCommand() {
     const auto cmds = port_.of(MessageType::kCommand);
     EXPECT_FALSE(cmds.empty());
@@ -768,6 +775,50 @@ TEST_F(JointModuleTest, BusOffBeforeOperationIsCountedNotLatched) {
   m_->hrt_on_bus_state(CanBusState::kBusOff);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
   EXPECT_EQ(m_->counters().bus_off, 1u);
+}
+
+// The identification mode (identification_mode.h): entered from
+// pre-operational only, it drives the amplifier; crossing its span latches
+// the position fault with the torque off; its timeout returns the joint to
+// pre-operational with the amplifier off.
+TEST_F(JointModuleTest, IdentificationIsEnteredFromPreOperationalOnly) {
+  m_->boot();
+  Nmt(NmtCommand::kEnterIdentification);  // no sample yet: refused
+  EXPECT_EQ(m_->drive_state(), DriveState::kReadyToSwitchOn);
+  Cycle(0.2);
+  Nmt(NmtCommand::kEnterIdentification);
+  EXPECT_EQ(m_->drive_state(), DriveState::kIdentification);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kOperational);
+  Cycle(0.2);
+  EXPECT_TRUE(LastCommand().torque_enable);
+  Make(BenchJoint1());
+  Operational(0.2);
+  Nmt(NmtCommand::kEnterIdentification);  // operational: refused
+  EXPECT_EQ(m_->drive_state(), DriveState::kOperationEnabled);
+}
+
+TEST_F(JointModuleTest, IdentificationSpanCrossedLatchesThePositionFault) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.identification.span_rad = 0.1;
+  Identify(cfg, 0.2);
+  // 1 rad/s, inside the velocity limit, up to 0.105 rad from the entry angle.
+  for (int i = 1; i <= 100; ++i) Cycle(0.2 + 1e-3 * i);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  for (int i = 101; i <= 105; ++i) Cycle(0.2 + 1e-3 * i);
+  EXPECT_EQ(m_->fault(), FaultCode::kPositionLimit);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  ASSERT_FALSE(Emcys().empty());
+  EXPECT_EQ(Emcys().back().fault, FaultCode::kPositionLimit);
+}
+
+TEST_F(JointModuleTest, IdentificationTimeoutReturnsToPreOperational) {
+  JointModuleConfig cfg = BenchJoint1();
+  cfg.identification.timeout_s = 0.005;
+  Identify(cfg, 0.0);
+  for (int i = 0; i < 10; ++i) Cycle(0.0);
+  EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
+  EXPECT_FALSE(LastCommand().torque_enable);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
 }  // namespace

@@ -319,7 +319,7 @@ TEST(StatusCodec, TimingPageRoundTripAndSaturation) {
 TEST(StatusCodec, InvalidFieldsRejected) {
   CanFrame f = poisoned();
   StatusMsg in;
-  in.drive.state = static_cast<DriveState>(6);
+  in.drive.state = static_cast<DriveState>(kDriveStateMax + 1);
   EXPECT_EQ(encode_status(1, in, &f), EncodeResult::kBadField);
   in = StatusMsg{};
   in.drive.fault = static_cast<FaultCode>(kFaultCodeMax + 1);
@@ -337,7 +337,7 @@ TEST(StatusCodec, InvalidFieldsRejected) {
   struct Tamper {
     uint8_t byte, value;
   } tampers[] = {{kStatusMuxByte, 0x20},
-                 {kStatusDriveStateByte, 6},
+                 {kStatusDriveStateByte, static_cast<uint8_t>(kDriveStateMax + 1)},
                  {kStatusFaultCodeByte, static_cast<uint8_t>(kFaultCodeMax + 1)},
                  {kStatusReservedByte, 1},
                  {kStatusActiveLimitsByte, 8}};

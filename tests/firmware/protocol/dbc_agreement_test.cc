@@ -230,16 +230,17 @@ TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
                        FaultCode::kTorqueSensorFault,
                        FaultCode::kSensorFrozen};
   ASSERT_EQ(faults.size(), kFaultCodeMax + 1u);
-  values_match(msg("NMT"), "Command",
-               {NmtCommand::kStart, NmtCommand::kStop, NmtCommand::kEnterPreOperational,
-                NmtCommand::kResetNode, NmtCommand::kResetCommunication});
+  values_match(
+      msg("NMT"), "Command",
+      {NmtCommand::kStart, NmtCommand::kStop, NmtCommand::kEnterPreOperational,
+       NmtCommand::kResetNode, NmtCommand::kResetCommunication, NmtCommand::kEnterIdentification});
   for (int n = 1; n <= kDbcNodes; ++n) {
     const Message& t = msg(jname("STATUS", n));
     values_match(t, "Page", {StatusPage::kDrive, StatusPage::kTiming});
-    values_match(
-        t, "DriveState",
-        {DriveState::kNotReady, DriveState::kSwitchOnDisabled, DriveState::kReadyToSwitchOn,
-         DriveState::kOperationEnabled, DriveState::kFaultReaction, DriveState::kFault});
+    values_match(t, "DriveState",
+                 {DriveState::kNotReady, DriveState::kSwitchOnDisabled,
+                  DriveState::kReadyToSwitchOn, DriveState::kOperationEnabled,
+                  DriveState::kFaultReaction, DriveState::kFault, DriveState::kIdentification});
     values_match(t, "FaultCode", faults);
     const Message& e = msg(jname("EMCY", n));
     values_match(e, "FaultCode", faults);
