@@ -58,16 +58,16 @@ TEST_P(Tracking, IdentifiedEstimatesTrackWithinOnePointTwoOfTheTrueOnes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Members, Tracking,
-                         ::testing::Values("bench_2joint.yaml", "family/j2_heavy_fric_high.yaml",
-                                           "family/j3_light_end.yaml"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string out;
-                           for (char c : std::string(info.param).substr(
-                                    0, std::string(info.param).find('.')))
-                             out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           return out;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Members, Tracking,
+    ::testing::Values("bench_2joint.yaml", "family/j2_heavy_fric_high.yaml",
+                      "family/j3_light_end.yaml"),
+    [](const ::testing::TestParamInfo<const char*>& info) {
+      std::string out;
+      for (char c : std::string(info.param).substr(0, std::string(info.param).find('.')))
+        out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return out;
+    });
 
 }  // namespace
 }  // namespace mrm

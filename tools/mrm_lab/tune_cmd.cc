@@ -38,8 +38,7 @@ std::string apply_identified(const std::string& path, Conditions* c,
     const std::string at = path + ": joints[" + std::to_string(i) + "]";
     const YAML::Node ctl = joints[i]["controller"], idn = joints[i]["identified"];
     if (!ctl || !ctl.IsMap()) return at + ".controller: missing";
-    if (!idn || !idn.IsMap())
-      return at + ".identified: missing (write it with mrm-trace identify)";
+    if (!idn || !idn.IsMap()) return at + ".identified: missing (write it with mrm-trace identify)";
     for (const auto& kv : ctl) {
       const std::string key = kv.first.as<std::string>();
       const control::ParamInfo<control::JointControlParams>* row = nullptr;
