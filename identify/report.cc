@@ -118,16 +118,19 @@ bool write_report(const std::string& dir, const std::vector<JointIdentification>
     if (!write_file(base + "_stribeck.dat", data.str(), error)) return false;
     const std::string png = "joint" + std::to_string(i + 1) + "_stribeck.png";
     if (plot) {
+      const FrictionModel& m = j.friction.model;
       std::ostringstream gp;
       gp << "set terminal pngcairo size 1000,700 font 'DejaVu Sans,10' noenhanced\n"
          << "set output '" << base << "_stribeck.png.tmp'\n"
          << "set multiplot layout 2,1 title 'joint " << i + 1
          << ": friction at constant velocity'\n"
          << "set grid\nset xlabel 'link velocity [rad/s]'\nset ylabel 'motor-side torque [Nm]'\n"
+         << "f(x) = " << num(m.bf) << " * x + (" << num(m.fc) << " + " << num(m.fs) << " * exp(-"
+         << num(m.ftau) << " * x * x)) * tanh(x / " << num(m.vs) << ")\n"
+         << "set samples 4000\n"
          << "plot '" << base
          << "_stribeck.dat' using 1:2 with points pt 7 ps 0.4 title 'measured "
-            "(ripple and bias removed)', '' using 1:3 with lines lw 2 title 'fitted Stribeck "
-            "curve'\n"
+            "(ripple and bias removed)', f(x) with lines lw 2 title 'fitted Stribeck curve'\n"
          << "set ylabel 'residual [Nm]'\n"
          << "plot '" << base << "_stribeck.dat' using 1:4 with points pt 7 ps 0.4 notitle\n"
          << "unset multiplot\n";
