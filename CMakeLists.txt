@@ -59,6 +59,7 @@ set(_layers
   mcap           # the MCAP file format (writer)
   trace          # decode, analyse, re-simulate traces
   bridge         # the live Foxglove bridge (WebSocket)
+  identify       # a module identified from its trace; its gains tuned
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
   tools          # the programs and scripts

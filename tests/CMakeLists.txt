@@ -24,6 +24,7 @@ set(_components
   mcap
   trace
   bridge
+  identify
   sweep
   tools/gen_family
   tools/mrm_joint

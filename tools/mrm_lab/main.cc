@@ -33,8 +33,10 @@
 #include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
+#include "tools/mrm_lab/identify_cmd.h"
 #include "tools/mrm_lab/loss_sweep.h"
 #include "tools/mrm_lab/torque_need_cmd.h"
+#include "tools/mrm_lab/tune_cmd.h"
 
 namespace {
 
@@ -108,10 +110,16 @@ int main(int argc, char** argv) {
   CLI::App* loss_cmd = mrm::lab::add_loss_command(&app, &loss);
   mrm::lab::TorqueNeedOptions need;
   CLI::App* need_cmd = mrm::lab::add_torque_need_command(&app, &need);
+  mrm::lab::IdentifyOptions identify;
+  CLI::App* identify_cmd = mrm::lab::add_identify_command(&app, &identify);
+  mrm::lab::TuneOptions tune;
+  CLI::App* tune_cmd = mrm::lab::add_tune_command(&app, &tune);
   app.footer(
       "Exit status: 0 done, 1 a run or a check failed, 2 bad input, 128 + signal when SIGHUP, "
       "SIGINT or SIGTERM stopped it (every process it started is stopped first).");
   MRM_CLI_PARSE(app, argc, argv);
+  if (identify_cmd->parsed()) return mrm::lab::run_identify(identify);
+  if (tune_cmd->parsed()) return mrm::lab::run_tune(tune);
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (need_cmd->parsed()) return mrm::lab::run_torque_need(need);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);

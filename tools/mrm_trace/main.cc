@@ -34,6 +34,12 @@ void add_bench(CLI::App* c, mrm::trace::BenchArgs* b, bool with_controller) {
   c->add_option("--seed", b->seed, "seed of the run (default: the situation's)");
 }
 
+constexpr const char* kIdentifyAbout =
+    "Identify each module from an identification trace (mrm-lab identify): friction bf, fc, "
+    "fs, f_tau and the stiction velocity, the torque sensor's bias, the motor-side inertia by "
+    "posture, with 95 % intervals; writes DIR/controller.yaml (the joints' controller: "
+    "sections) and DIR/report.md with the Stribeck curves.";
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,10 +232,20 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->excludes(bl_config);
 
+  IdentifyArgs ida;
+  ida.config = mrm::config::default_bench_config();
+  CLI::App* identify = app.add_subcommand("identify", kIdentifyAbout);
+  identify->add_option("file", ida.file, "candump log")->required()->check(input_file(false));
+  identify->add_option("--config", ida.config, "bench file: the joints' gear ratios and period")
+      ->capture_default_str()
+      ->check(input_file(false));
+  identify->add_option("--out", ida.out, "output directory")->capture_default_str();
+
   app.footer(
       "Exit status: 0 done, 1 the subcommand's check failed (its --help says which), 2 bad input, "
       "3 CAN, 128 + signal when SIGHUP, SIGINT or SIGTERM stopped it.");
   MRM_CLI_PARSE(app, argc, argv);
+  if (identify->parsed()) return run_identify(ida);
   if (record->parsed()) return run_record(rec);
   if (replay->parsed()) return run_replay(rep);
   if (inject->parsed()) return run_inject(inj);
