@@ -55,6 +55,12 @@ bool decode_protected(const CanFrame& f, const Message& m, uint8_t node, BusForm
       out->alive = st.alive;
       return true;
     }
+    case MessageType::kMotor: {
+      MotorMsg mo;
+      out->result = decode_motor(f, node, &mo, fmt);
+      out->alive = mo.alive;
+      return true;
+    }
     default:
       return false;
   }
