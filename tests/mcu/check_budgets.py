@@ -18,17 +18,20 @@ import re
 import subprocess
 import sys
 
-# name: (budget, unit, measured when set)
+# name: (budget, unit, measured when set). Flash and RAM grew with the
+# elastic-joint path, the friction-scale observer, the MOTOR frame, the
+# duplicate-id watch and the identification mode, whose excitation schedule
+# (122 segments of 48 B) is most of the RAM of one JointModule.
 BUDGETS = {
-    "stack of the control path (call graph)": (900, "B", 792),
-    "stack of the whole replay image (painted)": (1800, "B", 1624),
-    "flash of the firmware (mrm_control + mrm_module + mrm_protocol)": (20480, "B", 18535),
-    "RAM of one JointModule (g_module_storage)": (2750, "B", 2480),
-    "ADRC instructions per cycle, median (worst run)": (2560, "", 2320),
-    "ADRC instructions per cycle, max": (3900, "", 3520),
-    "baseline instructions per cycle, median (worst run)": (2350, "", 2120),
-    "baseline instructions per cycle, max": (3300, "", 2960),
-    "instructions per cycle, mean over every run": (2400, "", 2177),
+    "stack of the control path (call graph)": (900, "B", 816),
+    "stack of the whole replay image (painted)": (1800, "B", 1648),
+    "flash of the firmware (mrm_control + mrm_module + mrm_protocol)": (29000, "B", 26425),
+    "RAM of one JointModule (g_module_storage)": (10200, "B", 9216),
+    "ADRC instructions per cycle, median (worst run)": (2820, "", 2560),
+    "ADRC instructions per cycle, max": (4140, "", 3760),
+    "baseline instructions per cycle, median (worst run)": (2380, "", 2160),
+    "baseline instructions per cycle, max": (3300, "", 3000),
+    "instructions per cycle, mean over every run": (2520, "", 2288),
 }
 
 
