@@ -123,6 +123,19 @@ void write_file(const std::filesystem::path& dir, const std::string& key,
   if (ec) std::filesystem::remove(tmp, ec);
 }
 
+// Equal gains, compared through their table: a memcmp of the struct would
+// read its padding bytes, which differ between equal copies.
+bool same_params(const control::JointControlParams& a, const control::JointControlParams& b) {
+  size_t count = 0;
+  const control::ParamInfo<control::JointControlParams>* table =
+      control::joint_control_param_table(&count);
+  for (size_t i = 0; i < count; ++i) {
+    const double x = table[i].get(a), y = table[i].get(b);
+    if (std::memcmp(&x, &y, sizeof x) != 0) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string margin_cache_key(const control::JointControlParams& p, const analysis::FamilyRange& r,
@@ -162,8 +175,7 @@ analysis::WorstCase cached_worst_case(const control::JointControlParams& p,
   {
     const std::lock_guard<std::mutex> lock(g_mutex);
     for (const Entry& e : g_memory) {
-      if (std::memcmp(&e.p, &p, sizeof p) == 0 && std::memcmp(&e.r, &r, sizeof r) == 0 &&
-          e.law == law) {
+      if (same_params(e.p, p) && std::memcmp(&e.r, &r, sizeof r) == 0 && e.law == law) {
         ++g_stats.memory_hits;
         return e.wc;
       }
