@@ -3,9 +3,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "firmware/control/joint_controller.h"
+#include "sweep/listed_lines.h"
 
 namespace mrm::lab {
 
@@ -15,7 +15,8 @@ namespace {
 // for the one a baseline can fail, null for a name that is no criterion.
 const char* adrc_only(const std::string& criterion) {
   if (criterion == "run") {
-    return "a run that faults or does not finish is ADRC's (a baseline's fault is VOID)";
+    return "a run that faults or does not finish is ADRC's (a run line names the baseline "
+           "that ran longest where every baseline faulted)";
   }
   if (criterion == "(a)") return "(a) is ADRC's own oscillation";
   if (criterion == "(b1)") {
@@ -41,20 +42,13 @@ bool baseline_may_fail(const std::string& criterion, std::string* why) {
 
 bool load_known_failures(const std::string& path, KnownFailures* out, std::string* error) {
   if (path.empty()) return true;
-  std::ifstream in(path);
-  if (!in) {
-    *error = "--known-failures " + path + ": cannot read";
-    return false;
-  }
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const std::string where = path + ":" + std::to_string(n) + ": ";
-    const size_t hash = line.find('#');
-    const std::string reason = hash == std::string::npos ? "" : line.substr(hash + 1);
-    const std::string body = line.substr(0, hash);
-    if (body.find_first_not_of(" \t") == std::string::npos) continue;
+  std::vector<ListedLine> lines;
+  if (!read_listed_lines("--known-failures", path, &lines, error)) return false;
+  for (const ListedLine& l : lines) {
+    const int n = l.number;
+    const std::string& where = l.where;
+    const std::string& reason = l.reason;
+    const std::string& body = l.body;
     char bench[128], sit[64], crit[16], ctl[32];
     int joint = 0;
     double figure = 0, ceiling = 0;
@@ -67,6 +61,39 @@ bool load_known_failures(const std::string& path, KnownFailures* out, std::strin
                "e.g. 'j2_heavy_fric_high delighting 1 (b2) baseline-sgn 1.83<=2.2  # why'";
       return false;
     }
+    control::ControllerKind kind;
+    if (!control::parse_controller_kind(ctl, &kind)) {
+      *error = where + "'" + ctl + "' is not a controller (baseline-sgn, baseline-sat)";
+      return false;
+    }
+    const KnownKey key{bench, sit, joint, crit};
+    if (out->count(key)) {
+      *error = where + "listed twice (first on line " + std::to_string(out->at(key).line) + ")";
+      return false;
+    }
+    if (reason.find_first_not_of(" \t") == std::string::npos) {
+      *error = where + "a known failure needs its reason after #";
+      return false;
+    }
+    // A baseline's run line: every baseline faulted in this (bench,
+    // situation), the longest-running (figure, s) before the comparison's
+    // minimum window (ceiling). ADRC's run line stays refused below.
+    if (std::string(crit) == "run" && kind != control::ControllerKind::kAdrc) {
+      if (joint != 0) {
+        *error = where + "a run line is the run's, joint 0: 'bench situation 0 run baseline " +
+                 "seconds<=window  # reason'";
+        return false;
+      }
+      if (!(std::isfinite(figure) && std::isfinite(ceiling) && figure >= 0 && figure <= ceiling)) {
+        *error = where +
+                 "figure<=ceiling: on a run line the figure is the longest time a baseline ran "
+                 "before its first fault (s, >= 0) and the ceiling the comparison's minimum "
+                 "window, at least it";
+        return false;
+      }
+      (*out)[key] = {ctl, figure, ceiling, reason, n};
+      continue;
+    }
     std::string why;
     if (!baseline_may_fail(crit, &why)) {
       *error = where + why + ": a known failure is only ever a baseline's, never ADRC's";
@@ -74,11 +101,6 @@ bool load_known_failures(const std::string& path, KnownFailures* out, std::strin
     }
     if (joint == 0) {
       *error = where + "joint 0 is a run's line, not a criterion's: joints count from 1";
-      return false;
-    }
-    control::ControllerKind kind;
-    if (!control::parse_controller_kind(ctl, &kind)) {
-      *error = where + "'" + ctl + "' is not a controller (baseline-sgn, baseline-sat)";
       return false;
     }
     if (kind == control::ControllerKind::kAdrc) {
@@ -89,15 +111,6 @@ bool load_known_failures(const std::string& path, KnownFailures* out, std::strin
       *error = where +
                "figure<=ceiling: the figure is the measured excess (> 1, a failure) and the "
                "ceiling is at least it";
-      return false;
-    }
-    if (reason.find_first_not_of(" \t") == std::string::npos) {
-      *error = where + "a known failure needs its reason after #";
-      return false;
-    }
-    const KnownKey key{bench, sit, joint, crit};
-    if (out->count(key)) {
-      *error = where + "listed twice (first on line " + std::to_string(out->at(key).line) + ")";
       return false;
     }
     (*out)[key] = {ctl, figure, ceiling, reason, n};

@@ -12,6 +12,16 @@
 // only when the baseline does better than ADRC). What remains is (b2), the
 // torque TV ratio, which a baseline fails by not tracking (a stalled joint's
 // torque varies little).
+// A baseline's run line says that every baseline faulted in a (bench,
+// situation) too early to be compared with ADRC even before its fault:
+//   bench situation 0 run baseline figure<=ceiling  # reason
+//   j4_mixed_fric sadness 0 run baseline-sat 0.222<=10  # why
+// The figure is the longest time a baseline ran before its first fault (s;
+// the line names that baseline), the ceiling the before-fault comparison's
+// minimum window (s). It turns that (bench, situation)'s VOIDs without a
+// comparison into KNOWN, never PASS; it goes stale (the check fails) once a
+// baseline runs past the ceiling or is compared. A run line naming adrc is
+// refused: ADRC's fault is never known.
 #pragma once
 
 #include <map>

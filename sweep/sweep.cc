@@ -21,6 +21,7 @@
 #include "sim_bus/metrics_report.h"
 #include "sweep/before_fault.h"
 #include "sweep/known_failures.h"
+#include "sweep/member_list.h"
 #include "sweep/sweep_plot.h"
 #include "sweep/sweep_progress.h"
 #include "sweep/sweep_summary.h"
@@ -58,6 +59,17 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o) {
   s->add_option("--family", o->family,
                 "a folder: every *.yaml in it with a top-level 'bench' key (e.g. config/family)")
       ->check(CLI::ExistingDirectory);
+  CLI::Option* ex =
+      s->add_option("--exclude-file", o->exclude_file,
+                    "file of --family members to leave out ('member  # why' a line, e.g. "
+                    "config/family/open_members.txt); printed as LEFT OUT, their known "
+                    "failures not checked; a name that is no member is an error")
+          ->check(CLI::ExistingFile);
+  s->add_option("--only-file", o->only_file,
+                "file of --family members ('member  # why' a line): sweep only those (and the "
+                "reference), the complement of --exclude-file")
+      ->check(CLI::ExistingFile)
+      ->excludes(ex);
   s->add_option("--reference", o->reference,
                 "the reference bench, run with the sweep: criterion (d) compares every joint "
                 "with its largest ADRC quiet max|ev|")
@@ -227,6 +239,47 @@ int run_sweep(const SweepOptions& o) {
     std::fprintf(stderr, "mrm-lab sweep: %s\n", error.c_str());
     return 2;
   }
+  std::map<std::string, std::string> left_out;  // member -> why
+  if (!o.exclude_file.empty() || !o.only_file.empty()) {
+    if (o.family.empty()) {
+      std::fprintf(stderr,
+                   "mrm-lab sweep: --exclude-file/--only-file select --family members: "
+                   "give --family\n");
+      return 2;
+    }
+    std::vector<std::string> members;
+    for (size_t i = 1 + o.configs.size(); i < paths.size(); ++i) {
+      members.push_back(fs::path(paths[i]).stem().string());
+    }
+    const bool only = !o.only_file.empty();
+    MemberList listed;
+    if (!load_member_list(only ? "--only-file" : "--exclude-file",
+                          only ? o.only_file : o.exclude_file, members, &listed, &error)) {
+      std::fprintf(stderr, "mrm-lab sweep: %s\n", error.c_str());
+      return 2;
+    }
+    std::vector<std::string> kept(paths.begin(), paths.begin() + 1 + o.configs.size());
+    for (size_t i = 1 + o.configs.size(); i < paths.size(); ++i) {
+      const std::string m = fs::path(paths[i]).stem().string();
+      const bool out = only ? !listed.count(m) : listed.count(m) > 0;
+      if (!out) {
+        kept.push_back(paths[i]);
+      } else if (!only) {
+        left_out[m] = listed.at(m);
+        std::fprintf(stderr, "mrm-lab sweep: LEFT OUT (--exclude-file %s): %s: %s\n",
+                     o.exclude_file.c_str(), m.c_str(), listed.at(m).c_str());
+      } else {
+        left_out[m] = "not in --only-file " + o.only_file;
+      }
+    }
+    if (only) {
+      for (const auto& [m, why] : listed) {
+        std::fprintf(stderr, "mrm-lab sweep: ONLY (--only-file %s): %s: %s\n", o.only_file.c_str(),
+                     m.c_str(), why.c_str());
+      }
+    }
+    paths = kept;
+  }
   if (paths.size() == 1) {
     std::fprintf(stderr, "mrm-lab sweep: nothing to sweep: give --configs and/or --family\n");
     return 2;
@@ -336,6 +389,7 @@ int run_sweep(const SweepOptions& o) {
   meta.seed = o.seed;
   meta.jobs = jobs;
   meta.settle_s = sim::MetricsOptions{}.settle_s;
+  meta.left_out = left_out;
   meta.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const nlohmann::json summary = sweep_summary(benches, runs, meta, windows);
   const fs::path out(o.out_dir);

@@ -21,6 +21,8 @@ namespace mrm::lab {
 struct SweepOptions {
   std::vector<std::string> configs;  // bench files
   std::string family;                // a folder: every *.yaml bench in it
+  std::string exclude_file;          // members of the family left out (member_list.h)
+  std::string only_file;             // the only members of the family swept
   std::string reference;             // run with the sweep; criterion (d)'s yardstick
   std::string situation = "all", controller = "all";
   double duration_s = -1;  // < 0: each situation's own

@@ -62,8 +62,9 @@ struct Line {
   double value, bound;
   bool at_most;  // value <= bound passes (else value >= bound)
   std::string note;
-  std::string baseline;  // the comparison's (empty: ADRC's own criterion or none)
-  bool voided;           // a comparison where baseline-sgn faulted
+  std::string baseline;    // the comparison's (empty: ADRC's own criterion or none)
+  bool voided;             // a comparison where baseline-sgn faulted
+  bool run_known = false;  // a VOID without a comparison that a baseline's run line lists
 };
 
 std::string same_file_key(const std::string& p) {
@@ -85,11 +86,12 @@ std::string render(const std::vector<Line>& lines) {
                 "situation", "j", "", "figure", "value", "", "bound", "excess");
   out += buf;
   for (const Line& l : lines) {
-    std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx%s%s\n",
+    std::snprintf(buf, sizeof buf, "%-4s %-24s %-11s %2d %-3s %-28s %10.3e %2s %10.3e %6.2fx",
                   name(l.verdict), l.bench.c_str(), l.situation.c_str(), l.joint,
                   l.criterion.c_str(), l.figure.c_str(), l.value, l.at_most ? "<=" : ">=", l.bound,
-                  excess(l), l.note.empty() ? "" : "  ", l.note.c_str());
-    out += buf;
+                  excess(l));
+    // The note after the columns, whole (it can be longer than the buffer).
+    out += buf + (l.note.empty() ? "" : "  " + l.note) + "\n";
   }
   return out;
 }
@@ -127,6 +129,13 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
       windows[{r.at("bench").get<std::string>(), r.at("situation").get<std::string>()}]
              [r.at("controller")] = &r;
     }
+    // Where every baseline faulted and none was compared: how long the
+    // longest-running ones ran before their first fault (a run line's figure).
+    struct Uncompared {
+      double longest_s = 0;
+      std::set<std::string> longest;  // the baselines that ran that long
+    };
+    std::map<std::pair<std::string, std::string>, Uncompared> uncompared;
     std::vector<Line> lines;
     for (const auto& key : order) {
       const auto& ctl = runs[key];
@@ -179,6 +188,15 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
           std::snprintf(buf, sizeof buf, " before its fault, both over 0-%.3f s",
                         run->at("window_s").get<double>());
           over = buf;
+        }
+      }
+      if (voided && !cmp) {
+        Uncompared& u = uncompared[key];
+        for (const auto& [controller, run] : ctl) {
+          if (controller == "adrc" || run->at("first_fault_s").is_null()) continue;
+          const double t = run->at("first_fault_s");
+          if (t > u.longest_s || u.longest.empty()) u.longest.clear(), u.longest_s = t;
+          if (t == u.longest_s) u.longest.insert(controller);
         }
       }
       const std::string cmp_name = cmp ? cmp->at("controller").get<std::string>() : "";
@@ -239,9 +257,19 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
         adrc_failed.insert({l.bench, l.situation, l.joint});
       }
     }
+    // The members the sweep left out on purpose (--exclude-file, --only-file):
+    // their known lines are neither honoured nor stale.
+    std::map<std::string, std::string> left_out;  // bench -> why
+    for (const json& m : s.contains("left_out") ? s.at("left_out") : kNone) {
+      left_out[m.at("bench").get<std::string>()] = m.at("reason").get<std::string>();
+    }
     std::map<KnownKey, bool> listed_seen;
+    for (const auto& [k, listed] : known) {
+      if (left_out.count(std::get<0>(k))) listed_seen[k] = true;
+    }
     char buf[512];
     for (Line& l : lines) {
+      if (l.criterion == "run") continue;  // ADRC's run: never known (a run line is below)
       const auto it = known.find({l.bench, l.situation, l.joint, l.criterion});
       if (it == known.end()) continue;
       listed_seen[it->first] = true;
@@ -272,6 +300,46 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
         l.note += (l.note.empty() ? "" : "; ") + std::string(buf) + k.reason;
       }
     }
+    // Baselines' run lines: every baseline faulted, before the comparison's
+    // window; the (bench, situation)'s VOIDs without a comparison are KNOWN.
+    for (const auto& [k, listed] : known) {
+      if (std::get<3>(k) != "run" || listed_seen.count(k)) continue;
+      const std::pair<std::string, std::string> key{std::get<0>(k), std::get<1>(k)};
+      if (!runs.count(key)) continue;  // not in the sweep: below
+      listed_seen[k] = true;
+      const std::string where = o.known_failures + ":" + std::to_string(listed.line);
+      const auto u = uncompared.find(key);
+      std::string problem;
+      if (u == uncompared.end()) {
+        problem = "a baseline did not fault or ran long enough to be compared: remove " + where;
+      } else if (u->second.longest_s > listed.ceiling) {
+        std::snprintf(buf, sizeof buf,
+                      "a baseline ran %.3f s before its fault, beyond the ceiling %.3g s (%s)",
+                      u->second.longest_s, listed.ceiling, where.c_str());
+        problem = buf;
+      } else if (!u->second.longest.count(listed.baseline)) {
+        problem = where + " names " + listed.baseline + ", but " + *u->second.longest.begin() +
+                  " ran longest";
+      }
+      const double longest = u == uncompared.end() ? 0.0 : u->second.longest_s;
+      if (!problem.empty()) {
+        lines.push_back({Verdict::kFail, key.first, key.second, 0, "run",
+                         "baseline run known failure", longest, listed.ceiling, true, problem,
+                         listed.baseline, false});
+        ++out->stale;
+        continue;
+      }
+      std::snprintf(buf, sizeof buf,
+                    "known (every baseline faulted, %s after %.3f s<=%.3g, listed at %.3g):",
+                    listed.baseline.c_str(), longest, listed.ceiling, listed.figure);
+      for (Line& l : lines) {
+        if (l.bench != key.first || l.situation != key.second || l.verdict != Verdict::kVoid)
+          continue;
+        l.verdict = Verdict::kKnown;
+        l.run_known = true;
+        l.note += "; " + std::string(buf) + listed.reason;
+      }
+    }
     for (const auto& [k, listed] : known) {
       if (listed_seen.count(k)) continue;
       lines.push_back({Verdict::kFail, std::get<0>(k), std::get<1>(k), std::get<2>(k),
@@ -281,11 +349,12 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
                        listed.baseline, false});
       ++out->stale;
     }
-    out->pass = out->fail = out->voided = out->void_compared = out->known = 0;
+    out->pass = out->fail = out->voided = out->void_compared = out->void_known = out->known = 0;
     std::map<std::string, int> fails_by;  // criterion -> count
     for (const Line& l : lines) {
       if (l.voided) ++out->voided;
-      if (l.voided && l.verdict != Verdict::kVoid) ++out->void_compared;
+      if (l.run_known) ++out->void_known;
+      if (l.voided && l.verdict != Verdict::kVoid && !l.run_known) ++out->void_compared;
       if (l.verdict == Verdict::kPass) ++out->pass;
       if (l.verdict == Verdict::kKnown) ++out->known;
       if (l.verdict == Verdict::kFail || l.verdict == Verdict::kVoid) {
@@ -293,17 +362,30 @@ bool check_summary(const json& s, const CheckOptions& o, CheckOutcome* out, std:
         fails_by[l.criterion + (l.verdict == Verdict::kVoid ? " VOID" : "")]++;
       }
     }
-    out->report = render(lines);
+    out->report.clear();
+    for (const auto& [bench, why] : left_out) {
+      out->report += "LEFT OUT of this check: " + bench + ": " + why + "\n";
+    }
+    out->report += render(lines);
     std::snprintf(buf, sizeof buf,
                   "check: %d PASS, %d FAIL, %d KNOWN, %d VOID (baseline-sgn faulted: %d compared "
-                  "with another baseline, %d without a comparison, FAIL) (reference %s, osc "
-                  "bound %.3g rad/s)\n",
+                  "with another baseline, %d without a comparison: %d KNOWN by a baseline's run "
+                  "line, %d FAIL) (reference %s, osc bound %.3g rad/s)\n",
                   out->pass, out->fail, out->known, out->voided, out->void_compared,
-                  out->voided - out->void_compared, ref.c_str(), o.osc_bound_rad_s);
+                  out->voided - out->void_compared, out->void_known,
+                  out->voided - out->void_compared - out->void_known, ref.c_str(),
+                  o.osc_bound_rad_s);
     out->report += buf;
     for (const auto& [crit, n] : fails_by) {
       std::snprintf(buf, sizeof buf, "  %s: %d FAIL\n", crit.c_str(), n);
       out->report += buf;
+    }
+    if (!left_out.empty()) {
+      std::snprintf(buf, sizeof buf,
+                    "check: %zu member(s) LEFT OUT, not checked here:", left_out.size());
+      out->report += buf;
+      for (const auto& [bench, why] : left_out) out->report += " " + bench;
+      out->report += "\n";
     }
     return true;
   } catch (const json::exception& e) {

@@ -25,6 +25,11 @@
 // or listed against another baseline than the one compared, it FAILs; a listed
 // line that now PASSes fails it too ("stale"), so the list stays exact. Only
 // a baseline's failure can be listed (the loader refuses one excusing ADRC).
+// A baseline's run line (every baseline faulted before the comparison's
+// minimum window) makes that (bench, situation)'s VOIDs without a comparison
+// KNOWN; it is stale once a baseline is compared or runs past its ceiling.
+// Members the sweep left out (the summary's left_out: --exclude-file,
+// --only-file) are printed as LEFT OUT; their known lines are not checked.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -44,7 +49,8 @@ struct CheckOutcome {
   int pass = 0, fail = 0;  // fail: every FAIL line, VOID ones without a comparison included
   int voided = 0;          // comparisons where baseline-sgn faulted
   int void_compared = 0;   // of those, made against another baseline that did not fault
-  int known = 0;           // FAILs listed as known failures, under their ceilings
+  int void_known = 0;      // of the others, KNOWN by a baseline's run line (every baseline faulted)
+  int known = 0;           // FAILs listed as known failures, under their ceilings (void_known too)
   int stale = 0;           // listed known failures that now pass or did not run (in fail)
   std::string report;      // one line per criterion and (bench, situation, joint), then totals
   bool accepted() const { return fail == 0; }

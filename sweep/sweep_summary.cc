@@ -160,6 +160,10 @@ json sweep_summary(const std::vector<SweepBench>& benches, const std::vector<Swe
   out["settle_s"] = meta.settle_s;
   out["jobs"] = meta.jobs;
   out["wall_s"] = meta.wall_s;
+  json left = json::array();
+  for (const auto& [bench, why] : meta.left_out)
+    left.push_back({{"bench", bench}, {"reason", why}});
+  out["left_out"] = left;
   json bl = json::array();
   for (const SweepBench& b : benches) bl.push_back(bench_json(b));
   out["benches"] = bl;

@@ -4,6 +4,7 @@
 // check (sweep_check.h) read the same JSON, so they cannot disagree.
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@ struct SweepMeta {
   int jobs = 1;
   double wall_s = 0;
   double settle_s = 0;
+  std::map<std::string, std::string> left_out;  // members left out on purpose -> why
 };
 
 // Every figure of every run, the bench facts (path, joints, period,

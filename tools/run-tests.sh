@@ -40,8 +40,9 @@ cmake --build --preset tsan
 ctest --preset tsan "$@"
 # The module family: every arm of config/family, 3 situations x 3
 # controllers x 120 s, checked against the acceptance criteria and the listed
-# known failures (a few minutes on 2 cores).
-ctest --preset ci -L family "$@"
+# known failures (a few minutes on 2 cores); its open members (label open,
+# config/family/open_members.txt) run apart: ctest --preset ci -L open.
+ctest --preset ci -L family -LE open "$@"
 ci_reports+=("$reports/$runs.xml")
 # The HIL tests on vcan, once: a test that fails sometimes is a bug to find,
 # not something to retry (the loaded-host campaigns behind this are in

@@ -8,7 +8,11 @@
 # VOID fails (exit 1); the totals print the VOID and KNOWN counts. A listed
 # known failure is KNOWN under its ceiling (exit 0) and FAILs above it, when
 # listed against another baseline, or when it passes (exit 1); a line that
-# would excuse ADRC is refused at load (exit 2), before a sweep runs; what
+# would excuse ADRC is refused at load (exit 2), before a sweep runs. A
+# baseline's run line (every baseline faulted before the comparison's window)
+# makes the VOIDs without a comparison KNOWN; stale once a baseline runs past
+# its ceiling or is compared. Members left out of a sweep print as LEFT OUT;
+# sweep --exclude-file/--only-file refuse a name that is no member. What
 # cannot be checked exits 2 with a message naming it.
 set -uo pipefail
 lab=$1 make=$2 src=$3
@@ -26,8 +30,9 @@ expect() {  # expect CASE RC PATTERN [check args...]
     echo "ok   $c"
   fi
 }
-counts() {  # counts PASS FAIL KNOWN VOID COMPARED UNCOMPARED: the totals line
-  echo "check: $1 PASS, $2 FAIL, $3 KNOWN, $4 VOID \(baseline-sgn faulted: $5 compared with another baseline, $6 without a comparison, FAIL\)"
+counts() {  # counts PASS FAIL KNOWN VOID COMPARED UNCOMPARED [RUN_KNOWN]: the totals line
+  local rk=${7:-0}
+  echo "check: $1 PASS, $2 FAIL, $3 KNOWN, $4 VOID \(baseline-sgn faulted: $5 compared with another baseline, $6 without a comparison: $rk KNOWN by a baseline's run line, $(($6 - rk)) FAIL\)"
 }
 expect ok 0 "$(counts 10 0 0 0 0 0)"
 expect osc 1 "FAIL arm +sadness +1 \(a\) adrc osc_rms clear of events"
@@ -64,12 +69,39 @@ printf 'arm sadness 1 (b2) baseline-sgn 1.2<=1.3  # grew\n' > "$k"
 expect tv 1 "FAIL arm +sadness +1 \(b2\).*beyond its ceiling: excess 1.5 > 1.3" --known-failures "$k"
 printf 'other sadness 1 (b2) baseline-sgn 1.2<=1.3  # gone\n' > "$k"
 expect ok 1 "FAIL other +sadness +1 \(b2\) known failure not in the sweep" --known-failures "$k"
+# A member the sweep left out: LEFT OUT, its known lines neither honoured nor stale.
+printf 'gone sadness 1 (b2) baseline-sgn 1.2<=1.3  # gone\n' > "$k"
+expect left_out 0 "LEFT OUT of this check: gone: open: a claim not met" --known-failures "$k"
+expect left_out 0 "check: 1 member\(s\) LEFT OUT, not checked here: gone" --known-failures "$k"
+# A baseline's run line: every baseline faulted too early to compare; the VOIDs
+# without a comparison are KNOWN (never PASS) with it, FAIL without it.
+printf 'arm sadness 0 run baseline-sgn 0.2<=10  # both fault at once\n' > "$k"
+expect void 0 "KNOWN arm +sadness +1 \(b1\).*nothing compared.*known \(every baseline faulted, baseline-sgn after 0.200 s<=10, listed at 0.2\): both fault at once" \
+  --known-failures "$k"
+expect void 0 "$(counts 7 0 3 3 0 3 3)" --known-failures "$k"
+expect void 1 "$(counts 7 3 0 3 0 3 0)"
+expect ok 1 "FAIL arm +sadness +0 run +baseline run known failure.*a baseline did not fault or ran long enough to be compared: remove" \
+  --known-failures "$k"
+expect void_before 1 "FAIL arm +sadness +0 run +baseline run known failure.*ran long enough to be compared: remove .*known.txt:1" \
+  --known-failures "$k"
+printf 'arm sadness 0 run baseline-sat 0.3<=10  # sat ran longest\n' > "$k"
+expect void_sat_fault 0 "$(counts 7 0 3 3 0 3 3)" --known-failures "$k"
+printf 'arm sadness 0 run baseline-sgn 0.2<=10  # not the longest\n' > "$k"
+expect void_sat_fault 1 "FAIL arm +sadness +0 run .*names baseline-sgn, but baseline-sat ran longest" \
+  --known-failures "$k"
+printf 'arm sadness 0 run baseline-sat 9.5<=10  # grew\n' > "$k"
+expect void_long 1 "FAIL arm +sadness +0 run .*ran 10.500 s before its fault, beyond the ceiling 10 s" \
+  --known-failures "$k"
+expect void_long 1 "VOID arm +sadness +1 \(b1\)" --known-failures "$k"
 # Refused at load (exit 2): a line that would excuse ADRC, or is malformed.
 refused() {  # refused LINE PATTERN
   printf '# a comment\n\n%s\n' "$1" > "$k"
   expect ratio 2 "known.txt:3: $2" --known-failures "$k"
 }
-refused 'arm sadness 0 run baseline-sgn 2<=3  # x' "a run that faults .* is ADRC's"
+refused 'arm sadness 0 run adrc 2<=3  # x' "a run that faults .* is ADRC's"
+refused 'arm sadness 1 run baseline-sgn 2<=3  # x' "a run line is the run's, joint 0"
+refused 'arm sadness 0 run baseline-sgn 11<=10  # x' "figure<=ceiling: on a run line"
+refused 'arm sadness 0 run baseline-sgn 1<=10' "a known failure needs its reason"
 refused 'arm sadness 1 (a) baseline-sgn 2<=3  # x' "\(a\) is ADRC's own oscillation"
 refused 'arm sadness 1 (b1) baseline-sgn 2<=3  # x' "\(b1\) fails only when"
 refused 'arm sadness 1 (c) baseline-sgn 2<=3  # x' "\(c\) fails only when the baseline tracks better"
@@ -89,6 +121,20 @@ out=$("$lab" sweep --configs "$src/config/family/j2_mode_b.yaml" --duration 0.05
   --known-failures "$k" --out "$tmp/sweep" 2>&1); rc=$?
 [[ $rc -eq 2 ]] && grep -q "known.txt:1: (d) is ADRC's own" <<<"$out" && [[ ! -e $tmp/sweep ]] \
   && echo "ok   sweep refuses first" || { echo "FAIL sweep refuses first: exit $rc: $out"; fail=1; }
+# sweep --exclude-file / --only-file: a name that is no member of the family, before any run.
+for flag in --exclude-file --only-file; do
+  printf 'j2_nowhere  # x\n' > "$k"
+  out=$("$lab" sweep --family "$src/config/family" $flag "$k" --duration 0.05 --quiet \
+    --out "$tmp/sweep" 2>&1); rc=$?
+  [[ $rc -eq 2 ]] && grep -q -- "$flag .*known.txt:1: 'j2_nowhere' is not a member of the family" <<<"$out" \
+    && [[ ! -e $tmp/sweep ]] && echo "ok   $flag refuses a non-member" \
+    || { echo "FAIL $flag refuses a non-member: exit $rc: $out"; fail=1; }
+done
+printf 'j2_mode_b\n' > "$k"
+out=$("$lab" sweep --family "$src/config/family" --only-file "$k" --quiet --out "$tmp/sweep" 2>&1)
+rc=$?
+[[ $rc -eq 2 ]] && grep -q "known.txt:1: j2_mode_b: a listed member needs its reason" <<<"$out" \
+  && echo "ok   member needs a reason" || { echo "FAIL member needs a reason: exit $rc: $out"; fail=1; }
 expect no_sgn 2 "arm/sadness: the criteria compare adrc with baseline-sgn"
 expect ok 2 "--reference nowhere.yaml: not a bench of the sweep" --reference nowhere.yaml
 echo '{"benches": 3}' > "$tmp/bad.json"

@@ -6,7 +6,9 @@ the module family's broken by CASE: ok | osc | ratio | tv | max_e | reference | 
 baseline-sgn faulted: void (no other baseline) | void_sat (baseline-sat ran, no fault) |
 void_sat_fault (baseline-sat faulted too) | void_sat_tv (baseline-sat's torque TV low) |
 void_before (both faulted; the sweep's reruns before the fault: ADRC and baseline-sgn) |
-void_before_tv (the same, baseline-sgn's TV low over the window)."""
+void_before_tv (the same, baseline-sgn's TV low over the window) |
+void_long (both faulted, baseline-sat after 10.5 s, no rerun) | left_out (ok, and a member
+'gone' the sweep left out)."""
 import json
 import sys
 
@@ -18,10 +20,10 @@ def joint(j, quiet, tv, max_e, osc):
             "saturation_fraction": 0.0}
 
 
-def run(bench, ctl, joints, faults=0):
+def run(bench, ctl, joints, faults=0, first_fault_s=0.2):
     return {"bench": bench, "situation": "sadness", "controller": ctl, "ok": True, "error": "",
             "faults": faults, "warnings": ["joint 1: 1 fault(s)"] if faults else [],
-            "joints": joints}
+            "first_fault_s": first_fault_s if faults else None, "joints": joints}
 
 
 def main():
@@ -58,11 +60,16 @@ def main():
         s["before_fault"] = [dict(run("arm", "adrc", [joint(1, 4e-3, 0.8, 3e-4, 1e-3)]), window_s=29.99),
                              dict(run("arm", "baseline-sgn", [joint(1, 2e-2, tv, 8e-4, 1e-2)]),
                                   window_s=29.99)]
+    elif case == "void_long":
+        s["runs"].append(run("arm", "baseline-sat", [joint(1, 3e-2, 10.0, 1e-3, 1e-2)], faults=1,
+                             first_fault_s=10.5))
     elif void and case != "void":
         tv = 1.6 if case == "void_sat_tv" else 10.0  # sat/adrc torque TV 2 (excess 1.5) or 12.5
         s["controllers"].append("baseline-sat")
         s["runs"].append(run("arm", "baseline-sat", [joint(1, 2e-2, tv, 8e-4, 1e-2)],
-                             faults=1 if case == "void_sat_fault" else 0))
+                             faults=1 if case == "void_sat_fault" else 0, first_fault_s=0.3))
+    if case == "left_out":
+        s["left_out"] = [{"bench": "gone", "reason": "open: a claim not met"}]
     with open(out, "w", encoding="utf-8") as f:
         json.dump(s, f)
 
