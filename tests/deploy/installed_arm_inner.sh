@@ -31,5 +31,11 @@ wait "$status" || { echo "mrm-master status exit $?" >&2; exit 1; }
 wait "$sim" || { echo "mrm-sim exit $?" >&2; exit 1; }
 wait "$master" || { echo "mrm-master exit $?" >&2; exit 1; }
 for p in "${joints[@]}"; do kill -TERM "$p"; done
-for p in "${joints[@]}"; do wait "$p" || { echo "mrm-joint exit $?" >&2; exit 1; }; done
+# A joint stopped by SIGTERM exits 128 + 15 after its torque-off frame and
+# its stats (the units' SuccessExitStatus); anything else is a failure.
+for p in "${joints[@]}"; do
+  rc=0
+  wait "$p" || rc=$?
+  ((rc == 143)) || { echo "mrm-joint exit $rc (want 143, stopped by SIGTERM)" >&2; exit 1; }
+done
 pids=()
