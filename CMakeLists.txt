@@ -52,6 +52,7 @@ set(_layers
   arm_config     # the arm's deployment configuration: bus, joints, controller, safety
   arm_ports      # the arm's bus(es) as one port (hal + arm_config)
   sim_bus        # the simulated bench: plant, sensors, contacts, metrics
+  mujoco_peer    # the arms as MuJoCo models: the plant's reference and its peer
   loop_analysis  # the linearised closed loop and the family margins
   bench_config   # the bench's configuration: the arm's, plus the plant (sim_bus)
   dbc            # DBC parser

@@ -29,6 +29,8 @@ packages=(
   # independent references of the tests: Orocos KDL for the plant's rigid-body
   # terms (tests/dynamics_reference), numpy for the second control law
   liborocos-kdl-dev python3-numpy
+  # the second reference of the plant and its peer simulator (mujoco_peer/, mrm-peer-bench)
+  libmujoco-dev
   # live telemetry and logs for Foxglove (bridge/, mcap/): WebSocket server, CRC32, node for the npm clients
   libwebsockets-dev zlib1g-dev nodejs
 )
