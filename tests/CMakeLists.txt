@@ -37,6 +37,7 @@ set(_components
   tools/mrm_can_latency
   tools/mrm_trace
   tools/mrm_wire_gen
+  tools/mrm_peer_bench
   # The suites across layers.
   architecture
   closed_loop

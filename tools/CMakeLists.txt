@@ -2,7 +2,8 @@
 # The programs, one folder each, named after the program; the scripts beside
 # them. Programs link libraries, never another program's sources.
 foreach(_program mrm_joint mrm_master mrm_sim mrm_lab mrm_trace mrm_loop_analysis
-                 mrm_loop_latency mrm_can_latency mrm_mcu_vectors mrm_wire_gen mrm_bridge)
+                 mrm_loop_latency mrm_can_latency mrm_mcu_vectors mrm_wire_gen mrm_bridge
+                 mrm_peer_bench)
   add_subdirectory(${_program})
 endforeach()
 

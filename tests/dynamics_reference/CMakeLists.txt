@@ -10,7 +10,8 @@ if(NOT orocos_kdl_FOUND)
                       "run tools/setup-deps.sh")
 endif()
 include(GoogleTest)
-add_executable(dynamics_reference_tests kdl_reference_test.cc mujoco_reference_test.cc)
+add_executable(dynamics_reference_tests kdl_reference_test.cc mujoco_reference_test.cc
+                                        mujoco_trajectory_test.cc)
 target_include_directories(dynamics_reference_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(dynamics_reference_tests PRIVATE mrm_sim_bus mrm_mujoco_peer
                       ${orocos_kdl_LIBRARIES} GTest::gtest_main)
