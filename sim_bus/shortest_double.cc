@@ -33,34 +33,20 @@ constexpr uint64_t kPow10[20] = {1ULL,
                                  1000000000000000000ULL,
                                  10000000000000000000ULL};
 
-constexpr char kPairs[] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
-
 // Decimal digits of v >= 1: floor(log10 2^bits) from the bit length, then one compare.
 int digit_count(uint64_t v) {
   const int t = (64 - __builtin_clzll(v)) * 1233 >> 12;
   return t + (v >= kPow10[t] ? 1 : 0);
 }
 
-// The 4 digits of v < 10^4 at out, from the pairs table.
-void put4(char* out, uint32_t v) {
-  const uint32_t hi = v / 100;
-  std::memcpy(out, kPairs + 2 * hi, 2);
-  std::memcpy(out + 2, kPairs + 2 * (v - 100 * hi), 2);
-}
-
-// Exactly n digits of v (v < 10^n, leading zeros written): 8 at a time in
-// 32-bit arithmetic from the end, then the rest one by one.
+// Exactly n digits of v (v < 10^n, leading zeros written): 8 at a time from
+// the end, then the rest one by one.
 void put_digits(char* out, uint64_t v, int n) {
   char* p = out + n;
   for (; n >= 8; n -= 8) {
     const uint64_t q = v / 100000000;
-    const auto r = static_cast<uint32_t>(v - 100000000 * q);
     p -= 8;
-    put4(p, r / 10000);
-    put4(p + 4, r % 10000);
+    write_8_digits(p, static_cast<uint32_t>(v - 100000000 * q));
     v = q;
   }
   for (; n > 0; --n) {

@@ -99,5 +99,22 @@ TEST(ShortestDouble, RandomBitPatterns) {
   EXPECT_EQ(differing, 0);
 }
 
+// Every 8-digit chunk against its digits by repeated division (the chunks
+// the doubles above reach are a sample; this is all of them).
+TEST(ShortestDouble, EveryEightDigitChunk) {
+  char ours8[8], want[16];
+  uint32_t differing = 0, first = 0;
+  for (uint32_t v = 0; v < 100'000'000u; ++v) {
+    write_8_digits(ours8, v);
+    uint32_t r = v;
+    for (int k = 7; k >= 0; --k) {
+      want[k] = static_cast<char>('0' + r % 10);
+      r /= 10;
+    }
+    if (std::memcmp(ours8, want, 8) != 0 && differing++ == 0) first = v;
+  }
+  EXPECT_EQ(differing, 0u) << "first at " << first;
+}
+
 }  // namespace
 }  // namespace mrm::sim
