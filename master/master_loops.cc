@@ -25,17 +25,34 @@ bool hrt_send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* 
 }
 
 // Frames until `until_ns`, or until done() holds; the bus is polled as quiet
-// whenever a wait ends without a frame.
+// whenever a wait ends without a frame, and whenever the queue is found
+// drained from `drained_from_ns` on (the nodes had kQuietGraceNs to answer).
+constexpr int64_t kQuietGraceNs = 20'000'000;
 template <typename Done>
-void hrt_receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns, Done hrt_done,
-                       MasterStats* st) noexcept {
+void hrt_receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_ns,
+                       int64_t drained_from_ns, Done hrt_done, MasterStats* st) noexcept {
   for (;;) {
     if (hrt_done()) return;
     const int64_t now = clock->hrt_now_ns();
     if (now >= until_ns) return;
     RxFrame rx;
+    CanRxResult r = CanRxResult::kTimeout;
+    if (now >= drained_from_ns) {
+      // The queue drained (nothing pending could prove a node alive): the
+      // timeouts are judged before the wait. Judged only after a wait that
+      // ended without a frame, a babbler faster than the 20 ms wait kept every
+      // timeout from firing: a node that never went operational stalled
+      // the start sequence for good (tests/master/babbler_start_test.cc).
+      r = port->hrt_receive(&rx, 0);
+      if (r != CanRxResult::kFrame) {
+        if (r == CanRxResult::kError) ++st->rx_errors;
+        m->hrt_poll(now, true);
+        if (hrt_done()) return;
+      }
+    }
     // Wake at least every 20 ms: node timeouts and the stop flag.
-    const CanRxResult r = port->hrt_receive(&rx, std::min<int64_t>(until_ns - now, 20'000'000));
+    if (r != CanRxResult::kFrame)
+      r = port->hrt_receive(&rx, std::min(until_ns - now, kQuietGraceNs));
     if (r == CanRxResult::kFrame) {
       ++st->frames;
       m->hrt_on_frame(rx.frame, clock->hrt_now_ns());
@@ -50,9 +67,10 @@ void hrt_receive_until(BusMaster* m, CanPort* port, Clock* clock, int64_t until_
 bool hrt_wait_boot(BusMaster* m, CanPort* port, Clock* clock, const LoopOptions& o,
                    const std::atomic<bool>* stop, MasterStats* st) noexcept {
   const int64_t until = clock->hrt_now_ns() + o.boot_timeout_ns;
+  const int64_t drained_from = clock->hrt_now_ns() + kQuietGraceNs;
   while (!stop->load(std::memory_order_relaxed) && clock->hrt_now_ns() < until) {
     hrt_receive_until(
-        m, port, clock, std::min(until, clock->hrt_now_ns() + 100'000'000),
+        m, port, clock, std::min(until, clock->hrt_now_ns() + 100'000'000), drained_from,
         [&] { return m->hrt_all_booted(); }, st);
     if (m->hrt_all_booted()) return true;
   }
@@ -72,16 +90,19 @@ LoopEnd hrt_run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->hrt_open_cycle(cycle);
     hrt_send_sync(port, cycle, m->options().format, st);
+    const int64_t sent = clock->hrt_now_ns();
     hrt_receive_until(
-        m, port, clock, clock->hrt_now_ns() + o.lockstep_timeout_ns,
+        m, port, clock, sent + o.lockstep_timeout_ns, sent + kQuietGraceNs,
         [&] { return m->hrt_all_commands() || stop->load(std::memory_order_relaxed); }, st);
     if (!m->hrt_all_commands() && !stop->load()) ++st->lockstep_timeouts;
     // The start sequence holds the next SYNC: every node starts between
     // this cycle's COMMANDs and the next SYNC, as in-process.
+    const int64_t starting = clock->hrt_now_ns();
     while (m->phase() == Phase::kStarting && !stop->load(std::memory_order_relaxed)) {
       const int64_t slice = clock->hrt_now_ns() + 20'000'000;
       hrt_receive_until(
-          m, port, clock, slice, [&] { return m->phase() != Phase::kStarting; }, st);
+          m, port, clock, slice, starting + kQuietGraceNs,
+          [&] { return m->phase() != Phase::kStarting; }, st);
       // A node that has not answered any SYNC yet needs the next one.
       bool waiting_for_answer = false;
       for (int i = 1; i <= m->options().nodes; ++i) {

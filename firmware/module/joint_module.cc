@@ -108,12 +108,24 @@ void JointModule::on_own_id_frame(const CanFrame& f, MessageType type) noexcept 
   // payload on our COMMAND id fails its CRC (and is the receiver's business).
   const uint8_t node = cfg_.node;
   const BusFormat fmt = cfg_.format;
-  const bool valid = type == MessageType::kCommand  ? decodes(decode_command, f, node, fmt)
+  CommandMsg command;
+  const bool valid = type == MessageType::kCommand
+                         ? decode_command(f, node, &command, fmt) == DecodeResult::kOk
                      : type == MessageType::kStatus ? decodes(decode_status, f, node, fmt)
                      : type == MessageType::kEmcy   ? decodes(decode_emcy, f, node, fmt)
                                                     : decodes(decode_heartbeat, f, node, fmt);
   if (!valid) return;
   ++counters_.foreign_frames;
+  // A twin answers the SYNC this joint has open (or, late, the one before):
+  // a COMMAND of another cycle, or before any SYNC, is a babbler's frame
+  // valid by chance (about 1 in 1000 random payloads) or a replay. Counted
+  // above, no evidence: over a long boot they added up to a duplicate node
+  // and the joint was never started (tools/fault-matrix, babble_cmd1_sync0).
+  if (type == MessageType::kCommand &&
+      (!have_sync_counter_ || (command.cycle != cycle_byte(sync_cycle_) &&
+                               command.cycle != cycle_byte(sync_cycle_ - 1)))) {
+    return;
+  }
   if (own_id_frames_ > 0 && sync_cycle_ - own_id_frame_cycle_ > kDuplicateGapCycles) {
     own_id_frames_ = 0;  // an old one: a replay or a forgery, long past
   }
@@ -125,7 +137,14 @@ void JointModule::on_own_id_frame(const CanFrame& f, MessageType type) noexcept 
 void JointModule::on_nmt(const NmtMsg& m) noexcept {
   switch (m.command) {
     case NmtCommand::kStart:
-      if (state_.may_start()) start_operation();
+      if (state_.may_start()) {
+        start_operation();
+      } else if (state_.faulted()) {
+        // Refused: the latched fault again, so the master learns why (its
+        // first EMCY may have gone out before the master listened: a fault
+        // latched during boot-up).
+        send_emcy(state_.fault(), fault_detail_);
+      }
       break;
     case NmtCommand::kEnterIdentification:
       start_identification();  // refused outside pre-operational
@@ -393,6 +412,7 @@ void JointModule::hrt_on_sync_timeout() noexcept {
 void JointModule::enter_fault(FaultCode code, uint32_t detail) noexcept {
   if (!state_.latch(code)) return;  // latched already: the first cause stays
   ++counters_.faults;
+  fault_detail_ = detail;
   send_emcy(code, detail);
   send_heartbeat();
 }

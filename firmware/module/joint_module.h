@@ -31,7 +31,9 @@
 // the pair see each other's COMMAND (sent every cycle, also pre-operational):
 // the fault latches within kDuplicateFrames cycles of both running, or of
 // kDuplicateFrames heartbeats before any SYNC. A single replayed or forged
-// frame (tests/hil/bus_inject.sh) is counted, not a fault.
+// frame (tests/hil/bus_inject.sh) is counted, not a fault, and so is a
+// COMMAND that answers no SYNC the joint has open (a babbler's, valid by
+// chance).
 //
 // Drive state (CiA 402): a latched fault is kFaultReaction while the damping
 // fallback acts (amplifier on, damping torque), kFault while the torque is off.
@@ -180,6 +182,7 @@ class JointModule {
   bool have_sync_counter_ = false;
   uint32_t last_sync_counter_ = 0;  // the master's, from SYNC frames only (not local ticks)
   bool bus_off_ = false;
+  uint32_t fault_detail_ = 0;  // the latched fault's EMCY detail (sent again on a refused start)
   uint32_t status_phase_ = 0;
   uint8_t status_page_ = 0;
   // Last valid measurement (held when a cycle has none).

@@ -6,6 +6,7 @@
 #include "firmware/protocol/codec.h"
 #include "master/bus_master.h"
 #include "master/status_view.h"
+#include "tests/master/node_frames.h"
 #include "tests/support/capture_port.h"
 
 namespace mrm::master {
@@ -13,19 +14,8 @@ namespace {
 
 constexpr int64_t kMs = 1'000'000;
 
-CanFrame heartbeat(uint8_t node, NmtState s) {
-  CanFrame f;
-  encode_heartbeat(node, HeartbeatMsg{s}, &f);
-  return f;
-}
-CanFrame command(uint8_t node, uint32_t cycle) {
-  CanFrame f;
-  CommandMsg m;
-  m.cycle = cycle_byte(cycle);
-  m.alive = static_cast<uint8_t>(cycle & 0xF);
-  encode_command(node, m, &f);
-  return f;
-}
+using test_frames::command;
+using test_frames::heartbeat;
 CanFrame emcy(uint8_t node, FaultCode fault) {
   CanFrame f;
   EmcyMsg m;

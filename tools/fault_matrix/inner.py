@@ -162,15 +162,23 @@ def inner(plan_path):
                 break
             time.sleep(0.02)
         extra, watch, tc = [], None, None
-        if kind == "babble":
-            # From SYNC 50 (the master's start sequence is over) for 200 cycles.
+        if kind in ("babble", "babble0"):
+            def babble_on():
+                extra.append(subprocess.Popen(["cangen", "vcan0"] + arg.split(),
+                                              stderr=subprocess.DEVNULL))
+
             def babble_off():
                 for p in extra:
                     p.terminate()
                     p.wait()
-            watch = SyncWatch(50, [(0, "cangen on", lambda: extra.append(subprocess.Popen(
-                ["cangen", "vcan0"] + arg.split(), stderr=subprocess.DEVNULL))),
-                (200, "cangen off", babble_off)])
+            if kind == "babble":
+                # From SYNC 50 (the master's start sequence is over) for 200 cycles.
+                watch = SyncWatch(50, [(0, "cangen on", babble_on), (200, "cangen off", babble_off)])
+            else:
+                # From before the first SYNC: through the joints' boot-up and the
+                # master's NMT start sequence, until SYNC 200.
+                babble_on()
+                watch = SyncWatch(200, [(0, "cangen off", babble_off)])
             watch.start()
         if kind == "netem":
             tc = TcBatch()

@@ -22,5 +22,9 @@ ROWS = {
     # cangen: random payloads every 5 ms on joint 1's COMMAND id, then its SENSOR id.
     "babble_cmd1": ("babble", "-I 201 -L 5 -D r -g 5"),
     "babble_sensor1": ("babble", "-I 181 -L 8 -D r -g 5"),
+    # The same babblers from before the master's first SYNC (through boot-up
+    # and the NMT start sequence) for 200 cycles.
+    "babble_cmd1_sync0": ("babble0", "-I 201 -L 5 -D r -g 5"),
+    "babble_sensor1_sync0": ("babble0", "-I 181 -L 8 -D r -g 5"),
     "clean_3": ("clean", ""),
 }

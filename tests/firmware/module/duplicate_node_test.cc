@@ -6,6 +6,8 @@
 // fault; a frame that fails its CRC is not counted.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
 #include "tests/support/capture_port.h"
@@ -74,7 +76,17 @@ TEST_F(TwoOnOneId, BothLatchWithinThreeCyclesTorqueOff) {
   // Started anyway: neither goes operational, neither enables its amplifier.
   CanFrame start;
   ASSERT_TRUE(written(encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &start)));
+  for (int i = 0; i < 2; ++i) port_[i].clear();
   for (auto& j : joint_) j->hrt_handle_frame(start);
+  // Refused, and the latched fault said again: the master learns why.
+  for (int i = 0; i < 2; ++i) {
+    const auto emcy = port_[i].of(MessageType::kEmcy);
+    ASSERT_EQ(emcy.size(), 1u);
+    EmcyMsg e;
+    ASSERT_EQ(decode_emcy(emcy[0], cfg_.node, &e), DecodeResult::kOk);
+    EXPECT_EQ(e.fault, FaultCode::kDuplicateNode);
+    EXPECT_EQ(e.detail, 3u);
+  }
   for (int i = 0; i < 2; ++i) port_[i].clear();
   Cycle();
   for (int i = 0; i < 2; ++i) EXPECT_NE(joint_[i]->nmt_state(), NmtState::kOperational);
@@ -173,6 +185,42 @@ TEST_F(TwoOnOneId, AReplayIsCountedABadCrcIsNotAndOldOnesAreForgotten) {
   }
   a.hrt_handle_frame(f);
   EXPECT_EQ(a.counters().foreign_frames, 3u);
+  EXPECT_EQ(a.fault(), FaultCode::kNone);
+}
+
+// A babbler on the joint's COMMAND id (cangen's random payloads, 5 bytes, as
+// tools/fault-matrix's babble rows send) through a long boot: about one frame
+// in a thousand passes the CRC and the field checks by chance, so before the
+// first SYNC (the joint's cycle does not move) they added up to a duplicate
+// node and the joint never started. A twin answers the SYNC the joint has
+// open: a COMMAND of another cycle is a babbler's or a replay, counted only.
+TEST_F(TwoOnOneId, ABabblersValidByChanceCommandsAreNoTwin) {
+  JointModule& a = *joint_[0];
+  a.boot();
+  std::mt19937 rng(7);
+  auto babble = [&](int frames) {
+    int valid = 0;
+    for (int i = 0; i < frames; ++i) {
+      CanFrame f;
+      f.id = 0x200 + cfg_.node;
+      f.len = 5;
+      for (int b = 0; b < 5; ++b) f.data[b] = static_cast<uint8_t>(rng());
+      CommandMsg m;
+      if (decode_command(f, cfg_.node, &m) == DecodeResult::kOk) ++valid;
+      a.hrt_handle_frame(f);
+    }
+    return valid;
+  };
+  // 20 s of boot at cangen's 5 ms: the frames a loaded host's boot sees.
+  const int before_sync = babble(4000);
+  EXPECT_GE(before_sync, 3);  // enough to have latched before
+  EXPECT_EQ(a.counters().foreign_frames, static_cast<uint64_t>(before_sync));
+  EXPECT_EQ(a.fault(), FaultCode::kNone);
+  // And while SYNCs run, one burst of them between two SYNCs.
+  CanFrame sync;
+  ASSERT_TRUE(written(encode_sync(SyncMsg{++k_}, &sync)));
+  a.hrt_handle_frame(sync);
+  EXPECT_GE(babble(12000), 3);
   EXPECT_EQ(a.fault(), FaultCode::kNone);
 }
 

@@ -398,7 +398,15 @@ TEST_F(JointModuleTest, FaultIsLatchedUntilResetNodeThenPreOperational) {
   EXPECT_EQ(m_->fault(), FaultCode::kSensorTimeout);
   EXPECT_EQ(m_->drive_state(), DriveState::kFault);
   EXPECT_FALSE(LastCommand().torque_enable);
-  EXPECT_EQ(port_.of(MessageType::kEmcy).size(), 1u);  // one EMCY per fault
+  // One EMCY per fault, and the same again for the refused start (the
+  // master learns why the node stays pre-operational).
+  const auto said = port_.of(MessageType::kEmcy);
+  ASSERT_EQ(said.size(), 2u);
+  for (const CanFrame& f : said) {
+    EmcyMsg e;
+    ASSERT_EQ(decode_emcy(f, cfg_.node, &e), DecodeResult::kOk);
+    EXPECT_EQ(e.fault, FaultCode::kSensorTimeout);
+  }
   port_.clear();
   Nmt(NmtCommand::kResetNode);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
