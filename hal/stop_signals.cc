@@ -8,8 +8,21 @@ constexpr int kStop[] = {SIGHUP, SIGINT, SIGTERM};
 std::atomic<bool> g_flag{false};
 std::atomic<int> g_signal{0};
 
+std::atomic<bool> g_peer_ended{false};
+
 void on_stop(int sig) { note_stop_signal(sig); }
+void on_peer_ended(int) { g_peer_ended.store(true); }
 }  // namespace
+
+void install_peer_ended_handler() {
+  struct sigaction sa = {};
+  sa.sa_handler = on_peer_ended;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGUSR1, &sa, nullptr);
+}
+
+std::atomic<bool>& peer_ended_flag() { return g_peer_ended; }
 
 void note_stop_signal(int sig) {
   int none = 0;

@@ -36,4 +36,10 @@ int stop_exit_status();
 // "SIGTERM", "SIGINT", "SIGHUP" (or "signal").
 const char* stop_signal_name();
 
+// SIGUSR1 says "the peer you follow has ended, after its work" (mrm-lab
+// tells mrm-sim --modules-only that mrm-master exited 0): a flag, not a
+// stop. The handler is installed without SA_RESTART, like the stop handlers.
+void install_peer_ended_handler();
+std::atomic<bool>& peer_ended_flag();
+
 }  // namespace mrm

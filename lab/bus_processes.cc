@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "lab/bus_processes.h"
 
+#include <signal.h>
 #include <sys/wait.h>
 
 #include <cerrno>
@@ -159,7 +160,13 @@ bool wait_for_run(const BusRunSpec& spec, const BusRunFiles& files, BusProcesses
       p->master = -1;
       // A master that ran its cycles and ended (status 0) is done, not dead:
       // on a loaded host it may end before mrm-sim has written its files.
-      if (WIFEXITED(mst) && WEXITSTATUS(mst) == 0) master_died = false;
+      // mrm-sim is told (SIGUSR1): when the master's last SYNC or a last
+      // COMMAND was lost on the bus it waits for a frame that never comes,
+      // and ends now with what came instead of --wait-master later.
+      if (WIFEXITED(mst) && WEXITSTATUS(mst) == 0) {
+        master_died = false;
+        kill(p->sim, SIGUSR1);
+      }
     }
     if ((spec.interrupted && spec.interrupted->load()) || died || master_died) {
       p->stop_all();

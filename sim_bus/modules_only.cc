@@ -46,6 +46,10 @@ ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* p
   // run is over, also when lost SYNCs left fewer cycles run (counting cycles
   // run waited for SYNCs the master never sends: tools/fault-matrix).
   auto hrt_last_closed = [&] { return have_counter && !open && last_counter + 1 >= cycles; };
+  // The master has ended: its frames are all queued (the kernel delivered
+  // them to every socket as it took them), so a receive that finds none
+  // after the flag was seen ends the run.
+  bool ending = false;
   while (run.cycles < cycles && !stop->load() && !hrt_last_closed()) {
     const int64_t left =
         last_sync + (have_counter ? wait.between_ns : wait.first_ns) - clock->hrt_now_ns();
@@ -53,9 +57,26 @@ ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* p
       run.master_silent = true;
       break;
     }
+    if (!ending && wait.master_ended && wait.master_ended->load()) ending = true;
     RxFrame rx;
-    if (port->hrt_receive(&rx, std::min<int64_t>(left, 100'000'000)) != CanRxResult::kFrame)
+    if (port->hrt_receive(&rx, ending ? 0 : std::min<int64_t>(left, 100'000'000)) !=
+        CanRxResult::kFrame) {
+      if (ending) {
+        run.master_ended = true;
+        if (open) {
+          ++run.closed_at_end;  // the endpoint counts the missing commands
+          hrt_close();
+        }
+        for (uint64_t c = uint64_t{last_counter} + 1; have_counter && c < cycles; ++c) {
+          endpoint->hrt_sync_frame(static_cast<uint32_t>(c));
+          ++run.lost_at_end;
+          ++run.lost_syncs;
+          hrt_close();
+        }
+        break;
+      }
       continue;
+    }
     const FrameKind k = classify(rx.frame.id);
     SyncMsg sync;
     if (k.type == MessageType::kSync &&
@@ -108,6 +129,7 @@ ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* p
     endpoint->hrt_on_frame(rx.frame);
     if (open && endpoint->hrt_all_commands()) hrt_close();
   }
+  run.last_counter = last_counter;
   return run;
 }
 

@@ -28,6 +28,13 @@ struct ModulesRun {
   uint64_t lost_syncs = 0;      // counters skipped (SYNCs lost): run without commands
   uint64_t tx_fail = 0;
   bool master_silent = false;  // no SYNC in time: the run ended early
+  // The master ended (MasterWait::master_ended) before the run's last cycle
+  // closed: its last SYNC or a last COMMAND was lost on the bus.
+  bool master_ended = false;
+  uint32_t last_counter = 0;   // the newest SYNC counter taken
+  uint64_t closed_at_end = 0;  // the open cycle, closed without a command
+  uint64_t lost_at_end =
+      0;  // the master's last SYNCs never taken (in lost_syncs too): run without commands
 };
 
 // How long the modules wait for the master's SYNC before they end the run.
@@ -37,6 +44,12 @@ struct MasterWait {
   // processes in a loaded UML took 36 s, campaign of 2026-12-18).
   int64_t first_ns;
   int64_t between_ns;  // after it: the master is gone
+  // Set when the master's process has ended after its cycles (mrm-lab saw it
+  // exit 0, and signals mrm-sim): its every SYNC is on the bus, so what is
+  // queued is taken, the open cycle closed with what came, the SYNCs never
+  // taken run without commands, and the run ends then, not `between_ns`
+  // later. Null: only the wait.
+  const std::atomic<bool>* master_ended = nullptr;
 };
 
 // The cycle loop: runs until `cycles` cycles are closed, *stop, or no SYNC in

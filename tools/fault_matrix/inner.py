@@ -152,6 +152,24 @@ def inner(plan_path):
                     "tc qdisc add dev vcan0 parent 1:3 handle 30: netem loss 0% && "
                     f"tc filter add dev vcan0 parent 1:0 prio 1 basic match 'canid(sff 0x{cid:x})' "
                     "flowid 1:3").returncode == 0
+        last_on = None
+        if kind == "last":
+            # The run's very last SYNC (its counter's four bytes), or joint 2's
+            # COMMAND answering it (its Cycle byte, data[2]; the same byte 256
+            # cycles earlier is passed: the loss goes on 200 SYNCs before the
+            # end). em_cmp's offsets count from the CAN frame: data at 8.
+            last = int(round(plan["duration"] * 1000)) - 1
+            if arg == "sync":
+                match = "canid(sff 0x080)" + "".join(
+                    f" and cmp(u8 at {8 + i} layer link eq {(last >> 8 * i) & 0xFF})" for i in range(4))
+            else:
+                match = f"canid(sff 0x202) and cmp(u8 at 10 layer link eq {last & 0xFF})"
+                last_on = max(0, last - 200) if last >= 256 else None
+            ok = sh("tc qdisc add dev vcan0 root handle 1: prio && "
+                    "tc qdisc add dev vcan0 parent 1:3 handle 30: netem loss "
+                    f"{'0' if last_on is not None else '100'}% && "
+                    f"tc filter add dev vcan0 parent 1:0 prio 1 basic match '{match}' "
+                    "flowid 1:3").returncode == 0
         if not ok:
             json.dump({"error": f"tc failed for {kind} {arg}"}, open(os.path.join(d, "inner.json"), "w"))
             continue
@@ -196,6 +214,11 @@ def inner(plan_path):
                 (100, "nmt reset 1", lambda: nmt(0x81, 1)),
                 (1, "nmt start all", lambda: nmt(0x01, 0), "boot"),  # once node 1 is back
             ], lost_id=cid, boot_id=0x701)
+            watch.start()
+        if last_on is not None:
+            tc = TcBatch()
+            watch = SyncWatch(last_on, [(0, "loss on", lambda: tc(
+                "qdisc change dev vcan0 parent 1:3 handle 30: netem loss 100%"))])
             watch.start()
         sim_extra = []
         if kind == "sim":

@@ -26,5 +26,9 @@ ROWS = {
     # and the NMT start sequence) for 200 cycles.
     "babble_cmd1_sync0": ("babble0", "-I 201 -L 5 -D r -g 5"),
     "babble_sensor1_sync0": ("babble0", "-I 181 -L 8 -D r -g 5"),
+    # The run's last SYNC lost, then joint 2's last COMMAND (a tc filter on
+    # the frame's bytes): the run ends when the master does, not 30 s later.
+    "last_sync_lost": ("last", "sync"),
+    "last_cmd2_lost": ("last", "cmd2"),
     "clean_3": ("clean", ""),
 }

@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
       ->excludes(ls)
       ->excludes(rt);
   add_number(&app, "--wait-master", &wait_master_s, kWaitSeconds,
-             "--modules-only: end (exit 4) after this long without a SYNC")
+             "--modules-only: end (exit 4) after this long without a SYNC; SIGUSR1 (mrm-lab's, "
+             "once mrm-master has exited 0) ends the run at once with what came")
       ->capture_default_str();
   add_number(&app, "--wait-first-sync", &wait_first_sync_s, kWaitSeconds,
              "--modules-only: end (exit 4) when the first SYNC has not come this long "
@@ -213,6 +214,7 @@ int main(int argc, char** argv) {
   }
   mrm::CanPort* const port = arm.port;
   mrm::install_stop_handlers();
+  mrm::install_peer_ended_handler();  // SIGUSR1 from mrm-lab: the master has ended
   const auto wall0 = std::chrono::steady_clock::now();
   mrm::sim::SimulatedModules plant(bench, sit, seed);
   const int n = plant.joints();
@@ -283,12 +285,22 @@ int main(int argc, char** argv) {
   if (modules_only) {
     const mrm::sim::ModulesRun m = mrm::sim::run_modules_only(
         port, &clock, &plant, &endpoint, &metrics, &csv, cycles,
-        {static_cast<int64_t>(wait_first_sync_s * 1e9), static_cast<int64_t>(wait_master_s * 1e9)},
+        {static_cast<int64_t>(wait_first_sync_s * 1e9), static_cast<int64_t>(wait_master_s * 1e9),
+         &mrm::peer_ended_flag()},
         &g_stop, !quiet);
     k = m.cycles;
     syncs_taken = m.syncs;
     bus.tx_fail = m.tx_fail;
     master_silent = m.master_silent;
+    if (m.master_ended) {
+      // Said, not an error: the counters (missed, lost_syncs) carry the loss.
+      std::fprintf(stderr,
+                   "mrm-sim: the master ended after its last SYNC; the newest SYNC taken was %u "
+                   "(%llu never taken, run without commands; %llu open cycle closed without a "
+                   "command): lost on the bus\n",
+                   m.last_counter, static_cast<unsigned long long>(m.lost_at_end),
+                   static_cast<unsigned long long>(m.closed_at_end));
+    }
     bus.repeated_syncs = m.repeated_syncs;
     bus.lost_syncs = m.lost_syncs;
     // A cycle the next SYNC closed lacked a command: the endpoint counted it as missed.
