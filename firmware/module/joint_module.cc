@@ -167,7 +167,9 @@ void JointModule::on_sync(uint32_t cycle) noexcept {
     sensor_alive_.reset();
     motor_alive_.reset();
     have_sample_ = false;  // no velocity across the restart
-  } else if (synced_ && cycle <= sync_cycle_) {
+  } else if (have_sync_counter_ && synced_ && cycle <= sync_cycle_) {
+    // (After a reset the count is forgotten: a new master's first SYNC is
+    // followed, not a late SYNC of the cycle the joint had open.)
     // Real-time mode: the joint's clock opened this cycle already
     // (hrt_local_tick): the master's SYNC is late. Still open: this SYNC is its
     // SYNC and its sample may come (one run). Run already, on held data at

@@ -692,6 +692,30 @@ TEST_F(JointModuleTest, SyncCounterGoingBackFaultsAnOperationalJoint) {
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
 }
 
+// A master restart as tools/soak does it: the old master stops, the nodes
+// get an NMT reset, a new master counts from 0. The reset forgets the cycle
+// the joint had open too: the new count's first SYNC is no late SYNC (a
+// real-time-mode count; it was counted here once per restart) and the
+// cycle runs on its own sample.
+TEST_F(JointModuleTest, ResetThenNewMasterCountsNothing) {
+  Operational();
+  Cycle(0.0);
+  Cycle(0.0);
+  Cycle(0.0);
+  Nmt(NmtCommand::kResetNode);
+  alive_ = AliveCounter();
+  k_ = 0;
+  Sync(0);
+  m_->hrt_handle_frame(SensorFrame(0, 0.0));
+  ASSERT_TRUE(m_->cycle_pending());
+  m_->hrt_run_cycle();
+  EXPECT_EQ(LastCommand().cycle, 0);
+  EXPECT_EQ(m_->counters().late_syncs, 0u);
+  EXPECT_EQ(m_->counters().sync_restarts, 0u);
+  EXPECT_EQ(m_->counters().held_cycles, 0u);
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
 TEST_F(JointModuleTest, SyncCounterGoingBackBeforeOperationIsFollowed) {
   m_->boot();
   Cycle(0.0);
