@@ -49,6 +49,11 @@ struct MasterSetup {
   double node_timeout = 0, start_timeout = 0;
 };
 
+// Wall seconds between SYNCs: --sync-period, else the bench's control period.
+double sync_period_s(const RunArgs& a, const mrm::arm::ArmConfig& bench) {
+  return a.sync_period > 0 ? a.sync_period : bench.period_s;
+}
+
 bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetup* s) {
   MasterOptions& mo = s->mo;
   mo.nodes = bench.n();
@@ -67,7 +72,7 @@ bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetu
   // (the old default) was two losses in a row: at 1 % random loss
   // (tools/fault-matrix) a lost SYNC then a lost COMMAND read as a lost node
   // and halted the arm about once in 200 cycles.
-  const double status_period_s = bench.safety.status_every_cycles * bench.period_s;
+  const double status_period_s = bench.safety.status_every_cycles * sync_period_s(a, bench);
   const double node_timeout =
       a.node_timeout > 0 ? a.node_timeout
       : a.realtime       ? std::max(0.5, 5 * status_period_s)
@@ -89,7 +94,7 @@ bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetu
 // The loop's period, timeouts and cycles (--duration, else the situation's).
 bool loop_options(const RunArgs& a, const mrm::arm::ArmConfig& bench, const std::string& config,
                   LoopOptions* lo) {
-  lo->period_ns = static_cast<int64_t>(std::llround(bench.period_s * 1e9));
+  lo->period_ns = static_cast<int64_t>(std::llround(sync_period_s(a, bench) * 1e9));
   lo->boot_timeout_ns = static_cast<int64_t>(a.boot_timeout * 1e9);
   lo->lockstep_timeout_ns = static_cast<int64_t>(bench.lockstep_timeout_s * 1e9);
   double run_s = a.duration;

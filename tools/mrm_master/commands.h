@@ -12,6 +12,7 @@ struct RunArgs {
   std::string iface, config, situation, stats;  // iface "": the bench's buses, else can0
   bool realtime = false, lockstep = true, quiet = false;
   double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 0;
+  double sync_period = 0;  // --realtime: wall seconds between SYNCs (0: the bench's period)
   std::string on_lost = "preop-all", on_fault = "preop-all";
   int rt_priority = 0, cpu = -1;
   size_t prefault_kib = 0;

@@ -44,6 +44,13 @@ int main(int argc, char** argv) {
                            "SYNC k+1 once every node's COMMAND for k is in (default)");
   run->add_flag("--realtime", a.realtime, "SYNC on a fixed-rate loop at the bench's period")
       ->excludes(ls);
+  // A platform that cannot pace the bench's rate (user-mode Linux, 100 Hz
+  // timer: tools/soak) still runs the arm on a free-running clock: each SYNC
+  // stays one control period of the law and the plant, only the wall time
+  // between them grows.
+  add_number(run, "--sync-period", &a.sync_period, {0, 10.0, "s", true, "10 s"},
+             "--realtime: wall time between SYNCs (default: the bench's period)")
+      ->needs(run->get_option("--realtime"));
   add_number(run, "--duration", &a.duration, {0, 30 * 86400.0, "s", true, "30 days"},
              "stop after this many seconds of SYNC (cycles x period)");
   run->add_option("--situation", a.situation, "without --duration: stop after this situation's");
