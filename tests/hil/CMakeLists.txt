@@ -52,3 +52,7 @@ set_tests_properties(hil.bridge_chain6 PROPERTIES LABELS hil TIMEOUT 700)
 add_test(NAME hil.duplicate_id
          COMMAND bash ${_hil}/bus_duplicate_id.sh ${_bin} ${PROJECT_SOURCE_DIR})
 set_tests_properties(hil.duplicate_id PROPERTIES LABELS hil TIMEOUT 500)
+# tools/soak, short: 80 s of the 6-joint FD chain with a real-time master and
+# two scheduled restarts, 0 anomalies (the hour-long run: docs/soak.md).
+add_test(NAME hil.soak_short COMMAND bash ${_hil}/soak_short.sh ${_bin} ${PROJECT_SOURCE_DIR})
+set_tests_properties(hil.soak_short PROPERTIES LABELS hil TIMEOUT 400)
