@@ -34,7 +34,9 @@
 #include "runtime/spsc_can_link.h"
 #include "sim_bus/lockstep_runner.h"
 #include "sim_bus/sim_endpoint.h"
+#ifndef MRM_WITHOUT_INTERPOSER
 #include "tests/support/alloc_interposer.h"
+#endif
 #include "tests/support/shipped_bench.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/thread_io.h"
@@ -47,6 +49,19 @@ struct Counts {
   long long syscw = -1;  // write system calls of the thread during the region
 };
 
+#ifdef MRM_WITHOUT_INTERPOSER
+// The tsan preset's build (rt_tsan.*): ThreadSanitizer owns malloc, so the
+// interposer is out; the same loop and threads run, their races are TSan's
+// to find, and the allocation proof is the ordinary build's.
+constexpr bool kCounted = false;
+template <typename Fn>
+Counts RunArmed(Fn fn) {
+  std::thread t(fn);
+  t.join();
+  return {};
+}
+#else
+constexpr bool kCounted = true;
 // Runs fn on a new thread with the counters armed on that thread only.
 template <typename Fn>
 Counts RunArmed(Fn fn) {
@@ -68,7 +83,9 @@ Counts RunArmed(Fn fn) {
   t.join();
   return out;
 }
+#endif
 
+#ifndef MRM_WITHOUT_INTERPOSER
 TEST(LoopNoAllocInterposer, CountsOnTheArmedThreadOnly) {
   std::atomic<bool> go{false};
   std::thread other([&] {
@@ -95,6 +112,7 @@ TEST(LoopNoAllocInterposer, CountsOnTheArmedThreadOnly) {
   EXPECT_EQ(c.mutexes, 1);
   EXPECT_GE(c.syscw, 1);  // the fflush wrote
 }
+#endif
 
 // The simulator's side of the link: SYNC + SENSOR every millisecond, takes
 // the commands; scripted faults. Runs on its own (unarmed) thread.
@@ -148,7 +166,12 @@ void RunSim(CanPort* port, Clock* clock, const std::atomic<bool>* stop, const Si
   *out = ep.counters();
 }
 
-TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
+#ifdef MRM_WITHOUT_INTERPOSER
+#define MRM_LOOP_TEST RunningLoopWithTrafficFaultsAndTelemetryUnderTsan
+#else
+#define MRM_LOOP_TEST RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing
+#endif
+TEST(LoopNoAlloc, MRM_LOOP_TEST) {
   sim::BenchConfig bench;
   ASSERT_TRUE(test::LoadShippedBench(&bench));
   module::JointModuleConfig cfg = test::ShippedJoint1(bench);
@@ -198,10 +221,12 @@ TEST(LoopNoAlloc, RunningLoopWithTrafficFaultsAndTelemetryAllocatesNothing) {
   ASSERT_TRUE(telemetry.stop(&error)) << error;
 
   // The proof.
-  EXPECT_EQ(c.c, 0) << "malloc-family calls from the loop thread";
-  EXPECT_EQ(c.news, 0) << "operator new/delete calls from the loop thread";
-  EXPECT_EQ(c.mutexes, 0) << "mutex locks from the loop thread";
-  EXPECT_EQ(c.syscw, 0) << "write system calls from the loop thread";
+  if (kCounted) {
+    EXPECT_EQ(c.c, 0) << "malloc-family calls from the loop thread";
+    EXPECT_EQ(c.news, 0) << "operator new/delete calls from the loop thread";
+    EXPECT_EQ(c.mutexes, 0) << "mutex locks from the loop thread";
+    EXPECT_EQ(c.syscw, 0) << "write system calls from the loop thread";
+  }
 
   // And that the loop really ran everything the test claims.
   const LoopStats& st = loop->stats();
