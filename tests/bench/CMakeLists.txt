@@ -18,3 +18,8 @@ target_compile_definitions(bench_trace PRIVATE
 
 set_target_properties(bench_control bench_codec bench_trace PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Decode throughput against a memcpy baseline of the same frames, as a ratio.
+add_executable(bench_decode bench_decode.cc)
+target_link_libraries(bench_decode PRIVATE mrm_protocol benchmark::benchmark)
+set_target_properties(bench_decode PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
