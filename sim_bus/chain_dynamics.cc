@@ -171,10 +171,12 @@ void arm_terms(const PlantParams& p, const double* q, const double* qd, const do
 namespace {
 
 // N > 0: the chain's length known at compile time, so the loops unroll; the
-// same operations in the same order as N = 0 (the same bits).
-template <int N>
+// same operations in the same order as N = 0 (the same bits). kLower: the
+// lower triangle only, each entry plus add's (chain_terms_lower).
+template <int N, bool kLower>
 void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
-                   double (*mass)[kMaxJoints], double* bias) noexcept {
+                   const double (*add)[2 * kMaxJoints], double (*mass)[kMaxJoints],
+                   double* bias) noexcept {
   const int n = N > 0 ? N : p.n;
   double px[kMaxJoints], py[kMaxJoints];  // joint positions
   double cx[kMaxJoints], cy[kMaxJoints];  // centres of mass
@@ -209,11 +211,15 @@ void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
       b += j.link_mass_kg * (dx * ay[k] - dy * ax[k]);
     }
     bias[i] = b;
-    mass[i][i] = a;
+    mass[i][i] = kLower ? a + add[i][i] : a;
     for (int l = 0; l < i; ++l) {
       const double m = a + sx * (px[i] - px[l]) + sy * (py[i] - py[l]);
-      mass[i][l] = m;
-      mass[l][i] = m;
+      if (kLower) {
+        mass[i][l] = m + add[i][l];
+      } else {
+        mass[i][l] = m;
+        mass[l][i] = m;
+      }
     }
   }
 }
@@ -222,8 +228,17 @@ void chain_terms_n(const PlantParams& p, const double* q, const double* qd,
 
 void chain_terms(const PlantParams& p, const double* q, const double* qd,
                  double (*mass)[kMaxJoints], double* bias) noexcept {
-  cholesky::with_order(
-      p.n, [&](auto order) { chain_terms_n<decltype(order)::value>(p, q, qd, mass, bias); });
+  cholesky::with_order(p.n, [&](auto order) {
+    chain_terms_n<decltype(order)::value, false>(p, q, qd, nullptr, mass, bias);
+  });
+}
+
+void chain_terms_lower(const PlantParams& p, const double* q, const double* qd,
+                       const double (*add)[2 * kMaxJoints], double (*mass)[kMaxJoints],
+                       double* bias) noexcept {
+  cholesky::with_order(p.n, [&](auto order) {
+    chain_terms_n<decltype(order)::value, true>(p, q, qd, add, mass, bias);
+  });
 }
 
 void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms* out) noexcept {

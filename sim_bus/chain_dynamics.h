@@ -33,6 +33,13 @@ void chain_terms(const PlantParams& p, const VecN& q, const VecN& qd, ChainTerms
 void chain_terms(const PlantParams& p, const double* q, const double* qd,
                  double (*mass)[kMaxJoints], double* bias) noexcept;
 
+// The same, the mass's lower triangle only, each entry plus add's (row
+// stride 2 kMaxJoints: the plant's constant rotor inertia R): one store an
+// entry where the plant would fill both triangles and add R after.
+void chain_terms_lower(const PlantParams& p, const double* q, const double* qd,
+                       const double (*add)[2 * kMaxJoints], double (*mass)[kMaxJoints],
+                       double* bias) noexcept;
+
 // True when every joint after the first is JointAxis::kParallel.
 bool all_axes_parallel(const PlantParams& p) noexcept;
 

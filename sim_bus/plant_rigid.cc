@@ -24,11 +24,11 @@ void Plant::rigid_terms(const double* x, bool with_slope, RigidTerms* t) const {
   } else {
     if (general_) {  // mass with R(q), bias with the rotors
       arm_terms(p_, q, qd, nullptr, ArmRotors::kRigid, &t->arm);
-    } else {
-      chain_terms(p_, q, qd, t->arm.mass, t->arm.bias);
-    }
-    for (int i = 0; i < n; ++i) {
-      for (int l = 0; l <= i; ++l) t->arm.mass[i][l] += rotor_[i][l];  // 0 when general
+      for (int i = 0; i < n; ++i) {
+        for (int l = 0; l <= i; ++l) t->arm.mass[i][l] += rotor_[i][l];  // 0: the bits as they were
+      }
+    } else {  // M_L + R, the lower triangle (all the plant reads)
+      chain_terms_lower(p_, q, qd, rotor_, t->arm.mass, t->arm.bias);
     }
   }
   for (int i = 0; i < n; ++i) {

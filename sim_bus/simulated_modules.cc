@@ -54,6 +54,17 @@ void SimulatedModules::hrt_apply(const double* tau_nm, const double* x3,
                                  CycleRecord* record) noexcept {
   const double t = time_s();
   const PlantState& s = plant_.state();
+  // The contact profile once per distinct time, not once per joint: every
+  // joint sees its gain times the same dist_(t) (disturbance_at), and the
+  // record and the plant's substeps ask for the same times joint by joint.
+  double cached_t = t, cached = dist_(t);
+  const auto disturbance = [&](double tt, int i) {
+    if (tt != cached_t) {
+      cached_t = tt;
+      cached = dist_(tt);
+    }
+    return pp_.joints[i].disturbance_gain * cached;
+  };
   if (record) {
     record->t = t;
     record->n = n_;
@@ -67,14 +78,14 @@ void SimulatedModules::hrt_apply(const double* tau_nm, const double* x3,
       j.tau_nm = tau_nm[i];
       j.tau_sensor_nm = readings_[i].tau_sensor_nm;
       j.x3 = x3 ? x3[i] : 0.0;
-      j.disturbance_nm = disturbance_at(t, i);
+      j.disturbance_nm = disturbance(t, i);
       j.saturated = std::fabs(tau_nm[i]) >= tau_limit_[i] * (1.0 - 1e-9);
     }
   }
   // The amplifier clips at its limit like the controller does.
   VecN tau(n_);
   for (int i = 0; i < n_; ++i) tau[i] = control::clip(tau_nm[i], tau_limit_[i]);
-  plant_.advance(tau, h_, t, [this](double tt, int i) { return disturbance_at(tt, i); });
+  plant_.advance(tau, h_, t, disturbance);
   ++k_;
   sample();
 }
