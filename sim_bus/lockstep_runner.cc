@@ -40,6 +40,7 @@ RunResult run_lockstep(const RunSpec& spec) {
   // The frames travel exactly as on the bus (same codec, same quantization),
   // delivered by direct calls instead of a CAN socket.
   SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
+  for (int i = 0; i < n; ++i) endpoint.set_torque_limit(i, plant.torque_limit_nm(i));
   FrameLoss loss(spec.loss);
   LossyLink<SimEndpoint> link(&endpoint, &loss);
   DirectPort<LossyLink<SimEndpoint>> port(&link);

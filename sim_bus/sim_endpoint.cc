@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim_bus/sim_endpoint.h"
 
+#include <cmath>
+
 #include "firmware/protocol/quantize.h"
 #include "firmware/protocol/wire_format.h"
 
@@ -62,6 +64,12 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     ++c_.unknown_id;
     return;
   }
+  if (k.type == MessageType::kEmcy && k.node >= 1 && k.node <= n_) {
+    EmcyMsg e;
+    if (decode_emcy(f, k.node, &e, fmt_) == DecodeResult::kOk)
+      faulted_[k.node - 1] = e.fault != FaultCode::kNone;
+    return;
+  }
   if (k.type != MessageType::kCommand) return;
   if (k.node < 1 || k.node > n_) {
     ++c_.rejected;
@@ -75,6 +83,15 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     ++c_.rejected;
     count_refused(r, &c_.bad_crc, &c_.bad_length, &c_.bad_field);
     return;
+  }
+  if (inject_.kind == SensorFaultInjection::kCommandPayload && inject_.joint == k.node &&
+      cycle_ >= inject_.from_cycle && cycle_ < inject_.from_cycle + inject_.cycles &&
+      m.cycle == cycle_byte(cycle_)) {
+    // The frame's int16 torque field (little endian), one bit flipped.
+    const auto raw = static_cast<uint16_t>(f.data[wire::kCommandTorqueByte] |
+                                           (f.data[wire::kCommandTorqueByte + 1] << 8));
+    const auto flipped = static_cast<int16_t>(raw ^ (1u << SensorFaultInjection::kCommandBit));
+    m.motor_torque_nm = flipped * wire::kMotorTorqueLsbNm;
   }
   // Two controllers on one joint (a duplicate node id): a second valid
   // command for the cycle that is not the same frame again (a bus duplicate,
@@ -96,11 +113,24 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     ++c_.late;
     return;
   }
+  if (!hrt_plausible(i, m)) {
+    ++c_.implausible;
+    return;
+  }
   got_[i] = true;
   taken_[i] = m;
   ++c_.commands_ok;
   tau_[i] = m.motor_torque_nm;
   enabled_[i] = m.torque_enable;
+}
+
+bool SimEndpoint::hrt_plausible(int i, const CommandMsg& m) noexcept {
+  const double limit = limit_[i];
+  if (limit <= 0.0 || !m.torque_enable) return true;  // torque off is always plausible
+  if (faulted_[i]) return false;
+  const double lsb = wire::kMotorTorqueLsbNm;
+  if (std::fabs(m.motor_torque_nm) > limit + lsb) return false;
+  return !enabled_[i] || std::fabs(m.motor_torque_nm - tau_[i]) <= kMaxStepOfLimit * limit + lsb;
 }
 
 bool SimEndpoint::hrt_all_commands() const noexcept {

@@ -35,6 +35,8 @@ namespace mrm::sim {
   X(missed, "missed", kAnomaly, "joint-cycles closed without a command")                     \
   X(doubled, "doubled", kAnomaly,                                                            \
     "joint-cycles with two different valid commands (two controllers, one id): torque off")  \
+  X(implausible, "implausible", kAnomaly,                                                    \
+    "valid commands refused as implausible (torque limit, step, after a fault EMCY)")        \
   X(watchdog_trips, "watchdog_trips", kAnomaly, "a joint's command watchdog tripped (torque zero)")
 
 struct EndpointCounters {
@@ -55,9 +57,31 @@ struct SensorFaultInjection {
   // byte, good CRC) the reading of its last frame before the window.
   // kPayload: a corrupted payload whose CRC is valid (corrupted before the
   // CRC was computed, or a CRC collision): the position off by kPayloadStep_rad.
-  enum Kind : uint8_t { kBadCrc, kStaleCounter, kDrop, kFrozen, kPayload } kind = kBadCrc;
+  // kCommandPayload: the joint's COMMAND as the amplifier receives it, its
+  // torque field's bit kCommandBit flipped, CRC valid (the same corruption on
+  // the other direction; tests of the plausibility check).
+  enum Kind : uint8_t {
+    kBadCrc,
+    kStaleCounter,
+    kDrop,
+    kFrozen,
+    kPayload,
+    kCommandPayload
+  } kind = kBadCrc;
   static constexpr double kPayloadStep_rad = 0.05;
+  static constexpr int kCommandBit = 14;  // 2^14 counts: 0.33 Nm
 };
+
+// The amplifier's plausibility check on a valid COMMAND (set_torque_limit):
+// the joint's law clips at the module's limit, so a torque beyond it (one
+// count of the wire's resolution aside) is no command a joint sends; a step
+// between two enabled commands beyond kMaxStepOfLimit of the limit is none
+// either: the law's largest step in the three situations is 0.042 Nm, 8 %
+// of the bench's 0.5 Nm (tools/fault-matrix.md), so a quarter is 3x that;
+// and a joint whose EMCY said it faulted enables no torque until its EMCY
+// 0x0000 (the reset). A refused command is a missed one: the torque holds
+// and the watchdog counts.
+inline constexpr double kMaxStepOfLimit = 0.25;
 
 class SimEndpoint {
  public:
@@ -65,6 +89,8 @@ class SimEndpoint {
   // in it and it takes only frames in it.
   SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt = kClassic);
   void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
+  // Joint i's (0-based) torque limit: its commands are checked (see above).
+  void set_torque_limit(int i, double tau_max_nm) noexcept { limit_[i] = tau_max_nm; }
   CanFrame hrt_sync_frame(uint32_t cycle) noexcept;
   // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
   // HARD-REAL-TIME. Joint i's MOTOR frame (a module with a motor encoder):
@@ -100,7 +126,10 @@ class SimEndpoint {
   double tau_[kMaxJoints] = {};
   bool enabled_[kMaxJoints] = {};
   uint32_t silent_[kMaxJoints] = {};
+  double limit_[kMaxJoints] = {};  // 0: unchecked
+  bool faulted_[kMaxJoints] = {};  // the joint's EMCY said a fault, no reset since
   EndpointCounters c_;
+  bool hrt_plausible(int i, const CommandMsg& m) noexcept;
 };
 
 }  // namespace mrm::sim

@@ -34,6 +34,9 @@ class SimulatedModules {
  public:
   SimulatedModules(const BenchConfig& bench, const Situation& situation, uint64_t seed);
   int joints() const noexcept { return n_; }
+  // Joint i's amplifier limit (the condition's tau_max): it clips, and the
+  // endpoint's plausibility check refuses commands beyond it.
+  double torque_limit_nm(int i) const noexcept { return tau_limit_[i]; }
   double period_s() const noexcept { return h_; }
   uint64_t cycle() const noexcept { return k_; }
   double time_s() const noexcept { return static_cast<double>(k_) * h_; }

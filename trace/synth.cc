@@ -69,6 +69,7 @@ bool synth_trace(const SynthSpec& spec, const std::string& path, std::string* er
   sim::SimulatedModules plant(bench, sit, spec.seed ? spec.seed : sit.seed);
   const int n = plant.joints();
   sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
+  for (int i = 0; i < n; ++i) endpoint.set_torque_limit(i, plant.torque_limit_nm(i));
   LoggingPort port(f, &endpoint, spec);
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {

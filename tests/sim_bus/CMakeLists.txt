@@ -49,6 +49,6 @@ target_link_libraries(torque_need_tests PRIVATE mrm_sim_bus mrm_bench_config GTe
 target_compile_definitions(torque_need_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(torque_need_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)
 # The simulated amplifier's refusal of two controllers on one joint.
-add_executable(endpoint_tests endpoint_doubled_test.cc)
+add_executable(endpoint_tests endpoint_doubled_test.cc endpoint_plausibility_test.cc)
 target_link_libraries(endpoint_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(endpoint_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)

@@ -221,6 +221,9 @@ def inner(plan_path):
                 "qdisc change dev vcan0 parent 1:3 handle 30: netem loss 100%"))])
             watch.start()
         sim_extra = []
+        if kind == "amp":
+            # mrm-sim corrupts what its amplifier takes; no joint faults, no NMT.
+            sim_extra = ["--sim-args", arg]
         if kind == "sim":
             # mrm-sim makes the fault at its own SYNC counters, exactly; the
             # watch only marks the window and sends the recovery's NMT.

@@ -19,6 +19,10 @@ ROWS = {
     # One SENSOR frame of joint 1 with its position 0.05 rad off and a valid CRC
     # (corrupted before the CRC, or a collision): only plausibility can see it.
     "sensor1_payload": ("sim", "--inject-joint 1 --inject-kind payload --inject-from 300 --inject-cycles 1"),
+    # Joint 1's COMMAND at SYNC 300 as the amplifier takes it, torque bit 14
+    # flipped (0.33 Nm), CRC valid: the amplifier's plausibility check.
+    "cmd1_payload": ("amp", "--inject-joint 1 --inject-kind command-payload --inject-from 300 "
+                            "--inject-cycles 1"),
     # cangen: random payloads every 5 ms on joint 1's COMMAND id, then its SENSOR id.
     "babble_cmd1": ("babble", "-I 201 -L 5 -D r -g 5"),
     "babble_sensor1": ("babble", "-I 181 -L 8 -D r -g 5"),

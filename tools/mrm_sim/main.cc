@@ -150,9 +150,11 @@ int main(int argc, char** argv) {
   add_number(&app, "--inject-cycles", &inject_cycles, {1, 4294967295.0, "cycles"},
              "fault injection: number of cycles");
   mrm::cli::add_choice(&app, "--inject-kind", &inject_kind,
-                       {"crc", "stale", "drop", "frozen", "payload"},
+                       {"crc", "stale", "drop", "frozen", "payload", "command-payload"},
                        "fault injection: crc | stale | drop | frozen (the last reading again, "
-                       "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC)");
+                       "valid counter and CRC) | payload (position off by 0.05 rad, valid CRC) | "
+                       "command-payload (the joint's COMMAND as the amplifier takes it: torque "
+                       "bit 14 flipped, valid CRC)");
   app.add_flag("--quiet", quiet, "no progress display");
   app.footer(
       "Exit status: 0 done, 1 an output not written, 2 bad input, 3 CAN, 4 a joint or the master "
@@ -224,13 +226,15 @@ int main(int argc, char** argv) {
     inj.joint = inject_joint;
     inj.from_cycle = inject_from;
     inj.cycles = inject_cycles;
-    inj.kind = inject_kind == "crc"       ? mrm::sim::SensorFaultInjection::kBadCrc
-               : inject_kind == "stale"   ? mrm::sim::SensorFaultInjection::kStaleCounter
-               : inject_kind == "frozen"  ? mrm::sim::SensorFaultInjection::kFrozen
-               : inject_kind == "payload" ? mrm::sim::SensorFaultInjection::kPayload
-                                          : mrm::sim::SensorFaultInjection::kDrop;
+    inj.kind = inject_kind == "crc"               ? mrm::sim::SensorFaultInjection::kBadCrc
+               : inject_kind == "stale"           ? mrm::sim::SensorFaultInjection::kStaleCounter
+               : inject_kind == "frozen"          ? mrm::sim::SensorFaultInjection::kFrozen
+               : inject_kind == "payload"         ? mrm::sim::SensorFaultInjection::kPayload
+               : inject_kind == "command-payload" ? mrm::sim::SensorFaultInjection::kCommandPayload
+                                                  : mrm::sim::SensorFaultInjection::kDrop;
     endpoint.set_fault_injection(inj);
   }
+  for (int i = 0; i < n; ++i) endpoint.set_torque_limit(i, plant.torque_limit_nm(i));
   mrm::MonotonicClock clock;
 
   // Wait for every joint module to report (boot-up / pre-operational heartbeat).

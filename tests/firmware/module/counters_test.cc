@@ -211,6 +211,7 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                        {"doubled", c.doubled},
                        {"repeated_syncs", b.repeated_syncs},
                        {"lost_syncs", b.lost_syncs},
+                       {"implausible", c.implausible},
                        {"watchdog_trips", c.watchdog_trips},
                        {"lockstep_timeouts", b.lockstep_timeouts},
                        {"realtime_overruns", b.realtime_overruns},
@@ -226,8 +227,8 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
       " commands ok=" + n(c.commands_ok) + " rejected=" + n(c.rejected) + " (crc=" + n(c.bad_crc) +
       " len=" + n(c.bad_length) + " stale=" + n(c.stale) + " field=" + n(c.bad_field) +
       " unknown=" + n(c.unknown_id) + ") late=" + n(c.late) + " missed=" + n(c.missed) +
-      " doubled=" + n(c.doubled) + " watchdog_trips=" + n(c.watchdog_trips) +
-      " lockstep_timeouts=" + n(b.lockstep_timeouts) +
+      " doubled=" + n(c.doubled) + " implausible=" + n(c.implausible) +
+      " watchdog_trips=" + n(c.watchdog_trips) + " lockstep_timeouts=" + n(b.lockstep_timeouts) +
       " realtime_overruns=" + n(b.realtime_overruns) + " tx_fail=" + n(b.tx_fail) +
       " rx_overflow=" + n(b.rx_overflow) + " bus_off=" + n(b.bus_off);
   EXPECT_EQ(printout([&](auto f) { sim::for_each_sim_counter(c, b, f); }), text);
@@ -262,10 +263,10 @@ TEST(CounterTables, AnomalyNames) {
                                    "late_syncs", "missed_periods"}));
   const std::vector<std::string>& sim = sim::sim_anomaly_names();
   EXPECT_EQ(as_set(sim).size(), sim.size());
-  EXPECT_EQ(as_set(sim),
-            (std::set<std::string>{"late", "rejected", "missed", "doubled", "watchdog_trips",
-                                   "lockstep_timeouts", "tx_fail", "rx_overflow", "sync_mismatches",
-                                   "sync_overflows", "repeated_syncs", "lost_syncs"}));
+  EXPECT_EQ(as_set(sim), (std::set<std::string>{"late", "rejected", "missed", "doubled",
+                                                "watchdog_trips", "lockstep_timeouts", "tx_fail",
+                                                "rx_overflow", "sync_mismatches", "sync_overflows",
+                                                "repeated_syncs", "lost_syncs", "implausible"}));
   EXPECT_EQ(as_set(sim::master_anomaly_names()),
             (std::set<std::string>{"lockstep_timeouts", "sync_tx_failures", "nmt_tx_failures"}));
 
@@ -312,7 +313,7 @@ TEST(CounterTables, InProcessAnomalies) {
                            {"doubled", e.doubled}, {"watchdog_trips", e.watchdog_trips},
                            {"lockstep_timeouts", 0}, {"tx_fail", 0}, {"rx_overflow", 0},
                            {"sync_mismatches", 0}, {"sync_overflows", 0}, {"repeated_syncs", 0},
-                           {"lost_syncs", 0}};
+                           {"lost_syncs", 0}, {"implausible", e.implausible}};
   // clang-format on
   EXPECT_EQ(a.at("sim"), want_sim);
   EXPECT_EQ(a.at("master"),
