@@ -121,6 +121,7 @@ BENCHMARK_CAPTURE(BM_Decode, fd, BusFormat::kFd);
 // The console table, then the figures as rates and ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  RatioReporter() : ConsoleReporter(OO_Tabular) {}  // no colour codes in a log
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
