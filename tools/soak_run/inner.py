@@ -124,7 +124,16 @@ def has_line(path, text):
         return False
 
 
-def bring_up_master(arm, reset=True):
+def start_ready(arm, role):
+    arm.start(role)
+    ready = "modules ready" if role == "sim" else "up on"
+    if not wait_for(lambda: has_line(arm.log_of(role), ready), 60):
+        arm.event("anomaly", role=role, what=f"no '{ready}' within 60 s")
+        return False
+    return True
+
+
+def bring_up_master(arm, reset=True, then=None):
     """Step 3 of the recovery: a new master, NMT reset-node to all, operational.
     Not at the first start: joints that never saw a SYNC send a heartbeat every
     100 ms (runtime/lockstep_driver.cc) and the master boots them; a reset then
@@ -140,6 +149,8 @@ def bring_up_master(arm, reset=True):
         arm.event("nmt_reset", rc=r.returncode)
     if r is not None and r.returncode != 0:
         arm.event("anomaly", what=f"mrm-master nmt reset: status {r.returncode} {r.stderr.strip()}")
+        return False
+    if then and not start_ready(arm, then):
         return False
     t = time.monotonic()
     if not wait_for(lambda: has_line(arm.log_of("master"), "arm operational"), 120):
@@ -215,13 +226,13 @@ def inner(plan_path):
             arm.stop("master", "restart")
             if victim != "master":
                 arm.stop(victim, "restart")
-                arm.start(victim)
-                ready = "modules ready" if victim == "sim" else "up on"
-                if not wait_for(lambda: has_line(arm.log_of(victim), ready), 60):
-                    arm.event("anomaly", role=victim, what=f"no '{ready}' within 60 s")
-                    ok = False
-                    break
-            ok = bring_up_master(arm)
+            if victim == "sim":
+                ok = start_ready(arm, "sim")
+            # A fresh joint starts after the reset: its boot-up heartbeat then
+            # comes while the master waits for boot-ups, never after the
+            # master has seen every node (its idle heartbeat before the
+            # others' boot-ups was a "reboot during operation", a lost node).
+            ok = ok and bring_up_master(arm, then=victim if victim.startswith("joint") else None)
             next_restart += plan["restart_every_s"]
     # The end: the master first (the arm goes pre-operational), then the rest.
     for r in ["master", "sim"] + [f"joint{j}" for j in range(1, plan["joints"] + 1)]:
