@@ -36,6 +36,8 @@ done
 "$CHECKER" --dbc "$SRC/config/mrm_fd.dbc" --log "${logs[0]}" "${expect[@]}" ||
   die "the candump log does not match config/mrm_fd.dbc (every frame CAN FD with BRS)"
 cp "${logs[0]}" "$HIL_TMP/fd.log"
+# What the bench's guards must cover here (sensor deadline, lock-step and SYNC timeouts).
+python3 "$(dirname "$0")/bus_gaps.py" "$HIL_TMP/fd.log" || die "no waits measured"
 
 # Measured against planned: the bus time of each SYNC-to-SYNC cycle at 1 kHz.
 planned=$("$BUILD/mrm-trace" busload --config "$cfg" | awk '$1 == "(one" {print $7}' | tr -d %)

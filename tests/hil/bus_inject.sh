@@ -10,11 +10,13 @@
 # Usage: bus_inject.sh BUILD SRC DURATION_S
 BUILD=$1 SRC=$2 DUR=$3
 source "$(dirname "$0")/hil_common.sh"
-# The shipped bench, with the lock-step wall-clock guards relaxed
-# (make_shifted_config; delighting's handshake moves to 5.2 s too). With the
-# shipped values a replayed COMMAND makes mrm-sim wait lockstep_timeout_s
-# (0.5 s) for that joint's next, now rejected, real command, and every joint
-# sees no SYNC for sync_timeout_s (also 0.5 s): a sync_lost fault by a race.
+# The shipped bench (make_shifted_config: its own guards; delighting's
+# handshake moves to 5.2 s), with short lock-step guards so that a refused
+# frame costs little wall time. sync_timeout_s (the bench's 2.0 s) must stay
+# above the lock-step timeout: a replayed COMMAND makes mrm-sim wait
+# lockstep_timeout_s for that joint's next, now rejected, real command, and
+# with both at 0.5 s every joint saw no SYNC for sync_timeout_s: a sync_lost
+# fault by a race.
 make_shifted_config "$HIL_TMP/cfg"
 sed -i -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 0.5#" \
   -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 0.25#" "$HIL_TMP/cfg/bench.yaml"

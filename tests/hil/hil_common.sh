@@ -24,27 +24,36 @@ trap 'exit 130' INT TERM
 #   metrics' 5 s settle time, so a run of a few seconds exercises a handshake /
 #   tap / beating pulse train over the bus (seeds, gains, trajectories and
 #   amplitudes stay the shipped ones);
-# - the wall-clock guards of lock-step mode are relaxed (sensor_deadline_s
-#   -> 4 s, lockstep_timeout_s -> 8 s, sync_timeout_s -> 10 s; the shipped
-#   ones were 0.02 / 0.5 / 0.5 s). In UML on a loaded host the whole UML can
-#   stall between the simulator's SYNC and SENSOR frames (seen: > 20 ms often,
-#   > 250 ms at load 10); mrm-joint then runs the cycle on held data (counted
-#   as held + late) and the run is no longer bit-exact. The in-process runner
-#   does not use these guards, so the comparison is fair.
+# - the wall-clock guards of lock-step mode stay the bench file's own
+#   (sensor_deadline_s 1.0, lockstep_timeout_s 2.0, sync_timeout_s 2.0 s).
+#   In UML on a loaded host the whole VM can stall between the simulator's
+#   SYNC and SENSOR frames; past a guard, mrm-joint runs the cycle on held
+#   data (counted as held + late) and the run is no longer bit-exact. The
+#   longest waits measured in these runs (tests/hil/bus_gaps.py on their
+#   candump logs, docs/soak.md) are far inside them. HIL_GUARDS=relaxed
+#   (by hand, for a host loaded beyond that) sets 4 / 8 / 10 s instead. The
+#   in-process runner does not use these guards, so the comparison is fair.
 # Usage: make_shifted_config OUT_DIR [BENCH] (default config/bench_2joint.yaml).
 make_shifted_config() {
   local out=$1 base=${2:-$SRC/config/bench_2joint.yaml}
   mkdir -p "$out"
   sed -e "s#conditions_file: .*#conditions_file: $SRC/config/conditions.yaml#" \
       -e "s#situations_file: .*#situations_file: $out/situations.yaml#" \
-      -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 4.0#" \
-      -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 10.0#" \
-      -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 8.0#" \
       "$base" >"$out/bench.yaml"
-  grep -q 'sensor_deadline_s: 4.0' "$out/bench.yaml" &&
-    grep -q 'sync_timeout_s: 10.0' "$out/bench.yaml" &&
-    grep -q 'lockstep_timeout_s: 8.0' "$out/bench.yaml" ||
-    die "$base no longer has the keys make_shifted_config edits"
+  case ${HIL_GUARDS:-shipped} in
+    shipped) ;;
+    relaxed)
+      sed -i -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 4.0#" \
+        -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 10.0#" \
+        -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 8.0#" "$out/bench.yaml"
+      grep -q 'sensor_deadline_s: 4.0' "$out/bench.yaml" &&
+        grep -q 'sync_timeout_s: 10.0' "$out/bench.yaml" &&
+        grep -q 'lockstep_timeout_s: 8.0' "$out/bench.yaml" ||
+        die "$base no longer has the keys make_shifted_config edits" ;;
+    *) die "HIL_GUARDS=${HIL_GUARDS}: want shipped or relaxed" ;;
+  esac
+  note "guards: $(grep -oE '(sensor_deadline_s|lockstep_timeout_s|sync_timeout_s): *[0-9.e-]+' \
+    "$out/bench.yaml" | tr '\n' ' ')"
   sed -e 's/{start_s: 20, end_s: 28, amplitude_nm: 0.3/{start_s: 5.2, end_s: 13.2, amplitude_nm: 0.3/' \
       -e 's/{start_s: 30, end_s: 30,/{start_s: 5.5, end_s: 5.5,/' \
       -e 's/{start_s: 20, end_s: 59.6,/{start_s: 5.2, end_s: 59.6,/' \
