@@ -26,7 +26,7 @@ def percentiles(xs, qs=(50, 99, 99.9)):
 def sync_jitter(path, period_s):
     """|gap - period| between consecutive SYNCs of one master (counter c then
     c + 1), from candump's kernel receive timestamps, in microseconds."""
-    dev, gaps, prev = [], [], None
+    dev, gaps, prev, runs = [], [], None, []  # runs: [t0, c0, t, c] per master life
     pat = re.compile(r"^\((\d+\.\d+)\) \S+ 080##?(?:[0-9A-Fa-f](?=[0-9A-Fa-f]{8}$))?([0-9A-Fa-f]{8})")
     for ln in open(path):
         m = pat.match(ln)
@@ -38,8 +38,17 @@ def sync_jitter(path, period_s):
             g = (t - prev[0]) * 1e6
             gaps.append(g)
             dev.append(abs(g - period_s * 1e6))
+            runs[-1][2:] = [t, c]
+        elif not prev or c <= prev[1]:  # a new master counts from 0
+            runs.append([t, c, t, c])
         prev = (t, c)
-    return percentiles(dev), percentiles(gaps)
+    # The SYNC clock's mean period against the nominal over each master's
+    # life (kernel receive stamps, CLOCK_REALTIME), parts per million: the
+    # master's deadlines are absolute (deadline += period), so it drifts by
+    # nothing but the first and last SYNC's wake-up latency over the life.
+    drift = [((r[2] - r[0]) / ((r[3] - r[1]) * period_s) - 1) * 1e6 for r in runs
+             if r[3] - r[1] >= 100]
+    return percentiles(dev), percentiles(gaps), drift
 
 
 def cyclictest_figure(out):
@@ -164,11 +173,11 @@ def analyse(out, plan, names):
         if last - first > allow_kib:
             anomalies.append(f"{role}.{life}: resident memory grew {last - first} KiB in "
                              f"{m['span_s']} s (bound {allow_kib:.0f} KiB)")
-    jit, gaps = sync_jitter(os.path.join(out, "sync.log"), plan["sync_period_s"])
+    jit, gaps, drift = sync_jitter(os.path.join(out, "sync.log"), plan["sync_period_s"])
     restarts = [e["role"] for e in events if e["kind"] == "restart"]
     ops = [e["after_s"] for e in events if e["kind"] == "operational"]
     return {"anomalies": anomalies, "lives": lives, "memory": mem, "sync_jitter_us": jit,
-            "sync_gap_us": gaps, "cyclictest_us": cyclictest_figure(out) if plan["cyclictest"]
+            "sync_gap_us": gaps, "sync_rate_ppm": drift, "cyclictest_us": cyclictest_figure(out) if plan["cyclictest"]
             else None, "restarts": restarts, "operational_after_reset_s": percentiles(ops)}
 
 
@@ -209,6 +218,11 @@ def fmt(r, plan):
                         for k, v in d.items()) if d else "none"
     w(f"SYNC jitter |gap - period| us (candump, kernel stamps): {pc(j)}")
     w(f"SYNC gap us: {pc(g)}")
+    d = r.get("sync_rate_ppm") or []
+    if d:
+        w(f"SYNC mean period against the nominal, per master life (ppm; bounded by the "
+          f"first and last wake-up latency over the life's length): "
+          f"{' '.join(f'{x:+.1f}' for x in d)}")
     ms = [x["stats"]["timing"]["wake_us"] for x in r["lives"]
           if x["role"] == "master" and "stats" in x]
     if ms:
