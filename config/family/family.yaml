@@ -32,10 +32,9 @@ trajectory_scale: [1.0, 1.0, 0.6, 0.6, 0.4, 0.4, 0.4]
 # the same controller estimates (Table 1, motor side). A member names a type,
 # or a scaled variant of it: {type: T, mass_kg: M, length_m: L} keeps the
 # shape (the centre of mass scales with L, the inertia with M L^2).
-# Reserved: a per-module `axis:` key (the bench files' joints[].axis, relative
-# to the previous joint). The family has only parallel axes so far (planar
-# chains): `axis: parallel` is accepted and not written, `perpendicular` is
-# refused until the generator writes the key and the family sweep has run on it.
+# A module may turn 90 degrees from the previous one: `axis: perpendicular`
+# (the bench files' joints[].axis; parallel, the default, is not written).
+# The gravity check above stays the planar arm stretched out: an upper bound.
 modules:
   base:                             # the bench's first module (bench_2joint.yaml joints[0])
     from_template_joint: 1
@@ -72,6 +71,12 @@ friction:
 # bench (or one profile per joint), disturbance A (a link torque the sensor
 # sees, gain 1) or B (unmeasured, in the motor equation, at the
 # link-equivalent scale: gain 1/gear_ratio = 0.01), sensor rigid or spring.
+# A spring sensor is the template's (1.0e4 Nm/rad, damping 0.07, link encoder)
+# or its module's own declaration, which the plant gets too: {model: spring,
+# stiffness_nm_per_rad: 2e3-5e4, damping_ratio: 0.02-0.2, position_sensors:
+# link | motor | both} (the range the elastic loop analysis spans).
+# friction_drift: {scale_start, scale_end, ramp_s}: the true friction times a
+# scale ramped over the run (plant.friction_scale_*), each end 0.5-1.6.
 members:
   - name: j2_heavy_fric_high
     about: the bench's two modules, links 1.6x heavier, true friction 30 % above the estimates
@@ -149,3 +154,45 @@ members:
       - {type: light_end, mass_kg: 0.4, length_m: 0.1}
       - {type: light_end, mass_kg: 0.3, length_m: 0.08}
     friction: low
+  - name: j2_fric_ramp
+    about: the 2-joint bench, its true friction ramped from 0.5x to 1.6x the estimates over the run
+    modules: [base, outer]
+    friction: bench
+    friction_drift: {scale_start: 0.5, scale_end: 1.6, ramp_s: 120.0}
+  - name: j3_spring_motor
+    about: "the 3-joint arm with elastic torque sensors of 8e3 Nm/rad, damping 0.05, motor encoders"
+    modules: [base, outer, light_end]
+    sensor: {model: spring, stiffness_nm_per_rad: 8000.0, damping_ratio: 0.05, position_sensors: motor}
+  - name: j5_spring_spatial
+    about: "five modules on alternating axes, elastic sensors of 2e4 Nm/rad, damping 0.1, both encoders"
+    modules:
+      - base
+      - {type: outer, axis: perpendicular}
+      - {type: outer, mass_kg: 1.0, length_m: 0.2}
+      - {type: outer, mass_kg: 0.8, length_m: 0.15, axis: perpendicular}
+      - light_end
+    sensor: {model: spring, stiffness_nm_per_rad: 20000.0, damping_ratio: 0.1, position_sensors: both}
+  - name: j7_spring_spatial
+    about: "a 7-joint chain on alternating axes, elastic sensors of 4e4 Nm/rad, damping 0.03, motor encoders"
+    modules:
+      - {type: base, mass_kg: 1.5, length_m: 0.2}
+      - {type: outer, mass_kg: 1.2, length_m: 0.2, axis: perpendicular}
+      - {type: outer, mass_kg: 1.0, length_m: 0.18}
+      - {type: outer, mass_kg: 0.8, length_m: 0.15, axis: perpendicular}
+      - light_end
+      - {type: light_end, mass_kg: 0.4, length_m: 0.1, axis: perpendicular}
+      - {type: light_end, mass_kg: 0.3, length_m: 0.08}
+    sensor: {model: spring, stiffness_nm_per_rad: 40000.0, damping_ratio: 0.03, position_sensors: motor}
+  - name: j4_spring_link_spatial
+    about: "four modules on alternating axes, elastic sensors of 2e4 Nm/rad, damping 0.07, link encoders only"
+    modules:
+      - base
+      - {type: outer, axis: perpendicular}
+      - {type: outer, mass_kg: 1.0, length_m: 0.2}
+      - {type: light_end, axis: perpendicular}
+    sensor: {model: spring, stiffness_nm_per_rad: 20000.0, damping_ratio: 0.07, position_sensors: link}
+  - name: j3_spring_soft_heavy
+    about: "base and two outer modules, links 1.6x heavier, soft elastic sensors of 3e3 Nm/rad, damping 0.1, motor encoders"
+    modules: [base, outer, outer]
+    mass_scale: 1.6
+    sensor: {model: spring, stiffness_nm_per_rad: 3000.0, damping_ratio: 0.1, position_sensors: motor}

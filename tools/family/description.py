@@ -116,6 +116,8 @@ def friction_profiles(desc, template, fpath, tpath):
                                               **kept)
     return out
 
+AXES = ("parallel", "perpendicular")
+
 
 def instance(spec, types, where):
     """One module of a member: a type, or a scaled variant of one."""
@@ -127,10 +129,10 @@ def instance(spec, types, where):
     name = need(spec, "type", where)
     if name not in types:
         raise FamilyError(f"{where}.type: '{name}' is not a module type ({', '.join(types)})")
-    if spec.get("axis", "parallel") != "parallel":
-        raise FamilyError(f"{where}.axis: '{spec['axis']}': the family has only parallel axes "
-                          "so far (the bench files' joints[].axis: perpendicular exists; the "
-                          "generator does not write it yet)")
+    axis = spec.get("axis", "parallel")
+    if axis not in AXES:
+        raise FamilyError(f"{where}.axis: '{axis}' is not one of {', '.join(AXES)} (the bench "
+                          "files' joints[].axis, relative to the previous joint)")
     t = dict(types[name])
     t["controller"] = dict(t["controller"])
     mass_scale = num(spec["mass_kg"], f"{where}.mass_kg") / t["link_mass_kg"] \
@@ -142,4 +144,5 @@ def instance(spec, types, where):
     t["link_com_m"] *= length_scale
     t["link_inertia_kgm2"] *= mass_scale * length_scale ** 2
     t["type"] = name
+    t["axis"] = axis
     return t

@@ -13,6 +13,65 @@ RK4_REAL_LIMIT = 2.785
 # steps a period to RK4 at a fine step over 2e3-5e4 Nm/rad, damping 0.02-0.2.
 SPRING_MIN_SUBSTEPS = 4
 INTEGRATORS = ("rk4", "rosenbrock2")
+# A spring sensor's declaration: the range the elastic loop analysis spans and
+# the Rosenbrock step is checked over (docs/loop-analysis.md, the elastic joint).
+SPRING_STIFFNESS = (2e3, 5e4)
+SPRING_DAMPING = (0.02, 0.2)
+POSITION_SENSORS = ("link", "motor", "both")
+
+
+def sensor_spec(m, template, where):
+    """The member's torque sensor: 'rigid', 'spring' (the template's spring),
+    or {model: spring, stiffness_nm_per_rad, damping_ratio, position_sensors}."""
+    spec = m.get("sensor", "rigid")
+    if isinstance(spec, str):
+        spec = {"model": spec}
+    if not isinstance(spec, dict):
+        raise FamilyError(f"{where}.sensor: expected rigid, spring or a map")
+    only(spec, ["model", "stiffness_nm_per_rad", "damping_ratio", "position_sensors"],
+         f"{where}.sensor")
+    model = need(spec, "model", f"{where}.sensor")
+    if model != "spring":
+        if len(spec) > 1:
+            raise FamilyError(f"{where}.sensor: a '{model}' sensor has no declaration keys")
+        return {"model": model}
+    plant = template["plant"]
+    out = {"model": "spring",
+           "stiffness": num(spec.get("stiffness_nm_per_rad", plant["spring_stiffness_nm_per_rad"]),
+                            f"{where}.sensor.stiffness_nm_per_rad"),
+           "damping": num(spec.get("damping_ratio", plant["spring_damping_ratio"]),
+                          f"{where}.sensor.damping_ratio"),
+           "position_sensors": spec.get("position_sensors", "link")}
+    # Written as given (the template's 1.0e4 stays 1.0e4: a string to PyYAML).
+    out["stiffness_text"] = spec.get("stiffness_nm_per_rad", plant["spring_stiffness_nm_per_rad"])
+    out["damping_text"] = spec.get("damping_ratio", plant["spring_damping_ratio"])
+    for key, (lo, hi) in (("stiffness", SPRING_STIFFNESS), ("damping", SPRING_DAMPING)):
+        if not lo <= out[key] <= hi:
+            raise FamilyError(f"{where}.sensor: {key} {out[key]:g} outside the family's "
+                              f"{lo:g} to {hi:g}")
+    if out["position_sensors"] not in POSITION_SENSORS:
+        raise FamilyError(f"{where}.sensor.position_sensors: '{out['position_sensors']}' is not "
+                          f"one of {', '.join(POSITION_SENSORS)}")
+    return out
+
+
+def drift_spec(m, where):
+    """The member's friction drift: {scale_start, scale_end, ramp_s} or None."""
+    d = m.get("friction_drift")
+    if d is None:
+        return None
+    if not isinstance(d, dict):
+        raise FamilyError(f"{where}.friction_drift: expected a map")
+    only(d, ["scale_start", "scale_end", "ramp_s"], f"{where}.friction_drift")
+    out = {k: num(need(d, k, f"{where}.friction_drift"), f"{where}.friction_drift.{k}")
+           for k in ("scale_start", "scale_end", "ramp_s")}
+    for k in ("scale_start", "scale_end"):
+        if not 0.5 - 1e-9 <= out[k] <= 1.6 + 1e-9:
+            raise FamilyError(f"{where}.friction_drift.{k}: {out[k]:g}: the family's true "
+                              "friction spans 0.5 to 1.6 times the estimates")
+    if out["ramp_s"] <= 0.0:
+        raise FamilyError(f"{where}.friction_drift.ramp_s: {out['ramp_s']:g}: must be > 0")
+    return out
 
 
 def gravity_motor_nm(joints, g):
@@ -40,7 +99,8 @@ def build_member(m, ctx, index):
     where = f"{ctx['fpath']}: members[{index}]"
     if not isinstance(m, dict):
         raise FamilyError(f"{where}: expected a map")
-    only(m, ["name", "about", "modules", "mass_scale", "friction", "disturbance", "sensor"], where)
+    only(m, ["name", "about", "modules", "mass_scale", "friction", "disturbance", "sensor",
+             "friction_drift"], where)
     name = need(m, "name", where)
     where = f"{ctx['fpath']}: members[{index}] ({name})"
     mods = need(m, "modules", where)
@@ -59,7 +119,9 @@ def build_member(m, ctx, index):
     disturbance = m.get("disturbance", "A")
     if disturbance not in ("A", "B"):
         raise FamilyError(f"{where}.disturbance: '{disturbance}' is not A or B")
-    sensor = m.get("sensor", "rigid")
+    spring = sensor_spec(m, ctx["template"], where)
+    sensor = spring["model"]
+    drift = drift_spec(m, where)
     if sensor not in ctx["substeps"]:
         raise FamilyError(f"{where}.sensor: '{sensor}' is not one of {', '.join(ctx['substeps'])}")
     substeps = ctx["substeps"][sensor]
@@ -101,7 +163,7 @@ def build_member(m, ctx, index):
                               f"substeps_per_cycle.{sensor}")
     return {"name": name, "about": m.get("about", ""), "joints": joints, "sensor": sensor,
             "substeps": substeps, "integrator": integrator, "disturbance": disturbance, "mass_scale": mass_scale,
-            "gravity": gravity, "gravity_limit": limit}
+            "spring": spring, "drift": drift, "gravity": gravity, "gravity_limit": limit}
 
 
 def generate(fpath):

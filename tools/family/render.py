@@ -25,6 +25,21 @@ def section(lines, name, mapping):
         lines.append(f"  {k}: {fmt(v)}")
 
 
+def plant_overrides(member):
+    """The member's own plant keys: the sensor, its step, the disturbance mode;
+    a declared spring's stiffness and damping; a friction drift."""
+    out = {"sensor_model": member["sensor"], "substeps_per_cycle": member["substeps"],
+           "disturbance_mode": member["disturbance"]}
+    if member["sensor"] == "spring":
+        out["spring_stiffness_nm_per_rad"] = member["spring"]["stiffness_text"]
+        out["spring_damping_ratio"] = member["spring"]["damping_text"]
+    if member["drift"]:
+        out["friction_scale_start"] = member["drift"]["scale_start"]
+        out["friction_scale_end"] = member["drift"]["scale_end"]
+        out["friction_ramp_s"] = member["drift"]["ramp_s"]
+    return out
+
+
 def render(member, ctx):
     t = ctx["template"]
     types = ", ".join(j["type"] for j in member["joints"])
@@ -41,13 +56,17 @@ def render(member, ctx):
         "# Sections bench (but name and files), safety, plant (but sensor_model, substeps,",
         f"# disturbance_mode) and sensors: copied from {ctx['template_rel']}.",
     ]
+    tplant = need(t, "plant", ctx["template_rel"])
+    own = [k for k, v in list(plant_overrides(member).items())[3:]
+           if k not in tplant or float(tplant[k]) != float(v)]
+    if own:
+        lines.append("# The member's own plant keys: " + ", ".join(own) + ".")
     # The template's sections, key by key in its order, with the member's own values.
     overrides = {
         "bench": {"name": f"family {member['name']}", "conditions_file": ctx["conditions_rel"],
                   "situations_file": ctx["situations_rel"]},
         "safety": {},
-        "plant": {"sensor_model": member["sensor"], "substeps_per_cycle": member["substeps"],
-                  "disturbance_mode": member["disturbance"]},
+        "plant": plant_overrides(member),
         "sensors": {},
     }
     for name, values in overrides.items():
@@ -64,6 +83,8 @@ def render(member, ctx):
     lines.append("joints:")
     for j in member["joints"]:
         lines.append(f"  - link_mass_kg: {fmt(j['link_mass_kg'])}   # module {j['type']}")
+        if j["axis"] != "parallel":  # the loader's default
+            lines.append(f"    axis: {j['axis']}")
         for k in PHYSICAL_KEYS[1:]:
             lines.append(f"    {k}: {fmt(j[k])}")
         for k in ["disturbance_gain", "trajectory_of_joint", "trajectory_scale"]:
@@ -75,11 +96,10 @@ def render(member, ctx):
         for k in CONTROLLER_KEYS:
             lines.append(f"      {k}: {fmt(j['controller'][k])}")
         if member["sensor"] == "spring":  # the module declares its sensor (docs/control-law.md)
-            plant = need(t, "plant", ctx["template_rel"])
-            lines.append("      torque_sensor_stiffness_nm_per_rad: "
-                         + fmt(plant["spring_stiffness_nm_per_rad"]))
-            lines.append(f"      torque_sensor_damping_ratio: {fmt(plant['spring_damping_ratio'])}")
-            lines.append("      position_sensors: link")
+            spring = member["spring"]
+            lines.append(f"      torque_sensor_stiffness_nm_per_rad: {fmt(spring['stiffness_text'])}")
+            lines.append(f"      torque_sensor_damping_ratio: {fmt(spring['damping_text'])}")
+            lines.append(f"      position_sensors: {spring['position_sensors']}")
     return "\n".join(lines) + "\n"
 
 
