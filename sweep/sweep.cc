@@ -258,6 +258,11 @@ int run_sweep(const SweepOptions& o) {
       std::fprintf(stderr, "mrm-lab sweep: %s\n", error.c_str());
       return 2;
     }
+    if (only && listed.empty()) {  // the open members' list once every claim is met
+      std::fprintf(stderr, "mrm-lab sweep: --only-file %s lists no member: nothing to check\n",
+                   o.only_file.c_str());
+      return 0;
+    }
     std::vector<std::string> kept(paths.begin(), paths.begin() + 1 + o.configs.size());
     for (size_t i = 1 + o.configs.size(); i < paths.size(); ++i) {
       const std::string m = fs::path(paths[i]).stem().string();

@@ -6,4 +6,11 @@ add_executable(closed_loop_tests closed_loop_test.cc reproducibility_test.cc cha
 target_link_libraries(closed_loop_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
 target_compile_definitions(closed_loop_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
-gtest_discover_tests(closed_loop_tests PROPERTIES TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(closed_loop_tests TEST_FILTER "-*FrictionDriftOpen*"
+                     PROPERTIES TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+# A claim an open issue has not met, run apart: its one label family_open matches
+# ctest -L open and the -LE 'hil|family' of the first run and the sanitizer
+# presets, as family.open_members' two labels do (a list does not survive the
+# discovery's properties).
+gtest_discover_tests(closed_loop_tests TEST_FILTER "*FrictionDriftOpen*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 LABELS family_open)

@@ -107,5 +107,16 @@ TEST_P(FrictionDrift, FrictionRampedOverTheRunKeepsTheBenchQuality) {
 INSTANTIATE_TEST_SUITE_P(Situations, FrictionDrift,
                          ::testing::Values("delighting", "sadness", "fusion"));
 
+// The open claim (label open, ctest -L open; tests/closed_loop/CMakeLists.txt):
+// at 1.6x the estimates the quiet velocity error within 1.5x of the bench's.
+// Red today (1.2-2.0x: reversal exits and the Stribeck dip scale with the
+// friction's level, docs/loop-analysis.md "Why 1.6x still misses").
+class FrictionDriftOpen : public FrictionDrift {};
+TEST_P(FrictionDriftOpen, HighFrictionWithinTheIssueBound) {
+  expect_within(Friction::kHigh, GetParam(), 2.0, 1.5);
+}
+INSTANTIATE_TEST_SUITE_P(Situations, FrictionDriftOpen,
+                         ::testing::Values("delighting", "sadness", "fusion"));
+
 }  // namespace
 }  // namespace mrm

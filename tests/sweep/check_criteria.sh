@@ -135,6 +135,13 @@ out=$("$lab" sweep --family "$src/config/family" --only-file "$k" --quiet --out 
 rc=$?
 [[ $rc -eq 2 ]] && grep -q "known.txt:1: j2_mode_b: a listed member needs its reason" <<<"$out" \
   && echo "ok   member needs a reason" || { echo "FAIL member needs a reason: exit $rc: $out"; fail=1; }
+# An --only-file that lists no member (no open claim left): nothing run, exit 0.
+printf '# no member\n' > "$k"
+out=$("$lab" sweep --family "$src/config/family" --only-file "$k" --check --quiet \
+  --out "$tmp/sweep" 2>&1); rc=$?
+[[ $rc -eq 0 ]] && grep -q "known.txt lists no member: nothing to check" <<<"$out" \
+  && [[ ! -e $tmp/sweep ]] && echo "ok   empty --only-file" \
+  || { echo "FAIL empty --only-file: exit $rc: $out"; fail=1; }
 expect no_sgn 2 "arm/sadness: the criteria compare adrc with baseline-sgn"
 expect ok 2 "--reference nowhere.yaml: not a bench of the sweep" --reference nowhere.yaml
 echo '{"benches": 3}' > "$tmp/bad.json"
