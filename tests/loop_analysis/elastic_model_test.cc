@@ -6,6 +6,9 @@
 
 #include <cmath>
 
+#include <string>
+
+#include "bench_config/bench_loader.h"
 #include "firmware/control/adrc_controller.h"
 #include "loop_analysis/elastic_loop_model.h"
 
@@ -139,6 +142,45 @@ TEST(ElasticModel, BenchSpringModuleIsStableOnTheBenchRange) {
     EXPECT_LE(wc.spectral_radius, kMaxSpectralRadius)
         << to_string(s) << " at M/Jm " << wc.at_radius.loop.carried_inertia_ratio << " Ks "
         << wc.at_radius.stiffness_nm_per_rad << " zeta " << wc.at_radius.damping_ratio;
+  }
+}
+
+// The largest link-side inertia joint 1 carries, over Im gamma^2: the arm
+// stretched out (every link at its farthest from the axis, whatever the axes).
+double joint1_carried_ratio(const sim::PlantParams& plant) {
+  double arm = 0.0, carried = 0.0;
+  for (int k = 0; k < plant.n; ++k) {
+    const sim::JointPlantParams& j = plant.joints[k];
+    carried += j.link_inertia_kgm2 + j.link_mass_kg * (arm + j.link_com_m) * (arm + j.link_com_m);
+    arm += j.link_length_m;
+  }
+  const sim::JointPlantParams& j1 = plant.joints[0];
+  return carried / (j1.rotor_inertia_kgm2 * j1.gear_ratio * j1.gear_ratio);
+}
+
+// The family's elastic members that measure the rotor (motor encoder, or
+// both): stable over their own arm's carried inertia, the friction range and
+// the true sensor +-20 % off the declaration (docs/loop-analysis.md, the table
+// per member). Their least damping (0.02-0.04, the stiction-zone ring) is
+// under the rigid check's 0.05: why the loader does not enforce it.
+TEST(ElasticModel, MotorEncoderMembersAreStableOnTheirOwnArms) {
+  for (const char* member :
+       {"j3_spring_motor", "j3_spring_soft_heavy", "j5_spring_spatial", "j7_spring_spatial"}) {
+    SCOPED_TRACE(member);
+    sim::BenchConfig c;
+    std::string error;
+    const std::string path = std::string(MRM_SOURCE_DIR "/config/family/") + member + ".yaml";
+    ASSERT_TRUE(config::load_bench(path, &c, &error)) << error;
+    const control::JointControlParams& p = c.control.at("one")[0];
+    ASSERT_TRUE(control::is_elastic(p));
+    ASSERT_NE(p.position_sensors, control::PositionSensors::kLink);
+    ElasticRange r;
+    r.family.max_inertia_ratio = joint1_carried_ratio(c.plant);
+    const ElasticWorstCase wc = elastic_worst_case(p, r);
+    EXPECT_LE(wc.spectral_radius, kMaxSpectralRadius)
+        << "up to M/Jm " << r.family.max_inertia_ratio << ": at M/Jm "
+        << wc.at_radius.loop.carried_inertia_ratio << " Ks " << wc.at_radius.stiffness_nm_per_rad;
+    EXPECT_GT(wc.min_damping, 0.0) << wc.min_damping_hz << " Hz";
   }
 }
 
