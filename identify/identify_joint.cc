@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "identify/sensor_noise.h"
 #include "identify/signal.h"
 
 namespace mrm::identify {
@@ -29,7 +30,7 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 
 // The per-cycle signals of one joint over the enabled part of the trace.
 struct Signals {
-  std::vector<double> q, qs, v, a, y_sensed, tau_avg;
+  std::vector<double> q, qs, v, a, y_sensed, tau_avg, tau_prev;
 };
 
 Signals signals_of(const JointSeries& s, size_t k0, size_t k1, double gear, double h) {
@@ -40,6 +41,7 @@ Signals signals_of(const JointSeries& s, size_t k0, size_t k1, double gear, doub
     g.q.push_back(q_last);
     const double tau_prev = k > 0 ? s.tau[k - 1] : s.tau[k];
     g.y_sensed.push_back(tau_prev - s.tau_s[k] / gear);
+    g.tau_prev.push_back(tau_prev);
     g.tau_avg.push_back(0.5 * (tau_prev + s.tau[k]));
   }
   g.qs = smooth(g.q, kSmoothHalf);
@@ -260,6 +262,12 @@ JointIdentification identify_joint(const TraceSeries& trace, int joint, const Mo
                                                              : "in the negative direction")) +
                 " (the Stribeck curve needs both): the trace has no identification excitation";
     return out;
+  }
+  {
+    const Signals& g = all[static_cast<size_t>(joint)];
+    std::vector<char> steady = constant_velocity(g.v);
+    for (size_t k = 0; k < steady.size(); ++k) steady[k] = steady[k] && std::fabs(g.v[k]) >= 1e-3;
+    out.noise = measure_noise(g.q, g.y_sensed, g.tau_prev, steady, m.gear_ratio);
   }
   out.friction = fit_friction(out.blocks);
   if (!out.friction.ok) {

@@ -4,7 +4,8 @@
 // the torque sensor's bias, and the inertia the motor sees in each posture
 // of the multi-sine (rotor plus reflected link, from the applied torque
 // alone: tau = J gamma qdd + f + gravity, gravity linearised around the
-// posture), with the rotor's own inertia from the sensed torque besides.
+// posture), with the rotor's own inertia from the sensed torque besides,
+// and the sensors' noise (what the tuning's noise bound needs).
 // A trace that cannot give these is refused, naming what is missing.
 #pragma once
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "identify/friction_fit.h"
+#include "identify/sensor_noise.h"
 #include "identify/trace_series.h"
 
 namespace mrm::identify {
@@ -37,6 +39,7 @@ struct JointIdentification {
   std::vector<PostureInertia> inertia;
   std::vector<SteadyBlock> blocks;                  // the Stribeck data, for the report
   double fastest_sweep = 0.0, slowest_sweep = 0.0;  // |v| of the steady blocks [rad/s]
+  MeasuredNoise noise;  // the encoder's and the torque sensor's (sensor_noise.h)
 };
 
 // joint: 0-based.

@@ -53,7 +53,10 @@ std::string controller_yaml(const std::vector<JointIdentification>& joints,
       << "      fc_ci95_nm: " << num(f.fc.ci95) << "\n"
       << "      fs_ci95_nm: " << num(f.fs.ci95) << "\n"
       << "      stiction_velocity_rad_s: " << num(f.vs.value) << "\n"
-      << "      torque_bias_nm: " << num(j.bias_nm.value) << "\n";
+      << "      torque_bias_nm: " << num(j.bias_nm.value) << "\n"
+      << "      encoder_step_rad: " << num(j.noise.encoder_step_rad) << "\n"
+      << "      encoder_noise_rms_rad: " << num(j.noise.noise.encoder_rms_rad) << "\n"
+      << "      torque_noise_rms_nm: " << num(j.noise.noise.torque_rms_nm) << "\n";
   }
   return o.str();
 }

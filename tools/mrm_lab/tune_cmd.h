@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // mrm-lab tune: the gains of identified modules (identify/tuning.h) written
 // as a conditions file, the margins they keep printed; with --check, the
-// margins of the bench's own conditions file as it is.
+// margins of a conditions file as it is.
 #pragma once
 
 #include <string>
@@ -14,7 +14,7 @@ namespace mrm::lab {
 
 struct TuneOptions {
   std::string config, identified, out;
-  bool check = false;
+  std::string check;  // a conditions file to check as it is
 };
 
 CLI::App* add_tune_command(CLI::App* app, TuneOptions* o);

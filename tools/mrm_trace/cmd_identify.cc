@@ -64,6 +64,9 @@ int run_identify(const IdentifyArgs& a) {
         "v_s %.3g  bias %.4g +- %.2g Nm\n",
         i + 1, f.bf.value, f.bf.ci95, f.fc.value, f.fc.ci95, f.fs.value, f.fs.ci95, f.ftau.value,
         f.ftau.ci95, f.vs.value, j.bias_nm.value, j.bias_nm.ci95);
+    std::printf("  sensors: encoder step %.3g rad (noise %.3g rad rms), torque noise %.3g Nm rms\n",
+                j.noise.encoder_step_rad, j.noise.noise.encoder_rms_rad,
+                j.noise.noise.torque_rms_nm);
     for (const identify::PostureInertia& p : j.inertia) {
       std::printf(
           "  motor-side inertia %.4g +- %.2g kg*m^2 (rotor %.4g +- %.2g) at t %.1f-%.1f s\n",
