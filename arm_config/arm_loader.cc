@@ -215,11 +215,13 @@ void read_joint(const std::string& path, size_t i, MapReader& j, const arm::ArmC
     for (const std::string& k : bench_only_keys().joint) j.skip(k);
   }
   read_entries(j, arm::arm_joint_param_table, out);
-  if (ext && ext->controller_estimates_optional() && !j.has("controller")) {
-    for (const char* key : {"bf_hat_nms_per_rad", "fc_hat_nm", "fs_hat_nm", "ftau_hat_s2_per_rad2"})
-      (*o)[key] = path + " " + jp + ": no controller section (default)";
-  } else {
+  const bool optional = ext && ext->controller_estimates_optional();
+  if (!optional || j.has("controller"))
     read_control_keys(path, jp + ".controller", j.get("controller"), cp, o);
+  // The estimates may be absent (an unidentified module keeps only what it
+  // declares of itself there, or no section at all): their defaults.
+  for (const char* key : {"bf_hat_nms_per_rad", "fc_hat_nm", "fs_hat_nm", "ftau_hat_s2_per_rad2"}) {
+    if (optional && !o->count(key)) (*o)[key] = path + " " + jp + ": not given (default)";
   }
   j.done();
 }

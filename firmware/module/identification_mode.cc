@@ -7,6 +7,15 @@
 
 namespace mrm::module {
 
+namespace {
+// The identification controller's own velocity bound, as a share of the
+// user's limit: above the excitation's (0.8) and below the fault.
+constexpr double kVelocityShare = 0.9;
+constexpr double kVelocityFilterHz = 100.0;
+constexpr double kSpringShare = 0.65;  // of the sensor spring's mode (46 Hz at 1e4 Nm/rad)
+constexpr double kTwoPi = 6.283185307179586;
+}  // namespace
+
 MRM_DEFINE_PARAM_TABLE(identification_param_table, IdentificationParams, MRM_IDENTIFICATION_PARAMS)
 
 void IdentificationMode::configure(const IdentificationParams& p,
@@ -23,7 +32,17 @@ void IdentificationMode::configure(const IdentificationParams& p,
   kd_ = 4.0 * inertia_ * w;  // damping 2 at the guess: still 0.5 on 16 x its inertia
   ki_ = kp_ * w / 8.0;
   timeout_ = p.timeout_s > 0.0 ? p.timeout_s : excitation_.duration_s() + 5.0;
-  vel_.configure(100.0, h_);
+  // The velocity filter stays below a declared sensor spring's mode (the
+  // rotor against a locked link, sqrt(Ks / (Im gamma^2))): at 100 Hz the D
+  // term feeds it, and where the Stribeck dip takes the friction's damping
+  // the spring joint breaks into a limit cycle at the torque limit.
+  double filter_hz = kVelocityFilterHz;
+  if (control::is_elastic(c)) {
+    const double rotor = c.rotor_inertia_kgm2 * c.gear_ratio * c.gear_ratio;
+    const double mode_hz = std::sqrt(c.torque_sensor_stiffness_nm_per_rad / rotor) / kTwoPi;
+    filter_hz = std::fmin(filter_hz, kSpringShare * mode_hz);
+  }
+  vel_.configure(filter_hz, h_);
 }
 
 void IdentificationMode::start(double q0) noexcept {
@@ -46,9 +65,14 @@ IdentificationOutput IdentificationMode::hrt_step(double q) noexcept {
   if (out.fault != FaultCode::kNone || out.timed_out) return out;
   const ExcitationReference r = excitation_.reference(t_);
   const double e = q0_ + r.q - q;
-  const double u = inertia_ * r.qdd + kp_ * e + kd_ * (r.qd - v) + ki_ * integral_;
+  double u = inertia_ * r.qdd + kp_ * e + kd_ * (r.qd - v) + ki_ * integral_;
+  // Past kVelocityShare of the velocity limit (a heavy link falling faster
+  // than the gains, sized on 2 Im gamma, can hold), the whole torque brakes:
+  // the user's limit binds the joint, not its gains.
+  const bool braking = std::fabs(v) > kVelocityShare * p_.velocity_max_rad_s;
+  if (braking) u = v > 0.0 ? -p_.torque_max_nm : p_.torque_max_nm;
   out.tau_nm = control::clip(u, p_.torque_max_nm);
-  out.saturated = out.tau_nm != u;
+  out.saturated = out.tau_nm != u || braking;
   // Anti-windup: the integral stops while the output is clipped its way.
   if (!out.saturated || (u > 0.0) != (e > 0.0)) integral_ += e * h_;
   t_ += h_;

@@ -4,7 +4,7 @@
 include(GoogleTest)
 
 add_executable(identify_tests friction_fit_test.cc family_accuracy_test.cc bad_input_test.cc
-                              tuning_test.cc)
+                              tuning_test.cc unidentified_bench_test.cc)
 target_link_libraries(identify_tests PRIVATE mrm_identify mrm_lab mrm_bench_config
                       GTest::gtest_main)
 target_compile_definitions(identify_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -78,7 +78,7 @@ TEST_P(FamilyAccuracy, IdentifiedWithinTheStatedBounds) {
 INSTANTIATE_TEST_SUITE_P(Members, FamilyAccuracy,
                          ::testing::Values("bench_2joint.yaml", "family/j2_heavy_fric_high.yaml",
                                            "family/j2_light_fric_low.yaml",
-                                           "family/j3_light_end.yaml"),
+                                           "family/j3_light_end.yaml", "family/j2_spring.yaml"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
                            std::string s = info.param;
                            std::string out;
@@ -86,6 +86,30 @@ INSTANTIATE_TEST_SUITE_P(Members, FamilyAccuracy,
                              out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return out;
                          });
+
+// The heavy member: its base joint lags the fastest sweep (the torque limit)
+// and, once its gains catch up, used to overshoot the velocity limit and
+// fault. It now brakes at 0.9 of the limit and the run completes inside the
+// limits; the outer joints' friction is identified within the bounds. (The
+// base joint's fastest blocks are spoiled by the braking: its bf and bias
+// miss, docs/commissioning.md.)
+TEST(HeavyMember, TheIdentificationRunStaysInsideTheLimits) {
+  test::IdentifiedMember m;
+  test::identify_member(MRM_SOURCE_DIR "/config/family/j3_heavy_fric_low.yaml",
+                        module::IdentificationParams{}, &m);
+  ASSERT_FALSE(HasFatalFailure());
+  for (int i = 0; i < m.bench.plant.n; ++i) {
+    EXPECT_EQ(m.series.joints[static_cast<size_t>(i)].fault, FaultCode::kNone) << "joint " << i + 1;
+  }
+  for (int i = 1; i < m.bench.plant.n; ++i) {
+    const identify::JointIdentification& id = m.joints[static_cast<size_t>(i)];
+    ASSERT_TRUE(id.ok) << id.error;
+    const sim::TrueFriction& f = m.bench.plant.joints[i].friction;
+    EXPECT_LT(relative(id.friction.fc.value, f.fc_nm), 0.10) << "joint " << i + 1;
+    EXPECT_LT(relative(id.friction.fs.value, f.fs_nm), 0.10) << "joint " << i + 1;
+    EXPECT_LT(relative(id.friction.bf.value, f.bf_nms_per_rad), 0.10) << "joint " << i + 1;
+  }
+}
 
 }  // namespace
 }  // namespace mrm
