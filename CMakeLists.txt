@@ -36,6 +36,16 @@ find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(fmt REQUIRED)
+# mbedTLS's crypto library (AES-128-CMAC for firmware/auth): Debian ships no
+# CMake package for it, so its header and library are found by name.
+find_path(MRM_MBEDTLS_INCLUDE mbedtls/cmac.h)
+find_library(MRM_MBEDCRYPTO mbedcrypto)
+if(NOT MRM_MBEDTLS_INCLUDE OR NOT MRM_MBEDCRYPTO)
+  message(FATAL_ERROR "firmware/auth needs mbedTLS (Debian libmbedtls-dev): run tools/setup-deps.sh")
+endif()
+add_library(MbedTLS::mbedcrypto UNKNOWN IMPORTED)
+set_target_properties(MbedTLS::mbedcrypto PROPERTIES IMPORTED_LOCATION "${MRM_MBEDCRYPTO}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${MRM_MBEDTLS_INCLUDE}")
 
 enable_testing()
 # `cmake --install` and the package install what is built (deploy/); they do

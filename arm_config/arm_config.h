@@ -73,6 +73,11 @@ struct BusSegment {
 // 1 Mbit/s carries every joint). Every program takes the format from here.
 struct BusPlan {
   wire::BusFormat format = wire::BusFormat::kClassic;
+  // Authenticated frames (firmware/auth, PROTOCOL.md "Authentication"): FD
+  // only, off by default; key_file: the master's record of every node's key
+  // (arm_config/key_file.h), relative paths from the bench file's folder.
+  bool authenticate = false;
+  std::string key_file;
   MRM_PARAM_MEMBERS(MRM_BUS_PARAMS)
   std::vector<BusSegment> buses;  // empty: one bus, the command line's, every joint on it
 };

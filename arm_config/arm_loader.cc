@@ -103,6 +103,20 @@ void read_bus(MapReader m, int joints, arm::BusPlan* out) {
   } else {
     fail(m.file(), m.key_path("format"), "'" + format + "' is not one of classic, fd");
   }
+  if (m.has("authenticate")) {
+    const std::string a = m.str("authenticate");
+    if (a != "true" && a != "false")
+      fail(m.file(), m.key_path("authenticate"), "'" + a + "' is not true or false");
+    out->authenticate = a == "true";
+  }
+  if (m.has("key_file")) out->key_file = m.str("key_file");
+  if (out->authenticate && out->format != wire::BusFormat::kFd) {
+    fail(m.file(), m.key_path("authenticate"),
+         "needs format fd: a classic frame has no room for the 4-byte tag (PROTOCOL.md, "
+         "Authentication)");
+  }
+  if (out->authenticate && out->key_file.empty())
+    fail(m.file(), m.key_path("key_file"), "missing: authenticate needs the master's key file");
   read_entries(m, arm::bus_param_table, out);
   if (out->format == wire::BusFormat::kFd && out->data_bitrate_bps < out->bitrate_bps) {
     fail(m.file(), m.key_path("data_bitrate_bps"),

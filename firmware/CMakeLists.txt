@@ -3,5 +3,6 @@
 # calls on the control path; fixed-size Eigen. ports/ and util/ are headers.
 add_subdirectory(control)
 add_subdirectory(protocol)
+add_subdirectory(auth)
 add_subdirectory(module)
 add_subdirectory(mcu)

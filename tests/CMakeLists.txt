@@ -6,6 +6,7 @@
 set(_components
   firmware/control
   firmware/protocol
+  firmware/auth
   firmware/module
   cli
   hal

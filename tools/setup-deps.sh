@@ -10,6 +10,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev
+  # AES-128-CMAC of the authenticated frames (firmware/auth)
+  libmbedtls-dev
   # a real vcan0 on a kernel without CAN: user-mode Linux (tools/with-vcan)
   user-mode-linux kmod iproute2 can-utils
   # loop timing yardstick (tools/loop-latency), plots (tools/make-report), trace interop tests

@@ -15,6 +15,10 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
       frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {
   identification_.configure(cfg.identification, cfg.control, cfg.identification_turn,
                             cfg.identification_turns);
+  if (cfg.authenticate) {
+    auth_.configure(cfg.keys_valid ? &cfg.keys : nullptr, cfg.min_epoch);
+    auth_failures_.configure(wire::kAuthFailFrames, wire::kAuthFailWindowCycles);
+  }
 }
 
 void JointModule::boot() noexcept {
@@ -56,6 +60,50 @@ void JointModule::hrt_handle_frame(const CanFrame& f) noexcept {
     return;
   }
   const FrameKind kind = classify(f.id);
+  CanFrame checked;
+  if (cfg_.authenticate) {
+    if (!authenticated(f, kind, &checked)) return;
+    hrt_dispatch(checked, kind);
+  } else {
+    hrt_dispatch(f, kind);
+  }
+}
+
+bool JointModule::authenticated(const CanFrame& f, FrameKind kind, CanFrame* plain) noexcept {
+  bool ok = true;
+  switch (kind.type) {
+    case MessageType::kNmt:
+      // Another node's NMT is under its key: not ours to check, nor to act on.
+      if (f.len > wire::kNmtNodeByte && f.data[wire::kNmtNodeByte] != 0 &&
+          f.data[wire::kNmtNodeByte] != cfg_.node)
+        return false;
+      ok = auth_.hrt_accept_nmt(f, cfg_.node, plain);
+      break;
+    case MessageType::kSync:
+      ok = auth_.hrt_accept_sync(f, plain);
+      break;
+    case MessageType::kSensor:
+    case MessageType::kCommand:
+    case MessageType::kEmcy:
+      if (kind.node != cfg_.node) return false;  // other joints' frames, under their keys
+      ok = auth_.hrt_accept_cycle_frame(f, sync_cycle_, plain);
+      break;
+    default:
+      *plain = f;  // never authenticated (MOTOR, STATUS, HEARTBEAT, unknown)
+      return true;
+  }
+  if (!ok) on_auth_failure();
+  return ok;
+}
+
+void JointModule::on_auth_failure() noexcept {
+  ++counters_.auth_failed;
+  if (auth_failures_.hrt_fail(sync_cycle_)) {
+    send_emcy(FaultCode::kAuthFailures, static_cast<uint32_t>(counters_.auth_failed));
+  }
+}
+
+void JointModule::hrt_dispatch(const CanFrame& f, FrameKind kind) noexcept {
   switch (kind.type) {
     case MessageType::kNmt: {
       NmtMsg m;

@@ -42,6 +42,7 @@
 
 #include <cstdint>
 
+#include "firmware/auth/session.h"
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
 #include "firmware/module/drive_state_machine.h"
@@ -69,6 +70,13 @@ struct JointModuleConfig {
   // turn (0-based) among the arm's joints in the shared excitation plan.
   IdentificationParams identification;
   uint8_t identification_turn = 0, identification_turns = 1;
+  // Authenticated bus (firmware/auth/session.h; CAN FD only): NMT, SYNC and
+  // SENSOR are checked, COMMAND and EMCY signed. Without valid keys
+  // (keys_valid false) nothing verifies: the joint never syncs nor starts.
+  bool authenticate = false;
+  bool keys_valid = false;
+  auth::Keys keys;
+  uint32_t min_epoch = 0;  // the lowest master epoch taken (the last boot's, if kept)
 };
 
 class JointModule {
@@ -138,6 +146,7 @@ class JointModule {
   uint8_t node() const noexcept { return cfg_.node; }
 
  private:
+  void hrt_dispatch(const CanFrame& f, FrameKind kind) noexcept;
   void on_nmt(const NmtMsg& m) noexcept;
   void on_sync(uint32_t cycle) noexcept;
   void open_cycle(uint32_t cycle) noexcept;
@@ -159,6 +168,12 @@ class JointModule {
   void send_status() noexcept;
   void send_emcy(FaultCode code, uint32_t detail) noexcept;
   void send(const CanFrame& f) noexcept;
+  // Authenticated bus: f checked and cut to its FD frame in *plain (true), or
+  // refused and counted (false); frames never authenticated pass as they are.
+  bool authenticated(const CanFrame& f, FrameKind kind, CanFrame* plain) noexcept;
+  void on_auth_failure() noexcept;
+  // Signs the node's own frame of this cycle; false: not sendable.
+  bool sign(CanFrame* f) noexcept;
 
   JointModuleConfig cfg_;
   CanPort* port_;
@@ -202,6 +217,8 @@ class JointModule {
   double tau_sent_ = 0.0;
   StatusTiming timing_{};
   ModuleCounters counters_{};
+  auth::Session auth_;
+  auth::FailureRun auth_failures_;
 };
 
 }  // namespace mrm::module

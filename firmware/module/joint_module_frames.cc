@@ -12,6 +12,13 @@ void JointModule::send(const CanFrame& f) noexcept {
   if (port_->hrt_send(f) != CanTxResult::kOk) ++counters_.tx_failures;
 }
 
+bool JointModule::sign(CanFrame* f) noexcept {
+  if (!cfg_.authenticate) return true;
+  if (auth_.hrt_protect(f, sync_cycle_)) return true;
+  ++counters_.tx_failures;  // no key: nothing it sends would be believed
+  return false;
+}
+
 void JointModule::send_command(double tau_nm, bool enable) noexcept {
   CommandMsg m;
   m.motor_torque_nm = tau_nm;
@@ -24,6 +31,7 @@ void JointModule::send_command(double tau_nm, bool enable) noexcept {
     enter_fault(FaultCode::kNonFinite, 1);
     return;
   }
+  if (!sign(&f)) return;
   tau_sent_ = enable ? counts_to_motor_torque(motor_torque_to_counts(tau_nm)) : 0.0;
   ++counters_.commands_sent;
   send(f);
@@ -57,7 +65,7 @@ void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
   m.cycle = cycle_byte(sync_cycle_);
   m.detail = detail;
   CanFrame f;
-  if (written(encode_emcy(cfg_.node, m, &f, cfg_.format))) send(f);
+  if (written(encode_emcy(cfg_.node, m, &f, cfg_.format)) && sign(&f)) send(f);
 }
 
 }  // namespace mrm::module

@@ -24,6 +24,8 @@
   X(late, "late", kAnomaly, "valid sensor frames for a cycle that is not open")          \
   X(foreign_frames, "foreign", kAnomaly,                                                 \
     "valid frames on this node's own transmit ids it did not send (a duplicate id)")     \
+  X(auth_failed, "auth", kAnomaly,                                                       \
+    "authenticated bus: frames refused by their tag, freshness or length")               \
   X(commands_sent, "commands", kCount, "COMMAND frames sent")                            \
   X(tx_failures, "tx_fail", kAnomaly, "CanPort::hrt_send not kOk")                       \
   X(faults, nullptr, kAnomaly, "faults latched")                                         \

@@ -81,7 +81,32 @@ struct Message {
   const char* doc;    // the DBC's message comment
   const Signal* signals;
   uint8_t signal_count;
+  // Authenticated on a CAN FD bus whose bench turns authentication on
+  // (bus.authenticate): the frame's length then, 0 = never authenticated,
+  // and the fields the authenticated frame adds after the FD bytes.
+  uint8_t auth_dlc;
+  const Signal* auth_signals;
+  uint8_t auth_signal_count;
 };
+
+// ---- Authentication (SecOC style, CAN FD only) ------------------------------
+// A protected frame ends in a truncated AES-128-CMAC (the Mac signal, the
+// last kAuthMacBits of auth_dlc) over its CAN id (2 bytes LE), every byte
+// before the Mac, and the 64-bit freshness value: the master's boot epoch
+// (32 bits) and the SYNC counter the frame belongs to (32 bits), 8 bytes LE.
+// SENSOR, COMMAND and EMCY carry only kAuthFreshnessBits of it, their Cycle
+// signal; the receiver takes the rest from the SYNC it accepted. SYNC and
+// NMT carry the whole value (Epoch + Counter, Epoch + Sequence). Classic CAN
+// has no room: an 8-byte frame would lose 4 of its bytes to the Mac.
+inline constexpr uint8_t kAuthMacBits = 32;
+inline constexpr uint8_t kAuthMacBytes = kAuthMacBits / 8;
+inline constexpr uint8_t kAuthFreshnessBits = 8;
+inline constexpr uint8_t kAuthEpochBits = 32;
+inline constexpr uint8_t kAuthKeyBytes = 16;  // AES-128
+// A receiver that refuses kAuthFailFrames frames within kAuthFailWindowCycles
+// cycles sends an EMCY (auth_failures; reported, not latched).
+inline constexpr uint32_t kAuthFailFrames = 5;
+inline constexpr uint32_t kAuthFailWindowCycles = 100;
 
 // Raw-range shorthands. The enumerated signals' ranges are their value
 // tables' (enums.h: kDriveStateMax, kFaultCodeMax, kStatusPageMax).
@@ -190,37 +215,63 @@ inline constexpr Signal kHeartbeatSignals[] = {
 template <size_t N>
 constexpr uint8_t count_of(const Signal (&)[N]) { return static_cast<uint8_t>(N); }
 
+inline constexpr Signal kNmtAuthSignals[] = {
+  {"Epoch", 32, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Authenticated bus: the master's boot epoch (freshness, high word)."},
+  {"Sequence", 64, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Authenticated bus: the master's NMT sequence in this epoch, +1 per NMT (freshness, low "
+   "word)."},
+  {"Mac", 96, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Truncated AES-128-CMAC (node 0: the master's key, else the node's)."},
+};
+inline constexpr Signal kSyncAuthSignals[] = {
+  {"Epoch", 32, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Authenticated bus: the master's boot epoch (freshness, high word; Counter is the low)."},
+  {"Mac", 64, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Truncated AES-128-CMAC with the master's key."},
+};
+inline constexpr Signal kNodeAuthSignals[] = {
+  {"Mac", 64, 32, false, 1, 0, umax(32), "", kEveryPage, true, Values::kNone,
+   "Truncated AES-128-CMAC with the node's key; freshness: the epoch and the SYNC counter whose "
+   "low byte is Cycle."},
+};
+inline constexpr Signal kEmcyAuthSignals[] = {
+  {"Mac", 64, 32, false, 1, 0, umax(32), "", kEveryPage, false, Values::kNone,
+   "Truncated AES-128-CMAC with the node's key; freshness: the epoch and the SYNC counter whose "
+   "low byte is Cycle."},
+};
+
 inline constexpr Message kMessages[] = {
   {"NMT", 0x000, false, 2, 2, Sender::kMaster, 0, false, "master -> all",
    "NMT module control (CiA 301). Node 0 addresses all joints.",
-   kNmtSignals, count_of(kNmtSignals)},
+   kNmtSignals, count_of(kNmtSignals), 16, kNmtAuthSignals, count_of(kNmtAuthSignals)},
   {"SYNC", 0x080, false, 4, 4, Sender::kMaster, 1, false, "master -> all",
    "Starts each control cycle. Counter is the 32-bit cycle index, bench time = Counter * 1 ms; "
    "wraps 4294967295 -> 0 (CANopen SYNC: 0 or 1 byte, 1..240).",
-   kSyncSignals, count_of(kSyncSignals)},
+   kSyncSignals, count_of(kSyncSignals), 12, kSyncAuthSignals, count_of(kSyncAuthSignals)},
   {"SENSOR", 0x180, true, 8, 8, Sender::kModule, 1, true,
    "sensor board / simulated module -> joint controller",
    "sensor sample (TPDO1-style), answers SYNC Cycle. E2E protected.",
-   kSensorSignals, count_of(kSensorSignals)},
+   kSensorSignals, count_of(kSensorSignals), 12, kNodeAuthSignals, count_of(kNodeAuthSignals)},
   {"MOTOR", 0x380, true, 6, 6, Sender::kModule, 1, true,
    "sensor board / simulated module -> joint controller",
    "motor encoder sample (TPDO3-style), only from a module with a motor encoder "
    "(position_sensors motor or both); sent before the SENSOR frame of the same cycle. E2E "
    "protected.",
-   kMotorSignals, count_of(kMotorSignals)},
+   kMotorSignals, count_of(kMotorSignals), 0, nullptr, 0},
   {"COMMAND", 0x200, true, 5, 5, Sender::kController, 1, true,
    "joint controller -> amplifier / simulated module",
    "motor torque command (RPDO1-style), answers SYNC Cycle. E2E protected.",
-   kCommandSignals, count_of(kCommandSignals)},
+   kCommandSignals, count_of(kCommandSignals), 12, kNodeAuthSignals, count_of(kNodeAuthSignals)},
   {"STATUS", 0x280, true, 8, 8, Sender::kController, 100, true, "joint -> all",
    "status, one page per frame, pages alternate. E2E protected.",
-   kStatusSignals, count_of(kStatusSignals)},
+   kStatusSignals, count_of(kStatusSignals), 0, nullptr, 0},
   {"EMCY", 0x080, true, 8, 8, Sender::kController, 0, false, "joint -> all",
    "emergency (CiA 301 EMCY), event driven, not CRC protected.",
-   kEmcySignals, count_of(kEmcySignals)},
+   kEmcySignals, count_of(kEmcySignals), 12, kEmcyAuthSignals, count_of(kEmcyAuthSignals)},
   {"HEARTBEAT", 0x700, true, 1, 1, Sender::kController, 100, false, "joint -> all",
    "heartbeat (CiA 301).",
-   kHeartbeatSignals, count_of(kHeartbeatSignals)},
+   kHeartbeatSignals, count_of(kHeartbeatSignals), 0, nullptr, 0},
 };
 // clang-format on
 
@@ -252,6 +303,15 @@ constexpr const Signal& signal(const char* msg, const char* sig) {
   const Message& m = message(msg);
   for (uint8_t i = 0; i < m.signal_count; ++i) {
     if (same_name(m.signals[i].name, sig)) return m.signals[i];
+  }
+  return no_such_signal(msg, sig);
+}
+
+// A field of a frame's authenticated layout (Epoch, Sequence, Mac).
+constexpr const Signal& auth_signal(const char* msg, const char* sig) {
+  const Message& m = message(msg);
+  for (uint8_t i = 0; i < m.auth_signal_count; ++i) {
+    if (same_name(m.auth_signals[i].name, sig)) return m.auth_signals[i];
   }
   return no_such_signal(msg, sig);
 }
@@ -311,6 +371,28 @@ constexpr bool is_fd_length(uint8_t len) {
   return len <= 8 || len == 12 || len == 16 || len == 20 || len == 24 || len == 32 || len == 48 ||
          len == 64;
 }
+// An authenticated layout: an FD length past the FD bytes, its fields after
+// them, the Mac its last kAuthMacBits.
+constexpr bool auth_is_well_formed() {
+  for (const Message& m : kMessages) {
+    if (m.auth_dlc == 0) {
+      if (m.auth_signal_count != 0) return false;
+      continue;
+    }
+    if (!is_fd_length(m.auth_dlc) || m.auth_dlc < m.fd_dlc + kAuthMacBytes) return false;
+    const Signal& mac = m.auth_signals[m.auth_signal_count - 1];
+    if (!same_name(mac.name, "Mac") || mac.bits != kAuthMacBits ||
+        mac.start_bit + mac.bits != 8 * m.auth_dlc)
+      return false;
+    for (uint8_t i = 0; i < m.auth_signal_count; ++i) {
+      const Signal& a = m.auth_signals[i];
+      if (a.start_bit % 8 != 0 || a.bits % 8 != 0 || a.start_bit < 8 * m.fd_dlc) return false;
+      if (i > 0 && a.start_bit < m.auth_signals[i - 1].start_bit + m.auth_signals[i - 1].bits)
+        return false;
+    }
+  }
+  return true;
+}
 constexpr bool table_is_well_formed() {
   for (const Message& m : kMessages) {
     if (m.dlc > 8 || !is_fd_length(m.fd_dlc) || m.fd_dlc < m.dlc) return false;
@@ -327,7 +409,7 @@ constexpr bool table_is_well_formed() {
       }
     }
   }
-  return true;
+  return auth_is_well_formed();
 }
 static_assert(table_is_well_formed(),
               "wire_table.h: a signal overlaps another or leaves its frame");

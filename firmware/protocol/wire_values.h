@@ -64,7 +64,10 @@
     "torque reading bit-identical in N valid samples (frozen sensor); detail: N")                 \
   X(kDuplicateNode, 12, "duplicate_node", kCanIdCollision, 0x11,                                  \
     "valid frames on its own transmit ids it did not send: another node has its id; "             \
-    "detail: the frames counted")
+    "detail: the frames counted")                                                                 \
+  X(kAuthFailures, 13, "auth_failures", kCommunication, 0x11,                                     \
+    "authenticated bus: a run of frames that failed authentication (kAuthFailFrames within "      \
+    "kAuthFailWindowCycles); reported, not latched; detail: the count")
 
 // Bits of STATUS page 0 byte 3.
 #define MRM_WIRE_ACTIVE_LIMITS(X)                                        \

@@ -142,6 +142,21 @@ TEST(ArmLoader, RefusesADuplicateKey) {
   EXPECT_NE(e.find(": duplicate key 'link_mass_kg' (first at line "), std::string::npos) << e;
 }
 
+// Authentication is FD only and needs its key file (PROTOCOL.md, Authentication).
+TEST(ArmLoader, AuthenticationNeedsFdAndAKeyFile) {
+  std::string e =
+      load_arm_edited("\nsafety:", "\nbus:\n  format: classic\n  authenticate: true\nsafety:");
+  EXPECT_NE(e.find("bus.authenticate: needs format fd"), std::string::npos) << e;
+  e = load_arm_edited("\nsafety:", "\nbus:\n  format: fd\n  authenticate: true\nsafety:");
+  EXPECT_NE(e.find("bus.key_file: missing"), std::string::npos) << e;
+  e = load_arm_edited("\nsafety:", "\nbus:\n  format: fd\n  authenticate: yes\nsafety:");
+  EXPECT_NE(e.find("bus.authenticate: 'yes' is not true or false"), std::string::npos) << e;
+  EXPECT_EQ("", load_arm_edited(
+                    "\nsafety:",
+                    "\nbus:\n  format: fd\n  authenticate: true\n  key_file: m.key\n  bitrate_bps: "
+                    "1000000\n  data_bitrate_bps: 5000000\n  load_limit: 0.7\nsafety:"));
+}
+
 TEST(ArmLoader, LoadsTheUneditedFile) { EXPECT_EQ("", load_arm_edited("name:", "name:")); }
 
 // The names the arm's loader skips are the ones the bench's tables declare:

@@ -75,8 +75,9 @@ std::vector<Instance> instances() {
 
 }  // namespace
 
-std::string dbc_text(wire::BusFormat fmt) {
-  const bool fd = fmt == wire::BusFormat::kFd;
+std::string dbc_text(wire::BusFormat fmt, bool authenticated) {
+  const bool fd = fmt == wire::BusFormat::kFd || authenticated;
+  const bool auth = authenticated;
   std::string o;
   auto line = [&o](const std::string& s) {
     o += s;
@@ -97,10 +98,14 @@ std::string dbc_text(wire::BusFormat fmt) {
   line("");
   const std::vector<Instance> all = instances();
   for (const Instance& f : all) {
-    line(fmt::format("BO_ {} {}: {} {}", f.id(), f.name(), wire::dlc_for(*f.m, fmt),
+    const bool protect = auth && f.m->auth_dlc != 0;
+    line(fmt::format("BO_ {} {}: {} {}", f.id(), f.name(),
+                     protect ? f.m->auth_dlc : wire::dlc_for(*f.m, fmt),
                      node_name(f.m->sender, f.node)));
     for (uint8_t i = 0; i < f.m->signal_count; ++i)
       line(signal_line(*f.m, f.m->signals[i], f.node));
+    for (uint8_t i = 0; protect && i < f.m->auth_signal_count; ++i)
+      line(signal_line(*f.m, f.m->auth_signals[i], f.node));
     line("");
   }
   line(fmt::format(
@@ -109,8 +114,10 @@ std::string dbc_text(wire::BusFormat fmt) {
       "Joints 1..{} are written out; the pattern continues to node 63: EMCY 0x80+N, SENSOR "
       "0x180+N, COMMAND 0x200+N, STATUS 0x280+N, HEARTBEAT 0x700+N. See "
       "firmware/protocol/PROTOCOL.md.\";",
-      fd ? "CAN FD with bit-rate switching (bench bus.format fd, e.g. 1M/5M), every frame FD"
-         : "classic CAN 1 Mbit/s",
+      auth ? "CAN FD with bit-rate switching, every frame FD, NMT SYNC SENSOR COMMAND EMCY "
+             "authenticated (bench bus.authenticate: AES-128-CMAC, firmware/auth)"
+      : fd ? "CAN FD with bit-rate switching (bench bus.format fd, e.g. 1M/5M), every frame FD"
+           : "classic CAN 1 Mbit/s",
       kDbcNodes));
   line("CM_ BU_ MASTER \"SYNC producer and NMT master.\";");
   for (int n = 1; n <= kDbcNodes; ++n) {
@@ -122,6 +129,10 @@ std::string dbc_text(wire::BusFormat fmt) {
   for (const Instance& f : all) {
     for (uint8_t i = 0; i < f.m->signal_count; ++i) {
       line(fmt::format("CM_ SG_ {} {} \"{}\";", f.id(), f.m->signals[i].name, f.m->signals[i].doc));
+    }
+    for (uint8_t i = 0; auth && i < f.m->auth_signal_count; ++i) {
+      const Signal& s = f.m->auth_signals[i];
+      line(fmt::format("CM_ SG_ {} {} \"{}\";", f.id(), s.name, s.doc));
     }
   }
   line("BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 65535;");

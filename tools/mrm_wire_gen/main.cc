@@ -67,9 +67,9 @@ int main(int argc, char** argv) {
   g->add_option("--protocol", protocol,
                 "print this PROTOCOL.md with its wire-table blocks regenerated")
       ->check(mrm::cli::input_file(false));
-  g->add_option(
-       "--write", write_root,
-       "rewrite SRC/config/mrm.dbc, SRC/config/mrm_fd.dbc and SRC/firmware/protocol/PROTOCOL.md")
+  g->add_option("--write", write_root,
+                "rewrite SRC/config/mrm.dbc, mrm_fd.dbc, mrm_fd_auth.dbc and "
+                "SRC/firmware/protocol/PROTOCOL.md")
       ->check(CLI::ExistingDirectory);
   g->add_option("--check", check_root, "exit 1 if those files differ from what the table generates")
       ->check(CLI::ExistingDirectory);
@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   const Target targets[] = {
       {root + "/config/mrm.dbc", mrm::wire_gen::dbc_text(mrm::wire::BusFormat::kClassic)},
       {root + "/config/mrm_fd.dbc", mrm::wire_gen::dbc_text(mrm::wire::BusFormat::kFd)},
+      {root + "/config/mrm_fd_auth.dbc", mrm::wire_gen::dbc_text(mrm::wire::BusFormat::kFd, true)},
       {doc_path, spliced}};
   int differ = 0;
   for (const Target& t : targets) {
@@ -128,7 +129,8 @@ int main(int argc, char** argv) {
   }
   if (differ == 0 && !check_root.empty()) {
     std::printf(
-        "mrm-wire-gen: config/mrm.dbc, config/mrm_fd.dbc and PROTOCOL.md match the wire table\n");
+        "mrm-wire-gen: config/mrm.dbc, mrm_fd.dbc, mrm_fd_auth.dbc and PROTOCOL.md match the wire "
+        "table\n");
   }
   return differ ? 1 : 0;
 }

@@ -127,14 +127,15 @@ std::string frame_table(const Message& m) {
 
 std::string frames_table() {
   std::string o =
-      "| frame | COB-ID | DLC | DLC on CAN FD (BRS) | from → to | period | E2E |\n| --- | --- | "
-      "--- | "
-      "--- | --- | --- | --- |\n";
+      "| frame | COB-ID | DLC | DLC on CAN FD (BRS) | authenticated (FD) | from → to | period | "
+      "E2E "
+      "|\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Message& m : wire::kMessages) {
     std::string from_to = m.path;
     const size_t arrow = from_to.find("->");
     if (arrow != std::string::npos) from_to.replace(arrow, 2, "→");
-    o += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", m.name, id_text(m), m.dlc, m.fd_dlc,
+    o += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", m.name, id_text(m), m.dlc,
+                     m.fd_dlc, m.auth_dlc ? fmt::format("{}", m.auth_dlc) : std::string("no"),
                      from_to, m.cycle_ms ? fmt::format("{} ms", m.cycle_ms) : std::string("event"),
                      m.e2e ? "CRC + alive" : "no");
   }
@@ -172,10 +173,32 @@ std::string faults_table() {
   return o;
 }
 
+// The fields an authenticated frame adds after its FD bytes (bytes between
+// are 0 and covered by the Mac).
+std::string auth_table() {
+  std::string o = fmt::format(
+      "Mac: {} bits (truncated AES-128-CMAC), the frame's last bytes. Freshness carried by "
+      "SENSOR, COMMAND and EMCY: {} bits (their Cycle signal); SYNC and NMT carry all 64 bits "
+      "(Epoch: {} bits). A receiver that refuses {} frames within {} cycles sends an EMCY "
+      "(auth_failures).\n\n| frame | length | byte | signal | meaning |\n| --- | --- | --- | "
+      "--- | --- |\n",
+      wire::kAuthMacBits, wire::kAuthFreshnessBits, wire::kAuthEpochBits, wire::kAuthFailFrames,
+      wire::kAuthFailWindowCycles);
+  for (const Message& m : wire::kMessages) {
+    for (uint8_t i = 0; i < m.auth_signal_count; ++i) {
+      const Signal& s = m.auth_signals[i];
+      o += fmt::format("| {} | {} | {} {} | {} |\n", m.name, m.auth_dlc, place_text(s), s.name,
+                       s.doc);
+    }
+  }
+  return o;
+}
+
 }  // namespace
 
 std::map<std::string, std::string> protocol_tables() {
   std::map<std::string, std::string> t;
+  t["auth"] = auth_table();
   t["frames"] = frames_table();
   t["faults"] = faults_table();
   for (const Message& m : wire::kMessages) t[m.name] = frame_table(m);

@@ -7,7 +7,7 @@ include(GoogleTest)
 
 add_executable(faults_module_tests joint_module_test.cc state_machines_test.cc
                                    frozen_sensor_test.cc counters_test.cc
-                                   duplicate_node_test.cc)
+                                   duplicate_node_test.cc authenticated_joint_test.cc)
 target_link_libraries(faults_module_tests PRIVATE mrm_module mrm_sim_bus mrm_bench_config mrm_master
                       GTest::gtest_main)
 target_compile_definitions(faults_module_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

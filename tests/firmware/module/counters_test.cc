@@ -155,6 +155,7 @@ TEST(CounterTables, JointStatsJson) {
                        {"unknown_id", c.unknown_id},
                        {"late", c.late},
                        {"foreign_frames", c.foreign_frames},
+                       {"auth_failed", c.auth_failed},
                        {"commands_sent", c.commands_sent},
                        {"tx_failures", c.tx_failures},
                        {"faults", c.faults},
@@ -177,7 +178,8 @@ TEST(CounterTables, JointPrintout) {
   char want[1024];
   std::snprintf(want, sizeof want,
                 " cycles=%llu held=%llu rejected=%llu (crc=%llu "
-                "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu foreign=%llu commands=%llu "
+                "len=%llu stale=%llu field=%llu unknown=%llu) late=%llu foreign=%llu auth=%llu "
+                "commands=%llu "
                 "tx_fail=%llu "
                 "rx_overflow=%llu tx_queue_full=%llu tx_errors=%llu bus_off=%llu stale_syncs=%llu "
                 "sync_restarts=%llu late_syncs=%llu missed_periods=%llu",
@@ -186,11 +188,12 @@ TEST(CounterTables, JointPrintout) {
                 (unsigned long long)c.bad_length, (unsigned long long)c.stale,
                 (unsigned long long)c.bad_field, (unsigned long long)c.unknown_id,
                 (unsigned long long)c.late, (unsigned long long)c.foreign_frames,
-                (unsigned long long)c.commands_sent, (unsigned long long)c.tx_failures,
-                (unsigned long long)p.rx_overflow, (unsigned long long)p.tx_queue_full,
-                (unsigned long long)p.tx_errors, (unsigned long long)p.bus_off,
-                (unsigned long long)c.stale_syncs, (unsigned long long)c.sync_restarts,
-                (unsigned long long)c.late_syncs, (unsigned long long)c.missed_periods);
+                (unsigned long long)c.auth_failed, (unsigned long long)c.commands_sent,
+                (unsigned long long)c.tx_failures, (unsigned long long)p.rx_overflow,
+                (unsigned long long)p.tx_queue_full, (unsigned long long)p.tx_errors,
+                (unsigned long long)p.bus_off, (unsigned long long)c.stale_syncs,
+                (unsigned long long)c.sync_restarts, (unsigned long long)c.late_syncs,
+                (unsigned long long)c.missed_periods);
   EXPECT_EQ(printout([&](auto f) { module::for_each_joint_counter(c, p, f); }), want);
 }
 
@@ -256,10 +259,10 @@ TEST(CounterTables, AnomalyNames) {
   const std::vector<std::string>& joint = sim::joint_anomaly_names();
   EXPECT_EQ(as_set(joint).size(), joint.size());
   EXPECT_EQ(as_set(joint),
-            (std::set<std::string>{"held_cycles", "late", "foreign_frames", "rejected_frames",
-                                   "tx_failures", "faults", "rx_overflow", "tx_queue_full",
-                                   "tx_errors", "bus_off", "stale_syncs", "sync_restarts",
-                                   "late_syncs", "missed_periods"}));
+            (std::set<std::string>{"held_cycles", "late", "foreign_frames", "auth_failed",
+                                   "rejected_frames", "tx_failures", "faults", "rx_overflow",
+                                   "tx_queue_full", "tx_errors", "bus_off", "stale_syncs",
+                                   "sync_restarts", "late_syncs", "missed_periods"}));
   const std::vector<std::string>& sim = sim::sim_anomaly_names();
   EXPECT_EQ(as_set(sim).size(), sim.size());
   EXPECT_EQ(as_set(sim),
@@ -294,6 +297,7 @@ TEST(CounterTables, InProcessAnomalies) {
   const Values want1 = {{"held_cycles", c1.held_cycles},
                         {"late", c1.late},
                         {"foreign_frames", c1.foreign_frames},
+                        {"auth_failed", c1.auth_failed},
                         {"rejected_frames", c1.rejected_frames},
                         {"tx_failures", c1.tx_failures},
                         {"faults", c1.faults},

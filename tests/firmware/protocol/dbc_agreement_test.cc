@@ -239,7 +239,8 @@ TEST(DbcAgreement, ValueTablesAreTheEnumNames) {
                        FaultCode::kEncoderFault,
                        FaultCode::kTorqueSensorFault,
                        FaultCode::kSensorFrozen,
-                       FaultCode::kDuplicateNode};
+                       FaultCode::kDuplicateNode,
+                       FaultCode::kAuthFailures};
   ASSERT_EQ(faults.size(), kFaultCodeMax + 1u);
   values_match(
       msg("NMT"), "Command",
