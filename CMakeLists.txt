@@ -43,9 +43,6 @@ find_library(MRM_MBEDCRYPTO mbedcrypto)
 if(NOT MRM_MBEDTLS_INCLUDE OR NOT MRM_MBEDCRYPTO)
   message(FATAL_ERROR "firmware/auth needs mbedTLS (Debian libmbedtls-dev): run tools/setup-deps.sh")
 endif()
-add_library(MbedTLS::mbedcrypto UNKNOWN IMPORTED)
-set_target_properties(MbedTLS::mbedcrypto PROPERTIES IMPORTED_LOCATION "${MRM_MBEDCRYPTO}"
-                      INTERFACE_INCLUDE_DIRECTORIES "${MRM_MBEDTLS_INCLUDE}")
 
 enable_testing()
 # `cmake --install` and the package install what is built (deploy/); they do
