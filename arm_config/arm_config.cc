@@ -20,6 +20,13 @@ module::JointModuleConfig joint_module_config(const ArmConfig& arm, const Situat
   c.trajectory = joint_trajectory(arm, sit, i);
   c.safety = arm.safety;
   c.format = arm.bus.format;
+  if (arm.bus.authenticate) {
+    // In one process (the bench, the lab) the joints take their keys from the
+    // master's record; mrm-joint reads its own file (--key-file).
+    std::string error;
+    c.authenticate = true;
+    c.keys_valid = joint_keys(arm.bus.keys, arm.bus.key_file, i + 1, &c.keys, &error);
+  }
   return c;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_config/key_file.h"
 #include "firmware/control/joint_params.h"
 #include "firmware/control/param_table.h"
 #include "firmware/control/trajectory.h"
@@ -77,7 +78,9 @@ struct BusPlan {
   // only, off by default; key_file: the master's record of every node's key
   // (arm_config/key_file.h), relative paths from the bench file's folder.
   bool authenticate = false;
-  std::string key_file;
+  std::string key_file;  // as resolved (the bench file's folder + the entry)
+  KeyRecord keys;        // its keys, loaded with the file
+  uint32_t epoch = 1;    // the master's boot epoch of a bench run
   MRM_PARAM_MEMBERS(MRM_BUS_PARAMS)
   std::vector<BusSegment> buses;  // empty: one bus, the command line's, every joint on it
 };

@@ -309,6 +309,20 @@ void load(const std::string& path, ArmFileExtension* ext, arm::ArmConfig* a) {
     origin.push_back(o);
   }
   if (has_bus) read_bus(MapReader(path, "bus", bus), a->n(), &a->bus);
+  if (a->bus.authenticate) {
+    // The master's record of every node's key (arm_config/key_file.h).
+    a->bus.key_file = (dir / a->bus.key_file).string();
+    std::string error;
+    if (!arm::load_key_file(a->bus.key_file, &a->bus.keys, &error))
+      fail(path, "bus.key_file", error);
+    for (int j = 0; j <= a->n(); ++j) {
+      if (!a->bus.keys.count(j)) {
+        fail(path, "bus.key_file",
+             "key file " + a->bus.key_file + ": the master's record has no key for node " +
+                 std::to_string(j));
+      }
+    }
+  }
   read_conditions(conditions_file, base, origin, ext, a);
   read_situations(situations_file, a, ext);
   check_situations(path, conditions_file, situations_file, *a);

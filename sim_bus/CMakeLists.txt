@@ -17,6 +17,7 @@ add_library(mrm_sim_bus STATIC
   plant_spring.cc
   shortest_double.cc
   sim_endpoint.cc
+  bench_auth.cc
   simulated_modules.cc
   torque_need.cc
 )

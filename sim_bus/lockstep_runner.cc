@@ -8,6 +8,7 @@
 
 #include "firmware/module/joint_module.h"
 #include "master/master_counters.h"
+#include "sim_bus/bench_auth.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/direct_port.h"
 #include "sim_bus/sim_bus_counters.h"
@@ -19,9 +20,11 @@ namespace mrm::sim {
 namespace {
 // The bench master's NMT start (node 0 = all), after cycle 0 has shown every
 // joint a sensor sample: the same moment as mrm-sim on the bus.
-void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints, BusFormat fmt) {
+void start_all(std::vector<std::unique_ptr<module::JointModule>>* joints, BusFormat fmt,
+               SimEndpoint* endpoint) {
   CanFrame f;
   encode_nmt(NmtMsg{NmtCommand::kStart, 0}, &f, fmt);
+  if (endpoint->authenticating()) endpoint->hrt_sign_nmt(&f);
   for (auto& j : *joints) j->hrt_handle_frame(f);
 }
 }  // namespace
@@ -40,9 +43,15 @@ RunResult run_lockstep(const RunSpec& spec) {
   // The frames travel exactly as on the bus (same codec, same quantization),
   // delivered by direct calls instead of a CAN socket.
   SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
+  if (bench.bus.authenticate && !enable_bench_auth(bench, &endpoint, &res.error)) {
+    res.ok = false;
+    return res;
+  }
   FrameLoss loss(spec.loss);
   LossyLink<SimEndpoint> link(&endpoint, &loss);
-  DirectPort<LossyLink<SimEndpoint>> port(&link);
+  TapLink<LossyLink<SimEndpoint>> tap(&link, spec.intruder);
+  DirectPort<TapLink<LossyLink<SimEndpoint>>> port(&tap);
+  std::vector<CanFrame> intruded;
   std::vector<std::unique_ptr<module::JointModule>> joints;
   for (int i = 0; i < n; ++i) {
     joints.push_back(std::make_unique<module::JointModule>(
@@ -69,6 +78,15 @@ RunResult run_lockstep(const RunSpec& spec) {
     for (auto& j : joints) {
       if (!sync_lost) j->hrt_handle_frame(sync);
     }
+    if (spec.intruder != nullptr) {
+      if (!sync_lost) spec.intruder->hear(sync);
+      intruded.clear();
+      spec.intruder->act(cycle, &intruded);
+      for (const CanFrame& f : intruded) {
+        for (auto& j : joints) j->hrt_handle_frame(f);
+        endpoint.hrt_on_frame(f);
+      }
+    }
     for (int i = 0; i < n && !sync_lost; ++i) {
       const SensorReading& s = plant.reading(i);
       CanFrame f;
@@ -76,14 +94,14 @@ RunResult run_lockstep(const RunSpec& spec) {
         endpoint.hrt_motor_frame(i, cycle, s.theta_rad, &f);
         if (!loss.lose_sensor()) joints[i]->hrt_handle_frame(f);
       }
-      if (endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f) &&
-          !loss.lose_sensor())
-        joints[i]->hrt_handle_frame(f);
+      const bool sent = endpoint.hrt_sensor_frame(i, cycle, s.encoder_rad, s.tau_sensor_nm, &f);
+      if (sent && spec.intruder != nullptr) spec.intruder->hear(f);
+      if (sent && !loss.lose_sensor()) joints[i]->hrt_handle_frame(f);
       // In-process the sensor deadline is now: a cycle without a valid
       // sample runs on held data at once.
       if (joints[i]->cycle_pending()) joints[i]->hrt_run_cycle();
     }
-    if (k == 0) start_all(&joints, bench.bus.format);
+    if (k == 0) start_all(&joints, bench.bus.format, &endpoint);
     endpoint.hrt_close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.hrt_apply(tau, x3, &rec);

@@ -14,6 +14,7 @@
 #include "firmware/control/joint_controller.h"
 #include "firmware/module/joint_module.h"
 #include "sim_bus/bench_config.h"
+#include "sim_bus/bus_intruder.h"
 #include "sim_bus/frame_loss.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/sim_endpoint.h"
@@ -35,6 +36,8 @@ struct RunSpec {
   FrameLossSpec loss;
   // Called with every cycle's record (windowed metrics of experiments).
   std::function<void(const CycleRecord&)> on_record;
+  // A node that hears the bus and sends its own frames (bus_intruder.h).
+  BusIntruder* intruder = nullptr;
 };
 
 struct RunResult {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim_bus/sim_endpoint.h"
 
+#include "firmware/auth/session.h"
 #include "firmware/protocol/quantize.h"
 #include "firmware/protocol/wire_format.h"
 
@@ -14,7 +15,27 @@ CanFrame SimEndpoint::hrt_sync_frame(uint32_t cycle) noexcept {
   for (int i = 0; i < n_; ++i) got_[i] = false;
   CanFrame f;
   encode_sync(SyncMsg{cycle}, &f, fmt_);
+  if (auth_) auth::hrt_protect(&f, master_key_, {epoch_, cycle});
   return f;
+}
+
+bool SimEndpoint::enable_auth(const uint8_t (*keys)[auth::kKeyBytes], const uint8_t* master,
+                              uint32_t epoch) noexcept {
+  uint8_t k[auth::kKeyBytes];
+  for (size_t b = 0; b < auth::kKeyBytes; ++b) k[b] = master[b];
+  bool ok = master_key_.set_key(k);
+  for (int i = 0; i < n_ && ok; ++i) ok = joint_key_[i].set_key(keys[i]);
+  auth_ = ok;
+  epoch_ = epoch;
+  return ok;
+}
+
+bool SimEndpoint::hrt_sign_nmt(CanFrame* f) noexcept {
+  if (!auth_ || f->len <= wire::kNmtNodeByte) return false;
+  const uint8_t node = f->data[wire::kNmtNodeByte];
+  if (node > n_) return false;
+  return auth::hrt_protect(f, node == 0 ? master_key_ : joint_key_[node - 1],
+                           {epoch_, ++nmt_sequence_});
 }
 
 bool SimEndpoint::hrt_sensor_frame(int i, uint32_t cycle, double position_rad, double torque_nm,
@@ -43,6 +64,7 @@ bool SimEndpoint::hrt_sensor_frame(int i, uint32_t cycle, double position_rad, d
   encode_sensor(static_cast<uint8_t>(i + 1), m, out, fmt_);
   if (injecting && inject_.kind == SensorFaultInjection::kBadCrc)
     out->data[wire::kSensorCrcByte] ^= 0x5A;
+  if (auth_) auth::hrt_protect(out, joint_key_[i], {epoch_, cycle});
   return true;
 }
 
@@ -69,8 +91,18 @@ void SimEndpoint::hrt_on_frame(const CanFrame& f) noexcept {
     return;
   }
   const int i = k.node - 1;
+  CanFrame plain = f;
+  if (auth_) {
+    uint8_t cyc = 0;
+    if (!auth::cycle_byte_of(f, &cyc) ||
+        auth::hrt_verify(f, joint_key_[i], {epoch_, auth::counter_for_cycle_byte(cycle_, cyc)},
+                         &plain) != auth::AuthResult::kOk) {
+      ++c_.auth_failed;  // a forgery, a replay, or another key: never applied
+      return;
+    }
+  }
   CommandMsg m;
-  const DecodeResult r = decode_command(f, k.node, &m, fmt_);
+  const DecodeResult r = decode_command(plain, k.node, &m, fmt_);
   if (r != DecodeResult::kOk) {
     ++c_.rejected;
     count_refused(r, &c_.bad_crc, &c_.bad_length, &c_.bad_field);

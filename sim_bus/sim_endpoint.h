@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "firmware/auth/cmac.h"
 #include "firmware/ports/can_frame.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/protocol/e2e.h"
@@ -35,7 +36,10 @@ namespace mrm::sim {
   X(missed, "missed", kAnomaly, "joint-cycles closed without a command")                     \
   X(doubled, "doubled", kAnomaly,                                                            \
     "joint-cycles with two different valid commands (two controllers, one id): torque off")  \
-  X(watchdog_trips, "watchdog_trips", kAnomaly, "a joint's command watchdog tripped (torque zero)")
+  X(watchdog_trips, "watchdog_trips", kAnomaly,                                              \
+    "a joint's command watchdog tripped (torque zero)")                                      \
+  X(auth_failed, "auth", kAnomaly,                                                           \
+    "authenticated bus: commands refused by their tag or length (never applied)")
 
 struct EndpointCounters {
   MRM_ENDPOINT_COUNTERS(MRM_COUNTER_FIELD)
@@ -65,6 +69,17 @@ class SimEndpoint {
   // in it and it takes only frames in it.
   SimEndpoint(int joints, uint32_t watchdog_cycles, BusFormat fmt = kClassic);
   void set_fault_injection(const SensorFaultInjection& f) { inject_ = f; }
+  // Authenticated bus (firmware/auth, PROTOCOL.md "Authentication"): the
+  // SYNC signed with the master's key (node 0), each joint's SENSOR signed
+  // and COMMAND checked with its own (keys[i] for joint i + 1), all under
+  // this epoch. False: a key mbedTLS refused (then nothing is signed).
+  bool enable_auth(const uint8_t (*keys)[auth::kKeyBytes], const uint8_t* master,
+                   uint32_t epoch) noexcept;
+  bool authenticating() const noexcept { return auth_; }
+  uint32_t epoch() const noexcept { return epoch_; }
+  // HARD-REAL-TIME. Signs an NMT of the bench master (node 0's key, or the
+  // addressed joint's) with the next sequence; false when not authenticating.
+  bool hrt_sign_nmt(CanFrame* f) noexcept;
   CanFrame hrt_sync_frame(uint32_t cycle) noexcept;
   // The sensor frame of joint i (0-based) for `cycle`; false when injection drops it.
   // HARD-REAL-TIME. Joint i's MOTOR frame (a module with a motor encoder):
@@ -101,6 +116,10 @@ class SimEndpoint {
   bool enabled_[kMaxJoints] = {};
   uint32_t silent_[kMaxJoints] = {};
   EndpointCounters c_;
+  bool auth_ = false;
+  uint32_t epoch_ = 0, nmt_sequence_ = 0;
+  auth::Cmac master_key_;
+  auth::Cmac joint_key_[kMaxJoints];
 };
 
 }  // namespace mrm::sim

@@ -49,6 +49,24 @@ npm_deps() {
 }
 sudo_cmd=()
 
+# The Cortex-M7 image compiles mbedTLS from Debian's source package
+# (firmware/mcu/mcu_build.cmake): a deb-src entry, then apt-get source into
+# /usr/src/mbedtls.
+mbedtls_source() {
+  if compgen -G "/usr/src/mbedtls/mbedtls-*/library/cmac.c" >/dev/null; then return 0; fi
+  local list=/etc/apt/sources.list.d/debian-src.sources
+  if ! grep -rqs "deb-src" /etc/apt/sources.list /etc/apt/sources.list.d/; then
+    printf '%s\n' "Types: deb-src" "URIs: http://deb.debian.org/debian" \
+      "Suites: bookworm bookworm-updates" "Components: main" \
+      "Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg" |
+      ${sudo_cmd[@]+"${sudo_cmd[@]}"} tee "$list" >/dev/null
+    ${sudo_cmd[@]+"${sudo_cmd[@]}"} apt-get update -qq
+  fi
+  echo "setup-deps: apt-get source mbedtls into /usr/src/mbedtls"
+  ${sudo_cmd[@]+"${sudo_cmd[@]}"} mkdir -p /usr/src/mbedtls
+  (cd /usr/src/mbedtls && ${sudo_cmd[@]+"${sudo_cmd[@]}"} apt-get source -qq mbedtls)
+}
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -58,6 +76,7 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup-deps: all ${#packages[@]} packages present"
   npm_deps
+  mbedtls_source
   exit 0
 fi
 echo "setup-deps: installing ${missing[*]}"
@@ -73,3 +92,4 @@ export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq || echo "setup-deps: apt-get update failed; trying the cached lists" >&2
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 npm_deps
+mbedtls_source

@@ -8,9 +8,9 @@ bool FailureRun::hrt_fail(uint32_t now) noexcept {
     count_ = 0;
     start_ = now;
   }
-  if (++count_ < frames_) return false;
-  count_ = 0;
-  return true;
+  // The frames_-th of a window reports; the rest of the window does not (a
+  // flood of forgeries must not become a flood of EMCYs).
+  return ++count_ == frames_;
 }
 
 void Session::configure(const Keys* keys, uint32_t min_epoch) noexcept {

@@ -26,14 +26,15 @@ struct Keys {
   uint8_t node[kKeyBytes] = {};
 };
 
-// N failures within M cycles: a report, once per run.
+// N failures within a window of M cycles (from the first): one report per
+// window, however many more fail in it.
 class FailureRun {
  public:
   void configure(uint32_t frames, uint32_t window_cycles) noexcept {
     frames_ = frames;
     window_ = window_cycles;
   }
-  // True on the failure that completes a run (then a new run starts).
+  // True on the window's N-th failure.
   bool hrt_fail(uint32_t now) noexcept;
 
  private:

@@ -136,7 +136,12 @@ void JointModule::hrt_dispatch(const CanFrame& f, FrameKind kind) noexcept {
       ++counters_.unknown_id;
       return;
     default:  // commands, status, EMCY, heartbeats of the bench: not for us, unless ours
-      if (kind.node == cfg_.node) on_own_id_frame(f, kind.type);
+      // On an authenticated bus only a frame with a valid tag (COMMAND,
+      // EMCY) tells of a node with our id and key: STATUS and heartbeats are
+      // unsigned, and a replay of ours must not latch kDuplicateNode.
+      if (kind.node == cfg_.node && (!cfg_.authenticate || kind.type == MessageType::kCommand ||
+                                     kind.type == MessageType::kEmcy))
+        on_own_id_frame(f, kind.type);
       return;
   }
 }

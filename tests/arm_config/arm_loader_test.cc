@@ -151,10 +151,13 @@ TEST(ArmLoader, AuthenticationNeedsFdAndAKeyFile) {
   EXPECT_NE(e.find("bus.key_file: missing"), std::string::npos) << e;
   e = load_arm_edited("\nsafety:", "\nbus:\n  format: fd\n  authenticate: yes\nsafety:");
   EXPECT_NE(e.find("bus.authenticate: 'yes' is not true or false"), std::string::npos) << e;
-  EXPECT_EQ("", load_arm_edited(
-                    "\nsafety:",
-                    "\nbus:\n  format: fd\n  authenticate: true\n  key_file: m.key\n  bitrate_bps: "
-                    "1000000\n  data_bitrate_bps: 5000000\n  load_limit: 0.7\nsafety:"));
+  // The key file is read with the bench file (its bad cases: key_file_test.cc).
+  e = load_arm_edited(
+      "\nsafety:",
+      "\nbus:\n  format: fd\n  authenticate: true\n  key_file: m.key\n  bitrate_bps: "
+      "1000000\n  data_bitrate_bps: 5000000\n  load_limit: 0.7\nsafety:");
+  EXPECT_NE(e.find("bus.key_file: key file "), std::string::npos) << e;
+  EXPECT_NE(e.find("m.key: missing"), std::string::npos) << e;
 }
 
 TEST(ArmLoader, LoadsTheUneditedFile) { EXPECT_EQ("", load_arm_edited("name:", "name:")); }

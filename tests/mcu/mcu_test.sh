@@ -51,7 +51,8 @@ case $mode in
     python3 "$src/firmware/mcu/stack_depth.py" "$mcu" \
       --root 'JointModule::(hrt_handle_frame|hrt_run_cycle|hrt_on_sync_timeout)\(' \
       --indirect 'JointModule::(hrt_run_cycle|start_operation)\(=>(AdrcController|BaselineController)::(hrt_step|reset)\(' \
-      --indirect 'JointModule::=>CapturePort::hrt_send\(' >"$mcu/stack_depth.out" ||
+      --indirect 'JointModule::=>CapturePort::hrt_send\(' \
+      --indirect 'mbedtls_cipher_update=>aes_crypt_ecb_wrap' >"$mcu/stack_depth.out" ||
       { cat "$mcu/stack_depth.out"; echo "FAIL: stack depth"; exit 1; }
     cat "$mcu/stack_depth.out"  # mcu.budgets reads it
     qemu "$image" >"$mcu/replay.out" 2>&1

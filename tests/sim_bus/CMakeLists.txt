@@ -52,3 +52,10 @@ gtest_discover_tests(torque_need_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 
 add_executable(endpoint_tests endpoint_doubled_test.cc)
 target_link_libraries(endpoint_tests PRIVATE mrm_sim_bus GTest::gtest_main)
 gtest_discover_tests(endpoint_tests TEST_PREFIX "sim_bus." DISCOVERY_TIMEOUT 30)
+
+# The fault matrix's attackers in process, authentication off and on.
+add_executable(intruder_tests intruder_test.cc)
+target_link_libraries(intruder_tests PRIVATE mrm_sim_bus mrm_bench_config GTest::gtest_main)
+target_compile_definitions(intruder_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(intruder_tests TEST_PREFIX "sim_bus." PROPERTIES TIMEOUT 300
+                     DISCOVERY_TIMEOUT 60)

@@ -215,6 +215,7 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
                        {"repeated_syncs", b.repeated_syncs},
                        {"lost_syncs", b.lost_syncs},
                        {"watchdog_trips", c.watchdog_trips},
+                       {"auth_failed", c.auth_failed},
                        {"lockstep_timeouts", b.lockstep_timeouts},
                        {"realtime_overruns", b.realtime_overruns},
                        {"tx_fail", b.tx_fail},
@@ -230,7 +231,7 @@ TEST(CounterTables, SimStatsJsonAndPrintout) {
       " len=" + n(c.bad_length) + " stale=" + n(c.stale) + " field=" + n(c.bad_field) +
       " unknown=" + n(c.unknown_id) + ") late=" + n(c.late) + " missed=" + n(c.missed) +
       " doubled=" + n(c.doubled) + " watchdog_trips=" + n(c.watchdog_trips) +
-      " lockstep_timeouts=" + n(b.lockstep_timeouts) +
+      " auth=" + n(c.auth_failed) + " lockstep_timeouts=" + n(b.lockstep_timeouts) +
       " realtime_overruns=" + n(b.realtime_overruns) + " tx_fail=" + n(b.tx_fail) +
       " rx_overflow=" + n(b.rx_overflow) + " bus_off=" + n(b.bus_off);
   EXPECT_EQ(printout([&](auto f) { sim::for_each_sim_counter(c, b, f); }), text);
@@ -265,10 +266,10 @@ TEST(CounterTables, AnomalyNames) {
                                    "sync_restarts", "late_syncs", "missed_periods"}));
   const std::vector<std::string>& sim = sim::sim_anomaly_names();
   EXPECT_EQ(as_set(sim).size(), sim.size());
-  EXPECT_EQ(as_set(sim),
-            (std::set<std::string>{"late", "rejected", "missed", "doubled", "watchdog_trips",
-                                   "lockstep_timeouts", "tx_fail", "rx_overflow", "sync_mismatches",
-                                   "sync_overflows", "repeated_syncs", "lost_syncs"}));
+  EXPECT_EQ(as_set(sim), (std::set<std::string>{
+                             "late", "rejected", "missed", "doubled", "watchdog_trips",
+                             "auth_failed", "lockstep_timeouts", "tx_fail", "rx_overflow",
+                             "sync_mismatches", "sync_overflows", "repeated_syncs", "lost_syncs"}));
   EXPECT_EQ(as_set(sim::master_anomaly_names()),
             (std::set<std::string>{"lockstep_timeouts", "sync_tx_failures", "nmt_tx_failures"}));
 
@@ -313,7 +314,7 @@ TEST(CounterTables, InProcessAnomalies) {
   EXPECT_EQ(a.at("joint2").at("held_cycles"), c2.held_cycles);
   // clang-format off
   const Values want_sim = {{"late", e.late}, {"rejected", e.rejected}, {"missed", e.missed},
-                           {"doubled", e.doubled}, {"watchdog_trips", e.watchdog_trips},
+                           {"doubled", e.doubled}, {"watchdog_trips", e.watchdog_trips}, {"auth_failed", e.auth_failed},
                            {"lockstep_timeouts", 0}, {"tx_fail", 0}, {"rx_overflow", 0},
                            {"sync_mismatches", 0}, {"sync_overflows", 0}, {"repeated_syncs", 0},
                            {"lost_syncs", 0}};
