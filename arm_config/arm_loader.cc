@@ -103,6 +103,20 @@ void read_bus(MapReader m, int joints, arm::BusPlan* out) {
   } else {
     fail(m.file(), m.key_path("format"), "'" + format + "' is not one of classic, fd");
   }
+  if (m.has("authenticate")) {
+    const std::string a = m.str("authenticate");
+    if (a != "true" && a != "false")
+      fail(m.file(), m.key_path("authenticate"), "'" + a + "' is not true or false");
+    out->authenticate = a == "true";
+  }
+  if (m.has("key_file")) out->key_file = m.str("key_file");
+  if (out->authenticate && out->format != wire::BusFormat::kFd) {
+    fail(m.file(), m.key_path("authenticate"),
+         "needs format fd: a classic frame has no room for the 4-byte tag (PROTOCOL.md, "
+         "Authentication)");
+  }
+  if (out->authenticate && out->key_file.empty())
+    fail(m.file(), m.key_path("key_file"), "missing: authenticate needs the master's key file");
   read_entries(m, arm::bus_param_table, out);
   if (out->format == wire::BusFormat::kFd && out->data_bitrate_bps < out->bitrate_bps) {
     fail(m.file(), m.key_path("data_bitrate_bps"),
@@ -297,6 +311,20 @@ void load(const std::string& path, ArmFileExtension* ext, arm::ArmConfig* a) {
     origin.push_back(o);
   }
   if (has_bus) read_bus(MapReader(path, "bus", bus), a->n(), &a->bus);
+  if (a->bus.authenticate) {
+    // The master's record of every node's key (arm_config/key_file.h).
+    a->bus.key_file = (dir / a->bus.key_file).string();
+    std::string error;
+    if (!arm::load_key_file(a->bus.key_file, &a->bus.keys, &error))
+      fail(path, "bus.key_file", error);
+    for (int j = 0; j <= a->n(); ++j) {
+      if (!a->bus.keys.count(j)) {
+        fail(path, "bus.key_file",
+             "key file " + a->bus.key_file + ": the master's record has no key for node " +
+                 std::to_string(j));
+      }
+    }
+  }
   read_conditions(conditions_file, base, origin, ext, a);
   read_situations(situations_file, a, ext);
   check_situations(path, conditions_file, situations_file, *a);
