@@ -62,6 +62,7 @@ set(_layers
   identify       # a module identified from its trace; its gains tuned
   lab            # runs over the bus, bench selection
   sweep          # many benches in parallel
+  interaction_eval  # contact detection scored: the monitor against the momentum observer
   tools          # the programs and scripts
   deploy         # installation and the Debian packages
   tests)

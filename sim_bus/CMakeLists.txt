@@ -5,6 +5,7 @@ add_library(mrm_sim_bus STATIC
   chain_dynamics.cc
   csv_writer.cc
   disturbance.cc
+  random_contacts.cc
   lockstep_runner.cc
   metrics.cc
   metrics_report.cc

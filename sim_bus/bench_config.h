@@ -27,6 +27,7 @@ using JointBench = arm::ArmJoint;
 struct Contacts {
   std::vector<HandshakeSpec> handshakes;
   std::vector<PulseTrainSpec> pulses;
+  std::vector<PushSpec> pushes;  // no Table 2 shape: randomised situations only
 };
 
 struct BenchConfig : arm::ArmConfig {

@@ -10,6 +10,7 @@ namespace mrm::sim {
 
 MRM_DEFINE_PARAM_TABLE(handshake_param_table, HandshakeSpec, MRM_HANDSHAKE_PARAMS)
 MRM_DEFINE_PARAM_TABLE(pulse_train_param_table, PulseTrainSpec, MRM_PULSE_TRAIN_PARAMS)
+MRM_DEFINE_PARAM_TABLE(push_param_table, PushSpec, MRM_PUSH_PARAMS)
 
 namespace {
 // C1 ramp 0 -> 1 over [0, 1].
@@ -18,18 +19,20 @@ double smoothstep(double x) {
   if (x >= 1.0) return 1.0;
   return x * x * (3.0 - 2.0 * x);
 }
+
+DisturbanceEvent event_of(DisturbanceEvent::Kind kind, double start_s, double end_s,
+                          double amplitude_nm, double ramp_s) {
+  return DisturbanceEvent{kind, start_s, end_s, amplitude_nm, ramp_s, 0.0, 0.0, 0.0};
+}
 }  // namespace
 
 DisturbanceProfile::DisturbanceProfile(const std::vector<HandshakeSpec>& handshakes,
-                                       const std::vector<PulseTrainSpec>& pulses, uint64_t seed) {
+                                       const std::vector<PulseTrainSpec>& pulses, uint64_t seed,
+                                       const std::vector<PushSpec>& pushes) {
   Random rng(seed * 7919 + 17);
   for (const HandshakeSpec& h : handshakes) {
-    DisturbanceEvent e{};
-    e.kind = DisturbanceEvent::kHandshake;
-    e.start_s = h.start_s;
-    e.end_s = h.end_s;
-    e.amplitude_nm = h.amplitude_nm;
-    e.ramp_s = h.ramp_s;
+    DisturbanceEvent e =
+        event_of(DisturbanceEvent::kHandshake, h.start_s, h.end_s, h.amplitude_nm, h.ramp_s);
     e.f1_hz = rng.uniform(h.freq_min_hz, 0.5 * (h.freq_min_hz + h.freq_max_hz));
     e.f2_hz = rng.uniform(0.5 * (h.freq_min_hz + h.freq_max_hz), h.freq_max_hz);
     e.phase2_rad = rng.uniform(0.0, 2.0 * M_PI);
@@ -50,6 +53,12 @@ DisturbanceProfile::DisturbanceProfile(const std::vector<HandshakeSpec>& handsha
     }
     windows_.push_back({p.start_s, p.start_s + (count - 1) * p.interval_s + p.width_s,
                         count > 1 ? "beating" : "tap"});
+  }
+  // Pushes draw nothing from rng: the profiles without them stay bit-identical.
+  for (const PushSpec& p : pushes) {
+    events_.push_back(
+        event_of(DisturbanceEvent::kPush, p.start_s, p.end_s, p.amplitude_nm, p.ramp_s));
+    windows_.push_back({p.start_s, p.end_s, "push"});
   }
   std::sort(
       events_.begin(), events_.end(),
@@ -93,6 +102,9 @@ double DisturbanceProfile::operator()(double t) const {
     const double tau = t - it->start_s;
     if (it->kind == DisturbanceEvent::kPulse) {
       d += it->amplitude_nm * std::sin(M_PI * tau / (it->end_s - it->start_s));
+    } else if (it->kind == DisturbanceEvent::kPush) {
+      d += it->amplitude_nm * smoothstep(tau / it->ramp_s) *
+           smoothstep((it->end_s - t) / it->ramp_s);
     } else {
       const double env = smoothstep(tau / it->ramp_s) * smoothstep((it->end_s - t) / it->ramp_s);
       d += it->amplitude_nm * env *

@@ -11,7 +11,8 @@ SimulatedModules::SimulatedModules(const BenchConfig& bench, const Situation& si
       h_(bench.period_s),
       pp_(bench.plant),
       plant_(bench.plant),
-      dist_(bench.contacts_of(situation).handshakes, bench.contacts_of(situation).pulses, seed) {
+      dist_(bench.contacts_of(situation).handshakes, bench.contacts_of(situation).pulses, seed,
+            bench.contacts_of(situation).pushes) {
   for (int i = 0; i < n_; ++i) {
     sensors_.emplace_back(pp_.sensors, seed * 1000003ULL + static_cast<uint64_t>(i) * 7919ULL + 1);
     traj_.push_back(joint_trajectory(bench, situation, i));

@@ -18,6 +18,7 @@ double contact_bound_nm(const BenchConfig& bench, const Situation& sit) {
   double bound = 0;
   for (const HandshakeSpec& h : c.handshakes) bound = std::max(bound, h.amplitude_nm);
   for (const PulseTrainSpec& p : c.pulses) bound = std::max(bound, p.amplitude_nm);
+  for (const PushSpec& p : c.pushes) bound = std::max(bound, std::fabs(p.amplitude_nm));
   return bound;
 }
 

@@ -26,6 +26,7 @@ set(_components
   bridge
   identify
   sweep
+  interaction_eval
   tools/gen_family
   tools/mrm_joint
   tools/mrm_lab

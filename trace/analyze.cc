@@ -32,9 +32,9 @@ AnalyzeResult analyze(std::string_view log_text, const AnalyzeSpec& spec) {
     traj.push_back(sim::joint_trajectory(bench, sit, i));
     tau_max.push_back(bench.control.at(sit.condition)[i].tau_max_nm);
   }
-  const sim::DisturbanceProfile dist(bench.contacts_of(sit).handshakes,
-                                     bench.contacts_of(sit).pulses,
-                                     spec.seed ? spec.seed : sit.seed);
+  const sim::DisturbanceProfile dist(
+      bench.contacts_of(sit).handshakes, bench.contacts_of(sit).pulses,
+      spec.seed ? spec.seed : sit.seed, bench.contacts_of(sit).pushes);
   sim::MetricsOptions mo;
   mo.settle_s = spec.settle_s;
   sim::MetricsAccumulator metrics(n, h, dist.windows(), mo);
