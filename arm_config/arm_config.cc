@@ -19,6 +19,7 @@ module::JointModuleConfig joint_module_config(const ArmConfig& arm, const Situat
   c.kind = kind;
   c.trajectory = joint_trajectory(arm, sit, i);
   c.safety = arm.safety;
+  c.interaction = arm.joints[i].interaction;
   c.format = arm.bus.format;
   return c;
 }

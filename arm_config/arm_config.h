@@ -14,6 +14,7 @@
 #include "firmware/control/joint_params.h"
 #include "firmware/control/param_table.h"
 #include "firmware/control/trajectory.h"
+#include "firmware/interaction/interaction_params.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/module/safety_params.h"
 #include "firmware/protocol/wire_table.h"
@@ -61,6 +62,9 @@ struct Situation {
 struct ArmJoint {
   int trajectory_of_joint = 1;  // 1-based index into Situation::trajectories
   double trajectory_scale = 1.0;
+  // The contact monitor and yielding policy: the file's `interaction`
+  // section, then the joint's own `interaction` entries over it.
+  interaction::InteractionParams interaction;
 };
 
 // One CAN interface of the arm and the joints on it (1-based joint numbers).
@@ -85,7 +89,8 @@ struct ArmConfig {
   std::map<std::string, std::vector<control::JointControlParams>> control;
   std::map<std::string, Situation> situations;
   MRM_PARAM_MEMBERS(MRM_ARM_PARAMS)
-  module::SafetyParams safety;  // every joint module's supervision
+  module::SafetyParams safety;                 // every joint module's supervision
+  interaction::InteractionParams interaction;  // the `interaction` section: every joint's base
   BusPlan bus;
 
   int n() const { return static_cast<int>(joints.size()); }

@@ -198,6 +198,23 @@ void read_conditions(const std::string& file, const std::vector<JointControlPara
   }
 }
 
+// An `interaction` map (firmware/interaction/interaction_params.h): every
+// key optional, over what *p holds; the combination checked.
+void read_interaction(const std::string& path, MapReader m, interaction::InteractionParams* p) {
+  size_t n = 0;
+  const control::ParamInfo<interaction::InteractionParams>* t =
+      interaction::interaction_param_table(&n);
+  for (size_t i = 0; i < n; ++i) {
+    if (m.has(t[i].name)) read_entry(m, t[i], p);
+  }
+  const std::string at = m.key_path("");
+  m.done();
+  require_whole(path, at + "yield_enable", p->yield_enable);
+  require_whole(path, at + "beat_min_pulses", p->beat_min_pulses);
+  if (p->min_lobe_s >= p->tap_max_s) fail(path, at + "min_lobe_s", "must be below tap_max_s");
+  if (p->tap_max_s >= p->gap_s) fail(path, at + "tap_max_s", "must be below gap_s");
+}
+
 // joints[i]: the module's rotor and gear (the controller knows them exactly),
 // its trajectory, its controller's model estimates.
 void read_joint(const std::string& path, size_t i, MapReader& j, const arm::ArmConfig& a,
@@ -215,6 +232,11 @@ void read_joint(const std::string& path, size_t i, MapReader& j, const arm::ArmC
     for (const std::string& k : bench_only_keys().joint) j.skip(k);
   }
   read_entries(j, arm::arm_joint_param_table, out);
+  out->interaction = a.interaction;
+  if (j.has("interaction")) {
+    read_interaction(path, MapReader(path, jp + ".interaction", j.get("interaction")),
+                     &out->interaction);
+  }
   if (ext && ext->controller_estimates_optional() && !j.has("controller")) {
     for (const char* key : {"bf_hat_nms_per_rad", "fc_hat_nm", "fs_hat_nm", "ftau_hat_s2_per_rad2"})
       (*o)[key] = path + " " + jp + ": no controller section (default)";
@@ -272,6 +294,9 @@ void load(const std::string& path, ArmFileExtension* ext, arm::ArmConfig* a) {
   const bool has_bus = top.has("bus");
   const YAML::Node bus = has_bus ? top.get("bus") : YAML::Node();
   read_safety(path, MapReader(path, "safety", top.get("safety")), &a->safety);
+  if (top.has("interaction")) {
+    read_interaction(path, MapReader(path, "interaction", top.get("interaction")), &a->interaction);
+  }
   if (ext) {
     ext->read_top(top);
   } else {

@@ -6,6 +6,7 @@
 // metrics, so both paths write the same files.
 #pragma once
 
+#include "firmware/interaction/contact_monitor.h"
 #include "sim_bus/plant_params.h"
 
 namespace mrm::sim {
@@ -18,6 +19,10 @@ struct JointCycle {
   double x3 = 0.0;                    // ESO disturbance estimate (0 for baselines / unknown)
   double disturbance_nm = 0.0;        // injected human-contact torque at t
   bool saturated = false;
+  // The joint's contact monitor after this cycle (firmware/interaction), and
+  // the yielding policy's blend weight (0: the law's torque, 1: compliant).
+  interaction::ContactReport contact{};
+  double yield_weight = 0.0;
 };
 
 struct CycleRecord {

@@ -87,6 +87,10 @@ RunResult run_lockstep(const RunSpec& spec) {
     endpoint.hrt_close_cycle(tau);
     for (int i = 0; i < n; ++i) x3[i] = joints[i]->last_output().x3;
     plant.hrt_apply(tau, x3, &rec);
+    for (int i = 0; i < n; ++i) {
+      rec.joint[i].contact = joints[i]->contact_report();
+      rec.joint[i].yield_weight = joints[i]->yield_policy().weight();
+    }
     for (int i = 0; i < n && res.first_fault_s < 0; ++i) {
       if (joints[i]->counters().faults) res.first_fault_s = rec.t;
     }

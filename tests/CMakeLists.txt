@@ -7,6 +7,7 @@ set(_components
   firmware/control
   firmware/protocol
   firmware/module
+  firmware/interaction
   cli
   hal
   runtime

@@ -29,6 +29,7 @@ void AdrcController::reset(const JointMeasurement& m, const JointReference& r) n
   tau_sensed_prev_ = m.tau_sensor_nm / p_.gear_ratio;
   torque_fb_.reset(tau_sensed_prev_);
   u_e_prev_ = 0.0;
+  tau_a_prev_ = 0.0;
 }
 
 // HARD-REAL-TIME. Over a gap the amplifier held the last command: the ESO
@@ -42,6 +43,15 @@ void AdrcController::hrt_coast(uint32_t periods) noexcept {
     elapsed_s_ += h;
   }
   vel_.skip(periods);
+}
+
+// HARD-REAL-TIME. Forward Euler: only x2 saw the last input (linear_eso.h),
+// and a coast goes on under the torque that really acts.
+void AdrcController::hrt_applied_instead(double tau_nm) noexcept {
+  const double du = b0_ * (tau_nm - tau_a_prev_);
+  eso_.correct_last_input(du, p_.period_s);
+  u_e_prev_ += du;
+  tau_a_prev_ = tau_nm;
 }
 
 // HARD-REAL-TIME.
@@ -100,6 +110,7 @@ ControlOutput AdrcController::hrt_step(const JointMeasurement& m,
                           ? (0.2 + 0.8 * elapsed_s_ / p_.eso_ramp_s)
                           : 1.0;
   u_e_prev_ = b0_ * (tau_a - tau_sensed - f_ff);
+  tau_a_prev_ = tau_a;
   eso_.update(at.rotor, u_e_prev_, p_.eso_omega0_rad_s * ramp, h);
   // 9. The friction scale from what the ESO lumps, once its bandwidth is whole.
   if (elapsed_s_ >= p_.eso_ramp_s) fscale_.update(eso_.x3(), b0_, f_model, h);

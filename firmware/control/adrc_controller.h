@@ -25,6 +25,7 @@ class AdrcController final : public JointController {
   void reset(const JointMeasurement& m, const JointReference& r) noexcept override;
   ControlOutput hrt_step(const JointMeasurement& m, const JointReference& r) noexcept override;
   void hrt_coast(uint32_t periods) noexcept override;
+  void hrt_applied_instead(double tau_nm) noexcept override;
 
   const LinearEso& eso() const noexcept { return eso_; }
   const AdaptiveFrictionIntegral& adaptation() const noexcept { return friction_.adaptation(); }
@@ -44,6 +45,7 @@ class AdrcController final : public JointController {
   double elapsed_s_ = 0.0;
   double tau_sensed_prev_ = 0.0;  // tau_s / gamma the ESO assumed for the last interval [Nm]
   double u_e_prev_ = 0.0;         // the ESO's known input of the last step [rad/s^2]
+  double tau_a_prev_ = 0.0;       // the applied torque that input assumed [Nm]
 };
 
 }  // namespace mrm::control

@@ -87,6 +87,10 @@ class JointController {
   // the next sample is not read as one period after the last (that doubles a
   // velocity difference). Not called on a run without gaps; docs/frame-loss.md.
   virtual void hrt_coast(uint32_t periods) noexcept = 0;
+  // HARD-REAL-TIME. The last step's applied torque was replaced by tau_nm
+  // (within the limit; the yielding policy, firmware/interaction): a law with
+  // an observer corrects the input it assumed. Never called when yielding is off.
+  virtual void hrt_applied_instead(double tau_nm) noexcept { (void)tau_nm; }
 };
 
 // clang-format off

@@ -15,6 +15,8 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
       frozen_(static_cast<uint32_t>(cfg.safety.frozen_sensor_cycles)) {
   identification_.configure(cfg.identification, cfg.control, cfg.identification_turn,
                             cfg.identification_turns);
+  contact_.configure(cfg.interaction, cfg.control);
+  yield_.configure(cfg.interaction, cfg.control);
 }
 
 void JointModule::boot() noexcept {
@@ -42,6 +44,8 @@ void JointModule::start_operation() noexcept {
   }
   start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
+  contact_.reset();
+  yield_.reset();
   law_cycle_ = sync_cycle_;
   state_.start();
   send_heartbeat();
@@ -334,6 +338,7 @@ void JointModule::hrt_run_cycle() noexcept {
       enter_fault(FaultCode::kNonFinite, 0);
       send_command(0.0, false);
     } else {
+      hrt_interaction();
       if (out_.saturation_dir != 0) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kTorque);
       send_command(out_.tau_applied_nm, true);
     }
@@ -345,6 +350,17 @@ void JointModule::hrt_run_cycle() noexcept {
     send_status();
     send_heartbeat();
   }
+}
+
+// HARD-REAL-TIME. Yielding off, the command is the law's, bit for bit.
+void JointModule::hrt_interaction() noexcept {
+  const interaction::ContactReport& c =
+      contact_.hrt_step({sample_.tau_sensor_nm, out_.x3, out_.e, true}, sync_cycle_);
+  if (!yield_.enabled()) return;
+  const double tau = yield_.hrt_step(c, out_.tau_applied_nm, out_.velocity);
+  if (tau == out_.tau_applied_nm) return;
+  slot_.get().hrt_applied_instead(tau);  // the law's observer sees what really acted
+  out_.tau_applied_nm = tau;
 }
 
 void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }

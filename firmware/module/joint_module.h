@@ -44,6 +44,8 @@
 
 #include "firmware/control/controller_slot.h"
 #include "firmware/control/trajectory.h"
+#include "firmware/interaction/contact_monitor.h"
+#include "firmware/interaction/yield_policy.h"
 #include "firmware/module/drive_state_machine.h"
 #include "firmware/module/frozen_sensor_check.h"
 #include "firmware/module/identification_mode.h"
@@ -69,6 +71,8 @@ struct JointModuleConfig {
   // turn (0-based) among the arm's joints in the shared excitation plan.
   IdentificationParams identification;
   uint8_t identification_turn = 0, identification_turns = 1;
+  // The contact monitor's and the yielding policy's settings (yielding off by default).
+  interaction::InteractionParams interaction;
 };
 
 class JointModule {
@@ -136,6 +140,9 @@ class JointModule {
   uint32_t sync_cycle() const noexcept { return sync_cycle_; }
   double time_s() const noexcept { return sync_cycle_ * cfg_.control.period_s; }
   uint8_t node() const noexcept { return cfg_.node; }
+  // The contact monitor after the last cycle the law stepped (docs/interaction.md).
+  const interaction::ContactReport& contact_report() const noexcept { return contact_.report(); }
+  const interaction::YieldPolicy& yield_policy() const noexcept { return yield_; }
 
  private:
   void on_nmt(const NmtMsg& m) noexcept;
@@ -154,6 +161,8 @@ class JointModule {
   void start_operation() noexcept;
   void start_identification() noexcept;
   void hrt_run_identification() noexcept;
+  // The monitor on the law's step; the yielding policy may change what is applied.
+  void hrt_interaction() noexcept;
   void send_command(double tau_nm, bool enable) noexcept;
   void send_heartbeat() noexcept;
   void send_status() noexcept;
@@ -163,6 +172,8 @@ class JointModule {
   JointModuleConfig cfg_;
   CanPort* port_;
   control::ControllerSlot slot_;
+  interaction::ContactMonitor contact_;
+  interaction::YieldPolicy yield_;
   IdentificationMode identification_;
   AliveCounterCheck sensor_alive_, motor_alive_;
   AliveCounter command_alive_, status_alive_;

@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: Apache-2.0
+# Unit tests of the contact monitor and the yielding policy
+# (firmware/interaction) on synthetic signals (ctest interaction.*).
+include(GoogleTest)
+
+add_executable(interaction_tests contact_monitor_test.cc yield_policy_test.cc)
+target_link_libraries(interaction_tests PRIVATE mrm_interaction GTest::gtest_main)
+set_target_properties(interaction_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+gtest_discover_tests(interaction_tests TEST_PREFIX "interaction." DISCOVERY_TIMEOUT 30)
