@@ -16,6 +16,7 @@ struct JointCycle {
   double qdot = 0.0, qdot_des = 0.0;  // rad/s
   double tau_nm = 0.0;                // applied motor torque over the coming period
   double tau_sensor_nm = 0.0;         // measured (what the controller got)
+  double encoder_rad = 0.0;           // measured: the encoder's reading q
   double x3 = 0.0;                    // ESO disturbance estimate (0 for baselines / unknown)
   double disturbance_nm = 0.0;        // injected human-contact torque at t
   bool saturated = false;

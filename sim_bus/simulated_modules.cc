@@ -67,6 +67,7 @@ void SimulatedModules::hrt_apply(const double* tau_nm, const double* x3,
       j.qdot_des = r.qd;
       j.tau_nm = tau_nm[i];
       j.tau_sensor_nm = readings_[i].tau_sensor_nm;
+      j.encoder_rad = readings_[i].encoder_rad;
       j.x3 = x3 ? x3[i] : 0.0;
       j.disturbance_nm = disturbance_at(t, i);
       j.saturated = std::fabs(tau_nm[i]) >= tau_limit_[i] * (1.0 - 1e-9);

@@ -118,8 +118,8 @@ std::string same_file_key(const std::string& p) {
   return ec ? p : c.string();
 }
 
-// The bench files of a family folder: the *.yaml with a top-level `bench`
-// key (the family's description file has none), by name.
+}  // namespace
+
 bool family_benches(const std::string& dir, bool quiet, std::vector<std::string>* out,
                     std::string* error) {
   std::vector<std::string> files;
@@ -146,6 +146,8 @@ bool family_benches(const std::string& dir, bool quiet, std::vector<std::string>
   }
   return true;
 }
+
+namespace {
 
 // Rough cost of a run for scheduling (longest first) and the ETA: the plant
 // dominates, per substep and joint, growing with the chain (the mass matrix),

@@ -46,4 +46,10 @@ SweepCommands add_sweep_commands(CLI::App* app, SweepOptions* o);
 int run_sweep(const SweepOptions& o);
 int run_check(const SweepOptions& o);
 
+// The bench files of a family folder: the *.yaml with a top-level `bench`
+// key (the family's description file has none), by name. quiet: the others
+// are skipped without a word.
+bool family_benches(const std::string& dir, bool quiet, std::vector<std::string>* out,
+                    std::string* error);
+
 }  // namespace mrm::lab

@@ -161,6 +161,10 @@ bool write_sweep_plot(const json& s, const std::string& dir, std::string* error)
      << "unset multiplot\n";
   const std::string script = (std::filesystem::path(dir) / "sweep.gp").string();
   if (!write_file_atomic(script, gp.str(), error)) return false;
+  return run_gnuplot(script, error);
+}
+
+bool run_gnuplot(const std::string& script, std::string* error) {
   pid_t pid = 0;
   const char* argv[] = {"gnuplot", script.c_str(), nullptr};
   const int rc = posix_spawnp(&pid, "gnuplot", nullptr, nullptr, const_cast<char**>(argv), environ);

@@ -15,4 +15,7 @@ namespace mrm::lab {
 // edited) and runs gnuplot on it. False with *error (gnuplot missing or failed).
 bool write_sweep_plot(const nlohmann::json& summary, const std::string& dir, std::string* error);
 
+// Runs gnuplot on a script file; false with *error (missing, or it failed).
+bool run_gnuplot(const std::string& script, std::string* error);
+
 }  // namespace mrm::lab

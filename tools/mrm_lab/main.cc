@@ -5,6 +5,7 @@
 //   mrm-lab sweep --family config/family --check   (many benches; sweep/sweep.h)
 //   mrm-lab loss --rate 0.01 --seeds 50   (random frame loss in-process; loss_sweep.h)
 //   mrm-lab torque-need --config F        (the motors' need for the trajectories)
+//   mrm-lab interaction --seeds 20        (contact detection scored; interaction_cmd.h)
 // Exit: 0 done, 1 a run failed, 2 bad input, 128 + signal when SIGHUP, SIGINT
 // or SIGTERM stopped it (every process it started is stopped first).
 #include <unistd.h>
@@ -34,6 +35,7 @@
 #include "sim_bus/metrics_report.h"
 #include "sweep/sweep.h"
 #include "tools/mrm_lab/identify_cmd.h"
+#include "tools/mrm_lab/interaction_cmd.h"
 #include "tools/mrm_lab/loss_sweep.h"
 #include "tools/mrm_lab/torque_need_cmd.h"
 #include "tools/mrm_lab/tune_cmd.h"
@@ -114,12 +116,19 @@ int main(int argc, char** argv) {
   CLI::App* identify_cmd = mrm::lab::add_identify_command(&app, &identify);
   mrm::lab::TuneOptions tune;
   CLI::App* tune_cmd = mrm::lab::add_tune_command(&app, &tune);
+  mrm::lab::InteractionOptions interaction;
+  CLI::App* interaction_cmd = mrm::lab::add_interaction_command(&app, &interaction);
   app.footer(
       "Exit status: 0 done, 1 a run or a check failed, 2 bad input, 128 + signal when SIGHUP, "
       "SIGINT or SIGTERM stopped it (every process it started is stopped first).");
   MRM_CLI_PARSE(app, argc, argv);
   if (identify_cmd->parsed()) return mrm::lab::run_identify(identify);
   if (tune_cmd->parsed()) return mrm::lab::run_tune(tune);
+  if (interaction_cmd->parsed()) {
+    interaction.command = "mrm-lab";
+    for (int i = 1; i < argc; ++i) interaction.command += std::string(" ") + argv[i];
+    return mrm::lab::run_interaction(interaction);
+  }
   if (loss_cmd->parsed()) return mrm::lab::run_loss(loss);
   if (need_cmd->parsed()) return mrm::lab::run_torque_need(need);
   if (sweep_cmds.sweep->parsed()) return mrm::lab::run_sweep(sweep);
