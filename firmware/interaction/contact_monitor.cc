@@ -10,6 +10,8 @@ namespace mrm::interaction {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 constexpr double kSqrt2 = 1.4142135623730951;  // 2 zeta, zeta = 1/sqrt(2)
+constexpr double kSignificant = 0.35;          // share of the episode's peak a lobe must reach
+constexpr double kStartMarginS = 0.3;          // the torque feedback's hand-over settles
 
 uint32_t cycles_of(double seconds, double h) noexcept {
   const double c = seconds / h;
@@ -45,8 +47,6 @@ void ContactMonitor::reset() noexcept {
   steps_ = 0;
   primed_ = false;
   lp_ = base_ = base_v_ = 0.0;
-  noise_mean_ = 0.0;
-  noise_primed_ = false;
   noise_mad_ = floor_nm_ / (1.2533 * sigma_);
   lobe_sign_ = last_lobe_sign_ = 0;
   lobe_start_ = last_lobe_end_ = 0;
@@ -71,6 +71,7 @@ void ContactMonitor::hrt_open_lobe(double r, uint32_t cycle) noexcept {
   report_.in_lobe = true;
   lobe_sign_ = r > 0.0 ? 1 : -1;
   lobe_start_ = cycle;
+  lobe_peak_ = 0.0;
   if (!report_.active && !candidate_) {
     candidate_ = true;
     cand_onset_ = cycle;
@@ -86,10 +87,13 @@ void ContactMonitor::hrt_close_lobe(uint32_t cycle) noexcept {
     return;
   }
   if (!report_.active) return;
+  last_lobe_end_ = cycle;
+  // A lobe well below the episode's peak is the loop's answer to the
+  // contact (the observer's after-swing), not another touch.
+  if (lobe_peak_ < kSignificant * std::fabs(report_.peak_nm)) return;
   ++closed_pulses_;
   if (last_lobe_sign_ != 0 && lobe_sign_ != last_lobe_sign_) ++alternations_;
   last_lobe_sign_ = lobe_sign_;
-  last_lobe_end_ = cycle;
 }
 
 // HARD-REAL-TIME.
@@ -103,6 +107,10 @@ const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t c
   }
   ++steps_;
   lp_ += lp_a_ * (c - lp_);
+  if (steps_ == start_cycles_) {  // the law's start is over: the baseline starts here
+    base_ = lp_;
+    base_v_ = 0.0;
+  }
   const double r = lp_ - base_;
   // The baseline follows the motion. Over a pulse (a lobe's first tap_max_s
   // in an episode that is no handshake) it only goes on at its slope, so the
@@ -116,19 +124,16 @@ const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t c
     base_ += base_v_ + base_k1_ * r;
     base_v_ += base_k2_ * r;
   }
-  // The noise: the mean absolute deviation of the quiet cycles' residual
-  // from its own slow mean (the baseline's lag on the motion is no noise),
-  // a sample counting at most 3 times the estimate (no ratchet on a contact's
-  // start). Gaussian noise: RMS = 1.2533 MAD.
+  // The noise: the mean absolute residual of the quiet cycles after the
+  // start, a sample counting at most twice the estimate (a contact's slow
+  // start cannot ratchet it up). Gaussian noise: RMS = 1.2533 MAD.
   double threshold = sigma_ * 1.2533 * noise_mad_;
   if (threshold < floor_nm_) threshold = floor_nm_;
   report_.torque_nm = r;
   report_.threshold_nm = threshold;
-  if (!report_.active && !report_.in_lobe && steps_ > settle_cycles_ / 2) {
-    noise_mean_ = noise_primed_ ? noise_mean_ + noise_a_ * (r - noise_mean_) : r;
-    noise_primed_ = true;
-    double dev = std::fabs(r - noise_mean_);
-    if (dev > 3.0 * noise_mad_) dev = 3.0 * noise_mad_;
+  if (!report_.active && !report_.in_lobe && steps_ > start_cycles_) {
+    double dev = std::fabs(r);
+    if (dev > 2.0 * noise_mad_) dev = 2.0 * noise_mad_;
     noise_mad_ += noise_a_ * (dev - noise_mad_);
   }
   if (steps_ <= settle_cycles_) return report_;
@@ -156,9 +161,11 @@ const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t c
         last_lobe_sign_ = 0;
       }
     }
+    if (a > lobe_peak_) lobe_peak_ = a;
     if (report_.active) {
       if (a > std::fabs(report_.peak_nm)) report_.peak_nm = r;
-      if (width > tap_max_cycles_) long_lobe_ = true;
+      if (width > tap_max_cycles_ && lobe_peak_ >= kSignificant * std::fabs(report_.peak_nm))
+        long_lobe_ = true;
       last_lobe_end_ = cycle;
     }
   }

@@ -84,12 +84,14 @@ class ContactMonitor {
   double noise_a_ = 0.0;                  // noise EMA coefficient
   double floor_nm_ = 0.0;
   double sigma_ = 8.0, release_ = 0.5;
-  uint32_t settle_cycles_ = 0, gap_cycles_ = 1, min_lobe_cycles_ = 1, tap_max_cycles_ = 1;
+  uint32_t start_cycles_ = 0, settle_cycles_ = 0, gap_cycles_ = 1, min_lobe_cycles_ = 1,
+           tap_max_cycles_ = 1;
   uint32_t beat_pulses_ = 3;
   // State.
   uint32_t steps_ = 0;
-  bool primed_ = false, noise_primed_ = false;
-  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, noise_mean_ = 0.0, noise_mad_ = 0.0;
+  bool primed_ = false;
+  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, noise_mad_ = 0.0;
+  double lobe_peak_ = 0.0;  // |torque| peak of the open lobe
   // The lobe now open (if in_lobe) and the candidate episode.
   int lobe_sign_ = 0;
   uint32_t lobe_start_ = 0;

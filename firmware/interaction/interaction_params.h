@@ -30,7 +30,8 @@
   X(yield_damping_frac,   0.05,  0.0,  10.0, "1/s", "damping while yielding: motor torque per link rad/s, as a share of tau_max_nm") \
   X(yield_enter_s,        0.02,  1e-3, 1.0,  "s",   "ramp from the law to the compliant torque") \
   X(yield_release_s,      0.5,   1e-3, 10.0, "s",   "ramp back to the law after the release") \
-  X(yield_hold_s,         0.3,   0.0,  10.0, "s",   "the episode's contact must have been quiet this long before the release ramp starts")
+  X(yield_hold_s,         0.3,   0.0,  10.0, "s",   "the episode's contact must have been quiet this long before the release ramp starts") \
+  X(yield_max_s,          2.0,   0.01, 60.0, "s",   "compliant at most this long; then back to the law, and no new yield before the episode ends")
 // clang-format on
 
 namespace mrm::interaction {

@@ -23,6 +23,7 @@ void YieldPolicy::configure(const InteractionParams& ip,
   hold_lp_a_ = h / kHoldLowpassS;
   const double hold = ip.yield_hold_s / h;
   hold_cycles_ = hold < 1.0 ? 1u : static_cast<uint32_t>(hold + 0.5);
+  max_cycles_ = static_cast<uint32_t>(ip.yield_max_s / h + 0.5);
   reset();
 }
 
@@ -30,16 +31,19 @@ void YieldPolicy::reset() noexcept {
   state_ = YieldState::kFollowing;
   w_ = tau_hold_ = tau_lp_ = 0.0;
   have_lp_ = false;
+  yielded_cycles_ = 0;
+  blocked_ = false;
 }
 
 bool YieldPolicy::triggers(const ContactReport& c) const noexcept {
-  if (!c.active) return false;
+  if (!c.active || blocked_) return false;
   return (c.in_lobe && std::fabs(c.torque_nm) >= trigger_nm_) || c.klass == ContactClass::kBeating;
 }
 
 // HARD-REAL-TIME.
 double YieldPolicy::hrt_step(const ContactReport& c, double tau_law, double velocity) noexcept {
   if (!enabled_) return tau_law;
+  if (!c.active) blocked_ = false;
   switch (state_) {
     case YieldState::kFollowing:
       if (!triggers(c)) {
@@ -48,11 +52,19 @@ double YieldPolicy::hrt_step(const ContactReport& c, double tau_law, double velo
         return tau_law;
       }
       tau_hold_ = have_lp_ ? tau_lp_ : tau_law;
+      yielded_cycles_ = 0;
       state_ = YieldState::kEntering;
       break;
     case YieldState::kEntering:
     case YieldState::kHolding:
-      if (!c.in_lobe && c.quiet_cycles >= hold_cycles_) state_ = YieldState::kReleasing;
+      // A contact that never seems to end (the compliant joint's own motion
+      // reads as one) is bounded: back to the law, no new yield this episode.
+      if (++yielded_cycles_ >= max_cycles_) {
+        blocked_ = true;
+        state_ = YieldState::kReleasing;
+      } else if (!c.in_lobe && c.quiet_cycles >= hold_cycles_) {
+        state_ = YieldState::kReleasing;
+      }
       break;
     case YieldState::kReleasing:
       if (triggers(c)) state_ = YieldState::kEntering;

@@ -44,7 +44,9 @@ class YieldPolicy {
   double trigger_nm_ = 0.0, damping_ = 0.0, tau_max_ = 0.0;
   double enter_step_ = 1.0, release_step_ = 1.0;  // weight change per cycle
   double hold_lp_a_ = 0.0;                        // the law's torque before the onset
-  uint32_t hold_cycles_ = 0;
+  uint32_t hold_cycles_ = 0, max_cycles_ = 0;
+  uint32_t yielded_cycles_ = 0;  // since entering
+  bool blocked_ = false;         // the bound ended this episode's yield
   YieldState state_ = YieldState::kFollowing;
   double w_ = 0.0, tau_hold_ = 0.0, tau_lp_ = 0.0;
   bool have_lp_ = false;
