@@ -86,6 +86,11 @@ struct Member {
 // The members asked for, loaded; false with *error naming the bad one.
 bool load_members(const InteractionOptions& o, std::vector<std::unique_ptr<Member>>* out,
                   std::string* error) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(o.family, ec)) {
+    *error = "--family " + o.family + ": not a folder (give --family DIR, e.g. config/family)";
+    return false;
+  }
   std::vector<std::string> files;
   if (!family_benches(o.family, true, &files, error)) return false;
   std::map<std::string, std::string> by_name;
