@@ -60,6 +60,9 @@ CLI::App* add_interaction_command(CLI::App* app, InteractionOptions* o) {
   c->add_option("--out", o->out, "output folder")
       ->capture_default_str()
       ->check(cli::output_folder());
+  c->add_flag("--rotate-situations", o->rotate_situations,
+              "each seed runs one situation in turn (seed k: the k-th, cyclically) instead of "
+              "every situation: a third of the runs, every seed's events still new");
   c->add_flag("!--no-picture", o->picture, "no interaction.png (no gnuplot)");
   c->add_flag("--check", o->check, "exit 1 when the monitor misses a target");
   c->add_flag("--quiet", o->quiet, "no progress display");
@@ -180,6 +183,7 @@ int run_interaction(const InteractionOptions& o) {
     for (size_t s = 0; s < sits.size(); ++s) {
       for (sim::DisturbanceMode d : modes) {
         for (uint64_t k = 0; k < o.seeds; ++k) {
+          if (o.rotate_situations && k % sits.size() != s) continue;
           eval::EvalCase c{members[m]->name, &members[m]->bench, sits[s], d, o.first_seed + k};
           jobs.push_back({static_cast<int>(m), static_cast<int>(s), c, false, -1});
         }

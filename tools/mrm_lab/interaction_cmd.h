@@ -22,7 +22,7 @@ struct InteractionOptions {
   double duration_s = 60.0;
   uint64_t first_seed = 1, seeds = 20, yield_seeds = 0;
   int jobs = 1;
-  bool quiet = false, picture = true, check = false;
+  bool quiet = false, picture = true, check = false, rotate_situations = false;
   std::string command;  // the command line, for the report
 };
 
