@@ -9,9 +9,8 @@ namespace mrm::interaction {
 
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
-constexpr double kSqrt2 = 1.4142135623730951;  // 2 zeta, zeta = 1/sqrt(2)
-constexpr double kSignificant = 0.35;          // share of the episode's peak a lobe must reach
-constexpr double kStartMarginS = 0.3;          // the torque feedback's hand-over settles
+constexpr double kSignificant = 0.35;  // share of the episode's peak a lobe must reach
+constexpr double kStartMarginS = 0.3;  // the torque feedback's hand-over settles
 
 uint32_t cycles_of(double seconds, double h) noexcept {
   const double c = seconds / h;
@@ -21,39 +20,39 @@ uint32_t cycles_of(double seconds, double h) noexcept {
 
 void ContactMonitor::configure(const InteractionParams& ip,
                                const control::JointControlParams& cp) noexcept {
-  h_ = cp.period_s;
+  const double h = cp.period_s;
   motor_to_link_ = cp.rotor_inertia_kgm2 * cp.gear_ratio * cp.gear_ratio;
-  lp_a_ = -control::elementary::expm1(-kTwoPi * ip.residual_lowpass_hz * h_);
-  const double w = kTwoPi * ip.baseline_hz * h_;  // per cycle
-  base_k1_ = kSqrt2 * w;
-  base_k2_ = w * w;
-  noise_a_ = h_ / ip.noise_window_s;
-  if (noise_a_ > 1.0) noise_a_ = 1.0;
-  floor_nm_ = ip.onset_floor_frac * cp.gear_ratio * cp.tau_max_nm;
-  sigma_ = ip.onset_sigma;
+  const double lp_a = -control::elementary::expm1(-kTwoPi * ip.residual_lowpass_hz * h);
+  const double w = kTwoPi * ip.baseline_hz * h;  // per cycle
+  const double noise_a = h / ip.noise_window_s < 1.0 ? h / ip.noise_window_s : 1.0;
+  const double friction = cp.fs_hat_nm > cp.fc_hat_nm ? cp.fs_hat_nm : cp.fc_hat_nm;
+  sensed_.configure(lp_a, w, noise_a, ip.onset_floor_frac * cp.gear_ratio * cp.tau_max_nm,
+                    ip.onset_sigma);
+  observed_.configure(lp_a, w, noise_a, ip.x3_floor_friction * cp.gear_ratio * friction,
+                      ip.onset_sigma);
   release_ = ip.release_frac;
-  // The law's own start (ESO ramp, the torque feedback taking up gravity) and
-  // two time constants of the baseline pass before anything is a contact.
-  settle_cycles_ =
-      cycles_of(cp.eso_ramp_s + cp.torque_fb_start_s + 2.0 / (kTwoPi * ip.baseline_hz), h_);
-  gap_cycles_ = cycles_of(ip.gap_s, h_);
-  min_lobe_cycles_ = cycles_of(ip.min_lobe_s, h_);
-  tap_max_cycles_ = cycles_of(ip.tap_max_s, h_);
+  // The law's own start (ESO ramp, the torque feedback taking up gravity)
+  // passes, then two time constants of the baseline, before anything is a contact.
+  start_cycles_ = cycles_of(cp.eso_ramp_s + cp.torque_fb_start_s + kStartMarginS, h);
+  settle_cycles_ = start_cycles_ + cycles_of(2.0 / (kTwoPi * ip.baseline_hz), h);
+  gap_cycles_ = cycles_of(ip.gap_s, h);
+  min_lobe_cycles_ = cycles_of(ip.min_lobe_s, h);
+  tap_max_cycles_ = cycles_of(ip.tap_max_s, h);
   beat_pulses_ = static_cast<uint32_t>(ip.beat_min_pulses);
   reset();
 }
 
 void ContactMonitor::reset() noexcept {
   steps_ = 0;
-  primed_ = false;
-  lp_ = base_ = base_v_ = 0.0;
-  noise_mad_ = floor_nm_ / (1.2533 * sigma_);
+  sensed_.reset();
+  observed_.reset();
   lobe_sign_ = last_lobe_sign_ = 0;
   lobe_start_ = last_lobe_end_ = 0;
   candidate_ = long_lobe_ = false;
   alternations_ = 0;
+  closed_pulses_ = 0;
   cand_onset_ = 0;
-  cand_peak_ = 0.0;
+  cand_peak_ = lobe_peak_ = 0.0;
   report_ = ContactReport{};
 }
 
@@ -99,43 +98,34 @@ void ContactMonitor::hrt_close_lobe(uint32_t cycle) noexcept {
 // HARD-REAL-TIME.
 const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t cycle) noexcept {
   if (!in.fresh) return report_;  // held data: nothing was measured
-  const double c = -(in.tau_sensor_nm + motor_to_link_ * in.x3);
-  if (!std::isfinite(c)) return report_;
-  if (!primed_) {
-    lp_ = base_ = c;
-    primed_ = true;
-  }
+  // The two channels, link side: the sensed torque (a contact on the link)
+  // and the observer's lumped disturbance (one in the motor equation).
+  const double cs = -in.tau_sensor_nm, cx = -motor_to_link_ * in.x3;
+  if (!std::isfinite(cs) || !std::isfinite(cx)) return report_;
   ++steps_;
-  lp_ += lp_a_ * (c - lp_);
-  if (steps_ == start_cycles_) {  // the law's start is over: the baseline starts here
-    base_ = lp_;
-    base_v_ = 0.0;
-  }
-  const double r = lp_ - base_;
-  // The baseline follows the motion. Over a pulse (a lobe's first tap_max_s
-  // in an episode that is no handshake) it only goes on at its slope, so the
-  // pulse does not leak into it (and no undershoot follows); a sustained or
-  // oscillating contact it follows, as it must not drift on unequal lobes.
+  // Over a pulse (a lobe's first tap_max_s in an episode that is no
+  // handshake) the baselines only go on at their slope, so the pulse does
+  // not leak into them (no undershoot follows); a sustained or oscillating
+  // contact they follow, as they must not drift on unequal lobes.
   const bool frozen =
       report_.in_lobe && !long_lobe_ && alternations_ < 2 && cycle - lobe_start_ < tap_max_cycles_;
-  if (frozen) {
-    base_ += base_v_;
-  } else {
-    base_ += base_v_ + base_k1_ * r;
-    base_v_ += base_k2_ * r;
+  const double rs = sensed_.hrt_update(cs, frozen), rx = observed_.hrt_update(cx, frozen);
+  if (steps_ == start_cycles_) {  // the law's start is over: the baselines start here
+    sensed_.restart();
+    observed_.restart();
   }
-  // The noise: the mean absolute residual of the quiet cycles after the
-  // start, a sample counting at most twice the estimate (a contact's slow
-  // start cannot ratchet it up). Gaussian noise: RMS = 1.2533 MAD.
-  double threshold = sigma_ * 1.2533 * noise_mad_;
-  if (threshold < floor_nm_) threshold = floor_nm_;
+  if (!report_.active && !report_.in_lobe && steps_ > start_cycles_) {
+    sensed_.hrt_learn(rs);
+    observed_.hrt_learn(rx);
+  }
+  // The channel further above its threshold speaks: its residual is the
+  // estimate, |r| / threshold the score the lobes are cut on.
+  const double ts = sensed_.threshold(), tx = observed_.threshold();
+  const double zs = std::fabs(rs) / ts, zx = std::fabs(rx) / tx;
+  const double r = zs >= zx ? rs : rx;
+  const double threshold = zs >= zx ? ts : tx;
   report_.torque_nm = r;
   report_.threshold_nm = threshold;
-  if (!report_.active && !report_.in_lobe && steps_ > start_cycles_) {
-    double dev = std::fabs(r);
-    if (dev > 2.0 * noise_mad_) dev = 2.0 * noise_mad_;
-    noise_mad_ += noise_a_ * (dev - noise_mad_);
-  }
   if (steps_ <= settle_cycles_) return report_;
 
   const double a = std::fabs(r);

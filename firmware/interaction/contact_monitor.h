@@ -5,16 +5,18 @@
 // pulse), a beating (a train of short pulses) or a handshake (sustained or
 // oscillating contact), with onset, duration, peak and a counter.
 //
-// The contact channel, LINK side: c = -(tau_s + gamma J x3), where tau_s is
-// the sensed link torque and J x3 the ESO's lumped disturbance as a motor
-// torque. A contact on the link (mode A) shows in tau_s, one in the motor
-// equation (mode B, unsensed) in x3; the sum sees both, so c reads the
-// injected torque in mode A and gamma times it in mode B. The motion's own
-// torque (gravity, link inertia) is slow against a person's touch: a
-// second-order baseline (baseline_hz, frozen while a lobe lasts) takes it
-// up, and the residual r = c - baseline is the contact torque estimate. A
-// lobe starts where |r| crosses the threshold max(floor, onset_sigma * noise
-// RMS), the noise measured in the quiet cycles; an episode is its lobes
+// Two channels, LINK side, each a residual over a baseline
+// (residual_channel.h): the sensed torque -tau_s, where a contact on the
+// link (mode A) shows, and the observer's -gamma J x3, where one in the motor
+// equation (mode B, unsensed) shows, gamma times its motor-side torque. Each
+// has its own threshold: the larger of a floor and onset_sigma times its
+// noise RMS in quiet cycles. The sensed channel's floor is a share of the
+// link torque capacity; the observer's is x3_floor_friction times the
+// module's friction estimate (link side), because the friction misfit at a
+// velocity reversal swings x3 by about that much. The channel further above
+// its threshold gives the estimate. The baselines (baseline_hz) take up the
+// motion's own torque (gravity, link inertia), slow against a touch. A lobe
+// starts where the estimate crosses its threshold; an episode is its lobes
 // until gap_s of quiet.
 //
 // HARD-REAL-TIME: hrt_step() allocates nothing, locks nothing, throws nothing.
@@ -24,6 +26,7 @@
 
 #include "firmware/control/joint_params.h"
 #include "firmware/interaction/interaction_params.h"
+#include "firmware/interaction/residual_channel.h"
 #include "firmware/util/named_enum.h"
 
 namespace mrm::interaction {
@@ -77,21 +80,15 @@ class ContactMonitor {
   void hrt_classify() noexcept;
 
   // Configuration.
-  double h_ = 1e-3;
-  double motor_to_link_ = 0.0;            // gamma J: J x3 link side
-  double lp_a_ = 1.0;                     // residual low-pass coefficient
-  double base_k1_ = 0.0, base_k2_ = 0.0;  // baseline tracker gains (2 zeta w h, w^2 h)
-  double noise_a_ = 0.0;                  // noise EMA coefficient
-  double floor_nm_ = 0.0;
-  double sigma_ = 8.0, release_ = 0.5;
-  uint32_t start_cycles_ = 0, settle_cycles_ = 0, gap_cycles_ = 1, min_lobe_cycles_ = 1,
-           tap_max_cycles_ = 1;
-  uint32_t beat_pulses_ = 3;
+  double motor_to_link_ = 0.0;  // gamma J: J x3 link side
+  double release_ = 0.5;
+  uint32_t start_cycles_ = 0, settle_cycles_ = 0, gap_cycles_ = 1, min_lobe_cycles_ = 1;
+  uint32_t tap_max_cycles_ = 1, beat_pulses_ = 3;
   // State.
   uint32_t steps_ = 0;
-  bool primed_ = false;
-  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, noise_mad_ = 0.0;
-  double lobe_peak_ = 0.0;  // |torque| peak of the open lobe
+  ResidualChannel sensed_;    // -tau_s
+  ResidualChannel observed_;  // -gamma J x3
+  double lobe_peak_ = 0.0;    // |torque| peak of the open lobe
   // The lobe now open (if in_lobe) and the candidate episode.
   int lobe_sign_ = 0;
   uint32_t lobe_start_ = 0;

@@ -16,6 +16,7 @@ void YieldPolicy::configure(const InteractionParams& ip,
   const double h = cp.period_s;
   enabled_ = ip.yield_enable >= 0.5;
   trigger_nm_ = ip.yield_torque_frac * cp.gear_ratio * cp.tau_max_nm;
+  stiffness_ = ip.yield_stiffness_frac * cp.tau_max_nm;
   damping_ = ip.yield_damping_frac * cp.tau_max_nm;
   tau_max_ = cp.tau_max_nm;
   enter_step_ = h / ip.yield_enter_s;
@@ -41,7 +42,8 @@ bool YieldPolicy::triggers(const ContactReport& c) const noexcept {
 }
 
 // HARD-REAL-TIME.
-double YieldPolicy::hrt_step(const ContactReport& c, double tau_law, double velocity) noexcept {
+double YieldPolicy::hrt_step(const ContactReport& c, double tau_law, double e,
+                             double edot) noexcept {
   if (!enabled_) return tau_law;
   if (!c.active) blocked_ = false;
   switch (state_) {
@@ -85,7 +87,7 @@ double YieldPolicy::hrt_step(const ContactReport& c, double tau_law, double velo
   }
   // A smoothstep of the weight: the torque's slope is continuous at both ends.
   const double s = w_ * w_ * (3.0 - 2.0 * w_);
-  const double compliant = control::clip(tau_hold_ - damping_ * velocity, tau_max_);
+  const double compliant = control::clip(tau_hold_ - stiffness_ * e - damping_ * edot, tau_max_);
   return (1.0 - s) * tau_law + s * compliant;
 }
 

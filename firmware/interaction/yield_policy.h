@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Yielding (docs/interaction.md): off by default. On a contact above a torque
-// bound or on a beating the joint stops tracking and holds compliant: the
-// torque it applied before the onset (what the posture needs: gravity,
-// friction) less damping on the velocity. The applied torque moves from the
+// bound or on a beating the joint lowers its stiffness: the torque it applied
+// before the onset (what the posture needs: gravity, friction) and a soft
+// spring and damper on the tracking error, instead of the law. The applied torque moves from the
 // law's to the compliant one over yield_enter_s and back over
 // yield_release_s once the contact has been quiet yield_hold_s: a ramp of the
 // blend weight, so the torque never steps.
@@ -31,9 +31,10 @@ class YieldPolicy {
   void configure(const InteractionParams& ip, const control::JointControlParams& cp) noexcept;
   void reset() noexcept;
   bool enabled() const noexcept { return enabled_; }
-  // HARD-REAL-TIME. tau_law: the law's applied torque (motor side); velocity:
-  // the link's [rad/s]. Returns the torque to apply (tau_law when following).
-  double hrt_step(const ContactReport& c, double tau_law, double velocity) noexcept;
+  // HARD-REAL-TIME. tau_law: the law's applied torque (motor side); e, edot:
+  // the tracking errors [rad, rad/s]. Returns the torque to apply (tau_law
+  // when following).
+  double hrt_step(const ContactReport& c, double tau_law, double e, double edot) noexcept;
   YieldState state() const noexcept { return state_; }
   double weight() const noexcept { return w_; }  // 0: the law, 1: compliant
 
@@ -41,7 +42,7 @@ class YieldPolicy {
   bool triggers(const ContactReport& c) const noexcept;
 
   bool enabled_ = false;
-  double trigger_nm_ = 0.0, damping_ = 0.0, tau_max_ = 0.0;
+  double trigger_nm_ = 0.0, stiffness_ = 0.0, damping_ = 0.0, tau_max_ = 0.0;
   double enter_step_ = 1.0, release_step_ = 1.0;  // weight change per cycle
   double hold_lp_a_ = 0.0;                        // the law's torque before the onset
   uint32_t hold_cycles_ = 0, max_cycles_ = 0;

@@ -357,7 +357,7 @@ void JointModule::hrt_interaction() noexcept {
   const interaction::ContactReport& c =
       contact_.hrt_step({sample_.tau_sensor_nm, out_.x3, out_.e, true}, sync_cycle_);
   if (!yield_.enabled()) return;
-  const double tau = yield_.hrt_step(c, out_.tau_applied_nm, out_.velocity);
+  const double tau = yield_.hrt_step(c, out_.tau_applied_nm, out_.e, out_.edot);
   if (tau == out_.tau_applied_nm) return;
   slot_.get().hrt_applied_instead(tau);  // the law's observer sees what really acted
   out_.tau_applied_nm = tau;

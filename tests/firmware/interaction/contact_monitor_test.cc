@@ -45,10 +45,12 @@ std::vector<Episode> run(double seconds, Contact contact, bool mode_b, uint32_t 
                           0.8 * std::sin(kPi * t / 10.0) + 0.2 * std::sin(kPi * t / 7.0);
     const double d = contact(t);
     ContactInput in;
-    // The sensed torque answers a link-side contact with -d; an unsensed one
-    // (mode B) shows in x3 as -d / (gamma J) (contact_monitor.h).
+    // The sensed torque answers a link-side contact with -d (mode A); one in
+    // the motor equation (mode B, d motor side as the plant has it) shows in
+    // x3 as -gamma d / (gamma J) (contact_monitor.h). x3 carries noise of its
+    // own, 10 times the sensor's (the bench's ESO does).
     in.tau_sensor_nm = motion + noise(rng) - (mode_b ? 0.0 : d);
-    in.x3 = mode_b ? -d / j_link + noise(rng) / j_link : noise(rng) * 0.2 / j_link;
+    in.x3 = (-(mode_b ? cp.gear_ratio * d : 0.0) + 10.0 * noise(rng)) / j_link;
     const ContactReport& r = m.hrt_step(in, k);
     if (was_active && !r.active) {
       out.push_back({r.klass, r.onset_cycle, r.duration_cycles, r.peak_nm, r.pulses});
@@ -83,7 +85,8 @@ TEST(ContactMonitor, TapIsOneShortEpisode) {
     ASSERT_EQ(eps.size(), 1u) << "trial " << trial << " t0 " << t0 << " w " << w << " a " << a;
     EXPECT_EQ(eps[0].klass, ContactClass::kTap) << "trial " << trial << " w " << w << " a " << a;
     EXPECT_LE(eps[0].onset * 1e-3 - t0, 0.02) << "onset latency, trial " << trial;
-    EXPECT_NEAR(eps[0].peak, a, 0.25 * std::fabs(a)) << "trial " << trial;
+    const double link = mode_b ? control::JointControlParams{}.gear_ratio * a : a;
+    EXPECT_NEAR(eps[0].peak, link, 0.25 * std::fabs(link)) << "trial " << trial;
   }
 }
 
