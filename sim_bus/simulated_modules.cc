@@ -11,7 +11,8 @@ SimulatedModules::SimulatedModules(const BenchConfig& bench, const Situation& si
       h_(bench.period_s),
       pp_(bench.plant),
       plant_(bench.plant),
-      dist_(bench.contacts_of(situation).handshakes, bench.contacts_of(situation).pulses, seed) {
+      dist_(bench.contacts_of(situation).handshakes, bench.contacts_of(situation).pulses, seed,
+            bench.contacts_of(situation).pushes) {
   for (int i = 0; i < n_; ++i) {
     sensors_.emplace_back(pp_.sensors, seed * 1000003ULL + static_cast<uint64_t>(i) * 7919ULL + 1);
     traj_.push_back(joint_trajectory(bench, situation, i));
@@ -77,6 +78,7 @@ void SimulatedModules::hrt_apply(const double* tau_nm, const double* x3,
       j.qdot_des = r.qd;
       j.tau_nm = tau_nm[i];
       j.tau_sensor_nm = readings_[i].tau_sensor_nm;
+      j.encoder_rad = readings_[i].encoder_rad;
       j.x3 = x3 ? x3[i] : 0.0;
       j.disturbance_nm = disturbance(t, i);
       j.saturated = std::fabs(tau_nm[i]) >= tau_limit_[i] * (1.0 - 1e-9);

@@ -8,6 +8,7 @@ set(_components
   firmware/protocol
   firmware/auth
   firmware/module
+  firmware/interaction
   cli
   hal
   runtime
@@ -27,6 +28,7 @@ set(_components
   bridge
   identify
   sweep
+  interaction_eval
   tools/gen_family
   tools/mrm_joint
   tools/mrm_lab

@@ -19,6 +19,8 @@ JointModule::JointModule(const JointModuleConfig& cfg, CanPort* port) noexcept
     auth_.configure(cfg.keys_valid ? &cfg.keys : nullptr, cfg.min_epoch);
     auth_failures_.configure(wire::kAuthFailFrames, wire::kAuthFailWindowCycles);
   }
+  contact_.configure(cfg.interaction, cfg.control);
+  yield_.configure(cfg.interaction, cfg.control);
 }
 
 void JointModule::boot() noexcept {
@@ -46,6 +48,8 @@ void JointModule::start_operation() noexcept {
   }
   start_pending_ = false;
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
+  contact_.reset();
+  yield_.reset();
   law_cycle_ = sync_cycle_;
   state_.start();
   send_heartbeat();
@@ -408,6 +412,7 @@ void JointModule::hrt_run_cycle() noexcept {
       enter_fault(FaultCode::kNonFinite, 0);
       send_command(0.0, false);
     } else {
+      hrt_interaction();
       if (out_.saturation_dir != 0) active_limits_ |= static_cast<uint8_t>(ActiveLimit::kTorque);
       send_command(out_.tau_applied_nm, true);
     }
@@ -419,6 +424,17 @@ void JointModule::hrt_run_cycle() noexcept {
     send_status();
     send_heartbeat();
   }
+}
+
+// HARD-REAL-TIME. Yielding off, the command is the law's, bit for bit.
+void JointModule::hrt_interaction() noexcept {
+  const interaction::ContactReport& c =
+      contact_.hrt_step({sample_.tau_sensor_nm, out_.x3, out_.e, true}, sync_cycle_);
+  if (!yield_.enabled()) return;
+  const double tau = yield_.hrt_step(c, out_.tau_applied_nm, out_.e, out_.edot);
+  if (tau == out_.tau_applied_nm) return;
+  slot_.get().hrt_applied_instead(tau);  // the law's observer sees what really acted
+  out_.tau_applied_nm = tau;
 }
 
 void JointModule::disable_amplifier() noexcept { send_command(0.0, false); }
