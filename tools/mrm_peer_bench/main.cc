@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> configs;
   Settings s;
   app.add_option("--config", configs,
-                 "bench file (repeatable; default config/bench_2joint.yaml, "
+                 "bench file (repeatable; default the source tree's config/bench_2joint.yaml, "
                  "config/chain_6joint.yaml, config/family/j7_chain_fric_low.yaml)")
       ->check(mrm::cli::input_file(false));
   using mrm::cli::add_number;
@@ -151,9 +152,14 @@ int main(int argc, char** argv) {
              "the open-loop motor torques' amplitude")
       ->capture_default_str();
   MRM_CLI_PARSE(app, argc, argv);
-  if (configs.empty()) {
-    configs = {"config/bench_2joint.yaml", "config/chain_6joint.yaml",
-               "config/family/j7_chain_fric_low.yaml"};
+  if (configs.empty()) {  // the source tree's, beside the build folder (build/..)
+    std::error_code ec;
+    const std::filesystem::path root =
+        std::filesystem::read_symlink("/proc/self/exe", ec).parent_path().parent_path();
+    for (const char* f : {"config/bench_2joint.yaml", "config/chain_6joint.yaml",
+                          "config/family/j7_chain_fric_low.yaml"}) {
+      configs.push_back((root / f).string());
+    }
   }
   std::printf(
       "| arm | joints | motion [rad] | plant | plant error [rad] | MuJoCo | MuJoCo error "
