@@ -23,9 +23,10 @@ std::string num(double v) {
 }
 
 // The plant's rod has no inertia about its own axis; MuJoCo refuses a moving
-// body with an inertia below mjMINVAL (1e-15), so the rod gets this much:
-// 1e-14 kg m^2 against link inertias >= 1e-9 (plant_params.h) and the
-// reference test's >= 1e-4, well below its 1e-12 relative tolerance there.
+// body with an inertia below mjMINVAL (1e-15), so the rod gets this much. It
+// shows only when the axes turn: 1.4e-13 of the largest mass entry on the
+// reference test's spatial arms (link inertias >= 1e-4 kg m^2), where the
+// planar ones agree to 1e-15.
 constexpr double kRodAxialInertia = 1e-14;
 
 }  // namespace
