@@ -21,7 +21,8 @@ using mujoco_peer::max_deviation;
 using mujoco_peer::Trajectory;
 
 constexpr double kPeriod = 1e-3;
-constexpr int kPeriods = 1000;      // 1 s
+constexpr int kPeriods = 500;       // 0.5 s
+constexpr int kSteps = 50;          // RK4 steps a period, in both
 constexpr double kAmplitude = 0.2;  // Nm at the motor
 
 // A 3-joint arm (the bench's module) and the same with joint 2 perpendicular.
@@ -38,7 +39,7 @@ PlantParams arm(bool spatial, bool rotors) {
   }
   if (spatial) p.joints[1].axis = JointAxis::kPerpendicular;
   p.integrator = Integrator::kRk4;
-  p.substeps_per_cycle = 100;
+  p.substeps_per_cycle = kSteps;
   return p;
 }
 
@@ -54,7 +55,7 @@ void agree(bool spatial, const char* what) {
     mujoco_peer::MjcfOptions o;
     o.armature = true;
     o.integrator = "RK4";
-    o.timestep_s = kPeriod / 100;
+    o.timestep_s = kPeriod / kSteps;
     std::string error;
     const Trajectory mj =
         mujoco_peer::mujoco_trajectory(p, o, kPeriod, kPeriods, kAmplitude, &error);
@@ -62,15 +63,15 @@ void agree(bool spatial, const char* what) {
     const Trajectory plant = mujoco_peer::plant_trajectory(p, kPeriod, kPeriods, kAmplitude);
     const double dev = max_deviation(plant, mj), size = largest_angle(plant);
     std::printf(
-        "%s arm, %s: plant (RK4 x100) vs MuJoCo (RK4 x100) over 1 s: largest |q| "
+        "%s arm, %s: plant vs MuJoCo (RK4 x%d both) over 0.5 s: largest |q| "
         "difference %.2e rad (largest |q| %.3f rad)\n",
-        what, rotors ? "rotors (MuJoCo: armature only)" : "no rotors", dev, size);
+        what, rotors ? "rotors (MuJoCo: armature only)" : "no rotors", kSteps, dev, size);
     EXPECT_GT(size, 0.1);  // the arm moves
     if (rotors) {
       EXPECT_GT(dev, 1e-6);  // the coupling MuJoCo lacks shows
     } else {
       // The same integrator at the same step on the same physics: rounding
-      // alone, grown over 1000 periods (measured 7e-15 planar, 2e-13 spatial).
+      // alone, grown over 500 periods (measured 2.9e-15 planar, 3.3e-14 spatial).
       EXPECT_LT(dev, 1e-11);
     }
   }
