@@ -78,7 +78,9 @@ std::string arm_mjcf(const sim::PlantParams& p, const MjcfOptions& options) {
 
 mjModel* load_arm_model(const sim::PlantParams& p, const MjcfOptions& options, std::string* error) {
   const std::string xml = arm_mjcf(p, options);
-  auto vfs = std::make_unique<mjVFS>();  // large (every file's name inline): not on the stack
+  // 2 MB (every file's name inline): one a thread, kept, rather than a fresh
+  // mapping for every model the reference tests load (hundreds).
+  static thread_local const std::unique_ptr<mjVFS> vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const char* name = "arm.xml";
   if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
