@@ -95,7 +95,9 @@ double frame_seconds(uint8_t dlc, bool fd, const BusRates& r) {
 ConfigLoad config_load(const BusConfig& c, const BusRates& r) noexcept {
   using namespace wire;
   const BusFormat f = c.fd ? BusFormat::kFd : BusFormat::kClassic;
-  auto t = [&](const Message& m) { return frame_seconds(dlc_for(m, f), c.fd, r); };
+  auto t = [&](const Message& m) {
+    return frame_seconds(c.fd && c.auth && m.auth_dlc ? m.auth_dlc : dlc_for(m, f), c.fd, r);
+  };
   const double sync = t(kSyncMsg);
   const double per_joint = t(kSensorMsg) + t(kCommandMsg);
   const double status = t(kStatusMsg) + t(kHeartbeatMsg);
@@ -136,6 +138,7 @@ BenchBusPlan plan_bench_bus(const sim::BenchConfig& bench) {
   p.status_hz = p.rate_hz / bench.safety.status_every_cycles;
   p.limit = bench.bus.load_limit;
   p.format = bench.bus.format;
+  p.authenticated = bench.bus.authenticate;
   std::vector<std::pair<std::string, int>> buses;
   for (const sim::BusSegment& s : bench.bus.buses)
     buses.emplace_back(s.interface, static_cast<int>(s.joints.size()));
@@ -143,6 +146,7 @@ BenchBusPlan plan_bench_bus(const sim::BenchConfig& bench) {
   BusConfig c;
   c.rate_hz = p.rate_hz;
   c.status_hz = p.status_hz;
+  c.auth = p.authenticated;
   p.fits = true;
   for (const auto& [iface, n] : buses) {
     BusLoadRow row;

@@ -43,7 +43,8 @@ struct BusConfig {
   int joints = 2;
   double rate_hz = 1000.0;
   double status_hz = 10.0;
-  bool fd = false;  // every frame as CAN FD with BRS
+  bool fd = false;    // every frame as CAN FD with BRS
+  bool auth = false;  // FD: the protected frames authenticated (wire_table.h auth_dlc)
 };
 
 struct ConfigLoad {
@@ -82,6 +83,7 @@ struct BenchBusPlan {
   BusRates rates;
   double rate_hz = 1000.0, status_hz = 10.0, limit = 0.7;
   wire::BusFormat format = wire::BusFormat::kClassic;
+  bool authenticated = false;  // bus.authenticate: the FD rows are authenticated frames
   std::vector<BusLoadRow> buses;
   int max_classic = 0, max_fd = 0;  // joints per bus within the limit
   bool fits = false;                // every bus

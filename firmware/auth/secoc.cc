@@ -56,17 +56,19 @@ const Message* auth_layout(uint32_t can_id) noexcept {
 
 bool hrt_protect(CanFrame* f, const Cmac& key, Freshness fv) noexcept {
   const Message* m = auth_layout(f->id);
-  if (m == nullptr || f->len != m->fd_dlc || !(f->flags & CanFrame::kFlagFd)) return false;
-  CanFrame out = *f;
-  std::memset(out.data + m->fd_dlc, 0, m->auth_dlc - m->fd_dlc);
-  out.len = m->auth_dlc;
-  if (const Signal* e = auth_field(*m, "Epoch")) put_u32(out.data + e->start_bit / 8, fv.epoch);
-  if (const Signal* s = auth_field(*m, "Sequence"))
-    put_u32(out.data + s->start_bit / 8, fv.counter);
+  if (m == nullptr || f->len != m->fd_dlc || !(f->flags & CanFrame::kFlagFd) || !key.has_key())
+    return false;
+  // In place (no copy of the frame on the stack of the real-time path).
+  std::memset(f->data + m->fd_dlc, 0, m->auth_dlc - m->fd_dlc);
+  f->len = m->auth_dlc;
+  if (const Signal* e = auth_field(*m, "Epoch")) put_u32(f->data + e->start_bit / 8, fv.epoch);
+  if (const Signal* s = auth_field(*m, "Sequence")) put_u32(f->data + s->start_bit / 8, fv.counter);
   uint8_t tag[wire::kAuthMacBytes];
-  if (!tag_of(out, *m, key, fv, tag)) return false;
-  std::memcpy(out.data + m->auth_dlc - wire::kAuthMacBytes, tag, sizeof tag);
-  *f = out;
+  if (!tag_of(*f, *m, key, fv, tag)) {
+    f->len = m->fd_dlc;  // the library failed: the frame as it was (its tail zeroed)
+    return false;
+  }
+  std::memcpy(f->data + m->auth_dlc - wire::kAuthMacBytes, tag, sizeof tag);
   return true;
 }
 

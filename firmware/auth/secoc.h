@@ -36,7 +36,7 @@ const wire::Message* auth_layout(uint32_t can_id) noexcept;
 
 // f: an FD frame of its message's fd_dlc, as the codec wrote it. False (f
 // untouched) when it has no authenticated layout, another length, or the key
-// is missing.
+// is missing; false with f's unused tail zeroed if mbedTLS fails.
 bool hrt_protect(CanFrame* f, const Cmac& key, Freshness fv) noexcept;
 
 // The freshness a SYNC (Epoch, Counter) or NMT (Epoch, Sequence) frame

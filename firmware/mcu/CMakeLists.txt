@@ -37,7 +37,7 @@ target_link_options(mrm_mcu_runtime INTERFACE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2
 function(mrm_mcu_image name vectors)
   add_executable(${name} replay_main.cc ${vectors})
   target_link_libraries(${name} PRIVATE -Wl,--whole-archive mrm_mcu_runtime -Wl,--no-whole-archive
-                        mrm_mcu_replay mrm_module mrm_control mrm_protocol)
+                        mrm_mcu_replay mrm_module mrm_auth mrm_control mrm_protocol)
   target_link_options(${name} PRIVATE -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                         LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld)

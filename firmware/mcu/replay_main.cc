@@ -4,13 +4,17 @@
 // firmware, every COMMAND compared bit for bit (replay.h). Exit 0 only when
 // no frame differs. Also measures, per control cycle, the instructions spent
 // in the module (SysTick under QEMU -icount, calibrated against a loop of
-// known length) and the deepest stack the replay reached (painted stack).
+// known length), the instructions an authenticated bus adds to a joint's
+// cycle (firmware/auth: the SYNC and SENSOR checked, the COMMAND signed),
+// and the deepest stack the replay reached (painted stack).
 //   command line (QEMU -append): mutate=RUN:INDEX flips a bit of that run's
 //   recorded COMMAND number INDEX (0-based): the image must then fail.
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <new>
 
+#include "firmware/auth/session.h"
 #include "firmware/mcu/replay.h"
 #include "firmware/mcu/replay_vectors.h"
 #include "firmware/mcu/semihosting.h"
@@ -88,6 +92,55 @@ bool parse_mutation(const char* cmd, int32_t* run, int32_t* index) {
 constexpr uint32_t kMaxCycles = 4096;
 uint32_t g_cycle_ticks[kMaxCycles];
 module::JointModuleConfig g_cfg;
+
+}  // namespace
+}  // namespace mrm::mcu
+
+namespace mrm::mcu {
+namespace {
+
+// The authenticated joint-cycle's extra work, as the joint does it
+// (auth::Session): SYNC and SENSOR of cycle k checked, COMMAND of k signed;
+// the frames are signed beforehand, outside the count. Static storage, set
+// up once: no heap, and nothing on the painted stack but the frames.
+constexpr uint32_t kAuthCycles = 1000;
+alignas(auth::Session) unsigned char g_session[sizeof(auth::Session)];
+alignas(auth::Cmac) unsigned char g_sender[2][sizeof(auth::Cmac)];
+
+// noinline: its frames must not deepen mcu_main's frame under the replay.
+__attribute__((noinline)) uint32_t auth_cycle_ticks(uint32_t* failures) {
+  auth::Keys keys;
+  for (size_t i = 0; i < auth::kKeyBytes; ++i) {
+    keys.master[i] = static_cast<uint8_t>(i + 1);
+    keys.node[i] = static_cast<uint8_t>(3 * i + 7);
+  }
+  auto* session = ::new (g_session) auth::Session;
+  auto* master = ::new (g_sender[0]) auth::Cmac;
+  auto* node = ::new (g_sender[1]) auth::Cmac;
+  session->configure(&keys, 1);
+  if (!master->set_key(keys.master) || !node->set_key(keys.node)) return 0;
+  uint32_t total = 0;
+  for (uint32_t k = 1; k <= kAuthCycles; ++k) {
+    CanFrame sync, sensor, command, plain;
+    encode_sync({k}, &sync, BusFormat::kFd);
+    auth::hrt_protect(&sync, *master, {1, k});
+    SensorMsg sm;
+    sm.cycle = cycle_byte(k);
+    sm.alive = static_cast<uint8_t>(k % 16);
+    encode_sensor(1, sm, &sensor, BusFormat::kFd);
+    auth::hrt_protect(&sensor, *node, {1, k});
+    CommandMsg cm;
+    cm.cycle = cycle_byte(k);
+    encode_command(1, cm, &command, BusFormat::kFd);
+    const uint32_t t0 = ticks();
+    const bool ok = session->hrt_accept_sync(sync, &plain) &&
+                    session->hrt_accept_cycle_frame(sensor, k, &plain) &&
+                    session->hrt_protect(&command, k);
+    total += ticks() - t0;
+    if (!ok) ++*failures;
+  }
+  return total;
+}
 
 }  // namespace
 }  // namespace mrm::mcu
@@ -200,5 +253,17 @@ extern "C" int mcu_main() {
       .u(stack_used_bytes())
       .s(" bytes (painted, whole image)")
       .put();
+  // After the painted figure: the measurement's own frames are not the joint's.
+  uint32_t auth_failures = 0;
+  const uint64_t auth_ticks = auth_cycle_ticks(&auth_failures);
+  out.s("mcu-replay: authenticated bus, instructions per joint-cycle (SYNC + SENSOR checked, "
+        "COMMAND signed), mean of ")
+      .u(kAuthCycles)
+      .s(": ")
+      .u(auth_ticks * cal_instr / cal_ticks / kAuthCycles)
+      .s(", failures ")
+      .u(auth_failures)
+      .put();
+  ok = ok && auth_failures == 0 && auth_ticks > 0;
   return ok && total_differing == 0 ? 0 : 1;
 }

@@ -60,13 +60,12 @@ void JointModule::hrt_handle_frame(const CanFrame& f) noexcept {
     return;
   }
   const FrameKind kind = classify(f.id);
-  CanFrame checked;
-  if (cfg_.authenticate) {
-    if (!authenticated(f, kind, &checked)) return;
-    hrt_dispatch(checked, kind);
-  } else {
+  if (!cfg_.authenticate) {
     hrt_dispatch(f, kind);
+    return;
   }
+  CanFrame checked;
+  if (authenticated(f, kind, &checked)) hrt_dispatch(checked, kind);
 }
 
 bool JointModule::authenticated(const CanFrame& f, FrameKind kind, CanFrame* plain) noexcept {

@@ -23,7 +23,10 @@ import sys
 # duplicate-id watch and the identification mode, whose excitation schedule
 # (122 segments of 48 B) is most of the RAM of one JointModule.
 BUDGETS = {
-    "stack of the control path (call graph)": (900, "B", 816),
+    # Raised from 900 (816 when set) for the authenticated bus: frames
+    # checked and signed below hrt_handle_frame (Session, CMAC, mbedTLS's
+    # AES: firmware/auth), 952 B measured.
+    "stack of the control path (call graph)": (1050, "B", 952),
     "stack of the whole replay image (painted)": (1800, "B", 1648),
     "flash of the firmware (mrm_control + mrm_module + mrm_protocol)": (29000, "B", 26425),
     "RAM of one JointModule (g_module_storage)": (10200, "B", 9216),

@@ -68,6 +68,26 @@ TEST(BusloadPlan, TheShippedSixJointChainFitsOneFdBusAndNotAClassicOne) {
   EXPECT_EQ(p.max_fd, 6);
 }
 
+// Authenticated (bus.authenticate), SENSOR and COMMAND grow to 12 bytes and
+// SYNC to 12: at 1 / 5 Mbit/s the six joints no longer fit one bus within
+// 70 % (four do); at an 8 Mbit/s data phase they fit again.
+TEST(BusloadPlan, TheAuthenticatedSixJointChainNeedsAFasterDataPhase) {
+  sim::BenchConfig b;
+  std::string error;
+  ASSERT_TRUE(config::load_bench(MRM_SOURCE_DIR "/config/chain_6joint.yaml", &b, &error)) << error;
+  const double plain = plan_bench_bus(b).buses[0].fd.load;
+  b.bus.authenticate = true;
+  BenchBusPlan p = plan_bench_bus(b);
+  EXPECT_TRUE(p.authenticated);
+  EXPECT_GT(p.buses[0].fd.load, 1.2 * plain);
+  EXPECT_FALSE(p.fits);
+  EXPECT_EQ(p.max_fd, 4);
+  b.bus.data_bitrate_bps = 8e6;
+  p = plan_bench_bus(b);
+  EXPECT_TRUE(p.fits);
+  EXPECT_EQ(p.max_fd, 6);
+}
+
 TEST(BusloadPlan, TwelveJointsNeedTwoFdBuses) {
   std::vector<int> all, first, second;
   for (int j = 1; j <= 12; ++j) (j <= 6 ? first : second).push_back(j), all.push_back(j);
