@@ -60,8 +60,8 @@ int print_bench_plan(const std::string& path) {
       "%s: %d joints at %.0f Hz (STATUS + HEARTBEAT at %.0f Hz), bus format %s, %.0f / %.0f "
       "bit/s (nominal / FD data), load limit %.0f%%, worst-case stuffing\n",
       path.c_str(), bench.plant.n, p.rate_hz, p.status_hz,
-      fd ? (p.authenticated ? "fd (authenticated)" : "fd") : "classic",
-      p.rates.nominal_bps, p.rates.fd_data_bps, 100.0 * p.limit);
+      fd ? (p.authenticated ? "fd (authenticated)" : "fd") : "classic", p.rates.nominal_bps,
+      p.rates.fd_data_bps, 100.0 * p.limit);
   std::printf("  %-10s %6s %14s %9s %14s %9s\n", "bus", "joints", "classic us/cyc", "classic",
               "FD us/cyc", "FD");
   for (const BusLoadRow& b : p.buses) {
