@@ -4,6 +4,8 @@
 #include <cstring>
 #include <initializer_list>
 
+#include "firmware/auth/session.h"
+
 namespace mrm::master {
 
 namespace {
@@ -18,7 +20,15 @@ bool hrt_same_payload(const CanFrame& a, const CanFrame& b) noexcept {
 }  // namespace
 
 BusMaster::BusMaster(const MasterOptions& options, CanPort* port, EventRing* events) noexcept
-    : opt_(options), port_(port), events_(events) {}
+    : opt_(options), port_(port), events_(events) {
+  for (int n = 0; opt_.authenticate && n <= opt_.nodes && n <= kMaxNodes; ++n)
+    keys_[n].set_key(opt_.keys[n]);  // a refused key signs and verifies nothing
+}
+
+void BusMaster::hrt_sync_frame(uint32_t counter, CanFrame* f) noexcept {
+  encode_sync(SyncMsg{counter}, f, opt_.format);
+  if (opt_.authenticate) auth::hrt_protect(f, keys_[0], {opt_.epoch, counter});
+}
 
 void BusMaster::hrt_event(MasterEvent::Kind k, uint8_t node, int64_t now, uint8_t a, uint16_t code,
                           uint32_t detail) noexcept {
@@ -31,6 +41,9 @@ void BusMaster::hrt_send_nmt(NmtCommand c, uint8_t node) noexcept {
   if (!port_) return;
   CanFrame f;
   if (!written(encode_nmt(NmtMsg{c, node}, &f, opt_.format))) return;
+  if (opt_.authenticate &&
+      !auth::hrt_protect(&f, keys_[node <= kMaxNodes ? node : 0], {opt_.epoch, ++nmt_sequence_}))
+    return;
   // A full queue is retried a few times: an NMT command must not get lost.
   for (int i = 0; i < 100; ++i) {
     const CanTxResult r = port_->hrt_send(f);
@@ -42,11 +55,25 @@ void BusMaster::hrt_send_nmt(NmtCommand c, uint8_t node) noexcept {
 
 void BusMaster::hrt_send_nmt_all(NmtCommand c) noexcept { hrt_send_nmt(c, 0); }
 
-void BusMaster::hrt_on_frame(const CanFrame& f, int64_t now) noexcept {
-  if (!is_bus_frame(f, opt_.format)) return;
-  const FrameKind k = classify(f.id);
+void BusMaster::hrt_on_frame(const CanFrame& in, int64_t now) noexcept {
+  if (!is_bus_frame(in, opt_.format)) return;
+  const FrameKind k = classify(in.id);
   if (k.node < 1 || k.node > kMaxNodes) return;  // NMT, SYNC, unknown ids
   NodeState& n = nodes_[k.node - 1];
+  CanFrame checked;
+  const CanFrame* fp = &in;
+  if (opt_.authenticate && (k.type == MessageType::kCommand || k.type == MessageType::kEmcy)) {
+    uint8_t cyc = 0;
+    if (!auth::cycle_byte_of(in, &cyc) ||
+        auth::hrt_verify(in, keys_[k.node], {opt_.epoch, auth::counter_for_cycle_byte(cycle_, cyc)},
+                         &checked) != auth::AuthResult::kOk) {
+      ++n.bad_frames;
+      ++auth_failures_;
+      return;
+    }
+    fp = &checked;
+  }
+  const CanFrame& f = *fp;
   switch (k.type) {
     case MessageType::kHeartbeat: {
       HeartbeatMsg m;

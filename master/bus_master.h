@@ -38,6 +38,7 @@
 
 #include <cstdint>
 
+#include "firmware/auth/cmac.h"
 #include "firmware/ports/can_port.h"
 #include "firmware/protocol/codec.h"
 #include "firmware/util/spsc_ring.h"
@@ -64,6 +65,12 @@ struct MasterOptions {
   Policy on_lost = Policy::kPreopAll;
   Policy on_fault = Policy::kPreopAll;
   BusFormat format = BusFormat::kClassic;  // the bench's bus (bus.format): frames sent and taken
+  // Authenticated bus (firmware/auth, bus.authenticate): SYNC and NMT to all
+  // signed with keys[0], NMT to node n and its COMMAND and EMCY with keys[n],
+  // under this epoch (the bench's).
+  bool authenticate = false;
+  uint32_t epoch = 1;
+  uint8_t keys[kMaxNodes + 1][auth::kKeyBytes] = {};
 };
 
 // What the bus says about one node (heartbeat, STATUS, EMCY, COMMAND).
@@ -137,6 +144,10 @@ class BusMaster {
   bool hrt_all_booted() const noexcept;
   // NMT to every node (node 0): leaving, or a policy.
   void hrt_send_nmt_all(NmtCommand c) noexcept;
+  // The SYNC frame of this counter, signed on an authenticated bus.
+  void hrt_sync_frame(uint32_t counter, CanFrame* f) noexcept;
+  // Frames refused by their tag (authenticated bus).
+  uint64_t auth_failures() const noexcept { return auth_failures_; }
 
   Phase phase() const noexcept { return phase_; }
   const NodeState& node(int id) const noexcept { return nodes_[id - 1]; }
@@ -162,6 +173,9 @@ class BusMaster {
   NodeState nodes_[kMaxNodes];
   Phase phase_ = Phase::kWaitBoot;
   uint32_t cycle_ = 0;
+  auth::Cmac keys_[kMaxNodes + 1];
+  uint32_t nmt_sequence_ = 0;
+  uint64_t auth_failures_ = 0;
   int next_start_ = 0;  // 0-based index of the node being started
   int64_t start_sent_ns_ = 0;
   uint64_t nmt_tx_failures_ = 0;

@@ -9,9 +9,9 @@ namespace mrm::master {
 
 namespace {
 
-bool hrt_send_sync(CanPort* port, uint32_t counter, BusFormat fmt, MasterStats* st) noexcept {
+bool hrt_send_sync(CanPort* port, uint32_t counter, BusMaster* m, MasterStats* st) noexcept {
   CanFrame f;
-  encode_sync(SyncMsg{counter}, &f, fmt);
+  m->hrt_sync_frame(counter, &f);
   for (int i = 0; i < 100; ++i) {  // a full vcan queue is transient
     const CanTxResult r = port->hrt_send(f);
     if (r == CanTxResult::kOk) {
@@ -71,7 +71,7 @@ LoopEnd hrt_run_lockstep_master(BusMaster* m, CanPort* port, Clock* clock, const
     if (stop->load(std::memory_order_relaxed)) return LoopEnd::kStopped;
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->hrt_open_cycle(cycle);
-    hrt_send_sync(port, cycle, m->options().format, st);
+    hrt_send_sync(port, cycle, m, st);
     hrt_receive_until(
         m, port, clock, clock->hrt_now_ns() + o.lockstep_timeout_ns,
         [&] { return m->hrt_all_commands() || stop->load(std::memory_order_relaxed); }, st);
@@ -111,7 +111,7 @@ LoopEnd hrt_run_realtime_master(BusMaster* m, CanPort* port, Clock* clock, const
     ls.wake.hrt_add(woke - deadline);
     const uint32_t cycle = static_cast<uint32_t>(k);
     m->hrt_open_cycle(cycle);
-    hrt_send_sync(port, cycle, m->options().format, st);
+    hrt_send_sync(port, cycle, m, st);
     // Drain what the last period brought (the nodes' answers to SYNC k-1).
     bool quiet = false;
     for (uint32_t i = 0; i < o.max_drain; ++i) {

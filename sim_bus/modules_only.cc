@@ -58,8 +58,7 @@ ModulesRun hrt_run_modules_only(CanPort* port, Clock* clock, SimulatedModules* p
       continue;
     const FrameKind k = classify(rx.frame.id);
     SyncMsg sync;
-    if (k.type == MessageType::kSync &&
-        decode_sync(rx.frame, &sync, endpoint->format()) == DecodeResult::kOk) {
+    if (k.type == MessageType::kSync && endpoint->hrt_take_sync(rx.frame, &sync)) {
       last_sync = clock->hrt_now_ns();
       if (have_counter && sync.counter == last_counter) {
         // A duplicated SYNC (netem duplicate, a repeating master): running it

@@ -30,6 +30,23 @@ bool SimEndpoint::enable_auth(const uint8_t (*keys)[auth::kKeyBytes], const uint
   return ok;
 }
 
+bool SimEndpoint::hrt_take_sync(const CanFrame& f, SyncMsg* out) noexcept {
+  if (!auth_) return decode_sync(f, out, fmt_) == DecodeResult::kOk;
+  auth::Freshness fv;
+  CanFrame plain;
+  if (!auth::carried_freshness(f, &fv) || fv.epoch < epoch_ ||
+      (fv.epoch == epoch_ && have_sync_ && fv.counter <= last_sync_) ||
+      auth::hrt_verify(f, master_key_, fv, &plain) != auth::AuthResult::kOk ||
+      decode_sync(plain, out, fmt_) != DecodeResult::kOk) {
+    ++c_.auth_failed;
+    return false;
+  }
+  epoch_ = fv.epoch;  // the master's next boot: its epoch signs this side's frames too
+  have_sync_ = true;
+  last_sync_ = fv.counter;
+  return true;
+}
+
 bool SimEndpoint::hrt_sign_nmt(CanFrame* f) noexcept {
   if (!auth_ || f->len <= wire::kNmtNodeByte) return false;
   const uint8_t node = f->data[wire::kNmtNodeByte];

@@ -39,7 +39,7 @@ namespace mrm::sim {
   X(watchdog_trips, "watchdog_trips", kAnomaly,                                              \
     "a joint's command watchdog tripped (torque zero)")                                      \
   X(auth_failed, "auth", kAnomaly,                                                           \
-    "authenticated bus: commands refused by their tag or length (never applied)")
+    "authenticated bus: COMMANDs (and SYNCs from the bus) refused by tag, freshness, length")
 
 struct EndpointCounters {
   MRM_ENDPOINT_COUNTERS(MRM_COUNTER_FIELD)
@@ -77,6 +77,10 @@ class SimEndpoint {
                    uint32_t epoch) noexcept;
   bool authenticating() const noexcept { return auth_; }
   uint32_t epoch() const noexcept { return epoch_; }
+  // HARD-REAL-TIME. A SYNC from the bus (mrm-sim --modules-only): decoded,
+  // and on an authenticated bus first checked under the master's key with
+  // its (epoch, counter) above the last taken; false: not a SYNC to follow.
+  bool hrt_take_sync(const CanFrame& f, SyncMsg* out) noexcept;
   // HARD-REAL-TIME. Signs an NMT of the bench master (node 0's key, or the
   // addressed joint's) with the next sequence; false when not authenticating.
   bool hrt_sign_nmt(CanFrame* f) noexcept;
@@ -118,6 +122,8 @@ class SimEndpoint {
   EndpointCounters c_;
   bool auth_ = false;
   uint32_t epoch_ = 0, nmt_sequence_ = 0;
+  bool have_sync_ = false;
+  uint32_t last_sync_ = 0;
   auth::Cmac master_key_;
   auth::Cmac joint_key_[kMaxJoints];
 };

@@ -53,6 +53,13 @@ bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetu
   MasterOptions& mo = s->mo;
   mo.nodes = bench.n();
   mo.format = bench.bus.format;
+  if (bench.bus.authenticate) {  // the record was checked by the loader (every node's key)
+    mo.authenticate = true;
+    mo.epoch = bench.bus.epoch;
+    for (const auto& [node, key] : bench.bus.keys) {
+      if (node <= mrm::master::kMaxNodes) std::copy(key.begin(), key.end(), mo.keys[node]);
+    }
+  }
   if (!parse_policy(a.on_lost.c_str(), &mo.on_lost) ||
       !parse_policy(a.on_fault.c_str(), &mo.on_fault)) {
     std::fprintf(stderr,

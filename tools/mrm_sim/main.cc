@@ -33,6 +33,7 @@
 #include "hal/monotonic_clock.h"
 #include "hal/socketcan_port.h"
 #include "hal/stop_signals.h"
+#include "sim_bus/bench_auth.h"
 #include "sim_bus/csv_writer.h"
 #include "sim_bus/metrics.h"
 #include "sim_bus/metrics_report.h"
@@ -217,6 +218,10 @@ int main(int argc, char** argv) {
   mrm::sim::SimulatedModules plant(bench, sit, seed);
   const int n = plant.joints();
   mrm::sim::SimEndpoint endpoint(n, bench.amplifier_watchdog_cycles, bench.bus.format);
+  if (bench.bus.authenticate && !mrm::sim::enable_bench_auth(bench, &endpoint, &error)) {
+    std::fprintf(stderr, "mrm-sim: %s\n", error.c_str());
+    return 2;
+  }
   if (inject_joint > 0) {
     mrm::sim::SensorFaultInjection inj;
     inj.joint = inject_joint;
@@ -332,6 +337,7 @@ int main(int argc, char** argv) {
     if (k == 0) {
       mrm::CanFrame f;
       mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kStart, 0}, &f, bench.bus.format);
+      if (endpoint.authenticating()) endpoint.hrt_sign_nmt(&f);
       if (!send_all(port, f)) ++bus.tx_fail;
     }
     endpoint.hrt_close_cycle(tau);
@@ -348,6 +354,7 @@ int main(int argc, char** argv) {
   if (!modules_only) {
     mrm::CanFrame f;
     mrm::encode_nmt(mrm::NmtMsg{mrm::NmtCommand::kEnterPreOperational, 0}, &f, bench.bus.format);
+    if (endpoint.authenticating()) endpoint.hrt_sign_nmt(&f);
     send_all(port, f);
   }
   // A run in which no cycle ran (stopped first, no master) writes neither the
