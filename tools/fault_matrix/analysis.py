@@ -77,6 +77,40 @@ def applied_not_sent(csv_path, cyc, joints, sent=None):
     return bad
 
 
+NMT_OFF = (0x80, 0x02, 0x81, 0x82)  # enter pre-operational, stop, reset node / communication
+
+
+def safe_from_commands(cyc, counters, nmts, j):
+    """Cycles from the first lost SENSOR frame of the streak to the joint's own
+    first torque-off COMMAND on the trace, read from the COMMANDs alone (no
+    EMCY), as "N*" (an upper bound: an earlier torque-off COMMAND may have
+    been lost too); "@C*" (cycle C) when no sensor streak ends there (another
+    fault: its code was in the lost EMCY); None when the trace shows no
+    torque-off of the joint's own."""
+    on = None  # the last cycle with an enabled COMMAND
+    for c in counters:
+        cmds = cyc[c]["cmd"].get(j, [])
+        if not cmds:
+            continue
+        if any(en for _, en in cmds):
+            on = c
+            continue
+        if on is None:
+            continue
+        if any(nc is not None and on <= nc <= c and cmd in NMT_OFF and node in (0, j)
+               for nc, cmd, node in nmts):
+            on = None  # the master turned it off
+            continue
+        end = c if j not in cyc[c]["sensor"] else c - 1
+        s = end
+        while s - 1 in cyc and j not in cyc[s - 1]["sensor"]:
+            s -= 1
+        if s not in cyc or j in cyc[s]["sensor"]:
+            return f"@{c}*"
+        return f"{c - s + 1}*"
+    return None
+
+
 def analyze_row(out, name, joints, n_fault):
     d = os.path.join(out, name)
     row = {"name": name}
@@ -120,7 +154,7 @@ def analyze_row(out, name, joints, n_fault):
     rec = open(d + "/record.log").read() if os.path.exists(d + "/record.log") else ""
     mm = re.search(r"\((\d+) dropped", rec)
     row["record_dropped"] = int(mm.group(1)) if mm else -1
-    cyc, emcys, hbs, lat_s, lat_c = analyze_trace(frames, joints)
+    cyc, emcys, hbs, nmts, lat_s, lat_c = analyze_trace(frames, joints)
     counters = sorted(cyc)
     first = counters[0] if counters else 0
     last = counters[-1] if counters else -1
@@ -156,6 +190,13 @@ def analyze_row(out, name, joints, n_fault):
             off = None if s is None else next(
                 (c for c in counters if c >= s and any(not en for _, en in cyc[c]["cmd"].get(j, []))), None)
             safe.append(None if off is None else off - s + 1)
+        if an.get("faults", 0) and not faults:
+            # The joint latched a fault but its EMCY (sent once) is not on the
+            # trace: lost (the bursts swallow it). Its every COMMAND since says
+            # torque off, so the trace proves the safe state all the same: the
+            # first COMMAND off after one on with no NMT that turns it off
+            # between them (pre-operational, stop, reset) is the joint's own.
+            safe.append(safe_from_commands(cyc, counters, nmts, j))
         # Recovered: the first cycle after the fault whose COMMAND enables the
         # amplifier again (a faulted joint's heartbeat still says operational;
         # only NMT reset-node clears the fault, and NMT start enables it).

@@ -89,6 +89,8 @@ class SyncWatch(threading.Thread):
                 frame = self.s.recv(16)
             except BlockingIOError:
                 return
+            except OSError:  # ENETDOWN, once, after `ip link set vcan0 down`
+                return
             can_id = struct.unpack_from("<I", frame, 0)[0] & 0x7FF
             if can_id == 0x080:
                 if self.sync_open and self.lost_id is not None:
@@ -120,6 +122,16 @@ class SyncWatch(threading.Thread):
                 self.next_at = self.actions[0][0] if self.actions else None
 
 
+def error_frame(cls):
+    """A SocketCAN error frame of class `cls` (CAN_ERR_BUSOFF 0x40, CAN_ERR_RESTARTED
+    0x100) on vcan0: what a CAN controller's driver reports; vcan has no
+    controller, so the bus-off is emulated by its error frames."""
+    s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+    s.bind(("vcan0",))
+    s.send(struct.pack("=IB3x8s", 0x20000000 | cls, 8, bytes(8)))
+    s.close()
+
+
 def nmt(cmd, node):
     s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
     s.bind(("vcan0",))
@@ -147,10 +159,12 @@ def inner(plan_path):
             # loses nothing yet: at the SYNC counter only one `tc qdisc change`
             # runs (adding the filter then took seconds inside UML: em_canid's
             # module load, and the window began hundreds of cycles late).
+            # More ids after the window's (e.g. the joint's EMCY) share its band.
             cid = int(arg.split()[0], 16)
+            match = " or ".join(f"canid(sff 0x{int(i, 16):x})" for i in [arg.split()[0]] + arg.split()[3:])
             ok = sh("tc qdisc add dev vcan0 root handle 1: prio && "
                     "tc qdisc add dev vcan0 parent 1:3 handle 30: netem loss 0% && "
-                    f"tc filter add dev vcan0 parent 1:0 prio 1 basic match 'canid(sff 0x{cid:x})' "
+                    f"tc filter add dev vcan0 parent 1:0 prio 1 basic match '{match}' "
                     "flowid 1:3").returncode == 0
         last_on = None
         if kind == "last":
@@ -219,6 +233,24 @@ def inner(plan_path):
             tc = TcBatch()
             watch = SyncWatch(last_on, [(0, "loss on", lambda: tc(
                 "qdisc change dev vcan0 parent 1:3 handle 30: netem loss 100%"))])
+            watch.start()
+        if kind == "linkdown":
+            # The interface down for `arg` seconds at SYNC 300 (every sender's
+            # send fails ENETDOWN, every socket reads it once), then up. No NMT:
+            # nothing latches (a reset-node of a running joint reads to the
+            # master as a reboot and halts the arm).
+            watch = SyncWatch(300, [(0, "link down/up", lambda: sh(
+                f"ip link set vcan0 down; sleep {arg}; ip link set vcan0 up"))])
+            watch.start()
+        if kind == "busoff":
+            # Bus-off for `arg` SYNCs from SYNC 300, as the driver says it
+            # (error frames: CAN_ERR_BUSOFF, then CAN_ERR_RESTARTED), then NMT.
+            watch = SyncWatch(300, [
+                (0, "bus-off", lambda: error_frame(0x40)),
+                (int(arg), "restarted", lambda: error_frame(0x100)),
+                (100, "nmt reset all", lambda: nmt(0x81, 0)),
+                (1, "nmt start all", lambda: nmt(0x01, 0), "boot"),
+            ], boot_id=0x701)
             watch.start()
         sim_extra = []
         if kind == "amp":

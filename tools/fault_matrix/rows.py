@@ -13,6 +13,9 @@ ROWS = {
     "duplicate_5pct": ("netem", "duplicate 5%"),
     "reorder_25pct": ("netem", "delay 1ms reorder 25% 50%"),
     "sensor1_lost_10": ("window", "0x181 300 10"),  # joint 1's SENSOR dropped for SYNC 300..309
+    # The same, and joint 1's EMCY lost with it (as in the bursts): the safe
+    # state read from its torque-off COMMANDs alone.
+    "sensor1_lost_10_emcy": ("window", "0x181 300 10 0x081"),
     # Joint 1's sensor frozen with a valid alive counter for SYNC 300..399
     # (mrm-sim's injection: netem cannot rewrite a payload and its CRC), then NMT recovery.
     "sensor1_frozen": ("sim", "--inject-joint 1 --inject-kind frozen --inject-from 300 --inject-cycles 100"),
@@ -34,5 +37,9 @@ ROWS = {
     # the frame's bytes): the run ends when the master does, not 30 s later.
     "last_sync_lost": ("last", "sync"),
     "last_cmd2_lost": ("last", "cmd2"),
+    # vcan0 down for 0.5 s at SYNC 300, then up.
+    "link_down": ("linkdown", "0.5"),
+    # Bus-off for 10 SYNCs from SYNC 300 (the driver's error frames), then NMT.
+    "bus_off": ("busoff", "10"),
     "clean_3": ("clean", ""),
 }

@@ -28,10 +28,11 @@ def read_bus(path):
 
 def analyze_trace(frames, joints):
     """Per cycle (SYNC counter): which joint's SENSOR / COMMAND for it arrived
-    (valid CRC, Cycle byte = counter & 0xFF), EMCYs, heartbeats, latencies."""
+    (valid CRC, Cycle byte = counter & 0xFF), EMCYs, heartbeats, the master's
+    NMT commands, latencies."""
     cyc = {}  # counter -> {"t", "sensor": set, "cmd": {j: (torque, enable)}}
     cur = None
-    emcys, hbs = [], []
+    emcys, hbs, nmts = [], [], []  # nmts: (cycle, command, node) of the master's NMT
     lat_sensor, lat_cycle = [], []
     last_sync_t = None
     for t, fid, d in frames:
@@ -41,6 +42,9 @@ def analyze_trace(frames, joints):
                 lat_cycle.append(t - last_sync_t)
             cur, last_sync_t = c, t
             cyc.setdefault(c, {"t": t, "sensor": set(), "cmd": {}})
+            continue
+        if fid == 0x000 and len(d) == 2:
+            nmts.append((cur, d[0], d[1]))
             continue
         if cur is None:
             if 0x700 < fid <= 0x700 + joints:
@@ -61,4 +65,4 @@ def analyze_trace(frames, joints):
                           "fault": d[3], "cycle_byte": d[4], "detail": int.from_bytes(d[5:8], "little")})
         elif 0x700 < fid <= 0x700 + joints and d:
             hbs.append((cur, j, d[0]))
-    return cyc, emcys, hbs, lat_sensor, lat_cycle
+    return cyc, emcys, hbs, nmts, lat_sensor, lat_cycle
