@@ -128,9 +128,7 @@ bool SimEndpoint::hrt_plausible(int i, const CommandMsg& m) noexcept {
   const double limit = limit_[i];
   if (limit <= 0.0 || !m.torque_enable) return true;  // torque off is always plausible
   if (faulted_[i]) return false;
-  const double lsb = wire::kMotorTorqueLsbNm;
-  if (std::fabs(m.motor_torque_nm) > limit + lsb) return false;
-  return !enabled_[i] || std::fabs(m.motor_torque_nm - tau_[i]) <= kMaxStepOfLimit * limit + lsb;
+  return std::fabs(m.motor_torque_nm) <= limit + wire::kMotorTorqueLsbNm;
 }
 
 bool SimEndpoint::hrt_all_commands() const noexcept {

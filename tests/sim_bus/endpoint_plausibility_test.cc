@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The simulated amplifier's plausibility check on valid COMMAND frames
-// (sim_bus/sim_endpoint.h): a torque beyond the module's limit, a step
-// beyond a quarter of it between two enabled commands, or torque enabled
-// after the joint's fault EMCY is no command a joint sends (a payload
-// corrupted with a valid CRC): refused, counted, the torque held as for a
-// missed command. Torque off always passes.
+// (sim_bus/sim_endpoint.h): a torque beyond the module's limit, or torque
+// enabled after the joint's fault EMCY, is no command a joint sends (a
+// payload corrupted with a valid CRC): refused, counted, the torque held as
+// for a missed command. Torque off always passes, and so does any step.
 #include <gtest/gtest.h>
 
 #include "firmware/protocol/codec.h"
@@ -56,16 +55,10 @@ TEST_F(Amplifier, ATorqueBeyondTheLimitIsRefusedAndTheLastHeld) {
   EXPECT_EQ(e_.counters().missed, 1u);
 }
 
-TEST_F(Amplifier, AStepBeyondAQuarterOfTheLimitIsRefused) {
-  EXPECT_NEAR(Cycle(0.0), 0.0, 2e-5);
-  EXPECT_NEAR(Cycle(0.12), 0.12, 2e-5);   // 0.12 <= 0.125
-  EXPECT_NEAR(Cycle(-0.01), 0.12, 2e-5);  // 0.13: refused
-  EXPECT_EQ(e_.counters().implausible, 1u);
-  EXPECT_NEAR(Cycle(0.05), 0.05, 2e-5);  // from the torque held, in bound
-  // Torque off, then on with any torque within the limit: a start.
-  EXPECT_EQ(Cycle(0.0, false), 0.0);
-  EXPECT_NEAR(Cycle(0.45), 0.45, 2e-5);
-  EXPECT_EQ(e_.counters().implausible, 1u);
+TEST_F(Amplifier, AnyStepWithinTheLimitPasses) {
+  EXPECT_NEAR(Cycle(-0.45), -0.45, 2e-5);
+  EXPECT_NEAR(Cycle(0.45), 0.45, 2e-5);  // the law's friction compensation flips like this
+  EXPECT_EQ(e_.counters().implausible, 0u);
 }
 
 TEST_F(Amplifier, NoTorqueAfterTheJointsFaultEmcyUntilItsReset) {
@@ -80,8 +73,9 @@ TEST_F(Amplifier, NoTorqueAfterTheJointsFaultEmcyUntilItsReset) {
   EXPECT_EQ(e_.counters().implausible, 1u);
 }
 
-// mrm-sim's --inject-kind command-payload: bit 14 of the torque flipped
-// (0.33 Nm) with a valid CRC, refused as a step; unchecked, it is applied.
+// mrm-sim's --inject-kind command-payload: the torque's sign bit flipped
+// with a valid CRC (0.02 Nm becomes -0.635 Nm), refused as beyond the limit;
+// unchecked, the amplifier applies its limit, -0.5 Nm.
 TEST(AmplifierInjection, ACorruptedCommandWithAValidCrcIsRefusedOnlyWhenChecked) {
   for (const bool checked : {true, false}) {
     SimEndpoint e(1, 100, BusFormat::kClassic);
@@ -112,7 +106,7 @@ TEST(AmplifierInjection, ACorruptedCommandWithAValidCrcIsRefusedOnlyWhenChecked)
       EXPECT_NEAR(applied[1], 0.02, 2e-5);  // held
       EXPECT_EQ(e.counters().implausible, 1u);
     } else {
-      EXPECT_NEAR(applied[1], 0.02 + (1 << 14) * 2e-5, 2e-5);
+      EXPECT_NEAR(applied[1], 0.02 - (1 << 15) * 2e-5, 2e-5);  // the plant clips it
       EXPECT_EQ(e.counters().implausible, 0u);
     }
   }
