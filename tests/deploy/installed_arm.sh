@@ -43,14 +43,11 @@ if [ ! -e /etc/mrm/bench_2joint.yaml ]; then
   grep -q "no bench file: --config not given, MRM_CONFIG unset, no /etc/mrm/bench_2joint.yaml" <<<"$msg" ||
     die "mrm-master without a bench file said: $msg"
 fi
-# The installed bench with the lock-step guards relaxed, as every HIL test
-# does (tests/hil/README.md: a loaded UML stalls for seconds).
+# The installed bench as installed, its own lock-step guards included (the
+# longest waits in UML at load 16 were a fifth of them: docs/soak.md).
 CFG=$T/etc-mrm/bench_2joint.yaml
 mkdir -p "$T/etc-mrm" && cp "$ROOT"/etc/mrm/*.yaml "$T/etc-mrm/"
-sed -i -e "s#^\( *sensor_deadline_s:\) *[0-9.e-]*#\1 4.0#" \
-  -e "s#^\( *sync_timeout_s:\) *[0-9.e-]*#\1 10.0#" \
-  -e "s#^\( *lockstep_timeout_s:\) *[0-9.e-]*#\1 8.0#" "$CFG"
-grep -q 'lockstep_timeout_s: 8.0' "$CFG" || die "the installed bench has no lockstep_timeout_s"
+grep -q 'lockstep_timeout_s:' "$CFG" || die "the installed bench has no lockstep_timeout_s"
 
 # The reference: the installed mrm-lab, in-process.
 MRM_CONFIG=$CFG "$BIN/mrm-lab" run --situation delighting --controller adrc --duration "$DUR" \
