@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Micro-benchmarks (Google Benchmark), not ctests: ./build/bench_control,
-# ./build/bench_codec, ./build/bench_trace. What each measures: the top of its
-# source.
+# ./build/bench_codec, ./build/bench_trace, ./build/bench_decode. What each
+# measures: the top of its source.
 add_executable(bench_control bench_control.cc)
 target_link_libraries(bench_control PRIVATE mrm_control mrm_module mrm_sim_bus mrm_bench_config
                                             benchmark::benchmark benchmark::benchmark_main)
