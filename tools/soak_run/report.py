@@ -130,6 +130,12 @@ def analyse(out, plan, names):
             n = sum(1 for e in events if e["kind"] == "stop" and e["role"].startswith("joint")
                     and e["why"] == "restart" and t0 < e["t"] < end)
             allow = {"doubled": n, "rejected": n, "stale": n, "missed": n}
+            # A restarted sim is born into the arm's SYNC silence: each joint
+            # that saw no SYNC for sync_timeout_s sends one torque-off COMMAND
+            # for its last cycle (JointModule::hrt_on_sync_timeout), which the
+            # new sim, with no cycle open, counts as late: one per joint.
+            if life > 1:
+                allow["late"] = plan["joints"]
             L["allowed_by_restarts"] = allow
         for name in names[kind]:
             v = s.get(name)
@@ -205,8 +211,8 @@ def fmt(r, plan):
         allow = x.get("allowed_by_restarts")
         w(f"  {x['role']}.{x['life']} [{x['start_s']}-{x['stop_s']} s, exit {x['rc']}]: " +
           " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in keep.items()) +
-          (f" (explained by {allow['doubled']} joint restarts: up to that many each of "
-           "doubled/rejected/stale/missed)" if allow else ""))
+          (f" (allowed by the schedule: {', '.join(f'{k} {v}' for k, v in allow.items())})"
+           if allow else ""))
     w("resident memory (KiB, from the first sample after the warm-up to the last):")
     for m in r["memory"]:
         w(f"  {m['role']}.{m['life']}: {m['first_kib']} -> {m['last_kib']} (max {m['max_kib']}, "
