@@ -51,6 +51,23 @@ def sync_jitter(path, period_s):
     return percentiles(dev), percentiles(gaps), drift
 
 
+def sync_silences(path):
+    """Seconds without SYNC at each change of master (the counter starting
+    again): the last SYNC of one master to the first of the next, in order."""
+    out, prev = [], None
+    pat = re.compile(r"^\((\d+\.\d+)\) \S+ 080##?(?:[0-9A-Fa-f](?=[0-9A-Fa-f]{8}$))?([0-9A-Fa-f]{8})")
+    for ln in open(path):
+        m = pat.match(ln)
+        if not m:
+            continue
+        t, d = float(m.group(1)), m.group(2)
+        c = int(d[6:8] + d[4:6] + d[2:4] + d[0:2], 16)
+        if prev and c <= prev[1]:
+            out.append(t - prev[0])
+        prev = (t, c)
+    return out
+
+
 def cyclictest_figure(out):
     """Percentiles of cyclictest's wake-up latency (us) from its histogram."""
     h = os.path.join(out, "cyclictest_hist.txt")
@@ -99,6 +116,8 @@ def analyse(out, plan, names):
     anomalies = [f"{e.get('role', '')} {e['what']}" for e in events if e["kind"] == "anomaly"]
     starts = {(e["role"], e["life"]): e["t"] for e in events if e["kind"] == "start"}
     stops = {(e["role"], e["life"]): e for e in events if e["kind"] == "stop"}
+    restart_events = [e for e in events if e["kind"] == "restart"]
+    silences = sync_silences(os.path.join(out, "sync.log"))
     master_lives = sorted((starts[k], stops.get(k, {}).get("t", 1e18))
                           for k in starts if k[0] == "master")
     lives = []
@@ -119,23 +138,30 @@ def analyse(out, plan, names):
             continue
         L["stats"] = s
         kind = "master" if role == "master" else "sim" if role == "sim" else "joint"
-        # What a scheduled joint restart does to the amplifiers (the sim),
-        # each once per restart in the sim's life: the stopping joint's
-        # torque-off COMMAND is a second one in its last cycle (doubled); the
-        # fresh joint's alive counter starts over, so its first COMMAND is
-        # refused (rejected, stale) and that cycle closes without it (missed).
+        # What the schedule does to the amplifiers (the sim), counted per
+        # event: a stopping joint's torque-off COMMAND is a second one in its
+        # last cycle (doubled); a fresh joint's alive counter starts over, so
+        # its first COMMAND is refused (rejected, stale) and that cycle closes
+        # without it (missed); and a SYNC silence longer than sync_timeout_s
+        # makes every joint send one torque-off COMMAND for its last cycle
+        # (JointModule::hrt_on_sync_timeout): doubled for the sim that held
+        # that cycle, late for a sim started in the silence (no cycle open).
         allow = {}
         if kind == "sim":
             end = stop["t"] if stop else 1e18
             n = sum(1 for e in events if e["kind"] == "stop" and e["role"].startswith("joint")
                     and e["why"] == "restart" and t0 < e["t"] < end)
-            allow = {"doubled": n, "rejected": n, "stale": n, "missed": n}
-            # A restarted sim is born into the arm's SYNC silence: each joint
-            # that saw no SYNC for sync_timeout_s sends one torque-off COMMAND
-            # for its last cycle (JointModule::hrt_on_sync_timeout), which the
-            # new sim, with no cycle open, counts as late: one per joint.
-            if life > 1:
-                allow["late"] = plan["joints"]
+            # Torque-offs of a long silence: every joint that saw the old
+            # master's SYNC (not the one restarted in it: its fresh process
+            # never did).
+            offs = sum(plan["joints"] - (1 if e["role"].startswith("joint") else 0)
+                       for e, sil in zip(restart_events, silences)
+                       if sil > plan["sync_timeout_s"] and t0 < e["t"] < end and
+                       e["role"] != "sim")
+            born = any(sil > plan["sync_timeout_s"] and e["role"] == "sim" and
+                       0 <= t0 - e["t"] < 60 for e, sil in zip(restart_events, silences))
+            allow = {"doubled": n + offs, "rejected": n, "stale": n, "missed": n,
+                     "late": plan["joints"] if born else 0}
             L["allowed_by_restarts"] = allow
         for name in names[kind]:
             v = s.get(name)
@@ -180,10 +206,10 @@ def analyse(out, plan, names):
             anomalies.append(f"{role}.{life}: resident memory grew {last - first} KiB in "
                              f"{m['span_s']} s (bound {allow_kib:.0f} KiB)")
     jit, gaps, drift = sync_jitter(os.path.join(out, "sync.log"), plan["sync_period_s"])
-    restarts = [e["role"] for e in events if e["kind"] == "restart"]
+    restarts = [e["role"] for e in restart_events]
     ops = [e["after_s"] for e in events if e["kind"] == "operational"]
     return {"anomalies": anomalies, "lives": lives, "memory": mem, "sync_jitter_us": jit,
-            "sync_gap_us": gaps, "sync_rate_ppm": drift, "cyclictest_us": cyclictest_figure(out) if plan["cyclictest"]
+            "sync_gap_us": gaps, "sync_rate_ppm": drift, "sync_silences_s": silences, "cyclictest_us": cyclictest_figure(out) if plan["cyclictest"]
             else None, "restarts": restarts, "operational_after_reset_s": percentiles(ops)}
 
 
@@ -197,6 +223,9 @@ def fmt(r, plan):
       f"{plan.get('load_end', '?')} at the end, {os.cpu_count()} host CPUs")
     w(f"restarts: {len(r['restarts'])} ({', '.join(r['restarts']) or 'none'}); arm operational "
       f"again after the NMT reset: {r['operational_after_reset_s']}")
+    w("SYNC silences at the restarts (s; longer than sync_timeout_s "
+      f"{plan['sync_timeout_s']:g} s: every joint sends a torque-off): " +
+      " ".join(f"{x:.1f}" for x in r.get("sync_silences_s", [])))
     w("counters (each life; every anomaly counter of the tables, the nonzero ones):")
     for x in r["lives"]:
         s = x.get("stats", {})
