@@ -147,6 +147,9 @@ def analyse(out, plan, names):
         # (JointModule::hrt_on_sync_timeout): doubled for the sim that held
         # that cycle, late for a sim started in the silence (no cycle open).
         allow = {}
+        # A joint reads the silence on its own clock, after its wake-ups: a
+        # silence within 0.25 s below the timeout may fire its watchdog too.
+        long_s = plan["sync_timeout_s"] - 0.25
         if kind == "sim":
             end = stop["t"] if stop else 1e18
             n = sum(1 for e in events if e["kind"] == "stop" and e["role"].startswith("joint")
@@ -156,9 +159,9 @@ def analyse(out, plan, names):
             # never did).
             offs = sum(plan["joints"] - (1 if e["role"].startswith("joint") else 0)
                        for e, sil in zip(restart_events, silences)
-                       if sil > plan["sync_timeout_s"] and t0 < e["t"] < end and
+                       if sil > long_s and t0 < e["t"] < end and
                        e["role"] != "sim")
-            born = any(sil > plan["sync_timeout_s"] and e["role"] == "sim" and
+            born = any(sil > long_s and e["role"] == "sim" and
                        0 <= t0 - e["t"] < 60 for e, sil in zip(restart_events, silences))
             allow = {"doubled": n + offs, "rejected": n, "stale": n, "missed": n,
                      "late": plan["joints"] if born else 0}
