@@ -171,4 +171,28 @@ IdentifyRunResult run_identification(const IdentifyRunSpec& spec) {
   return res;
 }
 
+int print_identification_outcome(const IdentifyRunResult& r,
+                                 const module::IdentificationParams& limits,
+                                 const std::string& trace_path, const char* prog) {
+  int status = 0;
+  for (size_t i = 0; i < r.joints.size(); ++i) {
+    const JointOutcome& j = r.joints[i];
+    if (!j.entered) {
+      std::fprintf(stderr, "%s: joint %zu refused the identification mode\n", prog, i + 1);
+      status = 1;
+    } else if (j.fault != FaultCode::kNone) {
+      std::fprintf(stderr,
+                   "%s: joint %zu left its limits at t = %.3f s (%s; span %g rad, velocity %g "
+                   "rad/s): it went to its safe state\n",
+                   prog, i + 1, j.fault_t, to_string(j.fault), limits.span_rad,
+                   limits.velocity_max_rad_s);
+      status = 1;
+    }
+    std::printf("joint %zu: q - q0 in [%+.3f, %+.3f] rad, |tau| <= %.4f Nm%s\n", i + 1, j.q_min,
+                j.q_max, j.tau_max, j.fault != FaultCode::kNone ? ", FAULT" : "");
+  }
+  std::printf("trace: %s (%.1f s)\n", trace_path.c_str(), r.duration_s);
+  return status;
+}
+
 }  // namespace mrm::lab

@@ -53,4 +53,11 @@ std::string check_identification_limits(const sim::BenchConfig& bench,
 
 IdentifyRunResult run_identification(const IdentifyRunSpec& spec);
 
+// The outcome of a run, in-process or on the bus, on stdout (one line per
+// joint and the trace) and what went wrong on stderr, as `prog`: the exit
+// status, 0, or 1 when a joint refused the mode or left its limits.
+int print_identification_outcome(const IdentifyRunResult& r,
+                                 const module::IdentificationParams& limits,
+                                 const std::string& trace_path, const char* prog);
+
 }  // namespace mrm::lab

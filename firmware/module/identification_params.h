@@ -31,4 +31,18 @@ struct IdentificationParams {
   MRM_PARAM_MEMBERS(MRM_IDENTIFICATION_PARAMS)
 };
 
+const control::ParamInfo<IdentificationParams>* identification_param_table(size_t* count) noexcept;
+
+// The settings a user gives on a program's command line (--span, --velocity-max,
+// --torque-max, the excitation's shape; prefix "identify-" where the
+// program has other flags): flag, table key.
+inline const char* const kIdentificationFlags[][2] = {{"span", "span_rad"},
+                                                      {"velocity-max", "velocity_max_rad_s"},
+                                                      {"torque-max", "torque_max_nm"},
+                                                      {"velocity-min", "velocity_min_rad_s"},
+                                                      {"velocity-levels", "velocity_levels"},
+                                                      {"sweep-hold", "sweep_hold_s"},
+                                                      {"multisine", "multisine_s"},
+                                                      {"postures", "postures"}};
+
 }  // namespace mrm::module

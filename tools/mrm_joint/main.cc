@@ -35,6 +35,8 @@
 #include "cli/args.h"
 #include "cli/parse.h"
 #include "cli/ranges.h"
+#include "cli/table_options.h"
+#include "firmware/module/identification_params.h"
 #include "firmware/protocol/wire_format.h"
 #include "firmware/util/counter_line.h"
 #include "hal/monotonic_clock.h"
@@ -169,6 +171,13 @@ int main(int argc, char** argv) {
                "fixed-rate loop on CLOCK_MONOTONIC (see tools/loop-latency)")
       ->excludes(ls);
   app.add_flag("--auto-start", auto_start, "go operational without waiting for NMT start");
+  // The identification mode's limits (NMT enter_identification; mrm-master
+  // identify is told the same ones).
+  mrm::module::IdentificationParams identification;
+  size_t rows = 0;
+  const auto* identification_table = mrm::module::identification_param_table(&rows);
+  mrm::cli::add_table_options(&app, identification_table, rows, &identification, "identify-",
+                              mrm::module::kIdentificationFlags);
   app.add_option("--log", log_path, "write per-cycle telemetry CSV here (through a lock-free ring)")
       ->check(mrm::cli::output_file());
   app.add_option("--stats", stats_path, "write the counters as JSON here on exit")
@@ -208,6 +217,9 @@ int main(int argc, char** argv) {
   const mrm::arm::Situation& sit = *situation_cfg;
   mrm::module::JointModuleConfig cfg = mrm::arm::joint_module_config(bench, sit, joint - 1, kind);
   cfg.auto_start = auto_start;
+  cfg.identification = identification;
+  cfg.identification_turn = static_cast<uint8_t>(joint - 1);
+  cfg.identification_turns = static_cast<uint8_t>(bench.n());
 
   mrm::SocketCanOptions opts;
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent

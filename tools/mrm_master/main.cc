@@ -20,6 +20,7 @@
 #include "cli/ranges.h"
 
 #include "master/bus_master.h"
+#include "tools/mrm_master/cmd_identify.h"
 #include "tools/mrm_master/commands.h"
 
 int main(int argc, char** argv) {
@@ -93,6 +94,8 @@ int main(int argc, char** argv) {
       ->required();
   add_number(nmt, "--node", &n.node, {0, 63, "", false, "0 = all"}, "node id 1..63, 0 = all");
   nmt->add_flag("--fd", n.fd, "send it as a CAN FD frame (bench bus.format fd)");
+  IdentifyArgs id;
+  CLI::App* identify = add_identify_command(&app, &id);
   app.footer(
       "Exit status: 0 done, 1 --stats not written, 2 bad input, 3 CAN, 4 a node never booted, 5 "
       "real-time setup failed with --require-rt (status: fewer than N nodes running), 6 a policy "
@@ -100,5 +103,6 @@ int main(int argc, char** argv) {
   MRM_CLI_PARSE(app, argc, argv);
   if (run->parsed()) return cmd_run(a);
   if (status->parsed()) return cmd_status(s);
+  if (identify->parsed()) return cmd_identify(id);
   return cmd_nmt(n);
 }
