@@ -3,4 +3,4 @@
 # EMCY watch, status view) and its loops; tools/mrm_master is the program.
 add_library(mrm_master STATIC bus_master.cc master_loops.cc node_player.cc status_view.cc)
 target_include_directories(mrm_master PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_master PUBLIC mrm_protocol mrm_runtime)
+target_link_libraries(mrm_master PUBLIC mrm_protocol mrm_interaction mrm_runtime)

@@ -126,6 +126,14 @@ void BusMaster::hrt_on_frame(const CanFrame& f, int64_t now) noexcept {
       if (m.fault != FaultCode::kNone) hrt_halt(MasterEvent::kEmcy, opt_.on_fault, k.node, now);
       break;
     }
+    case MessageType::kContact:  // the decoder writes only a frame it accepts
+      if (decode_contact(f, k.node, &n.last_contact, opt_.format) == DecodeResult::kOk) {
+        n.have_contact = true;
+        ++n.contacts;
+        break;
+      }
+      ++n.bad_frames;
+      return;
     default:
       return;  // SENSOR frames are the modules'
   }

@@ -86,7 +86,9 @@ struct NodeState {
   StatusTiming timing;
   bool have_emcy = false;
   EmcyMsg last_emcy;
-  uint64_t heartbeats = 0, commands = 0, emcys = 0, bad_frames = 0;
+  bool have_contact = false;  // a CONTACT frame: the joint felt a contact
+  ContactMsg last_contact;
+  uint64_t heartbeats = 0, commands = 0, emcys = 0, bad_frames = 0, contacts = 0;
 };
 
 // clang-format off

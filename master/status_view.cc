@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "master/status_view.h"
 
+#include "firmware/interaction/contact_monitor.h"
+
 namespace mrm::master {
 
 void print_node_table(const BusMaster& m, int64_t now, FILE* out) {
-  std::fprintf(out, "%-4s %-16s %-20s %-20s %6s %6s %7s %5s %8s %8s  %s\n", "node", "nmt", "drive",
-               "fault", "missed", "rej", "wake99", "emcy", "commands", "age_ms", "last emcy");
+  std::fprintf(out, "%-4s %-16s %-20s %-20s %6s %6s %7s %5s %8s %8s  %-30s %s\n", "node", "nmt",
+               "drive", "fault", "missed", "rej", "wake99", "emcy", "commands", "age_ms",
+               "last contact", "last emcy");
   for (int id = 1; id <= kMaxNodes; ++id) {
     const NodeState& n = m.node(id);
     if (!n.seen && id > m.options().nodes) continue;
@@ -14,15 +17,23 @@ void print_node_table(const BusMaster& m, int64_t now, FILE* out) {
       std::snprintf(emcy, sizeof emcy, "0x%04X %s cycle %u detail %u", n.last_emcy.error_code,
                     to_string(n.last_emcy.fault), n.last_emcy.cycle, n.last_emcy.detail);
     }
+    // The joint's last contact episode (CONTACT): class, open or ended, peak.
+    char contact[48] = "-";
+    if (n.have_contact) {
+      const ContactMsg& c = n.last_contact;
+      std::snprintf(contact, sizeof contact, "#%u %s %s peak %.2f Nm", c.episode,
+                    to_string(static_cast<interaction::ContactClass>(c.klass)),
+                    c.active ? "open" : "ended", c.peak_torque_nm);
+    }
     char age[24] = "never";
     if (n.seen)
       std::snprintf(age, sizeof age, "%lld", (long long)((now - n.last_frame_ns) / 1000000));
-    std::fprintf(out, "%-4d %-16s %-20s %-20s %6u %6u %7u %5llu %8llu %8s  %s%s\n", id,
+    std::fprintf(out, "%-4d %-16s %-20s %-20s %6u %6u %7u %5llu %8llu %8s  %-30s %s%s\n", id,
                  n.heartbeat ? to_string(n.nmt) : "-",
                  n.have_status ? to_string(n.drive.state) : "-",
                  n.have_status ? to_string(n.drive.fault) : "-", n.drive.missed_cycles,
                  n.drive.rejected_frames, n.timing.wake_latency_p99_us, (unsigned long long)n.emcys,
-                 (unsigned long long)n.commands, age, emcy, n.lost ? "  LOST" : "");
+                 (unsigned long long)n.commands, age, contact, emcy, n.lost ? "  LOST" : "");
   }
 }
 

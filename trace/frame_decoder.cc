@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "trace/frame_decoder.h"
 
+#include "firmware/interaction/contact_monitor.h"
+
 #include <utility>
 
 #include <cmath>
@@ -197,6 +199,19 @@ FrameVerdict FrameDecoder::decode(const CanFrame& f, char* text, size_t cap) {
       }
       break;
     }
+    case MessageType::kContact: {
+      ContactMsg m;
+      r = decode_contact(f, node, &m, format_of(f));
+      t.add("CONTACT j%u", node);
+      if (r == DecodeResult::kOk) {
+        t.add(" class=%s %s episode=%u peak=%.2f Nm duration=%u cycles pulses=%u crc=ok",
+              to_string(static_cast<interaction::ContactClass>(m.klass)),
+              m.active ? "open" : "ended", m.episode, m.peak_torque_nm, m.duration_cycles,
+              m.pulses);
+        alive(&alive_contact_[node], m.alive, &v, &t);
+      }
+      break;
+    }
     case MessageType::kHeartbeat: {
       HeartbeatMsg m;
       r = decode_heartbeat(f, node, &m, format_of(f));
@@ -316,6 +331,22 @@ void FrameDecoder::check_dbc(const CanFrame& f, FrameVerdict* v, Text* t) {
           a("WakeLatencyP99", x.timing.wake_latency_p99_us);
           a("WakeLatencyMax", x.timing.wake_latency_max_us);
           a("ComputeMax", x.timing.compute_max_us);
+        }
+        break;
+      }
+      case MessageType::kContact: {
+        ContactMsg x;
+        if (decode_contact(f, node, &x, format_of(f)) == DecodeResult::kOk) {
+          for (const auto& [s, value] : {std::pair<const char*, double>{"Class", x.klass},
+                                         {"Active", x.active},
+                                         {"Episode", x.episode},
+                                         {"PeakTorque", x.peak_torque_nm},
+                                         {"Duration", x.duration_cycles},
+                                         {"AliveCounter", x.alive},
+                                         {"Pulses", x.pulses},
+                                         {"Crc", f.data[7]}}) {
+            a(s, value);
+          }
         }
         break;
       }

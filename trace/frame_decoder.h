@@ -69,7 +69,8 @@ class FrameDecoder {
   const dbc::Database* db_;
   std::array<const dbc::Message*, 0x800> by_id_{};  // 11-bit ids only: the protocol's
   // Per message type and node: the receiver-side alive check (E2E).
-  std::array<AliveCounterCheck, 64> alive_sensor_, alive_command_, alive_status_, alive_motor_;
+  std::array<AliveCounterCheck, 64> alive_sensor_, alive_command_, alive_status_, alive_motor_,
+      alive_contact_;
   DecodeStats stats_;
 };
 

@@ -46,6 +46,9 @@ void JointModule::start_operation() noexcept {
   slot_.get().reset(sample_, cfg_.trajectory.evaluate(time_s()));
   contact_.reset();
   yield_.reset();
+  contact_sent_active_ = false;
+  contact_sent_class_ = interaction::ContactClass::kNone;
+  contact_sent_episodes_ = 0;
   law_cycle_ = sync_cycle_;
   state_.start();
   send_heartbeat();
@@ -112,10 +115,11 @@ void JointModule::on_own_id_frame(const CanFrame& f, MessageType type) noexcept 
   // payload on our COMMAND id fails its CRC (and is the receiver's business).
   const uint8_t node = cfg_.node;
   const BusFormat fmt = cfg_.format;
-  const bool valid = type == MessageType::kCommand  ? decodes(decode_command, f, node, fmt)
-                     : type == MessageType::kStatus ? decodes(decode_status, f, node, fmt)
-                     : type == MessageType::kEmcy   ? decodes(decode_emcy, f, node, fmt)
-                                                    : decodes(decode_heartbeat, f, node, fmt);
+  const bool valid = type == MessageType::kCommand   ? decodes(decode_command, f, node, fmt)
+                     : type == MessageType::kStatus  ? decodes(decode_status, f, node, fmt)
+                     : type == MessageType::kEmcy    ? decodes(decode_emcy, f, node, fmt)
+                     : type == MessageType::kContact ? decodes(decode_contact, f, node, fmt)
+                                                     : decodes(decode_heartbeat, f, node, fmt);
   if (!valid) return;
   ++counters_.foreign_frames;
   if (own_id_frames_ > 0 && sync_cycle_ - own_id_frame_cycle_ > kDuplicateGapCycles) {
@@ -356,6 +360,14 @@ void JointModule::hrt_run_cycle() noexcept {
 void JointModule::hrt_interaction() noexcept {
   const interaction::ContactReport& c =
       contact_.hrt_step({sample_.tau_sensor_nm, out_.x3, out_.e, true}, sync_cycle_);
+  // CONTACT is event driven: an onset, a change of class, an end.
+  if (c.active != contact_sent_active_ || c.klass != contact_sent_class_ ||
+      c.episodes != contact_sent_episodes_) {
+    send_contact(c);
+    contact_sent_active_ = c.active;
+    contact_sent_class_ = c.klass;
+    contact_sent_episodes_ = c.episodes;
+  }
   if (!yield_.enabled()) return;
   const double tau = yield_.hrt_step(c, out_.tau_applied_nm, out_.e, out_.edot);
   if (tau == out_.tau_applied_nm) return;

@@ -166,6 +166,7 @@ class JointModule {
   void send_command(double tau_nm, bool enable) noexcept;
   void send_heartbeat() noexcept;
   void send_status() noexcept;
+  void send_contact(const interaction::ContactReport& c) noexcept;
   void send_emcy(FaultCode code, uint32_t detail) noexcept;
   void send(const CanFrame& f) noexcept;
 
@@ -176,7 +177,11 @@ class JointModule {
   interaction::YieldPolicy yield_;
   IdentificationMode identification_;
   AliveCounterCheck sensor_alive_, motor_alive_;
-  AliveCounter command_alive_, status_alive_;
+  AliveCounter command_alive_, status_alive_, contact_alive_;
+  // What the last CONTACT frame said: a change of these sends the next.
+  bool contact_sent_active_ = false;
+  interaction::ContactClass contact_sent_class_ = interaction::ContactClass::kNone;
+  uint32_t contact_sent_episodes_ = 0;
   DriveStateMachine state_;        // NMT, drive state, latched fault
   SensorSupervision supervision_;  // cycles without a fresh valid sample
   FrozenSensorCheck frozen_;       // a reading that stopped changing

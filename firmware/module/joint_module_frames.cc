@@ -49,6 +49,24 @@ void JointModule::send_status() noexcept {
   if (written(encode_status(cfg_.node, m, &f, cfg_.format))) send(f);
 }
 
+// The CONTACT frame's Class carries the monitor's classes by index.
+static_assert(enum_names(interaction::ContactClass{}).count - 1 ==
+                  static_cast<size_t>(wire::signal("CONTACT", "Class").max_raw),
+              "CONTACT Class and interaction::ContactClass disagree");
+
+void JointModule::send_contact(const interaction::ContactReport& c) noexcept {
+  ContactMsg m;
+  m.klass = static_cast<uint8_t>(c.klass);
+  m.active = c.active;
+  m.episode = static_cast<uint8_t>(c.episodes);
+  m.peak_torque_nm = c.peak_nm;
+  m.duration_cycles = c.duration_cycles;
+  m.pulses = static_cast<uint8_t>(c.pulses > 255 ? 255 : c.pulses);
+  m.alive = contact_alive_.next();
+  CanFrame f;
+  if (written(encode_contact(cfg_.node, m, &f, cfg_.format))) send(f);
+}
+
 void JointModule::send_emcy(FaultCode code, uint32_t detail) noexcept {
   EmcyMsg m;
   m.error_code = static_cast<uint16_t>(emcy_code_for(code));

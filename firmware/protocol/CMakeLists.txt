@@ -6,6 +6,7 @@ add_library(mrm_protocol STATIC
   codec.cc
   codec_status.cc
   codec_motor.cc
+  codec_contact.cc
   e2e.cc
   enums.cc
   quantize.cc

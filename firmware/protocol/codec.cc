@@ -18,6 +18,7 @@ uint32_t status_id(uint8_t node) noexcept { return kStatusBase + node; }
 uint32_t emcy_id(uint8_t node) noexcept { return kEmcyBase + node; }
 uint32_t heartbeat_id(uint8_t node) noexcept { return kHeartbeatBase + node; }
 uint32_t motor_id(uint8_t node) noexcept { return kMotor.base_id + node; }
+uint32_t contact_id(uint8_t node) noexcept { return kContact.base_id + node; }
 
 FrameKind classify(uint32_t id) noexcept {
   FrameKind k;
@@ -36,7 +37,8 @@ FrameKind classify(uint32_t id) noexcept {
   static constexpr Range kRanges[] = {
       {kEmcyBase, MessageType::kEmcy},           {kSensorBase, MessageType::kSensor},
       {kCommandBase, MessageType::kCommand},     {kStatusBase, MessageType::kStatus},
-      {kHeartbeatBase, MessageType::kHeartbeat}, {kMotor.base_id, MessageType::kMotor}};
+      {kHeartbeatBase, MessageType::kHeartbeat}, {kMotor.base_id, MessageType::kMotor},
+      {kContact.base_id, MessageType::kContact}};
   for (const Range& r : kRanges) {
     if (id > r.base && id <= r.base + kMaxNode) {
       k.type = r.type;

@@ -143,6 +143,17 @@ struct EmcyMsg {
   uint32_t detail = 0;  // u24, saturates
 };
 
+// One contact episode as the joint's monitor reports it (CONTACT).
+struct ContactMsg {
+  uint8_t klass = 0;  // 0 none, 1 tap, 2 handshake, 3 beating
+  bool active = false;
+  uint8_t episode = 0;           // counter, wraps
+  double peak_torque_nm = 0;     // link side, signed; saturates at +-327.67
+  uint32_t duration_cycles = 0;  // saturates at 65535 on the wire
+  uint8_t pulses = 0;            // saturates at 15 on the wire
+  uint8_t alive = 0;             // 0..15
+};
+
 struct HeartbeatMsg {
   NmtState state = NmtState::kBootUp;
 };
@@ -159,7 +170,8 @@ struct HeartbeatMsg {
   C(kCommand, "command")     \
   C(kStatus, "status")       \
   C(kHeartbeat, "heartbeat") \
-  C(kMotor, "motor")
+  C(kMotor, "motor")         \
+  C(kContact, "contact")
 // clang-format on
 MRM_NAMED_ENUM(MessageType, MRM_MESSAGE_TYPES)
 
@@ -178,6 +190,7 @@ uint32_t status_id(uint8_t node) noexcept;
 uint32_t emcy_id(uint8_t node) noexcept;
 uint32_t heartbeat_id(uint8_t node) noexcept;
 uint32_t motor_id(uint8_t node) noexcept;
+uint32_t contact_id(uint8_t node) noexcept;
 
 // ---- Encode / decode ---------------------------------------------------------
 
@@ -207,6 +220,8 @@ EncodeResult encode_status(uint8_t node, const StatusMsg& in, CanFrame* out,
                            BusFormat fmt = kClassic) noexcept;
 EncodeResult encode_emcy(uint8_t node, const EmcyMsg& in, CanFrame* out,
                          BusFormat fmt = kClassic) noexcept;
+EncodeResult encode_contact(uint8_t node, const ContactMsg& in, CanFrame* out,
+                            BusFormat fmt = kClassic) noexcept;
 EncodeResult encode_heartbeat(uint8_t node, const HeartbeatMsg& in, CanFrame* out,
                               BusFormat fmt = kClassic) noexcept;
 
@@ -222,6 +237,8 @@ DecodeResult decode_status(const CanFrame& f, uint8_t node, StatusMsg* out,
                            BusFormat fmt = kClassic) noexcept;
 DecodeResult decode_emcy(const CanFrame& f, uint8_t node, EmcyMsg* out,
                          BusFormat fmt = kClassic) noexcept;
+DecodeResult decode_contact(const CanFrame& f, uint8_t node, ContactMsg* out,
+                            BusFormat fmt = kClassic) noexcept;
 DecodeResult decode_heartbeat(const CanFrame& f, uint8_t node, HeartbeatMsg* out,
                               BusFormat fmt = kClassic) noexcept;
 

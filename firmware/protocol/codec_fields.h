@@ -84,6 +84,14 @@ constexpr ByteField kEmcyFaultCode = byte_field("EMCY", "FaultCode");
 constexpr ByteField kEmcyCycle = byte_field("EMCY", "Cycle");
 constexpr ByteField kEmcyDetail = byte_field("EMCY", "Detail");
 constexpr ByteField kHeartbeatState = byte_field("HEARTBEAT", "NmtState");
+constexpr BitField kContactClass = bit_field("CONTACT", "Class");
+constexpr BitField kContactActive = bit_field("CONTACT", "Active");
+constexpr ByteField kContactEpisode = byte_field("CONTACT", "Episode");
+constexpr ByteField kContactPeak = byte_field("CONTACT", "PeakTorque");
+constexpr ByteField kContactDuration = byte_field("CONTACT", "Duration");
+constexpr BitField kContactAlive = bit_field("CONTACT", "AliveCounter");
+constexpr BitField kContactPulses = bit_field("CONTACT", "Pulses");
+constexpr uint8_t kContactCrcByte = byte_of("CONTACT", "Crc");
 
 // What the frame checks take of a message's row: its COB-ID (base) and its
 // lengths. Values, not the row: the table with its names and comments stays
@@ -105,6 +113,7 @@ constexpr Shape kMotor = shape_of("MOTOR");
 constexpr Shape kStatus = shape_of("STATUS");
 constexpr Shape kEmcy = shape_of("EMCY");
 constexpr Shape kHeartbeat = shape_of("HEARTBEAT");
+constexpr Shape kContact = shape_of("CONTACT");
 constexpr uint8_t len_for(Shape m, BusFormat fmt) {
   return fmt == BusFormat::kFd ? m.fd_dlc : m.dlc;
 }
@@ -146,6 +155,14 @@ inline DecodeResult check_fixed_frame(const CanFrame& f, Shape m, BusFormat fmt)
 
 inline bool crc_ok(const CanFrame& f, uint8_t crc_byte) {
   return f.data[crc_byte] == e2e_crc(f.id, f.data, crc_byte);
+}
+
+// check_node_frame, then the CRC in crc_byte.
+inline DecodeResult check_sealed_node_frame(const CanFrame& f, Shape m, uint8_t node, BusFormat fmt,
+                                            uint8_t crc_byte) {
+  const DecodeResult r = check_node_frame(f, m, node, fmt);
+  if (r != DecodeResult::kOk) return r;
+  return crc_ok(f, crc_byte) ? DecodeResult::kOk : DecodeResult::kBadCrc;
 }
 
 }  // namespace mrm::codec_detail

@@ -182,6 +182,26 @@ inline constexpr Signal kEmcySignals[] = {
   {"Detail", 40, 24, false, 1, 0, umax(24), "", kEveryPage, false, Values::kNone,
    "Detail of the fault (e.g. a count); saturates."},
 };
+inline constexpr Signal kContactSignals[] = {
+  {"Class", 0, 4, false, 1, 0, 3, "", kEveryPage, false, Values::kNone,
+   "The episode's class: 0 none, 1 tap, 2 handshake, 3 beating (firmware/interaction/"
+   "contact_monitor.h); final when Active is 0."},
+  {"Active", 4, 1, false, 1, 0, 1, "", kEveryPage, false, Values::kNone,
+   "1: the episode is open (sent at its onset and when its class changes); 0: it ended."},
+  {"Episode", 8, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
+   "The joint's episode counter, wraps 255 -> 0."},
+  {"PeakTorque", 16, 16, true, 0.01, -smax(16), smax(16), "Nm", kEveryPage, false, Values::kNone,
+   "The episode's largest contact torque estimate so far, signed, link side (mode B reads "
+   "gear_ratio times the motor-side torque); saturates, raw -32768 reserved."},
+  {"Duration", 32, 16, false, 1, 0, umax(16), "cycles", kEveryPage, false, Values::kNone,
+   "From the onset to the end of the episode's last lobe so far; saturates."},
+  {"AliveCounter", 48, 4, false, 1, 0, 15, "", kEveryPage, false, Values::kNone,
+   "E2E alive counter 0..15, +1 per frame."},
+  {"Pulses", 52, 4, false, 1, 0, 15, "", kEveryPage, false, Values::kNone,
+   "The episode's pulses (lobes) so far; saturates at 15."},
+  {"Crc", 56, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNone,
+   "CRC-8H2F over the CAN id (2 bytes LE) and bytes 0..6."},
+};
 inline constexpr Signal kHeartbeatSignals[] = {
   {"NmtState", 0, 8, false, 1, 0, umax(8), "", kEveryPage, false, Values::kNmtState,
    "NMT state."},
@@ -218,6 +238,10 @@ inline constexpr Message kMessages[] = {
   {"EMCY", 0x080, true, 8, 8, Sender::kController, 0, false, "joint -> all",
    "emergency (CiA 301 EMCY), event driven, not CRC protected.",
    kEmcySignals, count_of(kEmcySignals)},
+  {"CONTACT", 0x480, true, 8, 8, Sender::kController, 0, true, "joint -> all",
+   "the joint's contact monitor (firmware/interaction), event driven: an episode's onset, a "
+   "change of its class, its end. E2E protected.",
+   kContactSignals, count_of(kContactSignals)},
   {"HEARTBEAT", 0x700, true, 1, 1, Sender::kController, 100, false, "joint -> all",
    "heartbeat (CiA 301).",
    kHeartbeatSignals, count_of(kHeartbeatSignals)},

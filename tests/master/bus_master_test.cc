@@ -3,6 +3,10 @@
 // frames as the joint modules send them, NMT as the master sends it.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
 #include "firmware/protocol/codec.h"
 #include "master/bus_master.h"
 #include "master/status_view.h"
@@ -296,6 +300,37 @@ TEST(BusMaster, PolicyNamesParse) {
   EXPECT_TRUE(parse_policy("stop-all", &p));
   EXPECT_EQ(p, Policy::kStopAll);
   EXPECT_FALSE(parse_policy("reboot", &p));
+}
+
+// A joint's CONTACT frames: the status table shows its last episode; a
+// frame that fails its CRC is counted, not shown.
+TEST(BusMaster, TheStatusTableShowsWhichJointFeltAContact) {
+  Arm a;
+  a.start(0);
+  ContactMsg m;
+  m.klass = 3;  // beating
+  m.active = false;
+  m.episode = 2;
+  m.peak_torque_nm = 1.25;
+  CanFrame f;
+  ASSERT_EQ(encode_contact(2, m, &f), EncodeResult::kOk);
+  CanFrame bad = f;
+  bad.data[1] ^= 1;
+  a.master.hrt_on_frame(bad, 10 * kMs);
+  EXPECT_FALSE(a.master.node(2).have_contact);
+  EXPECT_EQ(a.master.node(2).bad_frames, 1u);
+  a.master.hrt_on_frame(f, 11 * kMs);
+  ASSERT_TRUE(a.master.node(2).have_contact);
+  EXPECT_EQ(a.master.node(2).contacts, 1u);
+  EXPECT_FALSE(a.master.node(1).have_contact);
+  char* text = nullptr;
+  size_t len = 0;
+  FILE* out = open_memstream(&text, &len);
+  print_node_table(a.master, 12 * kMs, out);
+  std::fclose(out);
+  const std::string table(text, len);
+  std::free(text);
+  EXPECT_NE(table.find("#2 beating ended peak 1.25 Nm"), std::string::npos) << table;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ add_executable(protocol_tests
   dbc_agreement_test.cc
   fd_codec_test.cc
   motor_codec_test.cc
+  contact_codec_test.cc
 )
 target_link_libraries(protocol_tests PRIVATE mrm_protocol mrm_dbc GTest::gtest_main)
 target_compile_definitions(protocol_tests PRIVATE MRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

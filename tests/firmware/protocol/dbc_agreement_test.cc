@@ -100,7 +100,7 @@ void range(const Message& m, const char* name, double max_physical, double lsb) 
 TEST(DbcAgreement, ParsesAndListsEveryMessage) {
   const dbc::ParseResult r = dbc::parse_file(MRM_SOURCE_DIR "/config/mrm.dbc");
   ASSERT_TRUE(r.ok()) << r.error->line << ": " << r.error->message;
-  EXPECT_EQ(r.db.messages.size(), 2u + 6u * kDbcNodes);
+  EXPECT_EQ(r.db.messages.size(), 2u + 7u * kDbcNodes);
 }
 
 TEST(DbcAgreement, IdsDlcsAndCycleTimes) {

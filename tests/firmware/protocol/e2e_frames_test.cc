@@ -61,6 +61,12 @@ bool decode_protected(const CanFrame& f, const Message& m, uint8_t node, BusForm
       out->alive = mo.alive;
       return true;
     }
+    case MessageType::kContact: {
+      ContactMsg co;
+      out->result = decode_contact(f, node, &co, fmt);
+      out->alive = co.alive;
+      return true;
+    }
     default:
       return false;
   }

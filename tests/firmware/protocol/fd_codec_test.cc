@@ -188,6 +188,7 @@ TEST(FdDbc, IsTheClassicDbcInFdFrames) {
                              : k.type == MessageType::kEmcy      ? "EMCY"
                              : k.type == MessageType::kHeartbeat ? "HEARTBEAT"
                              : k.type == MessageType::kMotor     ? "MOTOR"
+                             : k.type == MessageType::kContact   ? "CONTACT"
                                                                  : "";
     bool found = false;
     for (const wire::Message& w : kMessages) {
