@@ -5,6 +5,7 @@
 
 #include "arm_config/arm_config.h"
 #include "firmware/control/joint_params.h"
+#include "firmware/interaction/interaction_params.h"
 #include "firmware/module/safety_params.h"
 #include "sim_bus/disturbance.h"
 #include "sim_bus/plant_params.h"
@@ -67,6 +68,10 @@ std::string joint_control_params_markdown() {
           "`joints[].controller`; `rotor_inertia_kgm2` and `gear_ratio` in `joints[]`)",
           control::joint_control_param_table);
   section(os, "Joint module supervision (bench `safety`)", module::safety_param_table);
+  section(os,
+          "Contact monitor and yielding (bench `interaction`, optional, every joint; "
+          "`joints[].interaction` over it; each key optional)",
+          interaction::interaction_param_table);
   section(os, "Simulated plant (bench `plant`)", sim::plant_param_table,
           "Also in `plant`: `integrator` (optional: rk4 | rosenbrock2; "
           "default rk4), `substeps_per_cycle` (1..10000, integrator steps per control "

@@ -95,8 +95,9 @@ TEST(ArmLoader, ReadsTheSameArmAsTheBenchFromEveryShippedFile) {
 }
 
 // Loads bench_2joint.yaml with `from` replaced by `to` through the arm's
-// loader; returns its error ("" when it loads).
-std::string load_arm_edited(const std::string& from, const std::string& to) {
+// loader; returns its error ("" when it loads) and the arm in *out if given.
+std::string load_arm_edited(const std::string& from, const std::string& to,
+                            arm::ArmConfig* out = nullptr) {
   const fs::path dir =
       fs::path(::testing::TempDir()) /
       ("arm_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
@@ -117,7 +118,37 @@ std::string load_arm_edited(const std::string& from, const std::string& to) {
   std::string error;
   config::load_arm((dir / "bench_2joint.yaml").string(), &arm, &error);
   fs::remove_all(dir);
+  if (out) *out = arm;
   return error;
+}
+
+// The optional `interaction` section sets every joint's monitor and yielding,
+// joints[i].interaction that joint's over it; a bad entry names its key.
+TEST(ArmLoader, ReadsTheInteractionSectionAndAJointsOwn) {
+  arm::ArmConfig arm;
+  ASSERT_EQ("", load_arm_edited("safety:", "interaction:\n  gap_s: 1.5\nsafety:", &arm));
+  ASSERT_EQ(arm.joints.size(), 2u);
+  EXPECT_EQ(arm.joints[0].interaction.gap_s, 1.5);
+  EXPECT_EQ(arm.joints[1].interaction.gap_s, 1.5);
+  EXPECT_EQ(arm.joints[0].interaction.yield_enable, 0.0) << "yielding off by default";
+  ASSERT_EQ("",
+            load_arm_edited("trajectory_of_joint: 2",
+                            "trajectory_of_joint: 2\n    interaction: {yield_enable: 1}", &arm));
+  EXPECT_EQ(arm.joints[0].interaction.yield_enable, 0.0);
+  EXPECT_EQ(arm.joints[1].interaction.yield_enable, 1.0);
+  const arm::Situation& sit = arm.situations.begin()->second;
+  EXPECT_EQ(arm::joint_module_config(arm, sit, 1, control::ControllerKind::kAdrc)
+                .interaction.yield_enable,
+            1.0);
+  EXPECT_NE(load_arm_edited("safety:", "interaction:\n  yield_enable: 0.5\nsafety:")
+                .find("interaction.yield_enable"),
+            std::string::npos);
+  EXPECT_NE(load_arm_edited("safety:", "interaction:\n  gap_sec: 1\nsafety:").find("gap_sec"),
+            std::string::npos);
+  EXPECT_NE(load_arm_edited("safety:", "interaction:\n  tap_max_s: 2\nsafety:")
+                .find("interaction.tap_max_s"),
+            std::string::npos)
+      << "a tap longer than the gap that ends an episode";
 }
 
 // A per-joint key that neither the arm nor the bench reads is an error in the
