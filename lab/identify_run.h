@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "firmware/module/identification_params.h"
+#include "master/identification_run.h"
 #include "sim_bus/bench_config.h"
 
 namespace mrm::lab {
@@ -27,20 +28,8 @@ struct IdentifyRunSpec {
   std::function<void(double t, double duration, int identifying)> progress;
 };
 
-struct JointOutcome {
-  bool entered = false;  // the joint accepted the mode
-  FaultCode fault = FaultCode::kNone;
-  double fault_t = 0.0;
-  double q_min = 0.0, q_max = 0.0;  // relative to the entry angle
-  double tau_max = 0.0;             // the largest |command|
-};
-
-struct IdentifyRunResult {
-  bool ok = true;
-  std::string error;
-  double duration_s = 0.0;
-  std::vector<JointOutcome> joints;
-};
+using master::IdentifyRunResult;
+using master::JointOutcome;
 
 // The plan's length for these limits (the same on every joint).
 double identification_duration(const sim::BenchConfig& bench,
@@ -52,12 +41,5 @@ std::string check_identification_limits(const sim::BenchConfig& bench,
                                         const module::IdentificationParams& limits);
 
 IdentifyRunResult run_identification(const IdentifyRunSpec& spec);
-
-// The outcome of a run, in-process or on the bus, on stdout (one line per
-// joint and the trace) and what went wrong on stderr, as `prog`: the exit
-// status, 0, or 1 when a joint refused the mode or left its limits.
-int print_identification_outcome(const IdentifyRunResult& r,
-                                 const module::IdentificationParams& limits,
-                                 const std::string& trace_path, const char* prog);
 
 }  // namespace mrm::lab

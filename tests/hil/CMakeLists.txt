@@ -22,6 +22,11 @@ add_test(NAME hil.candump_dbc
          COMMAND bash ${_hil}/bus_candump.sh ${_bin} ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:check_log_against_dbc> 2)
 set_tests_properties(hil.candump_dbc PROPERTIES LABELS hil TIMEOUT 180)
+# Commissioning on the bus (mrm-master identify): the same identification as
+# in-process, a short excitation.
+add_test(NAME hil.identify
+         COMMAND bash ${_hil}/bus_identify.sh ${_bin} ${PROJECT_SOURCE_DIR})
+set_tests_properties(hil.identify PROPERTIES LABELS hil TIMEOUT 1600)
 add_test(NAME hil.inject
          COMMAND bash ${_hil}/bus_inject.sh ${_bin} ${PROJECT_SOURCE_DIR} 6)
 set_tests_properties(hil.inject PROPERTIES LABELS hil TIMEOUT 240)

@@ -62,7 +62,7 @@ int run_identify(const IdentifyOptions& o) {
     std::fprintf(stderr, "mrm-lab identify: %s\n", r.error.c_str());
     return 2;
   }
-  return print_identification_outcome(r, o.limits, spec.trace_path, "mrm-lab identify");
+  return master::print_identification_outcome(r, o.limits, spec.trace_path, "mrm-lab identify");
 }
 
 }  // namespace mrm::lab

@@ -8,14 +8,14 @@
 #include <cstdio>
 #include <vector>
 
-#include "bench_config/bench_loader.h"
+#include "arm_config/arm_loader.h"
 #include "candump/candump.h"
 #include "cli/args.h"
 #include "cli/ranges.h"
 #include "cli/table_options.h"
 #include "firmware/protocol/codec.h"
 #include "hal/stop_signals.h"
-#include "lab/identify_run.h"
+#include "master/identification_run.h"
 #include "tools/mrm_master/open_port.h"
 
 namespace mrm::master {
@@ -63,7 +63,7 @@ class Session {
     uint64_t fault_cycle = 0;
     bool have_q0 = false;
     double q = 0.0, q0 = 0.0;
-    lab::JointOutcome outcome;
+    JointOutcome outcome;
   };
   std::vector<Joint>& joints() { return seen_; }
   bool commands_in(uint32_t cycle) const {
@@ -148,8 +148,7 @@ CLI::App* add_identify_command(CLI::App* app, IdentifyArgs* a) {
       ->check(cli::output_file());
   size_t rows = 0;
   const auto* table = module::identification_param_table(&rows);
-  cli::add_table_options(c, table, rows, &a->limits, "identify-",
-                         module::kIdentificationFlags);
+  cli::add_table_options(c, table, rows, &a->limits, "identify-", module::kIdentificationFlags);
   cli::add_number(c, "--boot-timeout", &a->boot_timeout, cli::kWaitSeconds,
                   "seconds to wait for every joint's heartbeat")
       ->capture_default_str();
@@ -159,21 +158,18 @@ CLI::App* add_identify_command(CLI::App* app, IdentifyArgs* a) {
 
 int cmd_identify(const IdentifyArgs& a) {
   install_stop_handlers();  // Ctrl-C ends the wait and the run, the trace removed
-  sim::BenchConfig bench;
+  arm::ArmConfig bench;
   std::string error;
-  config::LoadOptions lo;
-  lo.estimates_optional = true;  // identification needs none of them
-  lo.family_margins = false;
-  if (!config::load_bench(a.config, &bench, &error, lo)) {
+  if (!config::load_arm(a.config, &bench, &error)) {
     std::fprintf(stderr, "%s: %s\n", kProg, error.c_str());
     return 2;
   }
-  const std::string bad = lab::check_identification_limits(bench, a.limits);
+  const std::string bad = check_identification_limits(bench.control.begin()->second, a.limits);
   if (!bad.empty()) {
     std::fprintf(stderr, "%s: %s\n", kProg, bad.c_str());
     return 2;
   }
-  const int n = bench.plant.n;
+  const int n = bench.n();
   const double h = bench.period_s;
   std::string iface = a.iface;
   if (iface.empty()) iface = bench.bus.buses.empty() ? "can0" : bench.bus.buses.front().interface;
@@ -210,9 +206,9 @@ int cmd_identify(const IdentifyArgs& a) {
     return fail(128 + SIGINT, "stopped");
   }
   // 2. The run, clocked in lock-step.
-  lab::IdentifyRunResult res;
+  IdentifyRunResult res;
   res.duration_s =
-      static_cast<double>(kEntryCycle) * h + lab::identification_duration(bench, a.limits) + 0.5;
+      static_cast<double>(kEntryCycle) * h + identification_duration(n, a.limits) + 0.5;
   const uint64_t cycles = static_cast<uint64_t>(std::llround(res.duration_s / h));
   const CanFrame nmt_frame = [&] {
     CanFrame f;
@@ -262,7 +258,7 @@ int cmd_identify(const IdentifyArgs& a) {
     j.outcome.entered = j.entered;
     res.joints.push_back(j.outcome);
   }
-  return lab::print_identification_outcome(res, a.limits, a.out, kProg);
+  return print_identification_outcome(res, a.limits, a.out, kProg);
 }
 
 }  // namespace mrm::master
