@@ -63,6 +63,8 @@ FIRMWARE_HEADERS = {
     "firmware/control/math.h": (),         # clip, sat, sgn
     "firmware/control/trajectory.h": ("evaluate",),  # the reference's closed form
     "firmware/util/spsc_ring.h": ("full",),  # the lock-free ring: two atomic loads
+    "firmware/auth/secoc.h": (),           # freshness and tag layout of a frame
+    "firmware/auth/session.h": (),         # a frame's Cycle byte (cycle_byte_of)
 }
 # A free function's declaration (not indented) and any noexcept function's name.
 FREE_FN_RE = re.compile(r"^(?![ \t])[^\n;{}()]*?\b([a-z_]\w*)\s*\([^;{}]*\)\s*noexcept", re.M)

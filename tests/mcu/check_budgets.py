@@ -22,13 +22,22 @@ import sys
 # elastic-joint path, the friction-scale observer, the MOTOR frame, the
 # duplicate-id watch and the identification mode, whose excitation schedule
 # (122 segments of 48 B) is most of the RAM of one JointModule.
+FLASH_FIRMWARE = "flash of the firmware (mrm_control + mrm_module + mrm_protocol + mrm_interaction)"
+FLASH_AUTH = "flash of the authentication (mrm_auth, with mbedTLS AES and CMAC)"
 BUDGETS = {
     # Raised from 900 (816 when set) for the authenticated bus: frames
     # checked and signed below hrt_handle_frame (Session, CMAC, mbedTLS's
     # AES: firmware/auth), 952 B measured.
     "stack of the control path (call graph)": (1050, "B", 952),
     "stack of the whole replay image (painted)": (1800, "B", 1648),
-    "flash of the firmware (mrm_control + mrm_module + mrm_protocol)": (29000, "B", 26425),
+    # Raised from 29000 (26425 when set) for the contact monitor and yielding
+    # (firmware/interaction, now counted: 3060 B) and the joint's side of the
+    # authenticated bus (session, signing, the refusal window) in
+    # mrm_module.
+    FLASH_FIRMWARE: (34000, "B", 32695),
+    # mbedTLS's AES and CMAC (compiled from Debian's source package) with
+    # firmware/auth's session: only what an authenticated bus links.
+    FLASH_AUTH: (16500, "B", 15762),
     "RAM of one JointModule (g_module_storage)": (10200, "B", 9216),
     "ADRC instructions per cycle, median (worst run)": (2820, "", 2560),
     "ADRC instructions per cycle, max": (4140, "", 3760),
@@ -54,9 +63,11 @@ def figures(src, mcu):
                            text=True, check=True).stdout
     flash = sizes.split("RAM")[0]
     libs = {lib: int(n) for n, lib in re.findall(r"^ +(\d+) +(mrm_\w+)$", flash, re.M)}
-    if {"mrm_control", "mrm_module", "mrm_protocol"} <= libs.keys():
-        f["flash of the firmware (mrm_control + mrm_module + mrm_protocol)"] = (
-            libs["mrm_control"] + libs["mrm_module"] + libs["mrm_protocol"])
+    firmware = ("mrm_control", "mrm_module", "mrm_protocol", "mrm_interaction")
+    if set(firmware) <= libs.keys():
+        f[FLASH_FIRMWARE] = sum(libs[lib] for lib in firmware)
+    if "mrm_auth" in libs:
+        f[FLASH_AUTH] = libs["mrm_auth"]
     nm = subprocess.run(["arm-none-eabi-nm", "-S", "-C", f"{mcu}/mrm-mcu-sizes.elf"],
                         capture_output=True, text=True, check=True).stdout
     m = re.search(r"^[0-9a-f]+ ([0-9a-f]+) \w .*g_module_storage$", nm, re.M)

@@ -197,9 +197,11 @@ TEST_F(Intruders, Replay) {
 TEST_F(Intruders, ForgedCommandAndNmt) {
   Forger a(BusFormat::kFd, false), b(BusFormat::kFd, true);
   const Attacked r = Attack(&a, &b, "forge");
-  // Off: the forged COMMAND is taken first; the joint's own then makes the
-  // cycle doubled (torque off), and the NMT stop halts every joint.
-  EXPECT_GT(r.off.doubled, 0u);
+  // Off: the forged COMMAND answers the SYNC the joint has open, so the joint
+  // takes it for a twin with its id and latches duplicate_node (torque off);
+  // the amplifier then refuses the forger's torque after the fault's EMCY
+  // (implausible), and the NMT stop halts every joint.
+  EXPECT_GT(r.off.faults, 0u);
   EXPECT_GT(r.off.worst_rms, 1.05 * r.clean.worst_rms);
   EXPECT_GT(r.on.amp_auth, 0u);
   EXPECT_GT(r.on.joint_auth, 0u);  // the NMT stops

@@ -268,10 +268,11 @@ TEST(CounterTables, AnomalyNames) {
                                    "sync_restarts", "late_syncs", "missed_periods"}));
   const std::vector<std::string>& sim = sim::sim_anomaly_names();
   EXPECT_EQ(as_set(sim).size(), sim.size());
-  EXPECT_EQ(as_set(sim), (std::set<std::string>{"late", "rejected", "missed", "doubled",
-                                                "watchdog_trips", "lockstep_timeouts", "tx_fail",
-                                                "rx_overflow", "sync_mismatches", "sync_overflows",
-                                                "repeated_syncs", "lost_syncs", "implausible", "auth_failed"}));
+  EXPECT_EQ(as_set(sim),
+            (std::set<std::string>{"late", "rejected", "missed", "doubled", "watchdog_trips",
+                                   "lockstep_timeouts", "tx_fail", "rx_overflow", "sync_mismatches",
+                                   "sync_overflows", "repeated_syncs", "lost_syncs", "implausible",
+                                   "auth_failed"}));
   EXPECT_EQ(as_set(sim::master_anomaly_names()),
             (std::set<std::string>{"lockstep_timeouts", "sync_tx_failures", "nmt_tx_failures"}));
 
