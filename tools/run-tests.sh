@@ -48,8 +48,9 @@ ci_reports+=("$reports/$runs.xml")
 # not something to retry (the loaded-host campaigns behind this are in
 # CHANGELOG.md). Label `open`: a test that asserts a claim an open issue
 # has not met yet; it stays red until the claim is met, and runs apart: ctest
-# --preset ci -L open (today family.open_members; faults.vcan.sim_stop_realtime runs here
-# since the real-time supervision counts periods, not runs; CHANGELOG.md).
+# --preset ci -L open (today the friction-drift bound, Situations/FrictionDriftOpen;
+# faults.vcan.sim_stop_realtime runs here since the real-time supervision counts
+# periods, not runs; CHANGELOG.md).
 ctest --preset ci -j2 -L hil -LE open "$@"
 ci_reports+=("$reports/$runs.xml")
 # The three ci runs together ran every registered test but the `open` ones.

@@ -81,7 +81,7 @@ void expect_within(Friction f, const std::string& situation, double pos, double 
 
 class FrictionDrift : public ::testing::TestWithParam<const char*> {};
 
-// Half the estimated friction: the law met the issue's bounds (max|e| 2x,
+// Half the estimated friction: the law meets the drift bounds (max|e| 2x,
 // quiet max|edot| 1.5x the nominal bench's). Before the friction-scale
 // observer: 3.7x and 2.3x (sadness, joint 2).
 TEST_P(FrictionDrift, HalfTheEstimatedFrictionKeepsTheBenchQuality) {
@@ -91,7 +91,7 @@ TEST_P(FrictionDrift, HalfTheEstimatedFrictionKeepsTheBenchQuality) {
 // 1.6x the estimates: before, a limit cycle at the Stribeck dip (quiet
 // max|edot| 0.016-0.20 rad/s, 10-70x the bench's). Now max|e| within 2x
 // (measured 1.1-1.4x); the quiet velocity error within 2.2x (measured
-// 1.2-2.1x): the issue's 1.5x is not reached on joint 2, where a lightly
+// 1.2-2.1x): the 1.5x bound is not reached on joint 2, where a lightly
 // damped ~45 Hz mode rings at the dip (docs/loop-analysis.md).
 TEST_P(FrictionDrift, HighFrictionHasNoLimitCycle) {
   expect_within(Friction::kHigh, GetParam(), 2.0, 2.2);
@@ -112,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Situations, FrictionDrift,
 // Red today (1.2-2.0x: reversal exits and the Stribeck dip scale with the
 // friction's level, docs/loop-analysis.md "Why 1.6x still misses").
 class FrictionDriftOpen : public FrictionDrift {};
-TEST_P(FrictionDriftOpen, HighFrictionWithinTheIssueBound) {
+TEST_P(FrictionDriftOpen, HighFrictionQuietWithinOneAndAHalfBench) {
   expect_within(Friction::kHigh, GetParam(), 2.0, 1.5);
 }
 INSTANTIATE_TEST_SUITE_P(Situations, FrictionDriftOpen,
