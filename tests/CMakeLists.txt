@@ -45,6 +45,7 @@ set(_components
   architecture
   closed_loop
   dynamics_reference
+  second_law
   hil
   hil/faults
   fuzz

@@ -33,6 +33,37 @@ function(mrm_require_python what)
   set(Python3_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
 endfunction()
 
+# mrm_require_python_modules(<what needs them> <out var> <module>=<package> ...): a
+# Python 3 that imports every module, into <out var>: the one find_package found,
+# else Debian's /usr/bin/python3 (where the python3-* packages install, when
+# another Python comes first on PATH). None: a configure error naming them.
+function(mrm_require_python_modules what out)
+  mrm_require_python("${what}")
+  set(_mods)
+  set(_named)
+  foreach(_pair IN LISTS ARGN)
+    string(REPLACE "=" ";" _pp "${_pair}")
+    list(GET _pp 0 _mod)
+    list(GET _pp 1 _pkg)
+    list(APPEND _mods ${_mod})
+    list(APPEND _named "${_mod} (Debian ${_pkg})")
+  endforeach()
+  list(JOIN _mods "," _imports)
+  foreach(_py IN ITEMS "${Python3_EXECUTABLE}" /usr/bin/python3)
+    if(EXISTS "${_py}")
+      execute_process(COMMAND "${_py}" -c "import ${_imports}" RESULT_VARIABLE _rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(${out} "${_py}" PARENT_SCOPE)
+        return()
+      endif()
+    endif()
+  endforeach()
+  list(JOIN _named ", " _m)
+  message(FATAL_ERROR "${what} needs the Python modules ${_m} in ${Python3_EXECUTABLE} or "
+                      "/usr/bin/python3: run tools/setup-deps.sh")
+endfunction()
+
 # What tools/with-vcan needs to give a test vcan0: can-utils and iproute2
 # always; on a kernel without CAN (no /proc/net/can) User-mode Linux and its
 # CAN modules too (tools/with_vcan_uml.sh checks the same at run time).
