@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
 """A second implementation of the joint law, written from docs/control-law.md
-alone (its steps 0-9, "Start and sampling" and "The baseline"), checked against
+alone ("Time and start", steps 0-9 and "The baseline"), checked against
 the firmware's COMMAND frames in the golden traces (tests/data/*.log).
 
 It replays each trace open loop: every SENSOR frame the firmware took is fed to
@@ -19,16 +19,18 @@ two torques differ by ~1e-15 Nm; a difference that straddles a rounding
 boundary of the 2e-5 Nm quantisation then reads as one count. Every state of
 the law is driven by the measured frames (not by its own output), so such
 differences do not grow. Two counts leaves room for one flip on each side and
-still catches any wrong term: the smallest term of the law that acts in these
-traces (the adaptation's first steps, h K |Y|^2 |s| ~ 1e-9 Nm, aside) is the
-robust layer rho sat() at ~1e-4 Nm = 5 counts.
+still catches a documented detail done otherwise: `--sharpness` (ctest
+second_law.sharpness) redoes a trace with each of MUTATIONS and requires each
+to disagree beyond the tolerance (measured: 204 to 13631 counts).
 
 Left out, because no golden trace exercises them (the script refuses a bench
 that would need them): the elastic sensing (a module that declares
 torque_sensor_stiffness_nm_per_rad > 0), coasting over missed samples
 (hrt_coast: every golden cycle has its SENSOR), the yielding policy's
 replaced torque, and identification mode. The friction-scale observer
-(step 9) is implemented.
+(step 9) is implemented, but in these 1.2 s traces its estimate stays within
+0.005 of 1, inside the band where the law applies 1: its effect on the command
+is not checked here.
 
 usage: second_law.py BENCH.yaml TRACE.log SITUATION CONTROLLER [--cycles N]
 exit 0 agreement, 1 disagreement, 2 usage or input errors.
