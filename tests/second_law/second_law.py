@@ -45,8 +45,9 @@ try:
     import numpy as np
     import yaml
 except ImportError as err:  # the configure checks these; a direct run says which
-    sys.exit(f"second_law.py: {err}: install python3-numpy and python3-yaml "
-             "(tools/setup-deps.sh)")
+    print(f"second_law.py: {err}: install python3-numpy and python3-yaml "
+          "(tools/setup-deps.sh)", file=sys.stderr)
+    sys.exit(2)
 
 TOLERANCE_COUNTS = 2
 COMMAND_LSB_NM = 2e-5     # PROTOCOL.md, COMMAND MotorTorque
@@ -129,6 +130,13 @@ class Sines:
 
 
 def joint_setup(bench_path, situation):
+    try:
+        return read_setup(bench_path, situation)
+    except (KeyError, IndexError, TypeError, ValueError) as err:
+        fail(bench_path, f"bench, conditions or situations file lacks or mistypes {err}")
+
+
+def read_setup(bench_path, situation):
     bench = load_yaml(bench_path)
     here = os.path.dirname(os.path.abspath(bench_path))
     conds = load_yaml(os.path.join(here, bench["bench"]["conditions_file"]))
@@ -332,6 +340,7 @@ def replay(frames, joints, kind, cycles, path, mutation=None):
     n = len(joints)
     laws = [Law(p, kind, mutation) for p, _ in joints]
     started = [False] * n
+    pending = [False] * n    # NMT start seen
     start_all = False
     sample = [None] * n      # (counter, q, tau_s) of the last SENSOR
     last_step = [None] * n
@@ -340,9 +349,12 @@ def replay(frames, joints, kind, cycles, path, mutation=None):
     for fid, data in frames:
         if fid == 0x080:
             counter = int.from_bytes(data[0:4], "little")
-        elif fid == 0x000 and len(data) == 2 and data[0] == 1 and data[1] in (0, *range(1, n + 1)):
-            start_all = True  # NMT start (to all, or one node: every golden trace starts all)
+        elif fid == 0x000 and len(data) == 2 and data[0] == 1:  # NMT start, node 0: all
+            start_all = True
             for j in range(n):
+                if data[1] not in (0, j + 1):
+                    continue
+                pending[j] = True
                 if sample[j] is not None and not started[j]:
                     c, q, ts = sample[j]
                     h = joints[j][0]["period_s"]
@@ -355,6 +367,10 @@ def replay(frames, joints, kind, cycles, path, mutation=None):
             q = signed(int.from_bytes(data[0:3], "little"), 24) * POSITION_LSB_RAD
             ts = signed(int.from_bytes(data[3:5], "little"), 16) * TORQUE_LSB_NM
             sample[j] = (counter, q, ts)
+            if pending[j] and not started[j]:  # the start overtook the first sample
+                h = joints[j][0]["period_s"]
+                laws[j].start(q, ts, joints[j][1].at(counter * h))
+                started[j], last_step[j] = True, counter
         elif 0x201 <= fid < 0x201 + n and counter is not None:
             j = fid - 0x201
             enabled = bool(data[3] & 0x10)
