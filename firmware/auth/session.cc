@@ -39,7 +39,8 @@ bool Session::hrt_accept_nmt(const CanFrame& f, uint8_t own_node, CanFrame* plai
   Freshness fv;
   if (!carried_freshness(f, &fv) || fv.epoch < epoch_) return false;
   if (fv.epoch == epoch_ && have_nmt_ && fv.counter <= last_nmt_) return false;
-  const uint8_t target = f.data[wire::byte_of("NMT", "Node")];
+  constexpr uint8_t kNodeByte = wire::byte_of("NMT", "Node");  // folded: never a runtime lookup
+  const uint8_t target = f.data[kNodeByte];
   if (target != 0 && target != own_node) return false;  // another node's key: not ours to check
   if (hrt_verify(f, target == 0 ? master_ : node_, fv, plain) != AuthResult::kOk) return false;
   if (fv.epoch != epoch_) have_sync_ = false;
