@@ -148,6 +148,8 @@ class JointModule {
   const control::JointMeasurement& last_sample() const noexcept { return sample_; }
   double last_torque_nm() const noexcept { return tau_sent_; }
   uint32_t sync_cycle() const noexcept { return sync_cycle_; }
+  // Authenticated bus: the highest master epoch taken (a driver keeps it).
+  uint32_t auth_epoch() const noexcept { return auth_.epoch(); }
   double time_s() const noexcept { return sync_cycle_ * cfg_.control.period_s; }
   uint8_t node() const noexcept { return cfg_.node; }
   // The contact monitor after the last cycle the law stepped (docs/interaction.md).

@@ -15,6 +15,7 @@
 
 #include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
+#include "arm_config/epoch_file.h"
 #include "arm_ports/arm_ports.h"
 #include "firmware/protocol/wire_format.h"
 #include "hal/monotonic_clock.h"
@@ -60,7 +61,7 @@ bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetu
   mo.format = bench.bus.format;
   if (bench.bus.authenticate) {  // the record was checked by the loader (every node's key)
     mo.authenticate = true;
-    mo.epoch = bench.bus.epoch;
+    mo.epoch = bench.bus.epoch;  // replaced by the kept boot count (boot_epoch)
     for (const auto& [node, key] : bench.bus.keys) {
       if (node <= mrm::master::kMaxNodes) std::copy(key.begin(), key.end(), mo.keys[node]);
     }
@@ -95,6 +96,23 @@ bool master_setup(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterSetu
   mo.start_timeout_ns = static_cast<int64_t>(start_timeout * 1e9);
   s->node_timeout = node_timeout;
   s->start_timeout = start_timeout;
+  return true;
+}
+
+// The master's boot count (arm_config/epoch_file.h), kept durably before the
+// first SYNC: each boot signs under an epoch no earlier boot used, so frames
+// recorded in an earlier boot are stale to every node that saw this one.
+bool boot_epoch(const RunArgs& a, const mrm::arm::ArmConfig& bench, MasterOptions* mo) {
+  if (!bench.bus.authenticate) return true;
+  const std::string path =
+      a.epoch_file.empty() ? mrm::arm::epoch_file_for(bench.bus.key_file) : a.epoch_file;
+  std::string note, error;
+  if (!mrm::arm::next_boot_epoch(path, &mo->epoch, &note, &error)) {
+    std::fprintf(stderr, "mrm-master: %s\n", error.c_str());
+    return false;
+  }
+  if (!note.empty()) std::fprintf(stderr, "mrm-master: %s\n", note.c_str());
+  if (!a.quiet) std::fprintf(stderr, "mrm-master: boot epoch %u\n", mo->epoch);
   return true;
 }
 
@@ -263,10 +281,11 @@ int cmd_run(const RunArgs& a) {
   MasterSetup setup;
   LoopOptions lo;
   if (!master_setup(a, bench, &setup) || !loop_options(a, bench, config, &lo)) return 2;
-  const MasterOptions& mo = setup.mo;
+  if (!boot_epoch(a, bench, &setup.mo)) return 2;
   mrm::config::ArmPorts arm;
   std::string ifaces;
   if (!open_buses(a, bench, &arm, &ifaces)) return 3;
+  const MasterOptions& mo = setup.mo;
   mrm::CanPort* const port = arm.port;
   static EventRing events;  // static: 256 events, not on the loop's stack
   BesideTheLoop beside(&events);

@@ -10,6 +10,7 @@ namespace mrm::master {
 
 struct RunArgs {
   std::string iface, config, situation, stats;  // iface "": the bench's buses, else can0
+  std::string epoch_file;  // authenticated bus: the boot count (default: key file + ".epoch")
   bool realtime = false, lockstep = true, quiet = false;
   double duration = 0, boot_timeout = 10, node_timeout = 0, start_timeout = 0;
   double sync_period = 0;  // --realtime: wall seconds between SYNCs (0: the bench's period)

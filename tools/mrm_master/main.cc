@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
   mrm::cli::add_choice(run, "--on-fault", &a.on_fault, policies,
                        "on an EMCY with a fault (or a failed start)")
       ->capture_default_str();
+  run->add_option("--epoch-file", a.epoch_file,
+                  "authenticated bus: the master's boot count, read, +1 and written before the "
+                  "first SYNC (default: the bench's key file + .epoch)")
+      ->check(mrm::cli::output_file());
   run->add_option("--stats", a.stats, "write counters, nodes and SYNC timing as JSON on exit")
       ->check(mrm::cli::output_file());
   add_number(run, "--rt-priority", &a.rt_priority, mrm::cli::kRtPriority,

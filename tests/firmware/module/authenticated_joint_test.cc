@@ -4,7 +4,11 @@
 // unsigned one without acting on it; a run of them sends an EMCY; without
 // a valid key it never starts.
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
+#include <filesystem>
+
+#include "arm_config/epoch_file.h"
 #include "bench_config/bench_loader.h"
 #include "firmware/auth/secoc.h"
 #include "firmware/module/joint_module.h"
@@ -176,6 +180,64 @@ TEST_F(AuthJointTest, AKeyOtherThanTheMastersRecordStaysSafe) {
     CanFrame plain;  // and the amplifier refuses what it sends
     EXPECT_EQ(auth::hrt_verify(c, node_, {epoch_, k_}, &plain), auth::AuthResult::kBadMac);
   }
+}
+
+// Across a master reboot and the joint's own: the master's kept boot count
+// gives boot 2 an epoch above boot 1's, the joint keeps the highest it took,
+// and the SYNCs recorded in boot 1 (counters far above boot 2's) are refused
+// and counted; a joint that kept nothing would take them.
+TEST_F(AuthJointTest, AnEarlierBootsFramesAreRefusedAcrossReboots) {
+  std::string dir = testing::TempDir() + "/boots_XXXXXX";
+  ASSERT_NE(::mkdtemp(dir.data()), nullptr);
+  const std::string master_file = dir + "/keys.epoch", joint_file = dir + "/joint1.keys.epoch";
+  std::string note, error;
+  uint32_t kept = 0;
+  ASSERT_EQ(arm::read_epoch(joint_file, &kept, &error), arm::EpochRead::kMissing);
+  cfg_.min_epoch = 0;
+  ASSERT_TRUE(arm::next_boot_epoch(master_file, &epoch_, &note, &error)) << error;
+  ASSERT_EQ(epoch_, 1u);
+  Operational();
+  for (int i = 0; i < 5; ++i) Cycle(node_);
+  std::vector<CanFrame> boot1;  // what an intruder recorded late in boot 1
+  for (uint32_t k = 5000; k < 5020; ++k) boot1.push_back(SyncFrame(k, epoch_, master_));
+  ASSERT_TRUE(arm::write_epoch(joint_file, m_->auth_epoch(), &error)) << error;  // its exit
+
+  // The master reboots (boot 2, counters from 1); the joint reboots on its kept epoch.
+  ASSERT_TRUE(arm::next_boot_epoch(master_file, &epoch_, &note, &error)) << error;
+  ASSERT_EQ(epoch_, 2u);
+  ASSERT_EQ(arm::read_epoch(joint_file, &kept, &error), arm::EpochRead::kOk);
+  cfg_.min_epoch = kept;
+  k_ = 0;
+  nmt_seq_ = 0;
+  Operational();
+  for (int i = 0; i < 5; ++i) Cycle(node_);
+  EXPECT_EQ(m_->auth_epoch(), 2u);
+  const uint64_t syncs = m_->counters().syncs, failed = m_->counters().auth_failed;
+  for (const CanFrame& f : boot1) m_->hrt_handle_frame(f);
+  EXPECT_EQ(m_->counters().syncs, syncs);
+  EXPECT_EQ(m_->counters().auth_failed, failed + boot1.size());
+  EXPECT_EQ(m_->sync_cycle(), k_);
+  ASSERT_TRUE(arm::write_epoch(joint_file, m_->auth_epoch(), &error)) << error;
+
+  // The joint reboots again before any SYNC of boot 2: its kept epoch (2)
+  // still refuses boot 1's frames.
+  ASSERT_EQ(arm::read_epoch(joint_file, &kept, &error), arm::EpochRead::kOk);
+  ASSERT_EQ(kept, 2u);
+  cfg_.min_epoch = kept;
+  Make();
+  m_->boot();
+  for (const CanFrame& f : boot1) m_->hrt_handle_frame(f);
+  EXPECT_EQ(m_->counters().syncs, 0u);
+  EXPECT_EQ(m_->counters().auth_failed, boot1.size());
+
+  // The same reboot without the kept epoch takes boot 1's SYNC.
+  cfg_.min_epoch = 0;
+  Make();
+  m_->boot();
+  m_->hrt_handle_frame(boot1.back());
+  EXPECT_EQ(m_->counters().syncs, 1u);
+  EXPECT_EQ(m_->counters().auth_failed, 0u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
