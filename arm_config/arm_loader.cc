@@ -291,7 +291,7 @@ void read_safety(const std::string& path, MapReader m, module::SafetyParams* sp)
   }
 }
 
-void load(const std::string& path, ArmFileExtension* ext, arm::ArmConfig* a) {
+void load(const std::string& path, ArmFileExtension* ext, bool key_record, arm::ArmConfig* a) {
   a->source = path;
   const YAML::Node root = load_file(path);
   MapReader top(path, "", root);
@@ -336,9 +336,9 @@ void load(const std::string& path, ArmFileExtension* ext, arm::ArmConfig* a) {
     origin.push_back(o);
   }
   if (has_bus) read_bus(MapReader(path, "bus", bus), a->n(), &a->bus);
-  if (a->bus.authenticate) {
+  if (a->bus.authenticate) a->bus.key_file = (dir / a->bus.key_file).string();
+  if (a->bus.authenticate && key_record) {
     // The master's record of every node's key (arm_config/key_file.h).
-    a->bus.key_file = (dir / a->bus.key_file).string();
     std::string error;
     if (!arm::load_key_file(a->bus.key_file, &a->bus.keys, &error))
       fail(path, "bus.key_file", error);
@@ -378,14 +378,14 @@ std::string check_controller_params(const control::JointControlParams& p) {
 }
 
 bool load_arm(const std::string& path, arm::ArmConfig* out, std::string* error,
-              ArmFileExtension* extension) {
+              ArmFileExtension* extension, bool key_record) {
   if (path.empty()) {  // default_bench_config() found nothing
     *error = bench_config_search_text();
     return false;
   }
   try {
     arm::ArmConfig a;
-    load(path, extension, &a);
+    load(path, extension, key_record, &a);
     *out = std::move(a);
     return true;
   } catch (const LoadError& e) {
@@ -411,8 +411,9 @@ const arm::Situation* report_missing(const char* program, const arm::Situation* 
 }
 
 const arm::Situation* load_arm_situation(const std::string& path, const std::string& situation,
-                                         arm::ArmConfig* out, std::string* error) {
-  return load_arm(path, out, error) ? find_situation(*out, situation, error) : nullptr;
+                                         arm::ArmConfig* out, std::string* error, bool key_record) {
+  return load_arm(path, out, error, nullptr, key_record) ? find_situation(*out, situation, error)
+                                                         : nullptr;
 }
 
 }  // namespace mrm::config

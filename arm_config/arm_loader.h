@@ -47,13 +47,16 @@ struct BenchOnlyKeys {
 const BenchOnlyKeys& bench_only_keys();
 
 // On failure returns false and sets *error to "<file>: <key path>: <what>".
+// key_record false: an authenticated bench's bus.key_file (the master's
+// record of every key) is resolved but not read (mrm-joint reads its own).
 bool load_arm(const std::string& path, arm::ArmConfig* out, std::string* error,
-              ArmFileExtension* extension = nullptr);
+              ArmFileExtension* extension = nullptr, bool key_record = true);
 
 // load_arm, then looks up `situation`. On failure returns nullptr with *error
 // naming the file and key, or "--situation X: not a situation of FILE".
 const arm::Situation* load_arm_situation(const std::string& path, const std::string& situation,
-                                         arm::ArmConfig* out, std::string* error);
+                                         arm::ArmConfig* out, std::string* error,
+                                         bool key_record = true);
 
 // `situation` of a loaded configuration: nullptr with *error
 // "--situation X: not a situation of FILE" when it has none of that name.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "arm_config/key_file.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -109,6 +110,29 @@ bool matches_record(const KeyRecord& joint, const std::string& joint_path, const
                       record_path);
     }
   }
+  return true;
+}
+
+bool write_joint_key_file(const std::string& path, const KeyRecord& record, int node,
+                          std::string* error) {
+  std::string text;
+  for (const int n : {0, node}) {
+    const auto k = record.find(n);
+    if (k == record.end())
+      return fail(error, path, "the master's record has no key for node " + std::to_string(n));
+    text += std::to_string(n) + " ";
+    for (const uint8_t b : k->second) {
+      char h[3];
+      std::snprintf(h, sizeof h, "%02x", b);
+      text += h;
+    }
+    text += "\n";
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  if (fd < 0) return fail(error, path, "cannot be created");
+  const bool ok = ::fchmod(fd, 0600) == 0 &&
+                  ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  if (::close(fd) != 0 || !ok) return fail(error, path, "cannot be written");
   return true;
 }
 

@@ -35,4 +35,9 @@ bool joint_keys(const KeyRecord& file, const std::string& path, int node, auth::
 bool matches_record(const KeyRecord& joint, const std::string& joint_path, const KeyRecord& record,
                     const std::string& record_path, int node, std::string* error);
 
+// Provisions a joint's own file (the master's key and node's) from the
+// master's record, created owner-only; false and *error otherwise.
+bool write_joint_key_file(const std::string& path, const KeyRecord& record, int node,
+                          std::string* error);
+
 }  // namespace mrm::arm

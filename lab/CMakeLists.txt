@@ -5,4 +5,4 @@ add_library(mrm_lab STATIC bus_run.cc bus_run_files.cc child_process.cc bus_proc
                            bus_results.cc bus_compare.cc bus_check.cc selection.cc
                            identify_run.cc)
 target_include_directories(mrm_lab PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrm_lab PUBLIC mrm_sim_bus mrm_bench_config mrm_trace mrm_master)
+target_link_libraries(mrm_lab PUBLIC mrm_arm_config mrm_sim_bus mrm_bench_config mrm_trace mrm_master)

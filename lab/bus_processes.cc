@@ -96,13 +96,31 @@ bool start_modules(const BusRunSpec& spec, const BusRunFiles& files, BusProcesse
 bool start_joints(const BusRunSpec& spec, const BusRunFiles& files, BusProcesses* p,
                   std::string* error) {
   for (int i = 1; i <= spec.joints; ++i) {
-    p->joints.push_back(
-        spawn({spec.bin_dir + "/mrm-joint", "--joint", std::to_string(i), "--can",
-               spec.ifaces[spec.joint_bus.empty() ? 0 : static_cast<size_t>(spec.joint_bus[i - 1])],
-               "--config", spec.config_path, "--situation", spec.situation, "--controller",
-               spec.controller, "--log", files.joint_telemetry(i), "--stats",
-               files.work + "/joint" + std::to_string(i) + ".json"},
-              files.joint_log(i)));
+    std::vector<std::string> args = {
+        spec.bin_dir + "/mrm-joint",
+        "--joint",
+        std::to_string(i),
+        "--can",
+        spec.ifaces[spec.joint_bus.empty() ? 0 : static_cast<size_t>(spec.joint_bus[i - 1])],
+        "--config",
+        spec.config_path,
+        "--situation",
+        spec.situation,
+        "--controller",
+        spec.controller,
+        "--log",
+        files.joint_telemetry(i),
+        "--stats",
+        files.work + "/joint" + std::to_string(i) + ".json"};
+    if (spec.key_record) {
+      const std::string keys = files.work + "/joint" + std::to_string(i) + ".keys";
+      if (!arm::write_joint_key_file(keys, *spec.key_record, i, error)) {
+        p->stop_all();
+        return false;
+      }
+      args.insert(args.end(), {"--key-file", keys});
+    }
+    p->joints.push_back(spawn(args, files.joint_log(i)));
   }
   for (pid_t j : p->joints) {
     if (j < 0) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_config/key_file.h"
 #include "sim_bus/lockstep_runner.h"
 
 namespace mrm::lab {
@@ -32,6 +33,9 @@ struct BusRunSpec {
   // Passed to mrm-sim as they are (its fault injection, --inject-*:
   // tools/fault-matrix's frozen-sensor row).
   std::vector<std::string> sim_extra;
+  // An authenticated bench: the master's record, from which each joint's own
+  // key file is provisioned in the run's folder (owner-only, --key-file).
+  const arm::KeyRecord* key_record = nullptr;
   const std::atomic<bool>* interrupted = nullptr;
 };
 

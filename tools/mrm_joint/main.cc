@@ -32,6 +32,8 @@
 
 #include "arm_config/arm_loader.h"
 #include "arm_config/config_search.h"
+#include "arm_config/epoch_file.h"
+#include "arm_config/key_file.h"
 #include "cli/args.h"
 #include "cli/parse.h"
 #include "cli/ranges.h"
@@ -142,13 +144,58 @@ bool write_stats(const std::string& path, const mrm::module::JointModule& m,
   f.close();
   return f.good() && std::rename((path + ".tmp").c_str(), path.c_str()) == 0;
 }
+// An authenticated bench: the joint's own keys and the highest master epoch
+// it took before (arm_config/key_file.h, epoch_file.h); false after saying
+// what is wrong (the key is never printed).
+bool joint_auth(int joint, const std::string& config, const std::string& key_file,
+                std::string* epoch_file, mrm::module::JointModuleConfig* cfg) {
+  if (key_file.empty()) {
+    std::fprintf(stderr,
+                 "mrm-joint: --key-file is required: the bench %s authenticates its bus "
+                 "(bus.authenticate)\n",
+                 config.c_str());
+    return false;
+  }
+  mrm::arm::KeyRecord own;
+  std::string error;
+  if (!mrm::arm::load_key_file(key_file, &own, &error) ||
+      !mrm::arm::joint_keys(own, key_file, joint, &cfg->keys, &error)) {
+    std::fprintf(stderr, "mrm-joint: --key-file: %s\n", error.c_str());
+    return false;
+  }
+  cfg->keys_valid = true;
+  if (epoch_file->empty()) *epoch_file = mrm::arm::epoch_file_for(key_file);
+  uint32_t kept = 0;
+  switch (mrm::arm::read_epoch(*epoch_file, &kept, &error)) {
+    case mrm::arm::EpochRead::kBad:
+      std::fprintf(stderr, "mrm-joint: --epoch-file: %s\n", error.c_str());
+      return false;
+    case mrm::arm::EpochRead::kMissing:
+      std::fprintf(stderr, "mrm-joint %d: epoch file %s: missing; taking the master's epoch\n",
+                   joint, epoch_file->c_str());
+      break;
+    case mrm::arm::EpochRead::kOk:
+      cfg->min_epoch = kept;
+      break;
+  }
+  return true;
+}
+
+// Leaving: the highest epoch taken, kept for the next boot (if it rose).
+bool keep_epoch(const std::string& path, uint32_t kept, uint32_t taken) {
+  std::string error;
+  if (taken <= kept || mrm::arm::write_epoch(path, taken, &error)) return true;
+  std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
+  return false;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"mrm-joint: one joint module's decentralized robust ADRC controller on a CAN bus."};
   int joint = 1;
   std::string iface = "vcan0", config = mrm::config::default_bench_config(),
-              situation = "delighting", controller = "adrc", log_path, stats_path;
+              situation = "delighting", controller = "adrc", log_path, stats_path, key_file,
+              epoch_file;
   bool lockstep = true, realtime = false, auto_start = false;
   int rt_priority = 0, cpu = -1;
   size_t prefault_kib = 0;
@@ -178,6 +225,14 @@ int main(int argc, char** argv) {
   const auto* identification_table = mrm::module::identification_param_table(&rows);
   mrm::cli::add_table_options(&app, identification_table, rows, &identification, "identify-",
                               mrm::module::kIdentificationFlags);
+  // The key is read from the file only: never an argument, never printed.
+  app.add_option("--key-file", key_file,
+                 "authenticated bus: this joint's keys (`0 <master's>` and `N <its own>`, 32 hex "
+                 "digits each; owner-only, chmod 600)");
+  app.add_option("--epoch-file", epoch_file,
+                 "authenticated bus: the highest master epoch this joint took, kept across its "
+                 "reboots (default: the key file + .epoch)")
+      ->check(mrm::cli::output_file());
   app.add_option("--log", log_path, "write per-cycle telemetry CSV here (through a lock-free ring)")
       ->check(mrm::cli::output_file());
   app.add_option("--stats", stats_path, "write the counters as JSON here on exit")
@@ -197,8 +252,9 @@ int main(int argc, char** argv) {
 
   mrm::arm::ArmConfig bench;
   std::string load_error;
+  // The master's record (bus.key_file) is the master's: the joint reads its own file.
   const mrm::arm::Situation* situation_cfg = mrm::config::report_missing(
-      "mrm-joint", mrm::config::load_arm_situation(config, situation, &bench, &load_error),
+      "mrm-joint", mrm::config::load_arm_situation(config, situation, &bench, &load_error, false),
       load_error);
   if (!situation_cfg) return 2;
   std::string error;
@@ -220,6 +276,12 @@ int main(int argc, char** argv) {
   cfg.identification = identification;
   cfg.identification_turn = static_cast<uint8_t>(joint - 1);
   cfg.identification_turns = static_cast<uint8_t>(bench.n());
+  if (!bench.bus.authenticate && !key_file.empty()) {
+    std::fprintf(stderr, "mrm-joint: --key-file: the bench %s does not authenticate its bus\n",
+                 config.c_str());
+    return 2;
+  }
+  if (bench.bus.authenticate && !joint_auth(joint, config, key_file, &epoch_file, &cfg)) return 2;
 
   mrm::SocketCanOptions opts;
   // Room for bursts (a replayed trace, a stalled scheduler) instead of silent
@@ -327,6 +389,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mrm-joint: %s\n", error.c_str());
     rc = 1;
   }
+  if (bench.bus.authenticate && !keep_epoch(epoch_file, cfg.min_epoch, module.auth_epoch())) rc = 1;
   const mrm::CanCounters port_counters = port->counters();
   print_counters(module, port_counters, stderr);
   if (loop) {

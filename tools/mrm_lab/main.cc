@@ -248,6 +248,7 @@ int main(int argc, char** argv) {
         b.bin_dir = own_dir();
         b.joints = bench.plant.n;
         b.sim_extra = sim_extra;
+        if (bench.bus.authenticate) b.key_record = &bench.bus.keys;
         b.interrupted = &g_interrupted;
         if (tty) std::fprintf(stderr, "\r  %-26s running on %s ...", label.c_str(), bus.c_str());
         r.ok = mrm::lab::run_on_bus(b, &r, &r.error);

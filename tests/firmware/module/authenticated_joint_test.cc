@@ -9,10 +9,12 @@
 #include <filesystem>
 
 #include "arm_config/epoch_file.h"
+#include "arm_config/key_file.h"
 #include "bench_config/bench_loader.h"
 #include "firmware/auth/secoc.h"
 #include "firmware/module/joint_module.h"
 #include "firmware/protocol/codec.h"
+#include "master/bus_master.h"
 #include "sim_bus/lockstep_runner.h"
 #include "tests/support/capture_port.h"
 #include "tests/support/shipped_bench.h"
@@ -180,6 +182,74 @@ TEST_F(AuthJointTest, AKeyOtherThanTheMastersRecordStaysSafe) {
     CanFrame plain;  // and the amplifier refuses what it sends
     EXPECT_EQ(auth::hrt_verify(c, node_, {epoch_, k_}, &plain), auth::AuthResult::kBadMac);
   }
+}
+
+// mrm-joint's own key file (arm_config/key_file.h) against the master's
+// record: a node key other than the record's leaves the joint safe (never
+// operational) and every signed frame it sends refused and counted by the
+// master; the file provisioned from the record runs.
+TEST_F(AuthJointTest, AJointFileOtherThanTheRecordIsRefusedByTheMaster) {
+  std::string dir = testing::TempDir() + "/joint_keys_XXXXXX";
+  ASSERT_NE(::mkdtemp(dir.data()), nullptr);
+  arm::KeyRecord record;
+  uint8_t k[auth::kKeyBytes];
+  for (const int n : {0, 1}) {
+    fill(static_cast<uint8_t>(n + 1), k);
+    std::copy(std::begin(k), std::end(k), record[n].begin());
+  }
+  arm::KeyRecord other = record;
+  other[1][0] ^= 0x01;  // one bit of the joint's own key
+  struct Outcome {
+    uint64_t master_refused = 0;
+    bool operational = false;
+  };
+  auto run = [&](const arm::KeyRecord& provisioned) {
+    const std::string path = dir + "/joint1.keys";
+    std::string error;
+    arm::KeyRecord own;
+    EXPECT_TRUE(arm::write_joint_key_file(path, provisioned, 1, &error)) << error;
+    EXPECT_TRUE(arm::load_key_file(path, &own, &error)) << error;
+    EXPECT_TRUE(arm::joint_keys(own, path, 1, &cfg_.keys, &error)) << error;
+    master::MasterOptions mo;
+    mo.nodes = 1;
+    mo.format = kFd;
+    mo.authenticate = true;
+    mo.epoch = epoch_;
+    for (const int n : {0, 1}) std::copy(record[n].begin(), record[n].end(), mo.keys[n]);
+    test::CapturePort master_port;
+    master::EventRing events;
+    master::BusMaster master(mo, &master_port, &events);
+    Make();
+    m_->boot();
+    port_.clear();
+    for (int i = 0; i < 20; ++i) {
+      ++k_;
+      CanFrame sync;
+      master.hrt_sync_frame(k_, &sync);
+      master.hrt_open_cycle(k_);
+      m_->hrt_handle_frame(sync);
+      m_->hrt_handle_frame(SensorFrame(k_, node_));  // the amplifier holds the record's key
+      if (m_->cycle_pending()) m_->hrt_run_cycle();
+      if (i == 2) m_->hrt_handle_frame(NmtFrame(NmtCommand::kStart, node_));
+      for (const CanFrame& f : port_.frames) master.hrt_on_frame(f, 0);
+      port_.clear();
+    }
+    return Outcome{master.auth_failures(), m_->nmt_state() == NmtState::kOperational};
+  };
+  const Outcome right = run(record);
+  EXPECT_TRUE(right.operational);
+  EXPECT_EQ(right.master_refused, 0u);
+  const Outcome wrong = run(other);
+  EXPECT_FALSE(wrong.operational);
+  EXPECT_GT(wrong.master_refused, 0u);  // its EMCY on the run of refused samples
+  EXPECT_GT(m_->counters().auth_failed, 0u);
+  std::string error;
+  arm::KeyRecord own;
+  ASSERT_TRUE(arm::load_key_file(dir + "/joint1.keys", &own, &error));
+  EXPECT_FALSE(arm::matches_record(own, "joint1.keys", record, "keys", 1, &error));
+  EXPECT_NE(error.find("the key of node 1 differs from the master's record"), std::string::npos)
+      << error;
+  std::filesystem::remove_all(dir);
 }
 
 // Across a master reboot and the joint's own: the master's kept boot count
