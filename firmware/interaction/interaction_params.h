@@ -20,6 +20,9 @@
   X(noise_window_s,       4.0,   0.1,  600., "s",   "window of the residual's noise estimate (quiet cycles only)") \
   X(onset_sigma,          8.0,   1.0,  100., "1",   "onset threshold: this many noise RMS of the residual") \
   X(onset_floor_frac,     2e-3,  0.0,  1.0,  "1",   "onset threshold at least this share of the link torque capacity gear_ratio * tau_max_nm") \
+  X(peak_gain,            1.2,   0.0,  100., "1",   "onset threshold at least this times the envelope of the quiet residual's peaks (0: off)") \
+  X(peak_window_s,        30.0,  0.1,  3600., "s",  "decay time of the quiet peaks' envelope") \
+  X(peak_rise_s,          2.0,   1e-3, 600., "s",   "once settled, the threshold the envelope sets rises by at most its floor in this time") \
   X(x3_floor_friction,    1.5,   0.0,  100., "1",   "the observer channel's threshold at least this times gamma * max(fs_hat_nm, fc_hat_nm): its friction misfit at velocity reversals") \
   X(release_frac,         0.5,   0.05, 1.0,  "1",   "a lobe ends below this share of the onset threshold (hysteresis)") \
   X(gap_s,                0.8,   0.01, 60.0, "s",   "quiet this long ends an episode (longer than a pulse train's spacing)") \

@@ -1,8 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // One channel of the contact monitor (contact_monitor.h): a low-pass, a
 // second-order baseline tracker that takes up the motion's own torque, and
-// the noise of the residual in quiet cycles. Its threshold is the larger of
-// a floor and sigma noise RMS. HARD-REAL-TIME: no heap, bounded work.
+// the residual's scale in quiet cycles. Its threshold is the largest of a
+// floor, sigma noise RMS and peak_gain times the envelope of the quiet
+// residual's peaks: the motion's own torque that the baseline does not take
+// up (the other joints' coupling on a chain, the friction misfit at a
+// reversal) is not Gaussian, its peaks are many RMS. The envelope decays
+// over peak_decay cycles and rises at most peak_rise per cycle once settled,
+// so that a push's slow rise cannot carry it along.
+// HARD-REAL-TIME: no heap, bounded work.
 #pragma once
 
 #include <cmath>
@@ -13,19 +19,24 @@ class ResidualChannel {
  public:
   // lp_a: low-pass coefficient; w: the baseline's corner [rad per cycle];
   // noise_a: the noise estimate's coefficient; floor [Nm]; sigma.
-  void configure(double lp_a, double w, double noise_a, double floor, double sigma) noexcept {
+  void configure(double lp_a, double w, double noise_a, double floor, double sigma,
+                 double peak_gain, double peak_decay, double peak_rise) noexcept {
     lp_a_ = lp_a;
     k1_ = 1.4142135623730951 * w;  // 2 zeta w, zeta = 1/sqrt(2)
     k2_ = w * w;
     noise_a_ = noise_a;
     floor_ = floor;
     sigma_ = sigma;
+    peak_gain_ = peak_gain;
+    peak_decay_ = peak_decay;
+    peak_rise_ = peak_rise;
     reset();
   }
   void reset() noexcept {
     primed_ = false;
     lp_ = base_ = base_v_ = 0.0;
     mad_ = floor_ / (1.2533 * sigma_);
+    peak_ = 0.0;
   }
   // The baseline starts again from where the signal is (the law's start is over).
   void restart() noexcept {
@@ -55,16 +66,25 @@ class ResidualChannel {
     if (dev > 2.0 * mad_) dev = 2.0 * mad_;
     mad_ += noise_a_ * (dev - mad_);
   }
+  // The quiet peaks' envelope; `settled`: the rise is rate-limited from here.
+  void hrt_learn_peak(double r, bool settled) noexcept {
+    const double a = std::fabs(r);
+    peak_ *= peak_decay_;
+    if (a > peak_) peak_ = settled && a > peak_ + peak_rise_ ? peak_ + peak_rise_ : a;
+  }
   // Gaussian noise: RMS = 1.2533 MAD.
   double threshold() const noexcept {
-    const double t = sigma_ * 1.2533 * mad_;
+    double t = sigma_ * 1.2533 * mad_;
+    const double p = peak_gain_ * peak_;
+    if (p > t) t = p;
     return t > floor_ ? t : floor_;
   }
 
  private:
   double lp_a_ = 1.0, k1_ = 0.0, k2_ = 0.0, noise_a_ = 0.0, floor_ = 0.0, sigma_ = 1.0;
+  double peak_gain_ = 0.0, peak_decay_ = 1.0, peak_rise_ = 0.0;
   bool primed_ = false;
-  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, mad_ = 0.0;
+  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, mad_ = 0.0, peak_ = 0.0;
 };
 
 }  // namespace mrm::interaction
