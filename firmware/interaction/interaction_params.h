@@ -18,7 +18,7 @@
   X(residual_lowpass_hz,  40.0,  1.0,  1e3,  "Hz",  "low-pass of the contact residual (noise against onset latency)") \
   X(baseline_hz,          0.25,  0.01, 10.0, "Hz",  "corner of the second-order baseline that takes up the motion's own torque (below a handshake's frequency)") \
   X(noise_window_s,       4.0,   0.1,  600., "s",   "window of the residual's noise estimate (quiet cycles only)") \
-  X(onset_sigma,          8.0,   1.0,  100., "1",   "onset threshold: this many noise RMS of the residual") \
+  X(onset_sigma,          6.0,   1.0,  100., "1",   "onset threshold: this many noise RMS of the residual") \
   X(onset_floor_frac,     2e-3,  0.0,  1.0,  "1",   "onset threshold at least this share of the link torque capacity gear_ratio * tau_max_nm") \
   X(peak_gain,            1.2,   0.0,  100., "1",   "onset threshold at least this times the envelope of the quiet residual's peaks (0: off)") \
   X(peak_window_s,        30.0,  0.1,  3600., "s",  "decay time of the quiet peaks' envelope") \
