@@ -26,14 +26,14 @@ void ContactMonitor::configure(const InteractionParams& ip,
   const double w = kTwoPi * ip.baseline_hz * h;  // per cycle
   const double noise_a = h / ip.noise_window_s < 1.0 ? h / ip.noise_window_s : 1.0;
   const double friction = cp.fs_hat_nm > cp.fc_hat_nm ? cp.fs_hat_nm : cp.fc_hat_nm;
-  const double decay = std::exp(-h / ip.peak_window_s);
+  peak_gain_ = ip.peak_gain;
+  peak_decay_ = std::exp(-h / ip.peak_window_s);
   // The threshold the envelope sets rises by at most the floor in peak_rise_s.
-  const double floor_s = ip.onset_floor_frac * cp.gear_ratio * cp.tau_max_nm;
-  const double floor_x = ip.x3_floor_friction * cp.gear_ratio * friction;
-  const double rise = ip.peak_gain > 0.0 ? h / (ip.peak_rise_s * ip.peak_gain) : 0.0;
-  sensed_.configure(lp_a, w, noise_a, floor_s, ip.onset_sigma, ip.peak_gain, decay, floor_s * rise);
-  observed_.configure(lp_a, w, noise_a, floor_x, ip.onset_sigma, ip.peak_gain, decay,
-                      floor_x * rise);
+  peak_rise_ = h / ip.peak_rise_s;
+  sensed_.configure(lp_a, w, noise_a, ip.onset_floor_frac * cp.gear_ratio * cp.tau_max_nm,
+                    ip.onset_sigma);
+  observed_.configure(lp_a, w, noise_a, ip.x3_floor_friction * cp.gear_ratio * friction,
+                      ip.onset_sigma);
   release_ = ip.release_frac;
   // The law's own start (ESO ramp, the torque feedback taking up gravity)
   // passes, then two time constants of the baseline, before anything is a contact.
@@ -122,8 +122,8 @@ const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t c
     sensed_.hrt_learn(rs);
     observed_.hrt_learn(rx);
     const bool settled = steps_ > settle_cycles_;
-    sensed_.hrt_learn_peak(rs, settled);
-    observed_.hrt_learn_peak(rx, settled);
+    sensed_.hrt_learn_peak(rs, peak_gain_, peak_decay_, peak_rise_, settled);
+    observed_.hrt_learn_peak(rx, peak_gain_, peak_decay_, peak_rise_, settled);
   }
   // The channel further above its threshold speaks: its residual is the
   // estimate, |r| / threshold the score the lobes are cut on.

@@ -82,6 +82,7 @@ class ContactMonitor {
   // Configuration.
   double motor_to_link_ = 0.0;  // gamma J: J x3 link side
   double release_ = 0.5;
+  double peak_gain_ = 0.0, peak_decay_ = 1.0, peak_rise_ = 0.0;  // the envelope's
   uint32_t start_cycles_ = 0, settle_cycles_ = 0, gap_cycles_ = 1, min_lobe_cycles_ = 1;
   uint32_t tap_max_cycles_ = 1, beat_pulses_ = 3;
   // State.

@@ -19,17 +19,13 @@ class ResidualChannel {
  public:
   // lp_a: low-pass coefficient; w: the baseline's corner [rad per cycle];
   // noise_a: the noise estimate's coefficient; floor [Nm]; sigma.
-  void configure(double lp_a, double w, double noise_a, double floor, double sigma,
-                 double peak_gain, double peak_decay, double peak_rise) noexcept {
+  void configure(double lp_a, double w, double noise_a, double floor, double sigma) noexcept {
     lp_a_ = lp_a;
     k1_ = 1.4142135623730951 * w;  // 2 zeta w, zeta = 1/sqrt(2)
     k2_ = w * w;
     noise_a_ = noise_a;
     floor_ = floor;
     sigma_ = sigma;
-    peak_gain_ = peak_gain;
-    peak_decay_ = peak_decay;
-    peak_rise_ = peak_rise;
     reset();
   }
   void reset() noexcept {
@@ -66,23 +62,23 @@ class ResidualChannel {
     if (dev > 2.0 * mad_) dev = 2.0 * mad_;
     mad_ += noise_a_ * (dev - mad_);
   }
-  // The quiet peaks' envelope; `settled`: the rise is rate-limited from here.
-  void hrt_learn_peak(double r, bool settled) noexcept {
-    const double a = std::fabs(r);
-    peak_ *= peak_decay_;
-    if (a > peak_) peak_ = settled && a > peak_ + peak_rise_ ? peak_ + peak_rise_ : a;
+  // The quiet peaks' envelope, times gain (the monitor's, alike for both
+  // channels: kept there, the module's RAM is budgeted); `rise` (a share of
+  // the floor per cycle) limits it once settled.
+  void hrt_learn_peak(double r, double gain, double decay, double rise, bool settled) noexcept {
+    const double a = gain * std::fabs(r), step = rise * floor_;
+    peak_ *= decay;
+    if (a > peak_) peak_ = settled && a > peak_ + step ? peak_ + step : a;
   }
   // Gaussian noise: RMS = 1.2533 MAD.
   double threshold() const noexcept {
     double t = sigma_ * 1.2533 * mad_;
-    const double p = peak_gain_ * peak_;
-    if (p > t) t = p;
+    if (peak_ > t) t = peak_;
     return t > floor_ ? t : floor_;
   }
 
  private:
   double lp_a_ = 1.0, k1_ = 0.0, k2_ = 0.0, noise_a_ = 0.0, floor_ = 0.0, sigma_ = 1.0;
-  double peak_gain_ = 0.0, peak_decay_ = 1.0, peak_rise_ = 0.0;
   bool primed_ = false;
   double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, mad_ = 0.0, peak_ = 0.0;
 };
