@@ -26,6 +26,10 @@ void ContactMonitor::configure(const InteractionParams& ip,
   const double w = kTwoPi * ip.baseline_hz * h;  // per cycle
   const double noise_a = h / ip.noise_window_s < 1.0 ? h / ip.noise_window_s : 1.0;
   const double friction = cp.fs_hat_nm > cp.fc_hat_nm ? cp.fs_hat_nm : cp.fc_hat_nm;
+  peak_gain_ = ip.peak_gain;
+  peak_decay_ = std::exp(-h / ip.peak_window_s);
+  // The threshold the envelope sets rises by at most the floor in peak_rise_s.
+  peak_rise_ = h / ip.peak_rise_s;
   sensed_.configure(lp_a, w, noise_a, ip.onset_floor_frac * cp.gear_ratio * cp.tau_max_nm,
                     ip.onset_sigma);
   observed_.configure(lp_a, w, noise_a, ip.x3_floor_friction * cp.gear_ratio * friction,
@@ -117,6 +121,9 @@ const ContactReport& ContactMonitor::hrt_step(const ContactInput& in, uint32_t c
   if (!report_.active && !report_.in_lobe && steps_ > start_cycles_) {
     sensed_.hrt_learn(rs);
     observed_.hrt_learn(rx);
+    const bool settled = steps_ > settle_cycles_;
+    sensed_.hrt_learn_peak(rs, peak_gain_, peak_decay_, peak_rise_, settled);
+    observed_.hrt_learn_peak(rx, peak_gain_, peak_decay_, peak_rise_, settled);
   }
   // The channel further above its threshold speaks: its residual is the
   // estimate, |r| / threshold the score the lobes are cut on.

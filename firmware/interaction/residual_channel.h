@@ -1,8 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // One channel of the contact monitor (contact_monitor.h): a low-pass, a
 // second-order baseline tracker that takes up the motion's own torque, and
-// the noise of the residual in quiet cycles. Its threshold is the larger of
-// a floor and sigma noise RMS. HARD-REAL-TIME: no heap, bounded work.
+// the residual's scale in quiet cycles. Its threshold is the largest of a
+// floor, sigma noise RMS and peak_gain times the envelope of the quiet
+// residual's peaks: the motion's own torque that the baseline does not take
+// up (the other joints' coupling on a chain, the friction misfit at a
+// reversal) is not Gaussian, its peaks are many RMS. The envelope decays
+// over peak_decay cycles and rises at most peak_rise per cycle once settled,
+// so that a push's slow rise cannot carry it along.
+// HARD-REAL-TIME: no heap, bounded work.
 #pragma once
 
 #include <cmath>
@@ -26,6 +32,7 @@ class ResidualChannel {
     primed_ = false;
     lp_ = base_ = base_v_ = 0.0;
     mad_ = floor_ / (1.2533 * sigma_);
+    peak_ = 0.0;
   }
   // The baseline starts again from where the signal is (the law's start is over).
   void restart() noexcept {
@@ -55,16 +62,25 @@ class ResidualChannel {
     if (dev > 2.0 * mad_) dev = 2.0 * mad_;
     mad_ += noise_a_ * (dev - mad_);
   }
+  // The quiet peaks' envelope, times gain (the monitor's, alike for both
+  // channels: kept there, the module's RAM is budgeted); `rise` (a share of
+  // the floor per cycle) limits it once settled.
+  void hrt_learn_peak(double r, double gain, double decay, double rise, bool settled) noexcept {
+    const double a = gain * std::fabs(r), step = rise * floor_;
+    peak_ *= decay;
+    if (a > peak_) peak_ = settled && a > peak_ + step ? peak_ + step : a;
+  }
   // Gaussian noise: RMS = 1.2533 MAD.
   double threshold() const noexcept {
-    const double t = sigma_ * 1.2533 * mad_;
+    double t = sigma_ * 1.2533 * mad_;
+    if (peak_ > t) t = peak_;
     return t > floor_ ? t : floor_;
   }
 
  private:
   double lp_a_ = 1.0, k1_ = 0.0, k2_ = 0.0, noise_a_ = 0.0, floor_ = 0.0, sigma_ = 1.0;
   bool primed_ = false;
-  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, mad_ = 0.0;
+  double lp_ = 0.0, base_ = 0.0, base_v_ = 0.0, mad_ = 0.0, peak_ = 0.0;
 };
 
 }  // namespace mrm::interaction
