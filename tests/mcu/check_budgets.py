@@ -38,7 +38,10 @@ BUDGETS = {
     # mbedTLS's AES and CMAC (compiled from Debian's source package) with
     # firmware/auth's session: only what an authenticated bus links.
     FLASH_AUTH: (16500, "B", 15762),
-    "RAM of one JointModule (g_module_storage)": (10200, "B", 9216),
+    # Raised from 10200 (9216 when set) for the contact monitor's state
+    # (two residual channels with their quiet-peak envelopes, the episode)
+    # and the authenticated session: 10240 B measured.
+    "RAM of one JointModule (g_module_storage)": (10400, "B", 10240),
     "ADRC instructions per cycle, median (worst run)": (2820, "", 2560),
     "ADRC instructions per cycle, max": (4140, "", 3760),
     "baseline instructions per cycle, median (worst run)": (2380, "", 2160),
