@@ -45,7 +45,8 @@ class JointModuleTest : public ::testing::Test {
     s.position_rad = q;
     // A live torque sensor is never bit-identical for long (its noise):
     // a count of dither, unless a test freezes it.
-    s.joint_torque_nm = frozen_torque_ ? *frozen_torque_ : 1e-3 * static_cast<double>(k % 3);
+    s.joint_torque_nm =
+        frozen_torque_ ? *frozen_torque_ : contact_nm_ + 1e-3 * static_cast<double>(k % 3);
     s.cycle = cycle_byte(k);
     s.alive = alive_.next();
     CanFrame f;
@@ -127,6 +128,7 @@ class JointModuleTest : public ::testing::Test {
   AliveCounter alive_;
   uint32_t k_ = 99;
   const double* frozen_torque_ = nullptr;  // the torque every frame carries (a frozen sensor)
+  double contact_nm_ = 0.0;                // a touch on the link, on top of the dither
 };
 
 TEST_F(JointModuleTest, BootSendsBootUpThenPreOperationalHeartbeat) {
@@ -935,6 +937,31 @@ TEST_F(JointModuleTest, IdentificationTimeoutReturnsToPreOperational) {
   EXPECT_EQ(m_->nmt_state(), NmtState::kPreOperational);
   EXPECT_FALSE(LastCommand().torque_enable);
   EXPECT_EQ(m_->fault(), FaultCode::kNone);
+}
+
+// The monitor's episode goes out as CONTACT frames, event driven: one at the
+// onset (active), none while it lasts unchanged, one at its end (a tap).
+TEST_F(JointModuleTest, AContactIsReportedAtItsOnsetAndItsEnd) {
+  Operational();
+  for (int i = 0; i < 4500; ++i) Cycle(0.0);  // the noise window (4 s) first
+  ASSERT_TRUE(port_.of(MessageType::kContact).empty());
+  contact_nm_ = 0.05 * cfg_.control.gear_ratio * cfg_.control.tau_max_nm;
+  for (int i = 0; i < 50; ++i) Cycle(0.0);  // 50 ms: a tap
+  contact_nm_ = 0.0;
+  for (int i = 0; i < 1000; ++i) Cycle(0.0);  // past gap_s (0.8 s)
+  ASSERT_EQ(m_->nmt_state(), NmtState::kOperational);
+  std::vector<ContactMsg> sent;
+  for (const CanFrame& f : port_.of(MessageType::kContact)) {
+    ContactMsg c;
+    EXPECT_EQ(decode_contact(f, cfg_.node, &c), DecodeResult::kOk);
+    sent.push_back(c);
+  }
+  ASSERT_GE(sent.size(), 2u);
+  EXPECT_TRUE(sent[0].active);
+  EXPECT_EQ(sent[0].episode, 1);
+  EXPECT_FALSE(sent[1].active);
+  EXPECT_EQ(sent[1].episode, 1);
+  EXPECT_EQ(sent[1].klass, static_cast<uint8_t>(interaction::ContactClass::kTap));
 }
 
 }  // namespace
