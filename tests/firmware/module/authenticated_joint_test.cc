@@ -310,5 +310,31 @@ TEST_F(AuthJointTest, AnEarlierBootsFramesAreRefusedAcrossReboots) {
   std::filesystem::remove_all(dir);
 }
 
+// On an authenticated bus STATUS and heartbeats are unsigned: a replay of
+// the joint's own is no twin. A signed EMCY under the node's key, in the
+// open cycle, is another node with our id and key: three latch the fault.
+TEST_F(AuthJointTest, OnlySignedOwnIdFramesTellOfATwin) {
+  Operational();
+  for (int i = 0; i < 5; ++i) {
+    CanFrame f;
+    ASSERT_TRUE(written(encode_heartbeat(cfg_.node, {NmtState::kOperational}, &f, kFd)));
+    m_->hrt_handle_frame(f);
+    ASSERT_TRUE(written(encode_status(cfg_.node, StatusMsg{}, &f, kFd)));
+    m_->hrt_handle_frame(f);
+  }
+  EXPECT_EQ(m_->fault(), FaultCode::kNone);
+  for (int i = 0; i < 3; ++i) {
+    Cycle(node_);
+    EmcyMsg e;
+    e.fault = FaultCode::kPositionLimit;
+    e.cycle = cycle_byte(k_);
+    CanFrame f;
+    ASSERT_TRUE(written(encode_emcy(cfg_.node, e, &f, kFd)));
+    ASSERT_TRUE(auth::hrt_protect(&f, node_, {epoch_, k_}));
+    m_->hrt_handle_frame(f);
+  }
+  EXPECT_EQ(m_->fault(), FaultCode::kDuplicateNode);
+}
+
 }  // namespace
 }  // namespace mrm::module

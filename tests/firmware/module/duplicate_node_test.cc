@@ -224,5 +224,34 @@ TEST_F(TwoOnOneId, ABabblersValidByChanceCommandsAreNoTwin) {
   EXPECT_EQ(a.fault(), FaultCode::kNone);
 }
 
+// A twin's COMMAND answers the SYNC the joint has open or, late, the one
+// before; one of two cycles back is no evidence, and neither is a COMMAND
+// before the first SYNC (the joint's cycle 0 is no cycle of the master's).
+TEST_F(TwoOnOneId, OnlyACommandOfTheOpenCycleOrTheOneBeforeIsATwin) {
+  JointModule& a = *joint_[0];
+  a.boot();
+  auto command = [&](uint32_t cycle) {
+    CommandMsg m;
+    m.cycle = cycle_byte(cycle);
+    CanFrame f;
+    ASSERT_TRUE(written(encode_command(cfg_.node, m, &f)));
+    a.hrt_handle_frame(f);
+  };
+  for (int i = 0; i < 3; ++i) {
+    command(0);
+    command(255);
+  }
+  EXPECT_EQ(a.counters().foreign_frames, 6u);
+  EXPECT_EQ(a.fault(), FaultCode::kNone);
+  CanFrame sync;
+  ASSERT_TRUE(written(encode_sync(SyncMsg{k_ = 40}, &sync)));
+  a.hrt_handle_frame(sync);
+  for (int i = 0; i < 3; ++i) command(k_ - 2);
+  EXPECT_EQ(a.counters().foreign_frames, 9u);
+  EXPECT_EQ(a.fault(), FaultCode::kNone);
+  for (int i = 0; i < 3; ++i) command(k_ - 1);
+  EXPECT_EQ(a.fault(), FaultCode::kDuplicateNode);
+}
+
 }  // namespace
 }  // namespace mrm::module
