@@ -20,7 +20,11 @@ const FIELDS = {
   HEARTBEAT: {state: ["NmtState_name"]},
   NMT: {command: ["Command_name"], node: ["Node"]},
   SYNC: {counter: ["Counter"]},
+  CONTACT: {episode: ["Episode"], peak: ["PeakTorque", 2], duration: ["Duration"],
+            pulses: ["Pulses"]},
 };
+// CONTACT's class is printed by name, its Active flag as a bare word.
+const CONTACT_CLASSES = ["none", "tap", "handshake", "beating"];
 
 function parseLine(line) {
   // "   6 (ts) vcan0 181#...  SENSOR j1 position=0.000000 rad ..."
@@ -50,6 +54,10 @@ function parseLine(line) {
     } else {
       fields[field] = [Number(text), decimals ?? null];
     }
+  }
+  if (type === "CONTACT" && "class" in kv) {
+    fields.Class = [CONTACT_CLASSES.indexOf(kv.class), null];
+    fields.Active = [/ open /.test(rest) ? 1 : 0, null];
   }
   if (type === "EMCY" && "code" in kv) {
     const name = /code=0x[0-9A-F]+ \((\w+)\)/.exec(rest);
